@@ -1,0 +1,13 @@
+# The command-line program build/bin/rcbench: one file per subcommand (cmd_*.cc),
+# each registering itself in main.cc's table.
+file(GLOB _cmds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
+file(GLOB _libsrc CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.cc)
+add_executable(rcbench main.cc ${_cmds} ${_libsrc})
+target_include_directories(rcbench PRIVATE ${PROJECT_SOURCE_DIR})
+set(_libs rcbench_core rcbench_io rcbench_plant)
+foreach(lib rcbench_variants rcbench_verify rcbench_reports)
+  if(TARGET ${lib})
+    list(APPEND _libs ${lib})
+  endif()
+endforeach()
+target_link_libraries(rcbench PRIVATE ${_libs} CLI11::CLI11 nlohmann_json::nlohmann_json)

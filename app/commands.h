@@ -1,0 +1,13 @@
+// Subcommand registry for the rcbench CLI. Each cmd_*.cc defines one Register*()
+// function that adds its CLI11 subcommand and callback; main.cc calls them all.
+// A callback throws InputError (exit 2) for bad input; anything else is exit 1.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace rcbench::cli {
+
+void RegisterPlant(CLI::App& app);
+void RegisterReport(CLI::App& app);
+
+}  // namespace rcbench::cli

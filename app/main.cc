@@ -1,0 +1,30 @@
+// rcbench: repetitive-control benchmark and verification suite (see README.md).
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "app/commands.h"
+#include "io/input_error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"rcbench: repetitive control of piezo nanopositioners, benchmarked and verified"};
+  app.require_subcommand(1);
+  rcbench::cli::RegisterPlant(app);
+  rcbench::cli::RegisterReport(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const rcbench::InputError& e) {
+    std::cerr << "rcbench: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "rcbench: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "rcbench: failed: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

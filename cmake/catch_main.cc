@@ -1,0 +1,3 @@
+// One Catch2 v2 main for every test binary.
+#define CATCH_CONFIG_MAIN
+#include <catch2/catch.hpp>

@@ -1,0 +1,98 @@
+#include "core/filters.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "core/dot.h"
+#include "testing/alloc_counter.h"
+
+using namespace rcbench;
+
+namespace {
+// Accumulated round-off of a few hundred products of O(1) numbers.
+constexpr double kStepTol = 1e-12;
+
+std::vector<double> Noise(size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> d;
+  std::vector<double> x(n);
+  for (double& v : x) v = d(rng);
+  return x;
+}
+}  // namespace
+
+TEST_CASE("FIR Step equals direct convolution") {
+  for (size_t taps : {1u, 2u, 7u, 251u, 1000u}) {
+    const auto h = Noise(taps, 1 + taps), x = Noise(3000, 7);
+    FirFilter f(h);
+    double worst = 0.0;
+    for (size_t n = 0; n < x.size(); ++n) {
+      double ref = 0.0;
+      for (size_t k = 0; k < taps && k <= n; ++k) ref += h[k] * x[n - k];
+      worst = std::max(worst, std::abs(f.Step(x[n]) - ref));
+    }
+    CAPTURE(taps);
+    CHECK(worst < kStepTol * std::sqrt(double(taps)) * 10);
+  }
+}
+
+TEST_CASE("FIR PeekPast is the strictly causal part") {
+  const auto h = Noise(64, 3), x = Noise(200, 4);
+  FirFilter f(h);
+  for (size_t n = 0; n < x.size(); ++n) {
+    const double past = f.PeekPast();
+    const double y = f.Step(x[n]);
+    CHECK(std::abs(y - (past + h[0] * x[n])) < kStepTol);
+  }
+}
+
+TEST_CASE("SOS Step equals the difference equation of the original transfer function") {
+  // Notch-like 4th-order with lightly damped zeros and poles, plus 2 samples of delay.
+  TransferFunction g{{1.0, -1.915, 0.99}, {1.0, -1.454, 0.5283}, 0, 1e-4};
+  g = Series(g, TransferFunction{{0.1122, 0.1122}, {1.0, -0.7757}, 2, 1e-4});
+  SosFilter sos(SosFromTransferFunction(g));
+  const auto x = Noise(5000, 11);
+  const Poly b = PolyShift(g.num, g.delay), a = g.den;
+  std::vector<double> y(x.size(), 0.0);
+  double worst = 0.0;
+  for (size_t n = 0; n < x.size(); ++n) {
+    double acc = 0.0;
+    for (size_t k = 0; k < b.size() && k <= n; ++k) acc += b[k] * x[n - k];
+    for (size_t k = 1; k < a.size() && k <= n; ++k) acc -= a[k] * y[n - k];
+    y[n] = acc / a[0];
+    worst = std::max(worst, std::abs(sos.Step(x[n]) - y[n]));
+  }
+  CHECK(worst < 1e-11);
+  const auto back = ToTransferFunction(SosFromTransferFunction(g), 1e-4);
+  for (double f : {10.0, 509.0, 2000.0}) CHECK(std::abs(back.AtHz(f) - g.AtHz(f)) < 1e-12);
+}
+
+TEST_CASE("delay line returns x[n-d] and taps") {
+  DelayLine d(5);
+  for (int n = 0; n < 20; ++n) {
+    const double out = d.Step(n);
+    CHECK(out == (n >= 5 ? n - 5 : 0));
+    CHECK(d.Tap(2) == (n >= 2 ? n - 2 : 0));
+  }
+}
+
+TEST_CASE("Step makes no heap allocation") {
+  const auto h = Noise(500, 5);
+  FirFilter f(h);
+  SosFilter s(SosFromTransferFunction({{0.1122, 0.1122}, {1.0, -0.7757}, 1, 1e-4}));
+  DelayLine d(500);
+  double acc = 0.0;
+  rcbench::testing::AllocCounter c;
+  for (int i = 0; i < 100000; ++i) acc += f.Step(i * 1e-5) + s.Step(acc * 1e-9) + d.Step(1.0);
+  CHECK(c.count() == 0);
+  CHECK(std::isfinite(acc));
+}
+
+TEST_CASE("Dot equals the reference dot product") {
+  for (size_t n : {0u, 1u, 3u, 4u, 17u, 1000u}) {
+    const auto a = Noise(n, 1), b = Noise(n, 2);
+    CHECK(std::abs(Dot(a.data(), b.data(), n) - DotReference(a.data(), b.data(), n)) <
+          1e-12 * (1 + std::sqrt(double(n))));
+  }
+}

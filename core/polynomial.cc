@@ -1,0 +1,94 @@
+#include "core/polynomial.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace rcbench {
+
+Poly PolyMul(std::span<const double> a, std::span<const double> b) {
+  if (a.empty() || b.empty()) return {};
+  Poly out(a.size() + b.size() - 1, 0.0);
+  for (size_t i = 0; i < a.size(); ++i)
+    for (size_t j = 0; j < b.size(); ++j) out[i + j] += a[i] * b[j];
+  return out;
+}
+
+Poly PolyAdd(std::span<const double> a, std::span<const double> b) {
+  Poly out(std::max(a.size(), b.size()), 0.0);
+  for (size_t i = 0; i < a.size(); ++i) out[i] += a[i];
+  for (size_t i = 0; i < b.size(); ++i) out[i] += b[i];
+  return out;
+}
+
+Poly PolyScale(std::span<const double> a, double k) {
+  Poly out(a.begin(), a.end());
+  for (double& c : out) c *= k;
+  return out;
+}
+
+Poly PolyShift(std::span<const double> a, int k) {
+  if (k < 0) throw std::invalid_argument("PolyShift: k must be >= 0");
+  Poly out(static_cast<size_t>(k), 0.0);
+  out.insert(out.end(), a.begin(), a.end());
+  return out;
+}
+
+Poly PolyTrim(std::span<const double> a, double rel_tol) {
+  double mx = 0.0;
+  for (double c : a) mx = std::max(mx, std::abs(c));
+  size_t n = a.size();
+  while (n > 1 && std::abs(a[n - 1]) <= rel_tol * mx) --n;
+  return Poly(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(n));
+}
+
+Complex PolyEvalZinv(std::span<const double> p, Complex zinv) {
+  Complex acc = 0.0;
+  for (size_t i = p.size(); i-- > 0;) acc = acc * zinv + p[i];
+  return acc;
+}
+
+std::vector<Complex> Roots(std::span<const double> p_in) {
+  Poly p = PolyTrim(p_in, 0.0);
+  // Leading zeros in z^-1 (p[0] == 0) are roots at infinity of z^n p(z^-1).
+  size_t lead = 0;
+  while (lead < p.size() && p[lead] == 0.0) ++lead;
+  if (lead == p.size()) return {};
+  std::vector<double> c(p.begin() + static_cast<std::ptrdiff_t>(lead), p.end());
+  const int n = static_cast<int>(c.size()) - 1;
+  std::vector<Complex> roots;
+  if (n <= 0) return roots;
+  // z^n c0 + z^(n-1) c1 + ... + cn: companion matrix of the monic polynomial.
+  Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(n, n);
+  for (int j = 0; j < n; ++j) comp(0, j) = -c[j + 1] / c[0];
+  for (int i = 1; i < n; ++i) comp(i, i - 1) = 1.0;
+  // Balancing is done inside EigenSolver's Hessenberg reduction; the companion form is
+  // well enough conditioned for the orders used here (<= 64).
+  Eigen::EigenSolver<Eigen::MatrixXd> es(comp, /*computeEigenvectors=*/false);
+  for (int i = 0; i < n; ++i) roots.push_back(es.eigenvalues()(i));
+  return roots;
+}
+
+Poly PolyFromRoots(std::span<const Complex> roots_z) {
+  std::vector<Complex> acc{1.0};
+  for (const Complex& r : roots_z) {
+    std::vector<Complex> next(acc.size() + 1, 0.0);
+    for (size_t i = 0; i < acc.size(); ++i) {
+      next[i] += acc[i];
+      next[i + 1] -= r * acc[i];
+    }
+    acc = std::move(next);
+  }
+  Poly out(acc.size());
+  for (size_t i = 0; i < acc.size(); ++i) out[i] = acc[i].real();
+  return out;
+}
+
+double SpectralRadius(std::span<const double> p) {
+  double r = 0.0;
+  for (const Complex& z : Roots(p)) r = std::max(r, std::abs(z));
+  return r;
+}
+
+}  // namespace rcbench

@@ -1,0 +1,1 @@
+rcbench_library(rcbench_io DEPS rcbench_core nlohmann_json::nlohmann_json)

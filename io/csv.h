@@ -1,0 +1,39 @@
+// Strict numeric CSV: a header line naming the columns, then rows of finite numbers.
+// Lines starting with '#' are comments; "# key = value" comment lines before the
+// header are returned as metadata (e.g. "# sample_rate_hz = 10000").
+//   CsvTable t = ReadCsv("uy.csv", {"u", "y"});
+//   const std::vector<double>& u = t.Column("u");
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace rcbench {
+
+struct CsvTable {
+  std::string file;
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> columns;  // columns[j][i]: row i of column j
+  std::map<std::string, std::string> metadata;
+  std::size_t rows() const { return columns.empty() ? 0 : columns[0].size(); }
+  const std::vector<double>& Column(const std::string& name) const;  // throws InputError
+};
+
+// Parses text; `file` is used only in error messages. Every name in `required` must be a
+// column. Throws InputError (file, line, field) on malformed numbers, NaN/Inf, wrong
+// column counts, a missing header or no data rows.
+CsvTable ParseCsv(const std::string& text, const std::string& file,
+                  const std::vector<std::string>& required);
+CsvTable ReadCsv(const std::string& path, const std::vector<std::string>& required);
+
+// Writes columns with a header (and metadata as "# key = value" lines), 17 significant
+// digits, atomically.
+void WriteCsv(const std::string& path, const std::vector<std::string>& header,
+              const std::vector<std::vector<double>>& columns,
+              const std::map<std::string, std::string>& metadata = {});
+std::string FormatCsv(const std::vector<std::string>& header,
+                      const std::vector<std::vector<double>>& columns,
+                      const std::map<std::string, std::string>& metadata = {});
+
+}  // namespace rcbench

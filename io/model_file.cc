@@ -1,0 +1,88 @@
+#include "io/model_file.h"
+
+#include <cmath>
+
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+
+namespace rcbench {
+namespace {
+
+std::string Path(const std::string& where, const std::string& key) {
+  return where.empty() ? key : where + "." + key;
+}
+
+Poly CoefficientArray(const nlohmann::json& j, const std::string& key, const std::string& file,
+                      const std::string& where) {
+  if (!j.contains(key)) throw InputError(file, 0, Path(where, key), "missing");
+  const auto& a = j.at(key);
+  if (!a.is_array() || a.empty())
+    throw InputError(file, 0, Path(where, key), "must be a non-empty array of numbers");
+  Poly p;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].is_number())
+      throw InputError(file, 0, Path(where, key) + "[" + std::to_string(i) + "]", "must be a number");
+    const double v = a[i].get<double>();
+    if (!std::isfinite(v))
+      throw InputError(file, 0, Path(where, key) + "[" + std::to_string(i) + "]", "must be finite");
+    p.push_back(v);
+  }
+  return p;
+}
+
+}  // namespace
+
+nlohmann::json ParseJson(const std::string& text, const std::string& file) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(file, 0, "", std::string("malformed JSON: ") + e.what());
+  }
+}
+
+double JsonNumber(const nlohmann::json& j, const std::string& key, const std::string& file,
+                  const std::string& where, double lo, double hi) {
+  if (!j.is_object() || !j.contains(key)) throw InputError(file, 0, Path(where, key), "missing");
+  if (!j.at(key).is_number()) throw InputError(file, 0, Path(where, key), "must be a number");
+  const double v = j.at(key).get<double>();
+  if (!std::isfinite(v) || v < lo || v > hi)
+    throw InputError(file, 0, Path(where, key),
+                     "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                         std::to_string(v));
+  return v;
+}
+
+nlohmann::json ModelToJson(const TransferFunction& g) {
+  return {{"sample_period_s", g.sample_period_s}, {"num", g.num}, {"den", g.den}, {"delay", g.delay}};
+}
+
+TransferFunction ModelFromJson(const nlohmann::json& j, const std::string& file,
+                               const std::string& where) {
+  if (!j.is_object()) throw InputError(file, 0, where, "must be a JSON object");
+  TransferFunction g;
+  if (j.contains("sample_period_s") || where.empty())
+    g.sample_period_s = JsonNumber(j, "sample_period_s", file, where, 1e-12, 1e6);
+  g.num = CoefficientArray(j, "num", file, where);
+  g.den = CoefficientArray(j, "den", file, where);
+  if (g.den[0] == 0.0) throw InputError(file, 0, Path(where, "den") + "[0]", "must be non-zero");
+  if (j.contains("delay")) {
+    const auto& d = j.at("delay");
+    if (!d.is_number_integer())
+      throw InputError(file, 0, Path(where, "delay"), "must be an integer number of samples");
+    const long long v = d.get<long long>();
+    if (v < -1000000 || v > 1000000)
+      throw InputError(file, 0, Path(where, "delay"), "must be in [-1e6, 1e6]");
+    g.delay = static_cast<int>(v);
+  }
+  return g;
+}
+
+TransferFunction ReadModelFile(const std::string& path) {
+  return ModelFromJson(ParseJson(ReadFile(path), path), path);
+}
+
+void WriteModelFile(const std::string& path, const TransferFunction& g) {
+  WriteFileAtomic(path, ModelToJson(g).dump(2) + "\n");
+}
+
+}  // namespace rcbench

@@ -1,0 +1,1 @@
+rcbench_library(rcbench_plant DEPS rcbench_core rcbench_io Ceres::ceres)

@@ -1,0 +1,106 @@
+#include "plant/decorators.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace rcbench {
+
+PlantDecorator::PlantDecorator(std::unique_ptr<Plant> inner) : inner_(std::move(inner)) {
+  if (!inner_) throw std::invalid_argument("plant decorator: inner plant is null");
+}
+
+NoisyPlant::NoisyPlant(std::unique_ptr<Plant> inner, NoiseSpec spec)
+    : PlantDecorator(std::move(inner)), spec_(spec), rng_(spec.seed) {
+  if (!(spec_.std_um >= 0.0) || !std::isfinite(spec_.std_um))
+    throw std::invalid_argument("noise: std_um must be >= 0 and finite");
+  NoisyPlant::Reset();
+}
+
+void NoisyPlant::Reset() {
+  inner_->Reset();
+  rng_.seed(spec_.seed);
+  normal_.reset();
+  y_ = inner_->Output() + spec_.std_um * normal_(rng_);
+}
+
+double NoisyPlant::Step(double u) noexcept {
+  const double y = y_;
+  inner_->Step(u);
+  y_ = inner_->Output() + spec_.std_um * normal_(rng_);
+  return y;
+}
+
+namespace {
+double Quantize(double v, double lsb) { return lsb > 0.0 ? lsb * std::nearbyint(v / lsb) : v; }
+}  // namespace
+
+QuantizedPlant::QuantizedPlant(std::unique_ptr<Plant> inner, QuantizationSpec spec)
+    : PlantDecorator(std::move(inner)), spec_(spec) {
+  if (!(spec_.output_lsb_um >= 0.0) || !(spec_.input_lsb_v >= 0.0))
+    throw std::invalid_argument("quantization: output_lsb_um and input_lsb_v must be >= 0");
+}
+
+double QuantizedPlant::Output() const noexcept {
+  return Quantize(inner_->Output(), spec_.output_lsb_um);
+}
+
+double QuantizedPlant::Step(double u) noexcept {
+  const double y = Output();
+  inner_->Step(Quantize(u, spec_.input_lsb_v));
+  return y;
+}
+
+SaturatedPlant::SaturatedPlant(std::unique_ptr<Plant> inner, SaturationSpec spec)
+    : PlantDecorator(std::move(inner)), spec_(spec) {
+  if (!(spec_.min_v < spec_.max_v)) throw std::invalid_argument("saturation: need min_v < max_v");
+}
+
+double SaturatedPlant::Step(double u) noexcept {
+  double v = u;
+  if (v > spec_.max_v || v < spec_.min_v || std::isnan(v)) {
+    ++saturated_;
+    v = std::isnan(v) ? 0.0 : std::min(std::max(v, spec_.min_v), spec_.max_v);
+  }
+  return inner_->Step(v);
+}
+
+void SaturatedPlant::Reset() {
+  inner_->Reset();
+  saturated_ = 0;
+}
+
+HysteresisPlant::HysteresisPlant(std::unique_ptr<Plant> inner, HysteresisSpec spec)
+    : PlantDecorator(std::move(inner)), spec_(spec) {
+  if (!(spec_.d > 0.0) || !(spec_.alpha >= 0.0 && spec_.alpha < 1.0) || !(spec_.beta > 0.0) ||
+      !(std::abs(spec_.gamma) <= spec_.beta))
+    throw std::invalid_argument(
+        "hysteresis: need d > 0, alpha in [0, 1), beta > 0 and |gamma| <= beta");
+}
+
+void HysteresisPlant::Reset() {
+  inner_->Reset();
+  u_prev_ = 0.0;
+  h_ = 0.0;
+}
+
+double HysteresisPlant::Step(double u) noexcept {
+  const double du = u - u_prev_;
+  u_prev_ = u;
+  h_ += spec_.alpha * spec_.d * du - spec_.beta * std::abs(du) * h_ - spec_.gamma * du * std::abs(h_);
+  return inner_->Step(spec_.d * u - h_);
+}
+
+std::unique_ptr<Plant> WithNoise(std::unique_ptr<Plant> p, NoiseSpec s) {
+  return std::make_unique<NoisyPlant>(std::move(p), s);
+}
+std::unique_ptr<Plant> WithQuantization(std::unique_ptr<Plant> p, QuantizationSpec s) {
+  return std::make_unique<QuantizedPlant>(std::move(p), s);
+}
+std::unique_ptr<Plant> WithSaturation(std::unique_ptr<Plant> p, SaturationSpec s) {
+  return std::make_unique<SaturatedPlant>(std::move(p), s);
+}
+std::unique_ptr<Plant> WithHysteresis(std::unique_ptr<Plant> p, HysteresisSpec s) {
+  return std::make_unique<HysteresisPlant>(std::move(p), s);
+}
+
+}  // namespace rcbench

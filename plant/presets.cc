@@ -1,0 +1,78 @@
+#include "plant/presets.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace rcbench {
+
+TransferFunction PrintedFirInversionModel() {
+  return {{-0.02, 0.08, -0.16, 0.21, -0.17, 0.15, -0.10},
+          {1.0, -2.8, 3.4, -3.3, 3.2, -1.9, 0.43},
+          0,
+          1e-4};
+}
+
+TransferFunction PrintedNoncausalFirModel(double ts) {
+  // In z: (0.09535 z + 0.09526)/(z^2 - 1.897 z + 0.9972) = z^-1 (0.09535 + 0.09526 z^-1)/(...).
+  return {{0.09535, 0.09526}, {1.0, -1.897, 0.9972}, 1, ts};
+}
+
+std::vector<std::string> PlantPresetNames() { return {"paper-fir-inversion", "paper-noncausal-fir"}; }
+
+PlantPreset GetPlantPreset(const std::string& name) {
+  PlantPreset p;
+  p.name = name;
+  if (name == "paper-fir-inversion") {
+    p.description =
+        "Paper 000 stage at 10 kHz: first mode 509 Hz (zeta 0.0045), a weak second mode at "
+        "1.65 kHz, a third mode at 4.3 kHz, a two-pole 4 kHz anti-alias/sensor filter and one "
+        "sample of computation delay; DC gain 1.90 um/V.";
+    p.spec.sample_period_s = 1e-4;
+    p.spec.modes = {{509.0, 0.0045, 1.90}, {1650.0, 0.012, -0.015}, {4300.0, 0.03, 0.015}};
+    p.spec.filter_poles_hz = {4000.0, 4000.0};
+    p.spec.delay_samples = 1;
+    p.printed_model = PrintedFirInversionModel();
+    p.printed_model_sample_period_s = 1e-4;
+    p.printed_model_note =
+        "Paper 000 Sec. IV-A, read with the second z^-4 of the numerator as z^-5 and the "
+        "names A and B swapped back; unstable as printed (two-decimal rounding).";
+  } else if (name == "paper-noncausal-fir") {
+    p.description =
+        "Paper 002 stage: one mode at 509 Hz (zeta 0.0045), DC gain 1.9 um/V, zero-order hold "
+        "at 10 kHz (the rate at which the paper's model (9) is consistent).";
+    p.spec.sample_period_s = 1e-4;
+    p.spec.modes = {{509.0, 0.0045, 1.9}};
+    p.spec.delay_samples = 0;
+    p.printed_model = PrintedNoncausalFirModel(1e-4);
+    p.printed_model_sample_period_s = 1e-4;
+    p.printed_model_note =
+        "Paper 002 eq. (9), read at 10 kHz: to its printed digits the ZOH of a 506.3 Hz, "
+        "zeta 0.0044, DC 1.902 mode.";
+  } else {
+    throw std::invalid_argument("unknown plant preset '" + name +
+                                "' (allowed: paper-fir-inversion, paper-noncausal-fir)");
+  }
+  return p;
+}
+
+ModelCharacteristics Characterize(const TransferFunction& g) {
+  ModelCharacteristics c;
+  c.poles = g.Poles();
+  c.zeros = g.Zeros();
+  c.dc_gain = g.DcGain();
+  c.spectral_radius = 0.0;
+  for (const Complex& p : c.poles) c.spectral_radius = std::max(c.spectral_radius, std::abs(p));
+  c.stable = c.spectral_radius < 1.0;
+  for (const Complex& p : c.poles) {
+    if (p.imag() <= 0.0) continue;
+    const Complex s = std::log(p) / g.sample_period_s;
+    const double wn = std::abs(s);
+    c.resonances.push_back({wn / (2.0 * M_PI), -s.real() / wn});
+  }
+  std::sort(c.resonances.begin(), c.resonances.end(),
+            [](auto a, auto b) { return a.freq_hz < b.freq_hz; });
+  return c;
+}
+
+}  // namespace rcbench

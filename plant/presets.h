@@ -1,0 +1,50 @@
+// The two papers' stage (the same x-axis of the EasyLab serial-kinematic stage),
+// reconstructed from physical specifications, plus the papers' printed models as data.
+//   PlantPreset p = GetPlantPreset("paper-fir-inversion");
+//   ModalPlant plant(p.spec);
+// Rationale for every number: docs/plant-presets.md.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/transfer_function.h"
+#include "plant/modal_plant.h"
+
+namespace rcbench {
+
+struct PlantPreset {
+  std::string name;
+  std::string description;
+  ModalSpec spec;                   // the "true" stage used in simulation
+  TransferFunction printed_model;   // the paper's printed discrete model, as printed
+  std::string printed_model_note;   // how the printed numbers were read
+  double printed_model_sample_period_s;
+};
+
+// Names: "paper-fir-inversion" (paper 000, 10 kHz) and "paper-noncausal-fir" (paper 002).
+// Throws std::invalid_argument listing the valid names.
+PlantPreset GetPlantPreset(const std::string& name);
+std::vector<std::string> PlantPresetNames();
+
+// Paper 000's printed 6th-order model, read as described in ../shared/papers/README.md:
+// numerator -0.02 +0.08 -0.16 +0.21 -0.17 +0.15 -0.10 (the second z^-4 is z^-5),
+// denominator 1 -2.8 +3.4 -3.3 +3.2 -1.9 +0.43, in z^-1, Ts = 1e-4 s.
+TransferFunction PrintedFirInversionModel();
+// Paper 002's model (9): (0.09535 z + 0.09526)/(z^2 - 1.897 z + 0.9972).
+TransferFunction PrintedNoncausalFirModel(double sample_period_s);
+
+// Characteristics of a discrete model for reports and the CLI.
+struct ModelCharacteristics {
+  std::vector<Complex> poles, zeros;
+  double dc_gain;
+  double spectral_radius;
+  bool stable;
+  struct Resonance {
+    double freq_hz, zeta;
+  };
+  std::vector<Resonance> resonances;  // from complex pole pairs: s = ln(z)/Ts
+};
+ModelCharacteristics Characterize(const TransferFunction& g);
+
+}  // namespace rcbench
