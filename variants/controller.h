@@ -1,0 +1,71 @@
+// The one controller interface and the common description of a design.
+// Every variant is error-driven and LTI apart from fault handling: u = C(z) e, e = r - y.
+// A design is a set of named LTI blocks plus the name of the interconnection
+// ("structure") whose equation gives C(z); verification and reports compute every
+// frequency response from the design alone, never from run-time state.
+//   ControllerDesign d = DesignStandardRc(spec, plant_model);   // variants/standard_rc.h
+//   std::unique_ptr<Controller> c = MakeController(d);
+//   double u = c->Step(r, y);
+//
+// Structures (equations in docs/variants.md):
+//   "fig2-rc"      paper 000 Fig. 2:  u = H1 (H2 u + H3 e),  C = H1 H3 / (1 - H1 H2)
+//   "plug-in-rc"   paper 002 Fig. 3a: W = Q P1 z^-N,  C = I (1 - W + P2 W) / (1 - W),
+//                  I = D N
+//   "parallel-rc"  paper 002 Fig. 3b as realised here: C = Cfb + K H / (1 - H),
+//                  H causal with the N-sample delay merged in
+//   "feedback"     paper 002 Sec. IV-B: C = PID N
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/transfer_function.h"
+
+namespace rcbench {
+
+struct NamedBlock {
+  std::string name;      // the paper's name: H1, H2, H3, Q, P1, P2, D, N, H, C, PID
+  TransferFunction tf;   // in z^-1; a lead z^m is delay = -m
+};
+
+struct ControllerDesign {
+  std::string variant;    // "pid-notch" | "standard-rc" | "noncausal-fir-rc" | "zpetc-rc" | "fir-inverse-rc"
+  std::string structure;  // see above
+  double sample_period_s = 1e-4;
+  int period_samples = 0;                 // N; 0 for pid-notch
+  std::map<std::string, double> gains;    // scalar gains, e.g. {"K", 0.3}
+  std::map<std::string, double> spec;     // the specification it was designed from (for reports)
+  std::vector<NamedBlock> blocks;
+  std::vector<std::string> notes;         // interpretations and diagnostics of the design
+
+  const TransferFunction& Block(const std::string& name) const;  // throws if absent
+  bool HasBlock(const std::string& name) const;
+};
+
+// C(z) of the structure equation, as one (possibly long) transfer function.
+TransferFunction ControllerLaw(const ControllerDesign& d);
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  // Clears state only; the design is immutable.
+  virtual void Reset() noexcept = 0;
+  // u[n] from r[n] and y[n]. noexcept, allocation-free, O(taps). A non-finite
+  // measurement or reference is rejected: the last good command is held, the fault
+  // counter rises and no memory is updated.
+  virtual double Step(double reference, double measurement) noexcept = 0;
+  virtual const ControllerDesign& design() const noexcept = 0;
+  // Bytes of run-time state (delay lines, filter states).
+  virtual std::size_t state_bytes() const noexcept = 0;
+  virtual long fault_count() const noexcept = 0;
+};
+
+// Builds the run-time controller of any variant from its design.
+std::unique_ptr<Controller> MakeController(const ControllerDesign& d);
+
+std::vector<std::string> VariantNames();
+
+}  // namespace rcbench
