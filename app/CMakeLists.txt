@@ -11,3 +11,9 @@ foreach(lib rcbench_variants rcbench_verify rcbench_reports)
   endif()
 endforeach()
 target_link_libraries(rcbench PRIVATE ${_libs} CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# End-to-end CLI checks (bad input, exit codes, atomic outputs), if present.
+if(RCBENCH_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
+  add_test(NAME rcbench_cli:end-to-end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
+           $<TARGET_FILE:rcbench> ${PROJECT_SOURCE_DIR})
+endif()
