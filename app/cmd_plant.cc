@@ -14,9 +14,10 @@ namespace {
 void PrintCharacteristics(const std::string& title, const TransferFunction& g) {
   const ModelCharacteristics c = Characterize(g);
   std::printf("%s\n", title.c_str());
-  std::printf("  sample period %.6g s, delay %d, order %zu, DC gain %.6g, spectral radius %.6f (%s)\n",
-              g.sample_period_s, g.delay, g.den.size() - 1, c.dc_gain, c.spectral_radius,
-              c.stable ? "stable" : "UNSTABLE");
+  std::printf(
+      "  sample period %.6g s, delay %d, order %zu, DC gain %.6g, spectral radius %.6f (%s)\n",
+      g.sample_period_s, g.delay, g.den.size() - 1, c.dc_gain, c.spectral_radius,
+      c.stable ? "stable" : "UNSTABLE");
   for (const auto& r : c.resonances)
     std::printf("  resonance %.2f Hz, zeta %.5f\n", r.freq_hz, r.zeta);
   std::printf("  poles:");

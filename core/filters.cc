@@ -129,7 +129,8 @@ TransferFunction ToTransferFunction(const SosDesign& sos, double ts) {
 }
 
 SosFilter::SosFilter(SosDesign design)
-    : design_(std::move(design)), state_(design_.sections.size(), {0.0, 0.0}),
+    : design_(std::move(design)),
+      state_(design_.sections.size(), {0.0, 0.0}),
       delay_(static_cast<std::size_t>(std::max(design_.delay, 0)) + 1) {
   if (design_.delay < 0) throw std::invalid_argument("SosFilter: delay must be >= 0");
 }

@@ -1,9 +1,9 @@
 #include "core/state_space.h"
 
-#include <unsupported/Eigen/MatrixFunctions>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <unsupported/Eigen/MatrixFunctions>
 
 namespace rcbench {
 namespace {
@@ -43,7 +43,8 @@ Complex StateSpace::AtHz(double f) const {
 }
 
 ContinuousStateSpace SecondOrderMode(double wn, double zeta, double k) {
-  if (!(wn > 0.0) || !(zeta >= 0.0)) throw std::invalid_argument("SecondOrderMode: need wn > 0, zeta >= 0");
+  if (!(wn > 0.0) || !(zeta >= 0.0))
+    throw std::invalid_argument("SecondOrderMode: need wn > 0, zeta >= 0");
   ContinuousStateSpace s;
   s.a.resize(2, 2);
   s.a << 0.0, 1.0, -wn * wn, -2.0 * zeta * wn;

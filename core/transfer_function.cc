@@ -43,9 +43,11 @@ void TransferFunction::Validate() const {
   if (num.empty()) throw std::invalid_argument("transfer function: num is empty");
   if (den.empty()) throw std::invalid_argument("transfer function: den is empty");
   for (double c : num)
-    if (!std::isfinite(c)) throw std::invalid_argument("transfer function: num has a non-finite coefficient");
+    if (!std::isfinite(c))
+      throw std::invalid_argument("transfer function: num has a non-finite coefficient");
   for (double c : den)
-    if (!std::isfinite(c)) throw std::invalid_argument("transfer function: den has a non-finite coefficient");
+    if (!std::isfinite(c))
+      throw std::invalid_argument("transfer function: den has a non-finite coefficient");
   if (den[0] == 0.0) throw std::invalid_argument("transfer function: den[0] must be non-zero");
   if (!(sample_period_s > 0.0) || !std::isfinite(sample_period_s))
     throw std::invalid_argument("transfer function: sample_period_s must be > 0");
@@ -83,9 +85,7 @@ double TransferFunction::DcGain() const {
   return n / d;
 }
 
-bool TransferFunction::IsStable(double margin) const {
-  return SpectralRadius(den) < 1.0 - margin;
-}
+bool TransferFunction::IsStable(double margin) const { return SpectralRadius(den) < 1.0 - margin; }
 
 int TransferFunction::RelativeDelay() const {
   int lead = 0;

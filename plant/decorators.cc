@@ -86,7 +86,8 @@ void HysteresisPlant::Reset() {
 double HysteresisPlant::Step(double u) noexcept {
   const double du = u - u_prev_;
   u_prev_ = u;
-  h_ += spec_.alpha * spec_.d * du - spec_.beta * std::abs(du) * h_ - spec_.gamma * du * std::abs(h_);
+  h_ +=
+      spec_.alpha * spec_.d * du - spec_.beta * std::abs(du) * h_ - spec_.gamma * du * std::abs(h_);
   return inner_->Step(spec_.d * u - h_);
 }
 

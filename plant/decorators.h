@@ -88,10 +88,10 @@ class SaturatedPlant final : public PlantDecorator {
 //   v = d u - h,   dh = alpha d du - beta |du| h - gamma du |h|
 // integrated per sample on du = u[n] - u[n-1] (exact in the limit of small steps).
 struct HysteresisSpec {
-  double d = 1.0;         // static gain, > 0 (kept 1 so the linear part is unchanged)
-  double alpha = 0.25;    // hysteresis amplitude, [0, 1)
-  double beta = 0.6;      // 1/V, > 0: shape of the loop
-  double gamma = 0.2;     // 1/V, |gamma| <= beta for a bounded loop
+  double d = 1.0;       // static gain, > 0 (kept 1 so the linear part is unchanged)
+  double alpha = 0.25;  // hysteresis amplitude, [0, 1)
+  double beta = 0.6;    // 1/V, > 0: shape of the loop
+  double gamma = 0.2;   // 1/V, |gamma| <= beta for a bounded loop
 };
 
 class HysteresisPlant final : public PlantDecorator {

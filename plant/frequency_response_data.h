@@ -15,11 +15,11 @@ namespace rcbench {
 
 struct FrequencyResponseData {
   double sample_period_s = 1e-4;
-  int period_samples = 0;             // M of the DFT grid the bins come from (0 if not a grid)
-  std::vector<int> bin;               // DFT bin index k of each point (f = k / (M Ts)), if a grid
-  std::vector<double> freq_hz;        // ascending
+  int period_samples = 0;       // M of the DFT grid the bins come from (0 if not a grid)
+  std::vector<int> bin;         // DFT bin index k of each point (f = k / (M Ts)), if a grid
+  std::vector<double> freq_hz;  // ascending
   std::vector<std::complex<double>> value;
-  std::vector<double> variance;       // E|G_hat - G|^2 of each point, >= 0
+  std::vector<double> variance;  // E|G_hat - G|^2 of each point, >= 0
   std::size_t size() const { return freq_hz.size(); }
 };
 

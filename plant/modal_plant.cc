@@ -34,11 +34,11 @@ void ValidateModalSpec(const ModalSpec& s) {
 ContinuousStateSpace ModalContinuous(const ModalSpec& s) {
   ValidateModalSpec(s);
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  ContinuousStateSpace sys = SecondOrderMode(kTwoPi * s.modes[0].freq_hz, s.modes[0].zeta,
-                                             s.modes[0].dc_gain);
+  ContinuousStateSpace sys =
+      SecondOrderMode(kTwoPi * s.modes[0].freq_hz, s.modes[0].zeta, s.modes[0].dc_gain);
   for (size_t i = 1; i < s.modes.size(); ++i)
-    sys = ParallelCt(sys, SecondOrderMode(kTwoPi * s.modes[i].freq_hz, s.modes[i].zeta,
-                                          s.modes[i].dc_gain));
+    sys = ParallelCt(
+        sys, SecondOrderMode(kTwoPi * s.modes[i].freq_hz, s.modes[i].zeta, s.modes[i].dc_gain));
   for (double fp : s.filter_poles_hz) sys = SeriesCt(sys, FirstOrderLowPass(kTwoPi * fp));
   return sys;
 }

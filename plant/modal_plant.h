@@ -20,10 +20,10 @@ struct Mode {
 };
 
 struct ModalSpec {
-  std::vector<Mode> modes;                // at least one
-  std::vector<double> filter_poles_hz;    // real poles of the sensor/anti-alias chain, > 0
-  int delay_samples = 0;                  // computation/converter latency, >= 0
-  double sample_period_s = 1e-4;          // > 0
+  std::vector<Mode> modes;              // at least one
+  std::vector<double> filter_poles_hz;  // real poles of the sensor/anti-alias chain, > 0
+  int delay_samples = 0;                // computation/converter latency, >= 0
+  double sample_period_s = 1e-4;        // > 0
 };
 
 ContinuousStateSpace ModalContinuous(const ModalSpec& spec);

@@ -85,11 +85,12 @@ TEST_CASE("Bouc-Wen hysteresis makes a loop whose width grows with amplitude") {
 }
 
 TEST_CASE("plant Step makes no heap allocation") {
-  auto p = WithHysteresis(WithSaturation(WithNoise(std::make_unique<ModalPlant>(
-                                                       GetPlantPreset("paper-fir-inversion").spec),
-                                                   {.std_um = 1e-3}),
-                                         {}),
-                          {});
+  auto p = WithHysteresis(
+      WithSaturation(
+          WithNoise(std::make_unique<ModalPlant>(GetPlantPreset("paper-fir-inversion").spec),
+                    {.std_um = 1e-3}),
+          {}),
+      {});
   double acc = 0;
   rcbench::testing::AllocCounter c;
   for (int n = 0; n < 100000; ++n) acc += p->Step(std::sin(n * 1e-3));

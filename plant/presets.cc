@@ -18,7 +18,9 @@ TransferFunction PrintedNoncausalFirModel(double ts) {
   return {{0.09535, 0.09526}, {1.0, -1.897, 0.9972}, 1, ts};
 }
 
-std::vector<std::string> PlantPresetNames() { return {"paper-fir-inversion", "paper-noncausal-fir"}; }
+std::vector<std::string> PlantPresetNames() {
+  return {"paper-fir-inversion", "paper-noncausal-fir"};
+}
 
 PlantPreset GetPlantPreset(const std::string& name) {
   PlantPreset p;

@@ -16,9 +16,9 @@ namespace rcbench {
 struct PlantPreset {
   std::string name;
   std::string description;
-  ModalSpec spec;                   // the "true" stage used in simulation
-  TransferFunction printed_model;   // the paper's printed discrete model, as printed
-  std::string printed_model_note;   // how the printed numbers were read
+  ModalSpec spec;                  // the "true" stage used in simulation
+  TransferFunction printed_model;  // the paper's printed discrete model, as printed
+  std::string printed_model_note;  // how the printed numbers were read
   double printed_model_sample_period_s;
 };
 
