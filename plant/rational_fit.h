@@ -1,0 +1,69 @@
+// Rational fit G(z) = z^-d B(z^-1) / A(z^-1) to frequency-response data: linear initial
+// values (Levy, then Sanathanan-Koerner iterations, QR-orthogonalised Fourier basis), then
+// Ceres Levenberg-Marquardt on Re/Im residuals weighted by 1/sigma with A kept stable
+// (second-order sections in reflection coefficients k = tanh(theta), |k| < 1).
+//   RationalFitResult r = FitRational(etfe, {.num_order = 6, .den_order = 6});
+//   if (r.success) WriteModelFile("model.json", r.model);
+#pragma once
+
+#include <complex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/transfer_function.h"
+#include "plant/frequency_response_data.h"
+
+namespace rcbench {
+
+enum class FitWeighting {
+  kInverseSigma,  // 1/sqrt(variance) per point (falls back to kUniform if any variance is 0)
+  kUniform,       // absolute error
+  kRelative,      // 1/|G_data|: relative error
+};
+
+enum class OrderCriterion { kAic, kBic };
+
+struct RationalFitOptions {
+  int num_order = -1;              // m (B has m+1 coefficients), 0..20; -1 = chosen with den_order
+  int den_order = -1;              // n, 0..20; -1 = chosen by `criterion` over 1..max_order
+  std::optional<int> delay;        // d >= 0; nullopt = searched over min_delay..max_delay
+  int min_delay = 0;               // >= 0
+  int max_delay = 10;              // >= min_delay
+  int max_order = 8;               // upper n for the criterion, 1..20 (m = n when searched)
+  OrderCriterion criterion = OrderCriterion::kBic;
+  double max_freq_hz = 0.0;        // use points with freq_hz <= this; 0 = all
+  FitWeighting weighting = FitWeighting::kInverseSigma;
+  int sk_iterations = 30;          // Sanathanan-Koerner iterations after Levy, >= 0
+  int max_lm_iterations = 200;     // Ceres LM iterations, >= 0 (0 = linear fit only)
+};
+
+struct RationalFitResult {
+  TransferFunction model;          // z^-delay num/den, den[0] = 1, sample period of the data
+  int num_order = 0, den_order = 0, delay = 0;
+  std::vector<Complex> poles;      // from the fitted second-order sections (accurate)
+  bool success = false;            // a finite, stable model was produced
+  std::string termination;         // Ceres termination type, or "LINEAR_ONLY"
+  std::string message;             // human-readable summary (Ceres message, criterion, ...)
+  double initial_cost = 0.0;       // 1/2 sum of squared weighted residuals, before LM
+  double final_cost = 0.0;         // after LM
+  int iterations = 0;              // LM iterations used
+  // Standard deviations of [b_0..b_m, a_1..a_n] from the Jacobian at the optimum
+  // (cov = s^2 (J^T J)^-1, s^2 = 1 when weighted by 1/sigma, else residual variance).
+  // Empty if the Jacobian is rank deficient.
+  std::vector<double> parameter_std;
+  // 100 (1 - ||G_fit - G_data|| / ||G_data - mean(G_data)||) over the fitted points.
+  double fit_percent = 0.0;
+  double criterion_value = 0.0;    // AIC/BIC of the chosen model (when orders were searched)
+};
+
+// Never throws on non-convergence (see success/termination/message). Throws
+// std::invalid_argument for bad options or data (fewer points than parameters,
+// non-finite values, negative variances).
+RationalFitResult FitRational(const FrequencyResponseData& data, const RationalFitOptions& options);
+
+// Response of the fit error on the data points: max_k |G_fit - G_data| / |G_data|.
+double MaxRelativeError(const TransferFunction& g, const FrequencyResponseData& data,
+                        double max_freq_hz = 0.0);
+
+}  // namespace rcbench

@@ -1,0 +1,25 @@
+// Welch averaged-periodogram H1 estimator, G = S_yu / S_uu with Hann-windowed, 50 %
+// overlapping segments: the method paper 000 compares its periodic ETFE against.
+//   FrequencyResponseData g = WelchH1(u, y, {.segment_samples = 250, .sample_period_s = 1e-4});
+#pragma once
+
+#include <span>
+
+#include "plant/frequency_response_data.h"
+
+namespace rcbench {
+
+struct WelchOptions {
+  int segment_samples = 250;       // segment length L (bins k / (L Ts)), >= 4
+  double overlap_fraction = 0.5;   // [0, 1)
+  double sample_period_s = 1e-4;   // > 0
+  bool include_dc = false;         // keep bin 0
+};
+
+// Bins k = 1..L/2 (and 0 if include_dc). variance from the coherence:
+// var(H) ~ (1 - gamma^2) / (2 n_eff gamma^2) |H|^2 ... (approximate, for weighting only).
+// Throws std::invalid_argument for u, y of different lengths or shorter than one segment.
+FrequencyResponseData WelchH1(std::span<const double> u, std::span<const double> y,
+                              const WelchOptions& options);
+
+}  // namespace rcbench
