@@ -1,9 +1,9 @@
 // The one controller interface and the common description of a design.
-// Every variant is error-driven and LTI apart from fault handling: u = C(z) e, e = r - y.
-// A design is a set of named LTI blocks plus the name of the interconnection
-// ("structure") whose equation gives C(z); verification and reports compute every
-// frequency response from the design alone, never from run-time state.
-//   ControllerDesign d = DesignStandardRc(spec, plant_model);   // variants/standard_rc.h
+// Every variant is error-driven and LTI apart from fault handling and actuator limits:
+// u = C(z) e, e = r - y. A design is a set of named LTI blocks plus the name of the
+// interconnection ("structure") whose equation gives C(z); verification and reports
+// compute every frequency response from the design alone, never from run-time state.
+//   ControllerDesign d = DesignFromPreset("standard-rc", "paper-noncausal-fir");
 //   std::unique_ptr<Controller> c = MakeController(d);
 //   double u = c->Step(r, y);
 //
@@ -11,9 +11,14 @@
 //   "fig2-rc"      paper 000 Fig. 2:  u = H1 (H2 u + H3 e),  C = H1 H3 / (1 - H1 H2)
 //   "plug-in-rc"   paper 002 Fig. 3a: W = Q P1 z^-N,  C = I (1 - W + P2 W) / (1 - W),
 //                  I = D N
-//   "parallel-rc"  paper 002 Fig. 3b as realised here: C = Cfb + K H / (1 - H),
-//                  H causal with the N-sample delay merged in
+//   "parallel-rc"  paper 002 Fig. 3b as realised here: C = C_fb + K H / (1 - H),
+//                  H causal with the N-sample delay merged in (block "H"; C_fb is block "C")
 //   "feedback"     paper 002 Sec. IV-B: C = PID N
+//
+// Discrete semantics: u[n] may depend on e[n] (controllers may have feedthrough; the
+// plant has none), but every memory loop is strictly causal (no lag-0 tap).
+// Optional actuator limits: gains "u_min_v" / "u_max_v" (absent = unlimited); the command
+// is clipped and each variant applies the anti-windup scheme written in docs/variants.md.
 #pragma once
 
 #include <cstddef>
@@ -27,25 +32,28 @@
 namespace rcbench {
 
 struct NamedBlock {
-  std::string name;      // the paper's name: H1, H2, H3, Q, P1, P2, D, N, H, C, PID
-  TransferFunction tf;   // in z^-1; a lead z^m is delay = -m
+  std::string name;     // the paper's name: H1, H2, H3, Q, P1, P2, D, N, H, C, PID
+  TransferFunction tf;  // in z^-1; a lead z^m is delay = -m
 };
 
 struct ControllerDesign {
   std::string variant;    // "pid-notch" | "standard-rc" | "noncausal-fir-rc" | "zpetc-rc" | "fir-inverse-rc"
   std::string structure;  // see above
   double sample_period_s = 1e-4;
-  int period_samples = 0;                 // N; 0 for pid-notch
-  std::map<std::string, double> gains;    // scalar gains, e.g. {"K", 0.3}
-  std::map<std::string, double> spec;     // the specification it was designed from (for reports)
+  int period_samples = 0;               // N; 0 for pid-notch
+  std::map<std::string, double> gains;  // scalar gains, e.g. {"K", 0.3}, "u_min_v", "u_max_v"
+  std::map<std::string, double> spec;   // the specification it was designed from (for reports)
   std::vector<NamedBlock> blocks;
-  std::vector<std::string> notes;         // interpretations and diagnostics of the design
+  std::vector<std::string> notes;  // interpretations and diagnostics of the design
 
   const TransferFunction& Block(const std::string& name) const;  // throws if absent
   bool HasBlock(const std::string& name) const;
+  // gains[name] if present, otherwise fallback.
+  double Gain(const std::string& name, double fallback) const;
 };
 
 // C(z) of the structure equation, as one (possibly long) transfer function.
+// Throws std::invalid_argument for an unknown structure or a missing block.
 TransferFunction ControllerLaw(const ControllerDesign& d);
 
 class Controller {
@@ -55,7 +63,7 @@ class Controller {
   virtual void Reset() noexcept = 0;
   // u[n] from r[n] and y[n]. noexcept, allocation-free, O(taps). A non-finite
   // measurement or reference is rejected: the last good command is held, the fault
-  // counter rises and no memory is updated.
+  // counter rises and no error enters any memory.
   virtual double Step(double reference, double measurement) noexcept = 0;
   virtual const ControllerDesign& design() const noexcept = 0;
   // Bytes of run-time state (delay lines, filter states).
@@ -63,9 +71,14 @@ class Controller {
   virtual long fault_count() const noexcept = 0;
 };
 
-// Builds the run-time controller of any variant from its design.
+// Builds the run-time controller of any variant from its design (dispatch on `variant`).
+// "fig2-rc" designs (zpetc-rc, fir-inverse-rc) are built by MakeFig2RcController, which
+// the owner of that run-time declares in variants/fig2_rc.h; controller.cc uses it when
+// that header exists. Throws std::invalid_argument for an unknown variant or a design
+// whose structure or blocks do not fit its variant.
 std::unique_ptr<Controller> MakeController(const ControllerDesign& d);
 
+// All five variants, in the order of the papers' comparison.
 std::vector<std::string> VariantNames();
 
 }  // namespace rcbench

@@ -1,0 +1,38 @@
+// The one linear-phase low-pass FIR design routine of the suite: windowed sinc
+// (Octave/Matlab fir1 convention), odd or even length, optional unit DC gain.
+//   std::vector<double> h = DesignLowPassFir({.taps = 999, .cutoff_hz = 400.0,
+//                                             .sample_period_s = 1e-4});
+// The windows are also used by the FIR inverse of paper 000 (variantsB).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rcbench {
+
+enum class Window { kRectangular, kHann, kHamming, kBlackman, kKaiser };
+
+// "rectangular" | "hann" | "hamming" | "blackman" | "kaiser"; throws std::invalid_argument.
+Window ParseWindow(const std::string& name);
+std::string WindowName(Window w);
+
+// Symmetric window of `length` >= 1 points (Matlab hann(L), hamming(L), blackman(L),
+// kaiser(L, beta) conventions: w[0] = w[L-1]; for Hann/Blackman the end points are 0).
+// length == 1 gives {1}. kaiser_beta >= 0 is used by kKaiser only.
+std::vector<double> WindowCoefficients(Window w, int length, double kaiser_beta = 8.0);
+
+struct LowPassFirSpec {
+  int taps = 0;                    // L, >= 1; group delay (L-1)/2 samples
+  double cutoff_hz = 0.0;          // ideal-sinc edge (about -6 dB), (0, 1/(2 Ts))
+  double sample_period_s = 1e-4;   // Ts, > 0
+  Window window = Window::kHamming;
+  double kaiser_beta = 8.0;        // >= 0, kKaiser only
+  bool unit_dc_gain = true;        // scale so that sum(h) = 1 (fir1's default)
+};
+
+// h[n] = w[n] * 2 fc Ts * sinc(2 fc Ts (n - (L-1)/2)), n = 0..L-1, sinc(x) = sin(pi x)/(pi x),
+// then scaled to unit DC gain if asked. Symmetric: h[n] = h[L-1-n] exactly.
+// Throws std::invalid_argument naming the value and the allowed range.
+std::vector<double> DesignLowPassFir(const LowPassFirSpec& spec);
+
+}  // namespace rcbench

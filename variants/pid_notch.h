@@ -1,0 +1,63 @@
+// pid-notch (paper 002 Sec. IV-B): u = PID(z) N(z) e, structure "feedback".
+// PID from physical gains, forward-Euler integrator (the form of the paper's (13), (19));
+// inverse notch N(s) = (s^2 + 2 zeta wz s + wz^2)/(s + wz)^2 of eq. (11), discretised by
+// matched pole-zero so its zeros sit exactly on the ZOH plant's poles e^{s Ts}.
+//   ControllerDesign d = DesignPidNotch({.ki_per_s = 500.0});
+//   PidNotchController c(d);
+#pragma once
+
+#include <limits>
+
+#include "core/transfer_function.h"
+#include "variants/block_runtime.h"
+#include "variants/controller.h"
+
+namespace rcbench {
+
+// PID(z) = Kp + Ki Ts z^-1/(1 - z^-1) + Kd (1 - z^-1)/Ts: forward-Euler integral,
+// backward-difference derivative. Gains: Kp in V/um, Ki in V/(um s), Kd in V s/um; all
+// finite, Ki >= 0 (the others any sign). Ts > 0.
+TransferFunction DesignPid(double kp, double ki_per_s, double kd_s, double sample_period_s);
+
+// Matched pole-zero discretisation of eq. (11) with unit DC gain: zeros at
+// e^{(-zeta wz +- j wz sqrt(1-zeta^2)) Ts}, a double pole at e^{-wz Ts}; one biquad.
+// freq_hz in (0, 1/(2 Ts)), zeta in [0, 1).
+TransferFunction DesignInverseNotch(double freq_hz, double zeta, double sample_period_s);
+
+// The paper's printed (13) and (14), as printed (comparison data only; see docs/variants.md).
+TransferFunction PrintedPid13(double sample_period_s);
+TransferFunction PrintedNotch14(double sample_period_s);
+
+struct PidNotchSpec {
+  double kp = 0.0;                // V/um, finite
+  double ki_per_s = 500.0;        // V/(um s), [0, 1e6]
+  double kd_s = 0.0;              // V s/um, finite
+  bool notch = true;              // include N(z)
+  double notch_freq_hz = 509.0;   // (0, 1/(2 Ts))
+  double notch_zeta = 0.0045;     // [0, 1)
+  double sample_period_s = 1e-4;  // > 0
+  double u_min_v = -std::numeric_limits<double>::infinity();  // < u_max_v
+  double u_max_v = std::numeric_limits<double>::infinity();
+};
+
+// Blocks "PID", "N"; gains "Kp", "Ki", "Kd" (+ limits). Throws std::invalid_argument.
+ControllerDesign DesignPidNotch(const PidNotchSpec& spec);
+
+// Runs N first, then PID. Anti-windup: conditional integration (the PID input is 0 while
+// the command is clipped and e pushes further into the limit).
+class PidNotchController final : public Controller {
+ public:
+  explicit PidNotchController(ControllerDesign d);  // throws if blocks/variant do not fit
+  void Reset() noexcept override;
+  double Step(double reference, double measurement) noexcept override;
+  const ControllerDesign& design() const noexcept override { return design_; }
+  std::size_t state_bytes() const noexcept override;
+  long fault_count() const noexcept override { return guard_.faults(); }
+
+ private:
+  ControllerDesign design_;
+  BlockFilter notch_, pid_;
+  StepGuard guard_;
+};
+
+}  // namespace rcbench

@@ -1,0 +1,81 @@
+// Paper 000 Sec. III-A: repetitive control of Fig. 2 with the ZPETC inverse of a fitted
+// model G = z^-d B/A, and the shared run-time of the "fig2-rc" structure
+// u = H1 (H2 u + H3 e) used by zpetc-rc and fir-inverse-rc (docs/inverse-rc.md).
+//   ControllerDesign d = DesignZpetcRc({.period_samples = 250}, fitted_model);
+//   ZpetcRc c(d);   double u = c.Step(r, y);
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "core/filters.h"
+#include "core/transfer_function.h"
+#include "variants/block_runtime.h"
+#include "variants/controller.h"
+
+namespace rcbench {
+
+struct ZpetcRcSpec {
+  int period_samples = 250;          // N, > d + s (samples per reference period)
+  double h1_cutoff_hz = 1000.0;      // H1 low-pass cut-off, (0, fs/2)
+  // Zeros of B with |z| >= this radius are unacceptable (B_u, reversed); the others are
+  // cancelled (B_a, poles of H3). (0, 1]: above 1 H3 would be unstable.
+  double unacceptable_radius = 1.0;
+  double u_min_v = -std::numeric_limits<double>::infinity();  // actuator limits, u_min < u_max
+  double u_max_v = std::numeric_limits<double>::infinity();
+};
+
+// The ZPETC factors of a model, for tests and reports.
+struct ZpetcFactors {
+  int d = 0;                  // dead time: delay + leading zeros of the numerator
+  int s = 0;                  // number of unacceptable zeros (degree of B_u)
+  Poly a;                     // A, a0 = 1
+  Poly b_a;                   // acceptable factor, carries b0
+  Poly b_u;                   // unacceptable factor, monic (b_u[0] = 1)
+  Poly b_u_reversed;          // B̄_u = z^-s B_u(z)
+  double b_u_dc = 1.0;        // B_u(1)
+  std::vector<Complex> acceptable_zeros, unacceptable_zeros;  // in z
+};
+
+// Throws std::invalid_argument for a zero numerator or a radius outside (0, 1].
+ZpetcFactors FactorForZpetc(const TransferFunction& model, double unacceptable_radius);
+
+// C_ZPETC without its lead: A B̄_u / (B_a B_u(1)^2) (= H3; C_ZPETC = z^{d+s} H3).
+TransferFunction ZpetcInverse(const ZpetcFactors& f, double sample_period_s);
+
+// Blocks H1 (2(N-d-s)+1 taps, linear phase), H2 = z^-(d+s), H3 = z^-(d+s) C_ZPETC.
+// Throws std::invalid_argument naming N, d and s if N <= d + s, and for bad spec fields.
+ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& model);
+
+// Run-time of "fig2-rc": u = H1 v, v = H2 u_sat + H3 e. H1 is an FIR, H2 = c z^-D (D >= 1,
+// so the memory loop is strictly causal), H3 = FIR numerator then 1/den as SOS. The
+// saturated command enters H2 (anti-windup). Limits come from gains "u_min_v"/"u_max_v".
+class Fig2RcController : public Controller {
+ public:
+  // Throws std::invalid_argument if the blocks are not of that form.
+  explicit Fig2RcController(ControllerDesign design);
+  void Reset() noexcept override;
+  double Step(double reference, double measurement) noexcept override;
+  const ControllerDesign& design() const noexcept override { return design_; }
+  std::size_t state_bytes() const noexcept override;
+  long fault_count() const noexcept override { return guard_.faults(); }
+
+ private:
+  ControllerDesign design_;
+  std::vector<double> h1_reversed_, h3_reversed_;  // taps, highest lag first
+  bool h3_has_den_ = false;
+  SosFilter h3_den_;
+  double h2_gain_ = 1.0;
+  std::size_t h2_delay_ = 1;
+  StepGuard guard_;
+  OldestFirstWindow h1_in_, h3_in_;  // v and e, oldest first
+  MirroredWindow u_past_;            // At(k) = u_sat[n-1-k]
+};
+
+class ZpetcRc final : public Fig2RcController {
+ public:
+  explicit ZpetcRc(ControllerDesign design);  // throws unless variant == "zpetc-rc"
+};
+
+}  // namespace rcbench
