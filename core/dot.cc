@@ -1,5 +1,11 @@
 #include "core/dot.h"
 
+#include <immintrin.h>
+
+// GCC 12's AVX-512 extract intrinsics start from _mm256_undefined_*(), which
+// -Wmaybe-uninitialized reports wrongly once inlined.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 namespace rcbench {
 
 double DotReference(const double* a, const double* b, std::size_t n) noexcept {
@@ -8,18 +14,237 @@ double DotReference(const double* a, const double* b, std::size_t n) noexcept {
   return acc;
 }
 
-double Dot(const double* a, const double* b, std::size_t n) noexcept {
-  // Four independent accumulators let the compiler keep several FMAs in flight.
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    s0 += a[i] * b[i];
-    s1 += a[i + 1] * b[i + 1];
-    s2 += a[i + 2] * b[i + 2];
-    s3 += a[i + 3] * b[i + 3];
+double DotReference(const float* a, const float* b, std::size_t n) noexcept {
+  double acc = 0.0;
+  for (std::size_t i = 0; i < n; ++i) acc += double(a[i]) * double(b[i]);
+  return acc;
+}
+
+namespace {
+
+// Every kernel: the range [1, n) from the top down in blocks, the partial block next to
+// index 1 with a masked load, then + a[0] * b[0] last (see dot.h for why).
+
+template <typename T>
+T DotScalar(const T* a, const T* b, std::size_t n) noexcept {
+  if (n == 0) return T(0);
+  // Four independent accumulators keep several multiply-adds in flight.
+  T s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  std::size_t i = n;  // [1, i) remains
+  while (i >= 5) {
+    i -= 4;
+    s0 += a[i + 3] * b[i + 3];
+    s1 += a[i + 2] * b[i + 2];
+    s2 += a[i + 1] * b[i + 1];
+    s3 += a[i] * b[i];
   }
-  for (; i < n; ++i) s0 += a[i] * b[i];
-  return (s0 + s1) + (s2 + s3);
+  while (i >= 2) {
+    --i;
+    s0 += a[i] * b[i];
+  }
+  return ((s0 + s1) + (s2 + s3)) + a[0] * b[0];
+}
+
+double DotScalarD(const double* a, const double* b, std::size_t n) noexcept {
+  return DotScalar(a, b, n);
+}
+float DotScalarF(const float* a, const float* b, std::size_t n) noexcept {
+  return DotScalar(a, b, n);
+}
+
+#define RCBENCH_AVX512 __attribute__((target("avx512f,avx512dq,avx2,fma")))
+#define RCBENCH_AVX2 __attribute__((target("avx2,fma")))
+
+RCBENCH_AVX512 double DotAvx512D(const double* a, const double* b, std::size_t n) noexcept {
+  if (n == 0) return 0.0;
+  __m512d s0 = _mm512_setzero_pd(), s1 = s0, s2 = s0, s3 = s0;
+  std::size_t i = n;
+  while (i >= 33) {
+    i -= 32;
+    s0 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i + 24), _mm512_loadu_pd(b + i + 24), s0);
+    s1 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i + 16), _mm512_loadu_pd(b + i + 16), s1);
+    s2 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i + 8), _mm512_loadu_pd(b + i + 8), s2);
+    s3 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i), _mm512_loadu_pd(b + i), s3);
+  }
+  if (i >= 9) {
+    i -= 8;
+    s0 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i), _mm512_loadu_pd(b + i), s0);
+  }
+  if (i >= 9) {
+    i -= 8;
+    s1 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i), _mm512_loadu_pd(b + i), s1);
+  }
+  if (i >= 9) {
+    i -= 8;
+    s2 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i), _mm512_loadu_pd(b + i), s2);
+  }
+  if (i >= 2) {
+    const __mmask8 m = static_cast<__mmask8>((1u << (i - 1)) - 1);
+    s3 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(m, a + 1), _mm512_maskz_loadu_pd(m, b + 1), s3);
+  }
+  const __m512d s = _mm512_add_pd(_mm512_add_pd(s0, s1), _mm512_add_pd(s2, s3));
+  const __m256d q =
+      _mm256_add_pd(_mm512_castpd512_pd256(s),
+                    _mm256_castsi256_pd(_mm512_extracti64x4_epi64(_mm512_castpd_si512(s), 1)));
+  const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(q), _mm256_extractf128_pd(q, 1));
+  return _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h))) + a[0] * b[0];
+}
+
+RCBENCH_AVX512 float DotAvx512F(const float* a, const float* b, std::size_t n) noexcept {
+  if (n == 0) return 0.0f;
+  __m512 s0 = _mm512_setzero_ps(), s1 = s0, s2 = s0, s3 = s0;
+  std::size_t i = n;
+  while (i >= 65) {
+    i -= 64;
+    s0 = _mm512_fmadd_ps(_mm512_loadu_ps(a + i + 48), _mm512_loadu_ps(b + i + 48), s0);
+    s1 = _mm512_fmadd_ps(_mm512_loadu_ps(a + i + 32), _mm512_loadu_ps(b + i + 32), s1);
+    s2 = _mm512_fmadd_ps(_mm512_loadu_ps(a + i + 16), _mm512_loadu_ps(b + i + 16), s2);
+    s3 = _mm512_fmadd_ps(_mm512_loadu_ps(a + i), _mm512_loadu_ps(b + i), s3);
+  }
+  if (i >= 17) {
+    i -= 16;
+    s0 = _mm512_fmadd_ps(_mm512_loadu_ps(a + i), _mm512_loadu_ps(b + i), s0);
+  }
+  if (i >= 17) {
+    i -= 16;
+    s1 = _mm512_fmadd_ps(_mm512_loadu_ps(a + i), _mm512_loadu_ps(b + i), s1);
+  }
+  if (i >= 17) {
+    i -= 16;
+    s2 = _mm512_fmadd_ps(_mm512_loadu_ps(a + i), _mm512_loadu_ps(b + i), s2);
+  }
+  if (i >= 2) {
+    const __mmask16 m = static_cast<__mmask16>((1u << (i - 1)) - 1);
+    s3 = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(m, a + 1), _mm512_maskz_loadu_ps(m, b + 1), s3);
+  }
+  const __m512 s = _mm512_add_ps(_mm512_add_ps(s0, s1), _mm512_add_ps(s2, s3));
+  const __m256 q =
+      _mm256_add_ps(_mm512_castps512_ps256(s),
+                    _mm256_castsi256_ps(_mm512_extracti64x4_epi64(_mm512_castps_si512(s), 1)));
+  __m128 h = _mm_add_ps(_mm256_castps256_ps128(q), _mm256_extractf128_ps(q, 1));
+  h = _mm_add_ps(h, _mm_movehl_ps(h, h));
+  h = _mm_add_ss(h, _mm_movehdup_ps(h));
+  return _mm_cvtss_f32(h) + a[0] * b[0];
+}
+
+// Lane masks for AVX2 masked loads: kMask + 8 - r has its first r lanes set.
+alignas(32) constexpr int kMask32[16] = {-1, -1, -1, -1, -1, -1, -1, -1, 0, 0, 0, 0, 0, 0, 0, 0};
+
+RCBENCH_AVX2 double DotAvx2D(const double* a, const double* b, std::size_t n) noexcept {
+  if (n == 0) return 0.0;
+  __m256d s0 = _mm256_setzero_pd(), s1 = s0, s2 = s0, s3 = s0;
+  std::size_t i = n;
+  while (i >= 17) {
+    i -= 16;
+    s0 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i + 12), _mm256_loadu_pd(b + i + 12), s0);
+    s1 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i + 8), _mm256_loadu_pd(b + i + 8), s1);
+    s2 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i + 4), _mm256_loadu_pd(b + i + 4), s2);
+    s3 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i), _mm256_loadu_pd(b + i), s3);
+  }
+  if (i >= 5) {
+    i -= 4;
+    s0 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i), _mm256_loadu_pd(b + i), s0);
+  }
+  if (i >= 5) {
+    i -= 4;
+    s1 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i), _mm256_loadu_pd(b + i), s1);
+  }
+  if (i >= 5) {
+    i -= 4;
+    s2 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i), _mm256_loadu_pd(b + i), s2);
+  }
+  if (i >= 2) {
+    // 64-bit lanes: two 32-bit mask words per lane.
+    const __m256i m =
+        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kMask32 + 8 - 2 * (i - 1)));
+    s3 = _mm256_fmadd_pd(_mm256_maskload_pd(a + 1, m), _mm256_maskload_pd(b + 1, m), s3);
+  }
+  const __m256d s = _mm256_add_pd(_mm256_add_pd(s0, s1), _mm256_add_pd(s2, s3));
+  const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(s), _mm256_extractf128_pd(s, 1));
+  const double v = _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h)));
+  return v + a[0] * b[0];
+}
+
+RCBENCH_AVX2 float DotAvx2F(const float* a, const float* b, std::size_t n) noexcept {
+  if (n == 0) return 0.0f;
+  __m256 s0 = _mm256_setzero_ps(), s1 = s0, s2 = s0, s3 = s0;
+  std::size_t i = n;
+  while (i >= 33) {
+    i -= 32;
+    s0 = _mm256_fmadd_ps(_mm256_loadu_ps(a + i + 24), _mm256_loadu_ps(b + i + 24), s0);
+    s1 = _mm256_fmadd_ps(_mm256_loadu_ps(a + i + 16), _mm256_loadu_ps(b + i + 16), s1);
+    s2 = _mm256_fmadd_ps(_mm256_loadu_ps(a + i + 8), _mm256_loadu_ps(b + i + 8), s2);
+    s3 = _mm256_fmadd_ps(_mm256_loadu_ps(a + i), _mm256_loadu_ps(b + i), s3);
+  }
+  if (i >= 9) {
+    i -= 8;
+    s0 = _mm256_fmadd_ps(_mm256_loadu_ps(a + i), _mm256_loadu_ps(b + i), s0);
+  }
+  if (i >= 9) {
+    i -= 8;
+    s1 = _mm256_fmadd_ps(_mm256_loadu_ps(a + i), _mm256_loadu_ps(b + i), s1);
+  }
+  if (i >= 9) {
+    i -= 8;
+    s2 = _mm256_fmadd_ps(_mm256_loadu_ps(a + i), _mm256_loadu_ps(b + i), s2);
+  }
+  if (i >= 2) {
+    const __m256i m = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kMask32 + 8 - (i - 1)));
+    s3 = _mm256_fmadd_ps(_mm256_maskload_ps(a + 1, m), _mm256_maskload_ps(b + 1, m), s3);
+  }
+  const __m256 s = _mm256_add_ps(_mm256_add_ps(s0, s1), _mm256_add_ps(s2, s3));
+  __m128 h = _mm_add_ps(_mm256_castps256_ps128(s), _mm256_extractf128_ps(s, 1));
+  h = _mm_add_ps(h, _mm_movehl_ps(h, h));
+  h = _mm_add_ss(h, _mm_movehdup_ps(h));
+  return _mm_cvtss_f32(h) + a[0] * b[0];
+}
+
+#undef RCBENCH_AVX512
+#undef RCBENCH_AVX2
+
+double DotResolveD(const double* a, const double* b, std::size_t n) noexcept {
+  const DotFn f = DotKernel(ActiveIsa());
+  internal::g_dot.store(f, std::memory_order_relaxed);
+  return f(a, b, n);
+}
+
+float DotResolveF(const float* a, const float* b, std::size_t n) noexcept {
+  const DotFnF f = DotKernelF(ActiveIsa());
+  internal::g_dot_f.store(f, std::memory_order_relaxed);
+  return f(a, b, n);
+}
+
+}  // namespace
+
+namespace internal {
+constinit std::atomic<DotFn> g_dot{&DotResolveD};
+constinit std::atomic<DotFnF> g_dot_f{&DotResolveF};
+}  // namespace internal
+
+DotFn DotKernel(Isa isa) noexcept {
+  if (!IsaSupported(isa)) return &DotScalarD;
+  switch (isa) {
+    case Isa::kAvx512:
+      return &DotAvx512D;
+    case Isa::kAvx2:
+      return &DotAvx2D;
+    case Isa::kScalar:
+      break;
+  }
+  return &DotScalarD;
+}
+
+DotFnF DotKernelF(Isa isa) noexcept {
+  if (!IsaSupported(isa)) return &DotScalarF;
+  switch (isa) {
+    case Isa::kAvx512:
+      return &DotAvx512F;
+    case Isa::kAvx2:
+      return &DotAvx2F;
+    case Isa::kScalar:
+      break;
+  }
+  return &DotScalarF;
 }
 
 }  // namespace rcbench
