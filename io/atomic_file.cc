@@ -1,45 +1,107 @@
 #include "io/atomic_file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "io/input_error.h"
 
 namespace rcbench {
+namespace {
+
+std::string ErrnoText(int err) { return std::strerror(err); }
+
+// Unique within the process (counter) and across processes (pid).
+std::string TempName(const std::string& path) {
+  static std::atomic<unsigned long> counter{0};
+  return path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+}
+
+std::string DirectoryOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+bool WriteAll(int fd, const std::string& contents) {
+  const char* p = contents.data();
+  size_t left = contents.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    p += n;
+    left -= static_cast<size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
 
 void WriteFileAtomic(const std::string& path, const std::string& contents) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
-    const bool ok = std::fwrite(contents.data(), 1, contents.size(), f) == contents.size() &&
-                    std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-    const bool closed = std::fclose(f) == 0;
-    if (!ok || !closed) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
-    }
+  if (path.empty()) throw std::runtime_error("output path is empty");
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw std::runtime_error(path + ": is a directory, cannot write a file there");
+  const std::string tmp = TempName(path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0)
+    throw std::runtime_error(path + ": cannot open for writing (" + tmp + "): " + ErrnoText(errno));
+  int err = 0;
+  if (!WriteAll(fd, contents) || ::fsync(fd) != 0) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err != 0) {
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(path + ": write failed: " + ErrnoText(err) +
+                             " (the previous file, if any, is untouched)");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": rename failed: " + std::strerror(err));
+    err = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(path + ": rename failed: " + ErrnoText(err));
+  }
+  // Make the rename itself durable; failure here leaves a complete file, so it is ignored.
+  const int dir = ::open(DirectoryOf(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {
+    (void)::fsync(dir);
+    ::close(dir);
   }
 }
 
 std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open file for reading");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
+  if (path.empty()) throw InputError("(empty path)", 0, "", "no input file given");
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0)
+    throw InputError(path, 0, "", "cannot open file for reading: " + ErrnoText(errno));
+  if (S_ISDIR(st.st_mode)) throw InputError(path, 0, "", "is a directory, not a file");
+  constexpr off_t kMaxInputBytes = off_t{1} << 31;  // 2 GiB: far above any real data set
+  if (S_ISREG(st.st_mode) && st.st_size > kMaxInputBytes)
+    throw InputError(path, 0, "", "file is larger than 2 GiB");
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path, 0, "", "cannot open file for reading: " + ErrnoText(errno));
+  std::string out;
+  char buf[1 << 16];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+    out.append(buf, n);
+    if (out.size() > static_cast<size_t>(kMaxInputBytes)) {
+      std::fclose(f);
+      throw InputError(path, 0, "", "input is larger than 2 GiB");
+    }
+  }
+  const bool failed = std::ferror(f) != 0;
+  const int err = errno;
+  std::fclose(f);
+  if (failed) throw InputError(path, 0, "", "read failed: " + ErrnoText(err));
+  return out;
 }
 
 }  // namespace rcbench

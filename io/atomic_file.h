@@ -1,5 +1,6 @@
-// Atomic output: write to "<path>.tmp.<pid>", flush, then rename over <path>, so a
-// failure never leaves a half-written result.
+// Atomic output: write to a unique "<path>.tmp.<pid>.<n>", fsync, then rename over
+// <path>, so a failure never leaves a half-written result and an existing file stays
+// intact until the new one is complete.
 //   WriteFileAtomic("model.json", text);
 #pragma once
 
@@ -7,8 +8,12 @@
 
 namespace rcbench {
 
-// Throws std::runtime_error naming the path on any failure; the target is untouched.
+// Throws std::runtime_error naming the path on any failure (missing directory, path is a
+// directory, disk full, file-size limit); the target is untouched and the temporary
+// file removed.
 void WriteFileAtomic(const std::string& path, const std::string& contents);
-std::string ReadFile(const std::string& path);  // throws InputError if unreadable
+// Whole file as bytes. Throws InputError naming the path if it is missing, a directory,
+// unreadable or larger than 2 GiB.
+std::string ReadFile(const std::string& path);
 
 }  // namespace rcbench

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
+#include <set>
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -11,20 +11,77 @@
 namespace rcbench {
 namespace {
 
-std::string Trim(const std::string& s) {
-  size_t a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  size_t b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
+std::string Trim(std::string_view s) {
+  const size_t a = s.find_first_not_of(" \t\r");
+  if (a == std::string_view::npos) return "";
+  const size_t b = s.find_last_not_of(" \t\r");
+  return std::string(s.substr(a, b - a + 1));
 }
 
-std::vector<std::string> Split(const std::string& line) {
+std::vector<std::string> Split(std::string_view line) {
   std::vector<std::string> out;
-  std::string cell;
-  std::istringstream is(line);
-  while (std::getline(is, cell, ',')) out.push_back(Trim(cell));
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    if (comma == std::string_view::npos) {
+      out.push_back(Trim(line.substr(start)));
+      return out;
+    }
+    out.push_back(Trim(line.substr(start, comma - start)));
+    start = comma + 1;
+  }
+}
+
+// A cell as it may appear in a message: at most 40 characters, control bytes escaped.
+std::string Quote(std::string_view s) {
+  constexpr size_t kMaxShown = 40;
+  std::string out = "'";
+  for (size_t i = 0; i < s.size() && i < kMaxShown; ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c >= 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (s.size() > kMaxShown) out += "...";
+  return out + "'";
+}
+
+// Strict decimal number: optional sign, digits, optional fraction and exponent. Returns
+// false for anything else (hex, "nan", "inf", trailing garbage, a doubled sign).
+bool ParseNumber(const std::string& cell, double* v) {
+  const char* b = cell.data();
+  const char* e = b + cell.size();
+  const bool plus = b != e && *b == '+';
+  if (plus) ++b;
+  // from_chars takes one leading '-' itself; a second sign of any kind is malformed.
+  if (b == e || *b == '+' || (*b == '-' && (plus || b + 1 == e || b[1] == '+' || b[1] == '-')))
+    return false;
+  const auto [ptr, ec] = std::from_chars(b, e, *v, std::chars_format::general);
+  // Out-of-range values (1e999) set ec = result_out_of_range: reported as not finite.
+  if (ec == std::errc::result_out_of_range && ptr == e) {
+    *v = HUGE_VAL;
+    return true;
+  }
+  return ec == std::errc() && ptr == e;
+}
+
+// "nan", "-inf", "Infinity", "NaN(123)"...: what from_chars reads as a non-finite value.
+bool IsNonFiniteLiteral(const std::string& cell) {
+  const char* b = cell.data();
+  const char* e = b + cell.size();
+  if (b != e && (*b == '+' || *b == '-')) ++b;
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(b, e, v);
+  return ec == std::errc() && ptr == e && !std::isfinite(v);
+}
+
+bool LooksNumeric(const std::string& cell) {
+  double v;
+  return ParseNumber(cell, &v) || IsNonFiniteLiteral(cell);
 }
 
 }  // namespace
@@ -32,59 +89,83 @@ std::vector<std::string> Split(const std::string& line) {
 const std::vector<double>& CsvTable::Column(const std::string& name) const {
   for (size_t j = 0; j < header.size(); ++j)
     if (header[j] == name) return columns[j];
-  throw InputError(file, 1, name, "missing column (have: " + [&] {
-    std::string s;
-    for (const auto& h : header) s += (s.empty() ? "" : ",") + h;
-    return s;
-  }() + ")");
+  throw InputError(
+      file, header_line, name, "missing column (have: " + [&] {
+        std::string s;
+        for (const auto& h : header) s += (s.empty() ? "" : ",") + h;
+        return s;
+      }() + ")");
 }
 
 CsvTable ParseCsv(const std::string& text, const std::string& file,
                   const std::vector<std::string>& required) {
   CsvTable t;
   t.file = file;
-  std::istringstream is(text);
-  std::string raw;
   int line_no = 0;
   bool have_header = false;
-  while (std::getline(is, raw)) {
+  std::set<std::string> names;
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) nl = text.size();
+    const std::string_view raw(text.data() + pos, nl - pos);
+    pos = nl + 1;
     ++line_no;
+    if (raw.find('\0') != std::string_view::npos)
+      throw InputError(file, line_no, "", "contains a NUL byte (binary file?)");
     const std::string line = Trim(raw);
     if (line.empty()) continue;
     if (line[0] == '#') {
       const auto eq = line.find('=');
-      if (!have_header && eq != std::string::npos)
-        t.metadata[Trim(line.substr(1, eq - 1))] = Trim(line.substr(eq + 1));
+      if (!have_header && eq != std::string::npos) {
+        const std::string key = Trim(std::string_view(line).substr(1, eq - 1));
+        if (key.empty()) throw InputError(file, line_no, "", "metadata line with an empty key");
+        if (!t.metadata.emplace(key, Trim(std::string_view(line).substr(eq + 1))).second)
+          throw InputError(file, line_no, key, "duplicate metadata key");
+        t.metadata_lines[key] = line_no;
+      }
       continue;
     }
-    const auto cells = Split(line);
+    auto cells = Split(line);
     if (!have_header) {
-      t.header = cells;
-      for (const auto& h : t.header)
-        if (h.empty()) throw InputError(file, line_no, "", "empty column name in header");
+      for (size_t j = 0; j < cells.size(); ++j) {
+        if (cells[j].empty())
+          throw InputError(file, line_no, "",
+                           "empty name for column " + std::to_string(j + 1) + " in header");
+        if (LooksNumeric(cells[j]))
+          throw InputError(
+              file, line_no, "",
+              "expected a header line naming the columns, found the number " + Quote(cells[j]));
+        if (!names.insert(cells[j]).second)
+          throw InputError(file, line_no, cells[j], "duplicate column name in header");
+      }
+      t.header = std::move(cells);
+      t.header_line = line_no;
       t.columns.assign(t.header.size(), {});
       have_header = true;
       continue;
     }
     if (cells.size() != t.header.size())
-      throw InputError(file, line_no, "", "expected " + std::to_string(t.header.size()) +
-                                              " columns, found " + std::to_string(cells.size()));
+      throw InputError(
+          file, line_no, "", "expected " + std::to_string(t.header.size()) + " columns (" + [&] {
+            std::string s;
+            for (const auto& h : t.header) s += (s.empty() ? "" : ",") + h;
+            return s;
+          }() + "), found " + std::to_string(cells.size()));
     for (size_t j = 0; j < cells.size(); ++j) {
       double v = 0.0;
-      const char* b = cells[j].data();
-      const char* e = b + cells[j].size();
-      if (b != e && *b == '+') ++b;
-      auto [ptr, ec] = std::from_chars(b, e, v);
-      if (ec != std::errc() || ptr != e || cells[j].empty())
-        throw InputError(file, line_no, t.header[j], "not a number: '" + cells[j] + "'");
+      if (!ParseNumber(cells[j], &v)) {
+        throw InputError(file, line_no, t.header[j],
+                         cells[j].empty() ? "empty cell" : "not a number: " + Quote(cells[j]));
+      }
       if (!std::isfinite(v))
-        throw InputError(file, line_no, t.header[j], "must be finite, got '" + cells[j] + "'");
+        throw InputError(file, line_no, t.header[j], "must be finite, got " + Quote(cells[j]));
       t.columns[j].push_back(v);
     }
   }
   if (!have_header) throw InputError(file, 0, "", "empty file: no header line");
   for (const auto& name : required) (void)t.Column(name);
-  if (t.rows() == 0) throw InputError(file, line_no, "", "no data rows");
+  if (t.rows() == 0) throw InputError(file, line_no, "", "no data rows after the header");
   return t;
 }
 
@@ -92,14 +173,39 @@ CsvTable ReadCsv(const std::string& path, const std::vector<std::string>& requir
   return ParseCsv(ReadFile(path), path, required);
 }
 
+std::optional<double> MetadataNumber(const CsvTable& t, const std::string& key, double lo,
+                                     double hi) {
+  const auto it = t.metadata.find(key);
+  if (it == t.metadata.end()) return std::nullopt;
+  const auto line = t.metadata_lines.find(key);
+  const int line_no = line == t.metadata_lines.end() ? 0 : line->second;
+  double v = 0.0;
+  if (!ParseNumber(it->second, &v) || !std::isfinite(v))
+    throw InputError(t.file, line_no, key, "must be a finite number, got " + Quote(it->second));
+  if (!(v >= lo && v <= hi)) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "must be in [%.9g, %.9g], got %.9g", lo, hi, v);
+    throw InputError(t.file, line_no, key, buf);
+  }
+  return v;
+}
+
 std::string FormatCsv(const std::vector<std::string>& header,
                       const std::vector<std::vector<double>>& columns,
                       const std::map<std::string, std::string>& metadata) {
+  if (header.size() != columns.size())
+    throw std::invalid_argument("FormatCsv: " + std::to_string(header.size()) +
+                                " header names for " + std::to_string(columns.size()) + " columns");
+  const size_t rows = columns.empty() ? 0 : columns[0].size();
+  for (size_t j = 0; j < columns.size(); ++j)
+    if (columns[j].size() != rows)
+      throw std::invalid_argument("FormatCsv: column '" + header[j] + "' has " +
+                                  std::to_string(columns[j].size()) + " rows, expected " +
+                                  std::to_string(rows));
   std::string out;
   for (const auto& [k, v] : metadata) out += "# " + k + " = " + v + "\n";
   for (size_t j = 0; j < header.size(); ++j) out += (j ? "," : "") + header[j];
   out += "\n";
-  const size_t rows = columns.empty() ? 0 : columns[0].size();
   char buf[40];
   for (size_t i = 0; i < rows; ++i) {
     for (size_t j = 0; j < columns.size(); ++j) {

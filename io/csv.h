@@ -6,6 +6,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,19 +17,28 @@ struct CsvTable {
   std::vector<std::string> header;
   std::vector<std::vector<double>> columns;  // columns[j][i]: row i of column j
   std::map<std::string, std::string> metadata;
+  std::map<std::string, int> metadata_lines;  // line of each metadata key
+  int header_line = 1;                        // line of the header (after metadata)
   std::size_t rows() const { return columns.empty() ? 0 : columns[0].size(); }
   const std::vector<double>& Column(const std::string& name) const;  // throws InputError
 };
 
 // Parses text; `file` is used only in error messages. Every name in `required` must be a
 // column. Throws InputError (file, line, field) on malformed numbers, NaN/Inf, wrong
-// column counts, a missing header or no data rows.
+// column counts, a missing, numeric or duplicated header, NUL bytes, duplicate metadata
+// keys or no data rows.
 CsvTable ParseCsv(const std::string& text, const std::string& file,
                   const std::vector<std::string>& required);
 CsvTable ReadCsv(const std::string& path, const std::vector<std::string>& required);
 
+// A metadata value as a finite number in [lo, hi]; nullopt if the key is absent. Throws
+// InputError (file, line of the key, key) if it is not a number or out of range.
+std::optional<double> MetadataNumber(const CsvTable& t, const std::string& key, double lo,
+                                     double hi);
+
 // Writes columns with a header (and metadata as "# key = value" lines), 17 significant
-// digits, atomically.
+// digits, atomically. Throws std::invalid_argument if the header and columns do not
+// conform. Non-finite values are written as "nan"/"inf" (ParseCsv rejects them).
 void WriteCsv(const std::string& path, const std::vector<std::string>& header,
               const std::vector<std::vector<double>>& columns,
               const std::map<std::string, std::string>& metadata = {});

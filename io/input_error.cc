@@ -16,6 +16,8 @@ std::string Format(const std::string& file, int line, const std::string& field,
 
 InputError::InputError(std::string file, int line, std::string field, const std::string& what)
     : std::invalid_argument(Format(file, line, field, what)),
-      file_(std::move(file)), line_(line), field_(std::move(field)) {}
+      file_(std::move(file)),
+      line_(line),
+      field_(std::move(field)) {}
 
 }  // namespace rcbench

@@ -12,6 +12,8 @@ namespace rcbench {
 
 nlohmann::json ModelToJson(const TransferFunction& g);
 // `file` and `where` (a JSON path such as "blocks.H1") are used in error messages.
+// Throws InputError naming the field for a missing or non-numeric field, a non-finite or
+// empty coefficient array, den[0] == 0, or a delay that is not an integer in [-1e6, 1e6].
 TransferFunction ModelFromJson(const nlohmann::json& j, const std::string& file,
                                const std::string& where = "");
 TransferFunction ReadModelFile(const std::string& path);
@@ -20,6 +22,7 @@ void WriteModelFile(const std::string& path, const TransferFunction& g);
 // Helpers for JSON fields with named errors.
 double JsonNumber(const nlohmann::json& j, const std::string& key, const std::string& file,
                   const std::string& where, double lo, double hi);
+// Throws InputError with the line and column of the first syntax error.
 nlohmann::json ParseJson(const std::string& text, const std::string& file);
 
 }  // namespace rcbench

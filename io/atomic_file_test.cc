@@ -1,0 +1,94 @@
+#include "io/atomic_file.h"
+
+#include <signal.h>
+#include <sys/resource.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+
+#include "io/input_error.h"
+
+namespace rcbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh scratch directory under the build dir (RCBENCH_BUILD_DIR) or the temp dir.
+fs::path ScratchDir(const std::string& name) {
+  const char* build = std::getenv("RCBENCH_BUILD_DIR");
+  const fs::path base = build ? fs::path(build) / "test-scratch" : fs::temp_directory_path();
+  const fs::path dir = base / ("io-atomic-" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+size_t EntriesIn(const fs::path& dir) {
+  return static_cast<size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+TEST_CASE("atomic file: writes, replaces and reads back", "[io][atomic]") {
+  const fs::path dir = ScratchDir("basic");
+  const std::string path = (dir / "out.txt").string();
+  WriteFileAtomic(path, "first");
+  CHECK(ReadFile(path) == "first");
+  WriteFileAtomic(path, std::string("sec\0ond", 7));
+  CHECK(ReadFile(path) == std::string("sec\0ond", 7));
+  WriteFileAtomic(path, "");
+  CHECK(ReadFile(path).empty());
+  CHECK(EntriesIn(dir) == 1);  // no temporary left behind
+}
+
+TEST_CASE("atomic file: failures leave the target intact and no temporary", "[io][atomic]") {
+  const fs::path dir = ScratchDir("fail");
+  CHECK_THROWS_WITH(WriteFileAtomic((dir / "missing" / "x.json").string(), "x"),
+                    Catch::Contains("missing/x.json"));
+  fs::create_directory(dir / "sub");
+  CHECK_THROWS_WITH(WriteFileAtomic((dir / "sub").string(), "x"), Catch::Contains("directory"));
+  CHECK(fs::is_directory(dir / "sub"));
+  CHECK_THROWS_AS(WriteFileAtomic("", "x"), std::runtime_error);
+  CHECK(EntriesIn(dir) == 1);
+}
+
+TEST_CASE("atomic file: a write that fails midway keeps the old file", "[io][atomic]") {
+  // Fault injection: a file-size limit makes write() fail with EFBIG after 4 KiB.
+  const fs::path dir = ScratchDir("efbig");
+  const std::string path = (dir / "results.json").string();
+  WriteFileAtomic(path, "old contents");
+  struct rlimit old_limit;
+  REQUIRE(getrlimit(RLIMIT_FSIZE, &old_limit) == 0);
+  const auto old_handler = signal(SIGXFSZ, SIG_IGN);
+  struct rlimit small = old_limit;
+  small.rlim_cur = 4096;
+  REQUIRE(setrlimit(RLIMIT_FSIZE, &small) == 0);
+  bool threw = false;
+  std::string message;
+  try {
+    WriteFileAtomic(path, std::string(1 << 20, 'x'));
+  } catch (const std::runtime_error& e) {
+    threw = true;
+    message = e.what();
+  }
+  setrlimit(RLIMIT_FSIZE, &old_limit);
+  signal(SIGXFSZ, old_handler);
+  CHECK(threw);
+  CHECK_THAT(message, Catch::Contains("write failed"));
+  CHECK(ReadFile(path) == "old contents");
+  CHECK(EntriesIn(dir) == 1);
+}
+
+TEST_CASE("atomic file: ReadFile names the path of what it cannot read", "[io][atomic]") {
+  const fs::path dir = ScratchDir("read");
+  try {
+    ReadFile((dir / "nope.csv").string());
+    FAIL("expected InputError");
+  } catch (const InputError& e) {
+    CHECK(e.file() == (dir / "nope.csv").string());
+  }
+  CHECK_THROWS_WITH(ReadFile(dir.string()), Catch::Contains("directory"));
+  CHECK_THROWS_AS(ReadFile(""), InputError);
+}
+
+}  // namespace
+}  // namespace rcbench
