@@ -49,7 +49,7 @@ struct RationalFitResult {
   double final_cost = 0.0;         // after LM
   int iterations = 0;              // LM iterations used
   // Standard deviations of [b_0..b_m, a_1..a_n] from the Jacobian at the optimum
-  // (cov = s^2 (J^T J)^-1, s^2 = 1 when weighted by 1/sigma, else residual variance).
+  // (cov = s^2 (J^T J)^-1, s^2 = weighted residual variance, ~1/2 when weighted by 1/sigma).
   // Empty if the Jacobian is rank deficient.
   std::vector<double> parameter_std;
   // 100 (1 - ||G_fit - G_data|| / ||G_data - mean(G_data)||) over the fitted points.

@@ -1,0 +1,475 @@
+#include "plant/rational_fit.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace rcbench {
+namespace {
+
+using C = std::complex<double>;
+
+// The fitted points: omega (rad/sample), data value, weight.
+struct Points {
+  std::vector<double> omega;
+  std::vector<C> g;
+  std::vector<double> w;
+  std::size_t size() const { return omega.size(); }
+};
+
+Points SelectPoints(const FrequencyResponseData& d, const RationalFitOptions& o) {
+  Points p;
+  bool all_var = true;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (o.max_freq_hz > 0.0 && d.freq_hz[i] > o.max_freq_hz) continue;
+    if (!std::isfinite(d.freq_hz[i]) || !std::isfinite(d.value[i].real()) ||
+        !std::isfinite(d.value[i].imag()))
+      throw std::invalid_argument("FitRational: non-finite data at point " + std::to_string(i));
+    const double var = i < d.variance.size() ? d.variance[i] : 0.0;
+    if (var < 0.0 || !std::isfinite(var))
+      throw std::invalid_argument("FitRational: variance[" + std::to_string(i) +
+                                  "] must be finite and >= 0");
+    if (!(var > 0.0)) all_var = false;
+    p.omega.push_back(2.0 * M_PI * d.freq_hz[i] * d.sample_period_s);
+    p.g.push_back(d.value[i]);
+    p.w.push_back(var);
+  }
+  FitWeighting wt = o.weighting;
+  if (wt == FitWeighting::kInverseSigma && !all_var) wt = FitWeighting::kUniform;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    switch (wt) {
+      case FitWeighting::kInverseSigma: p.w[i] = 1.0 / std::sqrt(p.w[i]); break;
+      case FitWeighting::kUniform: p.w[i] = 1.0; break;
+      case FitWeighting::kRelative:
+        p.w[i] = std::abs(p.g[i]) > 0.0 ? 1.0 / std::abs(p.g[i]) : 1.0;
+        break;
+    }
+  }
+  return p;
+}
+
+C EvalZinv(const Poly& p, C zinv) { return PolyEvalZinv(p, zinv); }
+
+// Weighted cost 1/2 sum |w (z^-d B/A - G)|^2.
+double Cost(const Poly& b, const Poly& a, int d, const Points& pts) {
+  double c = 0.0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const C zi = std::polar(1.0, -pts.omega[i]);
+    const C gf = std::pow(zi, d) * EvalZinv(b, zi) / EvalZinv(a, zi);
+    c += std::norm(pts.w[i] * (gf - pts.g[i]));
+  }
+  return 0.5 * c;
+}
+
+// Levy (first pass, A_prev = 1), then Sanathanan-Koerner iterations: minimise
+// sum |w / A_prev (z^-d B - G A)|^2, linear in (b, a_1..a_n). The basis z^-k on the unit
+// circle is the Fourier basis (orthogonal on a full uniform grid); columns are scaled to unit
+// norm and solved by column-pivoting Householder QR, so band-limited grids stay well posed.
+struct LinearFit {
+  Poly b, a;
+  bool ok = false;
+};
+
+LinearFit LevySk(const Points& pts, int m, int n, int d, int sk_iterations) {
+  const int k = static_cast<int>(pts.size()), np = m + 1 + n;
+  std::vector<C> zi(k);
+  for (int i = 0; i < k; ++i) zi[i] = std::polar(1.0, -pts.omega[i]);
+  LinearFit f;
+  f.a = Poly(n + 1, 0.0);
+  f.a[0] = 1.0;
+  f.b = Poly(m + 1, 0.0);
+  Eigen::MatrixXd mat(2 * k, np);
+  Eigen::VectorXd rhs(2 * k);
+  Eigen::VectorXd prev = Eigen::VectorXd::Zero(np);
+  for (int it = 0; it <= sk_iterations; ++it) {
+    for (int i = 0; i < k; ++i) {
+      const double wi = pts.w[i] / std::abs(EvalZinv(f.a, zi[i]));
+      C zp = std::pow(zi[i], d);
+      for (int j = 0; j <= m; ++j, zp *= zi[i]) {
+        const C v = wi * zp;
+        mat(2 * i, j) = v.real();
+        mat(2 * i + 1, j) = v.imag();
+      }
+      zp = zi[i];
+      for (int j = 1; j <= n; ++j, zp *= zi[i]) {
+        const C v = -wi * pts.g[i] * zp;
+        mat(2 * i, m + j) = v.real();
+        mat(2 * i + 1, m + j) = v.imag();
+      }
+      const C r = wi * pts.g[i];
+      rhs(2 * i) = r.real();
+      rhs(2 * i + 1) = r.imag();
+    }
+    Eigen::VectorXd scale = mat.colwise().norm().transpose();
+    for (int j = 0; j < np; ++j) scale(j) = scale(j) > 0.0 ? 1.0 / scale(j) : 1.0;
+    const Eigen::MatrixXd ms = mat * scale.asDiagonal();
+    const Eigen::VectorXd x = scale.asDiagonal() * ms.colPivHouseholderQr().solve(rhs);
+    if (!x.allFinite()) return f;
+    for (int j = 0; j <= m; ++j) f.b[j] = x(j);
+    for (int j = 1; j <= n; ++j) f.a[j] = x(m + j);
+    f.ok = true;
+    if (it > 0 && (x - prev).norm() <= 1e-15 * x.norm()) break;
+    prev = x;
+  }
+  return f;
+}
+
+// Stable second-order-section parametrisation of A: a section 1 + c1 z^-1 + c2 z^-2 with
+// c2 = tanh(t2), c1 = tanh(t1) (1 + c2) covers exactly the stability triangle; a first-order
+// section 1 + c z^-1 has c = tanh(t).
+struct SosLayout {
+  int n = 0;
+  int sections2() const { return n / 2; }
+  bool has_first() const { return n % 2 == 1; }
+};
+
+constexpr double kMaxInitialRadius = 0.999999;  // keeps atanh finite for initial values
+
+// Pairs the roots (reflected into the unit disc) into sections and returns theta.
+std::vector<double> ThetaFromPoles(std::vector<C> poles, int n) {
+  for (C& r : poles) {
+    if (std::abs(r) >= 1.0) r = 1.0 / std::conj(r);  // reflection keeps |A| shape
+    if (std::abs(r) > kMaxInitialRadius) r *= kMaxInitialRadius / std::abs(r);
+  }
+  std::vector<C> cplx;
+  std::vector<double> real;
+  for (const C& r : poles) {
+    if (std::abs(r.imag()) > 1e-12 * std::max(1.0, std::abs(r))) {
+      if (r.imag() > 0.0) cplx.push_back(r);
+    } else {
+      real.push_back(r.real());
+    }
+  }
+  // Polynomial root count may differ from n if the leading coefficient vanished: pad zeros.
+  while (static_cast<int>(2 * cplx.size() + real.size()) < n) real.push_back(0.0);
+  std::sort(real.begin(), real.end());
+  std::vector<std::pair<double, double>> sec;  // (c1, c2)
+  for (const C& r : cplx) sec.push_back({-2.0 * r.real(), std::norm(r)});
+  std::size_t i = 0;
+  for (; i + 1 < real.size(); i += 2)
+    sec.push_back({-(real[i] + real[i + 1]), real[i] * real[i + 1]});
+  std::vector<double> theta;
+  for (auto [c1, c2] : sec) {
+    const double k1 = std::clamp(c1 / (1.0 + c2), -kMaxInitialRadius, kMaxInitialRadius);
+    theta.push_back(std::atanh(k1));
+    theta.push_back(std::atanh(std::clamp(c2, -kMaxInitialRadius, kMaxInitialRadius)));
+  }
+  if (i < real.size()) theta.push_back(std::atanh(std::clamp(-real[i], -kMaxInitialRadius,
+                                                             kMaxInitialRadius)));
+  theta.resize(n, 0.0);
+  return theta;
+}
+
+Poly DenFromTheta(const std::vector<double>& t, int n, std::vector<C>* poles) {
+  Poly a{1.0};
+  if (poles) poles->clear();
+  const SosLayout lay{n};
+  for (int s = 0; s < lay.sections2(); ++s) {
+    const double c2 = std::tanh(t[2 * s + 1]);
+    const double c1 = std::tanh(t[2 * s]) * (1.0 + c2);
+    a = PolyMul(a, Poly{1.0, c1, c2});
+    if (poles) {  // roots of z^2 + c1 z + c2
+      const C disc = std::sqrt(C(c1 * c1 - 4.0 * c2, 0.0));
+      poles->push_back((-c1 + disc) / 2.0);
+      poles->push_back((-c1 - disc) / 2.0);
+    }
+  }
+  if (lay.has_first()) {
+    const double c = std::tanh(t[n - 1]);
+    a = PolyMul(a, Poly{1.0, c});
+    if (poles) poles->push_back(-c);
+  }
+  return a;
+}
+
+// One frequency point: two real residuals w (Re, Im)(z^-d B / A - G).
+struct PointResidual {
+  PointResidual(double omega, C g, double w, int m, int n, int d)
+      : g_(g), w_(w), m_(m), n_(n) {
+    for (int k = 0; k <= m; ++k) {
+      cb_.push_back(std::cos((k + d) * omega));
+      sb_.push_back(-std::sin((k + d) * omega));
+    }
+    c1_ = std::cos(omega), s1_ = -std::sin(omega);
+    c2_ = std::cos(2 * omega), s2_ = -std::sin(2 * omega);
+  }
+
+  template <typename T>
+  bool operator()(T const* const* p, T* r) const {
+    const T* b = p[0];
+    T br(0.0), bi(0.0);
+    for (int k = 0; k <= m_; ++k) br += b[k] * cb_[k], bi += b[k] * sb_[k];
+    T ar(1.0), ai(0.0);
+    if (n_ > 0) {
+      const T* t = p[1];
+      const SosLayout lay{n_};
+      for (int s = 0; s < lay.sections2(); ++s) {
+        const T q2 = tanh(t[2 * s + 1]);
+        const T q1 = tanh(t[2 * s]) * (T(1.0) + q2);
+        const T sr = T(1.0) + q1 * c1_ + q2 * c2_, si = q1 * s1_ + q2 * s2_;
+        const T nr = ar * sr - ai * si, ni = ar * si + ai * sr;
+        ar = nr, ai = ni;
+      }
+      if (lay.has_first()) {
+        const T q = tanh(t[n_ - 1]);
+        const T sr = T(1.0) + q * c1_, si = q * s1_;
+        const T nr = ar * sr - ai * si, ni = ar * si + ai * sr;
+        ar = nr, ai = ni;
+      }
+    }
+    const T den = ar * ar + ai * ai;
+    const T gr = (br * ar + bi * ai) / den, gi = (bi * ar - br * ai) / den;
+    r[0] = w_ * (gr - g_.real());
+    r[1] = w_ * (gi - g_.imag());
+    return true;
+  }
+
+ private:
+  C g_;
+  double w_;
+  int m_, n_;
+  std::vector<double> cb_, sb_;
+  double c1_, s1_, c2_, s2_;
+};
+
+const char* TerminationName(ceres::TerminationType t) {
+  return ceres::TerminationTypeToString(t);
+}
+
+struct Candidate {
+  RationalFitResult r;
+  double ssr = 0.0;
+};
+
+// Standard deviations of [b; a_1..a_n] from the analytic Jacobian at the optimum.
+std::vector<double> ParameterStd(const Poly& b, const Poly& a, int d, const Points& pts,
+                                 double final_cost) {
+  const int k = static_cast<int>(pts.size()), m = static_cast<int>(b.size()) - 1,
+            n = static_cast<int>(a.size()) - 1, np = m + 1 + n;
+  if (2 * k <= np) return {};
+  Eigen::MatrixXd j(2 * k, np);
+  for (int i = 0; i < k; ++i) {
+    const C zi = std::polar(1.0, -pts.omega[i]);
+    const C ai = EvalZinv(a, zi);
+    const C gf = std::pow(zi, d) * EvalZinv(b, zi) / ai;
+    for (int q = 0; q <= m; ++q) {
+      const C v = pts.w[i] * std::pow(zi, d + q) / ai;
+      j(2 * i, q) = v.real(), j(2 * i + 1, q) = v.imag();
+    }
+    for (int q = 1; q <= n; ++q) {
+      const C v = -pts.w[i] * gf * std::pow(zi, q) / ai;
+      j(2 * i, m + q) = v.real(), j(2 * i + 1, m + q) = v.imag();
+    }
+  }
+  const double s2 = 2.0 * final_cost / (2 * k - np);
+  Eigen::MatrixXd jtj = j.transpose() * j;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(jtj);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return {};
+  const Eigen::MatrixXd cov = s2 * ldlt.solve(Eigen::MatrixXd::Identity(np, np));
+  std::vector<double> sd(np);
+  for (int q = 0; q < np; ++q) {
+    if (!(cov(q, q) >= 0.0) || !std::isfinite(cov(q, q))) return {};
+    sd[q] = std::sqrt(cov(q, q));
+  }
+  return sd;
+}
+
+Candidate FitFixedOrders(const Points& pts, double ts, int m, int n,
+                         const RationalFitOptions& o) {
+  Candidate c;
+  RationalFitResult& r = c.r;
+  r.num_order = m, r.den_order = n;
+  // Delay: the given one, or the best linear (SK) fit over the range.
+  int d_lo = o.delay ? *o.delay : o.min_delay, d_hi = o.delay ? *o.delay : o.max_delay;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> theta;
+  Poly b;
+  int best_d = d_lo;
+  for (int d = d_lo; d <= d_hi; ++d) {
+    const LinearFit lf = LevySk(pts, m, n, d, o.sk_iterations);
+    if (!lf.ok) continue;
+    const std::vector<double> th = n > 0 ? ThetaFromPoles(Roots(lf.a), n) : std::vector<double>{};
+    const Poly a = DenFromTheta(th, n, nullptr);
+    // Refit B for the (possibly reflected) stable A: linear least squares in b.
+    const int k = static_cast<int>(pts.size());
+    Eigen::MatrixXd mat(2 * k, m + 1);
+    Eigen::VectorXd rhs(2 * k);
+    for (int i = 0; i < k; ++i) {
+      const C zi = std::polar(1.0, -pts.omega[i]);
+      const C ai = EvalZinv(a, zi);
+      for (int q = 0; q <= m; ++q) {
+        const C v = pts.w[i] * std::pow(zi, d + q) / ai;
+        mat(2 * i, q) = v.real(), mat(2 * i + 1, q) = v.imag();
+      }
+      rhs(2 * i) = pts.w[i] * pts.g[i].real();
+      rhs(2 * i + 1) = pts.w[i] * pts.g[i].imag();
+    }
+    const Eigen::VectorXd x = mat.colPivHouseholderQr().solve(rhs);
+    if (!x.allFinite()) continue;
+    const Poly bb(x.data(), x.data() + m + 1);
+    const double cost = Cost(bb, a, d, pts);
+    if (cost < best) best = cost, best_d = d, theta = th, b = bb;
+  }
+  if (!std::isfinite(best)) {
+    r.termination = "FAILURE";
+    r.message = "linear (Levy/SK) fit failed for every delay";
+    c.ssr = std::numeric_limits<double>::infinity();
+    return c;
+  }
+  r.delay = best_d;
+  r.initial_cost = best;
+  r.final_cost = best;
+  r.termination = "LINEAR_ONLY";
+  std::ostringstream msg;
+  if (o.max_lm_iterations > 0) {
+    ceres::Problem problem;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      auto* cf = new ceres::DynamicAutoDiffCostFunction<PointResidual, 8>(
+          new PointResidual(pts.omega[i], pts.g[i], pts.w[i], m, n, best_d));
+      cf->AddParameterBlock(m + 1);
+      if (n > 0) cf->AddParameterBlock(n);
+      cf->SetNumResiduals(2);
+      if (n > 0)
+        problem.AddResidualBlock(cf, nullptr, b.data(), theta.data());
+      else
+        problem.AddResidualBlock(cf, nullptr, b.data());
+    }
+    ceres::Solver::Options so;
+    so.minimizer_type = ceres::TRUST_REGION;
+    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = o.max_lm_iterations;
+    so.function_tolerance = 1e-16;
+    so.gradient_tolerance = 1e-20;
+    so.parameter_tolerance = 1e-16;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    so.num_threads = 1;
+    ceres::Solver::Summary sum;
+    const std::vector<double> b0 = b, t0 = theta;
+    ceres::Solve(so, &problem, &sum);
+    r.iterations = static_cast<int>(sum.iterations.size()) - 1;
+    r.termination = TerminationName(sum.termination_type);
+    if (!std::isfinite(sum.final_cost) || sum.final_cost > best) {
+      b = b0, theta = t0;  // keep the linear fit if LM did not improve it
+      msg << "LM did not improve the linear fit (" << sum.message << "); ";
+    } else {
+      r.final_cost = sum.final_cost;
+      msg << "LM: " << sum.message << "; ";
+    }
+  }
+  r.model.num = b;
+  r.model.den = DenFromTheta(theta, n, &r.poles);
+  r.model.delay = best_d;
+  r.model.sample_period_s = ts;
+  r.final_cost = Cost(r.model.num, r.model.den, best_d, pts);
+  bool finite = true;
+  for (double v : r.model.num) finite = finite && std::isfinite(v);
+  for (double v : r.model.den) finite = finite && std::isfinite(v);
+  double radius = 0.0;
+  for (const C& p : r.poles) radius = std::max(radius, std::abs(p));
+  r.success = finite && radius < 1.0;
+  r.parameter_std = ParameterStd(r.model.num, r.model.den, best_d, pts, r.final_cost);
+  // Fit percent (unweighted).
+  C mean(0.0, 0.0);
+  for (const C& g : pts.g) mean += g;
+  mean /= static_cast<double>(pts.size());
+  double num2 = 0.0, den2 = 0.0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const C gf = r.model.AtOmega(pts.omega[i]);
+    num2 += std::norm(gf - pts.g[i]);
+    den2 += std::norm(pts.g[i] - mean);
+  }
+  r.fit_percent = den2 > 0.0 ? 100.0 * (1.0 - std::sqrt(num2 / den2)) : 0.0;
+  msg << "orders " << m << "/" << n << ", delay " << best_d << ", spectral radius " << radius;
+  if (!r.success) msg << " (NOT a finite stable model)";
+  r.message = msg.str();
+  c.ssr = 2.0 * r.final_cost;
+  return c;
+}
+
+void CheckOptions(const RationalFitOptions& o) {
+  auto bad = [](const std::string& s) { throw std::invalid_argument("FitRational: " + s); };
+  if (o.num_order < -1 || o.num_order > 20)
+    bad("num_order = " + std::to_string(o.num_order) + " outside [-1, 20]");
+  if (o.den_order < -1 || o.den_order > 20)
+    bad("den_order = " + std::to_string(o.den_order) + " outside [-1, 20]");
+  if (o.delay && (*o.delay < 0 || *o.delay > 1000))
+    bad("delay = " + std::to_string(*o.delay) + " outside [0, 1000]");
+  if (o.min_delay < 0 || o.max_delay < o.min_delay || o.max_delay > 1000)
+    bad("need 0 <= min_delay <= max_delay <= 1000");
+  if (o.max_order < 1 || o.max_order > 20)
+    bad("max_order = " + std::to_string(o.max_order) + " outside [1, 20]");
+  if (o.sk_iterations < 0) bad("sk_iterations must be >= 0");
+  if (o.max_lm_iterations < 0) bad("max_lm_iterations must be >= 0");
+  if (o.max_freq_hz < 0.0 || !std::isfinite(o.max_freq_hz)) bad("max_freq_hz must be >= 0");
+}
+
+}  // namespace
+
+RationalFitResult FitRational(const FrequencyResponseData& data,
+                              const RationalFitOptions& o) {
+  CheckOptions(o);
+  if (!(data.sample_period_s > 0.0))
+    throw std::invalid_argument("FitRational: data.sample_period_s must be > 0");
+  if (data.value.size() != data.freq_hz.size())
+    throw std::invalid_argument("FitRational: freq_hz and value sizes differ");
+  const Points pts = SelectPoints(data, o);
+  const int nr = 2 * static_cast<int>(pts.size());
+  auto check_count = [&](int m, int n) {
+    if (nr < m + 1 + n + 1)
+      throw std::invalid_argument("FitRational: " + std::to_string(pts.size()) +
+                                  " points are too few for orders " + std::to_string(m) + "/" +
+                                  std::to_string(n));
+  };
+  auto criterion = [&](const Candidate& c) {
+    const int p = c.r.num_order + 1 + c.r.den_order;
+    const double ssr = std::max(c.ssr, 1e-300);
+    const double penalty = o.criterion == OrderCriterion::kAic ? 2.0 * p : p * std::log(nr);
+    return nr * std::log(ssr / nr) + penalty;
+  };
+  if (o.den_order >= 0) {
+    const int m = o.num_order >= 0 ? o.num_order : o.den_order;
+    check_count(m, o.den_order);
+    Candidate c = FitFixedOrders(pts, data.sample_period_s, m, o.den_order, o);
+    c.r.criterion_value = criterion(c);
+    return c.r;
+  }
+  Candidate best;
+  double best_ic = std::numeric_limits<double>::infinity();
+  std::ostringstream log;
+  for (int n = 1; n <= o.max_order; ++n) {
+    const int m = o.num_order >= 0 ? o.num_order : n;
+    if (nr < m + 1 + n + 1) break;
+    Candidate c = FitFixedOrders(pts, data.sample_period_s, m, n, o);
+    const double ic = criterion(c);
+    log << " " << m << "/" << n << ":" << ic;
+    if (c.r.success && ic < best_ic) best_ic = ic, best = c;
+  }
+  if (!std::isfinite(best_ic)) {
+    best.r.success = false;
+    best.r.termination = "FAILURE";
+    best.r.message = "no stable candidate;";
+  }
+  best.r.criterion_value = best_ic;
+  best.r.message += std::string("; ") + (o.criterion == OrderCriterion::kAic ? "AIC" : "BIC") +
+                    " over m/n:" + log.str();
+  return best.r;
+}
+
+double MaxRelativeError(const TransferFunction& g, const FrequencyResponseData& data,
+                        double max_freq_hz) {
+  double e = 0.0;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (max_freq_hz > 0.0 && data.freq_hz[i] > max_freq_hz) continue;
+    e = std::max(e, std::abs(g.AtHz(data.freq_hz[i]) - data.value[i]) / std::abs(data.value[i]));
+  }
+  return e;
+}
+
+}  // namespace rcbench

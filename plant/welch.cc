@@ -1,0 +1,63 @@
+#include "plant/welch.h"
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/fft.h"
+
+namespace rcbench {
+
+FrequencyResponseData WelchH1(std::span<const double> u, std::span<const double> y,
+                              const WelchOptions& o) {
+  const int l = o.segment_samples;
+  if (l < 4) throw std::invalid_argument("WelchH1: segment_samples = " + std::to_string(l) +
+                                         " must be >= 4");
+  if (!(o.overlap_fraction >= 0.0 && o.overlap_fraction < 1.0))
+    throw std::invalid_argument("WelchH1: overlap_fraction outside [0, 1)");
+  if (!(o.sample_period_s > 0.0)) throw std::invalid_argument("WelchH1: sample_period_s <= 0");
+  if (u.size() != y.size() || u.size() < static_cast<std::size_t>(l))
+    throw std::invalid_argument("WelchH1: u and y must have equal lengths >= segment_samples");
+  const int step = std::max(1, static_cast<int>(std::lround(l * (1.0 - o.overlap_fraction))));
+  const int nb = l / 2 + 1;
+  std::vector<double> w(l), su(l), sy(l);
+  // Periodic Hann window (the DFT-even form used by Welch segment averaging).
+  for (int i = 0; i < l; ++i) w[i] = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * i / l);
+  RealFft fft(l);
+  std::vector<Complex> uf(nb), yf(nb), syu(nb, 0.0);
+  std::vector<double> suu(nb, 0.0), syy(nb, 0.0);
+  int segments = 0;
+  for (std::size_t start = 0; start + l <= u.size(); start += step, ++segments) {
+    for (int i = 0; i < l; ++i) su[i] = w[i] * u[start + i], sy[i] = w[i] * y[start + i];
+    fft.Forward(su, uf);
+    fft.Forward(sy, yf);
+    for (int k = 0; k < nb; ++k) {
+      suu[k] += std::norm(uf[k]);
+      syy[k] += std::norm(yf[k]);
+      syu[k] += yf[k] * std::conj(uf[k]);
+    }
+  }
+  FrequencyResponseData g;
+  g.sample_period_s = o.sample_period_s;
+  g.period_samples = l;
+  // Effective number of independent averages with 50 % Hann overlap is ~ segments / 1.1
+  // (Welch 1967); used only for the approximate variance.
+  const double n_eff = o.overlap_fraction > 0.0 ? segments / (1.0 + 2.0 * std::pow(
+                                                     std::max(0.0, o.overlap_fraction - 0.25), 2))
+                                                : segments;
+  for (int k = o.include_dc ? 0 : 1; k < nb; ++k) {
+    if (suu[k] <= 0.0) continue;
+    const Complex h = syu[k] / suu[k];
+    const double coh = syy[k] > 0.0 ? std::norm(syu[k]) / (suu[k] * syy[k]) : 1.0;
+    g.bin.push_back(k);
+    g.freq_hz.push_back(k / (l * o.sample_period_s));
+    g.value.push_back(h);
+    g.variance.push_back(coh > 0.0 ? (1.0 - coh) / (n_eff * coh) * std::norm(h) : 0.0);
+  }
+  return g;
+}
+
+}  // namespace rcbench
