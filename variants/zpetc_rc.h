@@ -13,12 +13,14 @@
 #include "core/transfer_function.h"
 #include "variants/block_runtime.h"
 #include "variants/controller.h"
+#include "variants/fir_design.h"
 
 namespace rcbench {
 
 struct ZpetcRcSpec {
-  int period_samples = 250;          // N, > d + s (samples per reference period)
-  double h1_cutoff_hz = 1000.0;      // H1 low-pass cut-off, (0, fs/2)
+  int period_samples = 250;             // N, > d + s (samples per reference period)
+  double h1_cutoff_hz = 1000.0;         // H1 low-pass cut-off, (0, fs/2)
+  Window h1_window = Window::kHamming;  // window of H1's windowed-sinc design
   // Zeros of B with |z| >= this radius are unacceptable (B_u, reversed); the others are
   // cancelled (B_a, poles of H3). (0, 1]: above 1 H3 would be unstable.
   double unacceptable_radius = 1.0;
@@ -28,13 +30,13 @@ struct ZpetcRcSpec {
 
 // The ZPETC factors of a model, for tests and reports.
 struct ZpetcFactors {
-  int d = 0;                  // dead time: delay + leading zeros of the numerator
-  int s = 0;                  // number of unacceptable zeros (degree of B_u)
-  Poly a;                     // A, a0 = 1
-  Poly b_a;                   // acceptable factor, carries b0
-  Poly b_u;                   // unacceptable factor, monic (b_u[0] = 1)
-  Poly b_u_reversed;          // B̄_u = z^-s B_u(z)
-  double b_u_dc = 1.0;        // B_u(1)
+  int d = 0;            // dead time: delay + leading zeros of the numerator
+  int s = 0;            // number of unacceptable zeros (degree of B_u)
+  Poly a;               // A, a0 = 1
+  Poly b_a;             // acceptable factor, carries b0
+  Poly b_u;             // unacceptable factor, monic (b_u[0] = 1)
+  Poly b_u_reversed;    // B̄_u = z^-s B_u(z)
+  double b_u_dc = 1.0;  // B_u(1)
   std::vector<Complex> acceptable_zeros, unacceptable_zeros;  // in z
 };
 
@@ -68,6 +70,7 @@ class Fig2RcController : public Controller {
   SosFilter h3_den_;
   double h2_gain_ = 1.0;
   std::size_t h2_delay_ = 1;
+  std::size_t sos_state_bytes_ = 0;
   StepGuard guard_;
   OldestFirstWindow h1_in_, h3_in_;  // v and e, oldest first
   MirroredWindow u_past_;            // At(k) = u_sat[n-1-k]

@@ -1,0 +1,196 @@
+#include "variants/fir_inverse_rc.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "core/fft.h"
+
+namespace rcbench {
+
+namespace {
+
+std::string Num(double x) {
+  std::ostringstream os;
+  os.precision(10);
+  os << x;
+  return os.str();
+}
+
+}  // namespace
+
+int InverseShift(int period_samples) { return period_samples / 2; }
+
+InverseSpectrum InverseOnGrid(const FrequencyResponseData& g, int m, double max_hz) {
+  if (m < 4)
+    throw std::invalid_argument("fir-inverse-rc: period_samples = " + std::to_string(m) +
+                                ", allowed >= 4");
+  if (g.period_samples != m)
+    throw std::invalid_argument(
+        "fir-inverse-rc: the ETFE is on an M = " + std::to_string(g.period_samples) +
+        "-bin grid, allowed only M = N = " + std::to_string(m));
+  if (g.bin.size() != g.size() || g.value.size() != g.size())
+    throw std::invalid_argument("fir-inverse-rc: the ETFE needs one bin index per point");
+  if (!(g.sample_period_s > 0.0))
+    throw std::invalid_argument("fir-inverse-rc: ETFE sample_period_s = " + Num(g.sample_period_s) +
+                                ", allowed > 0");
+  const int half = m / 2;
+  InverseSpectrum inv;
+  inv.value.assign(static_cast<size_t>(half) + 1, Complex(0.0, 0.0));
+  inv.measured.assign(static_cast<size_t>(half) + 1, false);
+  for (size_t i = 0; i < g.size(); ++i) {
+    const int k = g.bin[i];
+    if (k < 0 || k > half)
+      throw std::invalid_argument("fir-inverse-rc: ETFE bin " + std::to_string(k) +
+                                  ", allowed 0.." + std::to_string(half));
+    const Complex v = g.value[i];
+    if (!std::isfinite(v.real()) || !std::isfinite(v.imag()))
+      throw std::invalid_argument("fir-inverse-rc: ETFE value at bin " + std::to_string(k) +
+                                  " is not finite");
+    if (std::abs(v) == 0.0) continue;  // cannot be inverted: treated as unexcited
+    if (max_hz > 0.0 && k / (m * g.sample_period_s) > max_hz) continue;
+    inv.value[static_cast<size_t>(k)] = 1.0 / v;
+    inv.measured[static_cast<size_t>(k)] = true;
+  }
+  std::vector<int> ks;
+  for (int k = 0; k <= half; ++k)
+    if (inv.measured[static_cast<size_t>(k)]) ks.push_back(k);
+  if (ks.empty())
+    throw std::invalid_argument("fir-inverse-rc: the ETFE has no usable bin below inverse_max_hz");
+  // Unwrapped phase and log-magnitude on the measured bins.
+  std::vector<double> phase(ks.size()), logmag(ks.size());
+  for (size_t j = 0; j < ks.size(); ++j) {
+    const Complex v = inv.value[static_cast<size_t>(ks[j])];
+    logmag[j] = std::log(std::abs(v));
+    phase[j] = std::arg(v);
+    if (j > 0) phase[j] += 2.0 * M_PI * std::round((phase[j - 1] - phase[j]) / (2.0 * M_PI));
+  }
+  // Interior gaps: linear in k between the neighbouring measured bins.
+  for (size_t j = 0; j + 1 < ks.size(); ++j) {
+    for (int k = ks[j] + 1; k < ks[j + 1]; ++k) {
+      const double t = double(k - ks[j]) / double(ks[j + 1] - ks[j]);
+      const double lm = (1 - t) * logmag[j] + t * logmag[j + 1];
+      const double ph = (1 - t) * phase[j] + t * phase[j + 1];
+      inv.value[static_cast<size_t>(k)] = std::polar(std::exp(lm), ph);
+      ++inv.filled;
+    }
+  }
+  // Below the first measured bin: |1/G| even in f (a + b k^2 through the first two measured
+  // bins), phase linear to the nearest multiple of pi at DC (1/G(1) is real).
+  const int k1 = ks[0];
+  if (k1 > 0) {
+    const double m1 = std::exp(logmag[0]);
+    double a = m1, b = 0.0;
+    if (ks.size() >= 2) {
+      const double k2 = ks[1], m2 = std::exp(logmag[1]);
+      b = (m2 - m1) / (k2 * k2 - double(k1) * k1);
+      a = m1 - b * k1 * k1;
+    }
+    const double phase0 = M_PI * std::round(phase[0] / M_PI);
+    for (int k = 0; k < k1; ++k) {
+      double mag = a + b * k * k;
+      if (!(mag > 0.0)) mag = m1;
+      const double ph = phase0 + (phase[0] - phase0) * k / k1;
+      inv.value[static_cast<size_t>(k)] = std::polar(mag, ph);
+      ++inv.filled;
+    }
+  }
+  inv.zeroed = half - ks.back();  // above the last measured bin: left at 0
+  // Hermitian symmetry of a real impulse response: DC and Nyquist (even M) are real.
+  inv.value[0] = inv.value[0].real();
+  if (m % 2 == 0)
+    inv.value[static_cast<size_t>(half)] = inv.value[static_cast<size_t>(half)].real();
+  return inv;
+}
+
+std::vector<double> InverseWindow(Window w, int m) {
+  std::vector<double> out(static_cast<size_t>(m));
+  if (m % 2 == 0) {
+    const std::vector<double> sym = WindowCoefficients(w, m + 1);
+    for (int n = 0; n < m; ++n) out[static_cast<size_t>(n)] = sym[static_cast<size_t>(n)];
+  } else {
+    const std::vector<double> sym = WindowCoefficients(w, m + 2);
+    for (int n = 0; n < m; ++n) out[static_cast<size_t>(n)] = sym[static_cast<size_t>(n) + 1];
+  }
+  return out;
+}
+
+std::vector<double> FirInverseTaps(const InverseSpectrum& inv, int m, Window w) {
+  if (static_cast<int>(inv.value.size()) != m / 2 + 1)
+    throw std::invalid_argument("FirInverseTaps: spectrum has " + std::to_string(inv.value.size()) +
+                                " bins, allowed M/2 + 1 = " + std::to_string(m / 2 + 1));
+  RealFft fft(m);
+  std::vector<double> gi(static_cast<size_t>(m));
+  fft.Inverse(inv.value, gi);  // g_i(n) = (1/M) sum_k 1/G(k) e^{j 2 pi k n / M}
+  const int shift = InverseShift(m);
+  const std::vector<double> win = InverseWindow(w, m);
+  std::vector<double> h(static_cast<size_t>(m));
+  for (int n = 0; n < m; ++n)
+    h[static_cast<size_t>(n)] =
+        win[static_cast<size_t>(n)] * gi[static_cast<size_t>((n - shift + m) % m)];
+  return h;
+}
+
+ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
+                                    const FrequencyResponseData& etfe) {
+  const double ts = etfe.sample_period_s;
+  const int n = spec.period_samples;
+  if (n < 4)
+    throw std::invalid_argument("fir-inverse-rc: period_samples = " + std::to_string(n) +
+                                ", allowed >= 4");
+  const double nyquist_hz = ts > 0 ? 0.5 / ts : 0.0;
+  if (!(spec.h1_cutoff_hz > 0.0 && spec.h1_cutoff_hz < nyquist_hz))
+    throw std::invalid_argument("fir-inverse-rc: h1_cutoff_hz = " + Num(spec.h1_cutoff_hz) +
+                                ", allowed (0, " + Num(nyquist_hz) + ")");
+  if (!(spec.inverse_max_hz >= 0.0))
+    throw std::invalid_argument("fir-inverse-rc: inverse_max_hz = " + Num(spec.inverse_max_hz) +
+                                ", allowed >= 0 (0 = all bins)");
+  if (!(spec.u_min_v < spec.u_max_v))
+    throw std::invalid_argument("fir-inverse-rc: actuator limits u_min_v = " + Num(spec.u_min_v) +
+                                ", u_max_v = " + Num(spec.u_max_v) + ", allowed u_min_v < u_max_v");
+  const InverseSpectrum inv = InverseOnGrid(etfe, n, spec.inverse_max_hz);
+  const std::vector<double> h3 = FirInverseTaps(inv, n, spec.inverse_window);
+  const int shift = InverseShift(n);
+  const int h1_taps = 2 * (n - shift) + 1;  // N + 1 for even N, N + 2 for odd N
+
+  ControllerDesign d;
+  d.variant = "fir-inverse-rc";
+  d.structure = "fig2-rc";
+  d.sample_period_s = ts;
+  d.period_samples = n;
+  if (std::isfinite(spec.u_min_v)) d.gains["u_min_v"] = spec.u_min_v;
+  if (std::isfinite(spec.u_max_v)) d.gains["u_max_v"] = spec.u_max_v;
+  d.spec = {{"period_samples", n},
+            {"h1_cutoff_hz", spec.h1_cutoff_hz},
+            {"inverse_max_hz", spec.inverse_max_hz},
+            {"inverse_shift_samples", shift},
+            {"h1_taps", h1_taps},
+            {"filled_bins", inv.filled},
+            {"zeroed_bins", inv.zeroed}};
+  const std::vector<double> h1 = DesignLowPassFir({.taps = h1_taps,
+                                                   .cutoff_hz = spec.h1_cutoff_hz,
+                                                   .sample_period_s = ts,
+                                                   .window = spec.h1_window,
+                                                   .unit_dc_gain = true});
+  d.blocks.push_back({"H1", TransferFunction::Fir(h1, 0, ts)});
+  d.blocks.push_back({"H2", TransferFunction::Delay(shift, ts)});
+  d.blocks.push_back({"H3", TransferFunction::Fir(h3, 0, ts)});
+  d.notes.push_back("H3: IDFT of 1/G_hat on the " + std::to_string(n) +
+                    "-bin grid, circular shift " + std::to_string(shift) + ", " +
+                    WindowName(spec.inverse_window) + " window");
+  d.notes.push_back(std::to_string(inv.filled) + " unmeasured bins interpolated/extrapolated, " +
+                    std::to_string(inv.zeroed) + " bins above the last used bin set to 0");
+  d.notes.push_back("H1: " + std::to_string(h1_taps) + " taps (" + WindowName(spec.h1_window) +
+                    "-windowed sinc), group delay " + std::to_string(n - shift) +
+                    "; H1 H2 delay = N");
+  return d;
+}
+
+FirInverseRc::FirInverseRc(ControllerDesign design) : Fig2RcController(std::move(design)) {
+  if (this->design().variant != "fir-inverse-rc")
+    throw std::invalid_argument("FirInverseRc: variant '" + this->design().variant +
+                                "', allowed 'fir-inverse-rc'");
+}
+
+}  // namespace rcbench

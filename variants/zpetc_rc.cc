@@ -1,0 +1,233 @@
+#include "variants/zpetc_rc.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "core/dot.h"
+
+namespace rcbench {
+
+namespace {
+
+std::string Num(double x) {
+  std::ostringstream os;
+  os.precision(10);
+  os << x;
+  return os.str();
+}
+
+std::string ZeroList(const std::vector<Complex>& zs) {
+  std::ostringstream os;
+  os.precision(6);
+  for (size_t i = 0; i < zs.size(); ++i)
+    os << (i ? ", " : "") << zs[i].real() << (zs[i].imag() < 0 ? "" : "+") << zs[i].imag()
+       << "j (|z| " << std::abs(zs[i]) << ")";
+  return os.str();
+}
+
+// Taps of an FIR block g = z^-delay num / den0, lag 0 first. Throws unless den is a constant.
+std::vector<double> FirTaps(const TransferFunction& g, const char* name) {
+  g.Validate();
+  if (PolyTrim(g.den).size() != 1)
+    throw std::invalid_argument(std::string("fig2-rc: block ") + name + " must be an FIR");
+  if (g.delay < 0)
+    throw std::invalid_argument(std::string("fig2-rc: block ") + name + " has a lead (delay " +
+                                std::to_string(g.delay) + "), allowed delay >= 0");
+  return PolyShift(PolyScale(g.num, 1.0 / g.den[0]), g.delay);
+}
+
+std::vector<double> Reversed(std::vector<double> v) {
+  std::reverse(v.begin(), v.end());
+  return v;
+}
+
+// H2 = c z^-D: returns {c, D}. Throws unless one nonzero coefficient and D >= 1.
+std::pair<double, int> PureDelay(const TransferFunction& g) {
+  const std::vector<double> taps = FirTaps(g, "H2");
+  int lag = -1;
+  for (size_t k = 0; k < taps.size(); ++k) {
+    if (taps[k] == 0.0) continue;
+    if (lag >= 0) throw std::invalid_argument("fig2-rc: H2 must be a gain times a pure delay");
+    lag = static_cast<int>(k);
+  }
+  if (lag < 1)
+    throw std::invalid_argument("fig2-rc: H2 must be c z^-D with D >= 1 (got D = " +
+                                std::to_string(lag) + "); D = 0 is an algebraic loop");
+  return {taps[static_cast<size_t>(lag)], lag};
+}
+
+SosDesign DenominatorSos(const TransferFunction& h3) {
+  const Poly den = PolyTrim(h3.den);
+  if (den.size() == 1) return SosDesign{};
+  TransferFunction inv{{1.0}, den, 0, h3.sample_period_s};
+  return SosFromTransferFunction(inv);
+}
+
+}  // namespace
+
+ZpetcFactors FactorForZpetc(const TransferFunction& model_in, double radius) {
+  if (!(radius > 0.0 && radius <= 1.0))
+    throw std::invalid_argument("zpetc-rc: unacceptable_radius = " + Num(radius) +
+                                ", allowed (0, 1]");
+  model_in.Validate();
+  const TransferFunction model = model_in.Normalized();
+  ZpetcFactors f;
+  size_t lead = 0;
+  while (lead < model.num.size() && model.num[lead] == 0.0) ++lead;
+  if (lead == model.num.size())
+    throw std::invalid_argument("zpetc-rc: the model numerator is zero");
+  f.d = model.delay + static_cast<int>(lead);
+  if (f.d < 0)
+    throw std::invalid_argument("zpetc-rc: model dead time d = " + std::to_string(f.d) +
+                                ", allowed d >= 0 (a causal model)");
+  const Poly b = PolyTrim(std::span<const double>(model.num).subspan(lead));
+  f.a = PolyTrim(model.den);
+  for (const Complex& z : Roots(b))
+    (std::abs(z) >= radius ? f.unacceptable_zeros : f.acceptable_zeros).push_back(z);
+  f.s = static_cast<int>(f.unacceptable_zeros.size());
+  f.b_u = PolyFromRoots(f.unacceptable_zeros);
+  f.b_a = PolyScale(PolyFromRoots(f.acceptable_zeros), b[0]);
+  f.b_u_reversed = Reversed(f.b_u);
+  f.b_u_dc = 0.0;
+  for (double c : f.b_u) f.b_u_dc += c;
+  // A zero at z = 1 would make the zero-phase product vanish at DC.
+  constexpr double kMinDcGain = 1e-9;  // far below any real B_u(1) (>= (1 + r)^s near -1)
+  if (std::abs(f.b_u_dc) < kMinDcGain)
+    throw std::invalid_argument("zpetc-rc: B_u(1) = " + Num(f.b_u_dc) +
+                                " (a zero at z = 1), allowed |B_u(1)| > 1e-9");
+  return f;
+}
+
+TransferFunction ZpetcInverse(const ZpetcFactors& f, double ts) {
+  const Poly num = PolyScale(PolyMul(f.a, f.b_u_reversed), 1.0 / (f.b_u_dc * f.b_u_dc));
+  return {num, f.b_a, 0, ts};
+}
+
+ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& model) {
+  const double ts = model.sample_period_s;
+  const double nyquist_hz = 0.5 / ts;
+  if (!(spec.h1_cutoff_hz > 0.0 && spec.h1_cutoff_hz < nyquist_hz))
+    throw std::invalid_argument("zpetc-rc: h1_cutoff_hz = " + Num(spec.h1_cutoff_hz) +
+                                ", allowed (0, " + Num(nyquist_hz) + ")");
+  if (!(spec.u_min_v < spec.u_max_v))
+    throw std::invalid_argument("zpetc-rc: actuator limits u_min_v = " + Num(spec.u_min_v) +
+                                ", u_max_v = " + Num(spec.u_max_v) + ", allowed u_min_v < u_max_v");
+  const ZpetcFactors f = FactorForZpetc(model, spec.unacceptable_radius);
+  const int lead = f.d + f.s;
+  const int n = spec.period_samples;
+  if (n <= lead)
+    throw std::invalid_argument("zpetc-rc: period N = " + std::to_string(n) +
+                                " must exceed d + s = " + std::to_string(f.d) + " + " +
+                                std::to_string(f.s) + " = " + std::to_string(lead) +
+                                " (allowed N > d + s)");
+  if (lead < 1)
+    throw std::invalid_argument("zpetc-rc: d + s = 0 (d = " + std::to_string(f.d) +
+                                ", s = " + std::to_string(f.s) +
+                                "): H2 = z^0 would close an algebraic loop; allowed d + s >= 1");
+
+  ControllerDesign d;
+  d.variant = "zpetc-rc";
+  d.structure = "fig2-rc";
+  d.sample_period_s = ts;
+  d.period_samples = n;
+  if (std::isfinite(spec.u_min_v)) d.gains["u_min_v"] = spec.u_min_v;
+  if (std::isfinite(spec.u_max_v)) d.gains["u_max_v"] = spec.u_max_v;
+  const int h1_taps = 2 * (n - lead) + 1;
+  d.spec = {{"period_samples", n},
+            {"h1_cutoff_hz", spec.h1_cutoff_hz},
+            {"unacceptable_radius", spec.unacceptable_radius},
+            {"d", f.d},
+            {"s", f.s},
+            {"h1_taps", h1_taps},
+            {"b_u_dc", f.b_u_dc}};
+  const std::vector<double> h1 = DesignLowPassFir({.taps = h1_taps,
+                                                   .cutoff_hz = spec.h1_cutoff_hz,
+                                                   .sample_period_s = ts,
+                                                   .window = spec.h1_window,
+                                                   .unit_dc_gain = true});
+  d.blocks.push_back({"H1", TransferFunction::Fir(h1, 0, ts)});
+  d.blocks.push_back({"H2", TransferFunction::Delay(lead, ts)});
+  d.blocks.push_back({"H3", ZpetcInverse(f, ts)});
+  d.notes.push_back("model dead time d = " + std::to_string(f.d) + ", unacceptable zeros s = " +
+                    std::to_string(f.s) + " (|z| >= " + Num(spec.unacceptable_radius) + ")");
+  d.notes.push_back("unacceptable zeros: " + ZeroList(f.unacceptable_zeros));
+  d.notes.push_back("acceptable zeros (poles of H3): " + ZeroList(f.acceptable_zeros));
+  d.notes.push_back("H3 = A B_u_reversed / (B_a B_u(1)^2): FIR numerator, 1/B_a as SOS; H1 " +
+                    std::to_string(h1_taps) + " taps (" + WindowName(spec.h1_window) +
+                    "-windowed sinc), group delay N - d - s = " + std::to_string(n - lead));
+  return d;
+}
+
+Fig2RcController::Fig2RcController(ControllerDesign design)
+    : design_(std::move(design)),
+      h1_reversed_(Reversed(FirTaps(design_.Block("H1"), "H1"))),
+      h3_reversed_(Reversed(FirTaps(
+          TransferFunction{
+              design_.Block("H3").num, {1.0}, design_.Block("H3").delay, design_.sample_period_s},
+          "H3"))),
+      h3_has_den_(PolyTrim(design_.Block("H3").den).size() > 1),
+      h3_den_(DenominatorSos(design_.Block("H3"))),
+      guard_(ActuatorLimits::FromDesign(design_)),
+      h1_in_(h1_reversed_.size()),
+      h3_in_(h3_reversed_.size()),
+      u_past_(1) {
+  if (design_.structure != "fig2-rc")
+    throw std::invalid_argument("Fig2RcController: structure '" + design_.structure +
+                                "', allowed 'fig2-rc'");
+  // H3's num was taken over den = 1 above; fold den[0] into the numerator taps.
+  const double den0 = design_.Block("H3").den.at(0);
+  for (double& c : h3_reversed_) c /= den0;
+  if (h3_has_den_) {
+    const Poly& den = design_.Block("H3").den;
+    if (SpectralRadius(den) >= 1.0)
+      throw std::invalid_argument("fig2-rc: H3 is unstable (pole radius " +
+                                  Num(SpectralRadius(den)) + "), allowed < 1");
+  }
+  const auto [gain, lag] = PureDelay(design_.Block("H2"));
+  h2_gain_ = gain;
+  h2_delay_ = static_cast<std::size_t>(lag);
+  u_past_ = MirroredWindow(h2_delay_);
+  // SosFilter keeps two states per section plus a two-sample (mirrored) delay window.
+  if (h3_has_den_)
+    sos_state_bytes_ =
+        (2 * DenominatorSos(design_.Block("H3")).sections.size() + 2) * sizeof(double);
+}
+
+void Fig2RcController::Reset() noexcept {
+  h1_in_.Reset();
+  h3_in_.Reset();
+  h3_den_.Reset();
+  u_past_.Reset();
+  guard_.Reset();
+}
+
+double Fig2RcController::Step(double reference, double measurement) noexcept {
+  if (!guard_.Accept(reference, measurement)) return guard_.held();
+  const double e = reference - measurement;
+  h3_in_.Push(e);
+  double w = Dot(h3_reversed_.data(), h3_in_.Window(), h3_reversed_.size());
+  if (h3_has_den_) w = h3_den_.Step(w);
+  // Memory: the saturated command D samples ago (u_past_.At(D-1) = u_sat[n-D]).
+  const double v = h2_gain_ * u_past_.At(h2_delay_ - 1) + w;
+  h1_in_.Push(v);
+  const double u = guard_.Emit(Dot(h1_reversed_.data(), h1_in_.Window(), h1_reversed_.size()));
+  u_past_.Push(u);
+  return u;
+}
+
+std::size_t Fig2RcController::state_bytes() const noexcept {
+  return h1_in_.state_bytes() + h3_in_.state_bytes() + 2 * h2_delay_ * sizeof(double) +
+         sos_state_bytes_ + sizeof(double);
+}
+
+ZpetcRc::ZpetcRc(ControllerDesign design) : Fig2RcController(std::move(design)) {
+  if (this->design().variant != "zpetc-rc")
+    throw std::invalid_argument("ZpetcRc: variant '" + this->design().variant +
+                                "', allowed 'zpetc-rc'");
+}
+
+}  // namespace rcbench
