@@ -37,7 +37,8 @@ struct NamedBlock {
 };
 
 struct ControllerDesign {
-  std::string variant;    // "pid-notch" | "standard-rc" | "noncausal-fir-rc" | "zpetc-rc" | "fir-inverse-rc"
+  std::string
+      variant;  // "pid-notch" | "standard-rc" | "noncausal-fir-rc" | "zpetc-rc" | "fir-inverse-rc"
   std::string structure;  // see above
   double sample_period_s = 1e-4;
   int period_samples = 0;               // N; 0 for pid-notch

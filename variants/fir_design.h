@@ -22,12 +22,12 @@ std::string WindowName(Window w);
 std::vector<double> WindowCoefficients(Window w, int length, double kaiser_beta = 8.0);
 
 struct LowPassFirSpec {
-  int taps = 0;                    // L, >= 1; group delay (L-1)/2 samples
-  double cutoff_hz = 0.0;          // ideal-sinc edge (about -6 dB), (0, 1/(2 Ts))
-  double sample_period_s = 1e-4;   // Ts, > 0
+  int taps = 0;                   // L, >= 1; group delay (L-1)/2 samples
+  double cutoff_hz = 0.0;         // ideal-sinc edge (about -6 dB), (0, 1/(2 Ts))
+  double sample_period_s = 1e-4;  // Ts, > 0
   Window window = Window::kHamming;
-  double kaiser_beta = 8.0;        // >= 0, kKaiser only
-  bool unit_dc_gain = true;        // scale so that sum(h) = 1 (fir1's default)
+  double kaiser_beta = 8.0;  // >= 0, kKaiser only
+  bool unit_dc_gain = true;  // scale so that sum(h) = 1 (fir1's default)
 };
 
 // h[n] = w[n] * 2 fc Ts * sinc(2 fc Ts (n - (L-1)/2)), n = 0..L-1, sinc(x) = sin(pi x)/(pi x),

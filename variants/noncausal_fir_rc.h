@@ -17,9 +17,9 @@
 namespace rcbench {
 
 struct NoncausalFirRcSpec {
-  int period_samples = 500;          // N, [2, 1e6]
-  int fir_taps = 0;                  // L: 0 = 2N-1 (the paper's "2N" span, see docs); odd, [1, 2N-1]
-  double cutoff_hz = 400.0;          // F's sinc edge, (0, 1/(2 Ts))
+  int period_samples = 500;  // N, [2, 1e6]
+  int fir_taps = 0;          // L: 0 = 2N-1 (the paper's "2N" span, see docs); odd, [1, 2N-1]
+  double cutoff_hz = 400.0;  // F's sinc edge, (0, 1/(2 Ts))
   Window window = Window::kHamming;  // F's window
   double kaiser_beta = 8.0;          // >= 0, kKaiser only
   double rc_gain = 0.3;              // K, (0, 2)
@@ -51,7 +51,7 @@ class NoncausalFirRcController final : public Controller {
   std::size_t lo_lag_;        // first nonzero lag of H, >= 1
   double k_;
   BlockFilter c_;
-  OldestFirstWindow xbuf_;    // x[n-1] .. x[n-hi_lag]
+  OldestFirstWindow xbuf_;  // x[n-1] .. x[n-hi_lag]
   StepGuard guard_;
 };
 

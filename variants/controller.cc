@@ -1,0 +1,113 @@
+#include "variants/controller.h"
+
+#include <stdexcept>
+
+#include "variants/noncausal_fir_rc.h"
+#include "variants/pid_notch.h"
+#include "variants/standard_rc.h"
+#if __has_include("variants/zpetc_rc.h")
+#include "variants/zpetc_rc.h"
+#define RCBENCH_HAVE_FIG2_RC 1
+#endif
+#if __has_include("variants/fir_inverse_rc.h")
+#include "variants/fir_inverse_rc.h"
+#define RCBENCH_HAVE_FIR_INVERSE_RC 1
+#endif
+
+namespace rcbench {
+namespace {
+
+// a / b, with b's leading numerator zeros moved into the delay (b must not be 0).
+TransferFunction Divide(const TransferFunction& a, const TransferFunction& b) {
+  Poly bn = PolyTrim(b.num);
+  std::size_t lead = 0;
+  while (lead + 1 < bn.size() && bn[lead] == 0.0) ++lead;
+  if (bn[lead] == 0.0) throw std::invalid_argument("ControllerLaw: division by a zero block");
+  const Poly bnum(bn.begin() + static_cast<long>(lead), bn.end());
+  return {PolyMul(a.num, b.den), PolyMul(a.den, bnum), a.delay - b.delay - static_cast<int>(lead),
+          a.sample_period_s};
+}
+
+TransferFunction One(double ts) { return TransferFunction::Gain(1.0, ts); }
+
+}  // namespace
+
+const TransferFunction& ControllerDesign::Block(const std::string& name) const {
+  for (const NamedBlock& b : blocks)
+    if (b.name == name) return b.tf;
+  std::string have;
+  for (const NamedBlock& b : blocks) have += (have.empty() ? "" : ", ") + b.name;
+  throw std::invalid_argument("design '" + variant + "' has no block '" + name + "' (has: " + have +
+                              ")");
+}
+
+bool ControllerDesign::HasBlock(const std::string& name) const {
+  for (const NamedBlock& b : blocks)
+    if (b.name == name) return true;
+  return false;
+}
+
+double ControllerDesign::Gain(const std::string& name, double fallback) const {
+  const auto it = gains.find(name);
+  return it == gains.end() ? fallback : it->second;
+}
+
+TransferFunction ControllerLaw(const ControllerDesign& d) {
+  const double ts = d.sample_period_s;
+  if (d.structure == "feedback") {
+    TransferFunction c = d.Block("PID");
+    if (d.HasBlock("N")) c = Series(c, d.Block("N"));
+    return c;
+  }
+  if (d.structure == "plug-in-rc") {
+    // W = Q P1 z^-N; C = I (1 - W + P2 W)/(1 - W), I = D N.
+    const TransferFunction w =
+        Series(Series(d.Block("Q"), d.Block("P1")), TransferFunction::Delay(d.period_samples, ts));
+    const TransferFunction one_minus_w = Difference(One(ts), w);
+    const TransferFunction rc =
+        Divide(Parallel(one_minus_w, Series(d.Block("P2"), w)), one_minus_w);
+    TransferFunction i = d.Block("D");
+    if (d.HasBlock("N")) i = Series(i, d.Block("N"));
+    return Series(i, rc);
+  }
+  if (d.structure == "parallel-rc") {
+    const TransferFunction& h = d.Block("H");
+    const auto k = d.gains.find("K");
+    if (k == d.gains.end()) throw std::invalid_argument("parallel-rc design has no gain 'K'");
+    const TransferFunction rc =
+        Divide(Series(TransferFunction::Gain(k->second, ts), h), Difference(One(ts), h));
+    return Parallel(d.Block("C"), rc);
+  }
+  if (d.structure == "fig2-rc") {
+    const TransferFunction& h1 = d.Block("H1");
+    return Divide(Series(h1, d.Block("H3")), Difference(One(ts), Series(h1, d.Block("H2"))));
+  }
+  throw std::invalid_argument("unknown structure '" + d.structure +
+                              "' (allowed: feedback, plug-in-rc, parallel-rc, fig2-rc)");
+}
+
+std::unique_ptr<Controller> MakeController(const ControllerDesign& d) {
+  if (d.variant == "pid-notch") return std::make_unique<PidNotchController>(d);
+  if (d.variant == "standard-rc") return std::make_unique<StandardRcController>(d);
+  if (d.variant == "noncausal-fir-rc") return std::make_unique<NoncausalFirRcController>(d);
+#ifdef RCBENCH_HAVE_FIG2_RC
+  if (d.variant == "zpetc-rc") return std::make_unique<ZpetcRc>(d);
+#endif
+#ifdef RCBENCH_HAVE_FIR_INVERSE_RC
+  if (d.variant == "fir-inverse-rc") return std::make_unique<FirInverseRc>(d);
+#elif defined(RCBENCH_HAVE_FIG2_RC)
+  if (d.variant == "fir-inverse-rc") return std::make_unique<Fig2RcController>(d);
+#endif
+  if (d.variant == "zpetc-rc" || d.variant == "fir-inverse-rc")
+    throw std::invalid_argument("variant '" + d.variant +
+                                "': its run-time (variants/zpetc_rc.h) is not in this build");
+  throw std::invalid_argument("unknown variant '" + d.variant +
+                              "' (allowed: pid-notch, standard-rc, noncausal-fir-rc, zpetc-rc, "
+                              "fir-inverse-rc)");
+}
+
+std::vector<std::string> VariantNames() {
+  return {"pid-notch", "standard-rc", "noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"};
+}
+
+}  // namespace rcbench

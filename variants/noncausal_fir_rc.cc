@@ -1,0 +1,132 @@
+#include "variants/noncausal_fir_rc.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/dot.h"
+#include "variants/pid_notch.h"
+
+namespace rcbench {
+namespace {
+
+[[noreturn]] void Bad(const std::string& field, double value, const std::string& range) {
+  std::ostringstream os;
+  os << "DesignNoncausalFirRc: " << field << " = " << value << " is outside " << range;
+  throw std::invalid_argument(os.str());
+}
+
+}  // namespace
+
+ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& s) {
+  if (!(s.sample_period_s > 0.0) || !std::isfinite(s.sample_period_s))
+    Bad("sample_period_s", s.sample_period_s, "(0, inf) s");
+  if (s.period_samples < 2 || s.period_samples > 1000000)
+    Bad("period_samples", s.period_samples, "[2, 1e6]");
+  const int n = s.period_samples;
+  const int taps = s.fir_taps == 0 ? 2 * n - 1 : s.fir_taps;
+  if (taps < 1 || taps > 2 * n - 1 || taps % 2 == 0) {
+    std::ostringstream os;
+    os << "odd values in [1, 2N-1 = " << 2 * n - 1
+       << "] (symmetric about lag N, no lag-0 tap; 0 = 2N-1)";
+    Bad("fir_taps", s.fir_taps, os.str());
+  }
+  if (!(s.rc_gain > 0.0 && s.rc_gain < 2.0)) Bad("rc_gain", s.rc_gain, "(0, 2)");
+  if (!(s.c_ki_per_s >= 0.0 && s.c_ki_per_s <= 1e6))
+    Bad("c_ki_per_s", s.c_ki_per_s, "[0, 1e6] V/(um s)");
+  const double ts = s.sample_period_s;
+  const std::vector<double> f = DesignLowPassFir({.taps = taps,
+                                                  .cutoff_hz = s.cutoff_hz,
+                                                  .sample_period_s = ts,
+                                                  .window = s.window,
+                                                  .kaiser_beta = s.kaiser_beta,
+                                                  .unit_dc_gain = true});
+  const int lo_lag = n - (taps - 1) / 2;
+  ControllerDesign d;
+  d.variant = "noncausal-fir-rc";
+  d.structure = "parallel-rc";
+  d.sample_period_s = ts;
+  d.period_samples = n;
+  d.blocks.push_back({"H", TransferFunction::Fir(f, lo_lag, ts)});
+  d.blocks.push_back({"C", DesignPid(0.0, s.c_ki_per_s, 0.0, ts)});
+  d.gains = {{"K", s.rc_gain}, {"L", taps}, {"Ki", s.c_ki_per_s}};
+  if (std::isfinite(s.u_min_v)) d.gains["u_min_v"] = s.u_min_v;
+  if (std::isfinite(s.u_max_v)) d.gains["u_max_v"] = s.u_max_v;
+  ActuatorLimits::FromDesign(d);
+  d.spec = {
+      {"period_samples", n},          {"fir_taps", taps},
+      {"cutoff_hz", s.cutoff_hz},     {"window", static_cast<double>(static_cast<int>(s.window))},
+      {"kaiser_beta", s.kaiser_beta}, {"rc_gain", s.rc_gain},
+      {"c_ki_per_s", s.c_ki_per_s}};
+  d.notes.push_back("H = z^-N F(z): F a " + std::to_string(taps) + "-tap zero-phase " +
+                    WindowName(s.window) + " windowed sinc, nonzero lags " +
+                    std::to_string(lo_lag) + ".." + std::to_string(lo_lag + taps - 1) +
+                    " (no lag-0 tap).");
+  d.notes.push_back(
+      "C: forward-Euler integrator Ki Ts z^-1/(1 - z^-1) (eq. 19 is Ki = 1/s at "
+      "10 kHz); structure parallel-rc: C_total = C + K H/(1 - H).");
+  return d;
+}
+
+namespace {
+
+const ControllerDesign& CheckNoncausal(const ControllerDesign& d) {
+  if (d.variant != "noncausal-fir-rc" || d.structure != "parallel-rc")
+    throw std::invalid_argument("NoncausalFirRcController: design is variant '" + d.variant +
+                                "', structure '" + d.structure +
+                                "' (expected noncausal-fir-rc, parallel-rc)");
+  const TransferFunction& h = d.Block("H");
+  if (h.den.size() != 1 || h.den[0] == 0.0 || h.num.empty())
+    throw std::invalid_argument("NoncausalFirRcController: block H must be an FIR (den = [a0])");
+  if (h.delay < 1) {
+    std::ostringstream os;
+    os << "NoncausalFirRcController: block H has delay " << h.delay
+       << "; the memory loop needs every tap at lag >= 1";
+    throw std::invalid_argument(os.str());
+  }
+  if (d.gains.find("K") == d.gains.end())
+    throw std::invalid_argument("NoncausalFirRcController: design has no gain 'K'");
+  return d;
+}
+
+std::vector<double> ReversedTaps(const TransferFunction& h) {
+  std::vector<double> t(h.num.rbegin(), h.num.rend());
+  for (double& c : t) c /= h.den[0];
+  return t;
+}
+
+}  // namespace
+
+NoncausalFirRcController::NoncausalFirRcController(ControllerDesign d)
+    : design_(CheckNoncausal(d)),
+      taps_(ReversedTaps(design_.Block("H"))),
+      lo_lag_(static_cast<std::size_t>(design_.Block("H").delay)),
+      k_(design_.gains.at("K")),
+      c_(design_.Block("C")),
+      xbuf_(lo_lag_ + taps_.size() - 1),
+      guard_(ActuatorLimits::FromDesign(design_)) {}
+
+void NoncausalFirRcController::Reset() noexcept {
+  c_.Reset();
+  xbuf_.Reset();
+  guard_.Reset();
+}
+
+double NoncausalFirRcController::Step(double r, double y) noexcept {
+  // xbuf_ = x[n-hi] .. x[n-1], oldest first; taps_ reversed so lag lo (newest) is last.
+  const double s = Dot(taps_.data(), xbuf_.Window(), taps_.size());
+  if (!guard_.Accept(r, y)) {
+    xbuf_.Push(s);
+    return guard_.held();
+  }
+  const double e = r - y;
+  const bool freeze = guard_.Freeze(e);
+  xbuf_.Push(freeze ? s : e + s);
+  return guard_.Emit(c_.Step(freeze ? 0.0 : e) + k_ * s);
+}
+
+std::size_t NoncausalFirRcController::state_bytes() const noexcept {
+  return c_.state_bytes() + xbuf_.state_bytes() + sizeof(StepGuard);
+}
+
+}  // namespace rcbench

@@ -1,0 +1,143 @@
+#include "variants/pid_notch.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace rcbench {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+[[noreturn]] void Bad(const std::string& where, const std::string& field, double value,
+                      const std::string& range) {
+  std::ostringstream os;
+  os << where << ": " << field << " = " << value << " is outside " << range;
+  throw std::invalid_argument(os.str());
+}
+
+void CheckTs(const std::string& where, double ts) {
+  if (!(ts > 0.0) || !std::isfinite(ts)) Bad(where, "sample_period_s", ts, "(0, inf) s");
+}
+
+std::string Nyquist(double ts) {
+  std::ostringstream os;
+  os << "(0, " << 0.5 / ts << ") Hz";
+  return os.str();
+}
+
+}  // namespace
+
+TransferFunction DesignPid(double kp, double ki, double kd, double ts) {
+  CheckTs("DesignPid", ts);
+  if (!std::isfinite(kp)) Bad("DesignPid", "kp", kp, "finite V/um");
+  if (!(ki >= 0.0 && ki <= 1e6)) Bad("DesignPid", "ki_per_s", ki, "[0, 1e6] V/(um s)");
+  if (!std::isfinite(kd)) Bad("DesignPid", "kd_s", kd, "finite V s/um");
+  // Common denominator 1 - z^-1:
+  //   Kp (1 - z^-1) + Ki Ts z^-1 + Kd/Ts (1 - z^-1)^2
+  const double g = kd / ts;
+  Poly num{kp + g, -kp + ki * ts - 2.0 * g, g};
+  if (kp == 0.0 && ki == 0.0 && kd == 0.0) return TransferFunction::Gain(0.0, ts);
+  if (ki == 0.0) {
+    // No integrator: Kp + Kd/Ts (1 - z^-1), FIR.
+    return {PolyTrim(Poly{kp + g, -g}), {1.0}, 0, ts};
+  }
+  return {PolyTrim(num), {1.0, -1.0}, 0, ts};
+}
+
+TransferFunction DesignInverseNotch(double freq_hz, double zeta, double ts) {
+  CheckTs("DesignInverseNotch", ts);
+  if (!(freq_hz > 0.0 && freq_hz < 0.5 / ts))
+    Bad("DesignInverseNotch", "notch_freq_hz", freq_hz, Nyquist(ts));
+  if (!(zeta >= 0.0 && zeta < 1.0)) Bad("DesignInverseNotch", "notch_zeta", zeta, "[0, 1)");
+  const double wz = 2.0 * kPi * freq_hz;
+  // Zeros: s = -zeta wz +- j wz sqrt(1 - zeta^2) -> z = e^{s Ts} (where ZOH puts the poles).
+  const double r = std::exp(-zeta * wz * ts);
+  const double theta = wz * std::sqrt(1.0 - zeta * zeta) * ts;
+  const Poly zeros{1.0, -2.0 * r * std::cos(theta), r * r};
+  // Double pole at s = -wz -> z = e^{-wz Ts}.
+  const double p = std::exp(-wz * ts);
+  const Poly poles{1.0, -2.0 * p, p * p};
+  // Unit DC gain, as N(0) = 1.
+  const double k = (1.0 - 2.0 * p + p * p) / (zeros[0] + zeros[1] + zeros[2]);
+  return {PolyScale(zeros, k), poles, 0, ts};
+}
+
+TransferFunction PrintedPid13(double ts) {
+  // (0.01 z + 0.07)/(z - 1) = (0.01 + 0.07 z^-1)/(1 - z^-1)
+  return {{0.01, 0.07}, {1.0, -1.0}, 0, ts};
+}
+
+TransferFunction PrintedNotch14(double ts) {
+  return {{1.0, -1.915, 0.99}, {1.0, -1.454, 0.5283}, 0, ts};
+}
+
+ControllerDesign DesignPidNotch(const PidNotchSpec& s) {
+  CheckTs("DesignPidNotch", s.sample_period_s);
+  ControllerDesign d;
+  d.variant = "pid-notch";
+  d.structure = "feedback";
+  d.sample_period_s = s.sample_period_s;
+  d.period_samples = 0;
+  d.blocks.push_back({"PID", DesignPid(s.kp, s.ki_per_s, s.kd_s, s.sample_period_s)});
+  if (s.notch)
+    d.blocks.push_back({"N", DesignInverseNotch(s.notch_freq_hz, s.notch_zeta, s.sample_period_s)});
+  d.gains = {{"Kp", s.kp}, {"Ki", s.ki_per_s}, {"Kd", s.kd_s}};
+  if (std::isfinite(s.u_min_v)) d.gains["u_min_v"] = s.u_min_v;
+  if (std::isfinite(s.u_max_v)) d.gains["u_max_v"] = s.u_max_v;
+  ActuatorLimits::FromDesign(d);  // validates u_min_v < u_max_v
+  d.spec = {{"kp", s.kp},
+            {"ki_per_s", s.ki_per_s},
+            {"kd_s", s.kd_s},
+            {"notch", s.notch ? 1.0 : 0.0},
+            {"notch_freq_hz", s.notch_freq_hz},
+            {"notch_zeta", s.notch_zeta}};
+  d.notes.push_back(
+      "PID: forward-Euler integral Ki Ts z^-1/(1-z^-1), backward-difference derivative.");
+  if (s.notch)
+    d.notes.push_back(
+        "N: eq. (11) with 2 zeta wz s (the paper drops wz), matched pole-zero, unit DC gain.");
+  return d;
+}
+
+namespace {
+
+const ControllerDesign& CheckPidNotch(const ControllerDesign& d) {
+  if (d.variant != "pid-notch" || d.structure != "feedback")
+    throw std::invalid_argument("PidNotchController: design is variant '" + d.variant +
+                                "', structure '" + d.structure +
+                                "' (expected pid-notch, feedback)");
+  return d;
+}
+
+TransferFunction NotchOrOne(const ControllerDesign& d) {
+  return d.HasBlock("N") ? d.Block("N") : TransferFunction::Gain(1.0, d.sample_period_s);
+}
+
+}  // namespace
+
+PidNotchController::PidNotchController(ControllerDesign d)
+    : design_(std::move(CheckPidNotch(d))),
+      notch_(NotchOrOne(design_)),
+      pid_(design_.Block("PID")),
+      guard_(ActuatorLimits::FromDesign(design_)) {}
+
+void PidNotchController::Reset() noexcept {
+  notch_.Reset();
+  pid_.Reset();
+  guard_.Reset();
+}
+
+double PidNotchController::Step(double r, double y) noexcept {
+  if (!guard_.Accept(r, y)) return guard_.held();
+  const double e = r - y;
+  const double v = notch_.Step(e);
+  return guard_.Emit(pid_.Step(guard_.Freeze(v) ? 0.0 : v));
+}
+
+std::size_t PidNotchController::state_bytes() const noexcept {
+  return notch_.state_bytes() + pid_.state_bytes() + sizeof(StepGuard);
+}
+
+}  // namespace rcbench

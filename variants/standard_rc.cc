@@ -1,0 +1,150 @@
+#include "variants/standard_rc.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "variants/pid_notch.h"
+
+namespace rcbench {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+[[noreturn]] void Bad(const std::string& field, double value, const std::string& range) {
+  std::ostringstream os;
+  os << "DesignStandardRc: " << field << " = " << value << " is outside " << range;
+  throw std::invalid_argument(os.str());
+}
+
+}  // namespace
+
+TransferFunction DesignButterworth1(double cutoff_hz, double ts) {
+  if (!(ts > 0.0) || !std::isfinite(ts)) Bad("sample_period_s", ts, "(0, inf) s");
+  if (!(cutoff_hz > 0.0 && cutoff_hz < 0.5 / ts)) {
+    std::ostringstream os;
+    os << "(0, " << 0.5 / ts << ") Hz";
+    Bad("q_cutoff_hz", cutoff_hz, os.str());
+  }
+  // wc/(s + wc), s = (2/Ts)(1 - z^-1)/(1 + z^-1), wc prewarped: K = tan(pi fc Ts).
+  const double k = std::tan(kPi * cutoff_hz * ts);
+  const double b = k / (1.0 + k);
+  return {{b, b}, {1.0, (k - 1.0) / (k + 1.0)}, 0, ts};
+}
+
+TransferFunction PrintedD16(double ts) {
+  // (0.0025 z + 0.0175)/(z - 1)
+  return {{0.0025, 0.0175}, {1.0, -1.0}, 0, ts};
+}
+
+TransferFunction PrintedQ17(double ts) { return {{0.1122, 0.1122}, {1.0, -0.7757}, 0, ts}; }
+
+ControllerDesign DesignStandardRc(const StandardRcSpec& s) {
+  if (!(s.sample_period_s > 0.0) || !std::isfinite(s.sample_period_s))
+    Bad("sample_period_s", s.sample_period_s, "(0, inf) s");
+  if (s.period_samples < 2 || s.period_samples > 1000000)
+    Bad("period_samples", s.period_samples, "[2, 1e6]");
+  if (s.m1_samples < 0) Bad("m1_samples", s.m1_samples, "[0, N-1]");
+  if (s.m2_samples < 0) Bad("m2_samples", s.m2_samples, "[0, N-1]");
+  if (s.m1_samples + s.m2_samples > s.period_samples - 1) {
+    std::ostringstream os;
+    os << "[0, N-1 = " << s.period_samples - 1 << "] (the memory and the P2 lead must be causal)";
+    Bad("m1_samples + m2_samples", s.m1_samples + s.m2_samples, os.str());
+  }
+  if (!(s.d_ki_per_s > 0.0 && s.d_ki_per_s <= 1e6))
+    Bad("d_ki_per_s", s.d_ki_per_s, "(0, 1e6] V/(um s)");
+  const double ts = s.sample_period_s;
+  ControllerDesign d;
+  d.variant = "standard-rc";
+  d.structure = "plug-in-rc";
+  d.sample_period_s = ts;
+  d.period_samples = s.period_samples;
+  d.blocks.push_back({"Q", DesignButterworth1(s.q_cutoff_hz, ts)});
+  d.blocks.push_back({"P1", TransferFunction::Delay(-s.m1_samples, ts)});
+  d.blocks.push_back({"P2", TransferFunction::Delay(-s.m2_samples, ts)});
+  d.blocks.push_back({"D", DesignPid(0.0, s.d_ki_per_s, 0.0, ts)});
+  if (s.notch) d.blocks.push_back({"N", DesignInverseNotch(s.notch_freq_hz, s.notch_zeta, ts)});
+  d.gains = {{"m1", s.m1_samples}, {"m2", s.m2_samples}, {"Ki", s.d_ki_per_s}};
+  if (std::isfinite(s.u_min_v)) d.gains["u_min_v"] = s.u_min_v;
+  if (std::isfinite(s.u_max_v)) d.gains["u_max_v"] = s.u_max_v;
+  ActuatorLimits::FromDesign(d);
+  d.spec = {{"period_samples", s.period_samples}, {"q_cutoff_hz", s.q_cutoff_hz},
+            {"m1_samples", s.m1_samples},         {"m2_samples", s.m2_samples},
+            {"d_ki_per_s", s.d_ki_per_s},         {"notch", s.notch ? 1.0 : 0.0},
+            {"notch_freq_hz", s.notch_freq_hz},   {"notch_zeta", s.notch_zeta}};
+  d.notes.push_back(
+      "Q: first-order Butterworth, bilinear prewarped at the cut-off, at the "
+      "design's own sample rate (the printed (17) is the same design at 5 kHz).");
+  d.notes.push_back("D: forward-Euler integrator Ki Ts z^-1/(1 - z^-1).");
+  return d;
+}
+
+namespace {
+
+const ControllerDesign& CheckStandardRc(const ControllerDesign& d) {
+  if (d.variant != "standard-rc" || d.structure != "plug-in-rc")
+    throw std::invalid_argument("StandardRcController: design is variant '" + d.variant +
+                                "', structure '" + d.structure +
+                                "' (expected standard-rc, plug-in-rc)");
+  const int n = d.period_samples;
+  const int m1 = -d.Block("P1").delay, m2 = -d.Block("P2").delay;
+  for (const char* lead : {"P1", "P2"}) {
+    const TransferFunction& p = d.Block(lead);
+    if (p.num.size() != 1 || p.den.size() != 1 || p.num[0] != p.den[0] || p.delay > 0)
+      throw std::invalid_argument(std::string("StandardRcController: block ") + lead +
+                                  " must be a pure lead z^m (num = den = [1], delay <= 0)");
+  }
+  if (n < 2 || m1 + m2 > n - 1) {
+    std::ostringstream os;
+    os << "StandardRcController: N = " << n << ", m1 = " << m1 << ", m2 = " << m2
+       << ": need N >= 2 and m1 + m2 <= N - 1";
+    throw std::invalid_argument(os.str());
+  }
+  return d;
+}
+
+}  // namespace
+
+StandardRcController::StandardRcController(ControllerDesign d)
+    : design_(CheckStandardRc(d)),
+      memory_lag_(static_cast<std::size_t>(design_.period_samples + design_.Block("P1").delay)),
+      lead_lag_(memory_lag_ + static_cast<std::size_t>(design_.Block("P2").delay)),
+      q_(design_.Block("Q")),
+      notch_(design_.HasBlock("N") ? design_.Block("N")
+                                   : TransferFunction::Gain(1.0, design_.sample_period_s)),
+      d_(design_.Block("D")),
+      qbuf_(memory_lag_),
+      guard_(ActuatorLimits::FromDesign(design_)) {}
+
+void StandardRcController::Reset() noexcept {
+  q_.Reset();
+  notch_.Reset();
+  d_.Reset();
+  qbuf_.Reset();
+  guard_.Reset();
+}
+
+double StandardRcController::Step(double r, double y) noexcept {
+  // qbuf_ holds q[n-1] (newest) .. q[n-memory_lag] (oldest): Lag(k) = q[n-1-k].
+  const double m = qbuf_.Lag(memory_lag_ - 1);  // q[n - (N - m1)]
+  if (!guard_.Accept(r, y)) {
+    qbuf_.Push(q_.Step(m));  // the memory keeps its period phase; no error enters it
+    return guard_.held();
+  }
+  const double e = r - y;
+  const bool freeze = guard_.Freeze(e);
+  const double q = q_.Step(freeze ? m : e + m);
+  // P2 m[n] = m[n + m2] = q[n - (N - m1 - m2)].
+  const double lead = lead_lag_ == 0 ? q : qbuf_.Lag(lead_lag_ - 1);
+  qbuf_.Push(q);
+  const double v = notch_.Step(e + lead);
+  return guard_.Emit(d_.Step(freeze ? 0.0 : v));
+}
+
+std::size_t StandardRcController::state_bytes() const noexcept {
+  return q_.state_bytes() + notch_.state_bytes() + d_.state_bytes() + qbuf_.state_bytes() +
+         sizeof(StepGuard);
+}
+
+}  // namespace rcbench
