@@ -38,8 +38,7 @@ PeriodicEtfe::PeriodicEtfe(EtfeOptions options)
   cov_yu_.resize(nb);
 }
 
-FrequencyResponseData PeriodicEtfe::Estimate(std::span<const double> u,
-                                             std::span<const double> y) {
+FrequencyResponseData PeriodicEtfe::Estimate(std::span<const double> u, std::span<const double> y) {
   const int n = options_.period_samples, nb = n / 2 + 1;
   if (u.size() != y.size())
     throw std::invalid_argument("Etfe: u has " + std::to_string(u.size()) + " samples, y has " +
@@ -104,9 +103,9 @@ FrequencyResponseData PeriodicEtfe::Estimate(std::span<const double> u,
     // DC and Nyquist (even N) bins of real signals are real: drop round-off imaginary parts.
     if (k == 0 || 2 * k == n) gk = Complex(gk.real(), 0.0);
     // First-order (errors-in-variables) variance of the ratio of the period means.
-    const double v = (var_y_[k] + std::norm(gk) * var_u_[k] -
-                      2.0 * (std::conj(gk) * cov_yu_[k]).real()) /
-                     (p * e);
+    const double v =
+        (var_y_[k] + std::norm(gk) * var_u_[k] - 2.0 * (std::conj(gk) * cov_yu_[k]).real()) /
+        (p * e);
     g.bin.push_back(k);
     g.freq_hz.push_back(k / (n * options_.sample_period_s));
     g.value.push_back(gk);

@@ -16,13 +16,13 @@
 namespace rcbench {
 
 struct EtfeOptions {
-  int period_samples = 250;        // N, >= 2
-  double sample_period_s = 1e-4;   // Ts, > 0
-  int discard_periods = 0;         // leading periods to drop (transient), >= 0
+  int period_samples = 250;       // N, >= 2
+  double sample_period_s = 1e-4;  // Ts, > 0
+  int discard_periods = 0;        // leading periods to drop (transient), >= 0
   // A bin k counts as excited if |U(k)|^2 >= min_relative_bin_energy * max_k |U(k)|^2 over
   // k = 1..N/2; others are dropped. (0, 1].
   double min_relative_bin_energy = 1e-6;
-  bool include_dc = false;         // keep bin 0 if excited (off: offsets and drift bias it)
+  bool include_dc = false;  // keep bin 0 if excited (off: offsets and drift bias it)
 };
 
 // Reusable estimator: the FFT plan and buffers are made once in the constructor.

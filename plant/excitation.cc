@@ -71,13 +71,11 @@ void Finish(Excitation& e, double amplitude_v) {
 std::vector<int> MlsTaps(int order) {
   // Maximal-length Fibonacci tap sets (primitive polynomials); each checked by the tests.
   static const std::vector<std::vector<int>> kTaps = {
-      {3, 2},          {4, 3},          {5, 3},          {6, 5},           {7, 6},
-      {8, 6, 5, 4},    {9, 5},          {10, 7},         {11, 9},          {12, 11, 10, 4},
-      {13, 12, 11, 8}, {14, 13, 12, 2}, {15, 14},        {16, 15, 13, 4},  {17, 14},
-      {18, 11},        {19, 18, 17, 14}, {20, 17}};
+      {3, 2},   {4, 3},          {5, 3},   {6, 5},          {7, 6},           {8, 6, 5, 4},
+      {9, 5},   {10, 7},         {11, 9},  {12, 11, 10, 4}, {13, 12, 11, 8},  {14, 13, 12, 2},
+      {15, 14}, {16, 15, 13, 4}, {17, 14}, {18, 11},        {19, 18, 17, 14}, {20, 17}};
   if (order < 3 || order > 20)
-    throw std::invalid_argument("MlsTaps: order = " + std::to_string(order) +
-                                " outside [3, 20]");
+    throw std::invalid_argument("MlsTaps: order = " + std::to_string(order) + " outside [3, 20]");
   return kTaps[order - 3];
 }
 
@@ -168,6 +166,40 @@ Excitation FlatMultisine(const MultisineSpec& spec) {
   return e;
 }
 
+namespace {
+// Greedy single-sample flips minimising the soft minimum sum_k |U(k)|^-(2 q) over the bins
+// (flipping b_m changes U(k) by -2 b_m e^{-j 2 pi k m / N}); O(N^2 / 2) per sweep.
+void GreedyFlips(std::vector<double>& b, std::span<const int> bins, std::span<const C> tw,
+                 RealFft& fft, int sweeps, int q) {
+  const int n = static_cast<int>(b.size());
+  std::vector<C> s(n / 2 + 1), trial(n / 2 + 1);
+  fft.Forward(b, s);
+  auto term = [q](double m2) { return 1.0 / (std::pow(m2, q) + 1e-300); };
+  double cost = 0.0;
+  for (int k : bins) cost += term(std::norm(s[k]));
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    bool improved = false;
+    for (int m = 0; m < n; ++m) {
+      const double d = -2.0 * b[m];
+      double j = 0.0;
+      for (int k : bins) {
+        trial[k] = s[k] + d * tw[(static_cast<long>(k) * m) % n];
+        j += term(std::norm(trial[k]));
+        if (j >= cost) break;
+      }
+      if (j < cost) {
+        cost = j;
+        b[m] = -b[m];
+        for (int k : bins) s[k] = trial[k];
+        improved = true;
+      }
+    }
+    if (!improved) break;
+  }
+}
+
+}  // namespace
+
 Excitation FlatBinary(const BinarySpec& spec) {
   const int n = spec.period_samples;
   CheckPeriod(n, "FlatBinary");
@@ -177,11 +209,15 @@ Excitation FlatBinary(const BinarySpec& spec) {
         "FlatBinary: sign_iterations >= 0, restarts >= 1 and flip_sweeps >= 0 required");
   const std::vector<int> bins = BinRange(1, n / 2);
   RealFft fft(n);
-  std::vector<C> s(n / 2 + 1);
-  std::vector<double> x(n), b(n), best_b(n, 1.0);
+  std::vector<C> s(n / 2 + 1), tw(n);
+  for (int m = 0; m < n; ++m) tw[m] = std::polar(1.0, -2.0 * std::numbers::pi * m / n);
+  std::vector<double> x(n), b(n), restart_b(n), best_b(n, 1.0);
   double best_ratio = -1.0;
   std::mt19937_64 rng(spec.seed);
   std::uniform_real_distribution<double> phase(-std::numbers::pi, std::numbers::pi);
+  // Greedy flips cost O(N^2) per sweep: on every restart up to N = 1024, on the best only
+  // up to N = 4096, not at all beyond.
+  const bool flip_each = n <= 1024 && spec.flip_sweeps > 0;
   for (int r = 0; r < spec.restarts; ++r) {
     if (r == 0) {
       x = FlatMultisine({.period_samples = n, .refine_iterations = 50}).period;
@@ -191,52 +227,26 @@ Excitation FlatBinary(const BinarySpec& spec) {
       Flatten(s, bins, n);
       fft.Inverse(s, x);
     }
-    // multisine -> sign -> re-flatten, keeping the flattest binary sequence seen.
+    // multisine -> sign -> re-flatten, keeping the flattest binary sequence of this restart.
+    double restart_ratio = -1.0;
     for (int it = 0; it <= spec.sign_iterations; ++it) {
       for (int i = 0; i < n; ++i) b[i] = x[i] >= 0.0 ? 1.0 : -1.0;
       fft.Forward(b, s);
       const double ratio = MinToMean(s, bins);
-      if (ratio > best_ratio) best_ratio = ratio, best_b = b;
+      if (ratio > restart_ratio) restart_ratio = ratio, restart_b = b;
       Flatten(s, bins, n);
       fft.Inverse(s, x);
     }
-  }
-  // Greedy single-sample flips minimising the soft minimum sum_k |U(k)|^-4 (flipping b_m
-  // changes U(k) by -2 b_m e^{-j 2 pi k m / N}); O(N^2 / 2) per sweep, so only for N <= 4096.
-  if (n <= 4096 && spec.flip_sweeps > 0) {
-    std::vector<C> tw(n);
-    for (int m = 0; m < n; ++m) tw[m] = std::polar(1.0, -2.0 * std::numbers::pi * m / n);
-    fft.Forward(best_b, s);
-    auto soft_min = [&](const std::vector<C>& sp) {
-      double j = 0.0;
-      for (int k : bins) {
-        const double m2 = std::norm(sp[k]);
-        j += 1.0 / (m2 * m2 + 1e-300);
-      }
-      return j;
-    };
-    double cost = soft_min(s);
-    std::vector<C> trial(s.size());
-    for (int sweep = 0; sweep < spec.flip_sweeps; ++sweep) {
-      bool improved = false;
-      for (int m = 0; m < n; ++m) {
-        const double d = -2.0 * best_b[m];
-        double j = 0.0;
-        for (int k : bins) {
-          trial[k] = s[k] + d * tw[(static_cast<long>(k) * m) % n];
-          const double m2 = std::norm(trial[k]);
-          j += 1.0 / (m2 * m2 + 1e-300);
-        }
-        if (j < cost) {
-          cost = j;
-          best_b[m] = -best_b[m];
-          for (int k : bins) s[k] = trial[k];
-          improved = true;
-        }
-      }
-      if (!improved) break;
+    if (flip_each) {
+      GreedyFlips(restart_b, bins, tw, fft, spec.flip_sweeps, 2);
+      GreedyFlips(restart_b, bins, tw, fft, spec.flip_sweeps, 8);
+      fft.Forward(restart_b, s);
+      restart_ratio = MinToMean(s, bins);
     }
+    if (restart_ratio > best_ratio) best_ratio = restart_ratio, best_b = restart_b;
   }
+  if (!flip_each && n <= 4096 && spec.flip_sweeps > 0)
+    GreedyFlips(best_b, bins, tw, fft, spec.flip_sweeps, 2);
   Excitation e;
   e.period = best_b;
   e.excited_bins = bins;

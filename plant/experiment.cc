@@ -44,8 +44,8 @@ ExperimentData RunPeriodicExperiment(Plant& plant, std::span<const double> perio
                                      const ExperimentSpec& spec) {
   if (period.empty()) throw std::invalid_argument("RunPeriodicExperiment: empty period");
   if (spec.periods < 1)
-    throw std::invalid_argument("RunPeriodicExperiment: periods = " +
-                                std::to_string(spec.periods) + " must be >= 1");
+    throw std::invalid_argument("RunPeriodicExperiment: periods = " + std::to_string(spec.periods) +
+                                " must be >= 1");
   const int n = static_cast<int>(period.size());
   int p0 = spec.discard_periods;
   if (p0 < 0) {

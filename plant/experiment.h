@@ -14,17 +14,17 @@
 namespace rcbench {
 
 struct ExperimentSpec {
-  int periods = 8;                 // P recorded periods, >= 1
-  int discard_periods = -1;        // P0 transient periods; -1 = from the slowest pole
+  int periods = 8;                     // P recorded periods, >= 1
+  int discard_periods = -1;            // P0 transient periods; -1 = from the slowest pole
   double transient_tolerance = 1e-12;  // auto P0: slowest pole radius^(P0 N) <= this, (0, 1)
   int max_discard_periods = 100000;    // cap on the automatic P0, >= 0
 };
 
 struct ExperimentData {
-  std::vector<double> u, y;        // P N recorded samples: u[n] applied, y[n] = Output() before it
-  int period_samples = 0;          // N
-  int periods = 0;                 // P
-  int discard_periods = 0;         // P0 actually used
+  std::vector<double> u, y;  // P N recorded samples: u[n] applied, y[n] = Output() before it
+  int period_samples = 0;    // N
+  int periods = 0;           // P
+  int discard_periods = 0;   // P0 actually used
   double sample_period_s = 0.0;
 };
 

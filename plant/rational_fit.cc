@@ -43,8 +43,12 @@ Points SelectPoints(const FrequencyResponseData& d, const RationalFitOptions& o)
   if (wt == FitWeighting::kInverseSigma && !all_var) wt = FitWeighting::kUniform;
   for (std::size_t i = 0; i < p.size(); ++i) {
     switch (wt) {
-      case FitWeighting::kInverseSigma: p.w[i] = 1.0 / std::sqrt(p.w[i]); break;
-      case FitWeighting::kUniform: p.w[i] = 1.0; break;
+      case FitWeighting::kInverseSigma:
+        p.w[i] = 1.0 / std::sqrt(p.w[i]);
+        break;
+      case FitWeighting::kUniform:
+        p.w[i] = 1.0;
+        break;
       case FitWeighting::kRelative:
         p.w[i] = std::abs(p.g[i]) > 0.0 ? 1.0 / std::abs(p.g[i]) : 1.0;
         break;
@@ -159,8 +163,8 @@ std::vector<double> ThetaFromPoles(std::vector<C> poles, int n) {
     theta.push_back(std::atanh(k1));
     theta.push_back(std::atanh(std::clamp(c2, -kMaxInitialRadius, kMaxInitialRadius)));
   }
-  if (i < real.size()) theta.push_back(std::atanh(std::clamp(-real[i], -kMaxInitialRadius,
-                                                             kMaxInitialRadius)));
+  if (i < real.size())
+    theta.push_back(std::atanh(std::clamp(-real[i], -kMaxInitialRadius, kMaxInitialRadius)));
   theta.resize(n, 0.0);
   return theta;
 }
@@ -189,8 +193,7 @@ Poly DenFromTheta(const std::vector<double>& t, int n, std::vector<C>* poles) {
 
 // One frequency point: two real residuals w (Re, Im)(z^-d B / A - G).
 struct PointResidual {
-  PointResidual(double omega, C g, double w, int m, int n, int d)
-      : g_(g), w_(w), m_(m), n_(n) {
+  PointResidual(double omega, C g, double w, int m, int n, int d) : g_(g), w_(w), m_(m), n_(n) {
     for (int k = 0; k <= m; ++k) {
       cb_.push_back(std::cos((k + d) * omega));
       sb_.push_back(-std::sin((k + d) * omega));
@@ -237,9 +240,7 @@ struct PointResidual {
   double c1_, s1_, c2_, s2_;
 };
 
-const char* TerminationName(ceres::TerminationType t) {
-  return ceres::TerminationTypeToString(t);
-}
+const char* TerminationName(ceres::TerminationType t) { return ceres::TerminationTypeToString(t); }
 
 struct Candidate {
   RationalFitResult r;
@@ -279,8 +280,7 @@ std::vector<double> ParameterStd(const Poly& b, const Poly& a, int d, const Poin
   return sd;
 }
 
-Candidate FitFixedOrders(const Points& pts, double ts, int m, int n,
-                         const RationalFitOptions& o) {
+Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const RationalFitOptions& o) {
   Candidate c;
   RationalFitResult& r = c.r;
   r.num_order = m, r.den_order = n;
@@ -412,8 +412,7 @@ void CheckOptions(const RationalFitOptions& o) {
 
 }  // namespace
 
-RationalFitResult FitRational(const FrequencyResponseData& data,
-                              const RationalFitOptions& o) {
+RationalFitResult FitRational(const FrequencyResponseData& data, const RationalFitOptions& o) {
   CheckOptions(o);
   if (!(data.sample_period_s > 0.0))
     throw std::invalid_argument("FitRational: data.sample_period_s must be > 0");

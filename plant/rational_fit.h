@@ -25,36 +25,36 @@ enum class FitWeighting {
 enum class OrderCriterion { kAic, kBic };
 
 struct RationalFitOptions {
-  int num_order = -1;              // m (B has m+1 coefficients), 0..20; -1 = chosen with den_order
-  int den_order = -1;              // n, 0..20; -1 = chosen by `criterion` over 1..max_order
-  std::optional<int> delay;        // d >= 0; nullopt = searched over min_delay..max_delay
-  int min_delay = 0;               // >= 0
-  int max_delay = 10;              // >= min_delay
-  int max_order = 8;               // upper n for the criterion, 1..20 (m = n when searched)
+  int num_order = -1;        // m (B has m+1 coefficients), 0..20; -1 = chosen with den_order
+  int den_order = -1;        // n, 0..20; -1 = chosen by `criterion` over 1..max_order
+  std::optional<int> delay;  // d >= 0; nullopt = searched over min_delay..max_delay
+  int min_delay = 0;         // >= 0
+  int max_delay = 10;        // >= min_delay
+  int max_order = 8;         // upper n for the criterion, 1..20 (m = n when searched)
   OrderCriterion criterion = OrderCriterion::kBic;
-  double max_freq_hz = 0.0;        // use points with freq_hz <= this; 0 = all
+  double max_freq_hz = 0.0;  // use points with freq_hz <= this; 0 = all
   FitWeighting weighting = FitWeighting::kInverseSigma;
-  int sk_iterations = 30;          // Sanathanan-Koerner iterations after Levy, >= 0
-  int max_lm_iterations = 200;     // Ceres LM iterations, >= 0 (0 = linear fit only)
+  int sk_iterations = 30;       // Sanathanan-Koerner iterations after Levy, >= 0
+  int max_lm_iterations = 200;  // Ceres LM iterations, >= 0 (0 = linear fit only)
 };
 
 struct RationalFitResult {
-  TransferFunction model;          // z^-delay num/den, den[0] = 1, sample period of the data
+  TransferFunction model;  // z^-delay num/den, den[0] = 1, sample period of the data
   int num_order = 0, den_order = 0, delay = 0;
-  std::vector<Complex> poles;      // from the fitted second-order sections (accurate)
-  bool success = false;            // a finite, stable model was produced
-  std::string termination;         // Ceres termination type, or "LINEAR_ONLY"
-  std::string message;             // human-readable summary (Ceres message, criterion, ...)
-  double initial_cost = 0.0;       // 1/2 sum of squared weighted residuals, before LM
-  double final_cost = 0.0;         // after LM
-  int iterations = 0;              // LM iterations used
+  std::vector<Complex> poles;  // from the fitted second-order sections (accurate)
+  bool success = false;        // a finite, stable model was produced
+  std::string termination;     // Ceres termination type, or "LINEAR_ONLY"
+  std::string message;         // human-readable summary (Ceres message, criterion, ...)
+  double initial_cost = 0.0;   // 1/2 sum of squared weighted residuals, before LM
+  double final_cost = 0.0;     // after LM
+  int iterations = 0;          // LM iterations used
   // Standard deviations of [b_0..b_m, a_1..a_n] from the Jacobian at the optimum
   // (cov = s^2 (J^T J)^-1, s^2 = weighted residual variance, ~1/2 when weighted by 1/sigma).
   // Empty if the Jacobian is rank deficient.
   std::vector<double> parameter_std;
   // 100 (1 - ||G_fit - G_data|| / ||G_data - mean(G_data)||) over the fitted points.
   double fit_percent = 0.0;
-  double criterion_value = 0.0;    // AIC/BIC of the chosen model (when orders were searched)
+  double criterion_value = 0.0;  // AIC/BIC of the chosen model (when orders were searched)
 };
 
 // Never throws on non-convergence (see success/termination/message). Throws

@@ -14,8 +14,9 @@ namespace rcbench {
 FrequencyResponseData WelchH1(std::span<const double> u, std::span<const double> y,
                               const WelchOptions& o) {
   const int l = o.segment_samples;
-  if (l < 4) throw std::invalid_argument("WelchH1: segment_samples = " + std::to_string(l) +
-                                         " must be >= 4");
+  if (l < 4)
+    throw std::invalid_argument("WelchH1: segment_samples = " + std::to_string(l) +
+                                " must be >= 4");
   if (!(o.overlap_fraction >= 0.0 && o.overlap_fraction < 1.0))
     throw std::invalid_argument("WelchH1: overlap_fraction outside [0, 1)");
   if (!(o.sample_period_s > 0.0)) throw std::invalid_argument("WelchH1: sample_period_s <= 0");
@@ -45,9 +46,10 @@ FrequencyResponseData WelchH1(std::span<const double> u, std::span<const double>
   g.period_samples = l;
   // Effective number of independent averages with 50 % Hann overlap is ~ segments / 1.1
   // (Welch 1967); used only for the approximate variance.
-  const double n_eff = o.overlap_fraction > 0.0 ? segments / (1.0 + 2.0 * std::pow(
-                                                     std::max(0.0, o.overlap_fraction - 0.25), 2))
-                                                : segments;
+  const double n_eff =
+      o.overlap_fraction > 0.0
+          ? segments / (1.0 + 2.0 * std::pow(std::max(0.0, o.overlap_fraction - 0.25), 2))
+          : segments;
   for (int k = o.include_dc ? 0 : 1; k < nb; ++k) {
     if (suu[k] <= 0.0) continue;
     const Complex h = syu[k] / suu[k];

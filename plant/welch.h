@@ -10,10 +10,10 @@
 namespace rcbench {
 
 struct WelchOptions {
-  int segment_samples = 250;       // segment length L (bins k / (L Ts)), >= 4
-  double overlap_fraction = 0.5;   // [0, 1)
-  double sample_period_s = 1e-4;   // > 0
-  bool include_dc = false;         // keep bin 0
+  int segment_samples = 250;      // segment length L (bins k / (L Ts)), >= 4
+  double overlap_fraction = 0.5;  // [0, 1)
+  double sample_period_s = 1e-4;  // > 0
+  bool include_dc = false;        // keep bin 0
 };
 
 // Bins k = 1..L/2 (and 0 if include_dc). variance from the coherence:
