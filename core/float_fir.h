@@ -1,0 +1,28 @@
+// FIR filter on the float path: taps and delay line stored as float, float Dot kernel
+// (twice the taps per load of the double path). Same Step() contract as FirFilter;
+// its error against the double filter is measured in core/float_fir_test.cc and
+// bench/kernel_bench.cc (docs/performance.md).
+//   FloatFirFilter f(taps);   double y = f.Step(x);
+#pragma once
+
+#include <span>
+#include <vector>
+
+namespace rcbench {
+
+// y[n] = sum_k h[k] x[n-k], h and x rounded to float, accumulated in float.
+class FloatFirFilter {
+ public:
+  // Throws std::invalid_argument if taps is empty.
+  explicit FloatFirFilter(std::span<const double> taps);
+  double Step(double x) noexcept;
+  void Reset() noexcept;
+  std::size_t state_bytes() const noexcept { return buf_.size() * sizeof(float); }
+
+ private:
+  std::vector<float> taps_;
+  std::vector<float> buf_;  // mirrored window, 2 L floats; newest at buf_[pos_]
+  std::size_t pos_ = 0;
+};
+
+}  // namespace rcbench

@@ -1,0 +1,256 @@
+#include "core/partitioned_fir.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace rcbench {
+
+namespace {
+
+enum Op : std::uint32_t {
+  kLoad,      // frame [x_{c-2}, x_{c-1}] into work_, bit-reversed, imag 0
+  kFwdPass,   // one radix-2 pass of the forward FFT (arg = pass)
+  kStore,     // bins 0..B of work_ into the newest FDL slot
+  kMac,       // acc += H_p X_{c-1-p} over a bin range (arg = p)
+  kHermLoad,  // acc and its Hermitian mirror into work_, bit-reversed
+  kInvPass,   // one pass of the inverse FFT (conjugate twiddles)
+  kOut,       // second half of the inverse FFT / M into the tail block being written
+};
+
+// Estimated cost of one element of each op (a butterfly, a bin, a sample), used only to
+// cut the block's work into B slices of equal cost.
+constexpr double kCost[] = {1.0, 2.0, 0.5, 1.0, 1.5, 2.0, 0.5};
+// Elements per piece: fine enough that pieces pack evenly into B slices.
+constexpr std::uint32_t kGrain = 32;
+
+#define RCBENCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+
+// Radix-2 decimation-in-time butterflies a' = a + w b, b' = a - w b over a contiguous run.
+RCBENCH_CLONES void Butterflies(double* __restrict ar, double* __restrict ai, double* __restrict br,
+                                double* __restrict bi, const double* __restrict wr,
+                                const double* __restrict wi, double sign, std::size_t run) {
+  for (std::size_t q = 0; q < run; ++q) {
+    const double w_im = sign * wi[q];
+    const double tr = wr[q] * br[q] - w_im * bi[q];
+    const double ti = wr[q] * bi[q] + w_im * br[q];
+    br[q] = ar[q] - tr;
+    bi[q] = ai[q] - ti;
+    ar[q] += tr;
+    ai[q] += ti;
+  }
+}
+
+// acc (+)= h * x over n complex bins, split re/im.
+RCBENCH_CLONES void ComplexMac(double* __restrict acc_re, double* __restrict acc_im,
+                               const double* __restrict hr, const double* __restrict hi,
+                               const double* __restrict xr, const double* __restrict xi,
+                               std::size_t n, bool assign) {
+  if (assign) {
+    for (std::size_t k = 0; k < n; ++k) {
+      acc_re[k] = hr[k] * xr[k] - hi[k] * xi[k];
+      acc_im[k] = hr[k] * xi[k] + hi[k] * xr[k];
+    }
+  } else {
+    for (std::size_t k = 0; k < n; ++k) {
+      acc_re[k] += hr[k] * xr[k] - hi[k] * xi[k];
+      acc_im[k] += hr[k] * xi[k] + hi[k] * xr[k];
+    }
+  }
+}
+
+#undef RCBENCH_CLONES
+
+}  // namespace
+
+std::size_t PartitionedFirFilter::DefaultBlockSize(std::size_t taps) noexcept {
+  // Head cost ~ 2B taps and MAC cost ~ taps / B per sample balance near B ~ sqrt(taps).
+  const auto root = static_cast<std::size_t>(std::sqrt(double(taps)));
+  return std::clamp<std::size_t>(std::bit_floor(std::max<std::size_t>(root, 1)), 32, 1024);
+}
+
+PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
+                                           std::size_t block_size_samples)
+    : taps_(taps.size()),
+      b_(block_size_samples ? block_size_samples : DefaultBlockSize(taps.size())),
+      m_(2 * b_),
+      log_m_(std::bit_width(m_) - 1),
+      head_taps_(std::min(taps.size(), 2 * b_)),
+      p_(taps.size() > 2 * b_ ? (taps.size() - 2 * b_ + b_ - 1) / b_ : 0),
+      head_(taps.empty() ? std::span<const double>() : taps.first(head_taps_)) {
+  if (b_ < 8 || b_ > 8192 || !std::has_single_bit(b_))
+    throw std::invalid_argument("PartitionedFirFilter: block_size_samples = " + std::to_string(b_) +
+                                " must be a power of two in [8, 8192]");
+  if (p_ == 0) return;
+  const std::size_t bins = b_ + 1;
+  rev_.resize(m_);
+  for (std::size_t i = 0; i < m_; ++i) {
+    std::size_t r = 0;
+    for (std::size_t k = 0; k < log_m_; ++k) r |= ((i >> k) & 1u) << (log_m_ - 1 - k);
+    rev_[i] = static_cast<std::uint32_t>(r);
+  }
+  tw_re_.resize(m_);
+  tw_im_.resize(m_);
+  for (std::size_t h = 1; h < m_; h *= 2)
+    for (std::size_t j = 0; j < h; ++j) {
+      const double angle = -std::numbers::pi * double(j) / double(h);  // exp(-2 pi i j / 2h)
+      tw_re_[h - 1 + j] = std::cos(angle);
+      tw_im_[h - 1 + j] = std::sin(angle);
+    }
+  work_re_.assign(m_, 0.0);
+  work_im_.assign(m_, 0.0);
+  acc_re_.assign(bins, 0.0);
+  acc_im_.assign(bins, 0.0);
+  fdl_re_.assign(p_ * bins, 0.0);
+  fdl_im_.assign(p_ * bins, 0.0);
+  blocks_.assign(3 * b_, 0.0);
+  tail_.assign(2 * b_, 0.0);
+  // Spectra of the partitions: taps [2B + pB, 2B + (p+1)B), zero-padded to M.
+  h_re_.resize(p_ * bins);
+  h_im_.resize(p_ * bins);
+  for (std::size_t p = 0; p < p_; ++p) {
+    std::fill(work_re_.begin(), work_re_.end(), 0.0);
+    std::fill(work_im_.begin(), work_im_.end(), 0.0);
+    for (std::size_t m = 0; m < b_; ++m) {
+      const std::size_t k = 2 * b_ + p * b_ + m;
+      if (k < taps_) work_re_[rev_[m]] = taps[k];
+    }
+    for (std::uint32_t pass = 0; pass < log_m_; ++pass)
+      FftPass(pass, 0, static_cast<std::uint32_t>(m_ / 2), false);
+    std::copy_n(work_re_.begin(), bins, h_re_.begin() + p * bins);
+    std::copy_n(work_im_.begin(), bins, h_im_.begin() + p * bins);
+  }
+  std::fill(work_re_.begin(), work_re_.end(), 0.0);
+  std::fill(work_im_.begin(), work_im_.end(), 0.0);
+  BuildSchedule();
+}
+
+void PartitionedFirFilter::BuildSchedule() {
+  const auto m = static_cast<std::uint32_t>(m_), half = m / 2, bins = half + 1;
+  auto add = [&](Op op, std::uint32_t arg, std::uint32_t n) {
+    for (std::uint32_t i = 0; i < n; i += kGrain)
+      pieces_.push_back({op, arg, i, std::min(n, i + kGrain)});
+  };
+  add(kLoad, 0, m);
+  for (std::uint32_t pass = 0; pass < log_m_; ++pass) add(kFwdPass, pass, half);
+  add(kStore, 0, bins);
+  for (std::uint32_t p = 0; p < p_; ++p) add(kMac, p, bins);
+  add(kHermLoad, 0, m);
+  for (std::uint32_t pass = 0; pass < log_m_; ++pass) add(kInvPass, pass, half);
+  add(kOut, 0, half);
+  // Pack the pieces, in order, into B slices of about equal estimated cost.
+  double total = 0.0;
+  for (const Piece& pc : pieces_) total += kCost[pc.op] * (pc.end - pc.begin);
+  group_begin_.assign(b_ + 1, static_cast<std::uint32_t>(pieces_.size()));
+  double before = 0.0;
+  std::size_t next_group = 0;
+  for (std::size_t i = 0; i < pieces_.size(); ++i) {
+    const double c = kCost[pieces_[i].op] * (pieces_[i].end - pieces_[i].begin);
+    const auto g = std::min<std::size_t>(
+        b_ - 1, static_cast<std::size_t>((before + 0.5 * c) / total * double(b_)));
+    while (next_group <= g) group_begin_[next_group++] = static_cast<std::uint32_t>(i);
+    before += c;
+  }
+}
+
+void PartitionedFirFilter::FftPass(std::uint32_t pass, std::uint32_t t0, std::uint32_t t1,
+                                   bool inverse) noexcept {
+  const std::size_t h = std::size_t{1} << pass;
+  const double* wr = tw_re_.data() + (h - 1);
+  const double* wi = tw_im_.data() + (h - 1);
+  const double sign = inverse ? -1.0 : 1.0;
+  double* re = work_re_.data();
+  double* im = work_im_.data();
+  for (std::size_t t = t0; t < t1;) {
+    const std::size_t j = t & (h - 1);
+    const std::size_t base = ((t >> pass) << (pass + 1)) + j;
+    const std::size_t run = std::min(h - j, t1 - t);
+    Butterflies(re + base, im + base, re + base + h, im + base + h, wr + j, wi + j, sign, run);
+    t += run;
+  }
+}
+
+void PartitionedFirFilter::RunPiece(const Piece& pc) noexcept {
+  const std::size_t bins = b_ + 1;
+  switch (pc.op) {
+    case kLoad: {
+      const double* older = blocks_.data() + ((cur_ + 1) % 3) * b_;  // block c-2
+      const double* newer = blocks_.data() + ((cur_ + 2) % 3) * b_;  // block c-1
+      for (std::uint32_t i = pc.begin; i < pc.end; ++i) {
+        work_re_[rev_[i]] = i < b_ ? older[i] : newer[i - b_];
+        work_im_[rev_[i]] = 0.0;
+      }
+      break;
+    }
+    case kFwdPass:
+      FftPass(pc.arg, pc.begin, pc.end, false);
+      break;
+    case kStore:
+      std::copy(work_re_.begin() + pc.begin, work_re_.begin() + pc.end,
+                fdl_re_.begin() + fdl_new_ * bins + pc.begin);
+      std::copy(work_im_.begin() + pc.begin, work_im_.begin() + pc.end,
+                fdl_im_.begin() + fdl_new_ * bins + pc.begin);
+      break;
+    case kMac: {
+      const std::size_t slot = (fdl_new_ + pc.arg) % p_;
+      const std::size_t h = pc.arg * bins + pc.begin, x = slot * bins + pc.begin;
+      ComplexMac(acc_re_.data() + pc.begin, acc_im_.data() + pc.begin, h_re_.data() + h,
+                 h_im_.data() + h, fdl_re_.data() + x, fdl_im_.data() + x, pc.end - pc.begin,
+                 pc.arg == 0);
+      break;
+    }
+    case kHermLoad:
+      for (std::uint32_t k = pc.begin; k < pc.end; ++k) {
+        const bool low = k <= b_;
+        const std::size_t src = low ? k : m_ - k;
+        work_re_[rev_[k]] = acc_re_[src];
+        work_im_[rev_[k]] = low ? acc_im_[src] : -acc_im_[src];
+      }
+      break;
+    case kInvPass:
+      FftPass(pc.arg, pc.begin, pc.end, true);
+      break;
+    case kOut: {
+      double* out = tail_.data() + (1 - read_) * b_;
+      const double scale = 1.0 / double(m_);
+      for (std::uint32_t r = pc.begin; r < pc.end; ++r) out[r] = work_re_[b_ + r] * scale;
+      break;
+    }
+  }
+}
+
+double PartitionedFirFilter::Step(double x) noexcept {
+  const double head = head_.Step(x);
+  if (p_ == 0) return head;
+  blocks_[cur_ * b_ + s_] = x;
+  const double y = head + tail_[read_ * b_ + s_];
+  // This block's slice of the job for the frame [x_{c-2}, x_{c-1}]; its output is the
+  // tail of block c+1.
+  for (std::uint32_t i = group_begin_[s_]; i < group_begin_[s_ + 1]; ++i) RunPiece(pieces_[i]);
+  if (++s_ == b_) {
+    s_ = 0;
+    cur_ = (cur_ + 1) % 3;
+    read_ = 1 - read_;
+    fdl_new_ = (fdl_new_ + p_ - 1) % p_;
+  }
+  return y;
+}
+
+void PartitionedFirFilter::Reset() noexcept {
+  head_.Reset();
+  for (auto* v : {&fdl_re_, &fdl_im_, &acc_re_, &acc_im_, &work_re_, &work_im_, &blocks_, &tail_})
+    std::fill(v->begin(), v->end(), 0.0);
+  s_ = cur_ = read_ = fdl_new_ = 0;
+}
+
+std::size_t PartitionedFirFilter::state_bytes() const noexcept {
+  const std::size_t doubles = 2 * head_taps_ + fdl_re_.size() + fdl_im_.size() + acc_re_.size() +
+                              acc_im_.size() + work_re_.size() + work_im_.size() + blocks_.size() +
+                              tail_.size();
+  return doubles * sizeof(double);
+}
+
+}  // namespace rcbench

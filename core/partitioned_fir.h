@@ -1,0 +1,65 @@
+// Long FIR filters at a fraction of the direct cost: Gardner's zero-latency split. The
+// newest 2B taps are a direct convolution (FirFilter); the older taps are uniform
+// partitions of B taps convolved in the frequency domain (overlap-save, a frequency-
+// domain delay line), whose inputs are known a block ahead. Each block's FFT work is cut
+// into B equal slices, one per Step(), so no sample pays for a whole FFT.
+//   PartitionedFirFilter f(taps);          // block size picked from taps.size()
+//   double y = f.Step(x);                  // same contract as FirFilter::Step
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/filters.h"
+
+namespace rcbench {
+
+class PartitionedFirFilter {
+ public:
+  // block_size_samples: B, a power of two in [8, 8192]; 0 picks
+  // clamp(bit_floor(sqrt(taps)), 32, 1024). Filters with taps <= 2B run direct only.
+  // Throws std::invalid_argument for empty taps or a bad block size.
+  explicit PartitionedFirFilter(std::span<const double> taps, std::size_t block_size_samples = 0);
+
+  // y[n] = sum_k h[k] x[n-k]. noexcept, allocation-free, O(B + taps / B + log B) per call.
+  double Step(double x) noexcept;
+  void Reset() noexcept;
+
+  std::size_t taps() const noexcept { return taps_; }
+  std::size_t block_size() const noexcept { return b_; }
+  std::size_t head_taps() const noexcept { return head_taps_; }
+  std::size_t partitions() const noexcept { return p_; }
+  // Bytes of run-time state (delay lines, spectra of past inputs, FFT work space).
+  std::size_t state_bytes() const noexcept;
+
+  static std::size_t DefaultBlockSize(std::size_t taps) noexcept;
+
+ private:
+  // One slice of the block's work; op codes in the .cc.
+  struct Piece {
+    std::uint32_t op, arg, begin, end;
+  };
+  void RunPiece(const Piece& pc) noexcept;
+  void FftPass(std::uint32_t pass, std::uint32_t t0, std::uint32_t t1, bool inverse) noexcept;
+  void BuildSchedule();
+
+  std::size_t taps_, b_, m_, log_m_, head_taps_, p_;
+  FirFilter head_;
+  // Spectra, split re/im, B+1 bins each: partitions of h, and the delay line of inputs.
+  std::vector<double> h_re_, h_im_, fdl_re_, fdl_im_;
+  std::vector<double> acc_re_, acc_im_, work_re_, work_im_;
+  std::vector<double> tw_re_, tw_im_;  // per pass, h entries at offset h-1
+  std::vector<std::uint32_t> rev_;     // bit reversal of log_m_ bits
+  std::vector<double> blocks_;         // 3 input blocks of B (ring)
+  std::vector<double> tail_;           // 2 output blocks of B (read / write)
+  std::vector<Piece> pieces_;
+  std::vector<std::uint32_t> group_begin_;  // B + 1 offsets into pieces_
+  std::size_t s_ = 0;                       // sample index within the block
+  std::size_t cur_ = 0;                     // block being written (0..2)
+  std::size_t read_ = 0;                    // tail_ half being read (0..1)
+  std::size_t fdl_new_ = 0;                 // FDL slot of the newest spectrum
+};
+
+}  // namespace rcbench

@@ -1,0 +1,102 @@
+#include "core/partitioned_fir.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "core/dot.h"
+#include "testing/alloc_counter.h"
+
+using namespace rcbench;
+
+namespace {
+
+// The target: partitioned output equal to direct convolution to 1e-12 relative
+// (max error over max |y|); FFT round-off is ~ eps log2(M) per partition.
+constexpr double kRelTol = 1e-12;
+
+std::vector<double> Noise(std::size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> d;
+  std::vector<double> x(n);
+  for (double& v : x) v = d(rng);
+  return x;
+}
+
+// Direct convolution, in order, from a zero initial state.
+std::vector<double> Direct(const std::vector<double>& h, const std::vector<double>& x) {
+  std::vector<double> y(x.size(), 0.0);
+  for (std::size_t n = 0; n < x.size(); ++n) {
+    double acc = 0.0;
+    for (std::size_t k = 0; k < h.size() && k <= n; ++k) acc += h[k] * x[n - k];
+    y[n] = acc;
+  }
+  return y;
+}
+
+double RelError(const std::vector<double>& got, const std::vector<double>& ref) {
+  double err = 0.0, scale = 0.0;
+  for (std::size_t n = 0; n < ref.size(); ++n) {
+    err = std::max(err, std::abs(got[n] - ref[n]));
+    scale = std::max(scale, std::abs(ref[n]));
+  }
+  return err / scale;
+}
+
+}  // namespace
+
+TEST_CASE("Partitioned FIR equals direct convolution to 1e-12 relative") {
+  struct Case {
+    std::size_t taps, block;
+  };
+  // Direct-only (taps <= 2B), exact multiples of B, a ragged last partition, and the
+  // default block size at the 4096 and 16384 taps.
+  for (Case c : {Case{50, 32}, Case{64, 32}, Case{65, 32}, Case{1000, 32}, Case{1024, 64},
+                 Case{5003, 64}, Case{4096, 0}, Case{16384, 0}}) {
+    const auto h = Noise(c.taps, 10 + c.taps);
+    const auto x = Noise(2 * c.taps + 3000, 20 + c.taps);
+    PartitionedFirFilter f(h, c.block);
+    std::vector<double> y(x.size());
+    for (std::size_t n = 0; n < x.size(); ++n) y[n] = f.Step(x[n]);
+    CAPTURE(c.taps, f.block_size(), f.partitions());
+    CHECK(RelError(y, Direct(h, x)) < kRelTol);
+  }
+}
+
+TEST_CASE("Partitioned FIR impulse response is the taps, and Reset restarts it") {
+  const auto h = Noise(3000, 5);
+  PartitionedFirFilter f(h, 64);
+  REQUIRE(f.partitions() == (3000 - 128 + 63) / 64);
+  for (int round = 0; round < 2; ++round) {
+    double worst = 0.0, scale = 0.0;
+    for (std::size_t n = 0; n < h.size() + 200; ++n) {
+      const double y = f.Step(n == 0 ? 1.0 : 0.0);
+      const double want = n < h.size() ? h[n] : 0.0;
+      worst = std::max(worst, std::abs(y - want));
+      scale = std::max(scale, std::abs(want));
+    }
+    CAPTURE(round);
+    CHECK(worst < kRelTol * scale);
+    for (int n = 0; n < 777; ++n) f.Step(std::sin(0.01 * n));  // dirty the state
+    f.Reset();
+  }
+}
+
+TEST_CASE("Partitioned FIR Step allocates nothing") {
+  const auto h = Noise(4096, 6);
+  PartitionedFirFilter f(h);
+  double sink = 0.0;
+  testing::AllocCounter counter;
+  for (int n = 0; n < 10000; ++n) sink += f.Step(0.5 * n);
+  CHECK(counter.count() == 0);
+  CHECK(std::isfinite(sink));
+}
+
+TEST_CASE("Partitioned FIR rejects bad block sizes") {
+  const auto h = Noise(100, 7);
+  CHECK_THROWS_AS(PartitionedFirFilter(h, 48), std::invalid_argument);
+  CHECK_THROWS_AS(PartitionedFirFilter(h, 4), std::invalid_argument);
+  CHECK_THROWS_AS(PartitionedFirFilter(std::vector<double>{}), std::invalid_argument);
+  CHECK(PartitionedFirFilter::DefaultBlockSize(16384) == 128);
+}
