@@ -178,9 +178,12 @@ Fig2RcController::Fig2RcController(ControllerDesign design)
   if (design_.structure != "fig2-rc")
     throw std::invalid_argument("Fig2RcController: structure '" + design_.structure +
                                 "', allowed 'fig2-rc'");
-  // H3's num was taken over den = 1 above; fold den[0] into the numerator taps.
-  const double den0 = design_.Block("H3").den.at(0);
-  for (double& c : h3_reversed_) c /= den0;
+  // H3's num was taken over den = 1 above; a constant den[0] is folded into the taps,
+  // otherwise the SOS of 1/den carries 1/den[0] as its gain.
+  if (!h3_has_den_) {
+    const double den0 = design_.Block("H3").den.at(0);
+    for (double& c : h3_reversed_) c /= den0;
+  }
   if (h3_has_den_) {
     const Poly& den = design_.Block("H3").den;
     if (SpectralRadius(den) >= 1.0)

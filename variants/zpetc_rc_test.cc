@@ -1,0 +1,195 @@
+#include "variants/zpetc_rc.h"
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "plant/modal_plant.h"
+#include "plant/presets.h"
+#include "testing/alloc_counter.h"
+
+namespace rcbench {
+namespace {
+
+TransferFunction TrueStage() {
+  return ToTransferFunction(ModalDiscrete(GetPlantPreset("paper-fir-inversion").spec));
+}
+
+// Impulse response of a TF by long division (independent of the run-time filters).
+std::vector<double> Impulse(const TransferFunction& g, int n) {
+  std::vector<double> h(static_cast<size_t>(n), 0.0);
+  const Poly& b = g.num;
+  const Poly& a = g.den;
+  for (int k = 0; k < n; ++k) {
+    const int j = k - g.delay;
+    double acc = (j >= 0 && j < static_cast<int>(b.size())) ? b[static_cast<size_t>(j)] : 0.0;
+    for (size_t i = 1; i < a.size() && static_cast<int>(i) <= k; ++i)
+      acc -= a[i] * h[static_cast<size_t>(k) - i];
+    h[static_cast<size_t>(k)] = acc / a[0];
+  }
+  return h;
+}
+
+// u = clamp(H1 (H2 u + H3 e)) by plain convolution sums (the reference realisation).
+std::vector<double> ReferenceFig2(const ControllerDesign& d, const std::vector<double>& e,
+                                  double u_min, double u_max) {
+  const int n = static_cast<int>(e.size());
+  const std::vector<double> h1 = Impulse(d.Block("H1"), n);
+  const std::vector<double> h3 = Impulse(d.Block("H3"), n);
+  const int lag = d.Block("H2").delay;
+  std::vector<double> w(e.size(), 0.0), v(e.size(), 0.0), u(e.size(), 0.0);
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i <= k; ++i) w[k] += h3[i] * e[k - i];
+    v[k] = (k >= lag ? u[k - lag] : 0.0) + w[k];
+    double acc = 0.0;
+    for (int i = 0; i <= k; ++i) acc += h1[i] * v[k - i];
+    u[k] = std::clamp(acc, u_min, u_max);
+  }
+  return u;
+}
+
+TEST_CASE("ZPETC of the stage model: d, s and the zero-phase unit-DC product", "[zpetc-rc]") {
+  const TransferFunction g = TrueStage();
+  const ZpetcFactors f = FactorForZpetc(g, 1.0);
+  // The simulated stage: ZOH (1 sample) + 1 sample computation delay; one sampling zero
+  // outside the unit circle (near -3.3) from the relative degree of the continuous model.
+  CHECK(f.d == 2);
+  CHECK(f.s == 1);
+  const ControllerDesign d = DesignZpetcRc({.period_samples = 250}, g);
+  const TransferFunction& h3 = d.Block("H3");
+  // z^{d+s} H3 G = C_ZPETC G = B_u(z) B_u(z^-1) / B_u(1)^2: real, positive, 1 at DC.
+  constexpr double kPhaseTol = 1e-9;  // root splitting and re-multiplication round-off
+  const double fs = 1.0 / g.sample_period_s;
+  for (int i = 0; i <= 500; ++i) {
+    const double f_hz = 0.5 * fs * i / 500.0;
+    const Complex lead = std::polar(1.0, 2 * M_PI * f_hz * g.sample_period_s * (f.d + f.s));
+    const Complex p = h3.AtHz(f_hz) * g.AtHz(f_hz) * lead;
+    CAPTURE(f_hz, p);
+    CHECK(std::abs(p.imag()) <= kPhaseTol * std::abs(p));
+    CHECK(p.real() > 0.0);
+  }
+  const Complex p0 = h3.AtHz(0.0) * g.AtHz(0.0);
+  constexpr double kDcTol = 1e-12;  // a few ulps of the 8th-order polynomial sums
+  CHECK(std::abs(p0 - 1.0) < kDcTol);
+  // H2 = z^-(d+s), H1 with 2(N-d-s)+1 taps, and H1 H2 = N samples of delay.
+  CHECK(d.Block("H2").RelativeDelay() == 3);
+  const TransferFunction& h1 = d.Block("H1");
+  REQUIRE(h1.num.size() == static_cast<size_t>(2 * (250 - 3) + 1));
+  for (size_t k = 0; k < h1.num.size(); ++k) CHECK(h1.num[k] == h1.num[h1.num.size() - 1 - k]);
+  const double group_delay = 0.5 * (h1.num.size() - 1) + d.Block("H2").delay;
+  CHECK(group_delay == 250.0);
+}
+
+TEST_CASE("ZPETC: a stricter radius moves lightly damped zeros into B_u", "[zpetc-rc]") {
+  const TransferFunction g = TrueStage();
+  // The 1.72 kHz anti-resonance pair sits at |z| = 0.9865.
+  const ZpetcFactors f = FactorForZpetc(g, 0.98);
+  CHECK(f.s == 3);
+  const ControllerDesign d = DesignZpetcRc({.period_samples = 250, .unacceptable_radius = 0.98}, g);
+  CHECK(d.Block("H2").delay == 5);
+  constexpr double kPhaseTol = 1e-9;
+  for (double f_hz : {10.0, 500.0, 1720.0, 4000.0}) {
+    const Complex lead = std::polar(1.0, 2 * M_PI * f_hz * 1e-4 * 5);
+    const Complex p = d.Block("H3").AtHz(f_hz) * g.AtHz(f_hz) * lead;
+    CHECK(std::abs(p.imag()) <= kPhaseTol * std::abs(p));
+  }
+}
+
+TEST_CASE("ZPETC: infeasible specifications throw naming the value", "[zpetc-rc]") {
+  const TransferFunction g = TrueStage();
+  try {
+    DesignZpetcRc({.period_samples = 3}, g);
+    FAIL("N <= d + s accepted");
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    CHECK(what.find("N = 3") != std::string::npos);
+    CHECK(what.find("d + s = 2 + 1 = 3") != std::string::npos);
+  }
+  CHECK_THROWS_AS(DesignZpetcRc({.period_samples = 250, .h1_cutoff_hz = 6000.0}, g),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(DesignZpetcRc({.period_samples = 250, .unacceptable_radius = 1.2}, g),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(DesignZpetcRc({.period_samples = 250, .u_min_v = 1.0, .u_max_v = -1.0}, g),
+                  std::invalid_argument);
+  // No dead time and no unacceptable zero: H2 = z^0 is an algebraic loop.
+  CHECK_THROWS_AS(
+      DesignZpetcRc({.period_samples = 10}, TransferFunction{{1.0, 0.5}, {1.0, -0.5}, 0, 1e-4}),
+      std::invalid_argument);
+}
+
+TEST_CASE("fig2-rc run-time equals the block equation, with and without limits", "[zpetc-rc]") {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<double> e(400);
+  for (double& x : e) x = noise(rng);
+  double unlimited_peak = 0.0;
+  for (double limit : {std::numeric_limits<double>::infinity(), -1.0}) {
+    if (limit < 0) limit = 0.5 * unlimited_peak;  // clips about half of the time
+    ZpetcRcSpec spec{.period_samples = 40, .h1_cutoff_hz = 1000.0};
+    if (std::isfinite(limit)) spec.u_min_v = -limit, spec.u_max_v = limit;
+    const ControllerDesign d = DesignZpetcRc(spec, TrueStage());
+    const std::vector<double> ref = ReferenceFig2(d, e, -limit, limit);
+    ZpetcRc c(d);
+    double worst = 0.0, scale = 0.0;
+    int clipped = 0;
+    for (size_t k = 0; k < e.size(); ++k) {
+      const double u = c.Step(e[k], 0.0);
+      worst = std::max(worst, std::abs(u - ref[k]));
+      scale = std::max(scale, std::abs(ref[k]));
+      if (std::abs(u) == limit) ++clipped;
+    }
+    CAPTURE(limit, clipped);
+    constexpr double kRealisationTol = 1e-10;  // SOS vs long division of 1/B_a, 400 samples
+    CHECK(worst <= kRealisationTol * scale);
+    if (std::isfinite(limit)) CHECK(clipped > 0);  // the limit was exercised
+    unlimited_peak = scale;
+  }
+}
+
+TEST_CASE("fig2-rc: non-finite input holds the command and never enters memory", "[zpetc-rc]") {
+  const ControllerDesign d = DesignZpetcRc({.period_samples = 250}, TrueStage());
+  ZpetcRc c(d), clean(d);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  double last = 0.0;
+  for (int k = 0; k < 600; ++k) {
+    const double r = std::sin(2 * M_PI * k / 250.0), y = noise(rng);
+    if (k == 300 || k == 301) {
+      const double bad = k == 300 ? std::numeric_limits<double>::quiet_NaN()
+                                  : std::numeric_limits<double>::infinity();
+      CHECK(c.Step(r, bad) == last);
+      CHECK(c.Step(bad, y) == last);
+      continue;
+    }
+    last = c.Step(r, y);
+    CHECK(last == clean.Step(r, y));  // the rejected samples changed nothing
+  }
+  CHECK(c.fault_count() == 4);
+  CHECK(clean.fault_count() == 0);
+}
+
+TEST_CASE("fig2-rc: Step is allocation-free and Reset restores the output", "[zpetc-rc]") {
+  const ControllerDesign d = DesignZpetcRc({.period_samples = 250}, TrueStage());
+  ZpetcRc c(d);
+  std::vector<double> first(700), again(700);
+  {
+    testing::AllocCounter count;
+    for (int k = 0; k < 700; ++k) first[k] = c.Step(std::cos(0.03 * k), 0.1 * std::sin(0.2 * k));
+    CHECK(count.count() == 0);
+  }
+  c.Reset();
+  for (int k = 0; k < 700; ++k) again[k] = c.Step(std::cos(0.03 * k), 0.1 * std::sin(0.2 * k));
+  CHECK(first == again);
+  CHECK(c.state_bytes() > 0);
+  ControllerDesign other = d;
+  other.variant = "fir-inverse-rc";
+  CHECK_THROWS_AS(ZpetcRc(other), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rcbench
