@@ -133,6 +133,8 @@ struct SosLayout {
 };
 
 constexpr double kMaxInitialRadius = 0.999999;  // keeps atanh finite for initial values
+// Bound on |theta| during LM: |k| <= tanh(kMaxTheta) = 1 - 2e-9, so |pole| < 1 strictly.
+const double kMaxTheta = std::atanh(1.0 - 2e-9);
 
 // Pairs the roots (reflected into the unit disc) into sections and returns theta.
 std::vector<double> ThetaFromPoles(std::vector<C> poles, int n) {
@@ -285,7 +287,7 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
   RationalFitResult& r = c.r;
   r.num_order = m, r.den_order = n;
   // Delay: the given one, or the best linear (SK) fit over the range.
-  int d_lo = o.delay ? *o.delay : o.min_delay, d_hi = o.delay ? *o.delay : o.max_delay;
+  int d_lo = o.delay >= 0 ? o.delay : o.min_delay, d_hi = o.delay >= 0 ? o.delay : o.max_delay;
   double best = std::numeric_limits<double>::infinity();
   std::vector<double> theta;
   Poly b;
@@ -338,6 +340,12 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
         problem.AddResidualBlock(cf, nullptr, b.data(), theta.data());
       else
         problem.AddResidualBlock(cf, nullptr, b.data());
+    }
+    // Bounded reflection parameters: |k| <= kMaxRadius keeps every section strictly stable in
+    // floating point (tanh saturates to 1 beyond |theta| ~ 19).
+    for (int q = 0; q < n; ++q) {
+      problem.SetParameterLowerBound(theta.data(), q, -kMaxTheta);
+      problem.SetParameterUpperBound(theta.data(), q, kMaxTheta);
     }
     ceres::Solver::Options so;
     so.minimizer_type = ceres::TRUST_REGION;
@@ -399,8 +407,8 @@ void CheckOptions(const RationalFitOptions& o) {
     bad("num_order = " + std::to_string(o.num_order) + " outside [-1, 20]");
   if (o.den_order < -1 || o.den_order > 20)
     bad("den_order = " + std::to_string(o.den_order) + " outside [-1, 20]");
-  if (o.delay && (*o.delay < 0 || *o.delay > 1000))
-    bad("delay = " + std::to_string(*o.delay) + " outside [0, 1000]");
+  if (o.delay < -1 || o.delay > 1000)
+    bad("delay = " + std::to_string(o.delay) + " outside [-1 (search), 1000]");
   if (o.min_delay < 0 || o.max_delay < o.min_delay || o.max_delay > 1000)
     bad("need 0 <= min_delay <= max_delay <= 1000");
   if (o.max_order < 1 || o.max_order > 20)

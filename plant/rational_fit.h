@@ -7,7 +7,6 @@
 #pragma once
 
 #include <complex>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,12 +24,12 @@ enum class FitWeighting {
 enum class OrderCriterion { kAic, kBic };
 
 struct RationalFitOptions {
-  int num_order = -1;        // m (B has m+1 coefficients), 0..20; -1 = chosen with den_order
-  int den_order = -1;        // n, 0..20; -1 = chosen by `criterion` over 1..max_order
-  std::optional<int> delay;  // d >= 0; nullopt = searched over min_delay..max_delay
-  int min_delay = 0;         // >= 0
-  int max_delay = 10;        // >= min_delay
-  int max_order = 8;         // upper n for the criterion, 1..20 (m = n when searched)
+  int num_order = -1;  // m (B has m+1 coefficients), 0..20; -1 = chosen with den_order
+  int den_order = -1;  // n, 0..20; -1 = chosen by `criterion` over 1..max_order
+  int delay = -1;      // d >= 0; -1 = searched over min_delay..max_delay
+  int min_delay = 0;   // >= 0
+  int max_delay = 10;  // >= min_delay
+  int max_order = 8;   // upper n for the criterion, 1..20 (m = n when searched)
   OrderCriterion criterion = OrderCriterion::kBic;
   double max_freq_hz = 0.0;  // use points with freq_hz <= this; 0 = all
   FitWeighting weighting = FitWeighting::kInverseSigma;

@@ -1,0 +1,246 @@
+#include "plant/rational_fit.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+
+#include "core/fft.h"
+#include "plant/etfe.h"
+#include "plant/excitation.h"
+#include "plant/experiment.h"
+#include "plant/modal_plant.h"
+#include "plant/presets.h"
+
+using namespace rcbench;
+
+namespace {
+// Noise-free fits: poles recovered to this absolute distance in z (the bound).
+constexpr double kPoleTol = 1e-8;
+// Fitted response error relative to the ETFE noise floor (the bound).
+constexpr double kNoiseFloorFactor = 2.0;
+// Order-6 fit of the paper-000 stage up to 2 kHz (the bound, the band of Fig. 5).
+constexpr double kPaperFitRel = 0.05;
+constexpr double kPaperBandHz = 2000.0;
+
+std::string Sci(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3e", v);
+  return buf;
+}
+
+void Record(const std::string& line) {
+  if (const char* dir = std::getenv("RCBENCH_BUILD_DIR")) {
+    std::ofstream(std::string(dir) + "/ident_measurements.txt", std::ios::app) << line << "\n";
+  }
+}
+
+// Largest distance from each true pole to its nearest unused fitted pole.
+double PoleError(const std::vector<Complex>& truth, std::vector<Complex> fit) {
+  if (truth.size() != fit.size()) return INFINITY;
+  double worst = 0.0;
+  for (const Complex& p : truth) {
+    auto it = std::min_element(fit.begin(), fit.end(), [&](Complex a, Complex b) {
+      return std::abs(a - p) < std::abs(b - p);
+    });
+    worst = std::max(worst, std::abs(*it - p));
+    fit.erase(it);
+  }
+  return worst;
+}
+
+// Random stable plant of order n with zeros kept away from the poles.
+TransferFunction RandomPlant(int n, int d, std::mt19937_64& rng, std::vector<Complex>* poles) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  poles->clear();
+  for (int i = 0; i < n / 2; ++i) {
+    const double r = 0.5 + 0.45 * u(rng), th = M_PI * (0.05 + 0.9 * (i + u(rng)) / (n / 2));
+    poles->push_back(std::polar(r, th));
+    poles->push_back(std::polar(r, -th));
+  }
+  if (n % 2) poles->push_back(Complex(-0.8 + 1.6 * u(rng), 0.0));
+  std::vector<Complex> zeros;
+  auto far = [&](Complex z) {
+    for (const Complex& p : *poles)
+      if (std::abs(z - p) < 0.2) return false;
+    return true;
+  };
+  while (static_cast<int>(zeros.size()) < 2 * (n / 2)) {
+    const Complex z = std::polar(0.3 + 1.2 * u(rng), M_PI * u(rng));
+    if (far(z)) zeros.push_back(z), zeros.push_back(std::conj(z));
+  }
+  while (static_cast<int>(zeros.size()) < n) {
+    const Complex z(-1.5 + 3.0 * u(rng), 0.0);
+    if (far(z)) zeros.push_back(z);
+  }
+  return {PolyScale(PolyFromRoots(zeros), 0.5), PolyFromRoots(*poles), d, 1e-4};
+}
+
+ModalPlant PaperStage() { return ModalPlant(GetPlantPreset("paper-fir-inversion").spec); }
+}  // namespace
+
+TEST_CASE("noise-free fits of orders 2..8 recover the poles and the delay exactly") {
+  std::mt19937_64 rng(20261212);
+  double worst = 0.0;
+  for (int n = 2; n <= 8; ++n) {
+    for (int d = 0; d <= 3; ++d) {
+      CAPTURE(n, d);
+      std::vector<Complex> poles;
+      const TransferFunction g = RandomPlant(n, d, rng, &poles);
+      const FrequencyResponseData data = SampleOnGrid(g, 250);
+      const RationalFitResult r =
+          FitRational(data, {.num_order = n, .den_order = n, .min_delay = 0, .max_delay = 6});
+      CAPTURE(r.message);
+      CHECK(r.success);
+      CHECK(r.delay == d);
+      CHECK(r.model.delay == d);
+      const double e = PoleError(poles, r.poles);
+      CHECK(e <= kPoleTol);
+      worst = std::max(worst, e);
+      CHECK(r.fit_percent > 99.999999);
+      CHECK(r.model.den[0] == 1.0);
+    }
+  }
+  Record("fit noise-free orders 2..8 delays 0..3: worst pole error " + Sci(worst));
+}
+
+TEST_CASE("noise-free fit of the lightly damped paper-002 stage") {
+  const PlantPreset p = GetPlantPreset("paper-noncausal-fir");
+  ModalPlant plant(p.spec);
+  const Excitation e = FlatBinary({.period_samples = 500});
+  const ExperimentData d = RunPeriodicExperiment(plant, e.period, {.periods = 2});
+  const FrequencyResponseData g = Etfe(d.u, d.y, {.period_samples = 500});
+  const RationalFitResult r = FitRational(g, {.num_order = 1, .den_order = 2});
+  CAPTURE(r.message);
+  CHECK(r.delay == 1);  // ZOH of a mode: z^-1 (b0 + b1 z^-1) / A
+  const TransferFunction truth = ToTransferFunction(plant.model());
+  CHECK(PoleError(truth.Poles(), r.poles) <= kPoleTol);
+  CHECK(r.parameter_std.size() == 4);  // b0, b1, a1, a2
+}
+
+TEST_CASE("order selection by the information criterion finds the true order") {
+  std::mt19937_64 rng(99);
+  std::vector<Complex> poles;
+  const TransferFunction g = RandomPlant(4, 1, rng, &poles);
+  FrequencyResponseData data = SampleOnGrid(g, 250);
+  // Small white error (so that overfitting is penalised): 1e-6 relative.
+  std::normal_distribution<double> noise(0.0, 1e-6);
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    data.value[i] += Complex(noise(rng), noise(rng));
+    data.variance[i] = 2e-12;
+  }
+  const RationalFitResult r = FitRational(data, {.max_delay = 3, .max_order = 8});
+  CAPTURE(r.message);
+  CHECK(r.den_order == 4);
+  CHECK(r.delay == 1);
+}
+
+TEST_CASE("30 dB, P = 8: 100 of 100 fits stable, error within 2x the ETFE noise floor") {
+  ModalPlant plant = PaperStage();
+  const int n = 250, p = 8;
+  const Excitation e = FlatBinary({.period_samples = n});
+  const ExperimentData clean = RunPeriodicExperiment(plant, e.period, {.periods = p});
+  double rms = 0.0;
+  for (double v : clean.y) rms += v * v;
+  rms = std::sqrt(rms / clean.y.size());
+  // 30 dB output SNR in the time domain: sigma = rms(y) / 10^(30/20).
+  const double sigma = rms / std::pow(10.0, 30.0 / 20.0);
+  RealFft fft(n);
+  std::vector<Complex> us(n / 2 + 1);
+  fft.Forward(e.period, us);
+  PeriodicEtfe etfe({.period_samples = n});
+  std::mt19937_64 rng(30);
+  std::normal_distribution<double> normal(0.0, sigma);
+  int stable = 0;
+  double worst_ratio = 0.0, worst_radius = 0.0;
+  std::vector<double> y(clean.y.size());
+  for (int run = 0; run < 100; ++run) {
+    for (std::size_t i = 0; i < y.size(); ++i) y[i] = clean.y[i] + normal(rng);
+    const FrequencyResponseData g = etfe.Estimate(clean.u, y);
+    const RationalFitResult r =
+        FitRational(g, {.num_order = 6, .den_order = 6, .max_freq_hz = kPaperBandHz});
+    stable += r.success && r.model.IsStable();
+    for (const Complex& q : r.poles) worst_radius = std::max(worst_radius, std::abs(q));
+    // Error of the fit and of the ETFE itself, each normalised by the ETFE's true standard
+    // deviation sigma sqrt(N) / (sqrt(P) |U(k)|), RMS over the fitted band.
+    double fit2 = 0.0, etfe2 = 0.0;
+    int count = 0;
+    for (std::size_t i = 0; i < g.size() && g.freq_hz[i] <= kPaperBandHz; ++i, ++count) {
+      const Complex t = plant.ResponseAtHz(g.freq_hz[i]);
+      const double var = sigma * sigma * n / (p * std::norm(us[g.bin[i]]));
+      fit2 += std::norm(r.model.AtHz(g.freq_hz[i]) - t) / var;
+      etfe2 += std::norm(g.value[i] - t) / var;
+    }
+    const double ratio = std::sqrt(fit2 / count);  // ETFE noise floor = 1 by construction
+    CAPTURE(run, std::sqrt(etfe2 / count), r.message);
+    CHECK(ratio <= kNoiseFloorFactor);
+    worst_ratio = std::max(worst_ratio, ratio);
+  }
+  CHECK(stable == 100);
+  Record("fit 30 dB (time domain) P=8 order 6 paper stage: stable " + std::to_string(stable) +
+         "/100, worst fitted error / ETFE noise floor " + std::to_string(worst_ratio) +
+         ", 1 - largest pole radius " + Sci(1.0 - worst_radius));
+}
+
+TEST_CASE("order-6 fit of the paper-000 stage within 5 % of the true response up to 2 kHz") {
+  ModalPlant plant = PaperStage();
+  const int n = 250, p = 8;
+  const Excitation e = FlatBinary({.period_samples = n});
+  const ExperimentData d = RunPeriodicExperiment(plant, e.period, {.periods = p});
+  const FrequencyResponseData g0 = Etfe(d.u, d.y, {.period_samples = n});
+  // Noise-free, and with output noise giving SNR_k = 30 dB at the median bin.
+  RealFft fft(n);
+  std::vector<Complex> us(n / 2 + 1);
+  fft.Forward(e.period, us);
+  std::vector<double> y0;
+  for (std::size_t i = 0; i < g0.size(); ++i) y0.push_back(std::abs(g0.value[i] * us[g0.bin[i]]));
+  std::nth_element(y0.begin(), y0.begin() + y0.size() / 2, y0.end());
+  const double sigma = y0[y0.size() / 2] / (std::sqrt(n) * std::pow(10.0, 30.0 / 20.0));
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> normal(0.0, sigma);
+  for (const double s : {0.0, sigma}) {
+    CAPTURE(s);
+    std::vector<double> y = d.y;
+    for (double& v : y) v += s > 0.0 ? normal(rng) : 0.0;
+    const FrequencyResponseData g = Etfe(d.u, y, {.period_samples = n});
+    const RationalFitResult r =
+        FitRational(g, {.num_order = 6, .den_order = 6, .max_freq_hz = kPaperBandHz});
+    CAPTURE(r.message);
+    REQUIRE(r.success);
+    double worst = 0.0;
+    for (double f = 1.0; f <= kPaperBandHz; f += 1.0) {
+      const Complex t = plant.ResponseAtHz(f);
+      worst = std::max(worst, std::abs(r.model.AtHz(f) - t) / std::abs(t));
+    }
+    CAPTURE(worst);
+    CHECK(worst <= kPaperFitRel);
+    Record("fit order 6 paper stage, sigma " + Sci(s) +
+           " um (median SNR_k 30 dB if > 0): worst relative error 0..2 kHz (1 Hz grid) " +
+           Sci(worst) + ", fit percent " + std::to_string(r.fit_percent));
+  }
+}
+
+TEST_CASE("fit never throws on hard data; bad options throw") {
+  // Pure noise data: the fit returns a result with a termination reason.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  FrequencyResponseData data;
+  data.sample_period_s = 1e-4;
+  for (int k = 1; k <= 60; ++k) {
+    data.bin.push_back(k);
+    data.freq_hz.push_back(k * 40.0);
+    data.value.push_back({noise(rng), noise(rng)});
+    data.variance.push_back(1.0);
+  }
+  RationalFitResult r;
+  REQUIRE_NOTHROW(r = FitRational(data, {.num_order = 8, .den_order = 8, .max_lm_iterations = 5}));
+  CHECK(!r.termination.empty());
+  CHECK(!r.message.empty());
+  CHECK(r.model.IsStable());
+  CHECK_THROWS_AS(FitRational(data, {.den_order = 21}), std::invalid_argument);
+  CHECK_THROWS_AS(FitRational(data, {.num_order = 40, .den_order = 40}), std::invalid_argument);
+  data.variance[3] = -1.0;
+  CHECK_THROWS_AS(FitRational(data, {.den_order = 2}), std::invalid_argument);
+}
