@@ -1,0 +1,161 @@
+#include "variants/fir_inverse_rc.h"
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "plant/modal_plant.h"
+#include "plant/presets.h"
+#include "testing/alloc_counter.h"
+
+namespace rcbench {
+namespace {
+
+TransferFunction TrueStage() {
+  return ToTransferFunction(ModalDiscrete(GetPlantPreset("paper-fir-inversion").spec));
+}
+
+// |1 - G H3 z^{D}| at frequency f: the error of the inverse (condition (4) with |H2| = 1).
+double InverseError(const ControllerDesign& d, const TransferFunction& g, double f_hz) {
+  const double w = 2 * M_PI * f_hz * d.sample_period_s;
+  const Complex lead = std::polar(1.0, w * d.Block("H2").delay);
+  return std::abs(1.0 - g.AtHz(f_hz) * d.Block("H3").AtHz(f_hz) * lead);
+}
+
+// Largest inverse error half-way between the bins, below f_max_hz.
+double MaxBetweenBins(const ControllerDesign& d, const TransferFunction& g, double f_max_hz) {
+  const double df = 1.0 / (d.period_samples * d.sample_period_s);
+  double worst = 0.0;
+  for (double f = 0.5 * df; f < f_max_hz; f += df) worst = std::max(worst, InverseError(d, g, f));
+  return worst;
+}
+
+TEST_CASE("FIR inverse, rectangular window: G H3 = z^-N/2 exactly at the N bins (Fig. 8)",
+          "[fir-inverse-rc]") {
+  const TransferFunction g = TrueStage();
+  for (int n : {250, 251, 64}) {
+    CAPTURE(n);
+    const FrequencyResponseData frd = SampleOnGrid(g, n);
+    const ControllerDesign d =
+        DesignFirInverseRc({.period_samples = n, .inverse_window = Window::kRectangular}, frd);
+    REQUIRE(d.Block("H3").num.size() == static_cast<size_t>(n));
+    CHECK(d.Block("H2").delay == n / 2);
+    // An M-point inverse FFT and an M-term evaluation: round-off grows like M eps times
+    // the dynamic range of 1/G (|1/G| up to ~1e2 near Nyquist).
+    constexpr double kBinTol = 1e-10;
+    double worst = 0.0;
+    for (size_t i = 0; i < frd.size(); ++i)
+      worst = std::max(worst, InverseError(d, g, frd.freq_hz[i]));
+    CHECK(worst < kBinTol);
+    // Linear-phase H1 (symmetric) with group delay N - floor(N/2): H1 H2 holds N samples.
+    const Poly& h1 = d.Block("H1").num;
+    for (size_t k = 0; k < h1.size(); ++k) CHECK(h1[k] == h1[h1.size() - 1 - k]);
+    CHECK(0.5 * (h1.size() - 1) + d.Block("H2").delay == double(n));
+    if (n % 2 == 0) CHECK(h1.size() == static_cast<size_t>(n + 1));
+  }
+}
+
+TEST_CASE("FIR inverse: the Hann window is smoother between the bins than the rectangle",
+          "[fir-inverse-rc]") {
+  const TransferFunction g = TrueStage();
+  const FrequencyResponseData frd = SampleOnGrid(g, 250);
+  const auto design = [&](Window w) {
+    return DesignFirInverseRc({.period_samples = 250, .inverse_window = w}, frd);
+  };
+  const double rect = MaxBetweenBins(design(Window::kRectangular), g, 1000.0);
+  const double hann = MaxBetweenBins(design(Window::kHann), g, 1000.0);
+  const double hamming = MaxBetweenBins(design(Window::kHamming), g, 1000.0);
+  const double blackman = MaxBetweenBins(design(Window::kBlackman), g, 1000.0);
+  CAPTURE(rect, hann, hamming, blackman);
+  CHECK(hann < rect);
+  CHECK(hamming < rect);
+  CHECK(blackman < rect);
+  // The paper's claim for Fig. 8: G H3 is about 1 up to 1 kHz with the Hann window.
+  constexpr double kHannBound = 0.2;  // "approximately unity": 20 % inverse error at most
+  CHECK(hann < kHannBound);
+}
+
+TEST_CASE("FIR inverse: unmeasured bins are filled, bins above max are zero", "[fir-inverse-rc]") {
+  const TransferFunction g = TrueStage();
+  const int n = 250;
+  FrequencyResponseData frd = SampleOnGrid(g, n), holes;
+  holes.sample_period_s = frd.sample_period_s;
+  holes.period_samples = n;
+  const std::vector<int> missing{0, 30, 31, 80};  // DC (ETFE default), 1.2 kHz, 3.2 kHz
+  for (size_t i = 0; i < frd.size(); ++i) {
+    if (std::find(missing.begin(), missing.end(), frd.bin[i]) != missing.end()) continue;
+    holes.bin.push_back(frd.bin[i]);
+    holes.freq_hz.push_back(frd.freq_hz[i]);
+    holes.value.push_back(frd.value[i]);
+    holes.variance.push_back(0.0);
+  }
+  const InverseSpectrum inv = InverseOnGrid(holes, n, 0.0);
+  CHECK(inv.filled == 4);
+  CHECK(inv.zeroed == 0);
+  // Away from resonances 1/G is smooth on the 40 Hz grid: interpolation within 1 %.
+  constexpr double kFillTol = 0.01;
+  for (int k : missing) {
+    const Complex truth = 1.0 / g.AtHz(k / (n * g.sample_period_s));
+    CAPTURE(k, inv.value[k], truth);
+    CHECK(std::abs(inv.value[k] - truth) < kFillTol * std::abs(truth));
+    CHECK_FALSE(inv.measured[k]);
+  }
+  CHECK(inv.value[0].imag() == 0.0);
+  // The measured bins stay exact with the rectangular window.
+  const ControllerDesign d =
+      DesignFirInverseRc({.period_samples = n, .inverse_window = Window::kRectangular}, holes);
+  constexpr double kBinTol = 1e-10;  // as in the exact-grid case
+  for (double f : holes.freq_hz) CHECK(InverseError(d, g, f) < kBinTol);
+  // Cut above 2 kHz: H3 is zero on the bins above, so |1 - G H3 z^D| = 1 there.
+  const ControllerDesign cut = DesignFirInverseRc(
+      {.period_samples = n, .inverse_window = Window::kRectangular, .inverse_max_hz = 2000.0}, frd);
+  CHECK(cut.spec.at("zeroed_bins") == 125 - 50);
+  CHECK(InverseError(cut, g, 3000.0) == Approx(1.0).margin(kBinTol));
+  CHECK(InverseError(cut, g, 1000.0) < kBinTol);
+}
+
+TEST_CASE("FIR inverse: bad ETFE and spec are rejected", "[fir-inverse-rc]") {
+  const FrequencyResponseData frd = SampleOnGrid(TrueStage(), 250);
+  CHECK_THROWS_AS(DesignFirInverseRc({.period_samples = 200}, frd), std::invalid_argument);
+  CHECK_THROWS_AS(DesignFirInverseRc({.period_samples = 250, .h1_cutoff_hz = 0.0}, frd),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(DesignFirInverseRc({.period_samples = 2}, SampleOnGrid(TrueStage(), 2)),
+                  std::invalid_argument);
+  FrequencyResponseData bad = frd;
+  bad.value[7] = Complex(std::numeric_limits<double>::quiet_NaN(), 0.0);
+  CHECK_THROWS_AS(DesignFirInverseRc({.period_samples = 250}, bad), std::invalid_argument);
+  bad = frd;
+  bad.bin[3] = 400;
+  CHECK_THROWS_AS(DesignFirInverseRc({.period_samples = 250}, bad), std::invalid_argument);
+  FrequencyResponseData none = frd;
+  none.bin.clear(), none.freq_hz.clear(), none.value.clear(), none.variance.clear();
+  CHECK_THROWS_AS(DesignFirInverseRc({.period_samples = 250}, none), std::invalid_argument);
+}
+
+TEST_CASE("FirInverseRc: NaN held, memory untouched, allocation-free", "[fir-inverse-rc]") {
+  const ControllerDesign d =
+      DesignFirInverseRc({.period_samples = 250}, SampleOnGrid(TrueStage(), 250));
+  FirInverseRc c(d), clean(d);
+  double last = 0.0;
+  testing::AllocCounter count;
+  for (int k = 0; k < 800; ++k) {
+    const double r = std::sin(2 * M_PI * k / 250.0), y = 0.3 * std::cos(0.1 * k);
+    if (k == 400) {
+      CHECK(c.Step(r, std::numeric_limits<double>::quiet_NaN()) == last);
+      continue;
+    }
+    last = c.Step(r, y);
+    CHECK(last == clean.Step(r, y));
+  }
+  CHECK(count.count() == 0);
+  CHECK(c.fault_count() == 1);
+  ControllerDesign other = d;
+  other.variant = "zpetc-rc";
+  CHECK_THROWS_AS(FirInverseRc(other), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rcbench
