@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -10,6 +12,7 @@
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
 #include "testing/alloc_counter.h"
+#include "variants/inverse_presets.h"
 
 namespace rcbench {
 namespace {
@@ -155,6 +158,41 @@ TEST_CASE("FirInverseRc: NaN held, memory untouched, allocation-free", "[fir-inv
   ControllerDesign other = d;
   other.variant = "zpetc-rc";
   CHECK_THROWS_AS(FirInverseRc(other), std::invalid_argument);
+}
+
+TEST_CASE("paper-fir-inversion preset, fir-inverse-rc: Fig. 8 on the simulated ETFE",
+          "[fir-inverse-rc][preset]") {
+  const InversePresetData data = IdentifyPaperFirInversionStage();
+  const FrequencyResponseData& etfe = data.etfe;
+  // Rectangular window: H3 times the ETFE is z^-N/2 at every measured bin.
+  const ControllerDesign rect =
+      DesignFirInverseRc({.period_samples = 250, .inverse_window = Window::kRectangular}, etfe);
+  constexpr double kBinTol = 1e-10;  // as for the exact grid
+  for (size_t i = 0; i < etfe.size(); ++i) {
+    const double w = 2 * M_PI * etfe.freq_hz[i] * etfe.sample_period_s;
+    const Complex p =
+        etfe.value[i] * rect.Block("H3").AtHz(etfe.freq_hz[i]) * std::polar(1.0, 125 * w);
+    CHECK(std::abs(1.0 - p) < kBinTol);
+  }
+  const ControllerDesign hann = DesignInversePreset("fir-inverse-rc", "paper-fir-inversion");
+  CHECK(hann.Block("H1").num.size() == 251);
+  CHECK(hann.Block("H2").delay == 125);
+  ModalPlant plant(GetPlantPreset("paper-fir-inversion").spec);
+  const auto g = [&](double f) { return plant.ResponseAtHz(f); };
+  const SmallGainValues vr = Fig2SmallGain(rect, g, 1000.0);
+  const SmallGainValues vh = Fig2SmallGain(hann, g, 1000.0);
+  CAPTURE(vr.inverse_error_inf_below_cutoff, vh.inverse_error_inf_below_cutoff, vh.loop_inf,
+          vh.h1_inf, vh.inverse_error_inf);
+  CHECK(vh.inverse_error_inf_below_cutoff < vr.inverse_error_inf_below_cutoff);
+  CHECK(vh.loop_inf < 1.0);  // condition (2) against the true stage
+  CHECK(vr.loop_inf > 1.0);  // the rectangular inverse violates it near the resonance
+  if (const char* dir = std::getenv("RCBENCH_BUILD_DIR"))
+    std::ofstream(std::string(dir) + "/variantsB_measurements.txt", std::ios::app)
+        << "fir-inverse-rc paper-fir-inversion (ETFE, " << hann.spec.at("snr_db")
+        << " dB): max |1 - G H3 z^125| below 1 kHz rect = " << vr.inverse_error_inf_below_cutoff
+        << ", hann = " << vh.inverse_error_inf_below_cutoff << "; hann ||H1|| = " << vh.h1_inf
+        << ", (4) all = " << vh.inverse_error_inf << ", (2) = " << vh.loop_inf << " at "
+        << vh.loop_worst_hz << " Hz; rect (2) = " << vr.loop_inf << "\n";
 }
 
 }  // namespace

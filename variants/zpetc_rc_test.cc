@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -12,6 +14,7 @@
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
 #include "testing/alloc_counter.h"
+#include "variants/inverse_presets.h"
 
 namespace rcbench {
 namespace {
@@ -189,6 +192,32 @@ TEST_CASE("fig2-rc: Step is allocation-free and Reset restores the output", "[zp
   ControllerDesign other = d;
   other.variant = "fir-inverse-rc";
   CHECK_THROWS_AS(ZpetcRc(other), std::invalid_argument);
+}
+
+TEST_CASE("paper-fir-inversion preset, zpetc-rc: fitted d and s, small gain",
+          "[zpetc-rc][preset]") {
+  const ControllerDesign d = DesignInversePreset("zpetc-rc", "paper-fir-inversion");
+  CHECK(d.variant == "zpetc-rc");
+  CHECK(d.period_samples == 250);
+  const int d_fit = static_cast<int>(d.spec.at("d")), s_fit = static_cast<int>(d.spec.at("s"));
+  CHECK(d_fit >= 1);  // a sampled plant without feedthrough
+  CHECK(d.Block("H2").delay == d_fit + s_fit);
+  CHECK(d.Block("H1").num.size() == static_cast<size_t>(2 * (250 - d_fit - s_fit) + 1));
+  ModalPlant plant(GetPlantPreset("paper-fir-inversion").spec);
+  const SmallGainValues v = Fig2SmallGain(
+      d, [&](double f) { return plant.ResponseAtHz(f); }, 1000.0);
+  CAPTURE(d_fit, s_fit, v.h1_inf, v.inverse_error_inf, v.inverse_error_inf_below_cutoff, v.loop_inf,
+          v.loop_worst_hz);
+  CHECK(v.loop_inf < 1.0);  // condition (2) against the true stage: the RC loop is stable
+  // Paper Fig. 6: C_ZPETC G is about 1 up to 1 kHz.
+  constexpr double kBelowCutoffBound = 0.3;  // a fit within 5 % to 2 kHz, resonance included
+  CHECK(v.inverse_error_inf_below_cutoff < kBelowCutoffBound);
+  if (const char* dir = std::getenv("RCBENCH_BUILD_DIR"))
+    std::ofstream(std::string(dir) + "/variantsB_measurements.txt", std::ios::app)
+        << "zpetc-rc paper-fir-inversion: d = " << d_fit << ", s = " << s_fit
+        << ", ||H1|| = " << v.h1_inf << ", (4) below 1 kHz = " << v.inverse_error_inf_below_cutoff
+        << ", (4) all = " << v.inverse_error_inf << " at " << v.inverse_error_worst_hz
+        << " Hz, (2) = " << v.loop_inf << " at " << v.loop_worst_hz << " Hz\n";
 }
 
 }  // namespace

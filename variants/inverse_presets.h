@@ -1,0 +1,59 @@
+// Paper 000's preset "paper-fir-inversion" for zpetc-rc and fir-inverse-rc, designed like
+// the paper: a simulated periodic experiment on the paper-fir-inversion stage (flat binary
+// excitation, seeded sensor noise), its ETFE, and for ZPETC an order-6 rational fit.
+//   ControllerDesign d = DesignInversePreset("fir-inverse-rc", "paper-fir-inversion");
+// Plus the small-gain conditions (2)-(4) of a fig2-rc design against a plant response.
+#pragma once
+
+#include <complex>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/transfer_function.h"
+#include "plant/frequency_response_data.h"
+#include "variants/controller.h"
+
+namespace rcbench {
+
+// The identification behind the preset (deterministic: fixed seed).
+struct InversePresetIdentification {
+  int period_samples = 250;         // N = M
+  int periods = 16;                 // P averaged periods
+  double excitation_v = 1.0;        // binary levels +-excitation_v
+  double snr_db = 40.0;             // time-domain output SNR: noise std = rms(y) / 10^(snr/20)
+  unsigned long long seed = 20260;  // sensor-noise seed
+  int fit_order = 6;                // paper 000: order 6 ...
+  double fit_max_hz = 2000.0;       // ... best fit from 0 to 2 kHz
+};
+
+struct InversePresetData {
+  FrequencyResponseData etfe;
+  TransferFunction fitted_model;
+  double noise_std_um = 0.0;
+  std::string fit_message;
+};
+// Runs the experiment, the ETFE and the fit. Throws std::runtime_error if the fit fails.
+InversePresetData IdentifyPaperFirInversionStage(const InversePresetIdentification& id = {});
+
+// variant "zpetc-rc" | "fir-inverse-rc", preset "paper-fir-inversion".
+// Throws std::invalid_argument naming the variant/preset and the allowed names.
+ControllerDesign DesignInversePreset(const std::string& variant, const std::string& preset);
+std::vector<std::string> InversePresetNames(const std::string& variant);
+
+// Conditions (2)-(4) of paper 000 on a uniform grid 0..fs/2 (fig2-rc designs only).
+struct SmallGainValues {
+  double h1_inf = 0.0;                          // (3) ||H1||_inf
+  double inverse_error_inf = 0.0;               // (4) ||H2 - H3 G||_inf over 0..fs/2
+  double inverse_error_inf_below_cutoff = 0.0;  // (4) over 0..h1_cutoff_hz
+  double loop_inf = 0.0;                        // (2) ||H1 (H2 - H3 G)||_inf: < 1 means stable
+  double loop_worst_hz = 0.0;                   // where (2) peaks
+  double inverse_error_worst_hz = 0.0;
+};
+// plant_at_hz: the plant's frequency response. Throws std::invalid_argument for a design
+// whose structure is not "fig2-rc" or points < 2.
+SmallGainValues Fig2SmallGain(const ControllerDesign& d,
+                              const std::function<std::complex<double>(double)>& plant_at_hz,
+                              double h1_cutoff_hz, int points = 20000);
+
+}  // namespace rcbench
