@@ -1,0 +1,160 @@
+// The common checks, run on every variant's paper preset.
+#include "variants/controller.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "testing/alloc_counter.h"
+#include "variants/presets.h"
+
+namespace rcbench {
+namespace {
+
+ControllerDesign PresetOf(const std::string& variant) {
+  return DesignFromPreset(variant, ControllerPresetNames(variant).front());
+}
+
+std::vector<double> Noise(std::size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> dist(0.0, 1.0);
+  std::vector<double> v(n);
+  for (double& x : v) x = dist(rng);
+  return v;
+}
+
+TEST_CASE("every variant: allocation-free Step over 1e5 samples", "[controller]") {
+  const std::string variant = GENERATE(from_range(VariantNames()));
+  CAPTURE(variant);
+  const ControllerDesign d = PresetOf(variant);
+  auto c = MakeController(d);
+  const std::vector<double> e = Noise(100000, 1);
+  double sink = 0.0;
+  testing::AllocCounter count;
+  for (std::size_t n = 0; n < e.size(); ++n) {
+    const double y = (n % 997 == 0) ? std::numeric_limits<double>::quiet_NaN() : e[n];
+    sink += c->Step(0.0, y);
+  }
+  CHECK(count.count() == 0);
+  CHECK(std::isfinite(sink));
+  CHECK(c->fault_count() == 101);  // n = 0, 997, ..., 99703
+}
+
+TEST_CASE("every variant: Reset restores the initial output sequence", "[controller]") {
+  const std::string variant = GENERATE(from_range(VariantNames()));
+  CAPTURE(variant);
+  const ControllerDesign d = PresetOf(variant);
+  auto c = MakeController(d);
+  const std::size_t n = 3 * static_cast<std::size_t>(std::max(d.period_samples, 300));
+  const std::vector<double> r = Noise(n, 2), y = Noise(n, 3);
+  std::vector<double> first(n), second(n);
+  for (std::size_t k = 0; k < n; ++k) first[k] = c->Step(r[k], y[k]);
+  c->Reset();
+  CHECK(c->fault_count() == 0);
+  for (std::size_t k = 0; k < n; ++k) second[k] = c->Step(r[k], y[k]);
+  CHECK(first == second);
+  // The sequence is not trivially zero.
+  double energy = 0;
+  for (double u : first) energy += u * u;
+  CHECK(energy > 0.0);
+}
+
+// Drives the controller with e[n] = Re(z0^n), |z0| = rho > 1. Every pole of C(z) has
+// |p| <= 1, so the transient decays relative to z0^n like rho^-n and u[n] -> Re(C(z0) z0^n).
+// This compares the run-time with ControllerLaw() at a point next to the unit circle even
+// when C has poles on it (integrators, RC harmonics), where a steady-state sine would not
+// settle. C(z0) is read from two consecutive samples.
+std::complex<double> MeasuredResponse(Controller& c, std::complex<double> z0, int samples) {
+  c.Reset();
+  std::complex<double> zn = 1.0;
+  double u_prev = 0, u = 0;
+  std::complex<double> zprev = 0;
+  for (int n = 0; n < samples; ++n) {
+    u_prev = u;
+    zprev = zn;
+    zn = n == 0 ? 1.0 : zn * z0;
+    u = c.Step(zn.real(), 0.0);
+  }
+  // u[k] = a Re(z^k) - b Im(z^k), C = a + j b, at k = n-1 and n.
+  const double m11 = zprev.real(), m12 = -zprev.imag(), m21 = zn.real(), m22 = -zn.imag();
+  const double det = m11 * m22 - m12 * m21;
+  const double a = (u_prev * m22 - m12 * u) / det;
+  const double b = (m11 * u - m21 * u_prev) / det;
+  return {a, b};
+}
+
+TEST_CASE("every variant: the run-time realises ControllerLaw (response at z0 = rho e^jw)",
+          "[controller]") {
+  const std::string variant = GENERATE(from_range(VariantNames()));
+  CAPTURE(variant);
+  const ControllerDesign d = PresetOf(variant);
+  const TransferFunction law = ControllerLaw(d);
+  auto c = MakeController(d);
+  // rho^-n = e^-25 ~ 1e-11 relative transient after 25000 samples; values stay < 1e11.
+  constexpr double kRho = 1.001;
+  constexpr int kSamples = 25000;
+  // Round-off of the realisations relative to |C|, with the transient bound above.
+  constexpr double kRelTol = 1e-6;
+  for (double f_hz : {7.3, 33.7, 311.0, 1234.5}) {
+    CAPTURE(f_hz);
+    const std::complex<double> z0 =
+        std::polar(kRho, 2.0 * std::numbers::pi * f_hz * d.sample_period_s);
+    const std::complex<double> expected = law.AtZ(z0);
+    const std::complex<double> got = MeasuredResponse(*c, z0, kSamples);
+    CAPTURE(expected, got);
+    CHECK(std::abs(got - expected) < kRelTol * std::abs(expected));
+  }
+}
+
+TEST_CASE("every variant: non-finite inputs are rejected, the command held, faults counted",
+          "[controller]") {
+  const std::string variant = GENERATE(from_range(VariantNames()));
+  CAPTURE(variant);
+  const ControllerDesign d = PresetOf(variant);
+  auto c = MakeController(d);
+  const double ts = d.sample_period_s;
+  auto ref = [&](int n) { return std::sin(2.0 * std::numbers::pi * 20.0 * n * ts); };
+  double u = 0;
+  int n = 0;
+  for (; n < 2000; ++n) u = c->Step(ref(n), 0.5 * ref(n - 3));
+  const double held = u;
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity()};
+  for (int k = 0; k < 30; ++k, ++n) {
+    const double v = bad[k % 3];
+    const double out = (k % 2 == 0) ? c->Step(ref(n), v) : c->Step(v, 0.5 * ref(n - 3));
+    REQUIRE(out == held);
+  }
+  CHECK(c->fault_count() == 30);
+  // Recovery: finite commands again, and no non-finite value entered any memory.
+  bool finite = true, changed = false;
+  for (int k = 0; k < 3 * std::max(d.period_samples, 300); ++k, ++n) {
+    const double out = c->Step(ref(n), 0.5 * ref(n - 3));
+    finite = finite && std::isfinite(out);
+    changed = changed || out != held;
+  }
+  CHECK(finite);
+  CHECK(changed);
+  CHECK(c->fault_count() == 30);
+}
+
+TEST_CASE("MakeController and ControllerLaw reject unknown variants and structures",
+          "[controller]") {
+  ControllerDesign d = PresetOf("pid-notch");
+  d.variant = "lqg";
+  CHECK_THROWS_WITH(MakeController(d), Catch::Contains("unknown variant 'lqg'"));
+  d = PresetOf("standard-rc");
+  d.structure = "feedback";
+  CHECK_THROWS_AS(MakeController(d), std::invalid_argument);
+  d.structure = "series-magic";
+  CHECK_THROWS_WITH(ControllerLaw(d), Catch::Contains("unknown structure"));
+  CHECK(VariantNames().size() == 5);
+}
+
+}  // namespace
+}  // namespace rcbench

@@ -1,0 +1,146 @@
+#include "variants/pid_notch.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "core/state_space.h"
+#include "plant/modal_plant.h"
+#include "plant/presets.h"
+#include "variants/presets.h"
+
+namespace rcbench {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kTs = 1e-4;
+
+struct Resonance {
+  double freq_hz, zeta;
+};
+Resonance FromZ(std::complex<double> z, double ts) {
+  const std::complex<double> s = std::log(z) / ts;
+  return {std::abs(s) / (2 * kPi), -s.real() / std::abs(s)};
+}
+std::complex<double> UpperRoot(const std::vector<std::complex<double>>& r) {
+  return r[0].imag() > 0 ? r[0] : r[1];
+}
+
+TEST_CASE("inverse notch: zeros at 509 Hz, zeta 0.0045, on the ZOH plant's poles", "[pid_notch]") {
+  const TransferFunction n = DesignInverseNotch(509.0, 0.0045, kTs);
+  const Resonance z = FromZ(UpperRoot(n.Zeros()), kTs);
+  // Matched pole-zero is exact up to the log/exp round trip.
+  constexpr double kFreqTolHz = 1e-9, kZetaTol = 1e-9;
+  CHECK(z.freq_hz == Approx(509.0).margin(kFreqTolHz));
+  CHECK(z.zeta == Approx(0.0045).margin(kZetaTol));
+  const Resonance p = FromZ(n.Poles()[0], kTs);
+  CHECK(p.freq_hz == Approx(509.0).margin(1e-6));  // real double pole at s = -wz
+  CHECK(p.zeta == Approx(1.0).margin(1e-6));
+  CHECK(n.DcGain() == Approx(1.0).epsilon(1e-14));
+  // Continuous N(j wz) = zeta exactly; matched-Z at wz Ts = 0.32 rad is close to it.
+  constexpr double kDiscretisationTol = 0.05;  // relative, warping of the pole pair at 0.32 rad
+  CHECK(std::abs(n.AtHz(509.0)) == Approx(0.0045).epsilon(kDiscretisationTol));
+  // The stage's lightly damped poles (ZOH of the same mode) are cancelled exactly.
+  const TransferFunction g =
+      ToTransferFunction(ModalDiscrete(GetPlantPreset("paper-noncausal-fir").spec));
+  const std::complex<double> gp = UpperRoot(g.Poles()), nz = UpperRoot(n.Zeros());
+  constexpr double kRootTol = 1e-9;  // eigenvalue of the ZOH matrix exponential vs exp()
+  CHECK(std::abs(gp - nz) < kRootTol);
+  // The pair stays in factored (biquad) form.
+  CHECK(n.num.size() == 3);
+  CHECK(n.den.size() == 3);
+}
+
+TEST_CASE("printed (13), (14) as comparison data: what their digits encode", "[pid_notch]") {
+  // (14): its denominator is our matched-Z double pole e^{-wz Ts} = 0.7263 after rounding
+  // (a double root is ill-conditioned: 4-digit rounding splits it into two real poles).
+  const TransferFunction printed = PrintedNotch14(kTs);
+  const TransferFunction ours = DesignInverseNotch(509.0, 0.0045, kTs);
+  const double p509 = std::sqrt(ours.den[2]);
+  constexpr double kSplitTol = 0.02;  // sqrt(rounding 5e-5 / 1) * few: the split of a double root
+  for (const auto& p : printed.Poles()) {
+    CHECK(std::abs(p.imag()) < 1e-12);
+    CHECK(std::abs(p.real() - p509) < kSplitTol);
+  }
+  // ... but the zeros sit at ~438 Hz with zeta ~0.018, not on the 509 Hz resonance.
+  const Resonance z = FromZ(UpperRoot(printed.Zeros()), kTs);
+  CHECK(z.freq_hz == Approx(438.0).margin(2.0));
+  CHECK(z.zeta == Approx(0.018).margin(0.002));
+  // (13): DC residue (0.01 + 0.07)/Ts = 800/s at 10 kHz, not Ki = 500 (ours: 0.05 z^-1).
+  const TransferFunction pid13 = PrintedPid13(kTs);
+  CHECK((pid13.num[0] + pid13.num[1]) / kTs == Approx(800.0));
+  const TransferFunction pid = DesignPid(0.0, 500.0, 0.0, kTs);
+  CHECK(pid.RelativeDelay() == 1);
+  CHECK(pid.num.back() == Approx(0.05).epsilon(1e-15));
+}
+
+TEST_CASE("PID discretisation: forward-Euler integral, backward-difference derivative",
+          "[pid_notch]") {
+  const double kp = 0.2, ki = 300.0, kd = 1e-5;
+  const TransferFunction pid = DesignPid(kp, ki, kd, kTs);
+  // At low frequency PID(e^jw) -> Kp + Ki/(jw) + ...; compare with the continuous law at 1 Hz.
+  const double w = 2 * kPi * 1.0;
+  const std::complex<double> cont =
+      kp + ki / std::complex<double>(0, w) + kd * std::complex<double>(0, w);
+  constexpr double kLowFreqTol = 1e-3;  // Euler error ~ w Ts / 2 relative
+  CHECK(std::abs(pid.AtHz(1.0) - cont) < kLowFreqTol * std::abs(cont));
+  CHECK_THROWS_WITH(DesignPid(0, -1, 0, kTs), Catch::Contains("ki_per_s = -1"));
+  CHECK_THROWS_WITH(DesignInverseNotch(6000, 0.0045, kTs), Catch::Contains("notch_freq_hz = 6000"));
+  CHECK_THROWS_WITH(DesignInverseNotch(509, 1.0, kTs), Catch::Contains("[0, 1)"));
+}
+
+TEST_CASE("pid-notch preset: closed loop with the stage is stable, |S| peak", "[pid_notch]") {
+  const ControllerDesign d = DesignFromPreset("pid-notch", "paper-noncausal-fir");
+  const PlantPreset pp = GetPlantPreset("paper-noncausal-fir");
+  const TransferFunction g = ToTransferFunction(ModalDiscrete(pp.spec));
+  const TransferFunction c = ControllerLaw(d);
+  // Characteristic polynomial den_c den_g + z^-(dc+dg) num_c num_g.
+  const TransferFunction loop = Series(c, g);
+  const Poly cl = PolyAdd(loop.den, PolyShift(loop.num, loop.delay));
+  const double radius = SpectralRadius(cl);
+  CHECK(radius < 1.0);
+  double peak = 0;
+  for (int i = 1; i <= 20000; ++i) {
+    const double f = 5000.0 * i / 20000.0;
+    peak = std::max(peak, std::abs(1.0 / (1.0 + loop.AtHz(f))));
+  }
+  INFO("pid-notch: closed-loop spectral radius " << radius << ", |S| peak " << peak);
+  CHECK(peak < 2.0);  // gain margin > 6 dB-equivalent sensitivity bound
+  // Time domain: tracking a 20 Hz sine.
+  ModalPlant plant(pp.spec);
+  auto ctl = MakeController(d);
+  double worst = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const double r = std::sin(2 * kPi * 20.0 * n * kTs);
+    const double y = plant.Output();
+    plant.Step(ctl->Step(r, y));
+    if (n > 15000) worst = std::max(worst, std::abs(r - y));
+  }
+  // Steady state of the simulated loop = |E/R| of the design's law at 20 Hz (1 um sine).
+  const double expected = std::abs(1.0 / (1.0 + loop.AtHz(20.0)));
+  INFO("pid-notch: 20 Hz sine, steady max |e| = " << worst << " um, |E/R(20 Hz)| = " << expected);
+  constexpr double kSteadyTol = 0.02;  // peak of a 500-point-per-period sine, settled transient
+  CHECK(worst == Approx(expected).epsilon(kSteadyTol));
+}
+
+TEST_CASE("pid-notch anti-windup: conditional integration leaves the limit at once",
+          "[pid_notch]") {
+  PidNotchSpec s = PaperNoncausalFirPidNotchSpec();
+  s.u_min_v = -1.0;
+  s.u_max_v = 1.0;
+  PidNotchController c(DesignPidNotch(s));
+  double u = 0;
+  for (int n = 0; n < 5000; ++n) u = c.Step(1.0, 0.0);  // e = +1 for 0.5 s: far past the limit
+  CHECK(u == 1.0);
+  int leave = -1;
+  for (int n = 0; n < 100 && leave < 0; ++n)
+    if (c.Step(-1.0, 0.0) < 1.0) leave = n;
+  // Without anti-windup the integrator would hold 5000 * 0.05 = 250 V and need ~5000 samples.
+  CHECK(leave >= 0);
+  CHECK(leave < 20);  // the notch's own transient (poles at 0.73) is a few samples
+  CHECK_THROWS_WITH(DesignPidNotch({.u_min_v = 1.0, .u_max_v = -1.0}), Catch::Contains("u_min_v"));
+}
+
+}  // namespace
+}  // namespace rcbench
