@@ -1,13 +1,57 @@
-// rcbench report: the main job. Until reports/ lands, prints the presets.
+// rcbench report [--out DIR] [--config FILE] [--seed S]
+//                [--data uy.csv --period-samples N --sample-rate-hz F]
+// The main job: the whole comparison on the built-in defaults (docs/report.md).
+#include <unistd.h>
+
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
 #include "app/commands.h"
+#include "reports/report.h"
 
 namespace rcbench::cli {
 
-void PrintPresets();
-
 void RegisterReport(CLI::App& app) {
   auto* cmd = app.add_subcommand("report", "Run the whole comparison and write the report");
-  cmd->callback([] { PrintPresets(); });
+  struct Args {
+    std::string out = "rcbench-report";
+    std::string config;
+    std::optional<std::uint64_t> seed;
+    std::string data;
+    int period_samples = 0;
+    double sample_rate_hz = 0.0;
+    bool quiet = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("--out", a->out, "report directory (replaced atomically)")->capture_default_str();
+  cmd->add_option("--config", a->config, "TOML scenario file (see reports/example-config.toml)");
+  cmd->add_option("--seed", a->seed, "seed of every random stream (overrides the config)");
+  cmd->add_option("--data", a->data, "measured u,y CSV: run the pipeline on it instead");
+  cmd->add_option("--period-samples", a->period_samples, "samples per period of --data");
+  cmd->add_option("--sample-rate-hz", a->sample_rate_hz, "sample rate of --data (Hz)");
+  cmd->add_flag("--quiet", a->quiet, "no progress display");
+  cmd->callback([a] {
+    ReportOptions o;
+    o.out_dir = a->out;
+    if (!a->config.empty()) o.config = LoadReportConfig(a->config);
+    if (a->seed) o.config.seed = *a->seed;
+    if (!a->data.empty()) {
+      o.config.data_csv = a->data;
+      o.config.data_period_samples = a->period_samples;
+      o.config.data_sample_rate_hz = a->sample_rate_hz;
+    } else if (a->period_samples != 0 || a->sample_rate_hz != 0.0) {
+      throw std::invalid_argument("--period-samples and --sample-rate-hz need --data");
+    }
+    o.config.progress = !a->quiet && ::isatty(2);
+    const ReportOutcome r = RunReport(o);
+    std::printf("wrote %s/index.html (%d figures, %d tables), summary.md, results.json\n",
+                r.out_dir.c_str(), r.figures, r.tables);
+    for (const auto& u : r.unavailable)
+      std::printf("  not available in this build: %s\n", u.c_str());
+    for (const auto& f : r.failed_checks) std::printf("  check failed: %s\n", f.c_str());
+  });
 }
 
 }  // namespace rcbench::cli

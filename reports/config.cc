@@ -1,0 +1,202 @@
+#include "reports/config.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+
+namespace rcbench {
+namespace {
+
+const std::vector<std::string> kPresets{"paper-fir-inversion", "paper-noncausal-fir"};
+const std::vector<std::string> kVariants{"pid-notch", "standard-rc", "noncausal-fir-rc", "zpetc-rc",
+                                         "fir-inverse-rc"};
+const std::vector<std::string> kReferences{"sine", "triangle"};
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+class Reader {
+ public:
+  Reader(const toml::table& root, std::string file) : root_(root), file_(std::move(file)) {}
+
+  int Line(const toml::node* n) const { return n ? static_cast<int>(n->source().begin.line) : 0; }
+
+  // Rejects keys not in `allowed` (so a typo is an error, not a silent default).
+  void CheckKeys(const toml::table& t, const std::string& where,
+                 const std::set<std::string>& allowed) const {
+    for (const auto& [k, v] : t) {
+      const std::string key(k.str());
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw InputError(file_, Line(&v), where.empty() ? key : where + "." + key,
+                         "unknown key (allowed: " + list + ")");
+      }
+    }
+  }
+
+  void Number(const toml::table& t, const std::string& where, const std::string& key, double lo,
+              double hi, double& out) const {
+    const toml::node* n = t.get(key);
+    if (!n) return;
+    const std::string field = where.empty() ? key : where + "." + key;
+    std::optional<double> v = n->value<double>();
+    if (!v || !(*v >= lo && *v <= hi)) {
+      std::ostringstream os;
+      os << "must be a number in [" << lo << ", " << hi << "]";
+      throw InputError(file_, Line(n), field, os.str());
+    }
+    out = *v;
+  }
+
+  void Integer(const toml::table& t, const std::string& where, const std::string& key, long long lo,
+               long long hi, long long& out) const {
+    const toml::node* n = t.get(key);
+    if (!n) return;
+    const std::string field = where.empty() ? key : where + "." + key;
+    if (!n->is_integer() || *n->value<long long>() < lo || *n->value<long long>() > hi)
+      throw InputError(
+          file_, Line(n), field,
+          "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    out = *n->value<long long>();
+  }
+
+  void Int(const toml::table& t, const std::string& where, const std::string& key, int lo, int hi,
+           int& out) const {
+    long long v = out;
+    Integer(t, where, key, lo, hi, v);
+    out = static_cast<int>(v);
+  }
+
+  void Bool(const toml::table& t, const std::string& where, const std::string& key,
+            bool& out) const {
+    const toml::node* n = t.get(key);
+    if (!n) return;
+    if (!n->is_boolean())
+      throw InputError(file_, Line(n), where.empty() ? key : where + "." + key,
+                       "must be true or false");
+    out = *n->value<bool>();
+  }
+
+  void Names(const toml::table& t, const std::string& key, const std::vector<std::string>& allowed,
+             std::vector<std::string>& out) const {
+    const toml::node* n = t.get(key);
+    if (!n) return;
+    const toml::array* a = n->as_array();
+    if (!a || a->empty())
+      throw InputError(file_, Line(n), key,
+                       "must be a non-empty array of names (allowed: " + Join(allowed) + ")");
+    std::vector<std::string> v;
+    for (const auto& e : *a) {
+      std::optional<std::string> s = e.value<std::string>();
+      if (!s || std::find(allowed.begin(), allowed.end(), *s) == allowed.end())
+        throw InputError(file_, Line(&e), key,
+                         "unknown name" + (s ? " '" + *s + "'" : std::string()) +
+                             " (allowed: " + Join(allowed) + ")");
+      if (std::find(v.begin(), v.end(), *s) == v.end()) v.push_back(*s);
+    }
+    out = v;
+  }
+
+  const toml::table* Sub(const std::string& key) const {
+    const toml::node* n = root_.get(key);
+    if (!n) return nullptr;
+    if (!n->is_table()) throw InputError(file_, Line(n), key, "must be a table [" + key + "]");
+    return n->as_table();
+  }
+
+ private:
+  const toml::table& root_;
+  std::string file_;
+};
+
+}  // namespace
+
+ReportConfig ParseReportConfig(const std::string& text, const std::string& file, ReportConfig c) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(file, static_cast<int>(e.source().begin.line), "",
+                     std::string("TOML syntax: ") + std::string(e.description()));
+  }
+  Reader r(root, file);
+  r.CheckKeys(root, "",
+              {"seed", "presets", "variants", "references", "identification", "tracking", "sweep",
+               "bench", "figures"});
+  long long seed = static_cast<long long>(c.seed);
+  r.Integer(root, "", "seed", 0, (1LL << 62), seed);
+  c.seed = static_cast<std::uint64_t>(seed);
+  r.Names(root, "presets", kPresets, c.presets);
+  r.Names(root, "variants", kVariants, c.variants);
+  r.Names(root, "references", kReferences, c.references);
+  if (const toml::table* t = r.Sub("identification")) {
+    r.CheckKeys(*t, "identification",
+                {"noise_std_um", "periods", "discard_periods", "amplitude_v"});
+    r.Number(*t, "identification", "noise_std_um", 0.0, 1.0, c.ident_noise_std_um);
+    r.Int(*t, "identification", "periods", 1, 1000, c.ident_periods);
+    r.Int(*t, "identification", "discard_periods", -1, 10000, c.ident_discard_periods);
+    r.Number(*t, "identification", "amplitude_v", 1e-6, 100.0, c.ident_amplitude_v);
+  }
+  if (const toml::table* t = r.Sub("tracking")) {
+    r.CheckKeys(*t, "tracking", {"noise_std_um", "periods"});
+    r.Number(*t, "tracking", "noise_std_um", 0.0, 1.0, c.tracking_noise_std_um);
+    r.Int(*t, "tracking", "periods", 2, 10000, c.tracking_periods);
+  }
+  if (const toml::table* t = r.Sub("sweep")) {
+    r.CheckKeys(*t, "sweep", {"enabled", "points"});
+    r.Bool(*t, "sweep", "enabled", c.sweep);
+    r.Int(*t, "sweep", "points", 2, 15, c.sweep_points);
+  }
+  if (const toml::table* t = r.Sub("bench")) {
+    r.CheckKeys(*t, "bench", {"enabled", "budget_ms"});
+    r.Bool(*t, "bench", "enabled", c.bench);
+    r.Number(*t, "bench", "budget_ms", 10.0, 10000.0, c.bench_budget_ms);
+  }
+  if (const toml::table* t = r.Sub("figures")) {
+    r.CheckKeys(*t, "figures", {"png"});
+    r.Bool(*t, "figures", "png", c.png);
+  }
+  return c;
+}
+
+ReportConfig LoadReportConfig(const std::string& path, ReportConfig base) {
+  return ParseReportConfig(ReadFile(path), path, std::move(base));
+}
+
+void ValidateReportConfig(const ReportConfig& c) {
+  auto fail = [](const std::string& field, const std::string& what) {
+    throw std::invalid_argument("report config: " + field + " " + what);
+  };
+  if (c.presets.empty()) fail("presets", "must name at least one preset (" + Join(kPresets) + ")");
+  if (c.variants.empty())
+    fail("variants", "must name at least one variant (" + Join(kVariants) + ")");
+  if (c.references.empty()) fail("references", "must name at least one of " + Join(kReferences));
+  if (!(c.ident_noise_std_um >= 0 && c.ident_noise_std_um <= 1))
+    fail("identification.noise_std_um", "must be in [0, 1]");
+  if (c.ident_periods < 1 || c.ident_periods > 1000)
+    fail("identification.periods", "must be in [1, 1000]");
+  if (c.ident_discard_periods < -1 || c.ident_discard_periods > 10000)
+    fail("identification.discard_periods", "must be in [0, 10000] or -1 (automatic)");
+  if (c.tracking_periods < 2 || c.tracking_periods > 10000)
+    fail("tracking.periods", "must be in [2, 10000]");
+  if (c.sweep_points < 2 || c.sweep_points > 15) fail("sweep.points", "must be in [2, 15]");
+  if (!c.data_csv.empty()) {
+    if (c.data_period_samples < 4 || c.data_period_samples > 1000000)
+      fail("--period-samples",
+           "must be in [4, 1000000] with --data, got " + std::to_string(c.data_period_samples));
+    if (!(c.data_sample_rate_hz > 0 && c.data_sample_rate_hz <= 1e9))
+      fail("--sample-rate-hz", "must be in (0, 1e9] with --data");
+  }
+}
+
+}  // namespace rcbench

@@ -1,0 +1,61 @@
+// What `rcbench report` runs: the built-in defaults (both papers, all five variants,
+// sine and triangle), optionally overridden by a TOML scenario file
+// (reports/example-config.toml documents every key) and by command-line flags.
+//   ReportConfig c = LoadReportConfig("scenario.toml");   // throws InputError on bad keys
+//   c.seed = 7;
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rcbench {
+
+struct ReportConfig {
+  std::uint64_t seed = 1;  // every random generator of the run derives from it
+  // Which stages and controllers to run ("paper-fir-inversion" and/or "paper-noncausal-fir").
+  std::vector<std::string> presets{"paper-fir-inversion", "paper-noncausal-fir"};
+  std::vector<std::string> variants{"pid-notch", "standard-rc", "noncausal-fir-rc", "zpetc-rc",
+                                    "fir-inverse-rc"};
+  // Reference shapes for the paper-002 stage ("sine", "triangle"); the paper-000 stage always
+  // runs its Table I triangle.
+  std::vector<std::string> references{"sine", "triangle"};
+
+  // Identification experiment (periodic excitation, period averaging).
+  double ident_noise_std_um = 0.005;  // sensor noise during identification, [0, 1]
+  int ident_periods = 8;              // averaged periods P, [1, 1000]
+  int ident_discard_periods = -1;     // transient periods P0 discarded, [0, 10000]; -1 = auto
+  double ident_amplitude_v = 1.0;     // excitation amplitude, (0, 100]
+
+  // Closed-loop tracking simulation.
+  double tracking_noise_std_um = 0.0;  // sensor noise in tracking runs, [0, 1]
+  int tracking_periods = 40;           // simulated reference periods, [2, 10000]
+
+  // Robustness sweep (resonance frequency x damping grid per variant).
+  bool sweep = true;
+  int sweep_points = 3;  // grid points per axis, [2, 15]
+
+  // Per-sample cost measurement (timings go to bench.json, never to results.json).
+  bool bench = true;
+  double bench_budget_ms = 200.0;  // total time spent timing, [10, 10000]
+
+  bool png = true;  // also render PNG next to each SVG
+
+  // Measured data (--data): columns u, y; whole periods of period_samples at sample_rate_hz.
+  std::string data_csv;
+  int data_period_samples = 0;
+  double data_sample_rate_hz = 0.0;
+
+  bool progress = false;  // progress lines on stderr (set when stderr is a terminal)
+};
+
+// Parses TOML text; `file` names the source in errors. Unknown keys, wrong types and
+// out-of-range values throw InputError (file, line, key, allowed range). Keys absent
+// from the file keep `base`'s values.
+ReportConfig ParseReportConfig(const std::string& text, const std::string& file,
+                               ReportConfig base = {});
+ReportConfig LoadReportConfig(const std::string& path, ReportConfig base = {});
+// Throws std::invalid_argument naming the first field out of range.
+void ValidateReportConfig(const ReportConfig& c);
+
+}  // namespace rcbench

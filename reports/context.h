@@ -1,0 +1,94 @@
+// Internal to reports/: the state one report run passes from stage to stage (the
+// document being written, results.json, the figures still to render) and the helpers
+// every stage uses to write figure data.
+//   ReportContext ctx(config, tmp_dir);
+//   ctx.WriteResponseCsv("fig5-true.csv", freqs, values);
+#pragma once
+
+#include <chrono>
+#include <complex>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/state_space.h"
+#include "plant/frequency_response_data.h"
+#include "plant/presets.h"
+#include "reports/config.h"
+#include "reports/document.h"
+#include "reports/gnuplot.h"
+#include "variants/controller.h"
+
+namespace rcbench {
+
+// What one stage (plant preset) carries through the pipeline.
+struct StageRun {
+  PlantPreset preset;
+  int period_samples = 0;    // N of the paper's reference (250 or 500)
+  StateSpace true_model;     // ZOH of the modal stage
+  TransferFunction true_tf;  // the same, as a transfer function (factored den)
+  bool have_etfe = false;
+  FrequencyResponseData etfe;  // from the simulated periodic experiment
+  bool have_fit = false;
+  TransferFunction fit;                   // rational fit of the ETFE
+  std::vector<ControllerDesign> designs;  // the variants designed for this stage
+};
+
+class ReportContext {
+ public:
+  ReportContext(ReportConfig config, std::string dir);
+
+  const ReportConfig& config() const { return config_; }
+  ReportConfig& mutable_config() { return config_; }
+  const std::string& dir() const { return dir_; }
+  Document& doc() { return doc_; }
+  nlohmann::json& results() { return results_; }
+  nlohmann::json& bench() { return bench_; }
+  std::vector<Figure>& figures() { return figures_; }
+  std::vector<std::string>& unavailable() { return unavailable_; }
+  std::vector<std::string>& failed_checks() { return failed_checks_; }
+  std::vector<StageRun>& runs() { return runs_; }
+
+  // Writes a CSV into the report directory; returns its file name.
+  std::string WriteCsvFile(const std::string& name, const std::vector<std::string>& header,
+                           const std::vector<std::vector<double>>& columns,
+                           const std::map<std::string, std::string>& metadata = {});
+  // Frequency response: columns freq_hz, re, im, mag_db, phase_deg (unwrapped along f).
+  std::string WriteResponseCsv(const std::string& name, const std::vector<double>& freq_hz,
+                               const std::vector<std::complex<double>>& value);
+  // Queues a figure and returns the reference a section shows.
+  FigureRef AddFigure(Figure f, const std::string& caption);
+  // A visible note in section s and in the outcome.
+  void Unavailable(Section& s, const std::string& what);
+
+  // Progress on stderr when enabled (a terminal): "[stage] message" with elapsed time.
+  void Progress(const std::string& stage, const std::string& message);
+
+ private:
+  ReportConfig config_;
+  std::string dir_;
+  Document doc_;
+  nlohmann::json results_ = nlohmann::json::object();
+  nlohmann::json bench_ = nlohmann::json::object();
+  std::vector<Figure> figures_;
+  std::vector<StageRun> runs_;
+  std::vector<std::string> unavailable_, failed_checks_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// Unwrapped phase in degrees of a sequence of complex values.
+std::vector<double> UnwrappedPhaseDeg(const std::vector<std::complex<double>>& v);
+std::vector<double> MagnitudeDb(const std::vector<std::complex<double>>& v);
+
+// The stages, in order (reports/stage_*.cc). Each adds its sections, figures and results.
+void StagePlant(ReportContext& ctx);
+void StagePrintedNumbers(ReportContext& ctx);
+void StageDesigns(ReportContext& ctx);
+void StageTracking(ReportContext& ctx);
+void StageRobustness(ReportContext& ctx);
+void StageCost(ReportContext& ctx);
+void StageMeasuredData(ReportContext& ctx);
+void StageReproducibility(ReportContext& ctx);
+
+}  // namespace rcbench

@@ -1,0 +1,181 @@
+#include "reports/report.h"
+
+#include <fcntl.h>
+#include <stdio.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "io/atomic_file.h"
+#include "io/csv.h"
+#include "reports/context.h"
+
+namespace rcbench {
+
+namespace fs = std::filesystem;
+
+ReportContext::ReportContext(ReportConfig config, std::string dir)
+    : config_(std::move(config)), dir_(std::move(dir)) {}
+
+std::string ReportContext::WriteCsvFile(const std::string& name,
+                                        const std::vector<std::string>& header,
+                                        const std::vector<std::vector<double>>& columns,
+                                        const std::map<std::string, std::string>& metadata) {
+  WriteCsv(dir_ + "/" + name, header, columns, metadata);
+  return name;
+}
+
+std::vector<double> UnwrappedPhaseDeg(const std::vector<std::complex<double>>& v) {
+  std::vector<double> out(v.size());
+  double prev = 0.0, offset = 0.0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    const double a = std::arg(v[i]);
+    if (i > 0) {
+      const double d = a - prev;
+      if (d > M_PI) offset -= 2 * M_PI;
+      if (d < -M_PI) offset += 2 * M_PI;
+    }
+    prev = a;
+    out[i] = (a + offset) * 180.0 / M_PI;
+  }
+  return out;
+}
+
+std::vector<double> MagnitudeDb(const std::vector<std::complex<double>>& v) {
+  std::vector<double> out(v.size());
+  for (size_t i = 0; i < v.size(); ++i)
+    out[i] = 20.0 * std::log10(std::max(std::abs(v[i]), 1e-300));
+  return out;
+}
+
+std::string ReportContext::WriteResponseCsv(const std::string& name,
+                                            const std::vector<double>& freq_hz,
+                                            const std::vector<std::complex<double>>& value) {
+  std::vector<double> re(value.size()), im(value.size());
+  for (size_t i = 0; i < value.size(); ++i) {
+    re[i] = value[i].real();
+    im[i] = value[i].imag();
+  }
+  return WriteCsvFile(name, {"freq_hz", "re", "im", "mag_db", "phase_deg"},
+                      {freq_hz, re, im, MagnitudeDb(value), UnwrappedPhaseDeg(value)});
+}
+
+FigureRef ReportContext::AddFigure(Figure f, const std::string& caption) {
+  FigureRef r;
+  r.id = f.id;
+  r.caption = caption;
+  r.svg = f.id + ".svg";
+  r.png = config_.png ? f.id + ".png" : "";
+  for (const Plot& p : f.panels)
+    for (const PlotSeries& s : p.series)
+      if (std::find(r.data_files.begin(), r.data_files.end(), s.data_file) == r.data_files.end())
+        r.data_files.push_back(s.data_file);
+  figures_.push_back(std::move(f));
+  return r;
+}
+
+void ReportContext::Unavailable(Section& s, const std::string& what) {
+  s.notes.push_back(what + ": not available in this build.");
+  unavailable_.push_back(what);
+}
+
+void ReportContext::Progress(const std::string& stage, const std::string& message) {
+  if (!config_.progress) return;
+  const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  std::fprintf(stderr, "\r\033[K[%6.1f s] %-12s %s", t, stage.c_str(), message.c_str());
+  std::fflush(stderr);
+}
+
+namespace {
+
+// Swaps the finished temporary directory into place: atomically when `out` exists
+// (RENAME_EXCHANGE), by a plain rename otherwise; the old report is then removed.
+void MoveIntoPlace(const fs::path& tmp, const fs::path& out) {
+  std::error_code ec;
+  if (fs::exists(out, ec)) {
+    if (!fs::is_directory(out, ec))
+      throw std::invalid_argument("--out " + out.string() +
+                                  ": exists and is not a directory (allowed: a new or an "
+                                  "existing report directory)");
+    if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, out.c_str(), RENAME_EXCHANGE) != 0)
+      throw std::runtime_error("cannot swap " + tmp.string() + " into " + out.string() + ": " +
+                               std::strerror(errno));
+    fs::remove_all(tmp, ec);  // now the previous report
+  } else {
+    fs::rename(tmp, out);
+  }
+}
+
+}  // namespace
+
+ReportOutcome RunReport(const ReportOptions& options) {
+  ValidateReportConfig(options.config);
+  const fs::path out = fs::absolute(options.out_dir).lexically_normal();
+  const fs::path parent = out.parent_path();
+  if (!fs::is_directory(parent))
+    throw std::invalid_argument("--out " + options.out_dir + ": parent directory " +
+                                parent.string() + " does not exist");
+  const fs::path tmp =
+      parent / ("." + out.filename().string() + ".tmp." + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp);
+
+  ReportOutcome outcome;
+  try {
+    ReportContext ctx(options.config, tmp.string());
+    const GnuplotAvailability gp = ProbeGnuplot();
+    if (!gp.gnuplot || !gp.svg)
+      throw std::runtime_error("gnuplot with the svg terminal is required (Debian gnuplot-nox)");
+    if (!gp.pngcairo) ctx.mutable_config().png = false;
+    ctx.results()["report"]["gnuplot"] = gp.version;
+    ctx.doc().title =
+        "Repetitive control of a piezoelectric nanopositioner: five controllers compared";
+    ctx.doc().subtitle =
+        "Generated by rcbench report from simulated experiments on reconstructions of the stage "
+        "of Teo, Eielsen, Gravdahl and Fleming (paper 000, FIR-inversion RC) and Teo and "
+        "Fleming (paper 002, non-causal FIR RC). Seed " +
+        std::to_string(ctx.config().seed) + ".";
+
+    if (!ctx.config().data_csv.empty()) {
+      StageMeasuredData(ctx);
+    } else {
+      StagePlant(ctx);
+      StagePrintedNumbers(ctx);
+      StageDesigns(ctx);
+      StageTracking(ctx);
+      StageRobustness(ctx);
+    }
+    StageCost(ctx);
+    StageReproducibility(ctx);
+
+    ctx.Progress("figures", "rendering " + std::to_string(ctx.figures().size()) + " figures");
+    RenderFigures(ctx.dir(), ctx.figures(), ctx.config().png);
+
+    Document& doc = ctx.doc();
+    doc.files.insert(doc.files.begin(),
+                     {{"summary.md", "this report as Markdown"},
+                      {"results.json", "every computed number (deterministic for a seed)"},
+                      {"bench.json", "per-sample timings of this run (machine-dependent)"}});
+    WriteFileAtomic(ctx.dir() + "/results.json", ctx.results().dump(2) + "\n");
+    WriteFileAtomic(ctx.dir() + "/bench.json", ctx.bench().dump(2) + "\n");
+    WriteFileAtomic(ctx.dir() + "/summary.md", RenderMarkdown(doc));
+    WriteFileAtomic(ctx.dir() + "/index.html", RenderHtml(doc));
+
+    outcome.figures = static_cast<int>(ctx.figures().size());
+    for (const auto& s : doc.sections) outcome.tables += static_cast<int>(s.tables.size());
+    outcome.unavailable = ctx.unavailable();
+    outcome.failed_checks = ctx.failed_checks();
+    if (ctx.config().progress) std::fprintf(stderr, "\r\033[K");
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  MoveIntoPlace(tmp, out);
+  outcome.out_dir = out.string();
+  return outcome;
+}
+
+}  // namespace rcbench

@@ -1,0 +1,20 @@
+#include "reports/util.h"
+
+#include "core/transfer_function.h"
+
+namespace rcbench {
+
+std::uint64_t DeriveSeed(std::uint64_t run_seed, const std::string& stream) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : stream) h = (h ^ c) * 1099511628211ull;
+  std::uint64_t z = run_seed + 0x9e3779b97f4a7c15ull * (h | 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+std::vector<double> ResponseGridHz(double sample_period_s, int points) {
+  return LogGridHz(10.0, 0.4999 / sample_period_s, points);
+}
+
+}  // namespace rcbench

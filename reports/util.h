@@ -1,0 +1,18 @@
+// Internal to reports/: small helpers shared by the stages (seeds, grids).
+//   std::uint64_t s = DeriveSeed(config.seed, "ident-noise/paper-fir-inversion");
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rcbench {
+
+// A seed for one named random stream of a run: SplitMix64 of the run seed and an FNV-1a
+// hash of the name, so streams are independent and stable when stages are added.
+std::uint64_t DeriveSeed(std::uint64_t run_seed, const std::string& stream);
+
+// Logarithmic frequency grid from 10 Hz to just below Nyquist (points >= 2).
+std::vector<double> ResponseGridHz(double sample_period_s, int points);
+
+}  // namespace rcbench
