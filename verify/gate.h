@@ -1,0 +1,60 @@
+// Results sets and gates. results.json (schema in docs/verification.md):
+//   {"schema": "rcbench-results/1",
+//    "results": [{"id": "paper-noncausal-fir/standard-rc/sine:20Hz:1um/e_rms_pct",
+//                 "value": 0.12, "note": "..."}, ...]}
+// gates.toml: one [[gate]] per bound, inclusive limits, every gate needs a reason:
+//   [[gate]]
+//   id = "paper-noncausal-fir/standard-rc/sine:20Hz:1um/e_rms_pct"
+//   max = 0.5
+//   reason = "..."
+//   GateReport g = EvaluateGates(ReadResults("results.json"), ReadGates("verify/gates.toml"));
+#pragma once
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rcbench {
+
+struct ResultValue {
+  std::string id;
+  double value = 0.0;
+  std::string note;
+};
+struct ResultSet {
+  std::vector<ResultValue> results;
+  const ResultValue* Find(const std::string& id) const;
+};
+
+nlohmann::json ResultsToJson(const ResultSet& r);
+// Throws InputError naming the file and field for a malformed file.
+ResultSet ResultsFromJson(const nlohmann::json& j, const std::string& file);
+ResultSet ReadResults(const std::string& path);
+void WriteResults(const std::string& path, const ResultSet& r);
+
+struct Gate {
+  std::string id;
+  std::optional<double> min, max;  // at least one
+  std::string reason;
+};
+// Throws InputError for a malformed gates file (unknown key, no bound, min > max, no reason).
+std::vector<Gate> ParseGates(const std::string& toml_text, const std::string& file);
+std::vector<Gate> ReadGates(const std::string& path);
+
+struct GateRow {
+  std::string id;
+  double value = 0.0;
+  bool present = false;
+  std::string bound;  // "<= 0.5", ">= 1", "[a, b]"
+  bool pass = false;
+};
+struct GateReport {
+  std::vector<GateRow> rows;
+  int violations = 0;
+};
+GateReport EvaluateGates(const ResultSet& results, const std::vector<Gate>& gates);
+std::string FormatGateTable(const GateReport& g);
+
+}  // namespace rcbench

@@ -1,0 +1,68 @@
+// The closed loop of a design and a plant as one interconnection of causal SISO blocks:
+// block 0 is the plant G, the others realise the structure equation (variants/controller.h)
+// with every lead moved into a delay so each block is causal. Input of block i:
+//   v_i = sum_j m(i, j) y_j + ext(i) r.
+// Stability tests (closed_loop.h, argument_principle.h) and the small-gain checks all
+// work from this one description.
+//   LoopModel loop = BuildLoop(design, PlantModel{.tf = g, .ss = ModalDiscrete(spec)});
+#pragma once
+
+#include <Eigen/Dense>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/state_space.h"
+#include "core/transfer_function.h"
+#include "plant/modal_plant.h"
+#include "variants/controller.h"
+
+namespace rcbench {
+
+// A plant model: its transfer function (for frequency responses) and optionally an exact
+// state space of the same system (used for the closed-loop state matrix; modal ZOH is
+// better conditioned than a canonical realisation of the polynomial).
+struct PlantModel {
+  TransferFunction tf;
+  std::optional<StateSpace> ss;
+};
+PlantModel PlantModelFromSpec(const ModalSpec& spec);
+
+struct LoopBlock {
+  std::string name;
+  TransferFunction tf;           // causal: delay >= 0
+  std::optional<StateSpace> ss;  // realisation override (the plant)
+};
+
+struct LoopModel {
+  std::string structure;
+  std::vector<LoopBlock> blocks;  // blocks[0] = plant
+  Eigen::MatrixXd m;              // k x k
+  Eigen::VectorXd ext;            // k
+};
+
+// The parts of a design that the structure equations use, each one transfer function:
+//   fig2-rc:     H1, H2, H3
+//   plug-in-rc:  W = Q P1 z^-N, P2, I = D N (or the "I" block)
+//   parallel-rc: H, Cfb (the "C" block, else I, else PID N), gain K (default 1)
+//   feedback:    C = PID N (or the "C" block)
+struct StructureParts {
+  std::string structure;
+  std::vector<std::string> names;
+  std::vector<TransferFunction> tfs;
+  double k = 1.0;
+  const TransferFunction& Get(const std::string& name) const;  // throws if absent
+};
+// Throws std::invalid_argument for an unknown structure or a missing block.
+StructureParts ExtractParts(const ControllerDesign& d);
+
+// Throws std::invalid_argument if a block cannot be made causal in the structure.
+LoopModel BuildLoop(const ControllerDesign& d, const PlantModel& plant);
+
+// Largest length (num + delay, den) of any block: the time span a grid must resolve.
+int LongestBlockSpan(const LoopModel& loop);
+
+// Smallest power of two >= max(min_size, oversample * span).
+int GridSizeFor(int span, int oversample, int min_size);
+
+}  // namespace rcbench

@@ -1,0 +1,98 @@
+#include "verify/reference.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "io/csv.h"
+
+namespace rcbench {
+namespace {
+
+constexpr const char* kForms = "allowed: sine:<f>Hz:<A>um, triangle:<f>Hz:<A>um, csv:<file>";
+
+double ParseQuantity(const std::string& tok, const std::string& what,
+                     std::initializer_list<std::pair<const char*, double>> units) {
+  for (auto [suffix, scale] : units) {
+    const std::string s = suffix;
+    if (tok.size() > s.size() && tok.compare(tok.size() - s.size(), s.size(), s) == 0) {
+      const std::string num = tok.substr(0, tok.size() - s.size());
+      size_t used = 0;
+      double v = 0;
+      try {
+        v = std::stod(num, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != num.size() || !std::isfinite(v) || !(v > 0))
+        throw std::invalid_argument("reference " + what + " '" + tok +
+                                    "' must be a positive number");
+      return v * scale;
+    }
+  }
+  throw std::invalid_argument("reference " + what + " '" + tok + "' has no unit (" + kForms + ")");
+}
+
+}  // namespace
+
+ReferenceSpec ParseReference(const std::string& text) {
+  ReferenceSpec r;
+  r.text = text;
+  const size_t c1 = text.find(':');
+  if (c1 == std::string::npos) throw std::invalid_argument("reference '" + text + "': " + kForms);
+  r.kind = text.substr(0, c1);
+  const std::string rest = text.substr(c1 + 1);
+  if (r.kind == "csv") {
+    if (rest.empty()) throw std::invalid_argument("reference '" + text + "': csv needs a file");
+    const CsvTable t = ReadCsv(rest, {"r_um"});
+    r.samples_um = t.Column("r_um");
+    if (r.samples_um.size() < 2)
+      throw std::invalid_argument("reference csv '" + rest + "' needs >= 2 rows (one period)");
+    double peak = 0;
+    for (double x : r.samples_um) peak = std::max(peak, std::abs(x));
+    r.amplitude_um = peak;
+    return r;
+  }
+  if (r.kind != "sine" && r.kind != "triangle")
+    throw std::invalid_argument("reference kind '" + r.kind + "' is unknown (" + kForms + ")");
+  const size_t c2 = rest.find(':');
+  if (c2 == std::string::npos) throw std::invalid_argument("reference '" + text + "': " + kForms);
+  r.freq_hz = ParseQuantity(rest.substr(0, c2), "frequency", {{"kHz", 1e3}, {"Hz", 1.0}});
+  r.amplitude_um = ParseQuantity(rest.substr(c2 + 1), "amplitude", {{"nm", 1e-3}, {"um", 1.0}});
+  return r;
+}
+
+ReferenceSpec WithFrequency(ReferenceSpec r, double freq_hz) {
+  if (r.kind == "csv") throw std::invalid_argument("a csv reference has a fixed period");
+  if (!(freq_hz > 0)) throw std::invalid_argument("reference frequency must be > 0");
+  r.freq_hz = freq_hz;
+  return r;
+}
+
+double ReferencePeriodSamples(const ReferenceSpec& r, double ts) {
+  if (r.kind == "csv") return static_cast<double>(r.samples_um.size());
+  return 1.0 / (r.freq_hz * ts);
+}
+
+std::vector<double> ReferenceSamples(const ReferenceSpec& r, double ts, long count) {
+  if (count < 0) throw std::invalid_argument("ReferenceSamples: count must be >= 0");
+  std::vector<double> x(static_cast<size_t>(count));
+  if (r.kind == "csv") {
+    for (long n = 0; n < count; ++n) x[n] = r.samples_um[n % r.samples_um.size()];
+    return x;
+  }
+  for (long n = 0; n < count; ++n) {
+    // Phase in cycles, reduced exactly for long runs.
+    const double cyc = static_cast<double>(n) * ts * r.freq_hz;
+    const double ph = cyc - std::floor(cyc);
+    if (r.kind == "sine") {
+      x[n] = r.amplitude_um * std::sin(2.0 * std::numbers::pi * ph);
+    } else {
+      const double tri = ph < 0.25 ? 4 * ph : (ph < 0.75 ? 2 - 4 * ph : 4 * ph - 4);
+      x[n] = r.amplitude_um * tri;
+    }
+  }
+  return x;
+}
+
+}  // namespace rcbench

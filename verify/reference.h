@@ -1,0 +1,32 @@
+// Periodic references from a short text spec (the CLI's --reference):
+//   "sine:20Hz:1um"        r = A sin(2 pi f t)
+//   "triangle:40Hz:5um"    r = A tri(f t): 0 at t = 0, rising, peaks +-A
+//   "csv:path/to/r.csv"    one period of samples, column "r_um", at the simulation rate
+// Frequencies accept "Hz" or "kHz", amplitudes "um" or "nm". Bad text throws
+// std::invalid_argument naming the token and the allowed forms.
+//   ReferenceSpec r = ParseReference("triangle:40Hz:5um");
+//   std::vector<double> x = ReferenceSamples(r, 1e-4, 2500);
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rcbench {
+
+struct ReferenceSpec {
+  std::string kind;                // "sine" | "triangle" | "csv"
+  double freq_hz = 0.0;            // fundamental, > 0 (csv: 0, the period is the row count)
+  double amplitude_um = 0.0;       // peak, > 0
+  std::vector<double> samples_um;  // csv: one period
+  std::string text;                // as parsed
+};
+
+ReferenceSpec ParseReference(const std::string& text);
+// Same as ParseReference with an override of the fundamental (period mismatch studies).
+ReferenceSpec WithFrequency(ReferenceSpec r, double freq_hz);
+// r[n] = r(n Ts), n = 0..count-1 (csv: samples repeated).
+std::vector<double> ReferenceSamples(const ReferenceSpec& r, double sample_period_s, long count);
+// The period in samples, 1/(f Ts) (csv: the row count); may be non-integer.
+double ReferencePeriodSamples(const ReferenceSpec& r, double sample_period_s);
+
+}  // namespace rcbench

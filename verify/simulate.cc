@@ -1,0 +1,50 @@
+#include "verify/simulate.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace rcbench {
+
+SimulationResult Simulate(Controller& c, Plant& p, const ReferenceSpec& ref,
+                          const SimulationOptions& opt) {
+  if (opt.periods < opt.metrics.metric_periods)
+    throw std::invalid_argument("Simulate: periods (" + std::to_string(opt.periods) +
+                                ") must be >= metric_periods");
+  const double ts = p.sample_period_s();
+  const double period = ReferencePeriodSamples(ref, ts);
+  const int n = static_cast<int>(std::lround(period));
+  if (n < 2) throw std::invalid_argument("Simulate: reference period below 2 samples");
+  const long count = std::lround(opt.periods * period);
+  const std::vector<double> r = ReferenceSamples(ref, ts, count);
+  std::vector<double> y(count), u(count);
+  c.Reset();
+  p.Reset();
+  SimulationResult s;
+  long i = 0;
+  for (; i < count; ++i) {
+    const double yi = p.Output();
+    const double ui = c.Step(r[i], yi);
+    p.Step(ui);
+    y[i] = yi;
+    u[i] = ui;
+    s.u_peak_v = std::max(s.u_peak_v, std::abs(ui));
+    if (!(std::abs(yi) < opt.diverge_um)) {
+      s.diverged = true;
+      break;
+    }
+  }
+  if (s.diverged)
+    for (; i < count; ++i) y[i] = std::numeric_limits<double>::infinity();
+  s.samples = count;
+  s.faults = c.fault_count();
+  s.metrics = ComputeMetrics(r, y, n, ts, opt.metrics);
+  if (opt.keep_signals) {
+    s.r = r;
+    s.y = std::move(y);
+    s.u = std::move(u);
+  }
+  return s;
+}
+
+}  // namespace rcbench

@@ -1,0 +1,39 @@
+// Closed-loop simulation of any controller and plant (decorators included) on a periodic
+// reference, with the one loop of docs/architecture.md:
+//   y = p.Output(); u = c.Step(r, y); p.Step(u);
+//   SimulationResult s = Simulate(*MakeController(d), plant, ParseReference("sine:20Hz:1um"),
+//                                 {.periods = 40});
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "plant/plant.h"
+#include "variants/controller.h"
+#include "verify/metrics.h"
+#include "verify/reference.h"
+
+namespace rcbench {
+
+struct SimulationOptions {
+  int periods = 40;  // reference periods to run, >= metric_periods
+  MetricOptions metrics;
+  double diverge_um = 1e4;    // |y| above this stops the run as diverged
+  bool keep_signals = false;  // keep r, y, u in the result
+};
+
+struct SimulationResult {
+  TrackingMetrics metrics;
+  long samples = 0;
+  bool diverged = false;
+  long faults = 0;  // controller fault counter at the end
+  double u_peak_v = 0.0;
+  std::vector<double> r, y, u;  // if keep_signals
+};
+
+// Resets both, then runs round(periods * true period) samples. Metrics use the reference's
+// true period (rounded to samples) as the period.
+SimulationResult Simulate(Controller& c, Plant& p, const ReferenceSpec& ref,
+                          const SimulationOptions& opt = {});
+
+}  // namespace rcbench

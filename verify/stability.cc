@@ -1,0 +1,256 @@
+#include "verify/stability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "verify/loop.h"
+
+namespace rcbench {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// v[0] = plant response, v[1..] = the structure's parts in ExtractParts order.
+using PartFn = std::function<Complex(const std::vector<Complex>& v, double k)>;
+
+struct Condition {
+  std::string name;
+  PartFn f;
+  std::string what;
+};
+
+std::vector<Condition> ConditionsOf(const std::string& structure) {
+  if (structure == "fig2-rc")  // parts H1, H2, H3
+    return {
+        {"cond2", [](const auto& v, double) { return v[1] * (v[2] - v[3] * v[0]); },
+         "paper 000 eq. (2): ||H1 (H2 - H3 G)||inf < 1"},
+        {"cond3", [](const auto& v, double) { return v[1]; }, "paper 000 eq. (3): ||H1||inf < 1"},
+        {"cond4", [](const auto& v, double) { return v[2] - v[3] * v[0]; },
+         "paper 000 eq. (4): ||H2 - H3 G||inf < 1"}};
+  if (structure == "plug-in-rc")  // parts W, P2, I
+    return {{"small-gain",
+             [](const auto& v, double) {
+               const Complex s = 1.0 / (1.0 + v[3] * v[0]);
+               return v[1] * (1.0 - v[2] * v[3] * v[0] * s);
+             },
+             "paper 002 eq. (4): |W (1 - P2 I G S)| < 1, S = 1/(1 + I G)"}};
+  if (structure == "parallel-rc")  // parts H, Cfb
+    return {{"small-gain",
+             [](const auto& v, double k) {
+               const Complex s = 1.0 / (1.0 + v[2] * v[0]);
+               return v[1] * (1.0 - k * v[0] * s);
+             },
+             "derived for C = Cfb + K H/(1-H): |H (1 - K G S)| < 1, S = 1/(1 + Cfb G)"}};
+  return {};
+}
+
+double DenRadius(const TransferFunction& g) { return SpectralRadius(g.den); }
+
+void SideConditions(const ControllerDesign& d, const StructureParts& p, const TransferFunction* g,
+                    std::vector<CheckResult>& out) {
+  auto add = [&](std::string n, double v, std::string msg) {
+    out.push_back({std::move(n), v, 1.0, v < 1.0, kNaN, std::move(msg)});
+  };
+  if (d.structure == "plug-in-rc") {
+    if (g)
+      add("S-stable", FeedbackSpectralRadius(p.Get("I"), *g),
+          "spectral radius of the loop without RC, S = 1/(1 + I G)");
+    add("1-W-stable", DenRadius(p.Get("W")), "pole radius of W = Q P1 z^-N ([1 - W] stable)");
+  } else if (d.structure == "parallel-rc") {
+    if (g)
+      add("S-stable", FeedbackSpectralRadius(p.Get("Cfb"), *g),
+          "spectral radius of the loop without RC, S = 1/(1 + Cfb G)");
+    add("H-stable", DenRadius(p.Get("H")), "pole radius of H");
+  } else if (d.structure == "fig2-rc") {
+    add("H-blocks-stable",
+        std::max({DenRadius(p.Get("H1")), DenRadius(p.Get("H2")), DenRadius(p.Get("H3"))}),
+        "pole radius of H1, H2, H3 (the small-gain argument needs stable blocks)");
+  }
+}
+
+}  // namespace
+
+Peak RefinedPeak(const std::vector<double>& a, int m, const std::function<double(double)>& abs_at,
+                 int refine_peaks) {
+  const int n = static_cast<int>(a.size());
+  const double dw = 2.0 * kPi / m;
+  std::vector<int> maxima;
+  for (int k = 0; k < n; ++k) {
+    const double l = k > 0 ? a[k - 1] : -1.0, r = k + 1 < n ? a[k + 1] : -1.0;
+    if (a[k] >= l && a[k] >= r) maxima.push_back(k);
+  }
+  std::sort(maxima.begin(), maxima.end(), [&](int x, int y) { return a[x] > a[y]; });
+  if (static_cast<int>(maxima.size()) > refine_peaks) maxima.resize(refine_peaks);
+  Peak best;
+  for (int k : maxima)
+    if (a[k] > best.value) best = {a[k], k * dw};
+  // Golden-section search for the maximum on [w_{k-1}, w_{k+1}].
+  constexpr int kGoldenIterations = 48;  // shrinks 2 dw by 0.618^48 ~ 1e-10
+  const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
+  for (int k : maxima) {
+    double lo = std::max(0.0, (k - 1) * dw), hi = std::min(kPi, (k + 1) * dw);
+    double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
+    double f1 = abs_at(x1), f2 = abs_at(x2);
+    for (int it = 0; it < kGoldenIterations; ++it) {
+      if (f1 > f2) {
+        hi = x2;
+        x2 = x1;
+        f2 = f1;
+        x1 = hi - phi * (hi - lo);
+        f1 = abs_at(x1);
+      } else {
+        lo = x1;
+        x1 = x2;
+        f1 = f2;
+        x2 = lo + phi * (hi - lo);
+        f2 = abs_at(x2);
+      }
+    }
+    const double w = f1 > f2 ? x1 : x2, f = std::max(f1, f2);
+    if (f > best.value) best = {f, w};
+  }
+  return best;
+}
+
+double FeedbackSpectralRadius(const TransferFunction& c, const TransferFunction& g) {
+  const int d = c.delay + g.delay;
+  if (d < 0) throw std::invalid_argument("FeedbackSpectralRadius: loop C G has a lead");
+  const Poly dd = PolyMul(c.den, g.den);
+  const Poly nn = PolyShift(PolyMul(c.num, g.num), d);
+  return SpectralRadius(PolyAdd(dd, nn));
+}
+
+std::vector<CheckResult> SmallGainChecks(const ControllerDesign& d, const TransferFunction& g,
+                                         const GridOptions& opt) {
+  if (opt.oversample < 16) throw std::invalid_argument("GridOptions.oversample must be >= 16");
+  const StructureParts p = ExtractParts(d);
+  std::vector<CheckResult> out;
+  if (d.structure == "feedback") {
+    const TransferFunction& c = p.Get("C");
+    const double rho = FeedbackSpectralRadius(c, g);
+    out.push_back({"closed-loop-stable", rho, 1.0, rho < 1.0, kNaN,
+                   "spectral radius of 1 + C G (char. polynomial roots)"});
+    const Margins mg = LoopMargins(Series(c, g), opt);
+    out.push_back({"inverse-gain-margin", 1.0 / mg.gain_margin, 1.0, 1.0 / mg.gain_margin < 1.0,
+                   mg.phase_crossover_hz,
+                   "1/GM at the phase crossover; phase margin " +
+                       std::to_string(mg.phase_margin_deg) + " deg at " +
+                       std::to_string(mg.gain_crossover_hz) + " Hz"});
+    return out;
+  }
+  int span = static_cast<int>(std::max(g.num.size() + std::max(g.delay, 0), g.den.size()));
+  for (const auto& t : p.tfs)
+    span = std::max(
+        {span, static_cast<int>(t.num.size()) + std::abs(t.delay), static_cast<int>(t.den.size())});
+  const int m = GridSizeFor(span, opt.oversample, opt.min_grid);
+  std::vector<std::vector<Complex>> resp;
+  resp.push_back(UniformResponse(g, m));
+  for (const auto& t : p.tfs) resp.push_back(UniformResponse(t, m));
+  const size_t bins = resp[0].size();
+  std::vector<Complex> v(resp.size());
+  for (const Condition& c : ConditionsOf(d.structure)) {
+    std::vector<double> a(bins);
+    for (size_t k = 0; k < bins; ++k) {
+      for (size_t i = 0; i < resp.size(); ++i) v[i] = resp[i][k];
+      a[k] = std::abs(c.f(v, p.k));
+    }
+    auto abs_at = [&](double w) {
+      std::vector<Complex> u(resp.size());
+      u[0] = g.AtOmega(w);
+      for (size_t i = 0; i < p.tfs.size(); ++i) u[i + 1] = p.tfs[i].AtOmega(w);
+      return std::abs(c.f(u, p.k));
+    };
+    const Peak pk = RefinedPeak(a, m, abs_at, opt.refine_peaks);
+    const double f_hz = pk.omega_rad_per_sample / (2.0 * kPi * d.sample_period_s);
+    out.push_back({c.name, pk.value, 1.0, pk.value < 1.0, f_hz,
+                   c.what + " (grid " + std::to_string(m) + ", refined)"});
+  }
+  SideConditions(d, p, &g, out);
+  return out;
+}
+
+std::vector<CheckResult> SmallGainChecksOnData(const ControllerDesign& d,
+                                               const FrequencyResponseData& data) {
+  if (data.size() == 0) throw std::invalid_argument("frequency-response data has no points");
+  const StructureParts p = ExtractParts(d);
+  std::vector<CheckResult> out;
+  std::vector<Condition> conds = ConditionsOf(d.structure);
+  if (d.structure == "feedback")
+    conds = {{"loop-on-data", [](const auto& v, double) { return v[1] * v[0]; },
+              "|C G| on the data bins (information; stability needs a model)"}};
+  for (const Condition& c : conds) {
+    CheckResult r{
+        c.name, 0.0,
+        1.0,    false,
+        kNaN,   c.what + " on " + std::to_string(data.size()) + " data bins (no interpolation)"};
+    std::vector<Complex> v(p.tfs.size() + 1);
+    for (size_t k = 0; k < data.size(); ++k) {
+      v[0] = data.value[k];
+      for (size_t i = 0; i < p.tfs.size(); ++i) v[i + 1] = p.tfs[i].AtHz(data.freq_hz[k]);
+      const double a = std::abs(c.f(v, p.k));
+      if (!(a <= r.value) || k == 0) {
+        r.value = a;
+        r.worst_freq_hz = data.freq_hz[k];
+      }
+    }
+    r.pass = r.value < r.bound;
+    out.push_back(r);
+  }
+  SideConditions(d, p, nullptr, out);
+  return out;
+}
+
+Margins LoopMargins(const TransferFunction& l, const GridOptions& opt) {
+  const int m =
+      GridSizeFor(static_cast<int>(std::max(l.num.size() + std::abs(l.delay), l.den.size())),
+                  opt.oversample, opt.min_grid);
+  const std::vector<Complex> v = UniformResponse(l, m);
+  Margins mg{std::numeric_limits<double>::infinity(), 0.0, std::numeric_limits<double>::infinity(),
+             0.0};
+  const double to_hz = 1.0 / (2.0 * kPi * l.sample_period_s), dw = 2.0 * kPi / m;
+  constexpr int kBisections = 50;  // 2 pi / M / 2^50: far below any resonance width
+  auto bisect = [&](double lo, double hi, auto&& sign_of) {
+    const bool slo = sign_of(l.AtOmega(lo));
+    for (int i = 0; i < kBisections; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (sign_of(l.AtOmega(mid)) == slo ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  // At w = pi, L is real: a negative value is a phase crossover.
+  if (v.back().real() < 0.0 && 1.0 / std::abs(v.back()) < mg.gain_margin) {
+    mg.gain_margin = 1.0 / std::abs(v.back());
+    mg.phase_crossover_hz = kPi * to_hz;
+  }
+  for (size_t k = 1; k < v.size(); ++k) {
+    const double w0 = (k - 1) * dw, w1 = k * dw;
+    // Phase crossover: Im L changes sign with Re L < 0.
+    if ((v[k - 1].imag() > 0) != (v[k].imag() > 0) && (v[k - 1].real() < 0 || v[k].real() < 0)) {
+      const double w = bisect(w0, w1, [](Complex z) { return z.imag() > 0; });
+      const Complex z = l.AtOmega(w);
+      if (z.real() < 0 && 1.0 / std::abs(z) < mg.gain_margin) {
+        mg.gain_margin = 1.0 / std::abs(z);
+        mg.phase_crossover_hz = w * to_hz;
+      }
+    }
+    if ((std::abs(v[k - 1]) > 1.0) != (std::abs(v[k]) > 1.0)) {
+      const double w = bisect(w0, w1, [](Complex z) { return std::abs(z) > 1.0; });
+      const double pm = 180.0 + std::arg(l.AtOmega(w)) * 180.0 / kPi;
+      if (pm < mg.phase_margin_deg) {
+        mg.phase_margin_deg = pm;
+        mg.gain_crossover_hz = w * to_hz;
+      }
+    }
+  }
+  return mg;
+}
+
+bool AllPass(const std::vector<CheckResult>& r) {
+  return std::all_of(r.begin(), r.end(), [](const CheckResult& c) { return c.pass; });
+}
+
+}  // namespace rcbench

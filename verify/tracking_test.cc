@@ -1,0 +1,115 @@
+// Tests of reference parsing, metrics, simulation, floor and prediction.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+#include "plant/decorators.h"
+#include "plant/modal_plant.h"
+#include "plant/presets.h"
+#include "variants/standard_rc.h"
+#include "verify/floor.h"
+#include "verify/loop.h"
+#include "verify/metrics.h"
+#include "verify/reference.h"
+#include "verify/simulate.h"
+
+namespace rcbench {
+namespace {
+
+constexpr double kTs = 1e-4;
+
+TEST_CASE("reference syntax") {
+  const ReferenceSpec t = ParseReference("triangle:40Hz:5um");
+  CHECK(t.kind == "triangle");
+  CHECK(t.freq_hz == 40.0);
+  CHECK(t.amplitude_um == 5.0);
+  CHECK(ReferencePeriodSamples(t, kTs) == Approx(250.0));
+  const std::vector<double> x = ReferenceSamples(t, kTs, 250);
+  CHECK(x[0] == 0.0);
+  CHECK(x[62] == Approx(5.0 * 62 / 62.5));
+  CHECK(*std::max_element(x.begin(), x.end()) <= 5.0);
+  CHECK(*std::min_element(x.begin(), x.end()) >= -5.0);
+  CHECK(*std::min_element(x.begin(), x.end()) < -4.95);  // the trough falls between samples
+  const ReferenceSpec s = ParseReference("sine:1.5kHz:200nm");
+  CHECK(s.freq_hz == 1500.0);
+  CHECK(s.amplitude_um == Approx(0.2));
+  for (const char* bad :
+       {"square:20Hz:1um", "sine:20:1um", "sine:-20Hz:1um", "sine:20Hz", "sine:20Hz:xum", "csv:"})
+    CHECK_THROWS_AS(ParseReference(bad), std::invalid_argument);
+  const std::string path =
+      std::string(std::getenv("RCBENCH_BUILD_DIR") ? std::getenv("RCBENCH_BUILD_DIR") : ".") +
+      "/verify_reference_test.csv";
+  {
+    std::ofstream f(path);
+    f << "r_um\n0\n1\n0\n-1\n";
+  }
+  const ReferenceSpec c = ParseReference("csv:" + path);
+  CHECK(c.samples_um.size() == 4);
+  CHECK(ReferenceSamples(c, kTs, 6)[5] == 1.0);
+}
+
+TEST_CASE("metrics follow paper 000 Sec. IV-C") {
+  // y = r + a constant error 0.1 on a range of 2: e_max = e_rms = 5 %.
+  const int n = 100;
+  std::vector<double> r(10 * n), y(10 * n);
+  for (int i = 0; i < 10 * n; ++i) {
+    r[i] = std::sin(2 * std::numbers::pi * i / n);
+    y[i] = r[i] + (i < 3 * n ? 1.0 : 0.1);  // large error in the first 3 periods
+  }
+  MetricOptions opt;
+  opt.metric_periods = 5;
+  const TrackingMetrics m = ComputeMetrics(r, y, n, kTs, opt);
+  // The range of y over the window is 2 (a shifted sine).
+  CHECK(m.range_um == Approx(2.0).epsilon(1e-9));
+  CHECK(m.e_max_pct == Approx(5.0).epsilon(1e-9));
+  CHECK(m.e_rms_pct == Approx(5.0).epsilon(1e-9));
+  CHECK(m.periods_to_converge == 4);
+  REQUIRE(m.period_e_rms_um.size() == 10);
+  CHECK(m.period_e_rms_um[0] == Approx(1.0));
+  // The error is DC only: every harmonic is ~0.
+  for (double h : m.harmonic_error_um) CHECK(h < 1e-12);
+  CHECK_THROWS_AS(ComputeMetrics(r, y, 300, kTs, opt), std::invalid_argument);  // 3 periods < 5
+}
+
+TEST_CASE("simulation of standard-rc agrees with the linear prediction and sits above the floor") {
+  const PlantPreset pp = GetPlantPreset("paper-noncausal-fir");
+  StandardRcSpec spec;
+  spec.period_samples = 200;  // 50 Hz at 10 kHz, short for test time
+  const ControllerDesign d = DesignStandardRc(spec);
+  const ReferenceSpec ref = ParseReference("triangle:50Hz:1um");
+  const std::vector<double> r1 = ReferenceSamples(ref, kTs, 200);
+  const LoopModel loop = BuildLoop(d, PlantModelFromSpec(pp.spec));
+  SimulationOptions opt;
+  opt.periods = 150;
+  auto c = MakeController(d);
+  SECTION("noise-free: the steady state is S r exactly") {
+    ModalPlant p(pp.spec);
+    const SimulationResult s = Simulate(*c, p, ref, opt);
+    const PredictedTracking pr = PredictTracking(loop, r1, {});
+    CAPTURE(s.metrics.e_rms_um, pr.e_rms_um, s.metrics.periods_to_converge);
+    REQUIRE_FALSE(s.diverged);
+    constexpr double kSteadyStateRel = 0.02;  // residual transient after 150 periods
+    CHECK(s.metrics.e_rms_um == Approx(pr.e_rms_um).epsilon(kSteadyStateRel));
+    CHECK(pr.sensitivity_h2_sq >= 1.0);  // Bode + Jensen
+  }
+  SECTION("noisy: prediction, and the floor is a lower bound") {
+    const NoiseModel nm{.sensor_std_um = 0.01, .adc_lsb_um = 0.0};
+    auto p =
+        WithNoise(std::make_unique<ModalPlant>(pp.spec), {.std_um = nm.sensor_std_um, .seed = 3});
+    const SimulationResult s = Simulate(*c, *p, ref, opt);
+    const PredictedTracking pr = PredictTracking(loop, r1, nm);
+    const TrackingFloor fl =
+        ComputeTrackingFloor(r1, ToTransferFunction(ModalDiscrete(pp.spec)), nm);
+    CAPTURE(s.metrics.e_rms_um, pr.e_rms_um, pr.noise_rms_um, fl.floor_um);
+    // 5 periods x 200 samples of noise: the rms estimate has ~2.3 % standard deviation.
+    constexpr double kNoiseEstimateRel = 0.1;
+    CHECK(s.metrics.e_rms_um == Approx(pr.e_rms_um).epsilon(kNoiseEstimateRel));
+    CHECK(fl.floor_um == Approx(0.01));
+    CHECK(s.metrics.e_rms_um >= fl.floor_um * (1 - kNoiseEstimateRel));
+    CHECK(pr.e_rms_um >= fl.floor_um);
+  }
+}
+
+}  // namespace
+}  // namespace rcbench
