@@ -1,0 +1,391 @@
+#include "variants/c_export.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "core/filters.h"
+#include "variants/block_runtime.h"
+
+namespace rcbench {
+
+namespace {
+
+std::string D17(double x) {
+  if (std::isinf(x)) return x > 0 ? "HUGE_VAL" : "(-HUGE_VAL)";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+// One block as the C++ BlockFilter realises it (variants/block_runtime.cc).
+struct CBlock {
+  std::string name;
+  int kind = 0;  // 0 gain, 1 delay, 2 FIR (+ delay), 3 SOS (+ its delay)
+  double gain = 1.0;
+  std::vector<double> taps;  // FIR taps, lag 0 first
+  int delay = 0;
+  SosDesign sos;
+};
+
+CBlock AsBlockFilter(const std::string& name, const TransferFunction& g_in) {
+  g_in.Validate();
+  TransferFunction g = g_in.Normalized();
+  g.num = PolyTrim(g.num);
+  g.den = PolyTrim(g.den);
+  std::size_t lead = 0;
+  while (lead + 1 < g.num.size() && g.num[lead] == 0.0) ++lead;
+  CBlock b;
+  b.name = name;
+  const int delay = g.delay + static_cast<int>(lead);
+  if (delay < 0) throw std::invalid_argument("ExportC: block " + name + " is a lead");
+  const Poly num(g.num.begin() + static_cast<long>(lead), g.num.end());
+  if (g.den.size() == 1) {
+    b.delay = delay;
+    if (num.size() == 1) {
+      b.gain = num[0];
+      b.kind = delay == 0 ? 0 : 1;
+    } else {
+      b.kind = 2;
+      b.taps = num;
+    }
+  } else {
+    b.kind = 3;
+    b.sos = SosFromTransferFunction(g);
+    b.delay = std::max(b.sos.delay, 0);
+  }
+  return b;
+}
+
+class Emitter {
+ public:
+  explicit Emitter(std::string prefix) : p_(std::move(prefix)) {}
+  std::ostringstream& out() { return out_; }
+  const std::string& p() const { return p_; }
+
+  void Array(const std::string& name, const std::vector<double>& v, bool is_const) {
+    out_ << "static " << (is_const ? "const " : "") << "double " << p_ << "_" << name << "["
+         << std::max<std::size_t>(v.size(), 1) << "] = {";
+    for (std::size_t i = 0; i < v.size(); ++i)
+      out_ << (i % 4 == 0 ? "\n  " : " ") << D17(v[i]) << ",";
+    if (v.empty()) out_ << "0.0";
+    out_ << "\n};\n";
+  }
+  void Buffer(const std::string& name, std::size_t size) {
+    out_ << "static double " << p_ << "_" << name << "[" << std::max<std::size_t>(size, 1)
+         << "];\n";
+  }
+  // An oldest-first mirrored window of `length` samples.
+  void Window(const std::string& name, std::size_t length) {
+    length = std::max<std::size_t>(length, 1);
+    Buffer(name + "_buf", 2 * length);
+    windows_.push_back({name, length});
+    out_ << "static " << p_ << "_win " << p_ << "_" << name << ";\n";
+  }
+  void Block(const CBlock& b) {
+    const std::string n = b.name;
+    if (b.kind == 2) {
+      std::vector<double> rev(b.taps.rbegin(), b.taps.rend());
+      Array(n + "_taps", rev, true);
+      Window(n + "_fir", b.taps.size());
+    }
+    if (b.kind == 3) {
+      std::vector<double> c;
+      for (const Biquad& q : b.sos.sections) c.insert(c.end(), {q.b0, q.b1, q.b2, q.a1, q.a2});
+      Array(n + "_sos", c, true);
+      Buffer(n + "_st", 2 * b.sos.sections.size());
+    }
+    if (b.delay > 0) Window(n + "_dly", static_cast<std::size_t>(b.delay) + 1);
+    out_ << "static " << p_ << "_block " << p_ << "_" << n << ";\n";
+    blocks_.push_back(b);
+  }
+  // Body of <prefix>_init(): wires the structs to their buffers.
+  std::string InitCode() const {
+    std::ostringstream s;
+    for (const auto& [name, length] : windows_)
+      s << "  " << p_ << "_" << name << ".len = " << length << "; " << p_ << "_" << name
+        << ".buf = " << p_ << "_" << name << "_buf;\n";
+    for (const CBlock& b : blocks_) {
+      const std::string v = p_ + "_" + b.name;
+      s << "  " << v << ".kind = " << b.kind << "; " << v << ".delay = " << b.delay << ";\n";
+      if (b.kind <= 1) s << "  " << v << ".gain = " << D17(b.gain) << ";\n";
+      if (b.kind == 2)
+        s << "  " << v << ".ntaps = " << b.taps.size() << "; " << v << ".taps_rev = " << v
+          << "_taps;\n  " << v << ".fir = &" << v << "_fir;\n";
+      if (b.kind == 3)
+        s << "  " << v << ".gain = " << D17(b.sos.gain) << "; " << v
+          << ".nsec = " << b.sos.sections.size() << "; " << v << ".sos = " << v << "_sos; " << v
+          << ".st = " << v << "_st;\n";
+      if (b.delay > 0) s << "  " << v << ".dly = &" << v << "_dly;\n";
+    }
+    return s.str();
+  }
+  std::string ResetCode() const {
+    std::ostringstream s;
+    for (const auto& [name, length] : windows_)
+      s << "  " << p_ << "_zero(" << p_ << "_" << name << "_buf, " << 2 * length << "); " << p_
+        << "_" << name << ".pos = 0;\n";
+    for (const CBlock& b : blocks_)
+      if (b.kind == 3)
+        s << "  " << p_ << "_zero(" << p_ << "_" << b.name << "_st, " << 2 * b.sos.sections.size()
+          << ");\n";
+    return s.str();
+  }
+
+ private:
+  std::string p_;
+  std::ostringstream out_;
+  std::vector<std::pair<std::string, std::size_t>> windows_;
+  std::vector<CBlock> blocks_;
+};
+
+const char* kRuntime = R"C(#include <math.h>
+
+/* Oldest-first mirrored window: buf[pos .. pos+len-1] is x[n-len+1] .. x[n]. */
+typedef struct {
+  int len, pos;
+  double* buf;
+} PFX_win;
+static inline void PFX_win_push(PFX_win* w, double x) {
+  w->buf[w->pos] = x;
+  w->buf[w->pos + w->len] = x;
+  w->pos = w->pos + 1 == w->len ? 0 : w->pos + 1;
+}
+static inline const double* PFX_win_data(const PFX_win* w) { return w->buf + w->pos; }
+/* x[n-k] for the last pushed x[n], 0 <= k < len. */
+static inline double PFX_win_lag(const PFX_win* w, int k) {
+  return w->buf[w->pos + w->len - 1 - k];
+}
+static inline double PFX_dot(const double* a, const double* b, int n) {
+  double s = 0.0;
+  int i;
+  for (i = 0; i < n; ++i) s += a[i] * b[i];
+  return s;
+}
+static inline void PFX_zero(double* x, int n) {
+  int i;
+  for (i = 0; i < n; ++i) x[i] = 0.0;
+}
+
+/* One LTI block: 0 gain, 1 gain * delay, 2 FIR then delay, 3 SOS (TDF-II) then delay. */
+typedef struct {
+  int kind, ntaps, nsec, delay;
+  double gain;
+  const double* taps_rev;
+  const double* sos; /* b0 b1 b2 a1 a2 per section */
+  double* st;
+  PFX_win* fir;
+  PFX_win* dly;
+} PFX_block;
+static inline double PFX_block_step(PFX_block* b, double x) {
+  double v = x;
+  int i;
+  if (b->kind == 0) return b->gain * x;
+  if (b->kind == 1) {
+    PFX_win_push(b->dly, x);
+    return b->gain * PFX_win_lag(b->dly, b->delay);
+  }
+  if (b->kind == 2) {
+    PFX_win_push(b->fir, x);
+    v = PFX_dot(b->taps_rev, PFX_win_data(b->fir), b->ntaps);
+  } else {
+    v = x * b->gain;
+    for (i = 0; i < b->nsec; ++i) {
+      const double* q = b->sos + 5 * i;
+      double* s = b->st + 2 * i;
+      const double y = q[0] * v + s[0];
+      s[0] = q[1] * v - q[3] * y + s[1];
+      s[1] = q[2] * v - q[4] * y;
+      v = y;
+    }
+  }
+  if (b->delay > 0) {
+    PFX_win_push(b->dly, v);
+    v = PFX_win_lag(b->dly, b->delay);
+  }
+  return v;
+}
+
+/* Fault hold, actuator limits, conditional-integration flag (variants/block_runtime.h). */
+typedef struct {
+  double u_min, u_max, last;
+  int saturated;
+  long faults;
+} PFX_guard_t;
+static PFX_guard_t PFX_guard;
+static inline int PFX_accept(double r, double y) {
+  if (isfinite(r) && isfinite(y)) return 1;
+  ++PFX_guard.faults;
+  return 0;
+}
+static inline int PFX_freeze(double e) {
+  return (PFX_guard.saturated > 0 && e > 0.0) || (PFX_guard.saturated < 0 && e < 0.0);
+}
+static inline double PFX_emit(double u) {
+  PFX_guard.saturated = 0;
+  if (u > PFX_guard.u_max) u = PFX_guard.u_max, PFX_guard.saturated = 1;
+  if (u < PFX_guard.u_min) u = PFX_guard.u_min, PFX_guard.saturated = -1;
+  if (!isfinite(u)) u = PFX_guard.last;
+  PFX_guard.last = u;
+  return u;
+}
+/* Faults (non-finite r or y) since the last reset. */
+static inline long PFX_fault_count(void) { return PFX_guard.faults; }
+)C";
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t i = s.find(from); i != std::string::npos; i = s.find(from, i + to.size()))
+    s.replace(i, from.size(), to);
+  return s;
+}
+
+}  // namespace
+
+std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
+  const std::string& p = options.prefix;
+  const bool ident =
+      !p.empty() && (std::isalpha(static_cast<unsigned char>(p[0])) || p[0] == '_') &&
+      std::all_of(p.begin(), p.end(),
+                  [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+  if (!ident)
+    throw std::invalid_argument("ExportC: prefix '" + p +
+                                "' is not a C identifier ([A-Za-z_][A-Za-z0-9_]*)");
+  (void)MakeController(d);  // the same validation as the C++ run-time
+  const ActuatorLimits limits = ActuatorLimits::FromDesign(d);
+  const double ts = d.sample_period_s;
+
+  Emitter em(p);
+  std::ostringstream& o = em.out();
+  std::string guard_macro = p + "_H_";
+  std::transform(guard_macro.begin(), guard_macro.end(), guard_macro.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  o << "/* Generated by rcbench export: variant " << d.variant << ", structure " << d.structure
+    << ", N = " << d.period_samples << ", Ts = " << D17(ts) << " s.\n"
+    << " * C99, no dependencies beyond <math.h>. Call " << p << "_init() once, then u = " << p
+    << "_step(r, y) every sample; " << p << "_reset() clears the state.\n"
+    << " * Non-finite r or y: the last command is held and no memory is updated (the\n"
+    << " * memory loops keep circulating), " << p << "_fault_count() counts them. */\n"
+    << "#ifndef " << guard_macro << "\n#define " << guard_macro << "\n\n"
+    << Replace(kRuntime, "PFX", p) << "\n";
+
+  std::ostringstream step;  // body of <prefix>_step
+  const std::string P = p + "_";
+  if (d.structure == "fig2-rc") {
+    const TransferFunction& h1 = d.Block("H1");
+    const TransferFunction& h3 = d.Block("H3");
+    const TransferFunction& h2 = d.Block("H2");
+    // Same taps as Fig2RcController (variants/zpetc_rc.cc).
+    std::vector<double> t1 = PolyShift(PolyScale(h1.num, 1.0 / h1.den[0]), h1.delay);
+    std::vector<double> t3 = PolyShift(h3.num, h3.delay);
+    const Poly den3 = PolyTrim(h3.den);
+    const bool has_den = den3.size() > 1;
+    if (!has_den)
+      for (double& c : t3) c /= h3.den[0];
+    std::vector<double> t2 = PolyShift(PolyScale(h2.num, 1.0 / h2.den[0]), h2.delay);
+    int lag = 0;
+    for (std::size_t k = 0; k < t2.size(); ++k)
+      if (t2[k] != 0.0) lag = static_cast<int>(k);
+    const double h2_gain = t2[static_cast<std::size_t>(lag)];
+    em.Array("h1_rev", std::vector<double>(t1.rbegin(), t1.rend()), true);
+    em.Array("h3_rev", std::vector<double>(t3.rbegin(), t3.rend()), true);
+    em.Window("h1_in", t1.size());
+    em.Window("h3_in", t3.size());
+    em.Window("u_past", static_cast<std::size_t>(lag));
+    if (has_den) {
+      CBlock den;
+      den.name = "h3_den";
+      den.kind = 3;
+      den.sos = SosFromTransferFunction({{1.0}, den3, 0, ts});
+      em.Block(den);
+    }
+    step << "  double e, w, v, u;\n"
+         << "  if (!" << P << "accept(r, y)) return " << P << "guard.last;\n"
+         << "  e = r - y;\n"
+         << "  " << P << "win_push(&" << P << "h3_in, e);\n"
+         << "  w = " << P << "dot(" << P << "h3_rev, " << P << "win_data(&" << P << "h3_in), "
+         << t3.size() << ");\n";
+    if (has_den) step << "  w = " << P << "block_step(&" << P << "h3_den, w);\n";
+    step << "  /* memory: the saturated command H2 = " << D17(h2_gain) << " z^-" << lag
+         << " ago (anti-windup) */\n"
+         << "  v = " << D17(h2_gain) << " * " << P << "win_lag(&" << P << "u_past, " << lag - 1
+         << ") + w;\n"
+         << "  " << P << "win_push(&" << P << "h1_in, v);\n"
+         << "  u = " << P << "emit(" << P << "dot(" << P << "h1_rev, " << P << "win_data(&" << P
+         << "h1_in), " << t1.size() << "));\n"
+         << "  " << P << "win_push(&" << P << "u_past, u);\n"
+         << "  return u;\n";
+  } else if (d.structure == "plug-in-rc") {
+    // As StandardRcController (variants/standard_rc.cc).
+    const int memory_lag = d.period_samples + d.Block("P1").delay;
+    const int lead_lag = memory_lag + d.Block("P2").delay;
+    em.Block(AsBlockFilter("Q", d.Block("Q")));
+    em.Block(AsBlockFilter("N", d.HasBlock("N") ? d.Block("N") : TransferFunction::Gain(1.0, ts)));
+    em.Block(AsBlockFilter("D", d.Block("D")));
+    em.Window("qbuf", static_cast<std::size_t>(memory_lag));
+    step << "  double m, e, q, lead, v;\n  int fr;\n"
+         << "  m = " << P << "win_lag(&" << P << "qbuf, " << memory_lag - 1 << ");\n"
+         << "  if (!" << P << "accept(r, y)) {\n"
+         << "    " << P << "win_push(&" << P << "qbuf, " << P << "block_step(&" << P
+         << "Q, m));\n    return " << P << "guard.last;\n  }\n"
+         << "  e = r - y;\n  fr = " << P << "freeze(e);\n"
+         << "  q = " << P << "block_step(&" << P << "Q, fr ? m : e + m);\n";
+    if (lead_lag == 0)
+      step << "  lead = q;\n";
+    else
+      step << "  lead = " << P << "win_lag(&" << P << "qbuf, " << lead_lag - 1 << ");\n";
+    step << "  " << P << "win_push(&" << P << "qbuf, q);\n"
+         << "  v = " << P << "block_step(&" << P << "N, e + lead);\n"
+         << "  return " << P << "emit(" << P << "block_step(&" << P << "D, fr ? 0.0 : v));\n";
+  } else if (d.structure == "parallel-rc") {
+    // As NoncausalFirRcController (variants/noncausal_fir_rc.cc).
+    const TransferFunction& h = d.Block("H");
+    std::vector<double> rev(h.num.rbegin(), h.num.rend());
+    for (double& c : rev) c /= h.den[0];
+    const std::size_t lo = static_cast<std::size_t>(h.delay);
+    em.Array("h_rev", rev, true);
+    em.Window("xbuf", lo + rev.size() - 1);
+    em.Block(AsBlockFilter("C", d.Block("C")));
+    step << "  double s, e;\n  int fr;\n"
+         << "  s = " << P << "dot(" << P << "h_rev, " << P << "win_data(&" << P << "xbuf), "
+         << rev.size() << ");\n"
+         << "  if (!" << P << "accept(r, y)) {\n    " << P << "win_push(&" << P
+         << "xbuf, s);\n    return " << P << "guard.last;\n  }\n"
+         << "  e = r - y;\n  fr = " << P << "freeze(e);\n"
+         << "  " << P << "win_push(&" << P << "xbuf, fr ? s : e + s);\n"
+         << "  return " << P << "emit(" << P << "block_step(&" << P << "C, fr ? 0.0 : e) + "
+         << D17(d.gains.at("K")) << " * s);\n";
+  } else if (d.structure == "feedback") {
+    // As PidNotchController (variants/pid_notch.cc).
+    em.Block(AsBlockFilter("N", d.HasBlock("N") ? d.Block("N") : TransferFunction::Gain(1.0, ts)));
+    em.Block(AsBlockFilter("PID", d.Block("PID")));
+    step << "  double v;\n"
+         << "  if (!" << P << "accept(r, y)) return " << P << "guard.last;\n"
+         << "  v = " << P << "block_step(&" << P << "N, r - y);\n"
+         << "  return " << P << "emit(" << P << "block_step(&" << P << "PID, " << P
+         << "freeze(v) ? 0.0 : v));\n";
+  } else {
+    throw std::invalid_argument("ExportC: unknown structure '" + d.structure +
+                                "' (allowed: fig2-rc, plug-in-rc, parallel-rc, feedback)");
+  }
+
+  o << "\n/* Clears the state (delay lines, filter states, held command, fault count). */\n"
+    << "static inline void " << P << "reset(void) {\n"
+    << em.ResetCode() << "  " << P << "guard.last = 0.0;\n  " << P << "guard.saturated = 0;\n  "
+    << P << "guard.faults = 0;\n}\n\n"
+    << "/* Wires the state and resets it; call once before " << P << "step(). */\n"
+    << "static inline void " << P << "init(void) {\n"
+    << em.InitCode() << "  " << P << "guard.u_min = " << D17(limits.u_min_v) << ";\n  " << P
+    << "guard.u_max = " << D17(limits.u_max_v) << ";\n  " << P << "reset();\n}\n\n"
+    << "/* u[n] (V) from r[n] and y[n] (um). */\n"
+    << "static inline double " << P << "step(double r, double y) {\n"
+    << step.str() << "}\n\n#endif /* " << guard_macro << " */\n";
+  return o.str();
+}
+
+}  // namespace rcbench
