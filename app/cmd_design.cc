@@ -1,0 +1,147 @@
+// rcbench design --variant V (--preset P | --model model.json | --etfe etfe.csv)
+//                [--period-samples N] [--fir-taps L] [--cutoff-hz F] [--window W]
+//                --out design.json
+// Designs one controller and writes its design file (variants/design_file.h).
+// etfe.csv: columns freq_hz, re, im (an optional bin column); metadata
+// "# sample_period_s = Ts" and "# period_samples = M" (the ETFE's DFT grid).
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "app/commands.h"
+#include "io/csv.h"
+#include "io/input_error.h"
+#include "io/model_file.h"
+#include "plant/frequency_response_data.h"
+#include "variants/design_file.h"
+#include "variants/fir_inverse_rc.h"
+#include "variants/presets.h"
+#include "variants/zpetc_rc.h"
+
+namespace rcbench::cli {
+namespace {
+
+struct DesignOptions {
+  std::string variant, preset, model, etfe, out, window;
+  int period_samples = 0, fir_taps = 0;
+  double cutoff_hz = 0.0;
+};
+
+FrequencyResponseData ReadEtfeCsv(const std::string& path) {
+  const CsvTable t = ReadCsv(path, {"freq_hz", "re", "im"});
+  FrequencyResponseData g;
+  const auto ts = MetadataNumber(t, "sample_period_s", 1e-9, 1.0);
+  if (!ts)
+    throw InputError(path, 1, "sample_period_s", "metadata '# sample_period_s = Ts' missing");
+  g.sample_period_s = *ts;
+  const auto m = MetadataNumber(t, "period_samples", 2, 1e7);
+  if (!m) throw InputError(path, 1, "period_samples", "metadata '# period_samples = M' missing");
+  g.period_samples = static_cast<int>(*m);
+  g.freq_hz = t.Column("freq_hz");
+  const auto& re = t.Column("re");
+  const auto& im = t.Column("im");
+  bool has_bin = false;
+  for (const auto& h : t.header) has_bin = has_bin || h == "bin";
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    g.value.emplace_back(re[i], im[i]);
+    g.variance.push_back(0.0);
+    const double k =
+        has_bin ? t.Column("bin")[i] : g.freq_hz[i] * g.period_samples * g.sample_period_s;
+    const double kr = std::round(k);
+    if (std::abs(k - kr) > 1e-6 || kr < 0)
+      throw InputError(
+          path, t.header_line + 1 + static_cast<int>(i), "freq_hz",
+          "is not on the grid k / (M Ts) of period_samples = " + std::to_string(g.period_samples));
+    g.bin.push_back(static_cast<int>(kr));
+  }
+  return g;
+}
+
+ControllerDesign Design(const DesignOptions& o) {
+  const int given = !o.preset.empty() + !o.model.empty() + !o.etfe.empty();
+  if (given != 1) throw std::invalid_argument("give exactly one of --preset, --model, --etfe");
+  if (!o.preset.empty() && o.period_samples == 0 && o.fir_taps == 0 && o.cutoff_hz == 0.0 &&
+      o.window.empty())
+    return DesignFromPreset(o.variant, o.preset);
+  // Model- or ETFE-based designs, or presets with overrides: start from the paper spec.
+  if (o.variant == "zpetc-rc") {
+    if (o.model.empty()) throw std::invalid_argument("zpetc-rc needs --model model.json");
+    ZpetcRcSpec s;
+    if (o.period_samples) s.period_samples = o.period_samples;
+    if (o.cutoff_hz > 0) s.h1_cutoff_hz = o.cutoff_hz;
+    if (!o.window.empty()) s.h1_window = ParseWindow(o.window);
+    return DesignZpetcRc(s, ReadModelFile(o.model));
+  }
+  if (o.variant == "fir-inverse-rc") {
+    if (o.etfe.empty()) throw std::invalid_argument("fir-inverse-rc needs --etfe etfe.csv");
+    FirInverseRcSpec s;
+    if (o.period_samples) s.period_samples = o.period_samples;
+    if (o.cutoff_hz > 0) s.h1_cutoff_hz = o.cutoff_hz;
+    if (!o.window.empty()) s.inverse_window = ParseWindow(o.window);
+    return DesignFirInverseRc(s, ReadEtfeCsv(o.etfe));
+  }
+  if (!o.etfe.empty())
+    throw std::invalid_argument("variant '" + o.variant +
+                                "' is designed from physical specifications; use --preset or "
+                                "--model (for the sample period)");
+  // pid-notch, standard-rc, noncausal-fir-rc: the paper's physical specification at the
+  // model's sample period (the model itself is not inverted by these designs).
+  double ts = 1e-4;
+  if (!o.model.empty()) ts = ReadModelFile(o.model).sample_period_s;
+  if (o.variant == "pid-notch") {
+    PidNotchSpec s = PaperNoncausalFirPidNotchSpec();
+    s.sample_period_s = ts;
+    return DesignPidNotch(s);
+  }
+  if (o.variant == "standard-rc") {
+    StandardRcSpec s = PaperNoncausalFirStandardRcSpec();
+    s.sample_period_s = ts;
+    if (o.period_samples) s.period_samples = o.period_samples;
+    if (o.cutoff_hz > 0) s.q_cutoff_hz = o.cutoff_hz;
+    return DesignStandardRc(s);
+  }
+  if (o.variant == "noncausal-fir-rc") {
+    NoncausalFirRcSpec s = PaperNoncausalFirNoncausalFirRcSpec();
+    s.sample_period_s = ts;
+    if (o.period_samples) s.period_samples = o.period_samples;
+    if (o.fir_taps) s.fir_taps = o.fir_taps;
+    if (o.cutoff_hz > 0) s.cutoff_hz = o.cutoff_hz;
+    if (!o.window.empty()) s.window = ParseWindow(o.window);
+    return DesignNoncausalFirRc(s);
+  }
+  return DesignFromPreset(o.variant, o.preset);  // throws the unknown-variant message
+}
+
+}  // namespace
+
+void RegisterDesign(CLI::App& app) {
+  auto* cmd = app.add_subcommand("design", "Design a controller and write design.json");
+  auto o = std::make_shared<DesignOptions>();
+  cmd->add_option("--variant", o->variant,
+                  "pid-notch | standard-rc | noncausal-fir-rc | "
+                  "zpetc-rc | fir-inverse-rc")
+      ->required()
+      ->check(CLI::IsMember(VariantNames()));
+  cmd->add_option("--preset", o->preset, "paper-noncausal-fir | paper-fir-inversion");
+  cmd->add_option("--model", o->model, "model.json (zpetc-rc; sample period for the others)");
+  cmd->add_option("--etfe", o->etfe, "etfe.csv: freq_hz,re,im (fir-inverse-rc)");
+  cmd->add_option("--period-samples", o->period_samples, "N, samples per reference period");
+  cmd->add_option("--fir-taps", o->fir_taps, "noncausal-fir-rc: FIR length L (odd, <= 2N-1)");
+  cmd->add_option("--cutoff-hz", o->cutoff_hz, "low-pass cut-off (Q, H or H1)");
+  cmd->add_option("--window", o->window, "rectangular | hann | hamming | blackman | kaiser");
+  cmd->add_option("--out", o->out, "design.json to write")->required();
+  cmd->callback([o] {
+    const ControllerDesign d = Design(*o);
+    MakeController(d);  // the design must build
+    WriteDesignFile(o->out, d);
+    std::printf("%s (%s): N = %d, Ts = %g s, %zu blocks\n", d.variant.c_str(), d.structure.c_str(),
+                d.period_samples, d.sample_period_s, d.blocks.size());
+    for (const auto& b : d.blocks)
+      std::printf("  %-4s %s\n", b.name.c_str(), Describe(b.tf).substr(0, 100).c_str());
+    for (const auto& n : d.notes) std::printf("  note: %s\n", n.c_str());
+    std::printf("wrote %s\n", o->out.c_str());
+  });
+}
+
+}  // namespace rcbench::cli
