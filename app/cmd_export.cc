@@ -1,0 +1,39 @@
+// rcbench export --design design.json --lang c --out controller.h [--prefix rc]
+// Writes a dependency-free C99 header for a real-time target (variants/c_export.h):
+// the coefficients and <prefix>_init(), <prefix>_step(r, y), <prefix>_reset().
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "app/commands.h"
+#include "io/atomic_file.h"
+#include "variants/c_export.h"
+#include "variants/design_file.h"
+
+namespace rcbench::cli {
+namespace {
+
+struct ExportOptions {
+  std::string design, lang = "c", out, prefix = "rc";
+};
+
+}  // namespace
+
+void RegisterExport(CLI::App& app) {
+  auto* cmd = app.add_subcommand("export", "Export a design as C99 code for a real-time target");
+  auto o = std::make_shared<ExportOptions>();
+  cmd->add_option("--design", o->design, "design.json (rcbench design)")->required();
+  cmd->add_option("--lang", o->lang, "target language")->check(CLI::IsMember({"c"}));
+  cmd->add_option("--out", o->out, "header to write, e.g. controller.h")->required();
+  cmd->add_option("--prefix", o->prefix, "C identifier prefix of the generated functions");
+  cmd->callback([o] {
+    const ControllerDesign d = ReadDesignFile(o->design);
+    const std::string header = ExportC(d, {.prefix = o->prefix});
+    WriteFileAtomic(o->out, header);
+    std::printf("%s (%s): wrote %s (%zu bytes): %s_init(), %s_step(r, y), %s_reset()\n",
+                d.variant.c_str(), d.structure.c_str(), o->out.c_str(), header.size(),
+                o->prefix.c_str(), o->prefix.c_str(), o->prefix.c_str());
+  });
+}
+
+}  // namespace rcbench::cli
