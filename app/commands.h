@@ -8,7 +8,14 @@
 namespace rcbench::cli {
 
 void RegisterPlant(CLI::App& app);
+void RegisterVerify(CLI::App& app);
+void RegisterGate(CLI::App& app);
+void RegisterSweep(CLI::App& app);
+void RegisterExcite(CLI::App& app);
+void RegisterIdentify(CLI::App& app);
+void RegisterFit(CLI::App& app);
 void RegisterReport(CLI::App& app);
+void RegisterDesign(CLI::App& app);
 void RegisterExport(CLI::App& app);
 
 }  // namespace rcbench::cli

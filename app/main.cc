@@ -10,7 +10,14 @@ int main(int argc, char** argv) {
   CLI::App app{"rcbench: repetitive control of piezo nanopositioners, benchmarked and verified"};
   app.require_subcommand(1);
   rcbench::cli::RegisterPlant(app);
+  rcbench::cli::RegisterVerify(app);
+  rcbench::cli::RegisterGate(app);
+  rcbench::cli::RegisterSweep(app);
+  rcbench::cli::RegisterExcite(app);
+  rcbench::cli::RegisterIdentify(app);
+  rcbench::cli::RegisterFit(app);
   rcbench::cli::RegisterReport(app);
+  rcbench::cli::RegisterDesign(app);
   rcbench::cli::RegisterExport(app);
   try {
     app.parse(argc, argv);
