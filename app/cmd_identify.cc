@@ -1,0 +1,108 @@
+// rcbench identify --data uy.csv --period-samples N [--discard P0] [--sample-rate-hz F]
+//                  --out etfe.csv
+// Periodic ETFE (plant/etfe.h) from columns u, y. The sample rate is --sample-rate-hz if
+// given, else the "# sample_rate_hz = F" metadata line of uy.csv (the flag wins).
+// etfe.csv: columns freq_hz, re, im, var, bin; metadata sample_rate_hz, sample_period_s,
+// period_samples, periods, discard_periods.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "app/commands.h"
+#include "io/csv.h"
+#include "io/input_error.h"
+#include "plant/etfe.h"
+
+namespace rcbench::cli {
+namespace {
+
+struct IdentifyOptions {
+  std::string data, out;
+  int period_samples = 0, discard = 0;
+  double sample_rate_hz = 0.0;
+};
+
+std::string Num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+void Run(const IdentifyOptions& o) {
+  if (o.period_samples < 2 || o.period_samples > 10000000)
+    throw std::invalid_argument("--period-samples = " + std::to_string(o.period_samples) +
+                                " outside [2, 10000000]");
+  if (o.discard < 0) throw std::invalid_argument("--discard must be >= 0");
+  const CsvTable t = ReadCsv(o.data, {"u", "y"});
+  const std::vector<double>& u = t.Column("u");
+  const std::vector<double>& y = t.Column("y");
+  const std::size_t n = o.period_samples;
+  const int last_line = t.header_line + static_cast<int>(t.rows());
+  if (t.rows() % n != 0)
+    throw InputError(o.data, last_line, "rows",
+                     std::to_string(t.rows()) + " data rows is not a whole number of periods of " +
+                         std::to_string(n) + " samples");
+  const int periods = static_cast<int>(t.rows() / n);
+  if (periods - o.discard < 1)
+    throw InputError(o.data, last_line, "rows",
+                     std::to_string(periods) + " periods with --discard " +
+                         std::to_string(o.discard) + " leaves none (need >= 1)");
+  // Excitation check first (bins do not depend on the sample rate).
+  EtfeOptions eo{
+      .period_samples = o.period_samples, .sample_period_s = 1.0, .discard_periods = o.discard};
+  FrequencyResponseData g;
+  try {
+    g = Etfe(u, y, eo);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(o.data, 0, "u", std::string("no excited bin: ") + e.what());
+  }
+  double fs = o.sample_rate_hz;
+  if (fs == 0.0) {
+    const std::optional<double> meta = MetadataNumber(t, "sample_rate_hz", 1e-6, 1e12);
+    if (!meta)
+      throw InputError(o.data, 1, "sample_rate_hz",
+                       "sample rate unknown: give --sample-rate-hz F or a "
+                       "'# sample_rate_hz = F' line before the header");
+    fs = *meta;
+  } else if (!(fs > 0.0) || !std::isfinite(fs)) {
+    throw std::invalid_argument("--sample-rate-hz must be finite and > 0");
+  }
+  const double ts = 1.0 / fs;
+  std::vector<double> f, re, im, var, bin;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    f.push_back(g.bin[i] / (n * ts));
+    re.push_back(g.value[i].real());
+    im.push_back(g.value[i].imag());
+    var.push_back(g.variance[i]);
+    bin.push_back(g.bin[i]);
+  }
+  WriteCsv(o.out, {"freq_hz", "re", "im", "var", "bin"}, {f, re, im, var, bin},
+           {{"sample_rate_hz", Num(fs)},
+            {"sample_period_s", Num(ts)},
+            {"period_samples", std::to_string(n)},
+            {"periods", std::to_string(periods - o.discard)},
+            {"discard_periods", std::to_string(o.discard)}});
+  std::printf(
+      "ETFE: %zu excited bins of N = %zu, P = %d periods averaged (%d discarded), "
+      "fs = %g Hz%s; wrote %s\n",
+      g.size(), n, periods - o.discard, o.discard, fs,
+      periods - o.discard < 2 ? " (P = 1: variance unknown, written as 0)" : "", o.out.c_str());
+}
+
+}  // namespace
+
+void RegisterIdentify(CLI::App& app) {
+  auto o = std::make_shared<IdentifyOptions>();
+  auto* cmd = app.add_subcommand("identify", "Periodic ETFE from u,y data (time-domain averaging)");
+  cmd->add_option("--data", o->data, "uy.csv with columns u, y (whole periods)")->required();
+  cmd->add_option("--period-samples", o->period_samples, "N samples per period")->required();
+  cmd->add_option("--discard", o->discard, "P0 leading transient periods to drop (default 0)");
+  cmd->add_option("--sample-rate-hz", o->sample_rate_hz,
+                  "sample rate (else the '# sample_rate_hz = F' line of the data file)");
+  cmd->add_option("--out", o->out, "etfe.csv to write (freq_hz, re, im, var, bin)")->required();
+  cmd->callback([o] { Run(*o); });
+}
+
+}  // namespace rcbench::cli
