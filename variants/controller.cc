@@ -2,17 +2,11 @@
 
 #include <stdexcept>
 
+#include "variants/fir_inverse_rc.h"
 #include "variants/noncausal_fir_rc.h"
 #include "variants/pid_notch.h"
 #include "variants/standard_rc.h"
-#if __has_include("variants/zpetc_rc.h")
 #include "variants/zpetc_rc.h"
-#define RCBENCH_HAVE_FIG2_RC 1
-#endif
-#if __has_include("variants/fir_inverse_rc.h")
-#include "variants/fir_inverse_rc.h"
-#define RCBENCH_HAVE_FIR_INVERSE_RC 1
-#endif
 
 namespace rcbench {
 namespace {
@@ -90,17 +84,8 @@ std::unique_ptr<Controller> MakeController(const ControllerDesign& d) {
   if (d.variant == "pid-notch") return std::make_unique<PidNotchController>(d);
   if (d.variant == "standard-rc") return std::make_unique<StandardRcController>(d);
   if (d.variant == "noncausal-fir-rc") return std::make_unique<NoncausalFirRcController>(d);
-#ifdef RCBENCH_HAVE_FIG2_RC
   if (d.variant == "zpetc-rc") return std::make_unique<ZpetcRc>(d);
-#endif
-#ifdef RCBENCH_HAVE_FIR_INVERSE_RC
   if (d.variant == "fir-inverse-rc") return std::make_unique<FirInverseRc>(d);
-#elif defined(RCBENCH_HAVE_FIG2_RC)
-  if (d.variant == "fir-inverse-rc") return std::make_unique<Fig2RcController>(d);
-#endif
-  if (d.variant == "zpetc-rc" || d.variant == "fir-inverse-rc")
-    throw std::invalid_argument("variant '" + d.variant +
-                                "': its run-time (variants/zpetc_rc.h) is not in this build");
   throw std::invalid_argument("unknown variant '" + d.variant +
                               "' (allowed: pid-notch, standard-rc, noncausal-fir-rc, zpetc-rc, "
                               "fir-inverse-rc)");

@@ -72,11 +72,10 @@ class Controller {
   virtual long fault_count() const noexcept = 0;
 };
 
-// Builds the run-time controller of any variant from its design (dispatch on `variant`).
-// "fig2-rc" designs (zpetc-rc, fir-inverse-rc) are built by MakeFig2RcController, which
-// the owner of that run-time declares in variants/fig2_rc.h; controller.cc uses it when
-// that header exists. Throws std::invalid_argument for an unknown variant or a design
-// whose structure or blocks do not fit its variant.
+// Builds the run-time controller of any variant from its design (dispatch on `variant`;
+// the "fig2-rc" run-time of zpetc-rc and fir-inverse-rc is in variants/zpetc_rc.h).
+// Throws std::invalid_argument for an unknown variant or a design whose structure or
+// blocks do not fit its variant.
 std::unique_ptr<Controller> MakeController(const ControllerDesign& d);
 
 // All five variants, in the order of the papers' comparison.

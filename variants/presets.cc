@@ -2,10 +2,7 @@
 
 #include <stdexcept>
 
-#if __has_include("variants/inverse_presets.h")
 #include "variants/inverse_presets.h"
-#define RCBENCH_HAVE_INVERSE_PRESETS 1
-#endif
 
 namespace rcbench {
 
@@ -22,7 +19,7 @@ PidNotchSpec PaperNoncausalFirPidNotchSpec() {
 
 StandardRcSpec PaperNoncausalFirStandardRcSpec() {
   StandardRcSpec s;
-  s.period_samples = 500;  // Tp = 0.1 s... read as 20 Hz at 10 kHz (docs)
+  s.period_samples = 500;  // N = 500 at 10 kHz: the 20 Hz period (docs/variants.md)
   s.q_cutoff_hz = 200.0;   // first-order Butterworth, designed at 10 kHz
   s.m1_samples = 4;        // (18)
   s.m2_samples = 4;
@@ -68,12 +65,7 @@ ControllerDesign DesignFromPreset(const std::string& variant, const std::string&
   if (variant == "standard-rc") return DesignStandardRc(PaperNoncausalFirStandardRcSpec());
   if (variant == "noncausal-fir-rc")
     return DesignNoncausalFirRc(PaperNoncausalFirNoncausalFirRcSpec());
-#ifdef RCBENCH_HAVE_INVERSE_PRESETS
-  return DesignInversePreset(variant, preset);
-#else
-  throw std::invalid_argument("preset '" + preset + "' of variant '" + variant +
-                              "' needs variants/inverse_presets.h, which is not in this build");
-#endif
+  return DesignInversePreset(variant, preset);  // zpetc-rc, fir-inverse-rc (variantsB)
 }
 
 }  // namespace rcbench
