@@ -6,7 +6,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "plant/modal_plant.h"
@@ -193,6 +195,41 @@ TEST_CASE("paper-fir-inversion preset, fir-inverse-rc: Fig. 8 on the simulated E
         << ", hann = " << vh.inverse_error_inf_below_cutoff << "; hann ||H1|| = " << vh.h1_inf
         << ", (4) all = " << vh.inverse_error_inf << ", (2) = " << vh.loop_inf << " at "
         << vh.loop_worst_hz << " Hz; rect (2) = " << vr.loop_inf << "\n";
+}
+
+TEST_CASE("paper-fir-inversion presets track a 40 Hz triangle on the simulated stage",
+          "[fir-inverse-rc][zpetc-rc][preset]") {
+  constexpr int kPeriods = 60;
+  // RC converges geometrically (rate ~ |1 - H1 H3 G| at the harmonics); after 60 periods
+  // the error must have dropped by at least 100x from the first period.
+  constexpr double kReduction = 0.01;
+  for (const std::string v : {"zpetc-rc", "fir-inverse-rc"}) {
+    CAPTURE(v);
+    const ControllerDesign d = DesignInversePreset(v, "paper-fir-inversion");
+    std::unique_ptr<Controller> c = MakeController(d);
+    ModalPlant plant(GetPlantPreset("paper-fir-inversion").spec);
+    const int n = d.period_samples;
+    double rms0 = 0.0, rms_end = 0.0, max_end = 0.0;
+    for (int k = 0; k < kPeriods * n; ++k) {
+      const double t = double(k % n) / n;  // triangle, +-1 um, period N
+      const double r = t < 0.25 ? 4 * t : (t < 0.75 ? 2 - 4 * t : 4 * t - 4);
+      const double y = plant.Output();
+      const double e = r - y;
+      plant.Step(c->Step(r, y));
+      if (k < n) rms0 += e * e;
+      if (k >= (kPeriods - 1) * n) rms_end += e * e, max_end = std::max(max_end, std::abs(e));
+    }
+    rms0 = std::sqrt(rms0 / n);
+    rms_end = std::sqrt(rms_end / n);
+    CAPTURE(rms0, rms_end, max_end);
+    CHECK(rms_end < kReduction * rms0);
+    CHECK(c->fault_count() == 0);
+    if (const char* dir = std::getenv("RCBENCH_BUILD_DIR"))
+      std::ofstream(std::string(dir) + "/variantsB_measurements.txt", std::ios::app)
+          << v << " paper-fir-inversion closed loop, 40 Hz +-1 um triangle, noise-free: e_rms "
+          << "period 1 = " << rms0 << " um, period " << kPeriods << " e_rms = " << rms_end
+          << " um, e_max = " << max_end << " um\n";
+  }
 }
 
 }  // namespace
