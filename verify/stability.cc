@@ -204,6 +204,51 @@ std::vector<CheckResult> SmallGainChecksOnData(const ControllerDesign& d,
   return out;
 }
 
+CheckResult ConditionInBand(const ControllerDesign& d, const TransferFunction& g,
+                            const std::string& name, double f_lo_hz, double f_hi_hz,
+                            const GridOptions& opt) {
+  const double to_w = 2.0 * kPi * d.sample_period_s;
+  const double w_lo = std::max(0.0, f_lo_hz * to_w), w_hi = std::min(kPi, f_hi_hz * to_w);
+  if (!(w_lo < w_hi)) throw std::invalid_argument("ConditionInBand: empty band");
+  const StructureParts p = ExtractParts(d);
+  for (const Condition& c : ConditionsOf(d.structure)) {
+    if (c.name != name) continue;
+    int span = static_cast<int>(std::max(g.num.size() + std::max(g.delay, 0), g.den.size()));
+    for (const auto& t : p.tfs)
+      span = std::max({span, static_cast<int>(t.num.size()) + std::abs(t.delay),
+                       static_cast<int>(t.den.size())});
+    const int m = GridSizeFor(span, opt.oversample, opt.min_grid);
+    std::vector<std::vector<Complex>> resp{UniformResponse(g, m)};
+    for (const auto& t : p.tfs) resp.push_back(UniformResponse(t, m));
+    const double dw = 2.0 * kPi / m;
+    std::vector<Complex> v(resp.size());
+    auto abs_at = [&](double w) {
+      w = std::clamp(w, w_lo, w_hi);
+      std::vector<Complex> u(resp.size());
+      u[0] = g.AtOmega(w);
+      for (size_t i = 0; i < p.tfs.size(); ++i) u[i + 1] = p.tfs[i].AtOmega(w);
+      return std::abs(c.f(u, p.k));
+    };
+    // Grid values outside the band are set to -1 so no peak is taken there.
+    std::vector<double> a(resp[0].size(), -1.0);
+    for (size_t k = 0; k < a.size(); ++k) {
+      if (k * dw < w_lo || k * dw > w_hi) continue;
+      for (size_t i = 0; i < resp.size(); ++i) v[i] = resp[i][k];
+      a[k] = std::abs(c.f(v, p.k));
+    }
+    Peak pk = RefinedPeak(a, m, abs_at, opt.refine_peaks);
+    for (double w : {w_lo, w_hi})
+      if (abs_at(w) > pk.value) pk = {abs_at(w), w};
+    return {name,
+            pk.value,
+            1.0,
+            pk.value < 1.0,
+            pk.omega_rad_per_sample / to_w,
+            c.what + " over " + std::to_string(f_lo_hz) + ".." + std::to_string(f_hi_hz) + " Hz"};
+  }
+  throw std::invalid_argument("structure " + d.structure + " has no condition '" + name + "'");
+}
+
 Margins LoopMargins(const TransferFunction& l, const GridOptions& opt) {
   const int m =
       GridSizeFor(static_cast<int>(std::max(l.num.size() + std::abs(l.delay), l.den.size())),

@@ -53,6 +53,12 @@ std::vector<CheckResult> SmallGainChecks(const ControllerDesign& d, const Transf
 std::vector<CheckResult> SmallGainChecksOnData(const ControllerDesign& d,
                                                const FrequencyResponseData& plant);
 
+// Peak of one named condition of SmallGainChecks restricted to [f_lo_hz, f_hi_hz] (same
+// grid and refinement; refinement is clipped to the band). Throws for an unknown name.
+CheckResult ConditionInBand(const ControllerDesign& d, const TransferFunction& plant,
+                            const std::string& name, double f_lo_hz, double f_hi_hz,
+                            const GridOptions& opt = {});
+
 // Gain and phase margins of the loop L = C G (feedback structure), refined by bisection.
 struct Margins {
   double gain_margin = 0.0;  // 1/|L| at the phase crossover (inf if none)

@@ -1,0 +1,85 @@
+// rcbench sweep [--variant V ...] [--shard i/n] [--threads T] [--periods P] --out rows.csv
+// rcbench sweep --merge a.csv b.csv ... [--expect N] --out merged.csv
+// rcbench sweep --mismatch [--variant V ...] --out mismatch.csv
+// Robustness sweeps over the stage's resonance, damping, gain, extra delay and noise
+// (docs/verification.md); shards run index % n == i, --merge joins and summarises.
+#include <cstdio>
+
+#include "app/commands.h"
+#include "io/atomic_file.h"
+#include "verify/sweep.h"
+
+namespace rcbench::cli {
+namespace {
+
+void PrintSummary(const std::vector<SweepRow>& rows) {
+  for (const SweepSummary& s : SummariseSweep(rows)) {
+    std::printf("%-18s stable %d/%d, worst e_rms %.4g %%, robust freq x{", s.variant.c_str(),
+                s.stable_points, s.points, s.worst_e_rms_pct);
+    for (double v : s.robust_freq_scales) std::printf(" %g", v);
+    std::printf(" } gain x{");
+    for (double v : s.robust_gain_scales) std::printf(" %g", v);
+    std::printf(" } delay +{");
+    for (int v : s.robust_extra_delays) std::printf(" %d", v);
+    std::printf(" }\n");
+  }
+}
+
+}  // namespace
+
+void RegisterSweep(CLI::App& app) {
+  auto* cmd =
+      app.add_subcommand("sweep", "Robustness sweeps (sharded, mergeable) and period mismatch");
+  struct Args {
+    std::vector<std::string> variants, merge;
+    std::string shard = "0/1", out;
+    int threads = 0, periods = 30;
+    long expect = 0;
+    bool mismatch = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("--variant", a->variants, "variants (default: all)");
+  cmd->add_option("--shard", a->shard, "i/n: run the points with index % n == i")
+      ->capture_default_str();
+  cmd->add_option("--threads", a->threads, "worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--periods", a->periods, "simulated periods per point")
+      ->check(CLI::Range(5, 10000));
+  cmd->add_option("--merge", a->merge, "shard CSVs to merge");
+  cmd->add_option("--expect", a->expect,
+                  "with --merge: the total number of points (0 = do not check)");
+  cmd->add_flag("--mismatch", a->mismatch, "reference-period mismatch study instead");
+  cmd->add_option("--out", a->out, "CSV to write (atomically)");
+  cmd->callback([a] {
+    if (a->mismatch) {
+      const std::vector<std::string> vs = a->variants.empty() ? VariantNames() : a->variants;
+      std::string csv = "variant,delta_samples,e_rms_pct\n";
+      for (const MismatchRow& r : RunPeriodMismatch(vs, {-2, -1, -0.5, 0, 0.5, 1, 2}, a->periods)) {
+        std::printf("%-18s delta %+5.1f samples  e_rms %.5g %%\n", r.variant.c_str(),
+                    r.delta_samples, r.e_rms_pct);
+        csv += r.variant + "," + std::to_string(r.delta_samples) + "," +
+               std::to_string(r.e_rms_pct) + "\n";
+      }
+      if (!a->out.empty()) WriteFileAtomic(a->out, csv);
+      return;
+    }
+    std::vector<SweepRow> rows;
+    if (!a->merge.empty()) {
+      std::vector<std::vector<SweepRow>> shards;
+      for (const std::string& f : a->merge) shards.push_back(SweepRowsFromCsv(ReadFile(f), f));
+      rows = MergeSweepRows(shards, a->expect);
+    } else {
+      SweepSpec s = DefaultSweep();
+      if (!a->variants.empty()) s.variants = a->variants;
+      s.periods = a->periods;
+      rows = RunSweep(s, ParseShard(a->shard), a->threads);
+    }
+    PrintSummary(rows);
+    if (!a->out.empty()) {
+      WriteFileAtomic(a->out, SweepRowsToCsv(rows));
+      std::printf("wrote %s (%zu points)\n", a->out.c_str(), rows.size());
+    }
+  });
+}
+
+}  // namespace rcbench::cli

@@ -1,0 +1,202 @@
+// rcbench verify --design design.json --plant (preset | model.json | etfe.csv)
+//                [--reference R ...] [--periods P] [--noise-um S] [--adc-lsb-um Q] [--eigen]
+//                [--out verify.json]
+// rcbench verify --all [--eigen] [--periods P] --out results.json
+// Stability checks (small gain, argument principle, optionally the dense spectrum) and the
+// tracking metrics of one design; --all computes the built-in results set that
+// `rcbench gate` checks (docs/verification.md).
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
+#include "io/input_error.h"
+#include "io/model_file.h"
+#include "plant/decorators.h"
+#include "plant/lti_plant.h"
+#include "plant/modal_plant.h"
+#include "plant/presets.h"
+#include "variants/design_file.h"
+#include "verify/argument_principle.h"
+#include "verify/claims.h"
+#include "verify/closed_loop.h"
+#include "verify/floor.h"
+#include "verify/loop.h"
+#include "verify/stability.h"
+
+namespace rcbench::cli {
+namespace {
+
+bool EndsWith(const std::string& s, const std::string& suf) {
+  return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
+}
+
+// ETFE CSV: columns freq_hz, re, im (optional variance); "# sample_rate_hz = F" optional.
+FrequencyResponseData ReadFrdCsv(const std::string& path, double ts) {
+  const CsvTable t = ReadCsv(path, {"freq_hz", "re", "im"});
+  FrequencyResponseData d;
+  d.sample_period_s = ts;
+  const auto& f = t.Column("freq_hz");
+  const auto& re = t.Column("re");
+  const auto& im = t.Column("im");
+  for (size_t i = 0; i < t.rows(); ++i) {
+    if (i > 0 && !(f[i] > f[i - 1]))
+      throw InputError(path, static_cast<int>(i + 2), "freq_hz", "must ascend");
+    d.freq_hz.push_back(f[i]);
+    d.value.emplace_back(re[i], im[i]);
+    d.variance.push_back(0.0);
+  }
+  return d;
+}
+
+nlohmann::json CheckJson(const CheckResult& c) {
+  return {{"name", c.name},
+          {"value", c.value},
+          {"bound", c.bound},
+          {"pass", c.pass},
+          {"worst_freq_hz", std::isfinite(c.worst_freq_hz) ? nlohmann::json(c.worst_freq_hz)
+                                                           : nlohmann::json(nullptr)},
+          {"message", c.message}};
+}
+
+void PrintChecks(const std::vector<CheckResult>& cs) {
+  for (const CheckResult& c : cs)
+    std::printf("  %-22s %12.6g < %-6g %-4s %s\n", c.name.c_str(), c.value, c.bound,
+                c.pass ? "pass" : "FAIL",
+                std::isfinite(c.worst_freq_hz)
+                    ? ("at " + std::to_string(c.worst_freq_hz) + " Hz").c_str()
+                    : "");
+}
+
+}  // namespace
+
+void RegisterVerify(CLI::App& app) {
+  auto* cmd =
+      app.add_subcommand("verify", "Stability proofs and tracking metrics of a design (or --all)");
+  struct Args {
+    std::string design, plant = "paper-noncausal-fir", out;
+    std::vector<std::string> refs;
+    int periods = 60;
+    double noise_um = 0.0, adc_lsb_um = 0.0;
+    bool eigen = false, all = false, no_claims = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("--design", a->design, "design.json (rcbench design --out)");
+  cmd->add_option("--plant", a->plant, "plant preset name | model.json | etfe.csv (freq_hz,re,im)")
+      ->capture_default_str();
+  cmd->add_option("--reference", a->refs,
+                  "sine:20Hz:1um | triangle:40Hz:5um | csv:r.csv (repeatable)");
+  cmd->add_option("--periods", a->periods, "simulated periods (metrics over the last 5)")
+      ->check(CLI::Range(5, 100000));
+  cmd->add_option("--noise-um", a->noise_um, "sensor noise std (um)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--adc-lsb-um", a->adc_lsb_um, "ADC step at the sensor (um)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--eigen", a->eigen, "also the dense closed-loop spectrum (O(n^3))");
+  cmd->add_flag("--all", a->all,
+                "compute the built-in results set (results.json for rcbench gate)");
+  cmd->add_flag("--no-claims", a->no_claims, "with --all: skip the paper-claim runs");
+  cmd->add_option("--out", a->out, "verify.json / results.json to write (atomically)");
+  cmd->callback([a] {
+    if (a->all) {
+      DefaultResultsOptions o;
+      o.periods = a->periods;
+      o.eigen = a->eigen;
+      o.claims = !a->no_claims;
+      const ResultSet rs = ComputeDefaultResults(o);
+      for (const ResultValue& v : rs.results) std::printf("%-78s %.6g\n", v.id.c_str(), v.value);
+      if (!a->out.empty()) {
+        WriteResults(a->out, rs);
+        std::printf("wrote %s (%zu results)\n", a->out.c_str(), rs.results.size());
+      }
+      return;
+    }
+    if (a->design.empty())
+      throw std::invalid_argument("verify needs --design design.json (or --all)");
+    const ControllerDesign d = ReadDesignFile(a->design);
+    nlohmann::json out{{"design", a->design},
+                       {"variant", d.variant},
+                       {"structure", d.structure},
+                       {"plant", a->plant}};
+    std::printf("%s (%s) on %s\n", d.variant.c_str(), d.structure.c_str(), a->plant.c_str());
+    if (EndsWith(a->plant, ".csv")) {
+      const FrequencyResponseData frd = ReadFrdCsv(a->plant, d.sample_period_s);
+      const auto cs = SmallGainChecksOnData(d, frd);
+      PrintChecks(cs);
+      for (const auto& c : cs) out["checks"].push_back(CheckJson(c));
+      out["note"] =
+          "raw frequency-response data: small-gain conditions on the data bins only; no simulation";
+    } else {
+      std::unique_ptr<Plant> plant;
+      PlantModel pm;
+      if (EndsWith(a->plant, ".json")) {
+        pm.tf = ReadModelFile(a->plant);
+        plant = std::make_unique<LtiPlant>(pm.tf);
+      } else {
+        const PlantPreset pp = GetPlantPreset(a->plant);
+        pm = PlantModelFromSpec(pp.spec);
+        plant = std::make_unique<ModalPlant>(pp.spec);
+      }
+      const auto cs = SmallGainChecks(d, pm.tf);
+      PrintChecks(cs);
+      for (const auto& c : cs) out["checks"].push_back(CheckJson(c));
+      const LoopModel loop = BuildLoop(d, pm);
+      const ArgumentPrincipleResult ap = ArgumentPrincipleTest(loop);
+      std::printf(
+          "  argument principle: %s (Z = %d, marginal %d, P = %d, grid %d, refined %d, %.3g s)\n",
+          ap.stable ? "stable" : "NOT stable", ap.unstable_closed_loop, ap.marginal,
+          ap.unstable_open_loop, ap.grid_points, ap.refined_points, ap.seconds);
+      out["argument_principle"] = {
+          {"stable", ap.stable},           {"unstable_poles", ap.unstable_closed_loop},
+          {"marginal_poles", ap.marginal}, {"open_loop_unstable", ap.unstable_open_loop},
+          {"grid_points", ap.grid_points}, {"refined_points", ap.refined_points},
+          {"grid_ok", ap.grid_ok},         {"min_abs_delta", ap.min_abs_delta}};
+      if (a->eigen) {
+        const ClosedLoopSpectrum s = ClosedLoopEigen(loop);
+        std::printf(
+            "  closed-loop spectrum: %d states, spectral radius %.12f (%d unstable, %d marginal)\n",
+            s.states, s.spectral_radius, s.unstable, s.marginal);
+        out["spectrum"] = {{"states", s.states},
+                           {"spectral_radius", s.spectral_radius},
+                           {"unstable", s.unstable},
+                           {"marginal", s.marginal}};
+      }
+      if (a->noise_um > 0) plant = WithNoise(std::move(plant), {.std_um = a->noise_um, .seed = 1});
+      if (a->adc_lsb_um > 0)
+        plant =
+            WithQuantization(std::move(plant), {.output_lsb_um = a->adc_lsb_um, .input_lsb_v = 0});
+      const NoiseModel nm{.sensor_std_um = a->noise_um, .adc_lsb_um = a->adc_lsb_um};
+      for (const std::string& r : a->refs) {
+        const ReferenceSpec ref = ParseReference(r);
+        auto c = MakeController(d);
+        SimulationOptions so;
+        so.periods = a->periods;
+        const SimulationResult s = Simulate(*c, *plant, ref, so);
+        const std::vector<double> r1 = ReferenceSamples(
+            ref, d.sample_period_s, std::lround(ReferencePeriodSamples(ref, d.sample_period_s)));
+        const TrackingFloor fl = ComputeTrackingFloor(r1, pm.tf, nm);
+        std::printf(
+            "  %-20s e_max %.4f %%  e_rms %.4f %%  converged after %d periods  floor %.4g %%%s\n",
+            r.c_str(), s.metrics.e_max_pct, s.metrics.e_rms_pct, s.metrics.periods_to_converge,
+            fl.floor_pct, s.diverged ? "  DIVERGED" : "");
+        out["tracking"].push_back({{"reference", r},
+                                   {"e_max_pct", s.metrics.e_max_pct},
+                                   {"e_rms_pct", s.metrics.e_rms_pct},
+                                   {"periods_to_converge", s.metrics.periods_to_converge},
+                                   {"period_e_rms_um", s.metrics.period_e_rms_um},
+                                   {"harmonic_hz", s.metrics.harmonic_hz},
+                                   {"harmonic_error_um", s.metrics.harmonic_error_um},
+                                   {"floor_pct", fl.floor_pct},
+                                   {"diverged", s.diverged}});
+      }
+    }
+    if (!a->out.empty()) {
+      WriteFileAtomic(a->out, out.dump(1) + "\n");
+      std::printf("wrote %s\n", a->out.c_str());
+    }
+  });
+}
+
+}  // namespace rcbench::cli

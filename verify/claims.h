@@ -1,0 +1,64 @@
+// The papers' claims as named checks, and the built-in results set that CI gates on.
+//   std::vector<ClaimCheck> c = CheckPaperClaims({});
+//   ResultSet r = ComputeDefaultResults({});   // what `rcbench verify --all` writes
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "variants/controller.h"
+#include "verify/floor.h"
+#include "verify/gate.h"
+#include "verify/simulate.h"
+
+namespace rcbench {
+
+struct ClaimCheck {
+  std::string id;  // e.g. "paper000/table1/fir-inverse-rc/e_rms_pct"
+  std::string description;
+  double value = 0.0;
+  double lo = 0.0, hi = 0.0;  // the claim holds iff lo <= value <= hi
+  bool pass = false;
+  std::string message;
+};
+
+// The noise models the claims are run with. "ideal": the linear stage, no noise. "sensor":
+// white sensor noise with the standard deviation of the preset identification experiment
+// (the same Microsense sensor identifies and tracks; variants/inverse_presets.h) plus a
+// 16-bit ADC over the sensor's +-10 V at 2.5 um/V (LSB 50 um / 2^16 = 0.763 nm).
+struct ClaimConditions {
+  std::string name;  // "ideal" | "sensor"
+  NoiseModel noise;
+};
+ClaimConditions IdealConditions();
+ClaimConditions SensorConditions();
+
+struct ClaimOptions {
+  int periods = 60;  // simulated periods per run (metrics over the last 5)
+  ClaimConditions conditions = IdealConditions();
+  unsigned long long seed = 7;  // sensor-noise seed
+};
+
+// A run of one design on a preset stage under the given conditions.
+SimulationResult RunTracking(const ControllerDesign& d, const std::string& plant_preset,
+                             const ReferenceSpec& ref, const ClaimConditions& cond, int periods,
+                             unsigned long long seed);
+
+// Largest frequency shift (Hz) of the RC memory's poles from the ideal harmonics k/(N Ts),
+// over the harmonics up to band_hz: the roots of 1 - W (plug-in-rc), 1 - H (parallel-rc)
+// or 1 - H1 H2 (fig2-rc) next to e^{j 2 pi k / N}, found by Newton's method.
+double RcPoleShiftHz(const ControllerDesign& d, double band_hz);
+
+std::vector<ClaimCheck> CheckPaperClaims(const ClaimOptions& opt = {});
+
+struct DefaultResultsOptions {
+  int periods = 60;
+  bool eigen = false;  // also the dense O(n^3) spectral radius (slow at N = 500)
+  bool claims = true;
+};
+// Every variant on its preset and on the other preset: stability (argument principle,
+// small-gain values), tracking metrics on the papers' references under "ideal" and
+// "sensor" conditions, the floor ratio, and the claims (as 1/0 plus their values).
+ResultSet ComputeDefaultResults(const DefaultResultsOptions& opt = {});
+
+}  // namespace rcbench

@@ -1,0 +1,78 @@
+// Robustness sweeps: each variant's preset design against perturbed stages (resonance
+// frequency, damping, gain, extra delay, sensor noise) - exact stability by the argument
+// principle and the tracking error by simulation. Points are numbered; `--shard i/n`
+// runs the points with index % n == i, and MergeSweepRows joins shard outputs (checking
+// that every point is present exactly once), so any batch scheduler can spread a sweep.
+//   SweepSpec s = DefaultSweep();
+//   std::vector<SweepRow> rows = RunSweep(s, {.index = 0, .count = 1}, 0);
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rcbench {
+
+struct SweepSpec {
+  std::vector<std::string> variants;                         // default: all five
+  std::vector<double> freq_scales{0.8, 0.9, 1.0, 1.1, 1.2};  // first mode's frequency x
+  std::vector<double> zeta_scales{0.5, 1.0, 2.0};            // first mode's damping x
+  std::vector<double> gain_scales{0.7, 1.0, 1.3};            // every mode's gain x
+  std::vector<int> extra_delays{0, 1, 2, 3};                 // samples added to the plant
+  std::vector<double> noise_std_um{0.0};                     // sensor noise
+  int periods = 30;                                          // simulated periods per point
+};
+SweepSpec DefaultSweep();
+
+struct SweepPoint {
+  long index = 0;
+  std::string variant;
+  double freq_scale = 1, zeta_scale = 1, gain_scale = 1;
+  int extra_delay = 0;
+  double noise_std_um = 0;
+};
+std::vector<SweepPoint> EnumerateSweep(const SweepSpec& s);
+
+struct Shard {
+  int index = 0;  // [0, count)
+  int count = 1;  // >= 1
+};
+// "i/n" with 0 <= i < n; throws std::invalid_argument.
+Shard ParseShard(const std::string& text);
+
+struct SweepRow {
+  SweepPoint point;
+  bool stable = false;
+  int unstable_poles = 0;
+  double e_rms_pct = 0, e_max_pct = 0;  // +inf if unstable (not simulated)
+};
+
+// threads = 0: std::thread::hardware_concurrency().
+std::vector<SweepRow> RunSweep(const SweepSpec& s, Shard shard, int threads);
+
+std::string SweepRowsToCsv(const std::vector<SweepRow>& rows);
+std::vector<SweepRow> SweepRowsFromCsv(const std::string& text, const std::string& file);
+// Joins shards: sorted by index; throws std::invalid_argument on a duplicate index or, if
+// expected_points > 0, on a missing one.
+std::vector<SweepRow> MergeSweepRows(const std::vector<std::vector<SweepRow>>& shards,
+                                     long expected_points);
+
+struct SweepSummary {
+  std::string variant;
+  int points = 0, stable_points = 0;
+  double worst_e_rms_pct = 0;  // over the stable points
+  // Stable region per axis: the values at which every other-axis combination is stable.
+  std::vector<double> robust_freq_scales, robust_zeta_scales, robust_gain_scales;
+  std::vector<int> robust_extra_delays;
+};
+std::vector<SweepSummary> SummariseSweep(const std::vector<SweepRow>& rows);
+
+// Reference-period mismatch: the true period is N + delta samples.
+struct MismatchRow {
+  std::string variant;
+  double delta_samples = 0;
+  double e_rms_pct = 0;
+};
+std::vector<MismatchRow> RunPeriodMismatch(const std::vector<std::string>& variants,
+                                           const std::vector<double>& deltas, int periods);
+
+}  // namespace rcbench
