@@ -88,6 +88,16 @@ TEST_CASE("parallel-rc is the realisation that satisfies small gain with K = 0.3
   // The plug-in reading (RC before C = 0.0001/(z-1)) learns through T ~ 0 above ~0.3 Hz:
   // 1 - K T ~ 1 and the FIR's pass-band ripple above 1 breaks the condition.
   CHECK(sg.series >= 1.0);
+  // Condition 1: the loop without RC, S = 1/(1 + G C), is stable.
+  const TransferFunction loop = Series(d.Block("C"), Stage());
+  CHECK(SpectralRadius(PolyAdd(loop.den, PolyShift(loop.num, loop.delay))) < 1.0);
+  // C's integrator and the RC's DC mode (1 - H(1) = 0) are two integrators in parallel:
+  // C_total's numerator and denominator share the root z = 1 (docs/variants.md: a hidden,
+  // uncontrollable mode at z = 1 that stays at its initial value 0).
+  const TransferFunction law = ControllerLaw(d);
+  constexpr double kCancelTol = 1e-12;  // sum of ~1000 coefficients of size <= 1
+  CHECK(std::abs(PolyEvalZinv(law.den, 1.0)) < kCancelTol);
+  CHECK(std::abs(PolyEvalZinv(law.num, 1.0)) < kCancelTol);
   // Shorter FIRs centred in the delay keep the property.
   NoncausalFirRcSpec s = PaperNoncausalFirNoncausalFirRcSpec();
   s.fir_taps = 201;
