@@ -12,19 +12,21 @@ namespace rcbench {
 namespace {
 
 enum Op : std::uint32_t {
-  kLoad,      // frame [x_{c-2}, x_{c-1}] into work_, bit-reversed, imag 0
+  kLoad,      // frame [x_{c-2}, x_{c-1}] into work_, bit-reversed, + first passes
   kFwdPass,   // one radix-2 pass of the forward FFT (arg = pass)
   kStore,     // bins 0..B of work_ into the newest FDL slot
   kMac,       // acc += H_p X_{c-1-p} over a bin range (arg = p)
-  kHermLoad,  // acc and its Hermitian mirror into work_, bit-reversed
+  kHermLoad,  // acc and its Hermitian mirror into work_, bit-reversed, + first passes
   kInvPass,   // one pass of the inverse FFT (conjugate twiddles)
   kOut,       // second half of the inverse FFT / M into the tail block being written
 };
 
 // Estimated cost of one element of each op (a butterfly, a bin, a sample), used only to
 // cut the block's work into B slices of equal cost.
-constexpr double kCost[] = {1.0, 2.0, 0.5, 1.0, 1.5, 2.0, 0.5};
-// Elements per piece: fine enough that pieces pack evenly into B slices.
+constexpr double kCost[] = {4.0, 2.0, 0.5, 1.0, 4.5, 2.0, 0.5};
+// The first passes (h = 1, 2, 4) run inside groups of 8 as they are loaded.
+constexpr std::uint32_t kFirstPasses = 3, kFirstGroup = 8;
+// Elements per piece (a multiple of kFirstGroup): fine enough that pieces pack evenly into B slices.
 constexpr std::uint32_t kGrain = 32;
 
 #define RCBENCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
@@ -135,11 +137,11 @@ void PartitionedFirFilter::BuildSchedule() {
       pieces_.push_back({op, arg, i, std::min(n, i + kGrain)});
   };
   add(kLoad, 0, m);
-  for (std::uint32_t pass = 0; pass < log_m_; ++pass) add(kFwdPass, pass, half);
+  for (std::uint32_t pass = kFirstPasses; pass < log_m_; ++pass) add(kFwdPass, pass, half);
   add(kStore, 0, bins);
   for (std::uint32_t p = 0; p < p_; ++p) add(kMac, p, bins);
   add(kHermLoad, 0, m);
-  for (std::uint32_t pass = 0; pass < log_m_; ++pass) add(kInvPass, pass, half);
+  for (std::uint32_t pass = kFirstPasses; pass < log_m_; ++pass) add(kInvPass, pass, half);
   add(kOut, 0, half);
   // Pack the pieces, in order, into B slices of about equal estimated cost.
   double total = 0.0;
@@ -173,16 +175,38 @@ void PartitionedFirFilter::FftPass(std::uint32_t pass, std::uint32_t t0, std::ui
   }
 }
 
+void PartitionedFirFilter::FirstPasses(std::uint32_t j0, std::uint32_t j1, bool inverse) noexcept {
+  // Passes h = 1, 2, 4 stay inside aligned groups of 8: done right after loading them.
+  const double sign = inverse ? -1.0 : 1.0;
+  for (std::uint32_t g = j0; g < j1; g += kFirstGroup) {
+    double* re = work_re_.data() + g;
+    double* im = work_im_.data() + g;
+    for (std::size_t h = 1; h < kFirstGroup; h *= 2)
+      for (std::size_t base = 0; base < kFirstGroup; base += 2 * h)
+        for (std::size_t j = 0; j < h; ++j) {
+          const double wr = tw_re_[h - 1 + j], wi = sign * tw_im_[h - 1 + j];
+          const std::size_t a = base + j, b = a + h;
+          const double tr = wr * re[b] - wi * im[b], ti = wr * im[b] + wi * re[b];
+          re[b] = re[a] - tr;
+          im[b] = im[a] - ti;
+          re[a] += tr;
+          im[a] += ti;
+        }
+  }
+}
+
 void PartitionedFirFilter::RunPiece(const Piece& pc) noexcept {
   const std::size_t bins = b_ + 1;
   switch (pc.op) {
     case kLoad: {
       const double* older = blocks_.data() + ((cur_ + 1) % 3) * b_;  // block c-2
       const double* newer = blocks_.data() + ((cur_ + 2) % 3) * b_;  // block c-1
-      for (std::uint32_t i = pc.begin; i < pc.end; ++i) {
-        work_re_[rev_[i]] = i < b_ ? older[i] : newer[i - b_];
-        work_im_[rev_[i]] = 0.0;
+      for (std::uint32_t j = pc.begin; j < pc.end; ++j) {
+        const std::uint32_t i = rev_[j];
+        work_re_[j] = i < b_ ? older[i] : newer[i - b_];
+        work_im_[j] = 0.0;
       }
+      FirstPasses(pc.begin, pc.end, false);
       break;
     }
     case kFwdPass:
@@ -203,12 +227,14 @@ void PartitionedFirFilter::RunPiece(const Piece& pc) noexcept {
       break;
     }
     case kHermLoad:
-      for (std::uint32_t k = pc.begin; k < pc.end; ++k) {
+      for (std::uint32_t j = pc.begin; j < pc.end; ++j) {
+        const std::uint32_t k = rev_[j];
         const bool low = k <= b_;
         const std::size_t src = low ? k : m_ - k;
-        work_re_[rev_[k]] = acc_re_[src];
-        work_im_[rev_[k]] = low ? acc_im_[src] : -acc_im_[src];
+        work_re_[j] = acc_re_[src];
+        work_im_[j] = low ? acc_im_[src] : -acc_im_[src];
       }
+      FirstPasses(pc.begin, pc.end, true);
       break;
     case kInvPass:
       FftPass(pc.arg, pc.begin, pc.end, true);
