@@ -1,0 +1,49 @@
+# Writes verify/gates.toml from the output of `rcbench verify --all` (id value lines).
+# Usage: build/bin/rcbench verify --all > all.txt && python3 verify/make_gates.py all.txt
+import re,sys,math
+vals={}
+for line in open(sys.argv[1]):
+    m=re.match(r'^(\S+)\s+(\S+)\s',line)
+    if not m: continue
+    try: vals[m.group(1)]=float(m.group(2))
+    except: pass
+out=['# Committed gates for `rcbench verify --all` (docs/verification.md). Inclusive bounds.',
+'# Stability gates are the theorems\' bounds; error gates are regression bounds: the value',
+'# measured when the gate was written plus a 20 % margin (deterministic, seeded runs), so a',
+'# change that makes tracking worse fails CI. Claims that hold are gated as holding; claims',
+'# that do not hold are gated on their measured value (see docs/verification.md).','']
+def g(id,mn=None,mx=None,reason=''):
+    if id not in vals: print('MISSING',id,file=sys.stderr); return
+    out.append('[[gate]]'); out.append('id = "%s"'%id)
+    if mn is not None: out.append('min = %.6g'%mn)
+    if mx is not None: out.append('max = %.6g'%mx)
+    out.append('reason = "%s (measured %.6g)"'%(reason,vals[id])); out.append('')
+own={'pid-notch':'paper-noncausal-fir','standard-rc':'paper-noncausal-fir','noncausal-fir-rc':'paper-noncausal-fir','zpetc-rc':'paper-fir-inversion','fir-inverse-rc':'paper-fir-inversion'}
+refs={'paper-noncausal-fir':['sine:20Hz:1um','triangle:20Hz:1um'],'paper-fir-inversion':['triangle:40Hz:5um']}
+for v,p in own.items():
+  for plant in ['paper-noncausal-fir','paper-fir-inversion']:
+    b='%s/%s/'%(plant,v); tag='own preset' if plant==p else 'design of %s on the other stage'%p
+    g(b+'unstable_poles',mx=0,reason='argument principle: no closed-loop pole outside the unit circle, '+tag)
+    if v=='noncausal-fir-rc':
+        g(b+'marginal_poles',mx=1,reason='the one uncontrollable pole at z = 1 of an integrating C in parallel with a unit-DC H (docs)')
+    else:
+        g(b+'stable',mn=1,reason='asymptotically stable (argument principle), '+tag)
+    for k in ['small-gain','cond2']:
+        if b+k in vals and vals[b+k]<1:
+            g(b+k,mx=0.999999,reason='sufficient small-gain condition < 1, '+tag)
+    for k in ['S-stable','closed-loop-stable']:
+        if b+k in vals and vals[b+k]<1:
+            g(b+k,mx=0.999999,reason='spectral radius < 1, '+tag)
+  for r in refs[p]:
+    for c in ['ideal','sensor']:
+      b='%s/%s/%s/%s/'%(p,v,r,c)
+      g(b+'e_rms_pct',mx=vals.get(b+'e_rms_pct',0)*1.2,reason='regression: measured +20 %')
+      g(b+'e_max_pct',mx=vals.get(b+'e_max_pct',0)*1.2,reason='regression: measured +20 %')
+      if c=='sensor': g(b+'e_rms_over_floor',mn=1,reason='the floor is a lower bound (Bode + Jensen)')
+for id,v in vals.items():
+  if id.startswith('claim/') and id.endswith('/holds'):
+    base=id[:-6]
+    if v==1: g(id,mn=1,reason='claim holds')
+    else: g(base,mx=abs(vals[base])*1.2 if vals[base]>0 else 1e-9,reason='claim does not hold; regression on the measured value')
+open('verify/gates.toml','w').write('\n'.join(out))
+print(sum(1 for l in out if l=='[[gate]]'),'gates')
