@@ -1,0 +1,174 @@
+#include "bench/bench_util.h"
+
+#include <sys/resource.h>
+#include <time.h>
+#include <x86intrin.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <new>
+#include <random>
+
+#include "core/dot.h"
+
+namespace {
+std::atomic<std::size_t> g_allocations{0};
+}
+
+// Counting global operator new, so that benchmarks can report allocations per step.
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace rcbench::bench {
+
+std::size_t AllocationsSoFar() noexcept { return g_allocations.load(std::memory_order_relaxed); }
+
+AlignedBuffer::AlignedBuffer(std::size_t n) : n_(n) {
+  const std::size_t bytes = ((std::max<std::size_t>(n, 1) * sizeof(double) + 63) / 64) * 64;
+  p_ = static_cast<double*>(std::aligned_alloc(64, bytes));
+  if (!p_) throw std::bad_alloc();
+  std::fill(p_, p_ + bytes / sizeof(double), 0.0);
+}
+AlignedBuffer::~AlignedBuffer() { std::free(p_); }
+
+std::vector<double> Noise(std::size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> d;
+  std::vector<double> x(n);
+  for (double& v : x) v = d(rng);
+  return x;
+}
+
+double AlignedDotNs(std::size_t taps) {
+  static std::mutex mu;
+  static std::map<std::size_t, double> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  if (auto it = cache.find(taps); it != cache.end()) return it->second;
+  AlignedBuffer a(taps), b(taps);
+  const auto na = Noise(taps, 1), nb = Noise(taps, 2);
+  std::copy(na.begin(), na.end(), a.data());
+  std::copy(nb.begin(), nb.end(), b.data());
+  // About 2 ms per batch, at least 64 calls.
+  const std::size_t calls = std::max<std::size_t>(64, 2'000'000 / (taps / 4 + 20));
+  std::vector<double> batch_ns;
+  for (int rep = 0; rep < 12; ++rep) {
+    const double t0 = ThreadCpuNs();
+    for (std::size_t c = 0; c < calls; ++c) {
+      benchmark::DoNotOptimize(a.data());
+      benchmark::DoNotOptimize(Dot(a.data(), b.data(), taps));
+    }
+    const double t1 = ThreadCpuNs();
+    if (rep > 0) batch_ns.push_back((t1 - t0) / calls);  // the first batch warms caches
+  }
+  std::nth_element(batch_ns.begin(), batch_ns.begin() + batch_ns.size() / 2, batch_ns.end());
+  const double ns = batch_ns[batch_ns.size() / 2];
+  cache[taps] = ns;
+  return ns;
+}
+
+std::uint64_t ReadTsc() noexcept {
+  unsigned aux;
+  return __rdtscp(&aux);
+}
+
+double TscTicksPerNs() {
+  static const double ticks_per_ns = [] {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::uint64_t c0 = ReadTsc();
+    while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(20)) {
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    const std::uint64_t c1 = ReadTsc();
+    return double(c1 - c0) / std::chrono::duration<double, std::nano>(t1 - t0).count();
+  }();
+  return ticks_per_ns;
+}
+
+std::uint64_t TscOverheadTicks() {
+  static const std::uint64_t overhead = [] {
+    std::vector<std::uint64_t> t(10001);
+    for (auto& v : t) {
+      const std::uint64_t t0 = ReadTsc();
+      const std::uint64_t t1 = ReadTsc();
+      v = t1 - t0;
+    }
+    std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+    return t[t.size() / 2];
+  }();
+  return overhead;
+}
+
+StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs) {
+  StepStats s;
+  if (ticks.empty()) return s;
+  const std::uint64_t oh = TscOverheadTicks();
+  for (auto& t : ticks) t = t > oh ? t - oh : 0;
+  const double k = 1.0 / TscTicksPerNs();
+  double sum = 0;
+  for (auto t : ticks) sum += double(t);
+  s.mean_ns = sum / ticks.size() * k;
+  std::sort(ticks.begin(), ticks.end());
+  s.median_ns = ticks[ticks.size() / 2] * k;
+  s.p999_ns = ticks[std::min(ticks.size() - 1, ticks.size() * 999 / 1000)] * k;
+  s.max_ns = ticks.back() * k;
+  s.allocs_per_step = double(allocs) / ticks.size();
+  return s;
+}
+
+std::size_t LatencySteps(std::size_t total_taps) noexcept {
+  return std::clamp<std::size_t>(30'000'000 / (total_taps + 50), 20'000, 200'000);
+}
+
+const std::vector<double>& StepInput() {
+  static const std::vector<double> x = Noise(4096, 12345);
+  return x;
+}
+
+double ThreadCpuNs() noexcept {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e9 + double(ts.tv_nsec);
+}
+
+long ContextSwitches() noexcept {
+  rusage ru;
+  getrusage(RUSAGE_THREAD, &ru);
+  return ru.ru_nvcsw + ru.ru_nivcsw;
+}
+
+double LoopTimer::StopNsPerIteration(const benchmark::State& state) {
+  const double ns = ThreadCpuNs() - t0_;
+  return state.iterations() > 0 ? ns / double(state.iterations()) : 0.0;
+}
+
+void ReportStep(benchmark::State& state, double ns_per_step, std::size_t total_taps,
+                const StepStats& stats) {
+  state.SetItemsProcessed(state.iterations());
+  state.counters["taps"] = double(total_taps);
+  if (total_taps > 0) state.counters["ratio_to_limit"] = ns_per_step / AlignedDotNs(total_taps);
+  state.counters["ns_per_step"] = ns_per_step;
+  state.counters["mean_ns"] = stats.mean_ns;
+  state.counters["median_ns"] = stats.median_ns;
+  state.counters["p999_ns"] = stats.p999_ns;
+  state.counters["max_ns"] = stats.max_ns;
+  state.counters["p999_over_median"] = stats.median_ns > 0 ? stats.p999_ns / stats.median_ns : 0;
+  state.counters["allocs_per_step"] = stats.allocs_per_step;
+}
+
+}  // namespace rcbench::bench

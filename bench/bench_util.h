@@ -1,0 +1,137 @@
+// Shared helpers for the rcbench benchmarks: the aligned-dot "machine limit" anchor
+// measured in the same process, per-step latency histograms (rdtsc), allocation counts,
+// and the standard counters every Step() benchmark reports.
+//   StepStats s = MeasureStepLatency([&](std::size_t i) { return f.Step(x[i]); }, 200000);
+//   ReportStep(state, ns_per_step, total_taps, s);   // ratio_to_limit, p999_ns, ...
+#pragma once
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace rcbench::bench {
+
+// 64-byte aligned, zero-initialised doubles (std::vector's allocator gives only 16 bytes).
+class AlignedBuffer {
+ public:
+  explicit AlignedBuffer(std::size_t n);
+  ~AlignedBuffer();
+  AlignedBuffer(const AlignedBuffer&) = delete;
+  AlignedBuffer& operator=(const AlignedBuffer&) = delete;
+  double* data() noexcept { return p_; }
+  const double* data() const noexcept { return p_; }
+  std::size_t size() const noexcept { return n_; }
+
+ private:
+  double* p_;
+  std::size_t n_;
+};
+
+// Gaussian noise, deterministic.
+std::vector<double> Noise(std::size_t n, unsigned seed);
+
+// ns per call of the dispatched Dot() over two 64-byte-aligned buffers of `taps`
+// doubles that stay put (the proxy for the machine's limit). Measured once per taps
+// value and cached for the process (median of 11 batches).
+double AlignedDotNs(std::size_t taps);
+
+// Operator-new calls so far in this process (bench_util overrides global new).
+std::size_t AllocationsSoFar() noexcept;
+
+// Per-step latency histogram from `steps` single calls, each timed with rdtsc.
+struct StepStats {
+  double mean_ns = 0, median_ns = 0, p999_ns = 0, max_ns = 0;
+  double allocs_per_step = 0;
+};
+
+// TSC ticks per ns, calibrated once against steady_clock.
+double TscTicksPerNs();
+std::uint64_t ReadTsc() noexcept;
+// Timer overhead (ticks) of an empty timed region, subtracted from every sample.
+std::uint64_t TscOverheadTicks();
+
+StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs);
+
+// Context switches (voluntary + involuntary) of the calling thread so far.
+long ContextSwitches() noexcept;
+
+// Steps are timed in chunks of about 50 us; a chunk during which the thread was switched
+// out is discarded and re-run (at most 4x as many chunks), so that the histogram shows
+// the step's own cost, not the other processes on this shared machine.
+inline std::size_t LatencyChunk(double ns_per_step) noexcept {
+  return std::clamp<std::size_t>(static_cast<std::size_t>(50'000.0 / (ns_per_step + 1.0)), 4, 512);
+}
+
+template <typename F>
+StepStats MeasureStepLatency(F&& step, std::size_t steps, std::size_t chunk = 256) {
+  std::vector<std::uint64_t> ticks(steps);
+  const std::size_t allocs0 = AllocationsSoFar();
+  std::size_t kept = 0, k = 0;
+  for (std::size_t attempt = 0; kept < steps && attempt < 4 * (steps / chunk + 1); ++attempt) {
+    const std::size_t n = std::min(chunk, steps - kept);
+    const long cs0 = ContextSwitches();
+    for (std::size_t i = 0; i < n; ++i, ++k) {
+      const std::uint64_t t0 = ReadTsc();
+      benchmark::DoNotOptimize(step(k));
+      const std::uint64_t t1 = ReadTsc();
+      ticks[kept + i] = t1 - t0;
+    }
+    if (ContextSwitches() == cs0) {
+      kept += n;
+    } else {  // switched out: discard, and re-warm the caches before the next chunk
+      for (std::size_t i = 0; i < n; ++i, ++k) benchmark::DoNotOptimize(step(k));
+    }
+  }
+  ticks.resize(kept);
+  StepStats s = SummariseTicks(ticks, AllocationsSoFar() - allocs0);
+  s.allocs_per_step = double(AllocationsSoFar() - allocs0) / double(std::max<std::size_t>(k, 1));
+  return s;
+}
+
+// Thread CPU time in ns (CLOCK_THREAD_CPUTIME_ID): unaffected by time the thread spends
+// switched out, which on a shared 2-core machine dominates wall-clock noise.
+double ThreadCpuNs() noexcept;
+
+// Thread-CPU ns per iteration of a timed loop: call Start() before `for (auto _ : state)`
+// and Stop(state) after.
+class LoopTimer {
+ public:
+  void Start() { t0_ = ThreadCpuNs(); }
+  double StopNsPerIteration(const benchmark::State& state);
+
+ private:
+  double t0_ = 0;
+};
+
+// Sets the counters of a Step() benchmark: ratio_to_limit (ns per step over the aligned
+// dot of total_taps, same process), taps, mean/median/p999/max ns from the histogram,
+// p999_over_median, allocs_per_step; plus items processed (one per iteration).
+void ReportStep(benchmark::State& state, double ns_per_step, std::size_t total_taps,
+                const StepStats& stats);
+
+// Number of single steps timed for the latency histogram: at least 20000 (p99.9 then
+// rests on 20 samples), fewer for long filters to bound the run time.
+std::size_t LatencySteps(std::size_t total_taps) noexcept;
+
+// 4096 samples of unit Gaussian noise, shared by all Step() benchmarks.
+const std::vector<double>& StepInput();
+
+// The standard Step() benchmark body: a timed loop of step(x) over StepInput(), then a
+// latency histogram of single steps, then ReportStep(). `step` is double(double).
+template <typename F>
+void RunStepBenchmark(benchmark::State& state, std::size_t total_taps, F&& step) {
+  const std::vector<double>& x = StepInput();
+  std::size_t i = 0;
+  LoopTimer timer;
+  timer.Start();
+  for (auto _ : state) benchmark::DoNotOptimize(step(x[i++ & 4095]));
+  const double ns = timer.StopNsPerIteration(state);
+  const StepStats stats = MeasureStepLatency([&](std::size_t k) { return step(x[k & 4095]); },
+                                             LatencySteps(total_taps), LatencyChunk(ns));
+  ReportStep(state, ns, total_taps, stats);
+}
+
+}  // namespace rcbench::bench

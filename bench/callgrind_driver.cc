@@ -1,0 +1,119 @@
+// Deterministic per-step instruction counts for the callgrind gate
+// (.ci/gates.d/30-callgrind.sh). Builds one kernel / filter / controller, then calls
+// rcbench_cg_run(), the only function callgrind collects (--toggle-collect), which
+// steps it a fixed number of times on a fixed input.
+//   rcbench_callgrind_driver --list
+//   valgrind --tool=callgrind --collect-atstart=no --toggle-collect=rcbench_cg_run
+//     rcbench_callgrind_driver fir-1024
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/dot.h"
+#include "core/filters.h"
+#include "core/float_fir.h"
+#include "core/partitioned_fir.h"
+#include "variants/controller.h"
+#include "variants/presets.h"
+
+namespace {
+
+struct Case {
+  std::string name;
+  long steps;
+  std::function<std::function<double(double)>()> make;  // set-up, not collected
+};
+
+std::vector<double> Noise(std::size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> d;
+  std::vector<double> x(n);
+  for (double& v : x) v = d(rng) / std::sqrt(double(n));
+  return x;
+}
+
+template <typename Filter>
+std::function<std::function<double(double)>()> MakeFilter(std::size_t taps) {
+  return [taps] {
+    auto f = std::make_shared<Filter>(Noise(taps, 1));
+    return std::function<double(double)>([f](double x) { return f->Step(x); });
+  };
+}
+
+std::function<std::function<double(double)>()> MakeDot(std::size_t taps) {
+  return [taps] {
+    auto a = std::make_shared<std::vector<double>>(Noise(taps, 2));
+    auto b = std::make_shared<std::vector<double>>(Noise(taps, 3));
+    return std::function<double(double)>([a, b, taps](double x) {
+      (*b)[0] = x;
+      return rcbench::Dot(a->data(), b->data(), taps);
+    });
+  };
+}
+
+std::function<std::function<double(double)>()> MakeVariant(std::string v, std::string p) {
+  return [v, p] {
+    std::shared_ptr<rcbench::Controller> c =
+        rcbench::MakeController(rcbench::DesignFromPreset(v, p));
+    auto n = std::make_shared<long>(0);
+    return std::function<double(double)>([c, n](double noise) {
+      const double r = std::sin(2.0 * M_PI * 20.0 * 1e-4 * double((*n)++ % 500));
+      return c->Step(r, r + 0.01 * noise);
+    });
+  };
+}
+
+std::vector<Case> Cases() {
+  std::vector<Case> cases = {
+      {"dot-256", 20000, MakeDot(256)},
+      {"dot-1024", 10000, MakeDot(1024)},
+      {"fir-64", 20000, MakeFilter<rcbench::FirFilter>(64)},
+      {"fir-256", 20000, MakeFilter<rcbench::FirFilter>(256)},
+      {"fir-1024", 10000, MakeFilter<rcbench::FirFilter>(1024)},
+      {"float-fir-1024", 10000, MakeFilter<rcbench::FloatFirFilter>(1024)},
+      // Whole blocks (B = 128), so that every slice of the FFT schedule counts once.
+      {"partitioned-16384", 128 * 40, MakeFilter<rcbench::PartitionedFirFilter>(16384)},
+  };
+  for (const std::string& v : rcbench::VariantNames())
+    for (const std::string& p : rcbench::ControllerPresetNames(v))
+      cases.push_back({"controller-" + v + "-" + p, 20000, MakeVariant(v, p)});
+  return cases;
+}
+
+}  // namespace
+
+// The collected region: no inlining, C linkage, so --toggle-collect can name it.
+extern "C" __attribute__((noinline)) double rcbench_cg_run(
+    const std::function<double(double)>& step, const double* x, long steps) {
+  double sink = 0.0;
+  for (long i = 0; i < steps; ++i) sink += step(x[i & 4095]);
+  return sink;
+}
+
+int main(int argc, char** argv) {
+  const std::vector<Case> cases = Cases();
+  if (argc == 2 && std::strcmp(argv[1], "--list") == 0) {
+    for (const Case& c : cases) std::printf("%s %ld\n", c.name.c_str(), c.steps);
+    return 0;
+  }
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: %s --list | <case>\n", argv[0]);
+    return 2;
+  }
+  for (const Case& c : cases) {
+    if (c.name != argv[1]) continue;
+    const std::vector<double> x = Noise(4096, 7);
+    const std::function<double(double)> step = c.make();
+    const double sink = rcbench_cg_run(step, x.data(), c.steps);
+    std::printf("%s steps=%ld isa=%s sink=%.17g\n", c.name.c_str(), c.steps,
+                rcbench::IsaName(rcbench::ActiveIsa()), sink);
+    return std::isfinite(sink) ? 0 : 1;
+  }
+  std::fprintf(stderr, "unknown case '%s' (run --list)\n", argv[1]);
+  return 2;
+}

@@ -1,0 +1,180 @@
+// Step() of every variant at its papers' presets against the machine's limit (the aligned
+// dot of the same total taps), the plain strict-IEEE loop and liquid-dsp over the same
+// taps, all measured in this process; closed-loop simulation throughput; design costs.
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bench/bench_util.h"
+#include "core/dot.h"
+#include "core/filters.h"
+#include "plant/modal_plant.h"
+#include "plant/presets.h"
+#include "variants/controller.h"
+#include "variants/fir_design.h"
+#include "variants/presets.h"
+
+#ifdef RCBENCH_HAVE_LIQUID
+#include <complex.h>
+#include <liquid/liquid.h>
+#endif
+
+namespace rcbench::bench {
+namespace {
+
+// (variant, preset) pairs: each variant at the presets variants/presets.h defines for it.
+const std::vector<std::pair<std::string, std::string>>& Cases() {
+  static const std::vector<std::pair<std::string, std::string>> cases = [] {
+    std::vector<std::pair<std::string, std::string>> c;
+    for (const std::string& v : VariantNames())
+      for (const std::string& p : ControllerPresetNames(v)) c.emplace_back(v, p);
+    return c;
+  }();
+  return cases;
+}
+
+const ControllerDesign& CachedDesign(const std::string& variant, const std::string& preset) {
+  static std::map<std::pair<std::string, std::string>, ControllerDesign> cache;
+  auto key = std::make_pair(variant, preset);
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, DesignFromPreset(variant, preset)).first;
+  return it->second;
+}
+
+// Multiply-adds per sample of the design's LTI blocks in direct form: sum over blocks of
+// (numerator length + denominator length - 1); pure delays count 1. This is the "total
+// taps" whose aligned dot product is the limit for the variant.
+std::size_t TotalTaps(const ControllerDesign& d) {
+  std::size_t taps = 0;
+  for (const NamedBlock& b : d.blocks) taps += b.tf.num.size() + b.tf.den.size() - 1;
+  return taps;
+}
+
+// Anchors at a given number of taps, measured once per process (median of 7 batches of
+// thread CPU time).
+template <typename F>
+double MedianNsPerStep(std::size_t taps, F&& step) {
+  const auto& x = StepInput();
+  const std::size_t steps = std::max<std::size_t>(2000, 4'000'000 / (taps + 20));
+  std::vector<double> ns;
+  for (int rep = 0; rep < 8; ++rep) {
+    const double t0 = ThreadCpuNs();
+    for (std::size_t i = 0; i < steps; ++i) benchmark::DoNotOptimize(step(x[i & 4095]));
+    const double t1 = ThreadCpuNs();
+    if (rep > 0) ns.push_back((t1 - t0) / steps);
+  }
+  std::nth_element(ns.begin(), ns.begin() + ns.size() / 2, ns.end());
+  return ns[ns.size() / 2];
+}
+
+std::vector<double> Taps(std::size_t n) {
+  auto h = Noise(n, 99);
+  for (double& v : h) v /= double(n);
+  return h;
+}
+
+double PlainLoopNs(std::size_t taps) {
+  static std::map<std::size_t, double> cache;
+  if (auto it = cache.find(taps); it != cache.end()) return it->second;
+  const auto h = Taps(taps);
+  MirroredWindow w(taps);
+  return cache[taps] = MedianNsPerStep(taps, [&](double x) {
+           w.Push(x);
+           return DotReference(h.data(), w.Window(), taps);
+         });
+}
+
+#ifdef RCBENCH_HAVE_LIQUID
+double LiquidNs(std::size_t taps) {
+  static std::map<std::size_t, double> cache;
+  if (auto it = cache.find(taps); it != cache.end()) return it->second;
+  const auto hd = Taps(taps);
+  std::vector<float> h(hd.begin(), hd.end());
+  firfilt_rrrf q = firfilt_rrrf_create(h.data(), static_cast<unsigned>(taps));
+  const double ns = MedianNsPerStep(taps, [&](double x) {
+    float y;
+    firfilt_rrrf_push(q, static_cast<float>(x));
+    firfilt_rrrf_execute(q, &y);
+    return double(y);
+  });
+  firfilt_rrrf_destroy(q);
+  return cache[taps] = ns;
+}
+#endif
+
+void BM_ControllerStep(benchmark::State& state, std::string variant, std::string preset) {
+  const ControllerDesign& d = CachedDesign(variant, preset);
+  std::unique_ptr<Controller> c = MakeController(d);
+  const std::size_t taps = TotalTaps(d);
+  // r: a 20 Hz sine of 1 um; y: r plus noise (the controller sees a plausible error).
+  const double w = 2.0 * M_PI * 20.0 * d.sample_period_s;
+  std::size_t n = 0;
+  RunStepBenchmark(state, taps, [&](double noise) {
+    const double r = std::sin(w * double(n++ % 500));
+    return c->Step(r, r + 0.01 * noise);
+  });
+  const double ns = state.counters["ns_per_step"];
+  state.counters["state_bytes"] = double(c->state_bytes());
+  state.counters["speedup_vs_plain_loop"] = PlainLoopNs(taps) / ns;
+#ifdef RCBENCH_HAVE_LIQUID
+  state.counters["speedup_vs_liquid"] = LiquidNs(taps) / ns;
+#endif
+  state.counters["faults"] = double(c->fault_count());
+  state.SetLabel(d.structure + ", " + IsaName(DotIsa()));
+}
+
+void BM_ClosedLoop(benchmark::State& state, std::string variant, std::string preset) {
+  const ControllerDesign& d = CachedDesign(variant, preset);
+  std::unique_ptr<Controller> c = MakeController(d);
+  ModalPlant plant(GetPlantPreset(preset).spec);
+  const double w = 2.0 * M_PI * 20.0 * d.sample_period_s;
+  std::size_t n = 0;
+  LoopTimer t;
+  t.Start();
+  for (auto _ : state) {
+    const double r = std::sin(w * double(n++ % 500));
+    const double y = plant.Output();
+    const double u = c->Step(r, y);
+    benchmark::DoNotOptimize(plant.Step(u));
+  }
+  state.counters["ns_per_sample"] = t.StopNsPerIteration(state);
+  state.counters["y_final_um"] = plant.Output();
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_DesignFromPreset(benchmark::State& state, std::string variant, std::string preset) {
+  for (auto _ : state) benchmark::DoNotOptimize(DesignFromPreset(variant, preset));
+}
+
+void BM_MakeController(benchmark::State& state, std::string variant, std::string preset) {
+  const ControllerDesign& d = CachedDesign(variant, preset);
+  for (auto _ : state) benchmark::DoNotOptimize(MakeController(d));
+}
+
+void BM_DesignLowPassFir(benchmark::State& state) {
+  const int taps = static_cast<int>(state.range(0));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        DesignLowPassFir({.taps = taps, .cutoff_hz = 400.0, .sample_period_s = 1e-4}));
+  state.counters["taps"] = taps;
+}
+BENCHMARK(BM_DesignLowPassFir)->Arg(251)->Arg(1001)->Arg(4001)->Unit(benchmark::kMicrosecond);
+
+const bool kRegistered = [] {
+  for (const auto& [v, p] : Cases()) {
+    const std::string tag = v + "/" + p;
+    benchmark::RegisterBenchmark(("BM_ControllerStep/" + tag).c_str(), BM_ControllerStep, v, p);
+    benchmark::RegisterBenchmark(("BM_ClosedLoop/" + tag).c_str(), BM_ClosedLoop, v, p);
+    benchmark::RegisterBenchmark(("BM_DesignFromPreset/" + tag).c_str(), BM_DesignFromPreset, v, p)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_MakeController/" + tag).c_str(), BM_MakeController, v, p)
+        ->Unit(benchmark::kMicrosecond);
+  }
+  return true;
+}();
+
+}  // namespace
+}  // namespace rcbench::bench
