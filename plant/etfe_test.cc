@@ -2,6 +2,9 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <random>
 
 #include "plant/decorators.h"
@@ -26,6 +29,12 @@ constexpr int kRuns = 100;
 constexpr double kNoTransient = 1e-18;
 
 ModalPlant PaperStage() { return ModalPlant(GetPlantPreset("paper-fir-inversion").spec); }
+
+// Appends a measured number to $RCBENCH_BUILD_DIR/ident_measurements.txt (for the docs).
+void Record(const std::string& line) {
+  if (const char* dir = std::getenv("RCBENCH_BUILD_DIR"))
+    std::ofstream(std::string(dir) + "/ident_measurements.txt", std::ios::app) << line << "\n";
+}
 }  // namespace
 
 TEST_CASE("noise-free steady-state ETFE equals the true response on every excited bin") {
@@ -57,6 +66,10 @@ TEST_CASE("noise-free steady-state ETFE equals the true response on every excite
     }
     CAPTURE(worst);
     CHECK(worst <= kSteadyStateRel);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "etfe noise-free %s: worst relative error %.3e over %zu bins",
+                  c.name, worst, g.size());
+    Record(buf);
   }
 }
 
@@ -153,6 +166,12 @@ TEST_CASE("ETFE Monte Carlo: RMS relative error 1/(sqrt(P) SNR_k), unbiased vari
       const double ratio = std::sqrt(sum_norm_err2 / count);  // 1 in theory
       CAPTURE(ratio, count);
       CHECK(std::abs(ratio - 1.0) <= kMonteCarloRel);
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "etfe MC SNR_k %.0f dB P %d: RMS rel error x sqrt(P) SNR_k = %.4f, variance "
+                    "estimate / true MSE = %.4f (%ld bin-runs)",
+                    snr_db, p, ratio, p >= 2 ? sum_var / sum_err2 : 0.0, count);
+      Record(buf);
       if (p >= 2) {
         const double var_ratio = sum_var / sum_err2;  // 1 if unbiased
         CAPTURE(var_ratio);

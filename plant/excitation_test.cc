@@ -3,6 +3,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
 
 #include "core/fft.h"
 
@@ -16,6 +19,11 @@ constexpr double kFlatRoundoff = 1e-12;
 constexpr double kBinaryFlatnessFloor = 0.55;
 // An MLS with levels +-1 has |U(k)| = sqrt(N + 1) exactly; FFT round-off.
 constexpr double kMlsRoundoff = 1e-12;
+
+void Record(const std::string& line) {
+  if (const char* dir = std::getenv("RCBENCH_BUILD_DIR"))
+    std::ofstream(std::string(dir) + "/ident_measurements.txt", std::ios::app) << line << "\n";
+}
 }  // namespace
 
 TEST_CASE("every MLS tap set of order 3..20 has period 2^n - 1") {
@@ -59,6 +67,10 @@ TEST_CASE("multisine is flat on the exact N-bin grid and refinement lowers the c
   for (double v : e.period) peak = std::max(peak, std::abs(v));
   CHECK(peak == Approx(3.0));
   CHECK(e.crest_factor < schroeder.crest_factor);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "multisine N %d: crest factor Schroeder %.4f, refined %.4f", n,
+                schroeder.crest_factor, e.crest_factor);
+  Record(buf);
   CHECK(e.crest_factor >= 1.0);
   // Zero mean (DC bin not excited).
   double sum = 0.0;
@@ -85,6 +97,10 @@ TEST_CASE("binary sequence of any length: two levels, flat spectrum") {
   for (double v : e.period) REQUIRE(std::abs(v) == 0.5);
   CHECK(e.crest_factor == Approx(1.0));
   CHECK(e.min_to_mean_magnitude >= kBinaryFlatnessFloor);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "binary N %d: min|U(k)|/mean|U(k)| = %.4f", n,
+                e.min_to_mean_magnitude);
+  Record(buf);
   CHECK(e.min_to_mean_magnitude == Approx(MinToMeanMagnitude(e.period, e.excited_bins)));
   // Deterministic for a seed.
   CHECK(FlatBinary({.period_samples = n, .amplitude_v = 0.5}).period == e.period);
