@@ -32,7 +32,9 @@ class PeriodicEtfe {
   explicit PeriodicEtfe(EtfeOptions options);
   // u and y: equal lengths, a whole number of periods (>= discard_periods + 1). Throws
   // std::invalid_argument for bad lengths, non-finite samples or no excited bin.
-  // variance[k] = s_Y^2(k) ... / (P |U(k)|^2) from P >= 2 periods (0 when P == 1).
+  // value[k] = Ybar(k) / Ubar(k) (DFTs of the period means); with S_Y, S_U, S_YU the sample
+  // (co)variances over the P periods of the per-period DFT bins (P - 1 degrees of freedom),
+  // variance[k] = (S_Y + |G|^2 S_U - 2 Re(conj(G) S_YU)) / (P |Ubar(k)|^2); 0 when P == 1.
   FrequencyResponseData Estimate(std::span<const double> u, std::span<const double> y);
   const EtfeOptions& options() const { return options_; }
 

@@ -16,8 +16,8 @@ struct WelchOptions {
   bool include_dc = false;        // keep bin 0
 };
 
-// Bins k = 1..L/2 (and 0 if include_dc). variance from the coherence:
-// var(H) ~ (1 - gamma^2) / (2 n_eff gamma^2) |H|^2 ... (approximate, for weighting only).
+// Bins k = 1..L/2 (and 0 if include_dc). variance from the coherence gamma^2 (Bendat &
+// Piersol): var(H) ~ (1 - gamma^2) / (n_eff gamma^2) |H|^2, approximate, for weighting only.
 // Throws std::invalid_argument for u, y of different lengths or shorter than one segment.
 FrequencyResponseData WelchH1(std::span<const double> u, std::span<const double> y,
                               const WelchOptions& options);
