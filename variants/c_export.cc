@@ -269,8 +269,11 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
     << ", N = " << d.period_samples << ", Ts = " << D17(ts) << " s.\n"
     << " * C99, no dependencies beyond <math.h>. Call " << p << "_init() once, then u = " << p
     << "_step(r, y) every sample; " << p << "_reset() clears the state.\n"
-    << " * Non-finite r or y: the last command is held and no memory is updated (the\n"
-    << " * memory loops keep circulating), " << p << "_fault_count() counts them. */\n"
+    << " * Non-finite r or y: the last command is held, "
+    << (d.structure == "plug-in-rc" || d.structure == "parallel-rc"
+            ? "no error enters the memory (which keeps circulating)"
+            : "no state is updated")
+    << ";\n * " << p << "_fault_count() counts them. */\n"
     << "#ifndef " << guard_macro << "\n#define " << guard_macro << "\n\n"
     << Replace(kRuntime, "PFX", p) << "\n";
 
