@@ -7,6 +7,7 @@
 
 #include "app/commands.h"
 #include "io/atomic_file.h"
+#include "variants/controller.h"
 #include "verify/sweep.h"
 
 namespace rcbench::cli {

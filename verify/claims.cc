@@ -173,10 +173,8 @@ std::vector<ClaimCheck> CheckPaperClaims(const ClaimOptions& opt) {
     const ArgumentPrincipleResult ar =
         ArgumentPrincipleTest(BuildLoop(rect, PlantModelFromSpec(pp.spec)));
     out.push_back(Make("paper000/fig8/rectangular/unstable_poles",
-                       "rectangular-window loop (information)", ar.unstable_closed_loop, 0,
-                       INFINITY,
-                       ar.stable ? "the loop is nevertheless stable (small gain is only sufficient)"
-                                 : "unstable"));
+                       "the rectangular-window loop is unstable (argument principle)", ar.unstable_closed_loop, 1,
+                       INFINITY, ar.stable ? "stable nevertheless (small gain is only sufficient)" : "unstable"));
   }
   // Paper 002: ordering of e_rms, sine and triangle, +-1 um at 20 Hz.
   for (const char* r : {"sine:20Hz:1um", "triangle:20Hz:1um"}) {

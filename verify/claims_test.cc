@@ -32,6 +32,7 @@ TEST_CASE("the papers' claims on the ideal stage (values in docs/verification.md
   // Fig. 8.
   CHECK(Get(cs, "paper000/fig8/rectangular/cond4").pass);
   CHECK(Get(cs, "paper000/fig8/hann/cond4").pass);
+  CHECK(Get(cs, "paper000/fig8/rectangular/unstable_poles").pass);
   CHECK(Get(cs, "paper000/fig8/hann/cond2_full_band").pass);
   // Paper 002: ordering and Fig. 14.
   for (const char* k : {"sine", "triangle"}) {
