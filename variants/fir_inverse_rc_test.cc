@@ -19,6 +19,11 @@
 namespace rcbench {
 namespace {
 
+// A controller that skipped a sample has its windows one slot further on; the SIMD Dot()
+// sums in an alignment-dependent order (core/dot.h), so equal only to round-off.
+constexpr double kSkipRel = 1e-10;  // relative: a few hundred ulps of 250-500-tap sums
+constexpr double kSkipAbs = 1e-14;  // absolute, for commands near zero
+
 TransferFunction TrueStage() {
   return ToTransferFunction(ModalDiscrete(GetPlantPreset("paper-fir-inversion").spec));
 }
@@ -153,7 +158,7 @@ TEST_CASE("FirInverseRc: NaN held, memory untouched, allocation-free", "[fir-inv
       continue;
     }
     last = c.Step(r, y);
-    CHECK(last == clean.Step(r, y));
+    CHECK(last == Approx(clean.Step(r, y)).epsilon(kSkipRel).margin(kSkipAbs));
   }
   CHECK(count.count() == 0);
   CHECK(c.fault_count() == 1);

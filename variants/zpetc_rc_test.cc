@@ -19,6 +19,11 @@
 namespace rcbench {
 namespace {
 
+// A controller that skipped a sample has its windows one slot further on; the SIMD Dot()
+// sums in an alignment-dependent order (core/dot.h), so equal only to round-off.
+constexpr double kSkipRel = 1e-10;  // relative: a few hundred ulps of 250-500-tap sums
+constexpr double kSkipAbs = 1e-14;  // absolute, for commands near zero
+
 TransferFunction TrueStage() {
   return ToTransferFunction(ModalDiscrete(GetPlantPreset("paper-fir-inversion").spec));
 }
@@ -170,7 +175,9 @@ TEST_CASE("fig2-rc: non-finite input holds the command and never enters memory",
       continue;
     }
     last = c.Step(r, y);
-    CHECK(last == clean.Step(r, y));  // the rejected samples changed nothing
+    CHECK(last == Approx(clean.Step(r, y))
+                      .epsilon(kSkipRel)
+                      .margin(kSkipAbs));  // rejected samples changed nothing
   }
   CHECK(c.fault_count() == 4);
   CHECK(clean.fault_count() == 0);
