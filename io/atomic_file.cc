@@ -47,10 +47,14 @@ bool WriteAll(int fd, const std::string& contents) {
 }  // namespace
 
 void WriteFileAtomic(const std::string& path, const std::string& contents) {
-  if (path.empty()) throw std::runtime_error("output path is empty");
+  // Bad output paths are usage errors (InputError, exit 2); I/O failures are runtime errors.
+  if (path.empty()) throw InputError("(empty path)", 0, "", "no output file given");
   struct stat st;
   if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-    throw std::runtime_error(path + ": is a directory, cannot write a file there");
+    throw InputError(path, 0, "", "is a directory, cannot write a file there");
+  const std::string dir = DirectoryOf(path);
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    throw InputError(path, 0, "", "output directory '" + dir + "' does not exist");
   const std::string tmp = TempName(path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd < 0)
@@ -69,10 +73,10 @@ void WriteFileAtomic(const std::string& path, const std::string& contents) {
     throw std::runtime_error(path + ": rename failed: " + ErrnoText(err));
   }
   // Make the rename itself durable; failure here leaves a complete file, so it is ignored.
-  const int dir = ::open(DirectoryOf(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir >= 0) {
-    (void)::fsync(dir);
-    ::close(dir);
+  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir_fd >= 0) {
+    (void)::fsync(dir_fd);
+    ::close(dir_fd);
   }
 }
 

@@ -8,9 +8,10 @@
 
 namespace rcbench {
 
-// Throws std::runtime_error naming the path on any failure (missing directory, path is a
-// directory, disk full, file-size limit); the target is untouched and the temporary
-// file removed.
+// Throws InputError naming the path if it cannot name a file (empty, a directory, or its
+// directory does not exist: a usage error, exit 2), and std::runtime_error naming the
+// path on an I/O failure (disk full, file-size limit, permissions). Either way the target
+// is untouched and the temporary file removed.
 void WriteFileAtomic(const std::string& path, const std::string& contents);
 // Whole file as bytes. Throws InputError naming the path if it is missing, a directory,
 // unreadable or larger than 2 GiB.

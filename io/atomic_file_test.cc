@@ -43,11 +43,12 @@ TEST_CASE("atomic file: writes, replaces and reads back", "[io][atomic]") {
 TEST_CASE("atomic file: failures leave the target intact and no temporary", "[io][atomic]") {
   const fs::path dir = ScratchDir("fail");
   CHECK_THROWS_WITH(WriteFileAtomic((dir / "missing" / "x.json").string(), "x"),
-                    Catch::Contains("missing/x.json"));
+                    Catch::Contains("missing/x.json") && Catch::Contains("does not exist"));
+  CHECK_THROWS_AS(WriteFileAtomic((dir / "missing" / "x.json").string(), "x"), InputError);
   fs::create_directory(dir / "sub");
   CHECK_THROWS_WITH(WriteFileAtomic((dir / "sub").string(), "x"), Catch::Contains("directory"));
   CHECK(fs::is_directory(dir / "sub"));
-  CHECK_THROWS_AS(WriteFileAtomic("", "x"), std::runtime_error);
+  CHECK_THROWS_AS(WriteFileAtomic("", "x"), InputError);
   CHECK(EntriesIn(dir) == 1);
 }
 

@@ -104,7 +104,8 @@ CsvTable ParseCsv(const std::string& text, const std::string& file,
   int line_no = 0;
   bool have_header = false;
   std::set<std::string> names;
-  size_t pos = 0;
+  // A UTF-8 byte-order mark (spreadsheet exports) is not part of the first column's name.
+  size_t pos = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
   while (pos < text.size()) {
     size_t nl = text.find('\n', pos);
     if (nl == std::string::npos) nl = text.size();

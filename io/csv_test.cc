@@ -36,6 +36,12 @@ TEST_CASE("csv: parses header, metadata, comments and rows", "[io][csv]") {
   CHECK_FALSE(MetadataNumber(t, "absent", 0.0, 1.0).has_value());
 }
 
+TEST_CASE("csv: a UTF-8 byte-order mark and CRLF line ends are accepted", "[io][csv]") {
+  const CsvTable t = ParseCsv("\xEF\xBB\xBFu,y\r\n1,2\r\n", "bom.csv", {"u", "y"});
+  CHECK(t.header == std::vector<std::string>{"u", "y"});
+  CHECK(t.Column("y") == std::vector<double>{2.0});
+}
+
 TEST_CASE("csv: rejects NaN and Inf in any spelling, naming line and column", "[io][csv]") {
   for (const std::string bad :
        {"nan", "NaN", "-nan", "inf", "-inf", "+inf", "Infinity", "1e999", "-1e400"}) {

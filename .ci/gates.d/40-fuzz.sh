@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Gate: a short, seeded libFuzzer run of every target in fuzz/ (clang, ASan + UBSan) from
+# its committed corpus fuzz/corpus/<target>. Any crash, sanitizer report, leak, timeout
+# or broken invariant fails the gate. New inputs go to build-ci-fuzz/new/<target>, never
+# into the committed corpus. FUZZ_SECONDS (default 20) sets the time per target.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+seconds=${FUZZ_SECONDS:-20}
+jobs=$(nproc 2>/dev/null || echo 2)
+start=$(date +%s)
+cmake -S . -B build-ci-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+  -DCMAKE_CXX_COMPILER=clang++ -DRCBENCH_BUILD_FUZZERS=ON -DRCBENCH_BUILD_TESTS=OFF \
+  -DRCBENCH_BUILD_BENCH=OFF >build-ci-fuzz.configure.log 2>&1 ||
+  { cat build-ci-fuzz.configure.log; exit 1; }
+mv build-ci-fuzz.configure.log build-ci-fuzz/configure.log
+if ! cmake --build build-ci-fuzz -j"$jobs" --target rcbench_fuzzers >build-ci-fuzz/build.log 2>&1; then
+  tail -40 build-ci-fuzz/build.log
+  echo "fuzz: build failed (build-ci-fuzz/build.log)"
+  exit 1
+fi
+built=$(date +%s)
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+status=0
+total_execs=0
+for corpus in fuzz/corpus/*/; do
+  name=$(basename "$corpus")
+  bin=build-ci-fuzz/bin/fuzz_$name
+  if [ ! -x "$bin" ]; then
+    echo "fuzz: $name: SKIPPED, target not built ($(grep "fuzz_$name: skipped" build-ci-fuzz/configure.log || echo 'see configure.log'))"
+    continue
+  fi
+  rm -rf "build-ci-fuzz/new/$name"
+  mkdir -p "build-ci-fuzz/new/$name"
+  log=build-ci-fuzz/$name.log
+  if "$bin" -seed=1 -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 "build-ci-fuzz/new/$name" "$corpus" >"$log" 2>&1; then
+    execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+    cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 || true)
+    total_execs=$((total_execs + execs))
+    echo "fuzz: $name: ok, $execs executions in ${seconds} s, $cov, corpus $(ls "$corpus" | wc -l) seeds"
+  else
+    status=1
+    echo "fuzz: $name: FAILED"
+    grep -E "ERROR|invariant|runtime error|SUMMARY|Test unit written" "$log" | head -20
+    tail -30 "$log"
+  fi
+done
+for bin in build-ci-fuzz/bin/fuzz_*; do
+  [ -d "fuzz/corpus/$(basename "$bin" | sed 's/^fuzz_//')" ] ||
+    { echo "fuzz: $bin has no committed corpus"; status=1; }
+done
+echo "fuzz: build $((built - start)) s, runs $(( $(date +%s) - built )) s, $total_execs executions"
+exit $status

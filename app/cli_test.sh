@@ -1,0 +1,321 @@
+#!/usr/bin/env bash
+# End-to-end checks of the rcbench CLI on bad input (issue 8): each case runs the real
+# binary on a malformed file or flag and asserts exit code 2, a message naming the file
+# and the line/field, and that the output file was not created (or, if it existed, was
+# left intact and no temporary file remains).
+#   bash app/cli_test.sh build/bin/rcbench .      (CTest: rcbench_cli:end-to-end)
+# A case whose subcommand or flag does not exist yet is reported as SKIP, never as a pass;
+# RCBENCH_CLI_STRICT=1 turns skips into failures.
+set -u
+if [ $# -ne 2 ]; then
+  echo "usage: $0 <rcbench binary> <source dir>" >&2
+  exit 2
+fi
+if [ ! -x "$1" ]; then
+  echo "cli_test: $1 is not an executable rcbench binary" >&2
+  exit 1
+fi
+RCBENCH=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+SRC=$(cd "$2" && pwd)
+BUILD=$(cd "$(dirname "$RCBENCH")/.." && pwd)
+T="$BUILD/test-scratch/cli"
+rm -rf "$T"
+mkdir -p "$T/out"
+
+pass=0
+fail=0
+skip=0
+skipped=()
+failed=()
+
+# A subcommand exists if `rcbench --help` lists it (CLI11 prints the top-level help for
+# `rcbench <unknown> --help`, so that exit code proves nothing).
+has_command() { "$RCBENCH" --help 2>/dev/null | grep -qE "^  $1( |\$)"; }
+# has_flags CMD ARGS...: every --flag among ARGS appears in `rcbench CMD --help`.
+has_flags() {
+  local cmd=$1 help a
+  shift
+  [ "${check_flags:-1}" = 0 ] && return 0
+  help=$("$RCBENCH" "$cmd" --help 2>&1) || return 1
+  for a in "$@"; do
+    case "$a" in
+      --*) grep -q -- "${a%%=*}\b" <<<"$help" || { missing_flag=${a%%=*}; return 1; } ;;
+    esac
+  done
+  return 0
+}
+
+# expect_error NAME MODE OUT "PATTERN|PATTERN..." CMD ARGS...
+#   MODE absent: OUT must not exist afterwards; MODE keep: OUT is pre-filled and must be
+#   byte-identical afterwards. PATTERNs must all appear in stderr (fixed strings).
+expect_error() {
+  local name=$1 mode=$2 out=$3 patterns=$4 cmd=$5
+  shift 5
+  if ! has_command "$cmd"; then
+    skip=$((skip + 1)); skipped+=("$name (no 'rcbench $cmd')")
+    echo "SKIP $name: no 'rcbench $cmd' subcommand yet"
+    return
+  fi
+  missing_flag=""
+  if ! has_flags "$cmd" "$@"; then
+    skip=$((skip + 1)); skipped+=("$name ('rcbench $cmd' has no $missing_flag)")
+    echo "SKIP $name: 'rcbench $cmd' has no $missing_flag"
+    return
+  fi
+  rm -f "$out" "$out".tmp.*
+  if [ "$mode" = keep ]; then printf 'previous result\n' >"$out"; fi
+  local rc=0 why=""
+  timeout 300 "$RCBENCH" "$cmd" "$@" >"$T/stdout" 2>"$T/stderr" || rc=$?
+  [ $rc -eq 2 ] || why="exit code $rc, expected 2"
+  local IFS='|' p
+  for p in $patterns; do
+    [ -z "$why" ] && ! grep -qF -- "$p" "$T/stderr" && why="stderr lacks '$p'"
+  done
+  unset IFS
+  if [ -z "$why" ]; then
+    if [ "$mode" = keep ]; then
+      [ "$(cat "$out" 2>/dev/null)" = "previous result" ] || why="existing $out was modified"
+    elif [ -e "$out" ]; then
+      why="$out was created"
+    fi
+  fi
+  if [ -z "$why" ] && compgen -G "$out.tmp.*" >/dev/null; then why="temporary file left behind"; fi
+  if [ -z "$why" ]; then
+    pass=$((pass + 1))
+    echo "PASS $name: $(head -c 300 "$T/stderr" | tr '\n' ' ')"
+  else
+    fail=$((fail + 1)); failed+=("$name: $why")
+    echo "FAIL $name: $why"
+    echo "  command: rcbench $cmd $*"
+    sed 's/^/  stderr: /' "$T/stderr" | head -5
+  fi
+}
+
+# expect_ok NAME OUT CMD ARGS...: a good run that produces an input for later cases.
+expect_ok() {
+  local name=$1 out=$2 cmd=$3
+  shift 3
+  if ! has_command "$cmd" || ! has_flags "$cmd" "$@"; then
+    echo "SKIP $name (setup): 'rcbench $cmd $*' not available"
+    return 1
+  fi
+  local rc=0
+  timeout 300 "$RCBENCH" "$cmd" "$@" >"$T/stdout" 2>"$T/stderr" || rc=$?
+  if [ $rc -ne 0 ] || [ ! -s "$out" ]; then
+    fail=$((fail + 1)); failed+=("$name: good input failed (exit $rc)")
+    echo "FAIL $name: good input failed with exit $rc"
+    sed 's/^/  stderr: /' "$T/stderr" | head -5
+    return 1
+  fi
+  pass=$((pass + 1))
+  echo "PASS $name"
+  return 0
+}
+
+# ---------------------------------------------------------------------------------------
+# Input files. uy.csv: u = a 4-sample-period square-ish signal, y = a delayed, scaled u;
+# N = 8 samples per period, 6 periods.
+gen_uy() {  # gen_uy FILE ROWS [BAD_ROW BAD_Y]
+  awk -v rows="$2" -v bad_row="${3:-0}" -v bad="${4:-}" 'BEGIN {
+    print "# sample_rate_hz = 10000"; print "u,y";
+    for (i = 0; i < rows; i++) {
+      u = sin(2 * 3.141592653589793 * (i % 8) / 8) + 0.5 * sin(6 * 3.141592653589793 * (i % 8) / 8);
+      y = 0.8 * sin(2 * 3.141592653589793 * ((i + 7) % 8) / 8);
+      if (i + 1 == bad_row) printf "%.17g,%s\n", u, bad; else printf "%.17g,%.17g\n", u, y;
+    } }' >"$1"
+}
+gen_uy "$T/uy.csv" 48
+gen_uy "$T/uy_nan.csv" 48 5 nan     # data row 5 = line 7 (2 metadata/header lines)
+gen_uy "$T/uy_inf.csv" 48 9 -inf    # line 11
+gen_uy "$T/uy_partial.csv" 44       # 5.5 periods of 8
+printf '# sample_rate_hz = 10000\nu,y\n' >"$T/uy_header_only.csv"
+: >"$T/uy_empty.csv"
+{ printf 'u,y\n'; for i in 1 2 3; do printf '%d,%d\n' $i $i; done; printf '4\n'; } >"$T/uy_cols.csv"
+{ printf 'u,y\n'; for i in $(seq 48); do printf '0,%d\n' $((i % 5)); done; } >"$T/uy_silent.csv"
+{ printf 'u,x\n'; for i in $(seq 16); do printf '%d,0\n' $i; done; } >"$T/uy_wrongname.csv"
+printf '{\n  "sample_period_s": 1e-4,\n  "num": [0.1, 0.2,\n  "den": [1, -0.5]\n}\n' >"$T/model_syntax.json"
+printf '{"sample_period_s": 1e-4, "num": [0.1, "x"], "den": [1, -0.5], "delay": 1}\n' >"$T/model_field.json"
+printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.5], "delay": 18446744073709551615}\n' >"$T/model_delay.json"
+# A model with 3 samples of dead time and one zero outside the unit circle: d + s = 4.
+printf '{"sample_period_s": 1e-4, "num": [0.1, 0.25], "den": [1, -0.9], "delay": 3}\n' >"$T/model_d3s1.json"
+# Unstable model: a pole at z = 1.2.
+printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -1.2], "delay": 1}\n' >"$T/model_unstable.json"
+printf 'freq_hz,re,im,var\n' >"$T/etfe_empty.csv"
+printf 'freq_hz,re,im,var\n100,1,0,0\n200,nan,0,0\n' >"$T/etfe_nan.csv"
+printf 'seed = 1\nno_such_key = 3\n' >"$T/config_key.toml"
+printf 'seed = 1\nident_periods = 0\n' >"$T/config_range.toml"
+printf 'seed = 1\nident_periods = "eight"\n' >"$T/config_type.toml"
+printf 'seed = [1,\n' >"$T/config_syntax.toml"
+printf '{"results": [' >"$T/results_syntax.json"
+
+echo "== command-line flags"
+# Unknown subcommands never "exist", so this one is checked directly.
+rc=0; "$RCBENCH" frobnicate >/dev/null 2>"$T/stderr" || rc=$?
+if [ $rc -eq 2 ] && grep -q "subcommand\|frobnicate" "$T/stderr"; then
+  pass=$((pass + 1)); echo "PASS unknown subcommand: exit 2: $(head -1 "$T/stderr")"
+else
+  fail=$((fail + 1)); failed+=("unknown subcommand: exit $rc"); echo "FAIL unknown subcommand: exit $rc"
+fi
+expect_error "plant: unknown preset" absent "$T/out/model.json" "--preset|no-such-stage" \
+  plant --preset no-such-stage --out "$T/out/model.json"
+check_flags=0 expect_error "plant: unknown flag" absent "$T/out/model.json" "--bogus" \
+  plant --bogus 1 --out "$T/out/model.json"
+expect_error "plant: --out into a missing directory" absent "$T/missing/model.json" \
+  "$T/missing/model.json" plant --out "$T/missing/model.json"
+expect_error "identify: period not an integer" absent "$T/out/etfe.csv" "--period-samples|2.5" \
+  identify --data "$T/uy.csv" --period-samples 2.5 --out "$T/out/etfe.csv"
+expect_error "identify: negative period" absent "$T/out/etfe.csv" "period" \
+  identify --data "$T/uy.csv" --period-samples -8 --out "$T/out/etfe.csv"
+expect_error "excite: zero periods" absent "$T/out/u.csv" "period" \
+  excite --signal multisine --period-samples 250 --periods 0 --out "$T/out/u.csv"
+expect_error "excite: unknown signal" absent "$T/out/u.csv" "--signal|chirp" \
+  excite --signal chirp --period-samples 250 --periods 2 --out "$T/out/u.csv"
+
+echo "== CSV data (identify)"
+expect_error "identify: NaN sample" keep "$T/out/etfe.csv" "uy_nan.csv:7|'y'|finite" \
+  identify --data "$T/uy_nan.csv" --period-samples 8 --out "$T/out/etfe.csv"
+expect_error "identify: Inf sample" absent "$T/out/etfe.csv" "uy_inf.csv:11|'y'|finite" \
+  identify --data "$T/uy_inf.csv" --period-samples 8 --out "$T/out/etfe.csv"
+expect_error "identify: empty file" absent "$T/out/etfe.csv" "uy_empty.csv|empty" \
+  identify --data "$T/uy_empty.csv" --period-samples 8 --out "$T/out/etfe.csv"
+expect_error "identify: header but no data" keep "$T/out/etfe.csv" "uy_header_only.csv|no data" \
+  identify --data "$T/uy_header_only.csv" --period-samples 8 --out "$T/out/etfe.csv"
+expect_error "identify: wrong column count" absent "$T/out/etfe.csv" "uy_cols.csv:5|columns" \
+  identify --data "$T/uy_cols.csv" --period-samples 8 --out "$T/out/etfe.csv"
+expect_error "identify: missing column y" absent "$T/out/etfe.csv" "uy_wrongname.csv|'y'" \
+  identify --data "$T/uy_wrongname.csv" --period-samples 8 --out "$T/out/etfe.csv"
+expect_error "identify: length not whole periods" keep "$T/out/etfe.csv" "uy_partial.csv|44|8" \
+  identify --data "$T/uy_partial.csv" --period-samples 8 --out "$T/out/etfe.csv"
+expect_error "identify: no excited bins" absent "$T/out/etfe.csv" "uy_silent.csv|excited" \
+  identify --data "$T/uy_silent.csv" --period-samples 8 --out "$T/out/etfe.csv"
+expect_error "identify: missing data file" absent "$T/out/etfe.csv" "nonexistent.csv" \
+  identify --data "$T/nonexistent.csv" --period-samples 8 --out "$T/out/etfe.csv"
+
+echo "== ETFE and model files (fit, design)"
+expect_error "fit: empty ETFE" absent "$T/out/model.json" "etfe_empty.csv|no data" \
+  fit --etfe "$T/etfe_empty.csv" --out "$T/out/model.json"
+expect_error "fit: NaN in ETFE" keep "$T/out/model.json" "etfe_nan.csv:3|'re'" \
+  fit --etfe "$T/etfe_nan.csv" --out "$T/out/model.json"
+expect_error "design: malformed model JSON" absent "$T/out/design.json" "model_syntax.json:4" \
+  design --variant zpetc-rc --model "$T/model_syntax.json" --period-samples 250 \
+  --out "$T/out/design.json"
+expect_error "design: non-numeric coefficient" absent "$T/out/design.json" \
+  "model_field.json|num[1]" \
+  design --variant zpetc-rc --model "$T/model_field.json" --period-samples 250 \
+  --out "$T/out/design.json"
+expect_error "design: delay out of range (2^64-1)" absent "$T/out/design.json" \
+  "model_delay.json|delay" \
+  design --variant zpetc-rc --model "$T/model_delay.json" --period-samples 250 \
+  --out "$T/out/design.json"
+expect_error "design: ZPETC with N <= d + s" keep "$T/out/design.json" "N|d|s" \
+  design --variant zpetc-rc --model "$T/model_d3s1.json" --period-samples 4 \
+  --out "$T/out/design.json"
+
+echo "== design specifications (design)"
+expect_error "design: unknown variant" absent "$T/out/design.json" "--variant|no-such-rc" \
+  design --variant no-such-rc --preset paper-noncausal-fir --out "$T/out/design.json"
+expect_error "design: period of 1 sample" absent "$T/out/design.json" "period" \
+  design --variant standard-rc --preset paper-noncausal-fir --period-samples 1 \
+  --out "$T/out/design.json"
+
+# Design-spec flags vary by variant; the case is run with whichever cut-off flag exists.
+cutoff_flag=""
+if has_command design; then
+  for f in --cutoff-hz --q-cutoff-hz --h1-cutoff-hz; do
+    "$RCBENCH" design --help 2>&1 | grep -q -- "$f\b" && { cutoff_flag=$f; break; }
+  done
+fi
+if [ -n "$cutoff_flag" ]; then
+  expect_error "design: cut-off at Nyquist" absent "$T/out/design.json" "5000" \
+    design --variant noncausal-fir-rc --preset paper-noncausal-fir "$cutoff_flag" 5000 \
+    --out "$T/out/design.json"
+  expect_error "design: cut-off above Nyquist" keep "$T/out/design.json" "7000" \
+    design --variant noncausal-fir-rc --preset paper-noncausal-fir "$cutoff_flag" 7000 \
+    --out "$T/out/design.json"
+else
+  skip=$((skip + 2)); skipped+=("design: cut-off at/above Nyquist (no cut-off flag)")
+  echo "SKIP design: cut-off at/above Nyquist: no cut-off flag on 'rcbench design'"
+fi
+expect_error "design: infeasible gain K = 3" absent "$T/out/design.json" "3" \
+  design --variant noncausal-fir-rc --preset paper-noncausal-fir --rc-gain 3 \
+  --out "$T/out/design.json"
+expect_error "design: m1 + m2 >= N" absent "$T/out/design.json" "m1|m2" \
+  design --variant standard-rc --preset paper-noncausal-fir --m1-samples 300 --m2-samples 300 \
+  --out "$T/out/design.json"
+
+echo "== design files (export, verify)"
+if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
+  design --variant zpetc-rc --preset paper-fir-inversion --out "$T/zpetc.json"; then
+  sed 's/"variant": *"zpetc-rc"/"variant": "standard-rc"/' "$T/zpetc.json" >"$T/design_other_variant.json"
+  sed 's/"period_samples": *[0-9]*/"period_samples": -3/' "$T/zpetc.json" >"$T/design_bad_n.json"
+  head -c 200 "$T/zpetc.json" >"$T/design_truncated.json"
+  expect_error "export: design file of another variant" absent "$T/out/controller.h" \
+    "design_other_variant.json|variant" \
+    export --design "$T/design_other_variant.json" --lang c --out "$T/out/controller.h"
+  expect_error "verify: design file of another variant" absent "$T/out/verify.json" \
+    "design_other_variant.json|variant" \
+    verify --design "$T/design_other_variant.json" --plant paper-fir-inversion \
+    --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  expect_error "verify: negative period in design" absent "$T/out/verify.json" \
+    "design_bad_n.json|period_samples" \
+    verify --design "$T/design_bad_n.json" --plant paper-fir-inversion \
+    --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  expect_error "verify: truncated design file" keep "$T/out/verify.json" "design_truncated.json" \
+    verify --design "$T/design_truncated.json" --plant paper-fir-inversion \
+    --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  expect_error "verify: reference period not whole samples" absent "$T/out/verify.json" \
+    "33" \
+    verify --design "$T/zpetc.json" --plant paper-fir-inversion \
+    --reference triangle:33Hz:5um --out "$T/out/verify.json"
+  expect_error "verify: malformed reference" absent "$T/out/verify.json" "reference" \
+    verify --design "$T/zpetc.json" --plant paper-fir-inversion \
+    --reference wobble:40Hz --out "$T/out/verify.json"
+  expect_error "verify: unstable plant model" absent "$T/out/verify.json" \
+    "model_unstable.json|unstable" \
+    verify --design "$T/zpetc.json" --plant "$T/model_unstable.json" \
+    --reference triangle:40Hz:5um --out "$T/out/verify.json"
+else
+  skip=$((skip + 7)); skipped+=("design-file cases (no 'rcbench design' to make one)")
+fi
+
+echo "== gates and report"
+printf '[[gate]]\nname = "x"\nbound = \n' >"$T/gates_syntax.toml"
+expect_error "gate: malformed results.json" absent "$T/out/none" "results_syntax.json" \
+  gate --results "$T/results_syntax.json" --gates "$SRC/verify/gates.toml"
+expect_error "gate: malformed gates.toml" absent "$T/out/none" "gates_syntax.toml:3" \
+  gate --results "$T/results_syntax.json" --gates "$T/gates_syntax.toml"
+expect_error "report: unknown config key" absent "$T/out/report" "config_key.toml:2|no_such_key" \
+  report --config "$T/config_key.toml" --out "$T/out/report"
+expect_error "report: config value out of range" absent "$T/out/report" \
+  "config_range.toml:2|ident_periods" \
+  report --config "$T/config_range.toml" --out "$T/out/report"
+expect_error "report: config wrong type" absent "$T/out/report" "config_type.toml:2|ident_periods" \
+  report --config "$T/config_type.toml" --out "$T/out/report"
+expect_error "report: config syntax error" absent "$T/out/report" "config_syntax.toml" \
+  report --config "$T/config_syntax.toml" --out "$T/out/report"
+expect_error "report --data: NaN sample" absent "$T/out/report" "uy_nan.csv:7|'y'" \
+  report --data "$T/uy_nan.csv" --period-samples 8 --sample-rate-hz 10000 --out "$T/out/report"
+expect_error "report --data: length not whole periods" absent "$T/out/report" "uy_partial.csv" \
+  report --data "$T/uy_partial.csv" --period-samples 8 --sample-rate-hz 10000 \
+  --out "$T/out/report"
+expect_error "report --data: no excited bins" absent "$T/out/report" "excited" \
+  report --data "$T/uy_silent.csv" --period-samples 8 --sample-rate-hz 10000 \
+  --out "$T/out/report"
+expect_error "report --data: sample rate 0" absent "$T/out/report" "sample" \
+  report --data "$T/uy.csv" --period-samples 8 --sample-rate-hz 0 --out "$T/out/report"
+
+echo "== good path: plant writes a readable model, atomically"
+if expect_ok "plant --out" "$T/out/model.json" plant --preset paper-fir-inversion \
+  --out "$T/out/model.json"; then
+  if compgen -G "$T/out/model.json.tmp.*" >/dev/null; then
+    fail=$((fail + 1)); failed+=("plant --out: temporary file left"); echo "FAIL temporary left"
+  fi
+fi
+
+echo
+echo "cli_test: $pass passed, $fail failed, $skip skipped"
+for s in "${skipped[@]}"; do echo "  skipped: $s"; done
+for f in "${failed[@]}"; do echo "  FAILED: $f"; done
+if [ $fail -gt 0 ]; then exit 1; fi
+if [ "${RCBENCH_CLI_STRICT:-0}" = 1 ] && [ $skip -gt 0 ]; then exit 1; fi
+exit 0
