@@ -244,3 +244,43 @@ TEST_CASE("fit never throws on hard data; bad options throw") {
   data.variance[3] = -1.0;
   CHECK_THROWS_AS(FitRational(data, {.den_order = 2}), std::invalid_argument);
 }
+
+TEST_CASE("reported parameter standard deviations match the Monte Carlo spread") {
+  // The paper-002 stage is exactly order 1/2 with delay 1 (ZOH of one mode), so the
+  // estimator is (asymptotically) efficient and its Jacobian covariance should hold.
+  // 200 runs give the empirical std to ~5 %; the 1/sigma weights come from P = 8 periods
+  // (7 degrees of freedom), which inflates the spread slightly: +-25 %.
+  constexpr double kStdRel = 0.25;
+  constexpr int kStdRuns = 200;
+  ModalPlant plant(GetPlantPreset("paper-noncausal-fir").spec);
+  const int n = 250, p = 8;
+  const Excitation e = FlatBinary({.period_samples = n});
+  const ExperimentData clean = RunPeriodicExperiment(plant, e.period, {.periods = p});
+  double rms = 0.0;
+  for (double v : clean.y) rms += v * v;
+  const double sigma = std::sqrt(rms / clean.y.size()) / std::pow(10.0, 30.0 / 20.0);
+  PeriodicEtfe etfe({.period_samples = n});
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> normal(0.0, sigma);
+  std::vector<std::vector<double>> est;
+  std::vector<double> reported(4, 0.0);
+  std::vector<double> y(clean.y.size());
+  for (int run = 0; run < kStdRuns; ++run) {
+    for (std::size_t i = 0; i < y.size(); ++i) y[i] = clean.y[i] + normal(rng);
+    const RationalFitResult r =
+        FitRational(etfe.Estimate(clean.u, y), {.num_order = 1, .den_order = 2, .delay = 1});
+    REQUIRE(r.parameter_std.size() == 4);
+    est.push_back({r.model.num[0], r.model.num[1], r.model.den[1], r.model.den[2]});
+    for (int q = 0; q < 4; ++q) reported[q] += r.parameter_std[q] / kStdRuns;
+  }
+  for (int q = 0; q < 4; ++q) {
+    double mean = 0.0, var = 0.0;
+    for (const auto& v : est) mean += v[q] / kStdRuns;
+    for (const auto& v : est) var += (v[q] - mean) * (v[q] - mean) / (kStdRuns - 1);
+    const double ratio = reported[q] / std::sqrt(var);
+    CAPTURE(q, ratio);
+    CHECK(std::abs(ratio - 1.0) <= kStdRel);
+    Record("fit parameter std, paper-002 stage 30 dB P=8, parameter " + std::to_string(q) +
+           " (b0, b1, a1, a2): reported / Monte Carlo = " + std::to_string(ratio));
+  }
+}
