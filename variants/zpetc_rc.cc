@@ -154,6 +154,9 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
   d.blocks.push_back({"H3", ZpetcInverse(f, ts)});
   d.notes.push_back("model dead time d = " + std::to_string(f.d) + ", unacceptable zeros s = " +
                     std::to_string(f.s) + " (|z| >= " + Num(spec.unacceptable_radius) + ")");
+  if (SpectralRadius(f.a) >= 1.0)
+    d.notes.push_back("warning: the model is unstable (pole radius " + Num(SpectralRadius(f.a)) +
+                      "); its poles become zeros of H3, check condition (2) on the real plant");
   d.notes.push_back("unacceptable zeros: " + ZeroList(f.unacceptable_zeros));
   d.notes.push_back("acceptable zeros (poles of H3): " + ZeroList(f.acceptable_zeros));
   d.notes.push_back("H3 = A B_u_reversed / (B_a B_u(1)^2): FIR numerator, 1/B_a as SOS; H1 " +

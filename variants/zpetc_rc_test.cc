@@ -108,6 +108,27 @@ TEST_CASE("ZPETC: a stricter radius moves lightly damped zeros into B_u", "[zpet
   }
 }
 
+TEST_CASE("ZPETC of paper 000's printed model: d = 0 as printed, s = 4, flagged unstable",
+          "[zpetc-rc]") {
+  const TransferFunction printed = PrintedFirInversionModel();
+  const ZpetcFactors f = FactorForZpetc(printed, 1.0);
+  CHECK(f.d == 0);  // the printed numerator starts at z^0 (b0 = -0.02): feedthrough
+  CHECK(f.s == 4);  // the paper says 3; the two-decimal rounding moved the zeros
+  const ControllerDesign d = DesignZpetcRc({.period_samples = 250}, printed);
+  bool flagged = false;
+  for (const std::string& n : d.notes) flagged = flagged || n.find("unstable") != std::string::npos;
+  CHECK(flagged);
+  // Still a valid ZPETC of that model: zero phase, unit DC.
+  constexpr double kPhaseTol = 1e-9;  // as above
+  for (double f_hz : {0.0, 100.0, 1000.0, 3000.0}) {
+    const Complex lead = std::polar(1.0, 2 * M_PI * f_hz * 1e-4 * 4);
+    const Complex p = d.Block("H3").AtHz(f_hz) * printed.AtHz(f_hz) * lead;
+    CHECK(std::abs(p.imag()) <= kPhaseTol * std::abs(p));
+  }
+  constexpr double kDcTol = 1e-12;  // a few ulps of the 7-coefficient polynomial sums
+  CHECK(std::abs(d.Block("H3").AtHz(0.0) * printed.AtHz(0.0) - 1.0) < kDcTol);
+}
+
 TEST_CASE("ZPETC: infeasible specifications throw naming the value", "[zpetc-rc]") {
   const TransferFunction g = TrueStage();
   try {
