@@ -131,8 +131,9 @@ ReportConfig ParseReportConfig(const std::string& text, const std::string& file,
   }
   Reader r(root, file);
   r.CheckKeys(root, "",
-              {"seed", "presets", "variants", "references", "identification", "tracking", "sweep",
-               "bench", "figures"});
+              {"seed", "presets", "variants", "references", "verification", "identification",
+               "tracking", "sweep", "bench", "figures"});
+  r.Bool(root, "", "verification", c.verification);
   long long seed = static_cast<long long>(c.seed);
   r.Integer(root, "", "seed", 0, (1LL << 62), seed);
   c.seed = static_cast<std::uint64_t>(seed);
@@ -148,8 +149,7 @@ ReportConfig ParseReportConfig(const std::string& text, const std::string& file,
     r.Number(*t, "identification", "amplitude_v", 1e-6, 100.0, c.ident_amplitude_v);
   }
   if (const toml::table* t = r.Sub("tracking")) {
-    r.CheckKeys(*t, "tracking", {"noise_std_um", "periods"});
-    r.Number(*t, "tracking", "noise_std_um", 0.0, 1.0, c.tracking_noise_std_um);
+    r.CheckKeys(*t, "tracking", {"periods"});
     r.Int(*t, "tracking", "periods", 2, 10000, c.tracking_periods);
   }
   if (const toml::table* t = r.Sub("sweep")) {

@@ -28,8 +28,7 @@ struct ReportConfig {
   double ident_amplitude_v = 1.0;     // excitation amplitude, (0, 100]
 
   // Closed-loop tracking simulation.
-  double tracking_noise_std_um = 0.0;  // sensor noise in tracking runs, [0, 1]
-  int tracking_periods = 40;           // simulated reference periods, [2, 10000]
+  int tracking_periods = 40;  // simulated reference periods, [2, 10000]
 
   // Robustness sweep (resonance frequency x damping grid per variant).
   bool sweep = true;
@@ -40,6 +39,11 @@ struct ReportConfig {
   double bench_budget_ms = 200.0;  // total time spent timing, [10, 10000]
 
   bool png = true;  // also render PNG next to each SVG
+
+  // Also compute the verification set (verify/claims.h ComputeDefaultResults: both stages,
+  // both noise conditions, the papers' claims) into results.json, so `rcbench gate` can gate
+  // on the report. Off: the tables show the report's own simulations only (faster).
+  bool verification = true;
 
   // Measured data (--data): columns u, y; whole periods of period_samples at sample_rate_hz.
   std::string data_csv;

@@ -19,6 +19,7 @@
 #include "reports/document.h"
 #include "reports/gnuplot.h"
 #include "variants/controller.h"
+#include "verify/gate.h"
 
 namespace rcbench {
 
@@ -35,6 +36,19 @@ struct StageRun {
   std::vector<ControllerDesign> designs;  // the variants designed for this stage
 };
 
+// One controller of the comparison: its variant, the stage it was designed for, the design.
+struct VariantRun {
+  std::string variant, preset;
+  ControllerDesign design;
+};
+
+// The paper's stage of each variant.
+std::string PresetOfVariant(const std::string& variant);
+// The papers' references for a stage: paper 002 sine/triangle +-1 um at 20 Hz, paper 000
+// triangle +-5 um at 40 Hz (the reference text of verify/reference.h).
+std::vector<std::string> ReferencesOf(const std::string& preset,
+                                      const std::vector<std::string>& shapes);
+
 class ReportContext {
  public:
   ReportContext(ReportConfig config, std::string dir);
@@ -43,12 +57,21 @@ class ReportContext {
   ReportConfig& mutable_config() { return config_; }
   const std::string& dir() const { return dir_; }
   Document& doc() { return doc_; }
-  nlohmann::json& results() { return results_; }
+  // Records `value` under `id` in results.json (ids are unique; "report/..." for the
+  // report's own numbers) and returns a table cell showing it.
+  Cell Value(const std::string& id, double value, int digits, const std::string& note = "");
+  // A cell citing a value already in the results (e.g. from the verification set);
+  // "n/a" if absent.
+  Cell Cite(const std::string& id, int digits, const std::string& fallback_id = "") const;
+  const ResultValue* Find(const std::string& id) const { return results_.Find(id); }
+  ResultSet& results() { return results_; }
   nlohmann::json& bench() { return bench_; }
   std::vector<Figure>& figures() { return figures_; }
   std::vector<std::string>& unavailable() { return unavailable_; }
   std::vector<std::string>& failed_checks() { return failed_checks_; }
   std::vector<StageRun>& runs() { return runs_; }
+  std::vector<VariantRun>& variants() { return variants_; }
+  const StageRun* Run(const std::string& preset) const;
 
   // Writes a CSV into the report directory; returns its file name.
   std::string WriteCsvFile(const std::string& name, const std::vector<std::string>& header,
@@ -69,10 +92,11 @@ class ReportContext {
   ReportConfig config_;
   std::string dir_;
   Document doc_;
-  nlohmann::json results_ = nlohmann::json::object();
+  ResultSet results_;
   nlohmann::json bench_ = nlohmann::json::object();
   std::vector<Figure> figures_;
   std::vector<StageRun> runs_;
+  std::vector<VariantRun> variants_;
   std::vector<std::string> unavailable_, failed_checks_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
@@ -85,6 +109,7 @@ std::vector<double> MagnitudeDb(const std::vector<std::complex<double>>& v);
 void StagePlant(ReportContext& ctx);
 void StagePrintedNumbers(ReportContext& ctx);
 void StageDesigns(ReportContext& ctx);
+void StageStability(ReportContext& ctx);
 void StageTracking(ReportContext& ctx);
 void StageRobustness(ReportContext& ctx);
 void StageCost(ReportContext& ctx);

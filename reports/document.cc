@@ -14,11 +14,11 @@ std::string FormatNumber(double v, int significant_digits) {
   return buf;
 }
 
-Cell NumberCell(double v, int significant_digits, std::string json_pointer) {
+Cell NumberCell(double v, int significant_digits, std::string result_id) {
   Cell c;
   c.text = FormatNumber(v, significant_digits);
   c.value = v;
-  c.json_pointer = std::move(json_pointer);
+  c.result_id = std::move(result_id);
   c.significant_digits = significant_digits;
   return c;
 }
@@ -125,7 +125,7 @@ void HtmlTable(std::ostringstream& o, const Table& t, int number) {
       if (c.value) {
         o << " data-value=\"" << FormatNumber(*c.value, 17) << "\" data-digits=\""
           << c.significant_digits << "\"";
-        if (!c.json_pointer.empty()) o << " data-json=\"" << EscapeHtml(c.json_pointer) << "\"";
+        if (!c.result_id.empty()) o << " data-result-id=\"" << EscapeHtml(c.result_id) << "\"";
       }
       o << ">" << EscapeHtml(c.text) << "</td>";
     }

@@ -4,8 +4,8 @@
 //   Section& s = doc.AddSection("plant", "Plant and identification");
 //   s.tables.push_back(table);  s.figures.push_back({"fig5", "...", "fig5.svg", "fig5.png"});
 //   WriteFileAtomic(dir + "/index.html", RenderHtml(doc));
-// A numeric table cell may carry the JSON pointer of the value it shows in results.json
-// (`json_pointer`), so tests can check that the tables and results.json agree.
+// A numeric table cell may carry the id of the value it shows in results.json
+// (`result_id`), so tests can check that the tables and results.json agree.
 #pragma once
 
 #include <optional>
@@ -17,14 +17,14 @@ namespace rcbench {
 struct Cell {
   std::string text;
   std::optional<double> value;  // the number the text shows (absent for words)
-  std::string json_pointer;     // where `value` lives in results.json ("" if not there)
+  std::string result_id;        // the id of `value` in results.json ("" if not there)
   int significant_digits = 0;   // how `text` was formatted from `value` (0: not a number)
   std::string css;              // "pass" | "fail" | "" (colouring only)
 };
 
 // Formatting shared by the HTML and markdown writers and the tests (%.*g).
 std::string FormatNumber(double v, int significant_digits);
-Cell NumberCell(double v, int significant_digits = 4, std::string json_pointer = "");
+Cell NumberCell(double v, int significant_digits = 4, std::string result_id = "");
 Cell TextCell(std::string text, std::string css = "");
 Cell VerdictCell(bool pass);
 

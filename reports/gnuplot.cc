@@ -80,8 +80,9 @@ std::string GnuplotBody(const Figure& f) {
     for (size_t i = 0; i < p.series.size(); ++i) {
       const PlotSeries& s = p.series[i];
       if (i) o << ", \\\n     ";
-      o << GnuplotQuote(s.data_file) << " using " << s.x_column << ":" << s.y_column << " with "
-        << s.style;
+      o << GnuplotQuote(s.data_file) << " using " << s.x_column << ":" << s.y_column;
+      if (s.z_column > 0) o << ":" << s.z_column;
+      o << " with " << s.style;
       if (!s.extra.empty()) o << " " << s.extra;
       if (s.title.empty())
         o << " notitle";

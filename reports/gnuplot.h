@@ -18,10 +18,10 @@ struct PlotSeries {
   std::string data_file;  // CSV (io/csv.h format) relative to the report directory
   int x_column = 1;       // 1-based column numbers
   int y_column = 2;
-  std::string title;  // legend entry ("" = notitle)
-  std::string style =
-      "lines";        // gnuplot "with" clause: lines, points, linespoints, impulses, boxes
-  std::string extra;  // appended style options, e.g. "dt 2 lw 2"
+  std::string title;            // legend entry ("" = notitle)
+  std::string style = "lines";  // "with" clause: lines, points, linespoints, impulses, boxes
+  std::string extra;            // appended style options, e.g. "dt 2 lw 2"
+  int z_column = 0;             // > 0: a third column (e.g. colour with "lc palette")
 };
 
 struct Plot {

@@ -6,11 +6,13 @@
 
 #include <cmath>
 #include <filesystem>
+#include <future>
 #include <stdexcept>
 
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "reports/context.h"
+#include "verify/claims.h"
 
 namespace rcbench {
 
@@ -76,6 +78,39 @@ FigureRef ReportContext::AddFigure(Figure f, const std::string& caption) {
   return r;
 }
 
+Cell ReportContext::Value(const std::string& id, double value, int digits,
+                          const std::string& note) {
+  if (results_.Find(id)) throw std::logic_error("duplicate result id " + id);
+  results_.results.push_back({id, value, note});
+  return NumberCell(value, digits, id);
+}
+
+Cell ReportContext::Cite(const std::string& id, int digits, const std::string& fallback_id) const {
+  const ResultValue* v = results_.Find(id);
+  if (!v && !fallback_id.empty()) v = results_.Find(fallback_id);
+  if (!v) return TextCell("n/a");
+  return NumberCell(v->value, digits, v->id);
+}
+
+const StageRun* ReportContext::Run(const std::string& preset) const {
+  for (const StageRun& r : runs_)
+    if (r.preset.name == preset) return &r;
+  return nullptr;
+}
+
+std::string PresetOfVariant(const std::string& variant) {
+  return variant == "zpetc-rc" || variant == "fir-inverse-rc" ? "paper-fir-inversion"
+                                                              : "paper-noncausal-fir";
+}
+
+std::vector<std::string> ReferencesOf(const std::string& preset,
+                                      const std::vector<std::string>& shapes) {
+  if (preset == "paper-fir-inversion") return {"triangle:40Hz:5um"};
+  std::vector<std::string> r;
+  for (const auto& s : shapes) r.push_back(s + ":20Hz:1um");
+  return r;
+}
+
 void ReportContext::Unavailable(Section& s, const std::string& what) {
   s.notes.push_back(what + ": not available in this build.");
   unavailable_.push_back(what);
@@ -89,6 +124,54 @@ void ReportContext::Progress(const std::string& stage, const std::string& messag
 }
 
 namespace {
+
+double Get(const ReportContext& ctx, const std::string& id) {
+  const ResultValue* v = ctx.Find(id);
+  return v ? v->value : NAN;
+}
+
+// The top of the page: the few numbers a reader wants first, from results.json.
+void KeyFindings(ReportContext& ctx) {
+  std::vector<std::string>& k = ctx.doc().key_findings;
+  auto f = [](double v, int d) { return FormatNumber(v, d); };
+  const std::string t1 = "paper-fir-inversion/";
+  const double fir = Get(ctx, t1 + "fir-inverse-rc/triangle:40Hz:5um/sensor/e_rms_pct");
+  const double zp = Get(ctx, t1 + "zpetc-rc/triangle:40Hz:5um/sensor/e_rms_pct");
+  if (std::isfinite(fir) || std::isfinite(zp))
+    k.push_back("Paper 000 Table I (+-5 um, 40 Hz triangle): e_rms " + f(fir, 3) +
+                " % with the FIR inverse and " + f(zp, 3) +
+                " % with ZPETC under sensor noise, against the paper's measured 0.103 % and "
+                "0.103 %.");
+  for (const char* shape : {"sine", "triangle"}) {
+    const std::string r = std::string(shape) + ":20Hz:1um/sensor/e_rms_pct";
+    const double a = Get(ctx, "paper-noncausal-fir/noncausal-fir-rc/" + r);
+    const double b = Get(ctx, "paper-noncausal-fir/standard-rc/" + r);
+    const double c = Get(ctx, "paper-noncausal-fir/pid-notch/" + r);
+    if (std::isfinite(a) && std::isfinite(b) && std::isfinite(c))
+      k.push_back(std::string("Paper 002, +-1 um 20 Hz ") + shape + ": e_rms " + f(a, 3) +
+                  " % (noncausal-fir-rc), " + f(b, 3) + " % (standard-rc), " + f(c, 3) +
+                  " % (pid-notch): the paper's ordering " +
+                  (a < b && b < c ? "holds." : "does NOT hold."));
+  }
+  const double sr = Get(ctx, "report/printed/paper000_model/spectral_radius");
+  if (std::isfinite(sr))
+    k.push_back("Paper 000's printed 6th-order model is unstable (spectral radius " + f(sr, 4) +
+                "): its two-decimal coefficients cannot be the plant; the suite identifies the "
+                "stage instead.");
+  int claims = 0, held = 0;
+  for (const ResultValue& v : ctx.results().results)
+    if (v.id.rfind("claim/", 0) == 0 && v.id.size() > 6 &&
+        v.id.compare(v.id.size() - 6, 6, "/holds") == 0) {
+      ++claims;
+      held += v.value > 0.5;
+    }
+  if (claims)
+    k.push_back(std::to_string(held) + " of " + std::to_string(claims) +
+                " named checks of the papers' claims hold (Table of claims, section Tracking).");
+  if (!ctx.failed_checks().empty())
+    k.push_back(std::to_string(ctx.failed_checks().size()) +
+                " verification checks fail; they are marked FAIL in the tables.");
+}
 
 // Swaps the finished temporary directory into place: atomically when `out` exists
 // (RENAME_EXCHANGE), by a plain rename otherwise; the old report is then removed.
@@ -130,7 +213,6 @@ ReportOutcome RunReport(const ReportOptions& options) {
     if (!gp.gnuplot || !gp.svg)
       throw std::runtime_error("gnuplot with the svg terminal is required (Debian gnuplot-nox)");
     if (!gp.pngcairo) ctx.mutable_config().png = false;
-    ctx.results()["report"]["gnuplot"] = gp.version;
     ctx.doc().title =
         "Repetitive control of a piezoelectric nanopositioner: five controllers compared";
     ctx.doc().subtitle =
@@ -142,13 +224,33 @@ ReportOutcome RunReport(const ReportOptions& options) {
     if (!ctx.config().data_csv.empty()) {
       StageMeasuredData(ctx);
     } else {
-      StagePlant(ctx);
-      StagePrintedNumbers(ctx);
-      StageDesigns(ctx);
+      // The verification set runs on the other core while the report's own stages run.
+      DefaultResultsOptions dro;
+      dro.periods = ctx.config().tracking_periods;
+      std::future<ResultSet> verification;
+      if (ctx.config().verification)
+        verification = std::async(std::launch::async, [dro] { return ComputeDefaultResults(dro); });
+      try {
+        StagePlant(ctx);
+        StagePrintedNumbers(ctx);
+        StageDesigns(ctx);
+        StageStability(ctx);
+      } catch (...) {
+        if (verification.valid()) verification.wait();
+        throw;
+      }
+      if (verification.valid()) {
+        ctx.Progress("verify", "waiting for the verification set");
+        for (ResultValue& v : verification.get().results) {
+          if (ctx.Find(v.id)) throw std::logic_error("duplicate result id " + v.id);
+          ctx.results().results.push_back(std::move(v));
+        }
+      }
       StageTracking(ctx);
       StageRobustness(ctx);
+      KeyFindings(ctx);
     }
-    StageCost(ctx);
+    if (ctx.config().bench) StageCost(ctx);
     StageReproducibility(ctx);
 
     ctx.Progress("figures", "rendering " + std::to_string(ctx.figures().size()) + " figures");
@@ -159,7 +261,7 @@ ReportOutcome RunReport(const ReportOptions& options) {
                      {{"summary.md", "this report as Markdown"},
                       {"results.json", "every computed number (deterministic for a seed)"},
                       {"bench.json", "per-sample timings of this run (machine-dependent)"}});
-    WriteFileAtomic(ctx.dir() + "/results.json", ctx.results().dump(2) + "\n");
+    WriteFileAtomic(ctx.dir() + "/results.json", ResultsToJson(ctx.results()).dump(1) + "\n");
     WriteFileAtomic(ctx.dir() + "/bench.json", ctx.bench().dump(2) + "\n");
     WriteFileAtomic(ctx.dir() + "/summary.md", RenderMarkdown(doc));
     WriteFileAtomic(ctx.dir() + "/index.html", RenderHtml(doc));

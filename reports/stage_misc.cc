@@ -1,38 +1,189 @@
-// Stages that depend on the controllers and the verification harness. Until those
-// libraries are part of the build, each shows a visible "not available" note.
+// The measured-data pipeline (--data), the configuration section and the key findings.
+#include <algorithm>
+#include <cmath>
+
+#include "io/csv.h"
+#include "io/input_error.h"
+#include "plant/etfe.h"
+#include "plant/rational_fit.h"
 #include "reports/context.h"
+#include "reports/util.h"
+#include "variants/fir_inverse_rc.h"
+#include "variants/noncausal_fir_rc.h"
+#include "variants/pid_notch.h"
+#include "variants/standard_rc.h"
+#include "variants/zpetc_rc.h"
+#include "verify/stability.h"
 
 namespace rcbench {
 
-void StageDesigns(ReportContext& ctx) {
-  Section& s = ctx.doc().AddSection("designs", "Controller designs");
-  ctx.Unavailable(s, "controller designs (variants/)");
-}
-
-void StageTracking(ReportContext& ctx) {
-  Section& s = ctx.doc().AddSection("tracking", "Tracking");
-  ctx.Unavailable(s, "closed-loop tracking (verify/)");
-}
-
-void StageRobustness(ReportContext& ctx) {
-  Section& s = ctx.doc().AddSection("robustness", "Robustness");
-  ctx.Unavailable(s, "robustness sweep (verify/)");
-}
-
-void StageCost(ReportContext& ctx) {
-  Section& s = ctx.doc().AddSection("cost", "Per-sample cost");
-  ctx.Unavailable(s, "per-sample cost (variants/)");
-}
-
 void StageMeasuredData(ReportContext& ctx) {
-  Section& s = ctx.doc().AddSection("data", "Measured data");
-  ctx.Unavailable(s, "measured-data pipeline");
+  const ReportConfig& cfg = ctx.config();
+  Section& sec = ctx.doc().AddSection("data", "Measured data: identification, designs and checks");
+  const CsvTable t = ReadCsv(cfg.data_csv, {"u", "y"});
+  const int n = cfg.data_period_samples;
+  const double ts = 1.0 / cfg.data_sample_rate_hz;
+  if (t.rows() % static_cast<std::size_t>(n) != 0 || t.rows() < static_cast<std::size_t>(n))
+    throw InputError(cfg.data_csv, 0, "rows",
+                     "must be a whole number (>= 1) of periods of --period-samples " +
+                         std::to_string(n) + ", got " + std::to_string(t.rows()) + " rows");
+  const FrequencyResponseData etfe =
+      Etfe(t.Column("u"), t.Column("y"), {.period_samples = n, .sample_period_s = ts});
+  sec.paragraphs.push_back(
+      "The pipeline on measured data from " + cfg.data_csv + ": " + std::to_string(t.rows() / n) +
+      " periods of N = " + std::to_string(n) + " samples at " +
+      FormatNumber(cfg.data_sample_rate_hz, 6) +
+      " Hz; the ETFE on the excited bins, an order-6 rational fit up to 40 % of the sample "
+      "rate, the five designs with the papers' specifications scaled to this N, and every "
+      "small-gain condition evaluated on the ETFE itself (no model). Exact closed-loop checks "
+      "need a model and are done on the fit only by `rcbench verify`.");
+  RationalFitOptions fo;
+  fo.num_order = 6;
+  fo.den_order = 6;
+  fo.max_freq_hz = 0.4 / ts;
+  const RationalFitResult fit = FitRational(etfe, fo);
+  const ModelCharacteristics mc = Characterize(fit.model);
+  const double f1 = mc.resonances.empty() ? 0.2 / ts : mc.resonances.front().freq_hz;
+  const double z1 =
+      mc.resonances.empty() ? 0.01 : std::clamp(mc.resonances.front().zeta, 1e-4, 0.5);
+  Table ft{"tab-data-fit",
+           "Fit to the measured ETFE.",
+           {"bins", "fit %", "max rel. error", "first resonance (Hz)", "damping", "DC gain",
+            "termination"},
+           {},
+           ""};
+  ft.rows.push_back({ctx.Value("report/data/etfe_bins", etfe.size(), 6),
+                     ctx.Value("report/data/fit_percent", fit.fit_percent, 4),
+                     ctx.Value("report/data/fit_max_rel_error",
+                               MaxRelativeError(fit.model, etfe, fo.max_freq_hz), 3),
+                     ctx.Value("report/data/first_resonance_hz", f1, 5),
+                     ctx.Value("report/data/zeta", z1, 3),
+                     ctx.Value("report/data/dc_gain", mc.dc_gain, 4), TextCell(fit.termination)});
+  sec.tables.push_back(std::move(ft));
+
+  const std::vector<double> grid = ResponseGridHz(ts, 1500);
+  std::vector<Complex> fr(grid.size());
+  for (size_t i = 0; i < grid.size(); ++i) fr[i] = fit.model.AtHz(grid[i]);
+  const std::string fe = ctx.WriteResponseCsv("fig-data-etfe.csv", etfe.freq_hz, etfe.value);
+  const std::string ff = ctx.WriteResponseCsv("fig-data-fit.csv", grid, fr);
+  Figure f{"fig-data-plant", "Measured ETFE and fitted model", {}, 900, 0};
+  const std::pair<double, double> xr{grid.front(), grid.back()};
+  Plot mag{"Magnitude", "frequency (Hz)", "|G| (dB)", true, false, xr, std::nullopt, {}, {}};
+  mag.series = {{fe, 1, 4, "ETFE", "points", "lt 1 pt 7 ps 0.5"},
+                {ff, 1, 4, "fit", "lines", "lt 2"}};
+  Plot ph = mag;
+  ph.title = "Phase";
+  ph.ylabel = "phase (deg)";
+  for (auto& s : ph.series) s.y_column = 5;
+  f.panels = {mag, ph};
+  sec.figures.push_back(ctx.AddFigure(f, "ETFE of the measured data and the order-6 fit."));
+
+  // Designs with the papers' specifications at this N and sample rate.
+  std::vector<ControllerDesign> designs;
+  auto want = [&](const std::string& v) {
+    return std::find(cfg.variants.begin(), cfg.variants.end(), v) != cfg.variants.end();
+  };
+  const double cutoff = std::min(1000.0, 0.2 / ts);
+  if (want("fir-inverse-rc")) {
+    FirInverseRcSpec s;
+    s.period_samples = n;
+    s.h1_cutoff_hz = cutoff;
+    designs.push_back(DesignFirInverseRc(s, etfe));
+  }
+  if (want("zpetc-rc")) {
+    ZpetcRcSpec s;
+    s.period_samples = n;
+    s.h1_cutoff_hz = cutoff;
+    designs.push_back(DesignZpetcRc(s, fit.model));
+  }
+  if (want("pid-notch")) {
+    PidNotchSpec s;
+    s.sample_period_s = ts;
+    s.notch_freq_hz = f1;
+    s.notch_zeta = z1;
+    designs.push_back(DesignPidNotch(s));
+  }
+  if (want("standard-rc")) {
+    StandardRcSpec s;
+    s.period_samples = n;
+    s.sample_period_s = ts;
+    s.notch_freq_hz = f1;
+    s.notch_zeta = z1;
+    s.q_cutoff_hz = std::min(200.0, 0.2 / ts);
+    s.m1_samples = std::min(4, n / 4);
+    s.m2_samples = std::min(4, n / 4);
+    designs.push_back(DesignStandardRc(s));
+  }
+  if (want("noncausal-fir-rc")) {
+    NoncausalFirRcSpec s;
+    s.period_samples = n;
+    s.sample_period_s = ts;
+    s.cutoff_hz = std::min(400.0, 0.2 / ts);
+    designs.push_back(DesignNoncausalFirRc(s));
+  }
+  Table ct{"tab-data-checks",
+           "Small-gain conditions of each design on the measured ETFE bins.",
+           {"variant", "check", "value", "bound", "worst at (Hz)", "verdict"},
+           {},
+           ""};
+  for (const ControllerDesign& d : designs) {
+    for (const CheckResult& c : SmallGainChecksOnData(d, etfe)) {
+      ct.rows.push_back(
+          {TextCell(d.variant), TextCell(c.name),
+           ctx.Value("report/data/" + d.variant + "/" + c.name, c.value, 4, c.message),
+           NumberCell(c.bound, 4),
+           TextCell(std::isfinite(c.worst_freq_hz) ? FormatNumber(c.worst_freq_hz, 5) : ""),
+           VerdictCell(c.pass)});
+      if (!c.pass) ctx.failed_checks().push_back(d.variant + " " + c.name + " on the ETFE");
+    }
+  }
+  sec.tables.push_back(std::move(ct));
+  for (ControllerDesign& d : designs)
+    ctx.variants().push_back({d.variant, "measured", std::move(d)});
 }
 
 void StageReproducibility(ReportContext& ctx) {
   Section& s = ctx.doc().AddSection("method", "Configuration and reproducibility");
   const ReportConfig& c = ctx.config();
-  s.paragraphs.push_back("Seed " + std::to_string(c.seed) + ".");
+  auto join = [](const std::vector<std::string>& v) {
+    std::string r;
+    for (const auto& x : v) r += (r.empty() ? "" : ", ") + x;
+    return r;
+  };
+  Table t{"tab-config",
+          "The configuration of this run (reports/example-config.toml documents each key).",
+          {"key", "value"},
+          {},
+          ""};
+  auto row = [&](const std::string& k, const std::string& v) {
+    t.rows.push_back({TextCell(k), TextCell(v)});
+  };
+  auto num = [&](const std::string& k, double v) { t.rows.push_back({TextCell(k), NumberCell(v, 10)}); };
+  num("seed", static_cast<double>(c.seed));
+  row("presets", join(c.presets));
+  row("variants", join(c.variants));
+  row("references", join(c.references));
+  num("identification.noise_std_um", c.ident_noise_std_um);
+  num("identification.periods", c.ident_periods);
+  row("identification.discard_periods",
+      c.ident_discard_periods < 0 ? "automatic" : std::to_string(c.ident_discard_periods));
+  num("identification.amplitude_v", c.ident_amplitude_v);
+  num("tracking.periods", c.tracking_periods);
+  row("verification", c.verification ? "computed (verify/claims.h)" : "off");
+  row("sweep",
+      c.sweep ? "enabled, " + std::to_string(c.sweep_points) + " points per axis" : "disabled");
+  row("bench", c.bench ? "enabled, " + FormatNumber(c.bench_budget_ms, 4) + " ms" : "disabled");
+  if (!c.data_csv.empty())
+    row("data", c.data_csv + ", N = " + std::to_string(c.data_period_samples) + ", " +
+                    FormatNumber(c.data_sample_rate_hz, 6) + " Hz");
+  s.tables.push_back(std::move(t));
+  s.paragraphs.push_back(
+      "Every number in the tables is in results.json under the id shown in the page's "
+      "data-result-id attributes; the same seed and configuration give a byte-identical "
+      "results.json. The verification set (ids without the report/ prefix) is the one "
+      "`rcbench verify --all` computes, so `rcbench gate --results results.json --gates "
+      "verify/gates.toml` gates on this report. Each figure's gnuplot script (.gp) and CSV data "
+      "are beside it: run `gnuplot NAME.gp` in the report directory to re-render.");
 }
 
 }  // namespace rcbench

@@ -86,8 +86,7 @@ void StagePlant(ReportContext& ctx) {
     run.true_tf = ToTransferFunction(run.true_model);
     const double ts = run.preset.spec.sample_period_s;
     const int n = run.period_samples;
-    const std::string jp = "/report/plant/" + name;
-    nlohmann::json& j = ctx.results()["report"]["plant"][name];
+    const std::string jp = "report/plant/" + name + "/";
 
     // Identification experiment.
     BinarySpec bs;
@@ -109,23 +108,17 @@ void StagePlant(ReportContext& ctx) {
     const FitChoice fc = FitFor(name);
     const double etfe_err = RmsRelativeError(run.etfe, run.true_model, fc.max_freq_hz);
     const double welch_err = RmsRelativeError(welch, run.true_model, fc.max_freq_hz);
-    j["excitation"] = {{"description", ex.description},
-                       {"crest_factor", ex.crest_factor},
-                       {"min_to_mean_magnitude", ex.min_to_mean_magnitude}};
-    j["identification"] = {{"period_samples", n},
-                           {"periods", data.periods},
-                           {"discard_periods", data.discard_periods},
-                           {"noise_std_um", cfg.ident_noise_std_um},
-                           {"etfe_bins", run.etfe.size()},
-                           {"etfe_rms_rel_error", etfe_err},
-                           {"welch_rms_rel_error", welch_err},
-                           {"error_band_hz", fc.max_freq_hz}};
-    ident.rows.push_back({TextCell(name), NumberCell(n, 6), NumberCell(data.periods, 6),
-                          NumberCell(data.discard_periods, 6),
-                          NumberCell(cfg.ident_noise_std_um, 3),
-                          NumberCell(etfe_err, 3, jp + "/identification/etfe_rms_rel_error"),
-                          NumberCell(welch_err, 3, jp + "/identification/welch_rms_rel_error"),
-                          NumberCell(welch_err / etfe_err, 3)});
+    ident.rows.push_back({TextCell(name), NumberCell(n, 6),
+                          ctx.Value(jp + "ident/periods", data.periods, 6),
+                          ctx.Value(jp + "ident/discard_periods", data.discard_periods, 6),
+                          ctx.Value(jp + "ident/noise_std_um", cfg.ident_noise_std_um, 3),
+                          ctx.Value(jp + "ident/etfe_rms_rel_error", etfe_err, 3,
+                                    "RMS relative error of the periodic ETFE up to the fit band"),
+                          ctx.Value(jp + "ident/welch_rms_rel_error", welch_err, 3,
+                                    "same for Welch H1 from the same samples"),
+                          ctx.Value(jp + "ident/welch_over_etfe", welch_err / etfe_err, 3)});
+    ctx.Value(jp + "excitation/crest_factor", ex.crest_factor, 4, ex.description);
+    ctx.Value(jp + "excitation/min_to_mean_magnitude", ex.min_to_mean_magnitude, 4);
 
     // Rational fit.
     RationalFitOptions fo;
@@ -136,32 +129,20 @@ void StagePlant(ReportContext& ctx) {
     run.fit = fit.model;
     run.have_fit = fit.success;
     const double fit_max_err = MaxRelativeError(fit.model, run.etfe, fc.max_freq_hz);
-    j["fit"] = {{"num_order", fit.num_order},
-                {"den_order", fit.den_order},
-                {"delay", fit.delay},
-                {"success", fit.success},
-                {"termination", fit.termination},
-                {"fit_percent", fit.fit_percent},
-                {"max_rel_error_band", fit_max_err},
-                {"band_hz", fc.max_freq_hz},
-                {"choice", fc.why}};
-
+    ctx.Value(jp + "fit/success", fit.success ? 1.0 : 0.0, 1, fit.termination + ": " + fc.why);
+    ctx.Value(jp + "fit/delay", fit.delay, 3);
     auto model_row = [&](const std::string& label, const TransferFunction& g, double fitp,
                          double maxe, const std::string& key) {
       const ModelCharacteristics c = Characterize(g);
       const double f1 = c.resonances.empty() ? NAN : c.resonances.front().freq_hz;
       const double z1 = c.resonances.empty() ? NAN : c.resonances.front().zeta;
-      j["models"][key] = {{"first_resonance_hz", f1},
-                          {"zeta", z1},
-                          {"dc_gain", c.dc_gain},
-                          {"spectral_radius", c.spectral_radius}};
-      const std::string p = jp + "/models/" + key;
+      const std::string p = jp + "model/" + key + "/";
       models.rows.push_back(
-          {TextCell(name), TextCell(label), NumberCell(f1, 5, p + "/first_resonance_hz"),
-           NumberCell(z1, 3, p + "/zeta"), NumberCell(c.dc_gain, 4, p + "/dc_gain"),
-           NumberCell(c.spectral_radius, 6, p + "/spectral_radius"),
-           std::isnan(fitp) ? TextCell("") : NumberCell(fitp, 4),
-           std::isnan(maxe) ? TextCell("") : NumberCell(maxe, 3)});
+          {TextCell(name), TextCell(label), ctx.Value(p + "first_resonance_hz", f1, 5),
+           ctx.Value(p + "zeta", z1, 3), ctx.Value(p + "dc_gain", c.dc_gain, 4),
+           ctx.Value(p + "spectral_radius", c.spectral_radius, 6),
+           std::isnan(fitp) ? TextCell("") : ctx.Value(p + "fit_percent", fitp, 4),
+           std::isnan(maxe) ? TextCell("") : ctx.Value(p + "max_rel_error_band", maxe, 3)});
     };
     model_row("true stage (modal, ZOH)", run.true_tf, NAN, NAN, "true");
     model_row("fit (" + std::to_string(fit.num_order) + "/" + std::to_string(fit.den_order) +

@@ -46,8 +46,7 @@ void StagePrintedNumbers(ReportContext& ctx) {
       "therefore designs every controller from the physical specification (frequency, damping, "
       "gain, cut-off) and keeps the printed coefficients only as data to check. The table below "
       "shows what each printed number implies when it is evaluated exactly.");
-  nlohmann::json& j = ctx.results()["report"]["printed_numbers"];
-  const std::string jp = "/report/printed_numbers";
+  const std::string jp = "report/printed";
   Table t{"tab-printed",
           "Discrepancies in the papers' printed numbers, as computed by the suite.",
           {"item (paper)", "printed", "quantity", "at 10 kHz", "at 5 kHz", "consequence"},
@@ -63,23 +62,19 @@ void StagePrintedNumbers(ReportContext& ctx) {
     for (const auto& p : c.poles)
       if (std::abs(p) >= 1.0 && p.imag() > 0)
         unstable_hz = std::arg(p) / (2 * M_PI * g.sample_period_s);
-    j["paper000_model"] = {{"spectral_radius", c.spectral_radius},
-                           {"dc_gain", c.dc_gain},
-                           {"unstable_pole_hz", unstable_hz},
-                           {"stable", c.stable}};
     t.rows.push_back(
         {TextCell("6th-order model (000, Sec. IV-A)"),
          TextCell("num -0.02 .. -0.10, den 1 -2.8 +3.4 -3.3 +3.2 -1.9 +0.43"),
          TextCell("spectral radius"),
-         NumberCell(c.spectral_radius, 5, jp + "/paper000_model/spectral_radius"), TextCell(""),
+         ctx.Value(jp + "/paper000_model/spectral_radius", c.spectral_radius, 5), TextCell(""),
          TextCell(c.stable ? "stable" : "UNSTABLE: cannot be the plant", c.stable ? "" : "fail")});
     t.rows.push_back({TextCell("6th-order model (000)"), TextCell("same"),
                       TextCell("unstable pole pair at (Hz)"),
-                      NumberCell(unstable_hz, 5, jp + "/paper000_model/unstable_pole_hz"),
+                      ctx.Value(jp + "/paper000_model/unstable_pole_hz", unstable_hz, 5),
                       TextCell(""), TextCell("two-decimal rounding moved a pole outside |z| = 1")});
     t.rows.push_back({TextCell("6th-order model (000)"), TextCell("same"),
                       TextCell("DC gain (um/V)"),
-                      NumberCell(c.dc_gain, 4, jp + "/paper000_model/dc_gain"), TextCell(""),
+                      ctx.Value(jp + "/paper000_model/dc_gain", c.dc_gain, 4), TextCell(""),
                       TextCell("sign and size wrong (stage: +1.90 um/V)", "fail")});
   }
   // Paper 002's model (9).
@@ -87,40 +82,34 @@ void StagePrintedNumbers(ReportContext& ctx) {
     const TransferFunction g10 = PrintedNoncausalFirModel(1e-4);
     const TransferFunction g5 = PrintedNoncausalFirModel(2e-4);
     const Mode2 m10 = RootPairMode(g10.den, 1e-4), m5 = RootPairMode(g5.den, 2e-4);
-    j["paper002_model"] = {{"resonance_hz_10khz", m10.freq_hz},
-                           {"resonance_hz_5khz", m5.freq_hz},
-                           {"zeta", m10.zeta},
-                           {"dc_gain", g10.DcGain()}};
     t.rows.push_back({TextCell("plant model (002, eq. 9)"),
                       TextCell("(0.09535 z + 0.09526)/(z^2 - 1.897 z + 0.9972)"),
                       TextCell("resonance (Hz)"),
-                      NumberCell(m10.freq_hz, 4, jp + "/paper002_model/resonance_hz_10khz"),
-                      NumberCell(m5.freq_hz, 4, jp + "/paper002_model/resonance_hz_5khz"),
+                      ctx.Value(jp + "/paper002_model/resonance_hz_10khz", m10.freq_hz, 4),
+                      ctx.Value(jp + "/paper002_model/resonance_hz_5khz", m5.freq_hz, 4),
                       TextCell("only the 10 kHz reading matches the measured 509 Hz")});
     t.rows.push_back({TextCell("plant model (002, eq. 9)"), TextCell("same"),
                       TextCell("damping ratio"),
-                      NumberCell(m10.zeta, 3, jp + "/paper002_model/zeta"), NumberCell(m5.zeta, 3),
+                      ctx.Value(jp + "/paper002_model/zeta", m10.zeta, 3), NumberCell(m5.zeta, 3),
                       TextCell("one mode damped 0.0044 (the ratio does not depend on the rate)")});
     t.rows.push_back(
         {TextCell("plant model (002, eq. 9)"), TextCell("same"), TextCell("DC gain (um/V)"),
-         NumberCell(g10.DcGain(), 4, jp + "/paper002_model/dc_gain"), NumberCell(g5.DcGain(), 4),
+         ctx.Value(jp + "/paper002_model/dc_gain", g10.DcGain(), 4), NumberCell(g5.DcGain(), 4),
          TextCell("consistent with the stage's 1.9 um/V")});
   }
   // Paper 002's notch (14).
   {
     const Poly num{1.0, -1.915, 0.99}, den{1.0, -1.454, 0.5283};
     const Mode2 z10 = RootPairMode(num, 1e-4), z5 = RootPairMode(num, 2e-4);
-    j["paper002_notch"] = {
-        {"zero_hz_10khz", z10.freq_hz}, {"zero_hz_5khz", z5.freq_hz}, {"zero_zeta", z10.zeta}};
     t.rows.push_back({TextCell("notch N(z) (002, eq. 14)"),
                       TextCell("(z^2 - 1.915 z + 0.99)/(z^2 - 1.454 z + 0.5283)"),
                       TextCell("notch zeros at (Hz)"),
-                      NumberCell(z10.freq_hz, 4, jp + "/paper002_notch/zero_hz_10khz"),
-                      NumberCell(z5.freq_hz, 4, jp + "/paper002_notch/zero_hz_5khz"),
+                      ctx.Value(jp + "/paper002_notch/zero_hz_10khz", z10.freq_hz, 4),
+                      ctx.Value(jp + "/paper002_notch/zero_hz_5khz", z5.freq_hz, 4),
                       TextCell("not at 509 Hz at either rate", "fail")});
     t.rows.push_back(
         {TextCell("notch N(z) (002, eq. 14)"), TextCell("same"), TextCell("zero damping ratio"),
-         NumberCell(z10.zeta, 3, jp + "/paper002_notch/zero_zeta"), TextCell(""),
+         ctx.Value(jp + "/paper002_notch/zero_zeta", z10.zeta, 3), TextCell(""),
          TextCell("vs the stated 0.0045: the notch would not cancel the resonance", "fail")});
   }
   // Paper 002's Q filter (17).
@@ -128,11 +117,10 @@ void StagePrintedNumbers(ReportContext& ctx) {
     const TransferFunction q10{{0.1122, 0.1122}, {1.0, -0.7757}, 0, 1e-4};
     const TransferFunction q5{{0.1122, 0.1122}, {1.0, -0.7757}, 0, 2e-4};
     const double c10 = CutoffHz(q10), c5 = CutoffHz(q5);
-    j["paper002_q"] = {{"cutoff_hz_10khz", c10}, {"cutoff_hz_5khz", c5}};
     t.rows.push_back(
         {TextCell("Q filter (002, eq. 17)"), TextCell("(0.1122 + 0.1122 z^-1)/(1 - 0.7757 z^-1)"),
-         TextCell("-3 dB cut-off (Hz)"), NumberCell(c10, 4, jp + "/paper002_q/cutoff_hz_10khz"),
-         NumberCell(c5, 4, jp + "/paper002_q/cutoff_hz_5khz"),
+         TextCell("-3 dB cut-off (Hz)"), ctx.Value(jp + "/paper002_q/cutoff_hz_10khz", c10, 4),
+         ctx.Value(jp + "/paper002_q/cutoff_hz_5khz", c5, 4),
          TextCell("the stated 200 Hz holds at 5 kHz only")});
   }
   // Paper 002's integral gains (13), (16), (19): implied Ki = sum(num) / (Ts * den'(1)).
@@ -150,11 +138,10 @@ void StagePrintedNumbers(ReportContext& ctx) {
         {"C(z) (002, eq. 19)", "0.0001/(z - 1)", 0.0001, "c", "no Ki stated"}};
     for (const auto& in : ints) {
       const double k10 = in.num_sum / 1e-4, k5 = in.num_sum / 2e-4;
-      j["paper002_integral_gains"][in.key] = {{"ki_10khz", k10}, {"ki_5khz", k5}};
-      const std::string p = jp + "/paper002_integral_gains/" + in.key;
+      const std::string p = jp + "/integral_gains/" + in.key;
       t.rows.push_back({TextCell(in.item), TextCell(in.printed),
                         TextCell("implied integral gain Ki (1/s)"),
-                        NumberCell(k10, 4, p + "/ki_10khz"), NumberCell(k5, 4, p + "/ki_5khz"),
+                        ctx.Value(p + "/ki_10khz", k10, 4), ctx.Value(p + "/ki_5khz", k5, 4),
                         TextCell(in.stated)});
     }
     // The zero of (13) and (16) at z = -7 (outside the unit circle).

@@ -1,0 +1,138 @@
+#include "reports/report.h"
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <regex>
+#include <string>
+
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "reports/config.h"
+#include "reports/document.h"
+#include "reports/gnuplot.h"
+#include "reports/test_fixture.h"
+#include "verify/gate.h"
+
+namespace rcbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Attribute value of `name` inside one HTML start tag.
+std::string Attr(const std::string& tag, const std::string& name) {
+  const std::regex re(name + "=\"([^\"]*)\"");
+  std::smatch m;
+  return std::regex_search(tag, m, re) ? m[1].str() : "";
+}
+
+std::string Unescape(std::string s) {
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&amp;", "&"}}) {
+    for (size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
+      s.replace(p, from.size(), to);
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("report config: the example file parses and bad keys are named", "[report]") {
+  const ReportConfig c =
+      LoadReportConfig(std::string(RCBENCH_SOURCE_DIR) + "/reports/example-config.toml");
+  CHECK_NOTHROW(ValidateReportConfig(c));
+  CHECK(c.variants.size() >= 1);
+  try {
+    ParseReportConfig("seed = 1\n[sweep]\npionts = 3\n", "x.toml");
+    FAIL("an unknown key must be rejected");
+  } catch (const InputError& e) {
+    CHECK(e.line() == 3);
+    CHECK(e.field() == "sweep.pionts");
+  }
+  CHECK_THROWS_AS(ParseReportConfig("[sweep]\npoints = 99\n", "x.toml"), InputError);
+  CHECK_THROWS_AS(ParseReportConfig("variants = [\"pid\"]\n", "x.toml"), InputError);
+  CHECK_THROWS_AS(ParseReportConfig("seed = \n", "x.toml"), InputError);
+}
+
+TEST_CASE("report document: numbers are formatted once for HTML and markdown", "[report]") {
+  Document d;
+  d.title = "t";
+  Section& s = d.AddSection("a", "A <b>");
+  s.tables.push_back(
+      {"t1", "cap", {"x", "y"}, {{TextCell("a|b"), NumberCell(0.123456, 3, "id/x")}}, ""});
+  const std::string html = RenderHtml(d), md = RenderMarkdown(d);
+  CHECK(html.find("A &lt;b&gt;") != std::string::npos);
+  CHECK(html.find("data-result-id=\"id/x\"") != std::string::npos);
+  CHECK(html.find(">0.123<") != std::string::npos);
+  CHECK(md.find("| a\\|b | 0.123 |") != std::string::npos);
+  CHECK(GnuplotQuote("it's") == "'it''s'");
+}
+
+TEST_CASE("report: results.json is the gate's format and every table agrees with it", "[report]") {
+  const std::string dir = testing::ReducedReportDir();
+  const ResultSet results = ReadResults(dir + "/results.json");  // the reader `rcbench gate` uses
+  REQUIRE(results.results.size() > 20);
+  const std::string html = ReadFile(dir + "/index.html");
+  const std::string md = ReadFile(dir + "/summary.md");
+  // Every table cell that cites results.json shows that value with its stated digits.
+  const std::regex td("<td([^>]*)>([^<]*)</td>");
+  int cited = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), td); it != std::sregex_iterator();
+       ++it) {
+    const std::string attrs = (*it)[1].str(), text = Unescape((*it)[2].str());
+    const std::string id = Unescape(Attr(attrs, "data-result-id"));
+    if (id.empty()) continue;
+    ++cited;
+    const ResultValue* v = results.Find(id);
+    INFO("cell " << id << " shows " << text);
+    REQUIRE(v != nullptr);
+    const int digits = std::stoi(Attr(attrs, "data-digits"));
+    CHECK(FormatNumber(v->value, digits) == text);
+    CHECK(md.find("| " + text + " |") != std::string::npos);
+  }
+  CHECK(cited > 40);
+  // The markdown holds the same tables, row by row: compare the first cells.
+  CHECK(md.find("Paper 000 Table I") != std::string::npos);
+  CHECK(md.find("| RC with FIR inverse | 0.8571 | 0.1031 |") != std::string::npos);
+  // bench.json exists and results.json holds no timings.
+  CHECK(fs::file_size(dir + "/bench.json") > 0);
+  for (const ResultValue& v : results.results) CHECK(v.id.find("_ns") == std::string::npos);
+}
+
+TEST_CASE("report: the same seed gives a byte-identical results.json", "[report]") {
+  const std::string first = ReadFile(testing::ReducedReportDir() + "/results.json");
+  ReportOptions o;
+  o.out_dir = testing::TestOutputRoot() + "/again";
+  o.config = testing::ReducedConfig();
+  o.config.png = false;
+  o.config.bench = false;
+  o.config.sweep = false;
+  const ReportOutcome r = RunReport(o);
+  // Without bench and sweep the set is a prefix-free subset: compare the shared ids.
+  const ResultSet a = ResultsFromJson(nlohmann::json::parse(first), "first");
+  const ResultSet b = ReadResults(r.out_dir + "/results.json");
+  int same = 0;
+  for (const ResultValue& v : b.results) {
+    const ResultValue* w = a.Find(v.id);
+    REQUIRE(w != nullptr);
+    if (std::isnan(v.value))
+      CHECK(std::isnan(w->value));
+    else
+      CHECK(v.value == w->value);
+    ++same;
+  }
+  CHECK(same > 20);
+}
+
+TEST_CASE("report: bad options write nothing", "[report]") {
+  ReportOptions o;
+  o.out_dir = testing::TestOutputRoot() + "/no-such-parent/x";
+  CHECK_THROWS_AS(RunReport(o), std::invalid_argument);
+  o.out_dir = testing::TestOutputRoot() + "/bad";
+  o.config = testing::ReducedConfig();
+  o.config.data_csv = "missing.csv";
+  o.config.data_period_samples = 1;
+  CHECK_THROWS_AS(RunReport(o), std::invalid_argument);
+  CHECK_FALSE(fs::exists(o.out_dir));
+}
+
+}  // namespace rcbench

@@ -1,0 +1,360 @@
+// Stages 4-6: stability (small-gain conditions with their worst frequencies, the exact
+// argument-principle test, the same conditions on the raw ETFE), tracking (paper 000
+// Table I, the paper 002 comparison, time plots, convergence) and robustness.
+// Tracking numbers in the tables are the verification set's (verify/claims.h
+// ComputeDefaultResults), so results.json, the tables and `rcbench gate` agree.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "plant/decorators.h"
+#include "plant/modal_plant.h"
+#include "reports/context.h"
+#include "reports/util.h"
+#include "verify/argument_principle.h"
+#include "verify/claims.h"
+#include "verify/loop.h"
+#include "verify/stability.h"
+#include "verify/sweep.h"
+
+namespace rcbench {
+namespace {
+
+std::string Pretty(double f_hz) { return std::isfinite(f_hz) ? FormatNumber(f_hz, 5) : ""; }
+
+}  // namespace
+
+void StageStability(ReportContext& ctx) {
+  Section& sec = ctx.doc().AddSection("stability", "Stability");
+  sec.paragraphs.push_back(
+      "Every design is checked three ways against the true stage: the small-gain conditions of "
+      "its structure (paper 000 eqs. (2)-(4), paper 002 eq. (4)) on an FFT grid at least 16x "
+      "oversampled and refined around the peaks, with the frequency where each is worst; and "
+      "exact closed-loop stability by the argument principle on the return difference of the "
+      "interconnection. Small gain is only sufficient: a loop can be stable although a "
+      "condition is violated. The inverse-based designs are also checked on the raw ETFE of "
+      "the identification experiment, without any model.");
+  Table t{"tab-stability",
+          "Stability checks of each design on its own stage (true response).",
+          {"variant", "check", "value", "bound", "worst at (Hz)", "verdict"},
+          {},
+          ""};
+  Table ap{"tab-argument",
+           "Exact closed-loop stability (argument principle).",
+           {"variant", "stage", "unstable closed-loop poles", "open-loop poles outside",
+            "grid points", "min |Delta| on the contour", "verdict"},
+           {},
+           ""};
+  Table data{"tab-stability-etfe",
+             "The same small-gain conditions evaluated on the ETFE bins only.",
+             {"variant", "check", "value", "bound", "worst at (Hz)", "verdict"},
+             {},
+             ""};
+  for (const VariantRun& vr : ctx.variants()) {
+    ctx.Progress("stability", vr.variant);
+    const PlantPreset pp = GetPlantPreset(vr.preset);
+    const PlantModel pm = PlantModelFromSpec(pp.spec);
+    const std::string base = "report/stability/" + vr.variant + "/";
+    for (const CheckResult& c : SmallGainChecks(vr.design, pm.tf)) {
+      t.rows.push_back({TextCell(vr.variant), TextCell(c.name),
+                        ctx.Value(base + c.name + "/value", c.value, 4, c.message),
+                        NumberCell(c.bound, 4), TextCell(Pretty(c.worst_freq_hz)),
+                        VerdictCell(c.pass)});
+      if (std::isfinite(c.worst_freq_hz))
+        ctx.Value(base + c.name + "/worst_freq_hz", c.worst_freq_hz, 6);
+      if (!c.pass) ctx.failed_checks().push_back(vr.variant + " " + c.name + ": " + c.message);
+    }
+    const ArgumentPrincipleResult a = ArgumentPrincipleTest(BuildLoop(vr.design, pm));
+    ap.rows.push_back({TextCell(vr.variant), TextCell(vr.preset),
+                       ctx.Value(base + "argument/unstable_closed_loop", a.unstable_closed_loop, 4),
+                       NumberCell(a.unstable_open_loop, 4), NumberCell(a.grid_points, 8),
+                       ctx.Value(base + "argument/min_abs_delta", a.min_abs_delta, 3),
+                       VerdictCell(a.stable && a.grid_ok)});
+    if (!a.stable) ctx.failed_checks().push_back(vr.variant + ": closed loop unstable");
+    const StageRun* run = ctx.Run(vr.preset);
+    if (run && run->have_etfe && vr.design.structure == "fig2-rc") {
+      for (const CheckResult& c : SmallGainChecksOnData(vr.design, run->etfe)) {
+        data.rows.push_back({TextCell(vr.variant), TextCell(c.name),
+                             ctx.Value(base + "etfe/" + c.name + "/value", c.value, 4, c.message),
+                             NumberCell(c.bound, 4), TextCell(Pretty(c.worst_freq_hz)),
+                             VerdictCell(c.pass)});
+      }
+    }
+  }
+  sec.tables.push_back(std::move(t));
+  sec.tables.push_back(std::move(ap));
+  if (!data.rows.empty()) sec.tables.push_back(std::move(data));
+}
+
+void StageTracking(ReportContext& ctx) {
+  const ReportConfig& cfg = ctx.config();
+  Section& sec = ctx.doc().AddSection("tracking", "Tracking");
+  sec.paragraphs.push_back(
+      "Each controller tracks its paper's references in closed-loop simulation (y = p.Output(); "
+      "u = c.Step(r, y); p.Step(u)) under two conditions: 'ideal' (the linear stage, no noise) "
+      "and 'sensor' (white sensor noise with the standard deviation of the identification "
+      "experiment plus a 16-bit ADC). The metrics are paper 000's (Sec. IV-C): e_max and "
+      "e_rms in percent of the output range, over the last 5 of " +
+      std::to_string(cfg.tracking_periods) +
+      " periods. The floor is a lower bound on e_rms that no error-driven LTI controller can "
+      "beat under the same noise (verify/floor.h).");
+
+  // Time plots and convergence, 'sensor' conditions as the verification set runs them.
+  const ClaimConditions cond = SensorConditions();
+  std::vector<std::string> refs{"triangle:40Hz:5um"};
+  for (const auto& r : ReferencesOf("paper-noncausal-fir", cfg.references)) refs.push_back(r);
+  Figure conv{"fig-convergence", "RMS error per period (convergence)", {}, 900, 480};
+  Plot cp{"", "period", "e_rms of the period (um)", false, true, std::nullopt, std::nullopt,
+          {}, {}};
+  int lt = 0;
+  for (const std::string& ref_text : refs) {
+    const ReferenceSpec ref = ParseReference(ref_text);
+    const std::string preset =
+        ref_text == "triangle:40Hz:5um" ? "paper-fir-inversion" : "paper-noncausal-fir";
+    Figure f{"fig-tracking-" + ref.kind + "-" + FormatNumber(ref.freq_hz, 3) + "hz",
+             "Tracking of " + ref_text + " on the " + preset + " stage (last 2 periods)",
+             {},
+             900,
+             0};
+    Plot py{"Output and reference",
+            "time (ms)",
+            "displacement (um)",
+            false,
+            false,
+            std::nullopt,
+            std::nullopt,
+            {},
+            {}};
+    Plot pe{"Error r - y", "time (ms)",  "error (um)", false, false,
+            std::nullopt,  std::nullopt, {},           {}};
+    bool any = false;
+    for (const VariantRun& vr : ctx.variants()) {
+      if (vr.preset != preset) continue;
+      ctx.Progress("tracking", vr.variant + " " + ref_text);
+      std::unique_ptr<Plant> p = std::make_unique<ModalPlant>(GetPlantPreset(preset).spec);
+      p = WithNoise(std::move(p), {.std_um = cond.noise.sensor_std_um, .seed = 7});
+      p = WithQuantization(std::move(p),
+                           {.output_lsb_um = cond.noise.adc_lsb_um, .input_lsb_v = 0.0});
+      auto c = MakeController(vr.design);
+      SimulationOptions so;
+      so.periods = cfg.tracking_periods;
+      so.keep_signals = true;
+      const SimulationResult s = Simulate(*c, *p, ref, so);
+      const long n = std::lround(ReferencePeriodSamples(ref, vr.design.sample_period_s));
+      const long start = std::max(0L, static_cast<long>(s.y.size()) - 2 * n);
+      std::vector<double> t_ms, r, y, e;
+      for (long i = start; i < static_cast<long>(s.y.size()); ++i) {
+        t_ms.push_back((i - start) * vr.design.sample_period_s * 1e3);
+        r.push_back(s.r[i]);
+        y.push_back(s.y[i]);
+        e.push_back(s.r[i] - s.y[i]);
+      }
+      const std::string stem = f.id + "-" + vr.variant;
+      const std::string file =
+          ctx.WriteCsvFile(stem + ".csv", {"t_ms", "r_um", "y_um", "e_um"}, {t_ms, r, y, e});
+      if (!any) py.series.push_back({file, 1, 2, "reference", "lines", "lt 7 lw 3"});
+      py.series.push_back({file, 1, 3, vr.variant, "lines", "lw 1.5"});
+      pe.series.push_back({file, 1, 4, vr.variant, "lines", "lw 1"});
+      any = true;
+      std::vector<double> k, per;
+      for (size_t i = 0; i < s.metrics.period_e_rms_um.size(); ++i) {
+        k.push_back(static_cast<double>(i + 1));
+        per.push_back(std::max(s.metrics.period_e_rms_um[i], 1e-9));
+      }
+      const std::string fc = ctx.WriteCsvFile("fig-convergence-" + vr.variant + "-" + ref.kind +
+                                                  "-" + FormatNumber(ref.freq_hz, 3) + "hz.csv",
+                                              {"period", "e_rms_um"}, {k, per});
+      cp.series.push_back({fc, 1, 2, vr.variant + ", " + ref_text, "linespoints",
+                           "lt " + std::to_string(++lt % 7 + 1) + " pt 7 ps 0.4"});
+      // The simulation must reproduce the verification set's numbers (same design, stage,
+      // noise seed and periods): record it so the test can compare.
+      ctx.Value(
+          "report/tracking/" + preset + "/" + vr.variant + "/" + ref_text + "/sensor/e_rms_pct",
+          s.metrics.e_rms_pct, 4);
+    }
+    if (!any) continue;
+    f.panels = {py, pe};
+    sec.figures.push_back(ctx.AddFigure(
+        f,
+        "Reference and output (top) and error (bottom) over the last two periods, 'sensor' "
+        "conditions (paper 000 Figs. 11-12; paper 002 Figs. 11-13)."));
+  }
+  // Paper 000 Table I.
+  const bool have000 =
+      std::any_of(ctx.variants().begin(), ctx.variants().end(),
+                  [](const VariantRun& v) { return v.preset == "paper-fir-inversion"; });
+  if (have000) {
+    Table t{"tab-table1",
+            "Paper 000 Table I: tracking of a +-5 um, 40 Hz triangle (N = 250), the paper's "
+            "measured numbers beside the suite's.",
+            {"control law", "paper e_max (%)", "paper e_rms (%)", "ideal e_max (%)",
+             "ideal e_rms (%)", "sensor e_max (%)", "sensor e_rms (%)", "floor (%)"},
+            {},
+            "The verification set checks the 'sensor' numbers against the paper's within "
+            "+-25 % (claims below)."};
+    const struct {
+      const char* variant;
+      const char* label;
+      double emax, erms;
+    } rows[] = {{"fir-inverse-rc", "RC with FIR inverse", 0.8571, 0.1031},
+                {"zpetc-rc", "RC with ZPETC inverse", 0.8341, 0.1030}};
+    for (const auto& r : rows) {
+      const std::string b = std::string("paper-fir-inversion/") + r.variant + "/triangle:40Hz:5um/";
+      t.rows.push_back(
+          {TextCell(r.label), NumberCell(r.emax, 4), NumberCell(r.erms, 4),
+           ctx.Cite(b + "ideal/e_max_pct", 4), ctx.Cite(b + "ideal/e_rms_pct", 4),
+           ctx.Cite(b + "sensor/e_max_pct", 4, "report/tracking/" + b + "sensor/e_max_pct"),
+           ctx.Cite(b + "sensor/e_rms_pct", 4, "report/tracking/" + b + "sensor/e_rms_pct"),
+           ctx.Cite(b + "sensor/floor_pct", 3)});
+    }
+    sec.tables.push_back(std::move(t));
+  }
+  const bool have002 =
+      std::any_of(ctx.variants().begin(), ctx.variants().end(),
+                  [](const VariantRun& v) { return v.preset == "paper-noncausal-fir"; });
+  if (have002) {
+    Table t{"tab-paper002",
+            "Paper 002 comparison: +-1 um references at 20 Hz (N = 500). The paper shows the "
+            "ordering noncausal-fir-rc < standard-rc < pid-notch in its Figs. 11-13 but prints "
+            "no numbers.",
+            {"controller", "reference", "ideal e_max (%)", "ideal e_rms (%)", "sensor e_max (%)",
+             "sensor e_rms (%)", "sensor e_rms / floor", "periods to converge (sensor)"},
+            {},
+            ""};
+    for (const VariantRun& vr : ctx.variants()) {
+      if (vr.preset != "paper-noncausal-fir") continue;
+      for (const std::string& ref : ReferencesOf(vr.preset, cfg.references)) {
+        const std::string b = "paper-noncausal-fir/" + vr.variant + "/" + ref + "/";
+        t.rows.push_back(
+            {TextCell(vr.variant), TextCell(ref), ctx.Cite(b + "ideal/e_max_pct", 4),
+             ctx.Cite(b + "ideal/e_rms_pct", 4),
+             ctx.Cite(b + "sensor/e_max_pct", 4, "report/tracking/" + b + "sensor/e_max_pct"),
+             ctx.Cite(b + "sensor/e_rms_pct", 4, "report/tracking/" + b + "sensor/e_rms_pct"),
+             ctx.Cite(b + "sensor/e_rms_over_floor", 3),
+             ctx.Cite(b + "sensor/periods_to_converge", 4,
+                      "report/tracking/" + b + "sensor/periods_to_converge")});
+      }
+    }
+    sec.tables.push_back(std::move(t));
+  }
+  // The papers' claims as checked by the verification set.
+  {
+    Table t{"tab-claims",
+            "The papers' claims as named checks (verify/claims.h).",
+            {"claim", "value", "holds"},
+            {},
+            ""};
+    for (const ResultValue& v : ctx.results().results) {
+      if (v.id.rfind("claim/", 0) != 0 || v.id.size() < 6) continue;
+      if (v.id.size() > 6 && v.id.compare(v.id.size() - 6, 6, "/holds") == 0) continue;
+      const ResultValue* holds = ctx.Find(v.id + "/holds");
+      std::string desc = v.note.substr(0, v.note.find(';'));
+      t.rows.push_back({TextCell(v.id.substr(6) + (desc.empty() ? "" : " (" + desc + ")")),
+                        ctx.Cite(v.id, 4),
+                        holds ? VerdictCell(holds->value > 0.5) : TextCell("n/a")});
+      if (holds && holds->value <= 0.5) ctx.failed_checks().push_back(v.id);
+    }
+    if (!t.rows.empty()) sec.tables.push_back(std::move(t));
+  }
+
+  if (!cp.series.empty()) {
+    conv.panels = {cp};
+    sec.figures.push_back(ctx.AddFigure(
+        conv,
+        "RMS tracking error of every period from the start: the repetitive controllers "
+        "learn over the periods; pid-notch does not."));
+  }
+}
+
+void StageRobustness(ReportContext& ctx) {
+  const ReportConfig& cfg = ctx.config();
+  Section& sec = ctx.doc().AddSection("robustness", "Robustness");
+  if (!cfg.sweep) {
+    sec.notes.push_back(
+        "The robustness sweep is disabled in this configuration ([sweep] enabled = false).");
+    return;
+  }
+  SweepSpec s;
+  s.variants.clear();
+  for (const VariantRun& v : ctx.variants()) s.variants.push_back(v.variant);
+  if (s.variants.empty()) return;
+  const int n = cfg.sweep_points;
+  s.freq_scales.clear();
+  s.zeta_scales.clear();
+  for (int i = 0; i < n; ++i) {
+    const double x = n == 1 ? 0.0 : static_cast<double>(i) / (n - 1);
+    s.freq_scales.push_back(0.8 + 0.4 * x);           // resonance +-20 %
+    s.zeta_scales.push_back(std::pow(4.0, x) * 0.5);  // damping x0.5 .. x2
+  }
+  s.gain_scales = {1.0};
+  s.extra_delays = {0};
+  s.noise_std_um = {0.0};
+  s.periods = 12;
+  sec.paragraphs.push_back(
+      "Each preset design runs against perturbed stages: first-mode frequency x0.8 to x1.2 "
+      "and damping x0.5 to x2 (" +
+      std::to_string(n) + " x " + std::to_string(n) +
+      " grid per variant), exact stability by the argument principle and e_rms by simulation "
+      "over " +
+      std::to_string(s.periods) +
+      " periods (verify/sweep.h; `rcbench sweep` runs "
+      "the full sweep with gain, delay and noise axes and sharding).");
+  ctx.Progress("robustness", std::to_string(EnumerateSweep(s).size()) + " points");
+  const std::vector<SweepRow> rows = RunSweep(s, {.index = 0, .count = 1}, 0);
+  Table t{"tab-robustness",
+          "Robustness over the resonance-frequency x damping grid.",
+          {"variant", "points", "stable points", "worst e_rms over stable points (%)"},
+          {},
+          ""};
+  for (const SweepSummary& m : SummariseSweep(rows)) {
+    const std::string b = "report/robustness/" + m.variant + "/";
+    t.rows.push_back({TextCell(m.variant), NumberCell(m.points, 4),
+                      ctx.Value(b + "stable_points", m.stable_points, 4),
+                      ctx.Value(b + "worst_e_rms_pct", m.worst_e_rms_pct, 4)});
+  }
+  sec.tables.push_back(std::move(t));
+  // Map: one panel per variant, e_rms (log colour) over the grid, unstable points marked.
+  Figure f{"fig-robustness", "Robustness maps: e_rms (%) over resonance and damping", {}, 900, 0};
+  for (const std::string& v : s.variants) {
+    std::vector<double> fx, zx, e, ux, uz;
+    for (const SweepRow& r : rows) {
+      if (r.point.variant != v) continue;
+      if (r.stable && std::isfinite(r.e_rms_pct)) {
+        fx.push_back(r.point.freq_scale);
+        zx.push_back(r.point.zeta_scale);
+        e.push_back(std::max(r.e_rms_pct, 1e-6));
+      } else {
+        ux.push_back(r.point.freq_scale);
+        uz.push_back(r.point.zeta_scale);
+      }
+    }
+    const std::string fs = ctx.WriteCsvFile("fig-robustness-" + v + "-stable.csv",
+                                            {"freq_scale", "zeta_scale", "e_rms_pct"}, {fx, zx, e});
+    const std::string fu = ctx.WriteCsvFile("fig-robustness-" + v + "-unstable.csv",
+                                            {"freq_scale", "zeta_scale"}, {ux, uz});
+    Plot p{v,
+           "resonance frequency scale",
+           "damping scale",
+           false,
+           true,
+           std::pair{0.75, 1.25},
+           std::pair{0.4, 2.5},
+           {},
+           {"set logscale cb", "set cblabel 'e_rms (%)'", "set palette rgbformulae 22,13,-31"}};
+    if (!fx.empty()) {
+      p.series.push_back({fs, 1, 2, "stable (colour: e_rms)", "points", "pt 5 ps 3 lc palette", 3});
+    } else {
+      p.commands = {};
+    }
+    if (!ux.empty())
+      p.series.push_back({fu, 1, 2, "unstable", "points", "pt 2 ps 2.5 lw 2 lc rgb 'black'"});
+    f.panels.push_back(p);
+  }
+  f.height_px = 300 * static_cast<int>(f.panels.size()) + 60;
+  sec.figures.push_back(ctx.AddFigure(
+      f,
+      "Each square is a perturbed stage the design was run on, coloured by e_rms; crosses "
+      "are perturbations that make the closed loop unstable."));
+}
+
+}  // namespace rcbench
