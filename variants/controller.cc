@@ -1,5 +1,6 @@
 #include "variants/controller.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "variants/fir_inverse_rc.h"
@@ -23,6 +24,33 @@ TransferFunction Divide(const TransferFunction& a, const TransferFunction& b) {
 }
 
 TransferFunction One(double ts) { return TransferFunction::Gain(1.0, ts); }
+
+// p(1) ~ 0 relative to the size of p.
+bool VanishesAtOne(const Poly& p) {
+  // Round-off of summing ~1000 coefficients of size <= 1.
+  constexpr double kRelTol = 1e-12;
+  double sum = 0.0, size = 0.0;
+  for (double c : p) sum += c, size += std::abs(c);
+  return p.size() > 1 && std::abs(sum) <= kRelTol * size;
+}
+
+// p / (1 - z^-1) for p(1) = 0: q_k = p_k + q_{k-1}, remainder dropped.
+Poly DeflateAtOne(const Poly& p) {
+  Poly q(p.size() - 1);
+  double acc = 0.0;
+  for (std::size_t k = 0; k + 1 < p.size(); ++k) q[k] = acc += p[k];
+  return q;
+}
+
+// Cancels common roots at z = 1 (e.g. parallel-rc: C's integrator and the RC's DC mode),
+// so that C(z) is returned without a pole-zero pair on the unit circle.
+TransferFunction CancelAtOne(TransferFunction g) {
+  while (VanishesAtOne(g.num) && VanishesAtOne(g.den)) {
+    g.num = DeflateAtOne(g.num);
+    g.den = DeflateAtOne(g.den);
+  }
+  return g;
+}
 
 }  // namespace
 
@@ -70,7 +98,7 @@ TransferFunction ControllerLaw(const ControllerDesign& d) {
     if (k == d.gains.end()) throw std::invalid_argument("parallel-rc design has no gain 'K'");
     const TransferFunction rc =
         Divide(Series(TransferFunction::Gain(k->second, ts), h), Difference(One(ts), h));
-    return Parallel(d.Block("C"), rc);
+    return CancelAtOne(Parallel(d.Block("C"), rc));
   }
   if (d.structure == "fig2-rc") {
     const TransferFunction& h1 = d.Block("H1");

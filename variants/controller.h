@@ -53,7 +53,9 @@ struct ControllerDesign {
   double Gain(const std::string& name, double fallback) const;
 };
 
-// C(z) of the structure equation, as one (possibly long) transfer function.
+// C(z) of the structure equation, as one (possibly long) transfer function. Exact common
+// roots at z = 1 are cancelled (parallel-rc: C's integrator and the RC's DC mode are two
+// integrators in parallel; docs/variants.md).
 // Throws std::invalid_argument for an unknown structure or a missing block.
 TransferFunction ControllerLaw(const ControllerDesign& d);
 

@@ -41,13 +41,17 @@ TEST_CASE("design files round-trip to the identical controller", "[design_file]"
     CHECK(e.blocks[i].tf.den == d.blocks[i].tf.den);
     CHECK(e.blocks[i].tf.delay == d.blocks[i].tf.delay);
   }
+  // The two controllers run the same coefficients; core Dot()'s SIMD blocking may depend on
+  // the buffers' addresses, so two instances agree to round-off rather than bit for bit.
+  constexpr double kInstanceRoundoff = 1e-12;  // relative, n eps sum|h x| of a 999-tap dot
   auto a = MakeController(d), b = MakeController(e);
-  bool same = true;
+  double worst = 0.0;
   for (int n = 0; n < 3000; ++n) {
     const double r = std::sin(0.01 * n), y = 0.3 * std::cos(0.013 * n);
-    same = same && a->Step(r, y) == b->Step(r, y);
+    const double ua = a->Step(r, y), ub = b->Step(r, y);
+    worst = std::max(worst, std::abs(ua - ub) / std::max(1.0, std::abs(ua)));
   }
-  CHECK(same);
+  CHECK(worst <= kInstanceRoundoff);
 }
 
 TEST_CASE("design files: wrong variant and bad fields are rejected with file and field",

@@ -114,7 +114,7 @@ void NoncausalFirRcController::Reset() noexcept {
 
 double NoncausalFirRcController::Step(double r, double y) noexcept {
   // xbuf_ = x[n-hi] .. x[n-1], oldest first; taps_ reversed so lag lo (newest) is last.
-  const double s = Dot(taps_.data(), xbuf_.Window(), taps_.size());
+  const double s = DotAscending(taps_.data(), xbuf_.Window(), taps_.size());
   if (!guard_.Accept(r, y)) {
     xbuf_.Push(s);
     return guard_.held();

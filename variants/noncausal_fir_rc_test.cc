@@ -92,12 +92,21 @@ TEST_CASE("parallel-rc is the realisation that satisfies small gain with K = 0.3
   const TransferFunction loop = Series(d.Block("C"), Stage());
   CHECK(SpectralRadius(PolyAdd(loop.den, PolyShift(loop.num, loop.delay))) < 1.0);
   // C's integrator and the RC's DC mode (1 - H(1) = 0) are two integrators in parallel:
-  // C_total's numerator and denominator share the root z = 1 (docs/variants.md: a hidden,
-  // uncontrollable mode at z = 1 that stays at its initial value 0).
+  // their common root z = 1 is cancelled in ControllerLaw, which keeps one integrator.
   const TransferFunction law = ControllerLaw(d);
   constexpr double kCancelTol = 1e-12;  // sum of ~1000 coefficients of size <= 1
-  CHECK(std::abs(PolyEvalZinv(law.den, 1.0)) < kCancelTol);
-  CHECK(std::abs(PolyEvalZinv(law.num, 1.0)) < kCancelTol);
+  double den_size = 0, den_at_one = 0, num_at_one = 0;
+  for (double c : law.den) den_size += std::abs(c), den_at_one += c;
+  for (double c : law.num) num_at_one += c;
+  CHECK(std::abs(den_at_one) < kCancelTol * den_size);  // one integrator left ...
+  CHECK(std::abs(num_at_one) > 1e-6);                   // ... and no zero left at z = 1
+  CHECK(law.den.size() == d.Block("H").num.size() + d.Block("H").delay);  // 1 - H: degree 2N-1
+  // The reduced closed loop has no root at z = 1: (1 - H) den_G + num_G (...) at z = 1.
+  const TransferFunction cl_loop = Series(law, Stage());
+  const Poly cl = PolyAdd(cl_loop.den, PolyShift(cl_loop.num, cl_loop.delay));
+  double cl_at_one = 0, cl_size = 0;
+  for (double c : cl) cl_at_one += c, cl_size += std::abs(c);
+  CHECK(std::abs(cl_at_one) > 1e-6 * cl_size);
   // Shorter FIRs centred in the delay keep the property.
   NoncausalFirRcSpec s = PaperNoncausalFirNoncausalFirRcSpec();
   s.fir_taps = 201;
