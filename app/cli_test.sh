@@ -143,8 +143,8 @@ printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -1.2], "delay": 1}\n'
 printf 'freq_hz,re,im,var\n' >"$T/etfe_empty.csv"
 printf 'freq_hz,re,im,var\n100,1,0,0\n200,nan,0,0\n' >"$T/etfe_nan.csv"
 printf 'seed = 1\nno_such_key = 3\n' >"$T/config_key.toml"
-printf 'seed = 1\nident_periods = 0\n' >"$T/config_range.toml"
-printf 'seed = 1\nident_periods = "eight"\n' >"$T/config_type.toml"
+printf 'seed = 1\n[identification]\nperiods = 0\n' >"$T/config_range.toml"
+printf 'seed = 1\n[identification]\nperiods = "eight"\n' >"$T/config_type.toml"
 printf 'seed = [1,\n' >"$T/config_syntax.toml"
 printf '{"results": [' >"$T/results_syntax.json"
 
@@ -236,11 +236,20 @@ else
   skip=$((skip + 2)); skipped+=("design: cut-off at/above Nyquist (no cut-off flag)")
   echo "SKIP design: cut-off at/above Nyquist: no cut-off flag on 'rcbench design'"
 fi
-expect_error "design: infeasible gain K = 3" absent "$T/out/design.json" "3" \
-  design --variant noncausal-fir-rc --preset paper-noncausal-fir --rc-gain 3 \
+expect_error "design: negative cut-off" absent "$T/out/design.json" "cutoff|-100" \
+  design --variant noncausal-fir-rc --preset paper-noncausal-fir --cutoff-hz -100 \
   --out "$T/out/design.json"
-expect_error "design: m1 + m2 >= N" absent "$T/out/design.json" "m1|m2" \
-  design --variant standard-rc --preset paper-noncausal-fir --m1-samples 300 --m2-samples 300 \
+expect_error "design: infeasible FIR length L > 2N-1" absent "$T/out/design.json" "2001" \
+  design --variant noncausal-fir-rc --preset paper-noncausal-fir --fir-taps 2001 \
+  --out "$T/out/design.json"
+expect_error "design: even FIR length" absent "$T/out/design.json" "fir_taps|odd" \
+  design --variant noncausal-fir-rc --preset paper-noncausal-fir --fir-taps 40 \
+  --out "$T/out/design.json"
+expect_error "design: infeasible leads m1 + m2 > N - 1" keep "$T/out/design.json" "m1" \
+  design --variant standard-rc --preset paper-noncausal-fir --period-samples 5 \
+  --out "$T/out/design.json"
+expect_error "design: unknown window" absent "$T/out/design.json" "window|trapezoid" \
+  design --variant noncausal-fir-rc --preset paper-noncausal-fir --window trapezoid \
   --out "$T/out/design.json"
 
 echo "== design files (export, verify)"
@@ -264,16 +273,25 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
     verify --design "$T/design_truncated.json" --plant paper-fir-inversion \
     --reference triangle:40Hz:5um --out "$T/out/verify.json"
   expect_error "verify: reference period not whole samples" absent "$T/out/verify.json" \
-    "33" \
+    "33Hz" \
     verify --design "$T/zpetc.json" --plant paper-fir-inversion \
     --reference triangle:33Hz:5um --out "$T/out/verify.json"
   expect_error "verify: malformed reference" absent "$T/out/verify.json" "reference" \
     verify --design "$T/zpetc.json" --plant paper-fir-inversion \
     --reference wobble:40Hz --out "$T/out/verify.json"
-  expect_error "verify: unstable plant model" absent "$T/out/verify.json" \
-    "model_unstable.json|unstable" \
-    verify --design "$T/zpetc.json" --plant "$T/model_unstable.json" \
-    --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  # An unstable loop is a result, not an input error: it must be reported as such.
+  if has_command verify; then
+    rc=0
+    timeout 300 "$RCBENCH" verify --design "$T/zpetc.json" --plant "$T/model_unstable.json" \
+      --reference triangle:40Hz:5um --out "$T/out/verify_unstable.json" >"$T/stdout" 2>"$T/stderr" || rc=$?
+    if [ $rc -lt 128 ] && grep -q "NOT stable" "$T/stdout" "$T/stderr"; then
+      pass=$((pass + 1)); echo "PASS verify: unstable loop reported NOT stable (exit $rc)"
+    else
+      fail=$((fail + 1)); failed+=("verify: unstable loop not reported (exit $rc)")
+      echo "FAIL verify: unstable loop not reported as NOT stable (exit $rc)"
+      sed 's/^/  out: /' "$T/stdout" "$T/stderr" | head -8
+    fi
+  fi
 else
   skip=$((skip + 7)); skipped+=("design-file cases (no 'rcbench design' to make one)")
 fi
@@ -287,9 +305,9 @@ expect_error "gate: malformed gates.toml" absent "$T/out/none" "gates_syntax.tom
 expect_error "report: unknown config key" absent "$T/out/report" "config_key.toml:2|no_such_key" \
   report --config "$T/config_key.toml" --out "$T/out/report"
 expect_error "report: config value out of range" absent "$T/out/report" \
-  "config_range.toml:2|ident_periods" \
+  "config_range.toml:3|identification.periods" \
   report --config "$T/config_range.toml" --out "$T/out/report"
-expect_error "report: config wrong type" absent "$T/out/report" "config_type.toml:2|ident_periods" \
+expect_error "report: config wrong type" absent "$T/out/report" "config_type.toml:3|identification.periods" \
   report --config "$T/config_type.toml" --out "$T/out/report"
 expect_error "report: config syntax error" absent "$T/out/report" "config_syntax.toml" \
   report --config "$T/config_syntax.toml" --out "$T/out/report"
@@ -298,7 +316,7 @@ expect_error "report --data: NaN sample" absent "$T/out/report" "uy_nan.csv:7|'y
 expect_error "report --data: length not whole periods" absent "$T/out/report" "uy_partial.csv" \
   report --data "$T/uy_partial.csv" --period-samples 8 --sample-rate-hz 10000 \
   --out "$T/out/report"
-expect_error "report --data: no excited bins" absent "$T/out/report" "excited" \
+expect_error "report --data: no excited bins" absent "$T/out/report" "uy_silent.csv|excited" \
   report --data "$T/uy_silent.csv" --period-samples 8 --sample-rate-hz 10000 \
   --out "$T/out/report"
 expect_error "report --data: sample rate 0" absent "$T/out/report" "sample" \

@@ -46,6 +46,8 @@ double Wild(FuzzedDataProvider& in, double lo, double hi) {
       std::numeric_limits<double>::quiet_NaN(), kInf, -kInf, 0.0, -0.0, 1e-300, -1.0, 1e300,
       std::numeric_limits<double>::denorm_min()};
   if (in.ConsumeIntegralInRange<int>(0, 7) == 0) return in.PickValueInArray(kEdges);
+  // A fuzzed sample period can make the range empty or infinite (hi = 1.2 fs/2).
+  if (!std::isfinite(hi) || !(hi > lo)) hi = lo + 1e4;
   return in.ConsumeFloatingPointInRange<double>(lo, hi);
 }
 
