@@ -259,10 +259,10 @@ ResultSet ComputeDefaultResults(const DefaultResultsOptions& opt) {
           const PredictedTracking pr = PredictTracking(loop, r1, cond.noise);
           put(rb + "floor_pct", fl.floor_pct);
           put(rb + "predicted_e_rms_pct", pr.e_rms_pct);
-          // The ratio is only meaningful with a noise floor (the noise-free floor is ~0).
-          constexpr double kMinFloorPct = 1e-9;
-          if (fl.floor_pct > kMinFloorPct)
-            put(rb + "e_rms_over_floor", s.metrics.e_rms_pct / fl.floor_pct);
+          // In um (the % forms divide by different ranges: measured y vs reference); only
+          // meaningful with a noise floor (the noise-free floor is ~0).
+          constexpr double kMinFloorUm = 1e-9;
+          if (fl.floor_um > kMinFloorUm) put(rb + "e_rms_over_floor", s.metrics.e_rms_um / fl.floor_um);
         }
       }
     }
