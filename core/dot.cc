@@ -2,9 +2,12 @@
 
 #include <immintrin.h>
 
+#include <cstdint>
+
 // GCC 12's AVX-512 extract intrinsics start from _mm256_undefined_*(), which
 // -Wmaybe-uninitialized reports wrongly once inlined.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 
 namespace rcbench {
 
@@ -55,8 +58,109 @@ float DotScalarF(const float* a, const float* b, std::size_t n) noexcept {
 #define RCBENCH_AVX512 __attribute__((target("avx512f,avx512dq,avx2,fma")))
 #define RCBENCH_AVX2 __attribute__((target("avx2,fma")))
 
+// Sliding windows are misaligned, so every 64-byte load of them splits across two cache
+// lines. For n >= kRealignMin this kernel instead walks from the top down with `a`
+// 64-byte aligned (a peeled masked block first) and builds each window vector from two
+// aligned loads with valignq, reusing one of them for the next block: two aligned
+// loads per FMA, as for the aligned dot. The aligned loads of `b` may touch up to 7
+// elements outside [b, b + n) but never leave the 64-byte blocks that hold b[0] and
+// b[n-1], so they cannot fault; AddressSanitizer is told to ignore them.
+constexpr std::size_t kRealignMin = 48;
+
+template <int S>
+RCBENCH_AVX512 __attribute__((no_sanitize_address)) __m512d RealignedBlocks(
+    const double* a, const double* b, std::size_t& i, std::size_t lo, __m512d& s0, __m512d& s1,
+    __m512d& s2, __m512d& s3) noexcept {
+  // Invariant: a + i is 64-byte aligned, b + i - S is 64-byte aligned.
+  const double* bb = b - S;
+  __m512d hi = _mm512_load_pd(bb + i);
+  while (i >= lo + 32) {
+    i -= 32;
+    const __m512d l3 = _mm512_load_pd(bb + i + 24), l2 = _mm512_load_pd(bb + i + 16);
+    const __m512d l1 = _mm512_load_pd(bb + i + 8), l0 = _mm512_load_pd(bb + i);
+    s0 = _mm512_fmadd_pd(_mm512_load_pd(a + i + 24),
+                         _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(hi),
+                                                                 _mm512_castpd_si512(l3), S)),
+                         s0);
+    s1 = _mm512_fmadd_pd(_mm512_load_pd(a + i + 16),
+                         _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(l3),
+                                                                 _mm512_castpd_si512(l2), S)),
+                         s1);
+    s2 = _mm512_fmadd_pd(_mm512_load_pd(a + i + 8),
+                         _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(l2),
+                                                                 _mm512_castpd_si512(l1), S)),
+                         s2);
+    s3 = _mm512_fmadd_pd(_mm512_load_pd(a + i),
+                         _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(l1),
+                                                                 _mm512_castpd_si512(l0), S)),
+                         s3);
+    hi = l0;
+  }
+  while (i >= lo + 8) {
+    i -= 8;
+    const __m512d l0 = _mm512_load_pd(bb + i);
+    s0 = _mm512_fmadd_pd(_mm512_load_pd(a + i),
+                         _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(hi),
+                                                                 _mm512_castpd_si512(l0), S)),
+                         s0);
+    hi = l0;
+  }
+  return hi;
+}
+
+RCBENCH_AVX512 double DotAvx512Realigned(const double* a, const double* b, std::size_t n) noexcept {
+  __m512d s0 = _mm512_setzero_pd(), s1 = s0, s2 = s0, s3 = s0;
+  // Top partial block [top, n) so that a + top is 64-byte aligned.
+  const std::size_t amis = (reinterpret_cast<std::uintptr_t>(a) / sizeof(double)) % 8;
+  std::size_t i = n - (amis + n) % 8;
+  if (i < n) {
+    const __mmask8 m = static_cast<__mmask8>((1u << (n - i)) - 1);
+    s1 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(m, a + i), _mm512_maskz_loadu_pd(m, b + i), s1);
+  }
+  const std::size_t bmis = (reinterpret_cast<std::uintptr_t>(b + i) / sizeof(double)) % 8;
+  switch (bmis) {
+    case 0:
+      RealignedBlocks<0>(a, b, i, 1, s0, s1, s2, s3);
+      break;
+    case 1:
+      RealignedBlocks<1>(a, b, i, 1, s0, s1, s2, s3);
+      break;
+    case 2:
+      RealignedBlocks<2>(a, b, i, 1, s0, s1, s2, s3);
+      break;
+    case 3:
+      RealignedBlocks<3>(a, b, i, 1, s0, s1, s2, s3);
+      break;
+    case 4:
+      RealignedBlocks<4>(a, b, i, 1, s0, s1, s2, s3);
+      break;
+    case 5:
+      RealignedBlocks<5>(a, b, i, 1, s0, s1, s2, s3);
+      break;
+    case 6:
+      RealignedBlocks<6>(a, b, i, 1, s0, s1, s2, s3);
+      break;
+    default:
+      RealignedBlocks<7>(a, b, i, 1, s0, s1, s2, s3);
+      break;
+  }
+  if (i >= 2) {  // [1, i), fewer than 8
+    const __mmask8 m = static_cast<__mmask8>((1u << (i - 1)) - 1);
+    s3 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(m, a + 1), _mm512_maskz_loadu_pd(m, b + 1), s3);
+  }
+  const __m512d s = _mm512_add_pd(_mm512_add_pd(s0, s1), _mm512_add_pd(s2, s3));
+  const __m256d q =
+      _mm256_add_pd(_mm512_castpd512_pd256(s),
+                    _mm256_castsi256_pd(_mm512_extracti64x4_epi64(_mm512_castpd_si512(s), 1)));
+  const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(q), _mm256_extractf128_pd(q, 1));
+  return _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h))) + a[0] * b[0];
+}
+
 RCBENCH_AVX512 double DotAvx512D(const double* a, const double* b, std::size_t n) noexcept {
   if (n == 0) return 0.0;
+  if (n >= kRealignMin && (reinterpret_cast<std::uintptr_t>(a) % sizeof(double)) == 0 &&
+      (reinterpret_cast<std::uintptr_t>(b) % sizeof(double)) == 0)
+    return DotAvx512Realigned(a, b, n);
   __m512d s0 = _mm512_setzero_pd(), s1 = s0, s2 = s0, s3 = s0;
   std::size_t i = n;
   while (i >= 33) {

@@ -52,6 +52,25 @@ TEST_CASE("Every double Dot kernel matches DotReference at every length and offs
   }
 }
 
+TEST_CASE("Dot kernels handle every relative alignment of the two operands") {
+  // The AVX-512 kernel realigns the window against the taps for n >= 48: all 64
+  // combinations of the operands' positions within a 64-byte line.
+  const auto a = Noise<double>(1100, 21), b = Noise<double>(1100, 22);
+  for (Isa isa : kAllIsas) {
+    if (!IsaSupported(isa)) continue;
+    for (std::size_t n : {47u, 48u, 49u, 55u, 56u, 63u, 64u, 65u, 79u, 100u, 257u, 1000u}) {
+      for (std::size_t oa = 0; oa < 8; ++oa) {
+        for (std::size_t ob = 0; ob < 8; ++ob) {
+          CAPTURE(IsaName(isa), n, oa, ob);
+          const double ref = DotReference(a.data() + oa, b.data() + ob, n);
+          CHECK(std::abs(DotKernel(isa)(a.data() + oa, b.data() + ob, n) - ref) <=
+                DotBound(a.data() + oa, b.data() + ob, n));
+        }
+      }
+    }
+  }
+}
+
 TEST_CASE("Every ascending Dot kernel matches DotReference at every length and offset") {
   const auto a = Noise<double>(1200, 11), b = Noise<double>(1200, 12);
   for (Isa isa : kAllIsas) {
@@ -92,7 +111,7 @@ TEST_CASE("Masked remainders never read past n") {
   // The operands end exactly at n; a poisoned element after them must not matter.
   for (Isa isa : kAllIsas) {
     if (!IsaSupported(isa)) continue;
-    for (std::size_t n = 1; n < 40; ++n) {
+    for (std::size_t n = 1; n < 100; ++n) {
       std::vector<double> a(n + 1, 1.0), b(n + 1, 2.0);
       a[n] = b[n] = std::numeric_limits<double>::quiet_NaN();
       CAPTURE(IsaName(isa), n);
