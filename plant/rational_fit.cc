@@ -396,6 +396,9 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
   r.fit_percent = den2 > 0.0 ? 100.0 * (1.0 - std::sqrt(num2 / den2)) : 0.0;
   msg << "orders " << m << "/" << n << ", delay " << best_d << ", spectral radius " << radius;
   if (!r.success) msg << " (NOT a finite stable model)";
+  // A pole pressed against the reflection bound usually follows noise or unmodelled
+  // dynamics outside the data's information (e.g. bins with SNR_k < 0 dB): say so.
+  if (r.success && radius > 1.0 - 1e-6) msg << " (a pole is at the stability bound)";
   r.message = msg.str();
   c.ssr = 2.0 * r.final_cost;
   return c;
