@@ -32,7 +32,7 @@ struct NoncausalFirRcSpec {
 // Blocks "H" (FIR with delay N-(L-1)/2, unit DC gain), "C"; gains "K", "L", "Ki" (+ limits).
 ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& spec);
 
-// Memory x = e + s, s = H x (lags >= 1 only), u = C e + K s. Each Dot() consumes the
+// Memory x = e + s, s = H x (lags >= 1 only), u = C e + K s. DotAscending() consumes the
 // newest memory sample last. Anti-windup: while the command is clipped and e pushes further
 // into the limit, x = s (the memory repeats itself) and C gets 0. On a fault the memory
 // runs on x = s (period phase kept) and the command is held.
