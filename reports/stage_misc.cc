@@ -158,7 +158,9 @@ void StageReproducibility(ReportContext& ctx) {
   auto row = [&](const std::string& k, const std::string& v) {
     t.rows.push_back({TextCell(k), TextCell(v)});
   };
-  auto num = [&](const std::string& k, double v) { t.rows.push_back({TextCell(k), NumberCell(v, 10)}); };
+  auto num = [&](const std::string& k, double v) {
+    t.rows.push_back({TextCell(k), NumberCell(v, 10)});
+  };
   num("seed", static_cast<double>(c.seed));
   row("presets", join(c.presets));
   row("variants", join(c.variants));

@@ -42,7 +42,7 @@ void StageStability(ReportContext& ctx) {
   Table ap{"tab-argument",
            "Exact closed-loop stability (argument principle).",
            {"variant", "stage", "unstable closed-loop poles", "open-loop poles outside",
-            "grid points", "min |Delta| on the contour", "verdict"},
+            "grid points", "min |Delta| on the contour", "grid resolved", "verdict"},
            {},
            ""};
   Table data{"tab-stability-etfe",
@@ -69,7 +69,8 @@ void StageStability(ReportContext& ctx) {
                        ctx.Value(base + "argument/unstable_closed_loop", a.unstable_closed_loop, 4),
                        NumberCell(a.unstable_open_loop, 4), NumberCell(a.grid_points, 8),
                        ctx.Value(base + "argument/min_abs_delta", a.min_abs_delta, 3),
-                       VerdictCell(a.stable && a.grid_ok)});
+                       TextCell(a.grid_ok ? "yes" : "no (phase step limit hit)"),
+                       VerdictCell(a.stable)});
     if (!a.stable) ctx.failed_checks().push_back(vr.variant + ": closed loop unstable");
     const StageRun* run = ctx.Run(vr.preset);
     if (run && run->have_etfe && vr.design.structure == "fig2-rc") {
@@ -308,9 +309,10 @@ void StageRobustness(ReportContext& ctx) {
           ""};
   for (const SweepSummary& m : SummariseSweep(rows)) {
     const std::string b = "report/robustness/" + m.variant + "/";
+    const Cell worst = m.stable_points > 0 ? ctx.Value(b + "worst_e_rms_pct", m.worst_e_rms_pct, 4)
+                                           : TextCell("none stable");
     t.rows.push_back({TextCell(m.variant), NumberCell(m.points, 4),
-                      ctx.Value(b + "stable_points", m.stable_points, 4),
-                      ctx.Value(b + "worst_e_rms_pct", m.worst_e_rms_pct, 4)});
+                      ctx.Value(b + "stable_points", m.stable_points, 4), worst});
   }
   sec.tables.push_back(std::move(t));
   // Map: one panel per variant, e_rms (log colour) over the grid, unstable points marked.
