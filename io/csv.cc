@@ -1,5 +1,6 @@
 #include "io/csv.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -133,6 +134,13 @@ CsvTable ParseCsv(const std::string& text, const std::string& file,
         if (cells[j].empty())
           throw InputError(file, line_no, "",
                            "empty name for column " + std::to_string(j + 1) + " in header");
+        if (cells[j].compare(0, 3, "\xEF\xBB\xBF") == 0 ||
+            std::any_of(cells[j].begin(), cells[j].end(), [](char ch) {
+              return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f;
+            }))
+          throw InputError(file, line_no, "",
+                           "column name " + Quote(cells[j]) +
+                               " contains a control character or a misplaced byte-order mark");
         if (LooksNumeric(cells[j]))
           throw InputError(
               file, line_no, "",

@@ -91,6 +91,9 @@ TEST_CASE("csv: rejects empty data and broken headers", "[io][csv]") {
   CHECK(dup.field() == "u");
   CHECK_THAT(dup.what(), Catch::Contains("duplicate"));
   CHECK(ParseError("u,y\n1\x00,2\n"s).line() == 2);
+  // Found by fuzz_csv: a byte-order mark that is not at the start of the file.
+  CHECK_THAT(ParseError("\n\xEF\xBB\xBFu,y\n1,2\n").what(), Catch::Contains("byte-order mark"));
+  CHECK_THAT(ParseError("u\x01,y\n1,2\n").what(), Catch::Contains("control character"));
 }
 
 TEST_CASE("csv: a missing required column names what is present", "[io][csv]") {
