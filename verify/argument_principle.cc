@@ -18,8 +18,11 @@ constexpr double kIntegerTol = 0.05;
 constexpr int kMaxBlocks = 16;
 
 // det(I - M diag(g)) for k <= kMaxBlocks, Gaussian elimination with partial pivoting.
-Complex ReturnDifference(const Eigen::MatrixXd& m, const Complex* g, int k) {
-  std::array<Complex, kMaxBlocks * kMaxBlocks> a;
+// Work array sized at compile time: value-initialising a 16 x 16 complex array per
+// frequency point would dominate the cost for the usual k <= 4 blocks.
+template <int kCap>
+Complex ReturnDifferenceN(const Eigen::MatrixXd& m, const Complex* g, int k) {
+  std::array<Complex, kCap * kCap> a;
   for (int i = 0; i < k; ++i)
     for (int j = 0; j < k; ++j) a[i * k + j] = (i == j ? 1.0 : 0.0) - m(i, j) * g[j];
   Complex det = 1.0;
@@ -43,6 +46,10 @@ Complex ReturnDifference(const Eigen::MatrixXd& m, const Complex* g, int k) {
   return det;
 }
 
+Complex ReturnDifference(const Eigen::MatrixXd& m, const Complex* g, int k) {
+  return k <= 4 ? ReturnDifferenceN<4>(m, g, k) : ReturnDifferenceN<kMaxBlocks>(m, g, k);
+}
+
 int PolesOutside(const LoopBlock& b, double rho) {
   int n = 0;
   if (b.ss) {
@@ -59,6 +66,7 @@ int PolesOutside(const LoopBlock& b, double rho) {
 std::vector<Complex> ResponseOnCircle(const TransferFunction& g, int m, double rho) {
   RealFft fft(m);
   auto spectrum = [&](const Poly& p) {
+    if (p.size() == 1) return std::vector<Complex>(m / 2 + 1, Complex(p[0]));  // constant
     std::vector<double> x(m, 0.0);
     double s = 1.0;
     for (size_t i = 0; i < p.size(); ++i, s /= rho) x[i % m] += p[i] * s;

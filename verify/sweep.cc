@@ -46,10 +46,12 @@ SweepRow RunPoint(const ControllerDesign& d, const SweepPoint& p, int periods) {
   SweepRow row;
   row.point = p;
   const ArgumentPrincipleResult a = ArgumentPrincipleTest(BuildLoop(d, PlantModelFromSpec(spec)));
-  row.stable = a.stable;
+  // "stable" here: no closed-loop pole outside the unit circle (a hidden marginal mode, as
+  // noncausal-fir-rc's at z = 1, does not grow and does not disqualify a point).
+  row.stable = a.grid_ok && a.unstable_closed_loop == 0;
   row.unstable_poles = a.unstable_closed_loop;
   row.e_rms_pct = row.e_max_pct = std::numeric_limits<double>::infinity();
-  if (!a.stable) return row;
+  if (!row.stable) return row;
   std::unique_ptr<Plant> plant = std::make_unique<ModalPlant>(spec);
   if (p.noise_std_um > 0)
     plant = WithNoise(std::move(plant),
