@@ -8,11 +8,11 @@ cd "$(dirname "$0")/../.."
 seconds=${FUZZ_SECONDS:-20}
 jobs=$(nproc 2>/dev/null || echo 2)
 start=$(date +%s)
+mkdir -p build-ci-fuzz
 cmake -S . -B build-ci-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_COMPILER=clang++ -DRCBENCH_BUILD_FUZZERS=ON -DRCBENCH_BUILD_TESTS=OFF \
-  -DRCBENCH_BUILD_BENCH=OFF >build-ci-fuzz.configure.log 2>&1 ||
-  { cat build-ci-fuzz.configure.log; exit 1; }
-mv build-ci-fuzz.configure.log build-ci-fuzz/configure.log
+  -DRCBENCH_BUILD_BENCH=OFF >build-ci-fuzz/configure.log 2>&1 ||
+  { cat build-ci-fuzz/configure.log; exit 1; }
 if ! cmake --build build-ci-fuzz -j"$jobs" --target rcbench_fuzzers >build-ci-fuzz/build.log 2>&1; then
   tail -40 build-ci-fuzz/build.log
   echo "fuzz: build failed (build-ci-fuzz/build.log)"
