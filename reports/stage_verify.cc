@@ -342,7 +342,7 @@ void StageRobustness(ReportContext& ctx) {
            std::pair{0.75, 1.25},
            std::pair{0.4, 2.5},
            {},
-           {"set logscale cb", "set cblabel 'e_rms (%)'", "set palette rgbformulae 22,13,-31"}};
+           {"set cblabel 'e_rms (%)'", "set palette rgbformulae 22,13,-31"}};
     if (!fx.empty()) {
       p.series.push_back({fs, 1, 2, "stable (colour: e_rms)", "points", "pt 5 ps 3 lc palette", 3});
     } else {
