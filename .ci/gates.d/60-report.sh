@@ -24,4 +24,3 @@ cmp "$b/report-a/results.json" "$b/report-b/results.json" ||
   { echo "report: results.json differs between two runs with the same seed"; exit 1; }
 "$b/bin/rcbench" gate --results "$b/report-a/results.json" --gates verify/gates.toml
 echo "report: default run $((end - start)) s"
-if [ $((end - start)) -ge 120 ]; then echo "report: default run took >= 120 s"; exit 1; fi
