@@ -1,5 +1,7 @@
 #include "reports/report.h"
 
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <regex>
@@ -101,26 +103,17 @@ TEST_CASE("report: results.json is the gate's format and every table agrees with
 TEST_CASE("report: the same seed gives a byte-identical results.json", "[report]") {
   const std::string first = ReadFile(testing::ReducedReportDir() + "/results.json");
   ReportOptions o;
-  o.out_dir = testing::TestOutputRoot() + "/again";
+  o.out_dir = testing::TestOutputRoot() + "/again-" + std::to_string(::getpid());
   o.config = testing::ReducedConfig();
-  o.config.png = false;
-  o.config.bench = false;
-  o.config.sweep = false;
   const ReportOutcome r = RunReport(o);
-  // Without bench and sweep the set is a prefix-free subset: compare the shared ids.
-  const ResultSet a = ResultsFromJson(nlohmann::json::parse(first), "first");
-  const ResultSet b = ReadResults(r.out_dir + "/results.json");
-  int same = 0;
-  for (const ResultValue& v : b.results) {
-    const ResultValue* w = a.Find(v.id);
-    REQUIRE(w != nullptr);
-    if (std::isnan(v.value))
-      CHECK(std::isnan(w->value));
-    else
-      CHECK(v.value == w->value);
-    ++same;
-  }
-  CHECK(same > 20);
+  CHECK(ReadFile(r.out_dir + "/results.json") == first);
+  // A different seed changes the noisy identification, so the file differs.
+  o.config.seed += 1;
+  o.config.sweep = false;
+  o.config.bench = false;
+  o.config.png = false;
+  const ReportOutcome other = RunReport(o);
+  CHECK(ReadFile(other.out_dir + "/results.json") != first);
 }
 
 TEST_CASE("report: bad options write nothing", "[report]") {

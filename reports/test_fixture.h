@@ -3,6 +3,8 @@
 //   const std::string& dir = ReducedReportDir();   // contains index.html, results.json ...
 #pragma once
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -36,7 +38,8 @@ inline std::string TestOutputRoot() {
 inline const std::string& ReducedReportDir() {
   static const std::string dir = [] {
     ReportOptions o;
-    o.out_dir = TestOutputRoot() + "/reduced";
+    // One directory per process: ctest runs test cases in parallel processes.
+    o.out_dir = TestOutputRoot() + "/reduced-" + std::to_string(::getpid());
     o.config = ReducedConfig();
     return RunReport(o).out_dir;
   }();
