@@ -61,6 +61,12 @@ FrequencyResponseData ReadEtfeCsv(const std::string& path) {
 ControllerDesign Design(const DesignOptions& o) {
   const int given = !o.preset.empty() + !o.model.empty() + !o.etfe.empty();
   if (given != 1) throw std::invalid_argument("give exactly one of --preset, --model, --etfe");
+  if (o.cutoff_hz < 0.0 || !std::isfinite(o.cutoff_hz))
+    throw std::invalid_argument("--cutoff-hz must be > 0 and below Nyquist, got " +
+                                std::to_string(o.cutoff_hz));
+  if (o.period_samples < 0)
+    throw std::invalid_argument("--period-samples must be >= 2, got " +
+                                std::to_string(o.period_samples));
   if (!o.preset.empty() && o.period_samples == 0 && o.fir_taps == 0 && o.cutoff_hz == 0.0 &&
       o.window.empty())
     return DesignFromPreset(o.variant, o.preset);

@@ -5,6 +5,7 @@
 // Stability checks (small gain, argument principle, optionally the dense spectrum) and the
 // tracking metrics of one design; --all computes the built-in results set that
 // `rcbench gate` checks (docs/verification.md).
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -170,6 +171,16 @@ void RegisterVerify(CLI::App& app) {
       const NoiseModel nm{.sensor_std_um = a->noise_um, .adc_lsb_um = a->adc_lsb_um};
       for (const std::string& r : a->refs) {
         const ReferenceSpec ref = ParseReference(r);
+        {
+          // A periodic reference must repeat after a whole number of samples; the RC memory
+          // is N samples long. One part in 1e9 allows for the decimal frequency.
+          constexpr double kWholeSampleRelTol = 1e-9;
+          const double p = ReferencePeriodSamples(ref, d.sample_period_s);
+          if (std::abs(p - std::round(p)) > kWholeSampleRelTol * p)
+            throw std::invalid_argument("--reference '" + r + "': period is " + std::to_string(p) +
+                                        " samples at the design's sample rate; it must be a "
+                                        "whole number of samples");
+        }
         auto c = MakeController(d);
         SimulationOptions so;
         so.periods = a->periods;

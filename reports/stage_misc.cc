@@ -27,8 +27,14 @@ void StageMeasuredData(ReportContext& ctx) {
     throw InputError(cfg.data_csv, 0, "rows",
                      "must be a whole number (>= 1) of periods of --period-samples " +
                          std::to_string(n) + ", got " + std::to_string(t.rows()) + " rows");
-  const FrequencyResponseData etfe =
-      Etfe(t.Column("u"), t.Column("y"), {.period_samples = n, .sample_period_s = ts});
+  FrequencyResponseData etfe;
+  try {
+    etfe = Etfe(t.Column("u"), t.Column("y"), {.period_samples = n, .sample_period_s = ts});
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw InputError(cfg.data_csv, 0, "u,y", e.what());  // name the file the data came from
+  }
   sec.paragraphs.push_back(
       "The pipeline on measured data from " + cfg.data_csv + ": " + std::to_string(t.rows() / n) +
       " periods of N = " + std::to_string(n) + " samples at " +
