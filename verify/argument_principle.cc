@@ -96,7 +96,8 @@ ArgumentPrincipleResult ArgumentPrincipleTest(const LoopModel& loop,
     r.max_phase_step_rad = std::max(r.max_phase_step_rad, in.max_phase_step_rad);
     r.min_abs_delta = std::min(r.min_abs_delta, in.min_abs_delta);
   }
-  r.stable = r.grid_ok && r.unstable_closed_loop == 0 && r.marginal == 0;
+  r.hidden_marginal = std::min(std::max(r.marginal, 0), loop.hidden_modes_at_one);
+  r.stable = r.grid_ok && r.unstable_closed_loop == 0 && r.marginal == r.hidden_marginal;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -14,8 +14,9 @@
 namespace rcbench {
 
 // Two contours, rho = 1 +- margin: Z(1 + margin) poles are unstable, and
-// Z(1 - margin) - Z(1 + margin) are marginal (on the unit circle to within the margin,
-// e.g. a hidden integrator mode). Block poles on the unit circle (integrators) lie between
+// Z(1 - margin) - Z(1 + margin) are marginal (on the unit circle to within the margin).
+// "stable" allows only the loop's structurally hidden modes at z = 1 among the marginal
+// ones (input-output stability; see LoopModel::hidden_modes_at_one). Block poles on the unit circle (integrators) lie between
 // the contours and are counted by the pole count of each.
 inline constexpr double kContourMargin = 1e-8;
 
@@ -23,6 +24,7 @@ struct ArgumentPrincipleResult {
   bool stable = false;
   int unstable_closed_loop = 0;   // Z on |z| = 1 + margin
   int marginal = 0;               // Z(1 - margin) - Z(1 + margin)
+  int hidden_marginal = 0;        // of those, structurally hidden modes at z = 1 (loop.h)
   int unstable_open_loop = 0;     // P (block poles outside 1 + margin)
   int winding = 0;                // of Delta on |z| = 1 + margin, counter-clockwise
   int grid_points = 0;            // FFT size M

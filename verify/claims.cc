@@ -242,6 +242,8 @@ ResultSet ComputeDefaultResults(const DefaultResultsOptions& opt) {
           plant == c.preset ? "own preset" : "design of " + c.preset);
       put(base + "unstable_poles", ap.unstable_closed_loop);
       put(base + "marginal_poles", ap.marginal);
+      put(base + "hidden_marginal_poles", ap.hidden_marginal,
+          "uncontrollable modes at z = 1 (parallel integrators); they do not grow");
       for (const CheckResult& k : SmallGainChecks(d, pm.tf)) put(base + k.name, k.value, k.message);
       if (opt.eigen) put(base + "spectral_radius", ClosedLoopEigen(loop).spectral_radius);
       if (plant != c.preset) continue;

@@ -146,7 +146,10 @@ TEST_CASE("argument principle agrees with the state-matrix spectrum on random de
     CAPTURE(i, d.structure, n, s.spectral_radius, s.unstable, a.unstable_closed_loop, a.winding,
             a.unstable_open_loop, a.grid_ok, a.refined_points);
     CAPTURE(s.marginal, a.marginal);
-    const bool eig_stable = s.unstable == 0 && s.marginal == 0;
+    // Marginal eigenvalues are allowed only as the loop's structurally hidden modes at z = 1.
+    const int hidden = std::min(s.marginal, loop.hidden_modes_at_one);
+    const bool eig_stable = s.unstable == 0 && s.marginal == hidden;
+    CHECK(a.hidden_marginal == hidden);
     CHECK(a.grid_ok);
     CHECK(a.stable == eig_stable);
     // The counts of unstable and marginal poles are exact too.

@@ -1,6 +1,7 @@
 #include "verify/loop.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace rcbench {
@@ -150,6 +151,11 @@ LoopModel BuildLoop(const ControllerDesign& d, const PlantModel& plant) {
     const int h = add("H", p.Get("H"));
     links = {{kG, cfb, 1.0}, {kG, h, p.k}, {cfb, kG, -1.0}, {h, kG, -1.0}, {h, h, 1.0}};
     ext = {{cfb, 1.0}, {h, 1.0}};
+    const TransferFunction& ht = p.Get("H");
+    const Poly one_minus_h = PolyAdd(ht.den, PolyScale(PolyShift(ht.num, std::max(ht.delay, 0)), -1.0));
+    loop.hidden_modes_at_one =
+        ht.delay >= 0 ? std::min(MultiplicityAtOne(p.Get("Cfb").den), MultiplicityAtOne(one_minus_h))
+                      : 0;
   } else {  // plug-in-rc: u = I (e + a), a = P2 W w, x = W w, w = e + x.
     const TransferFunction& w = p.Get("W");
     const TransferFunction& p2 = p.Get("P2");
@@ -194,6 +200,26 @@ int GridSizeFor(int span, int oversample, int min_size) {
   while (m < want) m *= 2;
   if (m > (1L << 26)) throw std::invalid_argument("grid size above 2^26 points");
   return static_cast<int>(m);
+}
+
+int MultiplicityAtOne(const Poly& p_in) {
+  // A sum of coefficients below kAtOneRelTol of their absolute sum is a root at z = 1:
+  // the designs' unit DC gains are exact to a few ulps of ~1e3 summed taps.
+  constexpr double kAtOneRelTol = 1e-12;
+  Poly p = p_in;
+  int m = 0;
+  while (p.size() > 1) {
+    double sum = 0.0, abs_sum = 0.0;
+    for (double c : p) sum += c, abs_sum += std::abs(c);
+    if (!(std::abs(sum) <= kAtOneRelTol * abs_sum)) break;
+    // Deflate by (1 - z^-1): q_k = sum_{i<=k} p_i.
+    Poly q(p.size() - 1);
+    double acc = 0.0;
+    for (size_t k = 0; k + 1 < p.size(); ++k) q[k] = (acc += p[k]);
+    p = std::move(q);
+    ++m;
+  }
+  return m;
 }
 
 }  // namespace rcbench

@@ -39,7 +39,15 @@ struct LoopModel {
   std::vector<LoopBlock> blocks;  // blocks[0] = plant
   Eigen::MatrixXd m;              // k x k
   Eigen::VectorXd ext;            // k
+  // Modes at z = 1 that the structure makes uncontrollable from r and from output
+  // disturbances: parallel-rc's integrating Cfb beside the unit-DC memory 1/(1 - H) are two
+  // integrators of the same e, and their difference never moves. Such a mode is reported
+  // as marginal by the exact tests but neither grows nor appears in any closed-loop map.
+  int hidden_modes_at_one = 0;
 };
+
+// Multiplicity of the root z = 1 of a polynomial in z^-1 (exact sums, up to round-off).
+int MultiplicityAtOne(const Poly& p);
 
 // The parts of a design that the structure equations use, each one transfer function:
 //   fig2-rc:     H1, H2, H3

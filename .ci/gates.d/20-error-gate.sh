@@ -4,8 +4,10 @@
 # Exits non-zero on any violated bound or missing result.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# Uses the Release binary that the README's commands build (scripts/bootstrap).
+bin=build/bin/rcbench
+[ -x "$bin" ] || { echo "error gate: $bin missing (run scripts/bootstrap)"; exit 1; }
 b=build-ci-verify
-cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=Release -DRCBENCH_BUILD_TESTS=OFF -DRCBENCH_BUILD_BENCH=OFF >/dev/null
-cmake --build "$b" -j"$(nproc 2>/dev/null || echo 2)" --target rcbench
-"$b/bin/rcbench" verify --all --out "$b/results.json" >"$b/verify-all.log"
-"$b/bin/rcbench" gate --results "$b/results.json" --gates verify/gates.toml
+mkdir -p "$b"
+"$bin" verify --all --out "$b/results.json" >"$b/verify-all.log"
+"$bin" gate --results "$b/results.json" --gates verify/gates.toml

@@ -1,26 +1,19 @@
 #!/usr/bin/env bash
-# Report gate: the main job on the built-in defaults must finish, produce a complete report
-# directory, and its results.json must pass the committed verify/gates.toml; the same seed
-# must give a byte-identical results.json.
+# Report gate: the main job on the built-in defaults (the binary the README's commands
+# build) writes every output, and its results.json passes the committed gates.
+# Determinism (two runs, same seed) is checked by 50-determinism.sh.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-b=build-ci-report
-jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=Release -DRCBENCH_BUILD_BENCH=OFF >/dev/null
-if ! cmake --build "$b" -j"$jobs" --target rcbench >"$b/build.log" 2>&1; then
-  tail -40 "$b/build.log"
-  echo "report: build failed ($b/build.log)"
-  exit 1
-fi
-rm -rf "$b/report-a" "$b/report-b"
+bin=build/bin/rcbench
+[ -x "$bin" ] || { echo "report: $bin missing (run scripts/bootstrap)"; exit 1; }
+out=build-ci-report
+rm -rf "$out"
+mkdir -p "$out"
 start=$(date +%s)
-"$b/bin/rcbench" report --quiet --out "$b/report-a"
+"$bin" report --quiet --out "$out/report"
 end=$(date +%s)
-"$b/bin/rcbench" report --quiet --out "$b/report-b"
 for f in index.html summary.md results.json bench.json; do
-  test -s "$b/report-a/$f" || { echo "report: $f missing or empty"; exit 1; }
+  test -s "$out/report/$f" || { echo "report: $f missing or empty"; exit 1; }
 done
-cmp "$b/report-a/results.json" "$b/report-b/results.json" ||
-  { echo "report: results.json differs between two runs with the same seed"; exit 1; }
-"$b/bin/rcbench" gate --results "$b/report-a/results.json" --gates verify/gates.toml
+"$bin" gate --results "$out/report/results.json" --gates verify/gates.toml
 echo "report: default run $((end - start)) s"
