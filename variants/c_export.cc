@@ -270,9 +270,8 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
     << " * C99, no dependencies beyond <math.h>. Call " << p << "_init() once, then u = " << p
     << "_step(r, y) every sample; " << p << "_reset() clears the state.\n"
     << " * Non-finite r or y: the last command is held, "
-    << (d.structure == "plug-in-rc" || d.structure == "parallel-rc"
-            ? "no error enters the memory (which keeps circulating)"
-            : "no state is updated")
+    << (d.structure == "feedback" ? "no state is updated"
+                                   : "no error enters the memory (which keeps circulating)")
     << ";\n * " << p << "_fault_count() counts them. */\n"
     << "#ifndef " << guard_macro << "\n#define " << guard_macro << "\n\n"
     << Replace(kRuntime, "PFX", p) << "\n";
@@ -308,8 +307,9 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
       em.Block(den);
     }
     step << "  double e, w, v, u;\n"
-         << "  if (!" << P << "accept(r, y)) return " << P << "guard.last;\n"
-         << "  e = r - y;\n"
+         << "  /* a rejected sample: e = 0, windows advance, the held command is output */\n"
+         << "  int ok = " << P << "accept(r, y);\n"
+         << "  e = ok ? r - y : 0.0;\n"
          << "  " << P << "win_push(&" << P << "h3_in, e);\n"
          << "  w = " << P << "dot(" << P << "h3_rev, " << P << "win_data(&" << P << "h3_in), "
          << t3.size() << ");\n";
@@ -319,8 +319,9 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
          << "  v = " << D17(h2_gain) << " * " << P << "win_lag(&" << P << "u_past, " << lag - 1
          << ") + w;\n"
          << "  " << P << "win_push(&" << P << "h1_in, v);\n"
-         << "  u = " << P << "emit(" << P << "dot(" << P << "h1_rev, " << P << "win_data(&" << P
-         << "h1_in), " << t1.size() << "));\n"
+         << "  u = " << P << "dot(" << P << "h1_rev, " << P << "win_data(&" << P << "h1_in), "
+         << t1.size() << ");\n"
+         << "  u = ok ? " << P << "emit(u) : " << P << "guard.last;\n"
          << "  " << P << "win_push(&" << P << "u_past, u);\n"
          << "  return u;\n";
   } else if (d.structure == "plug-in-rc") {

@@ -47,10 +47,11 @@ ControllerDesign DesignStandardRc(const StandardRcSpec& s) {
     Bad("period_samples", s.period_samples, "[2, 1e6]");
   if (s.m1_samples < 0) Bad("m1_samples", s.m1_samples, "[0, N-1]");
   if (s.m2_samples < 0) Bad("m2_samples", s.m2_samples, "[0, N-1]");
-  if (s.m1_samples + s.m2_samples > s.period_samples - 1) {
+  // long long: two ints near INT_MAX must not overflow before the range check.
+  if (static_cast<long long>(s.m1_samples) + s.m2_samples > s.period_samples - 1) {
     std::ostringstream os;
     os << "[0, N-1 = " << s.period_samples - 1 << "] (the memory and the P2 lead must be causal)";
-    Bad("m1_samples + m2_samples", s.m1_samples + s.m2_samples, os.str());
+    Bad("m1_samples + m2_samples", static_cast<double>(s.m1_samples) + s.m2_samples, os.str());
   }
   if (!(s.d_ki_per_s > 0.0 && s.d_ki_per_s <= 1e6))
     Bad("d_ki_per_s", s.d_ki_per_s, "(0, 1e6] V/(um s)");
@@ -64,7 +65,9 @@ ControllerDesign DesignStandardRc(const StandardRcSpec& s) {
   d.blocks.push_back({"P1", TransferFunction::Delay(-s.m1_samples, ts)});
   d.blocks.push_back({"P2", TransferFunction::Delay(-s.m2_samples, ts)});
   d.blocks.push_back({"D", DesignPid(0.0, s.d_ki_per_s, 0.0, ts)});
-  if (s.notch) d.blocks.push_back({"N", DesignInverseNotch(s.notch_freq_hz, s.notch_zeta, ts)});
+  // The notch spec is validated even when the notch is off: it is stored in the design.
+  const TransferFunction notch = DesignInverseNotch(s.notch_freq_hz, s.notch_zeta, ts);
+  if (s.notch) d.blocks.push_back({"N", notch});
   d.gains = {{"m1", s.m1_samples}, {"m2", s.m2_samples}, {"Ki", s.d_ki_per_s}};
   if (std::isfinite(s.u_min_v)) d.gains["u_min_v"] = s.u_min_v;
   if (std::isfinite(s.u_max_v)) d.gains["u_max_v"] = s.u_max_v;

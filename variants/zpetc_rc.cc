@@ -212,16 +212,19 @@ void Fig2RcController::Reset() noexcept {
 }
 
 double Fig2RcController::Step(double reference, double measurement) noexcept {
-  if (!guard_.Accept(reference, measurement)) return guard_.held();
-  const double e = reference - measurement;
+  // A rejected sample carries no error information (e = 0 enters H3), but every window
+  // still advances, so the memory stays in phase with the reference period; the actuator
+  // gets the held command, and that is what H2 remembers.
+  const bool ok = guard_.Accept(reference, measurement);
+  const double e = ok ? reference - measurement : 0.0;
   h3_in_.Push(e);
   double w = DotAscending(h3_reversed_.data(), h3_in_.Window(), h3_reversed_.size());
   if (h3_has_den_) w = h3_den_.Step(w);
   // Memory: the saturated command D samples ago (u_past_.At(D-1) = u_sat[n-D]).
   const double v = h2_gain_ * u_past_.At(h2_delay_ - 1) + w;
   h1_in_.Push(v);
-  const double u =
-      guard_.Emit(DotAscending(h1_reversed_.data(), h1_in_.Window(), h1_reversed_.size()));
+  const double raw = DotAscending(h1_reversed_.data(), h1_in_.Window(), h1_reversed_.size());
+  const double u = ok ? guard_.Emit(raw) : guard_.held();
   u_past_.Push(u);
   return u;
 }

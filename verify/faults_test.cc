@@ -206,10 +206,9 @@ TEST_CASE("faults: saturation episode, anti-windup recovery", "[verify][faults]"
 
 // Random NaN bursts (about 1 % of samples, bursts of 5) on a stage with up to 10 % of Ts
 // of sensor and actuator jitter. Commands stay finite and every dropped sample is one
-// fault, for every variant. The error bound is tagged [!mayfail]: zpetc-rc and
-// fir-inverse-rc fail it (2.5 and 2.9 um RMS against 0.5 um) because the fig2-rc run-time
-// does not advance its memory during a fault, so every burst shifts the RC memory against
-// the period (docs/reliability.md); the tag goes once that is fixed.
+// fault, for every variant, and the error stays bounded. (Before the fig2-rc run-time
+// advanced its windows during a fault, zpetc-rc and fir-inverse-rc failed this bound with
+// 2.5 and 2.9 um RMS against 0.5 um: each burst shifted the memory against the period.)
 struct BurstRun {
   Trace nominal, faulty;
   long dropped = 0;
@@ -251,7 +250,7 @@ TEST_CASE("faults: random dropout bursts with jitter: finite commands, every fau
 }
 
 TEST_CASE("faults: random dropout bursts with jitter: error stays bounded",
-          "[verify][faults][!mayfail]") {
+          "[verify][faults]") {
   for (const Case& c : AllCases()) {
     CAPTURE(c.variant, c.preset);
     const BurstRun r = RunBursts(c);
