@@ -149,12 +149,15 @@ void RegisterVerify(CLI::App& app) {
           "  argument principle: %s (Z = %d, marginal %d, P = %d, grid %d, refined %d, %.3g s)\n",
           ap.stable ? "stable" : "NOT stable", ap.unstable_closed_loop, ap.marginal,
           ap.unstable_open_loop, ap.grid_points, ap.refined_points, ap.seconds);
-      out["argument_principle"] = {
-          {"stable", ap.stable},           {"unstable_poles", ap.unstable_closed_loop},
-          {"marginal_poles", ap.marginal}, {"hidden_marginal_poles", ap.hidden_marginal},
-          {"open_loop_unstable", ap.unstable_open_loop},
-          {"grid_points", ap.grid_points}, {"refined_points", ap.refined_points},
-          {"grid_ok", ap.grid_ok},         {"min_abs_delta", ap.min_abs_delta}};
+      out["argument_principle"] = {{"stable", ap.stable},
+                                   {"unstable_poles", ap.unstable_closed_loop},
+                                   {"marginal_poles", ap.marginal},
+                                   {"hidden_marginal_poles", ap.hidden_marginal},
+                                   {"open_loop_unstable", ap.unstable_open_loop},
+                                   {"grid_points", ap.grid_points},
+                                   {"refined_points", ap.refined_points},
+                                   {"grid_ok", ap.grid_ok},
+                                   {"min_abs_delta", ap.min_abs_delta}};
       if (a->eigen) {
         const ClosedLoopSpectrum s = ClosedLoopEigen(loop);
         std::printf(

@@ -26,7 +26,8 @@ enum Op : std::uint32_t {
 constexpr double kCost[] = {4.0, 2.0, 0.5, 1.0, 4.5, 2.0, 0.5};
 // The first passes (h = 1, 2, 4) run inside groups of 8 as they are loaded.
 constexpr std::uint32_t kFirstPasses = 3, kFirstGroup = 8;
-// Elements per piece (a multiple of kFirstGroup): fine enough that pieces pack evenly into B slices.
+// Elements per piece (a multiple of kFirstGroup): fine enough that pieces pack evenly into B
+// slices.
 constexpr std::uint32_t kGrain = 32;
 
 #define RCBENCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))

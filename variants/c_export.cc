@@ -271,7 +271,7 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
     << "_step(r, y) every sample; " << p << "_reset() clears the state.\n"
     << " * Non-finite r or y: the last command is held, "
     << (d.structure == "feedback" ? "no state is updated"
-                                   : "no error enters the memory (which keeps circulating)")
+                                  : "no error enters the memory (which keeps circulating)")
     << ";\n * " << p << "_fault_count() counts them. */\n"
     << "#ifndef " << guard_macro << "\n#define " << guard_macro << "\n\n"
     << Replace(kRuntime, "PFX", p) << "\n";

@@ -82,7 +82,8 @@ ControllerDesign DesignPidNotch(const PidNotchSpec& s) {
   d.period_samples = 0;
   d.blocks.push_back({"PID", DesignPid(s.kp, s.ki_per_s, s.kd_s, s.sample_period_s)});
   // The notch spec is validated even when the notch is off: it is stored in the design.
-  const TransferFunction notch = DesignInverseNotch(s.notch_freq_hz, s.notch_zeta, s.sample_period_s);
+  const TransferFunction notch =
+      DesignInverseNotch(s.notch_freq_hz, s.notch_zeta, s.sample_period_s);
   if (s.notch) d.blocks.push_back({"N", notch});
   d.gains = {{"Kp", s.kp}, {"Ki", s.ki_per_s}, {"Kd", s.kd_s}};
   if (std::isfinite(s.u_min_v)) d.gains["u_min_v"] = s.u_min_v;

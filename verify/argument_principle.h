@@ -16,8 +16,8 @@ namespace rcbench {
 // Two contours, rho = 1 +- margin: Z(1 + margin) poles are unstable, and
 // Z(1 - margin) - Z(1 + margin) are marginal (on the unit circle to within the margin).
 // "stable" allows only the loop's structurally hidden modes at z = 1 among the marginal
-// ones (input-output stability; see LoopModel::hidden_modes_at_one). Block poles on the unit circle (integrators) lie between
-// the contours and are counted by the pole count of each.
+// ones (input-output stability; see LoopModel::hidden_modes_at_one). Block poles on the unit circle
+// (integrators) lie between the contours and are counted by the pole count of each.
 inline constexpr double kContourMargin = 1e-8;
 
 struct ArgumentPrincipleResult {

@@ -172,9 +172,10 @@ std::vector<ClaimCheck> CheckPaperClaims(const ClaimOptions& opt) {
                            "worst at " + std::to_string(c.worst_freq_hz) + " Hz"));
     const ArgumentPrincipleResult ar =
         ArgumentPrincipleTest(BuildLoop(rect, PlantModelFromSpec(pp.spec)));
-    out.push_back(Make("paper000/fig8/rectangular/unstable_poles",
-                       "the rectangular-window loop is unstable (argument principle)", ar.unstable_closed_loop, 1,
-                       INFINITY, ar.stable ? "stable nevertheless (small gain is only sufficient)" : "unstable"));
+    out.push_back(Make(
+        "paper000/fig8/rectangular/unstable_poles",
+        "the rectangular-window loop is unstable (argument principle)", ar.unstable_closed_loop, 1,
+        INFINITY, ar.stable ? "stable nevertheless (small gain is only sufficient)" : "unstable"));
   }
   // Paper 002: ordering of e_rms, sine and triangle, +-1 um at 20 Hz.
   for (const char* r : {"sine:20Hz:1um", "triangle:20Hz:1um"}) {
@@ -264,7 +265,8 @@ ResultSet ComputeDefaultResults(const DefaultResultsOptions& opt) {
           // In um (the % forms divide by different ranges: measured y vs reference); only
           // meaningful with a noise floor (the noise-free floor is ~0).
           constexpr double kMinFloorUm = 1e-9;
-          if (fl.floor_um > kMinFloorUm) put(rb + "e_rms_over_floor", s.metrics.e_rms_um / fl.floor_um);
+          if (fl.floor_um > kMinFloorUm)
+            put(rb + "e_rms_over_floor", s.metrics.e_rms_um / fl.floor_um);
         }
       }
     }

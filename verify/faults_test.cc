@@ -249,8 +249,7 @@ TEST_CASE("faults: random dropout bursts with jitter: finite commands, every fau
   }
 }
 
-TEST_CASE("faults: random dropout bursts with jitter: error stays bounded",
-          "[verify][faults]") {
+TEST_CASE("faults: random dropout bursts with jitter: error stays bounded", "[verify][faults]") {
   for (const Case& c : AllCases()) {
     CAPTURE(c.variant, c.preset);
     const BurstRun r = RunBursts(c);

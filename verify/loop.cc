@@ -152,10 +152,11 @@ LoopModel BuildLoop(const ControllerDesign& d, const PlantModel& plant) {
     links = {{kG, cfb, 1.0}, {kG, h, p.k}, {cfb, kG, -1.0}, {h, kG, -1.0}, {h, h, 1.0}};
     ext = {{cfb, 1.0}, {h, 1.0}};
     const TransferFunction& ht = p.Get("H");
-    const Poly one_minus_h = PolyAdd(ht.den, PolyScale(PolyShift(ht.num, std::max(ht.delay, 0)), -1.0));
-    loop.hidden_modes_at_one =
-        ht.delay >= 0 ? std::min(MultiplicityAtOne(p.Get("Cfb").den), MultiplicityAtOne(one_minus_h))
-                      : 0;
+    const Poly one_minus_h =
+        PolyAdd(ht.den, PolyScale(PolyShift(ht.num, std::max(ht.delay, 0)), -1.0));
+    loop.hidden_modes_at_one = ht.delay >= 0 ? std::min(MultiplicityAtOne(p.Get("Cfb").den),
+                                                        MultiplicityAtOne(one_minus_h))
+                                             : 0;
   } else {  // plug-in-rc: u = I (e + a), a = P2 W w, x = W w, w = e + x.
     const TransferFunction& w = p.Get("W");
     const TransferFunction& p2 = p.Get("P2");

@@ -39,8 +39,9 @@ TEST_CASE("reference syntax") {
        {"square:20Hz:1um", "sine:20:1um", "sine:-20Hz:1um", "sine:20Hz", "sine:20Hz:xum", "csv:"})
     CHECK_THROWS_AS(ParseReference(bad), std::invalid_argument);
   const char* dir = std::getenv("RCBENCH_BUILD_DIR");
-  const std::string path = (dir ? std::string(dir) : std::filesystem::temp_directory_path().string()) +
-                           "/verify_reference_test.csv";
+  const std::string path =
+      (dir ? std::string(dir) : std::filesystem::temp_directory_path().string()) +
+      "/verify_reference_test.csv";
   {
     std::ofstream f(path);
     f << "r_um\n0\n1\n0\n-1\n";
