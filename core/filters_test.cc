@@ -96,3 +96,15 @@ TEST_CASE("Dot equals the reference dot product") {
           1e-12 * (1 + std::sqrt(double(n))));
   }
 }
+
+namespace {
+std::vector<double>* volatile g_sink = nullptr;  // keeps the allocation observable
+}
+
+TEST_CASE("the allocation counter sees a heap allocation (so zero counts mean something)") {
+  rcbench::testing::AllocCounter c;
+  g_sink = new std::vector<double>(100);
+  CHECK(c.count() >= 2);  // the vector object and its buffer
+  delete g_sink;
+  g_sink = nullptr;
+}
