@@ -33,7 +33,10 @@ for corpus in fuzz/corpus/*/; do
   rm -rf "build-ci-fuzz/new/$name"
   mkdir -p "build-ci-fuzz/new/$name"
   log=build-ci-fuzz/$name.log
-  if "$bin" -seed=1 -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  # RSS limit 6 GiB: under ASan the allocator caches freed chunks (design_spec builds
+  # designs up to N = 1e6, live heap < 25 MB yet RSS passed 2 GiB); a single allocation
+  # above 2 GiB is still an error (-malloc_limit_mb), and LeakSanitizer reports leaks.
+  if "$bin" -seed=1 -max_total_time="$seconds" -timeout=10 -rss_limit_mb=6144 -malloc_limit_mb=2048 \
     -print_final_stats=1 "build-ci-fuzz/new/$name" "$corpus" >"$log" 2>&1; then
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
     cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 || true)
