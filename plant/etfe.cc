@@ -9,9 +9,12 @@ namespace rcbench {
 namespace {
 
 const EtfeOptions& Validated(const EtfeOptions& o) {
-  if (o.period_samples < 2)
+  // Upper bound 2^24 samples (28 min at 10 kHz): the FFT plan and buffers are allocated
+  // before any data is seen, so an absurd N must fail here, not in the allocator.
+  constexpr int kMaxPeriodSamples = 1 << 24;
+  if (o.period_samples < 2 || o.period_samples > kMaxPeriodSamples)
     throw std::invalid_argument("Etfe: period_samples = " + std::to_string(o.period_samples) +
-                                " must be >= 2");
+                                " must be in [2, 16777216]");
   if (!(o.sample_period_s > 0.0) || !std::isfinite(o.sample_period_s))
     throw std::invalid_argument("Etfe: sample_period_s must be finite and > 0");
   if (o.discard_periods < 0) throw std::invalid_argument("Etfe: discard_periods must be >= 0");

@@ -16,7 +16,7 @@
 namespace rcbench {
 
 struct EtfeOptions {
-  int period_samples = 250;       // N, >= 2
+  int period_samples = 250;       // N, [2, 2^24]
   double sample_period_s = 1e-4;  // Ts, > 0
   int discard_periods = 0;        // leading periods to drop (transient), >= 0
   // A bin k counts as excited if |U(k)|^2 >= min_relative_bin_energy * max_k |U(k)|^2 over
