@@ -226,7 +226,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (const NamedBlock& b : d.blocks) {
     try {
       b.tf.Validate();
-    } catch (const std::invalid_argument&) {
+    } catch (const std::invalid_argument& err) {
+      std::fprintf(stderr, "%s block %s: %s\n", d.variant.c_str(), b.name.c_str(), err.what());
       Check(false, "a returned design has only valid blocks");
     }
   }

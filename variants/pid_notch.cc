@@ -61,6 +61,11 @@ TransferFunction DesignInverseNotch(double freq_hz, double zeta, double ts) {
   const Poly poles{1.0, -2.0 * p, p * p};
   // Unit DC gain, as N(0) = 1.
   const double k = (1.0 - 2.0 * p + p * p) / (zeros[0] + zeros[1] + zeros[2]);
+  // A notch far below the sample rate puts both pairs at z = 1 and the unit-DC scaling
+  // becomes 0/0 (found by fuzzing): reject rather than return non-finite coefficients.
+  if (!std::isfinite(k) || !(k > 0.0))
+    Bad("DesignInverseNotch", "notch_freq_hz", freq_hz,
+        "a frequency high enough above 0 for a finite unit-DC notch, " + Nyquist(ts));
   return {PolyScale(zeros, k), poles, 0, ts};
 }
 
