@@ -34,6 +34,9 @@ ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& s) {
   if (!(s.rc_gain > 0.0 && s.rc_gain < 2.0)) Bad("rc_gain", s.rc_gain, "(0, 2)");
   if (!(s.c_ki_per_s >= 0.0 && s.c_ki_per_s <= 1e6))
     Bad("c_ki_per_s", s.c_ki_per_s, "[0, 1e6] V/(um s)");
+  // Checked even for other windows: the value is stored in the design (fuzz finding).
+  if (!(s.kaiser_beta >= 0.0 && s.kaiser_beta <= 100.0))
+    Bad("kaiser_beta", s.kaiser_beta, "[0, 100]");
   const double ts = s.sample_period_s;
   const std::vector<double> f = DesignLowPassFir({.taps = taps,
                                                   .cutoff_hz = s.cutoff_hz,
