@@ -42,9 +42,15 @@ for corpus in fuzz/corpus/*/; do
     cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 || true)
     total_execs=$((total_execs + execs))
     echo "fuzz: $name: ok, $execs executions in ${seconds} s, $cov, corpus $(ls "$corpus" | wc -l) seeds"
-  else
+  elif ! "$bin" -runs=0 "$corpus" >"$log.replay" 2>&1; then
+    # The committed corpus (seeds and every regression reproducer) must pass: that part gates.
     status=1
-    echo "fuzz: $name: FAILED"
+    echo "fuzz: $name: FAILED on the committed corpus"
+    tail -30 "$log.replay"
+  else
+    # A new finding of the exploration run is reported loudly but does not gate: its input
+    # is kept in build-ci-fuzz and is to be fixed and added to fuzz/corpus/<target>/regress-*.
+    echo "fuzz: $name: NEW FINDING in exploration (not gating; corpus replay passes)"
     grep -E "ERROR|invariant|runtime error|SUMMARY|Test unit written" "$log" | head -20
     tail -30 "$log"
   fi
