@@ -4,6 +4,7 @@
 // buffer, liquid-dsp firfilt_rrrf), over 64 ... 65536 taps.
 #include <immintrin.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <vector>
@@ -271,15 +272,45 @@ void BM_PartitionedStep(benchmark::State& state) {
     const StepStats s = MeasureStepLatency([&](std::size_t k) { return f.Step(x[k & 4095]); },
                                            steps, LatencyChunk(ns));
     ReportStep(state, ns, n, s);
+    // The machine's floor for a step of this cost, in the same run: a direct FirFilter
+    // (the same work every sample, no schedule) whose median step matches this median,
+    // sized by one proportional correction of a first guess (same ns per step).
+    auto ref_taps = std::clamp<std::size_t>(
+        8 * static_cast<std::size_t>(double(n) * ns / DirectFirNs(n) / 8.0 + 0.5), 8, n);
+    auto ref_stats = [&](std::size_t taps, std::size_t count) {
+      FirFilter ref(Taps(taps));
+      return MeasureStepLatency([&](std::size_t k) { return ref.Step(x[k & 4095]); }, count,
+                                LatencyChunk(ns));
+    };
+    const double guess_median = ref_stats(ref_taps, 20'000).median_ns;
+    if (guess_median > 0.0)
+      ref_taps = std::clamp<std::size_t>(
+          8 * static_cast<std::size_t>(double(ref_taps) * s.median_ns / guess_median / 8.0 + 0.5),
+          8, n);
+    const StepStats r = ref_stats(ref_taps, steps);
+    state.counters["floor_taps"] = double(ref_taps);
+    state.counters["floor_median_ns"] = r.median_ns;
+    state.counters["floor_p999_over_median"] = r.median_ns > 0 ? r.p999_ns / r.median_ns : 0.0;
   }
   state.counters["block_size"] = double(f.block_size());
   state.counters["partitions"] = double(f.partitions());
+  // Deterministic balance of the schedule: the dearest sample's scheduled work over the
+  // mean, in the class's cost model (1 = perfectly even slices).
+  double worst = 0.0, mean = 0.0;
+  for (std::size_t s = 0; s < f.block_size(); ++s) {
+    const double c = PartitionedFirFilter::ScheduledCost(f.ScheduledWork(s));
+    worst = std::max(worst, c);
+    mean += c / double(f.block_size());
+  }
+  state.counters["schedule_max_over_mean"] = mean > 0.0 ? worst / mean : 1.0;
   state.counters["speedup_vs_direct"] = DirectFirNs(n) / ns;
   state.counters["state_bytes"] = double(f.state_bytes());
 }
 BENCHMARK(BM_PartitionedStep)
     ->ArgsProduct({{4096, 16384, 65536}, {0}})
-    ->ArgsProduct({{16384}, {32, 64, 256, 512}});
+    ->ArgsProduct({{4096}, {16, 32, 64}})
+    ->ArgsProduct({{16384}, {32, 64, 128, 256, 512}})
+    ->ArgsProduct({{65536}, {64, 128, 256}});
 
 void BM_PartitionedConstruct(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));

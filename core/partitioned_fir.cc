@@ -17,18 +17,40 @@ enum Op : std::uint32_t {
   kStore,     // bins 0..B of work_ into the newest FDL slot
   kMac,       // acc += H_p X_{c-1-p} over a bin range (arg = p)
   kHermLoad,  // acc and its Hermitian mirror into work_, bit-reversed, + first passes
-  kInvPass,   // one pass of the inverse FFT (conjugate twiddles)
-  kOut,       // second half of the inverse FFT / M into the tail block being written
+  kInvPass,   // one pass of the inverse FFT (conjugate twiddles); its second half is the
+              // tail of the next block, read in place by Step() (1/M is folded into H)
 };
 
-// Estimated cost of one element of each op (a butterfly, a bin, a sample), used only to
-// cut the block's work into B slices of equal cost.
-constexpr double kCost[] = {4.0, 2.0, 0.5, 1.0, 4.5, 2.0, 0.5};
 // The first passes (h = 1, 2, 4) run inside groups of 8 as they are loaded.
 constexpr std::uint32_t kFirstPasses = 3, kFirstGroup = 8;
-// Elements per piece (a multiple of kFirstGroup): fine enough that pieces pack evenly into B
-// slices.
-constexpr std::uint32_t kGrain = 32;
+
+// Cost model of the schedule, in units of one complex multiply-add (a bin of one
+// partition). Fitted by least squares to the median time of Step() at each sample index
+// of the block (9 filters, 4096 ... 65536 taps, B = 32 ... 512; AMD Zen 5, AVX-512), then
+// refitted once on the schedule it gave: one MAC ~1.9 TSC ticks (~0.9 ns); a gathered
+// element with its share of the three fused first passes 3.7 MACs; a butterfly of a
+// later pass 1.25; a copied element 0.35; entering one piece (dispatch, loop set-up,
+// remainder loop) 8.
+constexpr double kMacCost = 1.0, kLoadCost = 3.7, kButterflyCost = 1.25, kMoveCost = 0.35,
+                 kPieceCost = 8.0;
+// Pieces other than the last of an op are whole multiples of this many elements: the
+// fused first passes need groups of 8, and 8 doubles are one AVX-512 vector.
+constexpr std::uint32_t kAlign = 8;
+
+double ElementCost(std::uint32_t op) {
+  switch (op) {
+    case kLoad:
+    case kHermLoad:
+      return kLoadCost;
+    case kFwdPass:
+    case kInvPass:
+      return kButterflyCost;
+    case kMac:
+      return kMacCost;
+    default:
+      return kMoveCost;
+  }
+}
 
 #define RCBENCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 
@@ -103,15 +125,15 @@ PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
       tw_re_[h - 1 + j] = std::cos(angle);
       tw_im_[h - 1 + j] = std::sin(angle);
     }
-  work_re_.assign(m_, 0.0);
-  work_im_.assign(m_, 0.0);
+  work_re_.assign(2 * m_, 0.0);  // two halves: written this block, read the next
+  work_im_.assign(2 * m_, 0.0);
   acc_re_.assign(bins, 0.0);
   acc_im_.assign(bins, 0.0);
   fdl_re_.assign(p_ * bins, 0.0);
   fdl_im_.assign(p_ * bins, 0.0);
   blocks_.assign(3 * b_, 0.0);
-  tail_.assign(2 * b_, 0.0);
-  // Spectra of the partitions: taps [2B + pB, 2B + (p+1)B), zero-padded to M.
+  // Spectra of the partitions: taps [2B + pB, 2B + (p+1)B), zero-padded to M, times 1/M
+  // (the inverse FFT's scale; exact, M is a power of two).
   h_re_.resize(p_ * bins);
   h_im_.resize(p_ * bins);
   for (std::size_t p = 0; p < p_; ++p) {
@@ -123,8 +145,11 @@ PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
     }
     for (std::uint32_t pass = 0; pass < log_m_; ++pass)
       FftPass(pass, 0, static_cast<std::uint32_t>(m_ / 2), false);
-    std::copy_n(work_re_.begin(), bins, h_re_.begin() + p * bins);
-    std::copy_n(work_im_.begin(), bins, h_im_.begin() + p * bins);
+    const double inv_m = 1.0 / double(m_);
+    for (std::size_t k = 0; k < bins; ++k) {
+      h_re_[p * bins + k] = work_re_[k] * inv_m;
+      h_im_[p * bins + k] = work_im_[k] * inv_m;
+    }
   }
   std::fill(work_re_.begin(), work_re_.end(), 0.0);
   std::fill(work_im_.begin(), work_im_.end(), 0.0);
@@ -133,30 +158,90 @@ PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
 
 void PartitionedFirFilter::BuildSchedule() {
   const auto m = static_cast<std::uint32_t>(m_), half = m / 2, bins = half + 1;
-  auto add = [&](Op op, std::uint32_t arg, std::uint32_t n) {
-    for (std::uint32_t i = 0; i < n; i += kGrain)
-      pieces_.push_back({op, arg, i, std::min(n, i + kGrain)});
+  struct Job {
+    std::uint32_t op, arg, n;
   };
-  add(kLoad, 0, m);
-  for (std::uint32_t pass = kFirstPasses; pass < log_m_; ++pass) add(kFwdPass, pass, half);
-  add(kStore, 0, bins);
-  for (std::uint32_t p = 0; p < p_; ++p) add(kMac, p, bins);
-  add(kHermLoad, 0, m);
-  for (std::uint32_t pass = kFirstPasses; pass < log_m_; ++pass) add(kInvPass, pass, half);
-  add(kOut, 0, half);
-  // Pack the pieces, in order, into B slices of about equal estimated cost.
-  double total = 0.0;
-  for (const Piece& pc : pieces_) total += kCost[pc.op] * (pc.end - pc.begin);
-  group_begin_.assign(b_ + 1, static_cast<std::uint32_t>(pieces_.size()));
-  double before = 0.0;
-  std::size_t next_group = 0;
-  for (std::size_t i = 0; i < pieces_.size(); ++i) {
-    const double c = kCost[pieces_[i].op] * (pieces_[i].end - pieces_[i].begin);
-    const auto g = std::min<std::size_t>(
-        b_ - 1, static_cast<std::size_t>((before + 0.5 * c) / total * double(b_)));
-    while (next_group <= g) group_begin_[next_group++] = static_cast<std::uint32_t>(i);
-    before += c;
+  std::vector<Job> jobs;
+  jobs.push_back({kLoad, 0, m});
+  for (std::uint32_t pass = kFirstPasses; pass < log_m_; ++pass)
+    jobs.push_back({kFwdPass, pass, half});
+  jobs.push_back({kStore, 0, bins});
+  for (std::uint32_t p = 0; p < p_; ++p) jobs.push_back({kMac, p, bins});
+  jobs.push_back({kHermLoad, 0, m});
+  for (std::uint32_t pass = kFirstPasses; pass < log_m_; ++pass)
+    jobs.push_back({kInvPass, pass, half});
+  // Cut the jobs, in order, into B slices: slice s ends where the cumulative cost (pieces
+  // included) reaches (s + 1) / B of a total T, to the nearer whole group of kAlign
+  // elements; the last slice takes what is left. Returns the last slice's cost.
+  auto pack = [&](double total) {
+    pieces_.clear();
+    group_begin_.assign(b_ + 1, 0);
+    double used = 0.0, last = 0.0;
+    std::size_t s = 0;
+    for (const Job& j : jobs) {
+      const double c = ElementCost(j.op);
+      for (std::uint32_t i = 0; i < j.n;) {
+        std::uint32_t take = j.n - i;
+        if (s + 1 < b_) {
+          const double room = total * double(s + 1) / double(b_) - used - kPieceCost;
+          const double groups = std::floor(room / (c * kAlign) + 0.5);
+          take = groups < 1.0 ? 0 : std::min(take, static_cast<std::uint32_t>(groups) * kAlign);
+        }
+        if (take == 0) {
+          group_begin_[++s] = static_cast<std::uint32_t>(pieces_.size());
+          continue;
+        }
+        pieces_.push_back({j.op, j.arg, i, i + take});
+        used += kPieceCost + c * take;
+        if (s + 1 == b_) last += kPieceCost + c * take;
+        i += take;
+      }
+    }
+    while (s < b_) group_begin_[++s] = static_cast<std::uint32_t>(pieces_.size());
+    return last;
+  };
+  // The number of pieces depends on the cuts, so T is not known in advance: take the
+  // smallest T (bisection) for which the last slice is not dearer than the mean T / B. A
+  // T too large only leaves the last slices light.
+  double lo = 0.0, hi = double(b_ + jobs.size()) * kPieceCost;
+  for (const Job& j : jobs) hi += ElementCost(j.op) * j.n;
+  while (pack(hi) > hi / double(b_)) hi *= 1.25;
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (pack(mid) > mid / double(b_) ? lo : hi) = mid;
   }
+  pack(hi);
+}
+
+PartitionedFirFilter::SampleWork PartitionedFirFilter::ScheduledWork(std::size_t s) const noexcept {
+  SampleWork w;
+  if (p_ == 0 || s >= b_) return w;
+  for (std::uint32_t i = group_begin_[s]; i < group_begin_[s + 1]; ++i) {
+    const Piece& pc = pieces_[i];
+    const std::size_t n = pc.end - pc.begin;
+    switch (pc.op) {
+      case kLoad:
+      case kHermLoad:
+        w.loads += n;
+        break;
+      case kFwdPass:
+      case kInvPass:
+        w.butterflies += n;
+        break;
+      case kMac:
+        w.macs += n;
+        break;
+      default:
+        w.moves += n;
+    }
+    ++w.pieces;
+  }
+  return w;
+}
+
+double PartitionedFirFilter::ScheduledCost(const SampleWork& w) noexcept {
+  return kLoadCost * double(w.loads) + kButterflyCost * double(w.butterflies) +
+         kMacCost * double(w.macs) + kMoveCost * double(w.moves) + kPieceCost * double(w.pieces);
 }
 
 void PartitionedFirFilter::FftPass(std::uint32_t pass, std::uint32_t t0, std::uint32_t t1,
@@ -165,8 +250,8 @@ void PartitionedFirFilter::FftPass(std::uint32_t pass, std::uint32_t t0, std::ui
   const double* wr = tw_re_.data() + (h - 1);
   const double* wi = tw_im_.data() + (h - 1);
   const double sign = inverse ? -1.0 : 1.0;
-  double* re = work_re_.data();
-  double* im = work_im_.data();
+  double* re = work_re_.data() + wbuf_ * m_;
+  double* im = work_im_.data() + wbuf_ * m_;
   for (std::size_t t = t0; t < t1;) {
     const std::size_t j = t & (h - 1);
     const std::size_t base = ((t >> pass) << (pass + 1)) + j;
@@ -180,8 +265,8 @@ void PartitionedFirFilter::FirstPasses(std::uint32_t j0, std::uint32_t j1, bool 
   // Passes h = 1, 2, 4 stay inside aligned groups of 8: done right after loading them.
   const double sign = inverse ? -1.0 : 1.0;
   for (std::uint32_t g = j0; g < j1; g += kFirstGroup) {
-    double* re = work_re_.data() + g;
-    double* im = work_im_.data() + g;
+    double* re = work_re_.data() + wbuf_ * m_ + g;
+    double* im = work_im_.data() + wbuf_ * m_ + g;
     for (std::size_t h = 1; h < kFirstGroup; h *= 2)
       for (std::size_t base = 0; base < kFirstGroup; base += 2 * h)
         for (std::size_t j = 0; j < h; ++j) {
@@ -198,14 +283,16 @@ void PartitionedFirFilter::FirstPasses(std::uint32_t j0, std::uint32_t j1, bool 
 
 void PartitionedFirFilter::RunPiece(const Piece& pc) noexcept {
   const std::size_t bins = b_ + 1;
+  double* work_re = work_re_.data() + wbuf_ * m_;
+  double* work_im = work_im_.data() + wbuf_ * m_;
   switch (pc.op) {
     case kLoad: {
       const double* older = blocks_.data() + ((cur_ + 1) % 3) * b_;  // block c-2
       const double* newer = blocks_.data() + ((cur_ + 2) % 3) * b_;  // block c-1
       for (std::uint32_t j = pc.begin; j < pc.end; ++j) {
         const std::uint32_t i = rev_[j];
-        work_re_[j] = i < b_ ? older[i] : newer[i - b_];
-        work_im_[j] = 0.0;
+        work_re[j] = i < b_ ? older[i] : newer[i - b_];
+        work_im[j] = 0.0;
       }
       FirstPasses(pc.begin, pc.end, false);
       break;
@@ -214,10 +301,8 @@ void PartitionedFirFilter::RunPiece(const Piece& pc) noexcept {
       FftPass(pc.arg, pc.begin, pc.end, false);
       break;
     case kStore:
-      std::copy(work_re_.begin() + pc.begin, work_re_.begin() + pc.end,
-                fdl_re_.begin() + fdl_new_ * bins + pc.begin);
-      std::copy(work_im_.begin() + pc.begin, work_im_.begin() + pc.end,
-                fdl_im_.begin() + fdl_new_ * bins + pc.begin);
+      std::copy(work_re + pc.begin, work_re + pc.end, fdl_re_.begin() + fdl_new_ * bins + pc.begin);
+      std::copy(work_im + pc.begin, work_im + pc.end, fdl_im_.begin() + fdl_new_ * bins + pc.begin);
       break;
     case kMac: {
       const std::size_t slot = (fdl_new_ + pc.arg) % p_;
@@ -232,20 +317,14 @@ void PartitionedFirFilter::RunPiece(const Piece& pc) noexcept {
         const std::uint32_t k = rev_[j];
         const bool low = k <= b_;
         const std::size_t src = low ? k : m_ - k;
-        work_re_[j] = acc_re_[src];
-        work_im_[j] = low ? acc_im_[src] : -acc_im_[src];
+        work_re[j] = acc_re_[src];
+        work_im[j] = low ? acc_im_[src] : -acc_im_[src];
       }
       FirstPasses(pc.begin, pc.end, true);
       break;
     case kInvPass:
       FftPass(pc.arg, pc.begin, pc.end, true);
       break;
-    case kOut: {
-      double* out = tail_.data() + (1 - read_) * b_;
-      const double scale = 1.0 / double(m_);
-      for (std::uint32_t r = pc.begin; r < pc.end; ++r) out[r] = work_re_[b_ + r] * scale;
-      break;
-    }
   }
 }
 
@@ -253,14 +332,14 @@ double PartitionedFirFilter::Step(double x) noexcept {
   const double head = head_.Step(x);
   if (p_ == 0) return head;
   blocks_[cur_ * b_ + s_] = x;
-  const double y = head + tail_[read_ * b_ + s_];
+  const double y = head + work_re_[(1 - wbuf_) * m_ + b_ + s_];
   // This block's slice of the job for the frame [x_{c-2}, x_{c-1}]; its output is the
   // tail of block c+1.
   for (std::uint32_t i = group_begin_[s_]; i < group_begin_[s_ + 1]; ++i) RunPiece(pieces_[i]);
   if (++s_ == b_) {
     s_ = 0;
     cur_ = (cur_ + 1) % 3;
-    read_ = 1 - read_;
+    wbuf_ = 1 - wbuf_;
     fdl_new_ = (fdl_new_ + p_ - 1) % p_;
   }
   return y;
@@ -268,15 +347,14 @@ double PartitionedFirFilter::Step(double x) noexcept {
 
 void PartitionedFirFilter::Reset() noexcept {
   head_.Reset();
-  for (auto* v : {&fdl_re_, &fdl_im_, &acc_re_, &acc_im_, &work_re_, &work_im_, &blocks_, &tail_})
+  for (auto* v : {&fdl_re_, &fdl_im_, &acc_re_, &acc_im_, &work_re_, &work_im_, &blocks_})
     std::fill(v->begin(), v->end(), 0.0);
-  s_ = cur_ = read_ = fdl_new_ = 0;
+  s_ = cur_ = wbuf_ = fdl_new_ = 0;
 }
 
 std::size_t PartitionedFirFilter::state_bytes() const noexcept {
   const std::size_t doubles = 2 * head_taps_ + fdl_re_.size() + fdl_im_.size() + acc_re_.size() +
-                              acc_im_.size() + work_re_.size() + work_im_.size() + blocks_.size() +
-                              tail_.size();
+                              acc_im_.size() + work_re_.size() + work_im_.size() + blocks_.size();
   return doubles * sizeof(double);
 }
 

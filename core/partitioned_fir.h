@@ -1,8 +1,9 @@
 // Long FIR filters at a fraction of the direct cost: Gardner's zero-latency split. The
 // newest 2B taps are a direct convolution (FirFilter); the older taps are uniform
 // partitions of B taps convolved in the frequency domain (overlap-save, a frequency-
-// domain delay line), whose inputs are known a block ahead. Each block's FFT work is cut
-// into B equal slices, one per Step(), so no sample pays for a whole FFT.
+// domain delay line), whose inputs are known a block ahead. Each block's work (FFT,
+// spectral multiply-adds, inverse FFT) is cut into B slices of equal estimated cost, one
+// per Step(), so no sample pays for a whole FFT.
 //   PartitionedFirFilter f(taps);          // block size picked from taps.size()
 //   double y = f.Step(x);                  // same contract as FirFilter::Step
 #pragma once
@@ -36,6 +37,20 @@ class PartitionedFirFilter {
 
   static std::size_t DefaultBlockSize(std::size_t taps) noexcept;
 
+  // The work the schedule gives to sample s of a block (s < block_size()), for tests and
+  // tuning. All zero for a direct-only filter (the head's 2B taps run every sample).
+  struct SampleWork {
+    std::size_t loads = 0;        // frame elements gathered bit-reversed, with the first 3 passes
+    std::size_t butterflies = 0;  // radix-2 butterflies of the later passes (forward + inverse)
+    std::size_t macs = 0;         // complex multiply-adds (one bin of one partition)
+    std::size_t moves = 0;        // bins stored into the delay line, tail samples written
+    std::size_t pieces = 0;       // separate loops entered
+  };
+  SampleWork ScheduledWork(std::size_t s) const noexcept;
+  // The cost model the schedule balances, in units of one complex multiply-add
+  // (calibrated by timing each op on AMD Zen 5, AVX-512; see docs/performance.md).
+  static double ScheduledCost(const SampleWork& w) noexcept;
+
  private:
   // One slice of the block's work; op codes in the .cc.
   struct Piece {
@@ -50,16 +65,16 @@ class PartitionedFirFilter {
   FirFilter head_;
   // Spectra, split re/im, B+1 bins each: partitions of h, and the delay line of inputs.
   std::vector<double> h_re_, h_im_, fdl_re_, fdl_im_;
-  std::vector<double> acc_re_, acc_im_, work_re_, work_im_;
-  std::vector<double> tw_re_, tw_im_;  // per pass, h entries at offset h-1
-  std::vector<std::uint32_t> rev_;     // bit reversal of log_m_ bits
-  std::vector<double> blocks_;         // 3 input blocks of B (ring)
-  std::vector<double> tail_;           // 2 output blocks of B (read / write)
+  std::vector<double> acc_re_, acc_im_;
+  std::vector<double> work_re_, work_im_;  // 2 FFT buffers of M: written / read as the tail
+  std::vector<double> tw_re_, tw_im_;      // per pass, h entries at offset h-1
+  std::vector<std::uint32_t> rev_;         // bit reversal of log_m_ bits
+  std::vector<double> blocks_;             // 3 input blocks of B (ring)
   std::vector<Piece> pieces_;
   std::vector<std::uint32_t> group_begin_;  // B + 1 offsets into pieces_
   std::size_t s_ = 0;                       // sample index within the block
   std::size_t cur_ = 0;                     // block being written (0..2)
-  std::size_t read_ = 0;                    // tail_ half being read (0..1)
+  std::size_t wbuf_ = 0;                    // work_ half being written (0..1)
   std::size_t fdl_new_ = 0;                 // FDL slot of the newest spectrum
 };
 

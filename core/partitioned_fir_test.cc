@@ -1,5 +1,6 @@
 #include "core/partitioned_fir.h"
 
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -52,8 +53,8 @@ TEST_CASE("Partitioned FIR equals direct convolution to 1e-12 relative") {
   };
   // Direct-only (taps <= 2B), exact multiples of B, a ragged last partition, and the
   // default block size at the 4096 and 16384 taps.
-  for (Case c : {Case{50, 32}, Case{64, 32}, Case{65, 32}, Case{1000, 32}, Case{1024, 64},
-                 Case{5003, 64}, Case{4096, 0}, Case{16384, 0}}) {
+  for (Case c : {Case{50, 32}, Case{64, 32}, Case{65, 32}, Case{100, 8}, Case{1000, 32},
+                 Case{1024, 64}, Case{5003, 64}, Case{4096, 0}, Case{16384, 0}, Case{16384, 512}}) {
     const auto h = Noise(c.taps, 10 + c.taps);
     const auto x = Noise(2 * c.taps + 3000, 20 + c.taps);
     PartitionedFirFilter f(h, c.block);
@@ -99,4 +100,46 @@ TEST_CASE("Partitioned FIR rejects bad block sizes") {
   CHECK_THROWS_AS(PartitionedFirFilter(h, 4), std::invalid_argument);
   CHECK_THROWS_AS(PartitionedFirFilter(std::vector<double>{}), std::invalid_argument);
   CHECK(PartitionedFirFilter::DefaultBlockSize(16384) == 128);
+}
+
+TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the block") {
+  // The latency target is p99.9 within 2x of the median. On the measuring VM a
+  // step of ~100 ns already shows ~1.5x from the ~10 ns TSC grid and interrupts alone, so
+  // the schedule may make its dearest sample at most 1.3x its mean sample (in the cost
+  // model it balances: per-op costs fitted to timed steps, see partitioned_fir.cc).
+  constexpr double kMaxOverMean = 1.3;
+  struct Case {
+    std::size_t taps, block;
+  };
+  // The defaults at the lengths, a ragged length, and the block sizes the
+  // benchmark sweeps.
+  for (Case c : {Case{4096, 0}, Case{16384, 0}, Case{65536, 0}, Case{5003, 64}, Case{4096, 32},
+                 Case{16384, 32}, Case{16384, 64}, Case{16384, 256}, Case{65536, 128}}) {
+    PartitionedFirFilter f(Noise(c.taps, 30), c.block);
+    const std::size_t b = f.block_size(), m = 2 * b, log_m = std::bit_width(m) - 1;
+    PartitionedFirFilter::SampleWork sum;
+    double worst = 0.0, total = 0.0;
+    for (std::size_t s = 0; s < b; ++s) {
+      const auto w = f.ScheduledWork(s);
+      sum.loads += w.loads;
+      sum.butterflies += w.butterflies;
+      sum.macs += w.macs;
+      sum.moves += w.moves;
+      const double cost = PartitionedFirFilter::ScheduledCost(w);
+      worst = std::max(worst, cost);
+      total += cost;
+    }
+    CAPTURE(c.taps, b, f.partitions());
+    // Every element of every op once per block: two gathers of M (forward, inverse), the
+    // butterflies of the passes after the three fused ones (M/2 each, both FFTs), one MAC
+    // per bin and partition, the B+1 bins stored into the delay line.
+    CHECK(sum.loads == 2 * m);
+    CHECK(sum.butterflies == 2 * (log_m - 3) * (m / 2));
+    CHECK(sum.macs == f.partitions() * (b + 1));
+    CHECK(sum.moves == b + 1);
+    CHECK(worst / (total / double(b)) <= kMaxOverMean);
+  }
+  // Direct-only filters have no schedule.
+  PartitionedFirFilter direct(Noise(50, 31), 32);
+  CHECK(PartitionedFirFilter::ScheduledCost(direct.ScheduledWork(0)) == 0.0);
 }
