@@ -26,13 +26,13 @@ constexpr std::uint32_t kFirstPasses = 3, kFirstGroup = 8;
 
 // Cost model of the schedule, in units of one complex multiply-add (a bin of one
 // partition). Fitted by least squares to the median time of Step() at each sample index
-// of the block (9 filters, 4096 ... 65536 taps, B = 32 ... 512; AMD Zen 5, AVX-512), then
-// refitted once on the schedule it gave: one MAC ~1.9 TSC ticks (~0.9 ns); a gathered
-// element with its share of the three fused first passes 3.7 MACs; a butterfly of a
-// later pass 1.25; a copied element 0.35; entering one piece (dispatch, loop set-up,
-// remainder loop) 8.
-constexpr double kMacCost = 1.0, kLoadCost = 3.7, kButterflyCost = 1.25, kMoveCost = 0.35,
-                 kPieceCost = 8.0;
+// of the block (9 filters, 4096 ... 65536 taps, B = 32 ... 512; Release build, AMD Zen 5,
+// AVX-512), then refitted on the schedule it gave: one MAC ~0.85 TSC ticks (~0.4 ns); a
+// gathered element with its share of the three first passes 3.1 MACs; a butterfly of a
+// later pass 1.15; a copied element 0.4; entering one piece (dispatch, loop set-up,
+// remainder loop) 13.
+constexpr double kMacCost = 1.0, kLoadCost = 3.1, kButterflyCost = 1.15, kMoveCost = 0.4,
+                 kPieceCost = 13.0;
 // Pieces other than the last of an op are whole multiples of this many elements: the
 // fused first passes need groups of 8, and 8 doubles are one AVX-512 vector.
 constexpr std::uint32_t kAlign = 8;
@@ -50,6 +50,45 @@ double ElementCost(std::uint32_t op) {
     default:
       return kMoveCost;
   }
+}
+
+// The first three passes (h = 1, 2, 4) of the radix-2 FFT on one group of 8 held in
+// registers: a DFT of 8 with the constant twiddles 1, -+i and (1 -+ i)/sqrt(2) (forward:
+// exp(-i pi j / h); inverse: conjugate).
+template <bool kInverse>
+inline void FirstPasses(double (&r)[8], double (&i)[8]) {
+  constexpr double s = kInverse ? 1.0 : -1.0;   // sign of the twiddles' imaginary parts
+  constexpr double c = 0.70710678118654752440;  // cos(pi / 4)
+  auto bfly = [&](int a, int b, double wr, double wi) {
+    const double tr = wr * r[b] - wi * i[b], ti = wr * i[b] + wi * r[b];
+    r[b] = r[a] - tr;
+    i[b] = i[a] - ti;
+    r[a] += tr;
+    i[a] += ti;
+  };
+  auto bfly1 = [&](int a, int b) {  // w = 1
+    const double tr = r[b], ti = i[b];
+    r[b] = r[a] - tr;
+    i[b] = i[a] - ti;
+    r[a] += tr;
+    i[a] += ti;
+  };
+  auto bfly_i = [&](int a, int b) {  // w = s i
+    const double tr = -s * i[b], ti = s * r[b];
+    r[b] = r[a] - tr;
+    i[b] = i[a] - ti;
+    r[a] += tr;
+    i[a] += ti;
+  };
+  for (int q = 0; q < 8; q += 2) bfly1(q, q + 1);
+  for (int q = 0; q < 8; q += 4) {
+    bfly1(q, q + 2);
+    bfly_i(q + 1, q + 3);
+  }
+  bfly1(0, 4);
+  bfly(1, 5, c, s * c);
+  bfly_i(2, 6);
+  bfly(3, 7, -c, s * c);
 }
 
 #define RCBENCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
@@ -171,28 +210,34 @@ void PartitionedFirFilter::BuildSchedule() {
   for (std::uint32_t pass = kFirstPasses; pass < log_m_; ++pass)
     jobs.push_back({kInvPass, pass, half});
   // Cut the jobs, in order, into B slices: slice s ends where the cumulative cost (pieces
-  // included) reaches (s + 1) / B of a total T, to the nearer whole group of kAlign
-  // elements; the last slice takes what is left. Returns the last slice's cost.
+  // included) reaches (s + 1) / B of a total T, but no slice takes more than T / B, each
+  // to the nearer whole group of kAlign elements; the last slice takes what is left.
+  // Returns the last slice's cost.
   auto pack = [&](double total) {
     pieces_.clear();
     group_begin_.assign(b_ + 1, 0);
-    double used = 0.0, last = 0.0;
+    double used = 0.0, in_slice = 0.0, last = 0.0;
     std::size_t s = 0;
     for (const Job& j : jobs) {
       const double c = ElementCost(j.op);
       for (std::uint32_t i = 0; i < j.n;) {
         std::uint32_t take = j.n - i;
         if (s + 1 < b_) {
-          const double room = total * double(s + 1) / double(b_) - used - kPieceCost;
+          // Cumulative target, but never more than one mean slice in this sample.
+          const double room =
+              std::min(total * double(s + 1) / double(b_) - used, total / double(b_) - in_slice) -
+              kPieceCost;
           const double groups = std::floor(room / (c * kAlign) + 0.5);
           take = groups < 1.0 ? 0 : std::min(take, static_cast<std::uint32_t>(groups) * kAlign);
         }
         if (take == 0) {
           group_begin_[++s] = static_cast<std::uint32_t>(pieces_.size());
+          in_slice = 0.0;
           continue;
         }
         pieces_.push_back({j.op, j.arg, i, i + take});
         used += kPieceCost + c * take;
+        in_slice += kPieceCost + c * take;
         if (s + 1 == b_) last += kPieceCost + c * take;
         i += take;
       }
@@ -261,26 +306,6 @@ void PartitionedFirFilter::FftPass(std::uint32_t pass, std::uint32_t t0, std::ui
   }
 }
 
-void PartitionedFirFilter::FirstPasses(std::uint32_t j0, std::uint32_t j1, bool inverse) noexcept {
-  // Passes h = 1, 2, 4 stay inside aligned groups of 8: done right after loading them.
-  const double sign = inverse ? -1.0 : 1.0;
-  for (std::uint32_t g = j0; g < j1; g += kFirstGroup) {
-    double* re = work_re_.data() + wbuf_ * m_ + g;
-    double* im = work_im_.data() + wbuf_ * m_ + g;
-    for (std::size_t h = 1; h < kFirstGroup; h *= 2)
-      for (std::size_t base = 0; base < kFirstGroup; base += 2 * h)
-        for (std::size_t j = 0; j < h; ++j) {
-          const double wr = tw_re_[h - 1 + j], wi = sign * tw_im_[h - 1 + j];
-          const std::size_t a = base + j, b = a + h;
-          const double tr = wr * re[b] - wi * im[b], ti = wr * im[b] + wi * re[b];
-          re[b] = re[a] - tr;
-          im[b] = im[a] - ti;
-          re[a] += tr;
-          im[a] += ti;
-        }
-  }
-}
-
 void PartitionedFirFilter::RunPiece(const Piece& pc) noexcept {
   const std::size_t bins = b_ + 1;
   double* work_re = work_re_.data() + wbuf_ * m_;
@@ -289,12 +314,18 @@ void PartitionedFirFilter::RunPiece(const Piece& pc) noexcept {
     case kLoad: {
       const double* older = blocks_.data() + ((cur_ + 1) % 3) * b_;  // block c-2
       const double* newer = blocks_.data() + ((cur_ + 2) % 3) * b_;  // block c-1
-      for (std::uint32_t j = pc.begin; j < pc.end; ++j) {
-        const std::uint32_t i = rev_[j];
-        work_re[j] = i < b_ ? older[i] : newer[i - b_];
-        work_im[j] = 0.0;
+      // In a group of 8 (g a multiple of 8) rev(g + q) = rev(g) + rev3(q) M / 8, below B
+      // (block c-2) for even q; no branches, and the imaginary parts are zero.
+      const std::size_t st = m_ / 8;
+      for (std::uint32_t g = pc.begin; g < pc.end; g += kFirstGroup) {
+        const std::size_t r0 = rev_[g];
+        double r[8] = {older[r0],      newer[r0],      older[r0 + 2 * st], newer[r0 + 2 * st],
+                       older[r0 + st], newer[r0 + st], older[r0 + 3 * st], newer[r0 + 3 * st]};
+        double i[8] = {};
+        FirstPasses<false>(r, i);
+        std::copy_n(r, 8, work_re + g);
+        std::copy_n(i, 8, work_im + g);
       }
-      FirstPasses(pc.begin, pc.end, false);
       break;
     }
     case kFwdPass:
@@ -313,14 +344,19 @@ void PartitionedFirFilter::RunPiece(const Piece& pc) noexcept {
       break;
     }
     case kHermLoad:
-      for (std::uint32_t j = pc.begin; j < pc.end; ++j) {
-        const std::uint32_t k = rev_[j];
-        const bool low = k <= b_;
-        const std::size_t src = low ? k : m_ - k;
-        work_re[j] = acc_re_[src];
-        work_im[j] = low ? acc_im_[src] : -acc_im_[src];
+      for (std::uint32_t g = pc.begin; g < pc.end; g += kFirstGroup) {
+        double r[8], i[8];
+        for (int q = 0; q < 8; ++q) {
+          const std::uint32_t k = rev_[g + q];
+          const bool low = k <= b_;
+          const std::size_t src = low ? k : m_ - k;
+          r[q] = acc_re_[src];
+          i[q] = low ? acc_im_[src] : -acc_im_[src];
+        }
+        FirstPasses<true>(r, i);
+        std::copy_n(r, 8, work_re + g);
+        std::copy_n(i, 8, work_im + g);
       }
-      FirstPasses(pc.begin, pc.end, true);
       break;
     case kInvPass:
       FftPass(pc.arg, pc.begin, pc.end, true);

@@ -57,7 +57,6 @@ class PartitionedFirFilter {
     std::uint32_t op, arg, begin, end;
   };
   void RunPiece(const Piece& pc) noexcept;
-  void FirstPasses(std::uint32_t j0, std::uint32_t j1, bool inverse) noexcept;
   void FftPass(std::uint32_t pass, std::uint32_t t0, std::uint32_t t1, bool inverse) noexcept;
   void BuildSchedule();
 

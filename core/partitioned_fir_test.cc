@@ -103,18 +103,21 @@ TEST_CASE("Partitioned FIR rejects bad block sizes") {
 }
 
 TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the block") {
-  // The latency target is p99.9 within 2x of the median. On the measuring VM a
-  // step of ~100 ns already shows ~1.5x from the ~10 ns TSC grid and interrupts alone, so
-  // the schedule may make its dearest sample at most 1.3x its mean sample (in the cost
-  // model it balances: per-op costs fitted to timed steps, see partitioned_fir.cc).
-  constexpr double kMaxOverMean = 1.3;
+  // The latency target is p99.9 within 2x of the median; on the measuring VM a
+  // step of ~100 ns shows 2-3x from the ~10 ns TSC grid and interrupts alone, so the
+  // schedule itself must stay close to even. In the cost model it balances (per-op costs
+  // fitted to timed steps, see partitioned_fir.cc) no slice exceeds the mean slice by more
+  // than half a group of 8 gathered elements (8 x 3.1 / 2 = 12.4 units), and the smallest
+  // mean slice below is ~73 units (16384 taps, B = 512): 1 + 12.4 / 73 = 1.17.
+  constexpr double kMaxOverMean = 1.17;
   struct Case {
     std::size_t taps, block;
   };
   // The defaults at the lengths, a ragged length, and the block sizes the
   // benchmark sweeps.
-  for (Case c : {Case{4096, 0}, Case{16384, 0}, Case{65536, 0}, Case{5003, 64}, Case{4096, 32},
-                 Case{16384, 32}, Case{16384, 64}, Case{16384, 256}, Case{65536, 128}}) {
+  for (Case c :
+       {Case{4096, 0}, Case{16384, 0}, Case{65536, 0}, Case{5003, 64}, Case{4096, 32},
+        Case{16384, 32}, Case{16384, 64}, Case{16384, 256}, Case{16384, 512}, Case{65536, 128}}) {
     PartitionedFirFilter f(Noise(c.taps, 30), c.block);
     const std::size_t b = f.block_size(), m = 2 * b, log_m = std::bit_width(m) - 1;
     PartitionedFirFilter::SampleWork sum;
