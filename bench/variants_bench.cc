@@ -1,9 +1,11 @@
-// Step() of every variant at its papers' presets against the machine's limit (the aligned
-// dot of the same total taps), the plain strict-IEEE loop and liquid-dsp over the same
-// taps, all measured in this process; closed-loop simulation throughput; design costs.
+// Step() of every variant at both papers' presets (ten designs, issue 6) against the
+// machine's limit (the aligned dot of the same total taps), the plain strict-IEEE loop and
+// liquid-dsp over the same taps, all measured in this process; closed-loop simulation
+// throughput; design costs.
 #include <cmath>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,15 +27,26 @@
 namespace rcbench::bench {
 namespace {
 
-// (variant, preset) pairs: each variant at the presets variants/presets.h defines for it.
+// (variant, preset) pairs: every variant on both stages, own paper's stage first
+// (variants/presets.h; the cross-stage designs are docs/variants.md "Cross-stage presets").
+// All ten, so Step() costs of the five controllers can be compared on one stage.
 const std::vector<std::pair<std::string, std::string>>& Cases() {
   static const std::vector<std::pair<std::string, std::string>> cases = [] {
     std::vector<std::pair<std::string, std::string>> c;
     for (const std::string& v : VariantNames())
       for (const std::string& p : ControllerPresetNames(v)) c.emplace_back(v, p);
+    if (c.size() != 2 * VariantNames().size() || PlantPresetNames().size() != 2)
+      throw std::logic_error("variants_bench: expected every variant on both stages, got " +
+                             std::to_string(c.size()) + " cases");
     return c;
   }();
   return cases;
+}
+
+// The reference the controller sees: a 1 um sine of one preset period (20 Hz at N = 500,
+// 40 Hz at N = 250; pid-notch has no period and gets 20 Hz).
+double ReferencePeriodSamples(const ControllerDesign& d) {
+  return d.period_samples > 0 ? double(d.period_samples) : 500.0;
 }
 
 const ControllerDesign& CachedDesign(const std::string& variant, const std::string& preset) {
@@ -109,11 +122,12 @@ void BM_ControllerStep(benchmark::State& state, std::string variant, std::string
   const ControllerDesign& d = CachedDesign(variant, preset);
   std::unique_ptr<Controller> c = MakeController(d);
   const std::size_t taps = TotalTaps(d);
-  // r: a 20 Hz sine of 1 um; y: r plus noise (the controller sees a plausible error).
-  const double w = 2.0 * M_PI * 20.0 * d.sample_period_s;
+  // r: a 1 um sine of one period; y: r plus noise (the controller sees a plausible error).
+  const double w = 2.0 * M_PI / ReferencePeriodSamples(d);
+  const std::size_t period = static_cast<std::size_t>(ReferencePeriodSamples(d));
   std::size_t n = 0;
   RunStepBenchmark(state, taps, [&](double noise) {
-    const double r = std::sin(w * double(n++ % 500));
+    const double r = std::sin(w * double(n++ % period));
     return c->Step(r, r + 0.01 * noise);
   });
   const double ns = state.counters["ns_per_step"];
@@ -130,12 +144,13 @@ void BM_ClosedLoop(benchmark::State& state, std::string variant, std::string pre
   const ControllerDesign& d = CachedDesign(variant, preset);
   std::unique_ptr<Controller> c = MakeController(d);
   ModalPlant plant(GetPlantPreset(preset).spec);
-  const double w = 2.0 * M_PI * 20.0 * d.sample_period_s;
+  const double w = 2.0 * M_PI / ReferencePeriodSamples(d);
+  const std::size_t period = static_cast<std::size_t>(ReferencePeriodSamples(d));
   std::size_t n = 0;
   LoopTimer t;
   t.Start();
   for (auto _ : state) {
-    const double r = std::sin(w * double(n++ % 500));
+    const double r = std::sin(w * double(n++ % period));
     const double y = plant.Output();
     const double u = c->Step(r, y);
     benchmark::DoNotOptimize(plant.Step(u));

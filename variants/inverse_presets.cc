@@ -1,6 +1,7 @@
 #include "variants/inverse_presets.h"
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 
@@ -11,6 +12,7 @@
 #include "plant/presets.h"
 #include "plant/rational_fit.h"
 #include "variants/fir_inverse_rc.h"
+#include "variants/presets.h"
 #include "variants/zpetc_rc.h"
 
 namespace rcbench {
@@ -18,7 +20,6 @@ namespace rcbench {
 namespace {
 
 constexpr double kPaperH1CutoffHz = 1000.0;  // paper 000 Sec. IV-B, both inverses
-constexpr int kPaperPeriodSamples = 250;     // 40 Hz at 10 kHz
 
 std::string Fmt(double x) {
   char buf[32];
@@ -28,8 +29,21 @@ std::string Fmt(double x) {
 
 }  // namespace
 
+InversePresetIdentification InversePresetIdentificationFor(const std::string& preset) {
+  InversePresetIdentification id;
+  id.period_samples = PresetPeriodSamples(preset);
+  // The order the stage's own paper identified: paper 000's order-6 model, paper 002's
+  // order-2 model (9) (docs/variants.md, Cross-stage presets).
+  id.fit_order = static_cast<int>(GetPlantPreset(preset).printed_model.den.size()) - 1;
+  return id;
+}
+
 InversePresetData IdentifyPaperFirInversionStage(const InversePresetIdentification& id) {
-  const PlantPreset preset = GetPlantPreset("paper-fir-inversion");
+  return IdentifyStage("paper-fir-inversion", id);
+}
+
+InversePresetData IdentifyStage(const std::string& name, const InversePresetIdentification& id) {
+  const PlantPreset preset = GetPlantPreset(name);
   ModalPlant plant(preset.spec);
   const Excitation e =
       FlatBinary({.period_samples = id.period_samples, .amplitude_v = id.excitation_v});
@@ -50,7 +64,7 @@ InversePresetData IdentifyPaperFirInversionStage(const InversePresetIdentificati
       out.etfe,
       {.num_order = id.fit_order, .den_order = id.fit_order, .max_freq_hz = id.fit_max_hz});
   if (!fit.success)
-    throw std::runtime_error("paper-fir-inversion: the order-" + std::to_string(id.fit_order) +
+    throw std::runtime_error(name + ": the order-" + std::to_string(id.fit_order) +
                              " fit failed: " + fit.message);
   out.fitted_model = fit.model;
   out.fit_message = fit.message;
@@ -58,7 +72,8 @@ InversePresetData IdentifyPaperFirInversionStage(const InversePresetIdentificati
 }
 
 std::vector<std::string> InversePresetNames(const std::string& variant) {
-  if (variant == "zpetc-rc" || variant == "fir-inverse-rc") return {"paper-fir-inversion"};
+  if (variant == "zpetc-rc" || variant == "fir-inverse-rc")
+    return {"paper-fir-inversion", "paper-noncausal-fir"};
   return {};
 }
 
@@ -66,22 +81,24 @@ ControllerDesign DesignInversePreset(const std::string& variant, const std::stri
   if (variant != "zpetc-rc" && variant != "fir-inverse-rc")
     throw std::invalid_argument("DesignInversePreset: variant '" + variant +
                                 "', allowed zpetc-rc, fir-inverse-rc");
-  if (preset != "paper-fir-inversion")
+  if (preset != "paper-fir-inversion" && preset != "paper-noncausal-fir")
     throw std::invalid_argument("DesignInversePreset: preset '" + preset + "' for variant '" +
-                                variant + "', allowed paper-fir-inversion");
-  const InversePresetIdentification id;
-  const InversePresetData data = IdentifyPaperFirInversionStage(id);
+                                variant + "', allowed paper-fir-inversion, paper-noncausal-fir");
+  const InversePresetIdentification id = InversePresetIdentificationFor(preset);
+  const InversePresetData data = IdentifyStage(preset, id);
+  const bool own_stage = preset == "paper-fir-inversion";
   ControllerDesign d;
   if (variant == "zpetc-rc") {
-    d = DesignZpetcRc({.period_samples = kPaperPeriodSamples, .h1_cutoff_hz = kPaperH1CutoffHz},
+    d = DesignZpetcRc({.period_samples = id.period_samples, .h1_cutoff_hz = kPaperH1CutoffHz},
                       data.fitted_model);
     d.notes.push_back("designed from an order-" + std::to_string(id.fit_order) + " fit (0.." +
                       Fmt(id.fit_max_hz) + " Hz) of the ETFE: " + data.fit_message);
     d.notes.push_back(
-        "paper 000 reports d = 0, s = 3 for its model; this fit gives d = " + Fmt(d.spec.at("d")) +
-        ", s = " + Fmt(d.spec.at("s")) + " (docs/inverse-rc.md)");
+        (own_stage ? "paper 000 reports d = 0, s = 3 for its model; this fit gives d = "
+                   : "this fit gives d = ") +
+        Fmt(d.spec.at("d")) + ", s = " + Fmt(d.spec.at("s")) + " (docs/inverse-rc.md)");
   } else {
-    d = DesignFirInverseRc({.period_samples = kPaperPeriodSamples,
+    d = DesignFirInverseRc({.period_samples = id.period_samples,
                             .h1_cutoff_hz = kPaperH1CutoffHz,
                             .inverse_window = Window::kHann},
                            data.etfe);
@@ -90,6 +107,10 @@ ControllerDesign DesignInversePreset(const std::string& variant, const std::stri
                     std::to_string(id.period_samples) + ", P = " + std::to_string(id.periods) +
                     " periods, sensor noise std " + Fmt(data.noise_std_um) + " um (" +
                     Fmt(id.snr_db) + " dB time-domain SNR, seed " + std::to_string(id.seed) + ")");
+  if (!own_stage)
+    d.notes.push_back("cross-stage preset: paper 000's pipeline on '" + preset +
+                      "' at N = " + std::to_string(id.period_samples) +
+                      " (docs/variants.md, Cross-stage presets)");
   d.spec["snr_db"] = id.snr_db;
   return d;
 }

@@ -1,6 +1,8 @@
-// Paper 000's preset "paper-fir-inversion" for zpetc-rc and fir-inverse-rc, designed like
-// the paper: a simulated periodic experiment on the paper-fir-inversion stage (flat binary
-// excitation, seeded sensor noise), its ETFE, and for ZPETC an order-6 rational fit.
+// Paper 000's presets for zpetc-rc and fir-inverse-rc, designed like the paper: a simulated
+// periodic experiment on the stage (flat binary excitation, seeded sensor noise), its ETFE,
+// and for ZPETC an order-6 rational fit. On "paper-fir-inversion" this is paper 000's own
+// design (N = 250); on "paper-noncausal-fir" the same pipeline at that stage's N = 500
+// (docs/variants.md, Cross-stage presets).
 //   ControllerDesign d = DesignInversePreset("fir-inverse-rc", "paper-fir-inversion");
 // Plus the small-gain conditions (2)-(4) of a fig2-rc design against a plant response.
 #pragma once
@@ -23,7 +25,7 @@ struct InversePresetIdentification {
   double excitation_v = 1.0;        // binary levels +-excitation_v
   double snr_db = 40.0;             // time-domain output SNR: noise std = rms(y) / 10^(snr/20)
   unsigned long long seed = 20260;  // sensor-noise seed
-  int fit_order = 6;                // paper 000: order 6 ...
+  int fit_order = 6;                // paper 000: order 6 ... (-1: chosen by BIC)
   double fit_max_hz = 2000.0;       // ... best fit from 0 to 2 kHz
 };
 
@@ -33,10 +35,18 @@ struct InversePresetData {
   double noise_std_um = 0.0;
   std::string fit_message;
 };
-// Runs the experiment, the ETFE and the fit. Throws std::runtime_error if the fit fails.
+// Runs the experiment on the stage preset `preset`, the ETFE and the fit. Throws
+// std::runtime_error if the fit fails, std::invalid_argument for an unknown preset.
+InversePresetData IdentifyStage(const std::string& preset, const InversePresetIdentification& id);
+// IdentifyStage("paper-fir-inversion", id).
 InversePresetData IdentifyPaperFirInversionStage(const InversePresetIdentification& id = {});
+// The identification of a preset: the defaults above with period_samples = N of the
+// preset (variants/presets.h PresetPeriodSamples: 250 or 500) and fit_order = the order of
+// the model the stage's own paper identified (its printed model: 6 for paper 000, 2 for
+// paper 002's model (9)).
+InversePresetIdentification InversePresetIdentificationFor(const std::string& preset);
 
-// variant "zpetc-rc" | "fir-inverse-rc", preset "paper-fir-inversion".
+// variant "zpetc-rc" | "fir-inverse-rc", preset "paper-fir-inversion" | "paper-noncausal-fir".
 // Throws std::invalid_argument naming the variant/preset and the allowed names.
 ControllerDesign DesignInversePreset(const std::string& variant, const std::string& preset);
 std::vector<std::string> InversePresetNames(const std::string& variant);

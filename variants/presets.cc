@@ -1,51 +1,116 @@
 #include "variants/presets.h"
 
+#include <cstdio>
 #include <stdexcept>
 
+#include "plant/presets.h"
 #include "variants/inverse_presets.h"
 
 namespace rcbench {
 
-PidNotchSpec PaperNoncausalFirPidNotchSpec() {
+namespace {
+
+// Paper 002's stage, the one its physical gains were chosen on (model (9): DC 1.902,
+// docs/plant-presets.md): the reference for the loop-gain rule.
+constexpr double kPaper002DcGainUmPerV = 1.9;
+constexpr const char* kPaper002Preset = "paper-noncausal-fir";
+
+std::string Fmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+// What the paper-002 specs take from a stage: Ts, N, the first mode and the gain scale.
+struct StageFacts {
+  double sample_period_s;
+  int period_samples;
+  double first_mode_hz, first_mode_zeta;
+  double gain_scale;  // kPaper002DcGainUmPerV / (stage DC gain): keeps Ki G(1), K G(1)
+};
+
+StageFacts FactsOf(const std::string& preset) {
+  const PlantPreset p = GetPlantPreset(preset);
+  StageFacts f;
+  f.sample_period_s = p.spec.sample_period_s;
+  f.period_samples = PresetPeriodSamples(preset);
+  f.first_mode_hz = p.spec.modes.front().freq_hz;
+  f.first_mode_zeta = p.spec.modes.front().zeta;
+  double dc = 0.0;  // filters and delay have unit DC gain: G(1) is the sum of the residues
+  for (const Mode& m : p.spec.modes) dc += m.dc_gain;
+  f.gain_scale = kPaper002DcGainUmPerV / dc;
+  return f;
+}
+
+void AddCrossStageNote(ControllerDesign& d, const std::string& preset) {
+  if (preset == kPaper002Preset) return;
+  const StageFacts f = FactsOf(preset);
+  d.notes.push_back(
+      "cross-stage preset: paper 002's specification carried over to '" + preset +
+      "' (docs/variants.md, Cross-stage presets): N = " + std::to_string(f.period_samples) +
+      ", notch at the stage's first mode " + Fmt(f.first_mode_hz) + " Hz / zeta " +
+      Fmt(f.first_mode_zeta) + ", gains x " + Fmt(f.gain_scale) + " (1.9 um/V / stage DC gain)");
+}
+
+}  // namespace
+
+int PresetPeriodSamples(const std::string& preset) {
+  if (preset == "paper-fir-inversion") return 250;  // paper 000: 40 Hz triangle at 10 kHz
+  if (preset == "paper-noncausal-fir") return 500;  // paper 002: 20 Hz references at 10 kHz
+  throw std::invalid_argument("unknown preset '" + preset +
+                              "' (allowed: paper-fir-inversion, paper-noncausal-fir)");
+}
+
+PidNotchSpec PidNotchPresetSpec(const std::string& preset) {
+  const StageFacts f = FactsOf(preset);
   PidNotchSpec s;
   s.kp = 0.0;  // Sec. IV-B: Kp = 0, Ki = 500, Kd = 0
-  s.ki_per_s = 500.0;
+  s.ki_per_s = 500.0 * f.gain_scale;
   s.kd_s = 0.0;
-  s.notch_freq_hz = 509.0;  // "tuned to 509 Hz with an estimated damping of 0.0045"
-  s.notch_zeta = 0.0045;
-  s.sample_period_s = 1e-4;  // 10 kHz (docs/variants.md: model (9) and N = 500 need it)
+  s.notch_freq_hz = f.first_mode_hz;  // "tuned to 509 Hz with an estimated damping of 0.0045"
+  s.notch_zeta = f.first_mode_zeta;
+  s.sample_period_s = f.sample_period_s;  // 10 kHz (docs/variants.md)
   return s;
 }
 
-StandardRcSpec PaperNoncausalFirStandardRcSpec() {
+StandardRcSpec StandardRcPresetSpec(const std::string& preset) {
+  const StageFacts f = FactsOf(preset);
   StandardRcSpec s;
-  s.period_samples = 500;  // N = 500 at 10 kHz: the 20 Hz period (docs/variants.md)
-  s.q_cutoff_hz = 200.0;   // first-order Butterworth, designed at 10 kHz
-  s.m1_samples = 4;        // (18)
+  s.period_samples = f.period_samples;  // N = 500 at 10 kHz: the 20 Hz period (docs)
+  s.q_cutoff_hz = 200.0;                // first-order Butterworth, designed at the stage's rate
+  s.m1_samples = 4;                     // (18)
   s.m2_samples = 4;
-  s.d_ki_per_s = 200.0;  // the DC residue of (16), (0.0025 + 0.0175)/Ts at 10 kHz
-  s.notch_freq_hz = 509.0;
-  s.notch_zeta = 0.0045;
-  s.sample_period_s = 1e-4;
+  s.d_ki_per_s = 200.0 * f.gain_scale;  // the DC residue of (16), (0.0025 + 0.0175)/Ts
+  s.notch_freq_hz = f.first_mode_hz;
+  s.notch_zeta = f.first_mode_zeta;
+  s.sample_period_s = f.sample_period_s;
   return s;
 }
 
-NoncausalFirRcSpec PaperNoncausalFirNoncausalFirRcSpec() {
+NoncausalFirRcSpec NoncausalFirRcPresetSpec(const std::string& preset) {
+  const StageFacts f = FactsOf(preset);
   NoncausalFirRcSpec s;
-  s.period_samples = 500;
-  s.fir_taps = 0;  // 2N - 1 = 999 nonzero taps spanning lags 1..999 (docs)
+  s.period_samples = f.period_samples;
+  s.fir_taps = 0;  // 2N - 1 nonzero taps spanning lags 1..2N-1 (docs)
   s.cutoff_hz = 400.0;
-  s.window = Window::kHamming;  // fir1's default window
-  s.rc_gain = 0.3;              // K
-  s.c_ki_per_s = 1.0;           // (19): 0.0001/(z - 1) = Ki Ts/(z - 1) at Ts = 1e-4 s
-  s.sample_period_s = 1e-4;
+  s.window = Window::kHamming;        // fir1's default window
+  s.rc_gain = 0.3 * f.gain_scale;     // K
+  s.c_ki_per_s = 1.0 * f.gain_scale;  // (19): 0.0001/(z - 1) = Ki Ts/(z - 1) at Ts = 1e-4 s
+  s.sample_period_s = f.sample_period_s;
   return s;
+}
+
+PidNotchSpec PaperNoncausalFirPidNotchSpec() { return PidNotchPresetSpec(kPaper002Preset); }
+StandardRcSpec PaperNoncausalFirStandardRcSpec() { return StandardRcPresetSpec(kPaper002Preset); }
+NoncausalFirRcSpec PaperNoncausalFirNoncausalFirRcSpec() {
+  return NoncausalFirRcPresetSpec(kPaper002Preset);
 }
 
 std::vector<std::string> ControllerPresetNames(const std::string& variant) {
   if (variant == "pid-notch" || variant == "standard-rc" || variant == "noncausal-fir-rc")
-    return {"paper-noncausal-fir"};
-  if (variant == "zpetc-rc" || variant == "fir-inverse-rc") return {"paper-fir-inversion"};
+    return {"paper-noncausal-fir", "paper-fir-inversion"};
+  if (variant == "zpetc-rc" || variant == "fir-inverse-rc")
+    return {"paper-fir-inversion", "paper-noncausal-fir"};
   throw std::invalid_argument("unknown variant '" + variant +
                               "' (allowed: pid-notch, standard-rc, noncausal-fir-rc, zpetc-rc, "
                               "fir-inverse-rc)");
@@ -61,11 +126,18 @@ ControllerDesign DesignFromPreset(const std::string& variant, const std::string&
     throw std::invalid_argument("unknown preset '" + preset + "' for variant '" + variant +
                                 "' (allowed: " + allowed + ")");
   }
-  if (variant == "pid-notch") return DesignPidNotch(PaperNoncausalFirPidNotchSpec());
-  if (variant == "standard-rc") return DesignStandardRc(PaperNoncausalFirStandardRcSpec());
-  if (variant == "noncausal-fir-rc")
-    return DesignNoncausalFirRc(PaperNoncausalFirNoncausalFirRcSpec());
-  return DesignInversePreset(variant, preset);  // zpetc-rc, fir-inverse-rc (variantsB)
+  ControllerDesign d;
+  if (variant == "pid-notch") {
+    d = DesignPidNotch(PidNotchPresetSpec(preset));
+  } else if (variant == "standard-rc") {
+    d = DesignStandardRc(StandardRcPresetSpec(preset));
+  } else if (variant == "noncausal-fir-rc") {
+    d = DesignNoncausalFirRc(NoncausalFirRcPresetSpec(preset));
+  } else {
+    return DesignInversePreset(variant, preset);  // zpetc-rc, fir-inverse-rc
+  }
+  AddCrossStageNote(d, preset);
+  return d;
 }
 
 }  // namespace rcbench

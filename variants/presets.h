@@ -1,8 +1,11 @@
-// The papers' controller presets for all five variants.
+// The controller presets: every variant on both papers' stages.
 //   ControllerDesign d = DesignFromPreset("noncausal-fir-rc", "paper-noncausal-fir");
-// "paper-noncausal-fir" (paper 002, N = 500 at 10 kHz): pid-notch, standard-rc,
-// noncausal-fir-rc. "paper-fir-inversion" (paper 000, N = 250 at 10 kHz): zpetc-rc,
-// fir-inverse-rc (designed by variants/inverse_presets.h, variantsB).
+//   ControllerDesign x = DesignFromPreset("zpetc-rc", "paper-noncausal-fir");  // cross-stage
+// "paper-noncausal-fir" (paper 002, N = 500 at 10 kHz) and "paper-fir-inversion" (paper 000,
+// N = 250 at 10 kHz). A variant on its own paper's stage is that paper's design; on the
+// other stage it is the same method and specification carried over by the rules of
+// docs/variants.md "Cross-stage presets" (pid-notch, standard-rc, noncausal-fir-rc here;
+// zpetc-rc, fir-inverse-rc from a simulated identification, variants/inverse_presets.h).
 #pragma once
 
 #include <string>
@@ -17,8 +20,21 @@ namespace rcbench {
 
 // Throws std::invalid_argument naming the variant/preset and the allowed names.
 ControllerDesign DesignFromPreset(const std::string& variant, const std::string& preset);
-// Presets that exist for a variant.
+// Presets that exist for a variant (both stages for every variant; the variant's own
+// paper's stage first). Throws std::invalid_argument for an unknown variant.
 std::vector<std::string> ControllerPresetNames(const std::string& variant);
+
+// N of a preset: the reference period of its paper in samples (250: 40 Hz, paper 000;
+// 500: 20 Hz, paper 002, both at 10 kHz). Throws std::invalid_argument for other names.
+int PresetPeriodSamples(const std::string& preset);
+
+// The paper-002 specifications on a stage preset (docs/variants.md): N from
+// PresetPeriodSamples, Ts from the stage, the notch at the stage's first mode, physical
+// gains scaled by 1.9 um/V / (stage DC gain) so that the loop gain Ki G(1) (K G(1)) is
+// paper 002's; Q and FIR cut-offs in Hz, designed at the stage's rate; m1, m2 as in (18).
+PidNotchSpec PidNotchPresetSpec(const std::string& preset);
+StandardRcSpec StandardRcPresetSpec(const std::string& preset);
+NoncausalFirRcSpec NoncausalFirRcPresetSpec(const std::string& preset);
 
 // The specifications behind "paper-noncausal-fir" (physical specs; docs/variants.md).
 PidNotchSpec PaperNoncausalFirPidNotchSpec();

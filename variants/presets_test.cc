@@ -1,0 +1,90 @@
+#include "variants/presets.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+
+#include "variants/inverse_presets.h"
+
+namespace rcbench {
+namespace {
+
+TEST_CASE("presets: the own-stage specs are paper 002's stated numbers") {
+  // The cross-stage rules (docs/variants.md) must leave paper 002's own preset unchanged.
+  const PidNotchSpec p = PaperNoncausalFirPidNotchSpec();
+  CHECK(p.kp == 0.0);
+  CHECK(p.ki_per_s == 500.0);
+  CHECK(p.kd_s == 0.0);
+  CHECK(p.notch_freq_hz == 509.0);
+  CHECK(p.notch_zeta == 0.0045);
+  CHECK(p.sample_period_s == 1e-4);
+  const StandardRcSpec s = PaperNoncausalFirStandardRcSpec();
+  CHECK(s.period_samples == 500);
+  CHECK(s.q_cutoff_hz == 200.0);
+  CHECK(s.m1_samples == 4);
+  CHECK(s.m2_samples == 4);
+  CHECK(s.d_ki_per_s == 200.0);
+  CHECK(s.notch_freq_hz == 509.0);
+  CHECK(s.notch_zeta == 0.0045);
+  const NoncausalFirRcSpec f = PaperNoncausalFirNoncausalFirRcSpec();
+  CHECK(f.period_samples == 500);
+  CHECK(f.fir_taps == 0);
+  CHECK(f.cutoff_hz == 400.0);
+  CHECK(f.window == Window::kHamming);
+  CHECK(f.rc_gain == 0.3);
+  CHECK(f.c_ki_per_s == 1.0);
+  // Paper 000's own identification: N = 250, order 6.
+  const InversePresetIdentification id = InversePresetIdentificationFor("paper-fir-inversion");
+  CHECK(id.period_samples == 250);
+  CHECK(id.fit_order == 6);
+}
+
+TEST_CASE("presets: every variant designs on both stages, own paper's stage first") {
+  for (const std::string& v : VariantNames()) {
+    CAPTURE(v);
+    const std::vector<std::string> names = ControllerPresetNames(v);
+    REQUIRE(names.size() == 2);
+    const bool paper002 = v == "pid-notch" || v == "standard-rc" || v == "noncausal-fir-rc";
+    CHECK(names.front() == (paper002 ? "paper-noncausal-fir" : "paper-fir-inversion"));
+    for (const std::string& preset : names) {
+      CAPTURE(preset);
+      const ControllerDesign d = DesignFromPreset(v, preset);
+      CHECK(d.variant == v);
+      if (d.structure != "feedback") CHECK(d.period_samples == PresetPeriodSamples(preset));
+      // A cross-stage design says so in its notes.
+      bool noted = false;
+      for (const std::string& n : d.notes) noted = noted || n.find("cross-stage") != n.npos;
+      CHECK(noted == (preset != names.front()));
+      auto c = MakeController(d);
+      double u = 0.0;
+      for (int n = 0; n < 2000; ++n) u = c->Step(std::sin(0.01 * n), 0.0);
+      CHECK(std::isfinite(u));
+    }
+  }
+}
+
+TEST_CASE("presets: cross-stage paper-002 designs use N = 250 and the stage's first mode") {
+  const ControllerDesign s = DesignFromPreset("standard-rc", "paper-fir-inversion");
+  CHECK(s.period_samples == 250);
+  CHECK(s.spec.at("notch_freq_hz") == 509.0);
+  const ControllerDesign f = DesignFromPreset("noncausal-fir-rc", "paper-fir-inversion");
+  CHECK(f.gains.at("L") == 499.0);  // 2N - 1
+  const ControllerDesign z = DesignFromPreset("zpetc-rc", "paper-noncausal-fir");
+  CHECK(z.period_samples == 500);
+  const ControllerDesign i = DesignFromPreset("fir-inverse-rc", "paper-noncausal-fir");
+  CHECK(i.period_samples == 500);
+  CHECK(i.Block("H3").num.size() == 500);  // M = N taps
+}
+
+TEST_CASE("presets: unknown names are rejected with the allowed names") {
+  CHECK_THROWS_WITH(DesignFromPreset("pid-notch", "paper-x"),
+                    Catch::Contains("paper-noncausal-fir, paper-fir-inversion"));
+  CHECK_THROWS_WITH(DesignFromPreset("zpetc-rc", "paper-x"),
+                    Catch::Contains("paper-fir-inversion, paper-noncausal-fir"));
+  CHECK_THROWS_WITH(ControllerPresetNames("lqr"), Catch::Contains("fir-inverse-rc"));
+  CHECK_THROWS_AS(PresetPeriodSamples("paper-x"), std::invalid_argument);
+  CHECK_THROWS_AS(DesignInversePreset("pid-notch", "paper-fir-inversion"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rcbench

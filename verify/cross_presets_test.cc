@@ -1,0 +1,171 @@
+// Every variant on both stages (variants/presets.h, docs/variants.md "Cross-stage
+// presets"): each of the ten (variant, preset) designs is proved stable on its own stage
+// by the exact tests (argument principle and the closed-loop state matrix) and checked
+// against its structure's sufficient small-gain conditions.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "plant/presets.h"
+#include "variants/controller.h"
+#include "variants/inverse_presets.h"
+#include "variants/presets.h"
+#include "variants/zpetc_rc.h"
+#include "verify/argument_principle.h"
+#include "verify/closed_loop.h"
+#include "verify/loop.h"
+#include "verify/stability.h"
+
+namespace rcbench {
+namespace {
+
+// The parallel-rc small-gain function tends to 1 as f -> 0 (S -> 0 and H -> 1: the hidden
+// mode of two parallel integrators, docs/variants.md), so its peak is taken from 1 Hz up,
+// the band docs/variants.md quotes for the own preset.
+constexpr double kParallelRcLowestHz = 1.0;
+
+std::vector<std::pair<std::string, std::string>> AllCombinations() {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& v : VariantNames())
+    for (const std::string& p : ControllerPresetNames(v)) out.emplace_back(v, p);
+  return out;
+}
+
+std::string MeasurementsPath() {
+  const char* dir = std::getenv("RCBENCH_BUILD_DIR");
+  return std::string(dir ? dir : ".") + "/cross_presets_measurements.txt";
+}
+
+TEST_CASE("every variant has a preset on both stages", "[verify][presets]") {
+  const std::vector<std::string> stages = PlantPresetNames();
+  for (const std::string& v : VariantNames()) {
+    CAPTURE(v);
+    const std::vector<std::string> names = ControllerPresetNames(v);
+    CHECK(names.size() == stages.size());
+    for (const std::string& s : stages)
+      CHECK(std::find(names.begin(), names.end(), s) != names.end());
+  }
+  CHECK(AllCombinations().size() == 10);
+  CHECK_THROWS_AS(DesignFromPreset("pid-notch", "paper-xyz"), std::invalid_argument);
+  CHECK_THROWS_AS(PresetPeriodSamples("paper-xyz"), std::invalid_argument);
+}
+
+TEST_CASE("cross-stage specs follow the stated rules", "[verify][presets]") {
+  const PlantPreset stage = GetPlantPreset("paper-fir-inversion");
+  const PidNotchSpec pid = PidNotchPresetSpec("paper-fir-inversion");
+  const StandardRcSpec rc = StandardRcPresetSpec("paper-fir-inversion");
+  const NoncausalFirRcSpec fir = NoncausalFirRcPresetSpec("paper-fir-inversion");
+  // Notch from the stage's first mode, N = 250, the stage's rate.
+  CHECK(pid.notch_freq_hz == stage.spec.modes.front().freq_hz);
+  CHECK(pid.notch_zeta == stage.spec.modes.front().zeta);
+  CHECK(rc.notch_freq_hz == stage.spec.modes.front().freq_hz);
+  CHECK(rc.period_samples == 250);
+  CHECK(fir.period_samples == 250);
+  CHECK(pid.sample_period_s == stage.spec.sample_period_s);
+  // Loop-gain rule: Ki G(1) and K G(1) are paper 002's (both stages have 1.90 um/V, so
+  // the gains agree to round-off).
+  double dc = 0.0;
+  for (const Mode& m : stage.spec.modes) dc += m.dc_gain;
+  constexpr double kRoundoff = 1e-12;  // one division of two O(1) doubles
+  CHECK(pid.ki_per_s * dc == Approx(500.0 * 1.9).epsilon(kRoundoff));
+  CHECK(rc.d_ki_per_s * dc == Approx(200.0 * 1.9).epsilon(kRoundoff));
+  CHECK(fir.rc_gain * dc == Approx(0.3 * 1.9).epsilon(kRoundoff));
+  // Unchanged: Q and FIR cut-offs in Hz, the leads (18), the window.
+  CHECK(rc.q_cutoff_hz == 200.0);
+  CHECK(rc.m1_samples == 4);
+  CHECK(rc.m2_samples == 4);
+  CHECK(fir.cutoff_hz == 400.0);
+  CHECK(fir.fir_taps == 0);  // 2N - 1 = 499 taps at N = 250
+  // The own-stage specs are unchanged by the rules (gain scale exactly 1).
+  const PidNotchSpec own = PaperNoncausalFirPidNotchSpec();
+  CHECK(own.ki_per_s == 500.0);
+  CHECK(PaperNoncausalFirStandardRcSpec().d_ki_per_s == 200.0);
+  CHECK(PaperNoncausalFirNoncausalFirRcSpec().rc_gain == 0.3);
+  CHECK(PaperNoncausalFirNoncausalFirRcSpec().c_ki_per_s == 1.0);
+}
+
+TEST_CASE("all ten presets are stable on their own stage (exact and small-gain)",
+          "[verify][presets]") {
+  std::ofstream log(MeasurementsPath());
+  for (const auto& [variant, preset] : AllCombinations()) {
+    CAPTURE(variant, preset);
+    const ControllerDesign d = DesignFromPreset(variant, preset);
+    const PlantPreset stage = GetPlantPreset(preset);
+    if (d.structure != "feedback") CHECK(d.period_samples == PresetPeriodSamples(preset));
+    CHECK(d.sample_period_s == stage.spec.sample_period_s);
+    const PlantModel pm = PlantModelFromSpec(stage.spec);
+    const LoopModel loop = BuildLoop(d, pm);
+
+    // Exact test 1: argument principle (no pole outside, marginal only the hidden mode).
+    const ArgumentPrincipleResult ap = ArgumentPrincipleTest(loop);
+    CHECK(ap.grid_ok);
+    CHECK(ap.unstable_closed_loop == 0);
+    CHECK(ap.marginal == loop.hidden_modes_at_one);
+    CHECK(ap.stable);
+
+    // Exact test 2: eigenvalues of the closed-loop state matrix agree.
+    const ClosedLoopSpectrum eig = ClosedLoopEigen(loop, /*keep_eigenvalues=*/true);
+    CHECK(eig.unstable == 0);
+    CHECK(eig.marginal == loop.hidden_modes_at_one);
+    double rho_without_hidden = 0.0;  // largest |lambda| not at the hidden z = 1 mode
+    for (const auto& l : eig.eigenvalues)
+      if (std::abs(l - 1.0) > kEigenMarginalBand)
+        rho_without_hidden = std::max(rho_without_hidden, std::abs(l));
+    CHECK(rho_without_hidden < 1.0);
+
+    // Sufficient conditions of the structure and its side conditions.
+    std::string summary;
+    for (const CheckResult& c : SmallGainChecks(d, pm.tf)) {
+      CAPTURE(c.name, c.value, c.worst_freq_hz, c.message);
+      const bool required = c.name != "cond3" && c.name != "cond4" &&
+                            !(d.structure == "parallel-rc" && c.name == "small-gain");
+      // cond3/cond4 are paper 000's split of (2), not required (docs/inverse-rc.md).
+      if (required) CHECK(c.pass);
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " %s %.6g@%.4gHz", c.name.c_str(), c.value, c.worst_freq_hz);
+      summary += buf;
+    }
+    if (d.structure == "parallel-rc") {
+      const CheckResult band =
+          ConditionInBand(d, pm.tf, "small-gain", kParallelRcLowestHz, 0.5 / d.sample_period_s);
+      CAPTURE(band.value, band.worst_freq_hz);
+      CHECK(band.pass);
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " small-gain(f>=1Hz) %.6g@%.4gHz", band.value,
+                    band.worst_freq_hz);
+      summary += buf;
+    }
+    char head[200];
+    std::snprintf(head, sizeof head,
+                  "%-16s %-19s N=%d states=%d rho=%.9f (without hidden %.9f) AP winding=%d "
+                  "marginal=%d min|Delta|=%.3g:",
+                  variant.c_str(), preset.c_str(), d.period_samples, eig.states,
+                  eig.spectral_radius, rho_without_hidden, ap.winding, ap.marginal,
+                  ap.min_abs_delta);
+    std::printf("%s%s\n", head, summary.c_str());
+    log << head << summary << "\n";
+  }
+}
+
+TEST_CASE("ZPETC fit order rule: the stage's own paper's model order, confirmed by BIC",
+          "[verify][presets]") {
+  // Paper 000 fits order 6 to its stage; paper 002's model (9) of its stage is order 2.
+  CHECK(InversePresetIdentificationFor("paper-fir-inversion").fit_order == 6);
+  InversePresetIdentification id = InversePresetIdentificationFor("paper-noncausal-fir");
+  CHECK(id.fit_order == 2);
+  CHECK(id.period_samples == 500);
+  // The fitter's own order criterion on the same ETFE picks the same order.
+  id.fit_order = -1;
+  const InversePresetData bic = IdentifyStage("paper-noncausal-fir", id);
+  CAPTURE(bic.fit_message);
+  CHECK(bic.fitted_model.den.size() == 3);
+}
+
+}  // namespace
+}  // namespace rcbench
