@@ -67,45 +67,48 @@ float DotScalarF(const float* a, const float* b, std::size_t n) noexcept {
 // b[n-1], so they cannot fault; AddressSanitizer is told to ignore them.
 constexpr std::size_t kRealignMin = 48;
 
-template <int S>
-RCBENCH_AVX512 __attribute__((no_sanitize_address)) __m512d RealignedBlocks(
-    const double* a, const double* b, std::size_t& i, std::size_t lo, __m512d& s0, __m512d& s1,
-    __m512d& s2, __m512d& s3) noexcept {
-  // Invariant: a + i is 64-byte aligned, b + i - S is 64-byte aligned.
-  const double* bb = b - S;
+// Blocks of 32 and 8 from the top down while i >= lo + 8. Invariant: a + i is 64-byte
+// aligned and b + i - shift is 64-byte aligned. shift == 0 is the aligned dot itself (no
+// permutes); otherwise each window vector is vpermt2pd(lower block, idx, upper block)
+// with idx[j] = j + shift, one loop for every shift (a switch over eight shift-templated
+// loops mispredicts as a sliding window's alignment changes every sample).
+RCBENCH_AVX512 __attribute__((no_sanitize_address)) void RealignedBlocks(
+    const double* a, const double* b, std::size_t& i, std::size_t lo, std::size_t shift,
+    __m512d& s0, __m512d& s1, __m512d& s2, __m512d& s3) noexcept {
+  if (shift == 0) {
+    while (i >= lo + 32) {
+      i -= 32;
+      s0 = _mm512_fmadd_pd(_mm512_load_pd(a + i + 24), _mm512_load_pd(b + i + 24), s0);
+      s1 = _mm512_fmadd_pd(_mm512_load_pd(a + i + 16), _mm512_load_pd(b + i + 16), s1);
+      s2 = _mm512_fmadd_pd(_mm512_load_pd(a + i + 8), _mm512_load_pd(b + i + 8), s2);
+      s3 = _mm512_fmadd_pd(_mm512_load_pd(a + i), _mm512_load_pd(b + i), s3);
+    }
+    while (i >= lo + 8) {
+      i -= 8;
+      s0 = _mm512_fmadd_pd(_mm512_load_pd(a + i), _mm512_load_pd(b + i), s0);
+    }
+    return;
+  }
+  const __m512i idx = _mm512_add_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7),
+                                       _mm512_set1_epi64(static_cast<long long>(shift)));
+  const double* bb = b - shift;
   __m512d hi = _mm512_load_pd(bb + i);
   while (i >= lo + 32) {
     i -= 32;
     const __m512d l3 = _mm512_load_pd(bb + i + 24), l2 = _mm512_load_pd(bb + i + 16);
     const __m512d l1 = _mm512_load_pd(bb + i + 8), l0 = _mm512_load_pd(bb + i);
-    s0 = _mm512_fmadd_pd(_mm512_load_pd(a + i + 24),
-                         _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(hi),
-                                                                 _mm512_castpd_si512(l3), S)),
-                         s0);
-    s1 = _mm512_fmadd_pd(_mm512_load_pd(a + i + 16),
-                         _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(l3),
-                                                                 _mm512_castpd_si512(l2), S)),
-                         s1);
-    s2 = _mm512_fmadd_pd(_mm512_load_pd(a + i + 8),
-                         _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(l2),
-                                                                 _mm512_castpd_si512(l1), S)),
-                         s2);
-    s3 = _mm512_fmadd_pd(_mm512_load_pd(a + i),
-                         _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(l1),
-                                                                 _mm512_castpd_si512(l0), S)),
-                         s3);
+    s0 = _mm512_fmadd_pd(_mm512_load_pd(a + i + 24), _mm512_permutex2var_pd(l3, idx, hi), s0);
+    s1 = _mm512_fmadd_pd(_mm512_load_pd(a + i + 16), _mm512_permutex2var_pd(l2, idx, l3), s1);
+    s2 = _mm512_fmadd_pd(_mm512_load_pd(a + i + 8), _mm512_permutex2var_pd(l1, idx, l2), s2);
+    s3 = _mm512_fmadd_pd(_mm512_load_pd(a + i), _mm512_permutex2var_pd(l0, idx, l1), s3);
     hi = l0;
   }
   while (i >= lo + 8) {
     i -= 8;
     const __m512d l0 = _mm512_load_pd(bb + i);
-    s0 = _mm512_fmadd_pd(_mm512_load_pd(a + i),
-                         _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(hi),
-                                                                 _mm512_castpd_si512(l0), S)),
-                         s0);
+    s0 = _mm512_fmadd_pd(_mm512_load_pd(a + i), _mm512_permutex2var_pd(l0, idx, hi), s0);
     hi = l0;
   }
-  return hi;
 }
 
 RCBENCH_AVX512 double DotAvx512Realigned(const double* a, const double* b, std::size_t n) noexcept {
@@ -118,32 +121,7 @@ RCBENCH_AVX512 double DotAvx512Realigned(const double* a, const double* b, std::
     s1 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(m, a + i), _mm512_maskz_loadu_pd(m, b + i), s1);
   }
   const std::size_t bmis = (reinterpret_cast<std::uintptr_t>(b + i) / sizeof(double)) % 8;
-  switch (bmis) {
-    case 0:
-      RealignedBlocks<0>(a, b, i, 1, s0, s1, s2, s3);
-      break;
-    case 1:
-      RealignedBlocks<1>(a, b, i, 1, s0, s1, s2, s3);
-      break;
-    case 2:
-      RealignedBlocks<2>(a, b, i, 1, s0, s1, s2, s3);
-      break;
-    case 3:
-      RealignedBlocks<3>(a, b, i, 1, s0, s1, s2, s3);
-      break;
-    case 4:
-      RealignedBlocks<4>(a, b, i, 1, s0, s1, s2, s3);
-      break;
-    case 5:
-      RealignedBlocks<5>(a, b, i, 1, s0, s1, s2, s3);
-      break;
-    case 6:
-      RealignedBlocks<6>(a, b, i, 1, s0, s1, s2, s3);
-      break;
-    default:
-      RealignedBlocks<7>(a, b, i, 1, s0, s1, s2, s3);
-      break;
-  }
+  RealignedBlocks(a, b, i, 1, bmis, s0, s1, s2, s3);
   if (i >= 2) {  // [1, i), fewer than 8
     const __mmask8 m = static_cast<__mmask8>((1u << (i - 1)) - 1);
     s3 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(m, a + 1), _mm512_maskz_loadu_pd(m, b + 1), s3);
@@ -303,109 +281,12 @@ RCBENCH_AVX2 float DotAvx2F(const float* a, const float* b, std::size_t n) noexc
   return _mm_cvtss_f32(h) + a[0] * b[0];
 }
 
-// Ascending kernels (DotAscending): [0, n-1) from the bottom up, the partial block next
-// to n-1 masked, then + a[n-1] * b[n-1] last.
-
-template <typename T>
-T DotAscScalar(const T* a, const T* b, std::size_t n) noexcept {
-  if (n == 0) return T(0);
-  T s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-  const std::size_t last = n - 1;
-  std::size_t i = 0;
-  for (; i + 4 <= last; i += 4) {
-    s0 += a[i] * b[i];
-    s1 += a[i + 1] * b[i + 1];
-    s2 += a[i + 2] * b[i + 2];
-    s3 += a[i + 3] * b[i + 3];
-  }
-  for (; i < last; ++i) s0 += a[i] * b[i];
-  return ((s0 + s1) + (s2 + s3)) + a[last] * b[last];
-}
-
-double DotAscScalarD(const double* a, const double* b, std::size_t n) noexcept {
-  return DotAscScalar(a, b, n);
-}
-
-RCBENCH_AVX512 double DotAscAvx512D(const double* a, const double* b, std::size_t n) noexcept {
-  if (n == 0) return 0.0;
-  __m512d s0 = _mm512_setzero_pd(), s1 = s0, s2 = s0, s3 = s0;
-  const std::size_t last = n - 1;
-  std::size_t i = 0;
-  for (; i + 32 <= last; i += 32) {
-    s0 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i), _mm512_loadu_pd(b + i), s0);
-    s1 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i + 8), _mm512_loadu_pd(b + i + 8), s1);
-    s2 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i + 16), _mm512_loadu_pd(b + i + 16), s2);
-    s3 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i + 24), _mm512_loadu_pd(b + i + 24), s3);
-  }
-  if (i + 8 <= last) {
-    s0 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i), _mm512_loadu_pd(b + i), s0);
-    i += 8;
-  }
-  if (i + 8 <= last) {
-    s1 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i), _mm512_loadu_pd(b + i), s1);
-    i += 8;
-  }
-  if (i + 8 <= last) {
-    s2 = _mm512_fmadd_pd(_mm512_loadu_pd(a + i), _mm512_loadu_pd(b + i), s2);
-    i += 8;
-  }
-  if (i < last) {
-    const __mmask8 m = static_cast<__mmask8>((1u << (last - i)) - 1);
-    s3 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(m, a + i), _mm512_maskz_loadu_pd(m, b + i), s3);
-  }
-  const __m512d s = _mm512_add_pd(_mm512_add_pd(s0, s1), _mm512_add_pd(s2, s3));
-  const __m256d q =
-      _mm256_add_pd(_mm512_castpd512_pd256(s),
-                    _mm256_castsi256_pd(_mm512_extracti64x4_epi64(_mm512_castpd_si512(s), 1)));
-  const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(q), _mm256_extractf128_pd(q, 1));
-  return _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h))) + a[last] * b[last];
-}
-
-RCBENCH_AVX2 double DotAscAvx2D(const double* a, const double* b, std::size_t n) noexcept {
-  if (n == 0) return 0.0;
-  __m256d s0 = _mm256_setzero_pd(), s1 = s0, s2 = s0, s3 = s0;
-  const std::size_t last = n - 1;
-  std::size_t i = 0;
-  for (; i + 16 <= last; i += 16) {
-    s0 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i), _mm256_loadu_pd(b + i), s0);
-    s1 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i + 4), _mm256_loadu_pd(b + i + 4), s1);
-    s2 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i + 8), _mm256_loadu_pd(b + i + 8), s2);
-    s3 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i + 12), _mm256_loadu_pd(b + i + 12), s3);
-  }
-  if (i + 4 <= last) {
-    s0 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i), _mm256_loadu_pd(b + i), s0);
-    i += 4;
-  }
-  if (i + 4 <= last) {
-    s1 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i), _mm256_loadu_pd(b + i), s1);
-    i += 4;
-  }
-  if (i + 4 <= last) {
-    s2 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i), _mm256_loadu_pd(b + i), s2);
-    i += 4;
-  }
-  if (i < last) {
-    const __m256i m =
-        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kMask32 + 8 - 2 * (last - i)));
-    s3 = _mm256_fmadd_pd(_mm256_maskload_pd(a + i, m), _mm256_maskload_pd(b + i, m), s3);
-  }
-  const __m256d s = _mm256_add_pd(_mm256_add_pd(s0, s1), _mm256_add_pd(s2, s3));
-  const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(s), _mm256_extractf128_pd(s, 1));
-  return _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h))) + a[last] * b[last];
-}
-
 #undef RCBENCH_AVX512
 #undef RCBENCH_AVX2
 
 double DotResolveD(const double* a, const double* b, std::size_t n) noexcept {
   const DotFn f = DotKernel(ActiveIsa());
   internal::g_dot.store(f, std::memory_order_relaxed);
-  return f(a, b, n);
-}
-
-double DotAscResolve(const double* a, const double* b, std::size_t n) noexcept {
-  const DotFn f = DotAscendingKernel(ActiveIsa());
-  internal::g_dot_asc.store(f, std::memory_order_relaxed);
   return f(a, b, n);
 }
 
@@ -420,7 +301,6 @@ float DotResolveF(const float* a, const float* b, std::size_t n) noexcept {
 namespace internal {
 constinit std::atomic<DotFn> g_dot{&DotResolveD};
 constinit std::atomic<DotFnF> g_dot_f{&DotResolveF};
-constinit std::atomic<DotFn> g_dot_asc{&DotAscResolve};
 }  // namespace internal
 
 DotFn DotKernel(Isa isa) noexcept {
@@ -434,19 +314,6 @@ DotFn DotKernel(Isa isa) noexcept {
       break;
   }
   return &DotScalarD;
-}
-
-DotFn DotAscendingKernel(Isa isa) noexcept {
-  if (!IsaSupported(isa)) return &DotAscScalarD;
-  switch (isa) {
-    case Isa::kAvx512:
-      return &DotAscAvx512D;
-    case Isa::kAvx2:
-      return &DotAscAvx2D;
-    case Isa::kScalar:
-      break;
-  }
-  return &DotAscScalarD;
 }
 
 DotFnF DotKernelF(Isa isa) noexcept {

@@ -1,7 +1,6 @@
 // Dot-product kernels used by every FIR Step(), with run-time CPU dispatch (AVX-512,
 // AVX2+FMA, scalar; see core/simd_dispatch.h) in one portable build, double and float.
 //   double y = Dot(h.data(), window, n);   // window[0] = newest sample, consumed last
-//   double z = DotAscending(h_rev.data(), oldest_first, n);  // window[n-1] = newest
 //   DotFn avx2 = DotKernel(Isa::kAvx2);    // a specific ISA, for tests and benchmarks
 #pragma once
 
@@ -20,7 +19,6 @@ namespace internal {
 // safe to call from static initialisers.
 extern std::atomic<DotFn> g_dot;
 extern std::atomic<DotFnF> g_dot_f;
-extern std::atomic<DotFn> g_dot_asc;
 }  // namespace internal
 
 // sum_{i<n} a[i] * b[i]; no alignment requirement, n may be 0. Summation order: pairs
@@ -31,12 +29,6 @@ extern std::atomic<DotFn> g_dot_asc;
 // lane counts); error within the usual n * eps * sum|a_i b_i| bound.
 inline double Dot(const double* a, const double* b, std::size_t n) noexcept {
   return internal::g_dot.load(std::memory_order_relaxed)(a, b, n);
-}
-// The same sum for windows stored OLDEST first (newest sample at index n-1, e.g.
-// variants' OldestFirstWindow): pairs are consumed from index 0 up and
-// a[n-1] * b[n-1] is added last, so the newest sample is again consumed last.
-inline double DotAscending(const double* a, const double* b, std::size_t n) noexcept {
-  return internal::g_dot_asc.load(std::memory_order_relaxed)(a, b, n);
 }
 // Float path: float products and float accumulators (16 lanes per AVX-512 register).
 inline float Dot(const float* a, const float* b, std::size_t n) noexcept {
@@ -52,7 +44,6 @@ double DotReference(const float* a, const float* b, std::size_t n) noexcept;
 // The kernel for a given ISA (the scalar kernel if the CPU lacks `isa`).
 DotFn DotKernel(Isa isa) noexcept;
 DotFnF DotKernelF(Isa isa) noexcept;
-DotFn DotAscendingKernel(Isa isa) noexcept;
 // The ISA Dot() dispatches to.
 inline Isa DotIsa() noexcept { return ActiveIsa(); }
 

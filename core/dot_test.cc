@@ -71,26 +71,6 @@ TEST_CASE("Dot kernels handle every relative alignment of the two operands") {
   }
 }
 
-TEST_CASE("Every ascending Dot kernel matches DotReference at every length and offset") {
-  const auto a = Noise<double>(1200, 11), b = Noise<double>(1200, 12);
-  for (Isa isa : kAllIsas) {
-    if (!IsaSupported(isa)) continue;
-    const DotFn f = DotAscendingKernel(isa);
-    for (std::size_t n : {0u,  1u,  2u,  3u,  4u,  5u,  8u,   9u,   16u,   17u,
-                          32u, 33u, 34u, 41u, 64u, 65u, 250u, 251u, 1000u, 1001u}) {
-      for (std::size_t off : {0u, 1u, 5u}) {
-        CAPTURE(IsaName(isa), n, off);
-        const double ref = DotReference(a.data() + off, b.data() + off, n);
-        const double got = f(a.data() + off, b.data() + off, n);
-        CHECK(std::abs(got - ref) <= DotBound(a.data() + off, b.data() + off, n));
-      }
-    }
-  }
-  const auto x = Noise<double>(300, 13);
-  CHECK(DotAscending(a.data(), x.data(), 300) ==
-        DotAscendingKernel(ActiveIsa())(a.data(), x.data(), 300));
-}
-
 TEST_CASE("Every float Dot kernel matches the double-accumulated reference") {
   const auto a = Noise<float>(1200, 3), b = Noise<float>(1200, 4);
   for (Isa isa : kAllIsas) {
@@ -118,7 +98,6 @@ TEST_CASE("Masked remainders never read past n") {
       CHECK(DotKernel(isa)(a.data(), b.data(), n) == 2.0 * double(n));
       std::vector<float> af(n + 1, 1.0f), bf(n + 1, 2.0f);
       af[n] = bf[n] = std::numeric_limits<float>::quiet_NaN();
-      CHECK(DotAscendingKernel(isa)(a.data(), b.data(), n) == 2.0 * double(n));
       CHECK(DotKernelF(isa)(af.data(), bf.data(), n) == 2.0f * float(n));
     }
   }

@@ -16,19 +16,14 @@ void MirroredWindow::Reset() noexcept {
   pos_ = 0;
 }
 
-FirFilter::FirFilter(std::span<const double> taps)
-    : taps_(taps.begin(), taps.end()), window_(taps.size()) {
-  if (taps_.empty()) throw std::invalid_argument("FirFilter: taps is empty");
-}
-
-double FirFilter::Step(double x) noexcept {
-  window_.Push(x);
-  return Dot(taps_.data(), window_.Window(), taps_.size());
-}
+FirFilter::FirFilter(std::span<const double> taps) : fir_(taps) {}
 
 double FirFilter::PeekPast() const noexcept {
-  // Window()[k] is x[n-1-k] before the next push, so tap k+1 pairs with Window()[k].
-  return Dot(taps_.data() + 1, window_.Window(), taps_.size() - 1);
+  // At(k) is x[n-k] before the next push, so tap k+1 pairs with At(k).
+  const std::span<const double> h = fir_.taps();
+  double acc = 0.0;
+  for (std::size_t k = h.size() - 1; k >= 1; --k) acc += h[k] * fir_.At(k - 1);
+  return acc;
 }
 
 namespace {

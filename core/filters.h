@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "core/aligned_fir.h"
 #include "core/transfer_function.h"
 
 namespace rcbench {
@@ -26,6 +27,7 @@ class MirroredWindow {
   const double* Window() const noexcept { return buf_.data() + pos_; }
   double At(std::size_t k) const noexcept { return buf_[pos_ + k]; }
   std::size_t length() const noexcept { return length_; }
+  std::size_t state_bytes() const noexcept { return buf_.size() * sizeof(double); }
   void Reset() noexcept;
 
  private:
@@ -34,20 +36,20 @@ class MirroredWindow {
   std::vector<double> buf_;
 };
 
-// y[n] = sum_k h[k] x[n-k].
+// y[n] = sum_k h[k] x[n-k], on the aligned-load layout of core/aligned_fir.h.
 class FirFilter {
  public:
   explicit FirFilter(std::span<const double> taps);
-  double Step(double x) noexcept;
+  double Step(double x) noexcept { return fir_.Step(x); }
   // Output for the next input x without lag 0 (sum_{k>=1} h[k] x[n-k]), useful when
   // h[0] == 0 and the loop must be strictly causal.
   double PeekPast() const noexcept;
-  void Reset() noexcept { window_.Reset(); }
-  std::span<const double> taps() const { return taps_; }
+  void Reset() noexcept { fir_.Reset(); }
+  std::span<const double> taps() const { return fir_.taps(); }
+  std::size_t state_bytes() const noexcept { return fir_.state_bytes(); }
 
  private:
-  std::vector<double> taps_;
-  MirroredWindow window_;
+  AlignedFir fir_;
 };
 
 // One biquad: (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2).

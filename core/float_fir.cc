@@ -12,11 +12,8 @@ FloatFirFilter::FloatFirFilter(std::span<const double> taps)
   if (taps_.empty()) throw std::invalid_argument("FloatFirFilter: taps is empty (need >= 1)");
 }
 
-double FloatFirFilter::Step(double x) noexcept {
-  const std::size_t n = taps_.size();
-  pos_ = (pos_ == 0 ? n : pos_) - 1;
-  buf_[pos_] = buf_[pos_ + n] = static_cast<float>(x);
-  return Dot(taps_.data(), buf_.data() + pos_, n);
+double FloatFirFilter::Output() const noexcept {
+  return Dot(taps_.data(), buf_.data() + pos_, taps_.size());
 }
 
 void FloatFirFilter::Reset() noexcept {

@@ -15,7 +15,19 @@ class FloatFirFilter {
  public:
   // Throws std::invalid_argument if taps is empty.
   explicit FloatFirFilter(std::span<const double> taps);
-  double Step(double x) noexcept;
+  // Appends x (rounded to float) as the newest sample x[n].
+  void Push(double x) noexcept {
+    pos_ = (pos_ == 0 ? taps_.size() : pos_) - 1;
+    buf_[pos_] = buf_[pos_ + taps_.size()] = static_cast<float>(x);
+  }
+  // sum_k h[k] x[n-k] in float; the newest sample is consumed last.
+  double Output() const noexcept;
+  double Step(double x) noexcept {
+    Push(x);
+    return Output();
+  }
+  // x[n-k] (as stored, in float) for k < taps.
+  double At(std::size_t k) const noexcept { return buf_[pos_ + k]; }
   void Reset() noexcept;
   std::size_t state_bytes() const noexcept { return buf_.size() * sizeof(float); }
 

@@ -33,7 +33,7 @@ BlockFilter::BlockFilter(const TransferFunction& g_in) {
     } else {
       kind_ = Kind::kFir;
       fir_.emplace(num);
-      state_bytes_ = 2 * num.size() * sizeof(double);
+      state_bytes_ = fir_->state_bytes();
       if (delay > 0) {
         delay_.emplace(static_cast<std::size_t>(delay));
         state_bytes_ += 2 * (static_cast<std::size_t>(delay) + 1) * sizeof(double);
@@ -71,9 +71,11 @@ void BlockFilter::Reset() noexcept {
   if (sos_) sos_->Reset();
 }
 
-void OldestFirstWindow::Reset() noexcept {
-  std::fill(buf_.begin(), buf_.end(), 0.0);
-  pos_ = 0;
+MemoryFir::MemoryFir(std::span<const double> taps, FirPrecision precision) {
+  if (precision == FirPrecision::kFloat)
+    single_.emplace(taps);
+  else
+    double_.emplace(taps);
 }
 
 ActuatorLimits ActuatorLimits::FromDesign(const ControllerDesign& d) {

@@ -11,7 +11,9 @@
 #include <optional>
 #include <vector>
 
+#include "core/aligned_fir.h"
 #include "core/filters.h"
+#include "core/float_fir.h"
 #include "core/transfer_function.h"
 #include "variants/controller.h"
 
@@ -37,29 +39,22 @@ class BlockFilter {
   std::size_t state_bytes_ = 0;
 };
 
-// Mirrored window over the last `length` inputs stored OLDEST FIRST: Window()[length-1]
-// is the newest sample, so a Dot() over it consumes the sample just produced last.
-class OldestFirstWindow {
+// A long FIR memory in the precision MakeController was asked for: core AlignedFir
+// (double) or core FloatFirFilter (float). One well-predicted branch per call.
+class MemoryFir {
  public:
-  explicit OldestFirstWindow(std::size_t length)
-      : length_(length < 1 ? 1 : length), buf_(2 * length_, 0.0) {}
-  void Push(double x) noexcept {
-    buf_[pos_] = x;
-    buf_[pos_ + length_] = x;
-    pos_ = pos_ + 1 == length_ ? 0 : pos_ + 1;
+  MemoryFir(std::span<const double> taps, FirPrecision precision);
+  void Push(double x) noexcept { single_ ? single_->Push(x) : double_->Push(x); }
+  double Output() const noexcept { return single_ ? single_->Output() : double_->Output(); }
+  double Step(double x) noexcept { return single_ ? single_->Step(x) : double_->Step(x); }
+  void Reset() noexcept { single_ ? single_->Reset() : double_->Reset(); }
+  std::size_t state_bytes() const noexcept {
+    return single_ ? single_->state_bytes() : double_->state_bytes();
   }
-  // Window()[j] = x[n - (length-1) + j] after pushing x[n].
-  const double* Window() const noexcept { return buf_.data() + pos_; }
-  // x[n-k] for the last pushed x[n], 0 <= k < length.
-  double Lag(std::size_t k) const noexcept { return buf_[pos_ + length_ - 1 - k]; }
-  std::size_t length() const noexcept { return length_; }
-  void Reset() noexcept;
-  std::size_t state_bytes() const noexcept { return buf_.size() * sizeof(double); }
 
  private:
-  std::size_t length_;
-  std::size_t pos_ = 0;
-  std::vector<double> buf_;
+  std::optional<AlignedFir> double_;
+  std::optional<FloatFirFilter> single_;
 };
 
 // Actuator limits from gains "u_min_v" / "u_max_v" (absent = +-infinity).

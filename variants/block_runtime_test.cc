@@ -60,19 +60,6 @@ TEST_CASE("BlockFilter realises gains, delays, FIRs and IIRs like their transfer
   CHECK_THROWS_WITH(BlockFilter(TransferFunction::Delay(-4, ts)), Catch::Contains("lead"));
 }
 
-TEST_CASE("OldestFirstWindow keeps the newest sample last and contiguous", "[block_runtime]") {
-  OldestFirstWindow w(4);
-  for (int n = 1; n <= 11; ++n) {
-    w.Push(n);
-    const double* p = w.Window();
-    for (int j = 0; j < 4; ++j) REQUIRE(p[j] == std::max(0, n - 3 + j));
-    REQUIRE(w.Lag(0) == n);
-    REQUIRE(w.Lag(3) == std::max(0, n - 3));
-  }
-  w.Reset();
-  CHECK(w.Lag(0) == 0.0);
-}
-
 TEST_CASE("StepGuard: fault counting, hold, clipping and the freeze flag", "[block_runtime]") {
   StepGuard g({-1.0, 2.0});
   CHECK(g.Emit(0.5) == 0.5);

@@ -108,12 +108,13 @@ TransferFunction ControllerLaw(const ControllerDesign& d) {
                               "' (allowed: feedback, plug-in-rc, parallel-rc, fig2-rc)");
 }
 
-std::unique_ptr<Controller> MakeController(const ControllerDesign& d) {
+std::unique_ptr<Controller> MakeController(const ControllerDesign& d, FirPrecision precision) {
   if (d.variant == "pid-notch") return std::make_unique<PidNotchController>(d);
   if (d.variant == "standard-rc") return std::make_unique<StandardRcController>(d);
-  if (d.variant == "noncausal-fir-rc") return std::make_unique<NoncausalFirRcController>(d);
-  if (d.variant == "zpetc-rc") return std::make_unique<ZpetcRc>(d);
-  if (d.variant == "fir-inverse-rc") return std::make_unique<FirInverseRc>(d);
+  if (d.variant == "noncausal-fir-rc")
+    return std::make_unique<NoncausalFirRcController>(d, precision);
+  if (d.variant == "zpetc-rc") return std::make_unique<ZpetcRc>(d, precision);
+  if (d.variant == "fir-inverse-rc") return std::make_unique<FirInverseRc>(d, precision);
   throw std::invalid_argument("unknown variant '" + d.variant +
                               "' (allowed: pid-notch, standard-rc, noncausal-fir-rc, zpetc-rc, "
                               "fir-inverse-rc)");

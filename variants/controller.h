@@ -74,11 +74,19 @@ class Controller {
   virtual long fault_count() const noexcept = 0;
 };
 
+// Arithmetic of the long FIR memories (fig2-rc: H1 and H3's numerator; parallel-rc: H).
+// kFloat stores taps and samples as float and sums in float (16 lanes per AVX-512 load,
+// core/float_fir.h); the IIR parts and every scalar stay double. pid-notch and
+// standard-rc have no FIR memory and run in double either way. The tracking-error cost
+// of kFloat is measured in verify/float_path_test.cc (docs/performance.md).
+enum class FirPrecision { kDouble, kFloat };
+
 // Builds the run-time controller of any variant from its design (dispatch on `variant`;
 // the "fig2-rc" run-time of zpetc-rc and fir-inverse-rc is in variants/zpetc_rc.h).
 // Throws std::invalid_argument for an unknown variant or a design whose structure or
 // blocks do not fit its variant.
-std::unique_ptr<Controller> MakeController(const ControllerDesign& d);
+std::unique_ptr<Controller> MakeController(const ControllerDesign& d,
+                                           FirPrecision precision = FirPrecision::kDouble);
 
 // All five variants, in the order of the papers' comparison.
 std::vector<std::string> VariantNames();

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -19,6 +20,10 @@ ControllerDesign PresetOf(const std::string& variant) {
   return DesignFromPreset(variant, ControllerPresetNames(variant).front());
 }
 
+// The FIR memories run in double or float (FirPrecision); the sweeps cover both.
+const std::vector<FirPrecision> kPrecisions = {FirPrecision::kDouble, FirPrecision::kFloat};
+const char* Name(FirPrecision p) { return p == FirPrecision::kFloat ? "float" : "double"; }
+
 std::vector<double> Noise(std::size_t n, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> dist(0.0, 1.0);
@@ -29,9 +34,10 @@ std::vector<double> Noise(std::size_t n, unsigned seed) {
 
 TEST_CASE("every variant: allocation-free Step over 1e5 samples", "[controller]") {
   const std::string variant = GENERATE(from_range(VariantNames()));
-  CAPTURE(variant);
+  const FirPrecision precision = GENERATE(from_range(kPrecisions));
+  CAPTURE(variant, Name(precision));
   const ControllerDesign d = PresetOf(variant);
-  auto c = MakeController(d);
+  auto c = MakeController(d, precision);
   const std::vector<double> e = Noise(100000, 1);
   double sink = 0.0;
   testing::AllocCounter count;
@@ -46,9 +52,10 @@ TEST_CASE("every variant: allocation-free Step over 1e5 samples", "[controller]"
 
 TEST_CASE("every variant: Reset restores the initial output sequence", "[controller]") {
   const std::string variant = GENERATE(from_range(VariantNames()));
-  CAPTURE(variant);
+  const FirPrecision precision = GENERATE(from_range(kPrecisions));
+  CAPTURE(variant, Name(precision));
   const ControllerDesign d = PresetOf(variant);
-  auto c = MakeController(d);
+  auto c = MakeController(d, precision);
   const std::size_t n = 3 * static_cast<std::size_t>(std::max(d.period_samples, 300));
   const std::vector<double> r = Noise(n, 2), y = Noise(n, 3);
   std::vector<double> first(n), second(n);
@@ -110,12 +117,42 @@ TEST_CASE("every variant: the run-time realises ControllerLaw (response at z0 = 
   }
 }
 
+// Float FIR memories against double on the same open-loop inputs (noise r, y over three
+// periods): the float error is relative to sum |h_k x_k|, not to |C|, so it is checked on
+// the command's RMS. Bound: float's unit round-off 6e-8 times a growth of the RC memory's
+// error over the periods (each period adds the previous one's, gain ~1 at the
+// harmonics), with margin; the measured values are printed.
+TEST_CASE("FIR variants: the float path tracks the double path", "[controller]") {
+  constexpr double kMaxRelRmsDiff = 1e-4;
+  for (const std::string variant : {"noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"}) {
+    for (const std::string& preset : ControllerPresetNames(variant)) {
+      CAPTURE(variant, preset);
+      const ControllerDesign d = DesignFromPreset(variant, preset);
+      auto cd = MakeController(d), cf = MakeController(d, FirPrecision::kFloat);
+      const std::size_t n = 3 * static_cast<std::size_t>(d.period_samples);
+      const std::vector<double> r = Noise(n, 4), y = Noise(n, 5);
+      double diff2 = 0, ref2 = 0;
+      for (std::size_t k = 0; k < n; ++k) {
+        const double ud = cd->Step(r[k], y[k]), uf = cf->Step(r[k], y[k]);
+        diff2 += (uf - ud) * (uf - ud);
+        ref2 += ud * ud;
+      }
+      const double rel = std::sqrt(diff2 / ref2);
+      std::printf("float vs double %-17s %-20s rel RMS diff %.3g\n", variant.c_str(),
+                  preset.c_str(), rel);
+      CHECK(rel > 0.0);  // the float path is really float
+      CHECK(rel < kMaxRelRmsDiff);
+    }
+  }
+}
+
 TEST_CASE("every variant: non-finite inputs are rejected, the command held, faults counted",
           "[controller]") {
   const std::string variant = GENERATE(from_range(VariantNames()));
-  CAPTURE(variant);
+  const FirPrecision precision = GENERATE(from_range(kPrecisions));
+  CAPTURE(variant, Name(precision));
   const ControllerDesign d = PresetOf(variant);
-  auto c = MakeController(d);
+  auto c = MakeController(d, precision);
   const double ts = d.sample_period_s;
   auto ref = [&](int n) { return std::sin(2.0 * std::numbers::pi * 20.0 * n * ts); };
   double u = 0;

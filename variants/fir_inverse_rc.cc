@@ -48,9 +48,11 @@ InverseSpectrum InverseOnGrid(const FrequencyResponseData& g, int m, double max_
     if (!std::isfinite(v.real()) || !std::isfinite(v.imag()))
       throw std::invalid_argument("fir-inverse-rc: ETFE value at bin " + std::to_string(k) +
                                   " is not finite");
-    if (std::abs(v) == 0.0) continue;  // cannot be inverted: treated as unexcited
+    // Cannot be inverted (0, or so small that 1/G overflows: fuzz finding): unexcited.
+    const Complex inverse = 1.0 / v;
+    if (!std::isfinite(inverse.real()) || !std::isfinite(inverse.imag())) continue;
     if (max_hz > 0.0 && k / (m * g.sample_period_s) > max_hz) continue;
-    inv.value[static_cast<size_t>(k)] = 1.0 / v;
+    inv.value[static_cast<size_t>(k)] = inverse;
     inv.measured[static_cast<size_t>(k)] = true;
   }
   std::vector<int> ks;
@@ -136,21 +138,34 @@ ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
                                     const FrequencyResponseData& etfe) {
   const double ts = etfe.sample_period_s;
   const int n = spec.period_samples;
-  if (n < 4)
+  // At most 1e6 (as design.json): bounds the grid allocation and 2 (N - N/2) + 1 in int.
+  if (n < 4 || n > 1000000)
     throw std::invalid_argument("fir-inverse-rc: period_samples = " + std::to_string(n) +
-                                ", allowed >= 4");
+                                ", allowed [4, 1e6]");
   const double nyquist_hz = ts > 0 ? 0.5 / ts : 0.0;
   if (!(spec.h1_cutoff_hz > 0.0 && spec.h1_cutoff_hz < nyquist_hz))
     throw std::invalid_argument("fir-inverse-rc: h1_cutoff_hz = " + Num(spec.h1_cutoff_hz) +
                                 ", allowed (0, " + Num(nyquist_hz) + ")");
-  if (!(spec.inverse_max_hz >= 0.0))
+  // Finite: the spec is stored in design.json, which rejects Inf (fuzz finding).
+  if (!(spec.inverse_max_hz >= 0.0 && std::isfinite(spec.inverse_max_hz)))
     throw std::invalid_argument("fir-inverse-rc: inverse_max_hz = " + Num(spec.inverse_max_hz) +
-                                ", allowed >= 0 (0 = all bins)");
+                                ", allowed finite >= 0 (0 = all bins)");
   if (!(spec.u_min_v < spec.u_max_v))
     throw std::invalid_argument("fir-inverse-rc: actuator limits u_min_v = " + Num(spec.u_min_v) +
                                 ", u_max_v = " + Num(spec.u_max_v) + ", allowed u_min_v < u_max_v");
   const InverseSpectrum inv = InverseOnGrid(etfe, n, spec.inverse_max_hz);
   const std::vector<double> h3 = FirInverseTaps(inv, n, spec.inverse_window);
+  // A finite 1/G near DBL_MAX still overflows the IDFT sum (fuzz: |G| = 1.3e-308).
+  for (double c : h3)
+    if (!std::isfinite(c)) {
+      double max_inverse = 0.0;
+      for (const Complex& v : inv.value)
+        if (std::abs(v) > max_inverse) max_inverse = std::abs(v);
+      throw std::invalid_argument(
+          "fir-inverse-rc: the inverse FIR H3 of this ETFE overflows "
+          "(max |1/G| = " +
+          Num(max_inverse) + "), allowed: an ETFE whose inverse taps are finite");
+    }
   const int shift = InverseShift(n);
   const int h1_taps = 2 * (n - shift) + 1;  // N + 1 for even N, N + 2 for odd N
 
@@ -187,7 +202,8 @@ ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
   return d;
 }
 
-FirInverseRc::FirInverseRc(ControllerDesign design) : Fig2RcController(std::move(design)) {
+FirInverseRc::FirInverseRc(ControllerDesign design, FirPrecision precision)
+    : Fig2RcController(std::move(design), precision) {
   if (this->design().variant != "fir-inverse-rc")
     throw std::invalid_argument("FirInverseRc: variant '" + this->design().variant +
                                 "', allowed 'fir-inverse-rc'");

@@ -18,12 +18,12 @@
 namespace rcbench {
 
 struct FirInverseRcSpec {
-  int period_samples = 250;               // N = M, the ETFE's DFT grid, >= 4
+  int period_samples = 250;               // N = M, the ETFE's DFT grid, [4, 1e6]
   double h1_cutoff_hz = 1000.0;           // H1 low-pass cut-off, (0, fs/2)
   Window h1_window = Window::kHamming;    // window of H1's windowed-sinc design
   Window inverse_window = Window::kHann;  // window on the shifted inverse impulse response
   // 1/G(k) is set to 0 above this frequency (0 = keep every bin up to the last measured one).
-  double inverse_max_hz = 0.0;
+  double inverse_max_hz = 0.0;                                // Hz, finite >= 0
   double u_min_v = -std::numeric_limits<double>::infinity();  // actuator limits, min < max
   double u_max_v = std::numeric_limits<double>::infinity();
 };
@@ -58,7 +58,8 @@ ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
 
 class FirInverseRc final : public Fig2RcController {
  public:
-  explicit FirInverseRc(ControllerDesign design);  // throws unless variant == "fir-inverse-rc"
+  // Throws unless variant == "fir-inverse-rc".
+  explicit FirInverseRc(ControllerDesign design, FirPrecision precision = FirPrecision::kDouble);
 };
 
 }  // namespace rcbench

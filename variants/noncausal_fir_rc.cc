@@ -92,44 +92,42 @@ const ControllerDesign& CheckNoncausal(const ControllerDesign& d) {
   return d;
 }
 
-std::vector<double> ReversedTaps(const TransferFunction& h) {
-  std::vector<double> t(h.num.rbegin(), h.num.rend());
-  for (double& c : t) c /= h.den[0];
-  return t;
+// g[j] = tap of H at lag j + 1: zeros below lag delay, then num / den0.
+std::vector<double> MemoryTaps(const TransferFunction& h) {
+  std::vector<double> g(static_cast<std::size_t>(h.delay - 1), 0.0);
+  for (double c : h.num) g.push_back(c / h.den[0]);
+  return g;
 }
 
 }  // namespace
 
-NoncausalFirRcController::NoncausalFirRcController(ControllerDesign d)
+NoncausalFirRcController::NoncausalFirRcController(ControllerDesign d, FirPrecision precision)
     : design_(CheckNoncausal(d)),
-      taps_(ReversedTaps(design_.Block("H"))),
-      lo_lag_(static_cast<std::size_t>(design_.Block("H").delay)),
       k_(design_.gains.at("K")),
       c_(design_.Block("C")),
-      xbuf_(lo_lag_ + taps_.size() - 1),
+      xfir_(MemoryTaps(design_.Block("H")), precision),
       guard_(ActuatorLimits::FromDesign(design_)) {}
 
 void NoncausalFirRcController::Reset() noexcept {
   c_.Reset();
-  xbuf_.Reset();
+  xfir_.Reset();
   guard_.Reset();
 }
 
 double NoncausalFirRcController::Step(double r, double y) noexcept {
-  // xbuf_ = x[n-hi] .. x[n-1], oldest first; taps_ reversed so lag lo (newest) is last.
-  const double s = DotAscending(taps_.data(), xbuf_.Window(), taps_.size());
+  const double s = xfir_.Output();  // x[n-1] .. x[n-hi] pushed so far
   if (!guard_.Accept(r, y)) {
-    xbuf_.Push(s);
+    xfir_.Push(s);
     return guard_.held();
   }
   const double e = r - y;
   const bool freeze = guard_.Freeze(e);
-  xbuf_.Push(freeze ? s : e + s);
+  xfir_.Push(freeze ? s : e + s);
   return guard_.Emit(c_.Step(freeze ? 0.0 : e) + k_ * s);
 }
 
 std::size_t NoncausalFirRcController::state_bytes() const noexcept {
-  return c_.state_bytes() + xbuf_.state_bytes() + sizeof(StepGuard);
+  return c_.state_bytes() + xfir_.state_bytes() + sizeof(StepGuard);
 }
 
 }  // namespace rcbench

@@ -9,6 +9,7 @@
 
 #include <limits>
 
+#include "core/aligned_fir.h"
 #include "core/transfer_function.h"
 #include "variants/block_runtime.h"
 #include "variants/controller.h"
@@ -32,13 +33,14 @@ struct NoncausalFirRcSpec {
 // Blocks "H" (FIR with delay N-(L-1)/2, unit DC gain), "C"; gains "K", "L", "Ki" (+ limits).
 ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& spec);
 
-// Memory x = e + s, s = H x (lags >= 1 only), u = C e + K s. DotAscending() consumes the
-// newest memory sample last. Anti-windup: while the command is clipped and e pushes further
+// Memory x = e + s, s = H x (lags >= 1 only), u = C e + K s. The sum consumes the newest
+// memory sample x[n-1] last. Anti-windup: while the command is clipped and e pushes further
 // into the limit, x = s (the memory repeats itself) and C gets 0. On a fault the memory
 // runs on x = s (period phase kept) and the command is held.
 class NoncausalFirRcController final : public Controller {
  public:
-  explicit NoncausalFirRcController(ControllerDesign d);
+  explicit NoncausalFirRcController(ControllerDesign d,
+                                    FirPrecision precision = FirPrecision::kDouble);
   void Reset() noexcept override;
   double Step(double reference, double measurement) noexcept override;
   const ControllerDesign& design() const noexcept override { return design_; }
@@ -47,11 +49,11 @@ class NoncausalFirRcController final : public Controller {
 
  private:
   ControllerDesign design_;
-  std::vector<double> taps_;  // H's nonzero span, oldest lag first (reversed)
-  std::size_t lo_lag_;        // first nonzero lag of H, >= 1
   double k_;
   BlockFilter c_;
-  OldestFirstWindow xbuf_;  // x[n-1] .. x[n-hi_lag]
+  // Memory x: taps g[j] = H's tap at lag j + 1 (zero below H's first lag), so before pushing
+  // x[n], Output() = sum_k h_k x[n-k] = s[n] (core/aligned_fir.h).
+  MemoryFir xfir_;
   StepGuard guard_;
 };
 

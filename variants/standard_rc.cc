@@ -129,8 +129,8 @@ void StandardRcController::Reset() noexcept {
 }
 
 double StandardRcController::Step(double r, double y) noexcept {
-  // qbuf_ holds q[n-1] (newest) .. q[n-memory_lag] (oldest): Lag(k) = q[n-1-k].
-  const double m = qbuf_.Lag(memory_lag_ - 1);  // q[n - (N - m1)]
+  // qbuf_ holds q[n-1] (newest) .. q[n-memory_lag] (oldest): At(k) = q[n-1-k].
+  const double m = qbuf_.At(memory_lag_ - 1);  // q[n - (N - m1)]
   if (!guard_.Accept(r, y)) {
     qbuf_.Push(q_.Step(m));  // the memory keeps its period phase; no error enters it
     return guard_.held();
@@ -139,7 +139,7 @@ double StandardRcController::Step(double r, double y) noexcept {
   const bool freeze = guard_.Freeze(e);
   const double q = q_.Step(freeze ? m : e + m);
   // P2 m[n] = m[n + m2] = q[n - (N - m1 - m2)].
-  const double lead = lead_lag_ == 0 ? q : qbuf_.Lag(lead_lag_ - 1);
+  const double lead = lead_lag_ == 0 ? q : qbuf_.At(lead_lag_ - 1);
   qbuf_.Push(q);
   const double v = notch_.Step(e + lead);
   return guard_.Emit(d_.Step(freeze ? 0.0 : v));

@@ -57,7 +57,7 @@ class StandardRcController final : public Controller {
   ControllerDesign design_;
   std::size_t memory_lag_, lead_lag_;  // N - m1 >= 1, N - m1 - m2 >= 0
   BlockFilter q_, notch_, d_;
-  OldestFirstWindow qbuf_;  // q[n-1] .. q[n-(N-m1)]
+  MirroredWindow qbuf_;  // At(k) = q[n-1-k], k < N - m1
   StepGuard guard_;
 };
 

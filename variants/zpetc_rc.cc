@@ -75,15 +75,25 @@ ZpetcFactors FactorForZpetc(const TransferFunction& model_in, double radius) {
                                 ", allowed (0, 1]");
   model_in.Validate();
   const TransferFunction model = model_in.Normalized();
+  // Dividing by a tiny den[0] can overflow a finite model (fuzz: den = {5e-324, 1e300}).
+  for (const Poly* p : {&model.num, &model.den})
+    for (double c : *p)
+      if (!std::isfinite(c))
+        throw std::invalid_argument(
+            "zpetc-rc: model coefficients divided by den[0] = " + Num(model_in.den[0]) +
+            " overflow, allowed: finite num/den[0] and den/den[0]");
   ZpetcFactors f;
   size_t lead = 0;
   while (lead < model.num.size() && model.num[lead] == 0.0) ++lead;
   if (lead == model.num.size())
     throw std::invalid_argument("zpetc-rc: the model numerator is zero");
-  f.d = model.delay + static_cast<int>(lead);
-  if (f.d < 0)
-    throw std::invalid_argument("zpetc-rc: model dead time d = " + std::to_string(f.d) +
-                                ", allowed d >= 0 (a causal model)");
+  // In 64 bits: a model delay near INT_MAX overflowed d (fuzz finding).
+  const long long d = static_cast<long long>(model.delay) + static_cast<long long>(lead);
+  constexpr long long kMaxDeadTime = 1000000;  // < the largest period N (1e6)
+  if (d < 0 || d > kMaxDeadTime)
+    throw std::invalid_argument("zpetc-rc: model dead time d = " + std::to_string(d) +
+                                ", allowed 0 <= d <= 1e6 (a causal model)");
+  f.d = static_cast<int>(d);
   const Poly b = PolyTrim(std::span<const double>(model.num).subspan(lead));
   f.a = PolyTrim(model.den);
   for (const Complex& z : Roots(b))
@@ -95,8 +105,8 @@ ZpetcFactors FactorForZpetc(const TransferFunction& model_in, double radius) {
   f.b_u_dc = 0.0;
   for (double c : f.b_u) f.b_u_dc += c;
   // A zero at z = 1 would make the zero-phase product vanish at DC.
-  constexpr double kMinDcGain = 1e-9;  // far below any real B_u(1) (>= (1 + r)^s near -1)
-  if (std::abs(f.b_u_dc) < kMinDcGain)
+  constexpr double kMinDcGain = 1e-9;       // far below any real B_u(1) (>= (1 + r)^s near -1)
+  if (!(std::abs(f.b_u_dc) >= kMinDcGain))  // also NaN from non-finite roots
     throw std::invalid_argument("zpetc-rc: B_u(1) = " + Num(f.b_u_dc) +
                                 " (a zero at z = 1), allowed |B_u(1)| > 1e-9");
   return f;
@@ -116,9 +126,14 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
   if (!(spec.u_min_v < spec.u_max_v))
     throw std::invalid_argument("zpetc-rc: actuator limits u_min_v = " + Num(spec.u_min_v) +
                                 ", u_max_v = " + Num(spec.u_max_v) + ", allowed u_min_v < u_max_v");
+  const int n = spec.period_samples;
+  // Bounds 2 (N - d - s) + 1 (H1's taps) in int (fuzz: N = INT_MAX overflowed it).
+  constexpr int kMaxPeriodSamples = 1000000;  // as standard-rc, noncausal-fir-rc, design.json
+  if (n > kMaxPeriodSamples)
+    throw std::invalid_argument("zpetc-rc: period_samples = " + std::to_string(n) +
+                                ", allowed d + s < N <= 1e6");
   const ZpetcFactors f = FactorForZpetc(model, spec.unacceptable_radius);
   const int lead = f.d + f.s;
-  const int n = spec.period_samples;
   if (n <= lead)
     throw std::invalid_argument("zpetc-rc: period N = " + std::to_string(n) +
                                 " must exceed d + s = " + std::to_string(f.d) + " + " +
@@ -128,6 +143,24 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
     throw std::invalid_argument("zpetc-rc: d + s = 0 (d = " + std::to_string(f.d) +
                                 ", s = " + std::to_string(f.s) +
                                 "): H2 = z^0 would close an algebraic loop; allowed d + s >= 1");
+
+  // A finite model can still have an inverse beyond double range (zeros or coefficients
+  // spanning ~1e300): reject it rather than return non-finite taps.
+  const TransferFunction h3 = ZpetcInverse(f, ts);
+  for (const Poly* p : {&h3.num, &h3.den})
+    for (double c : *p)
+      if (!std::isfinite(c))
+        throw std::invalid_argument(
+            "zpetc-rc: the model's ZPETC inverse A B_u_reversed / (B_a B_u(1)^2) has a "
+            "non-finite coefficient, allowed: a model whose inverse is finite");
+  // Rounding can put the poles of H3 (the roots of B_a, recomputed) on the unit circle
+  // although every acceptable zero lies inside the radius (fuzz: a subnormal numerator,
+  // B_a = b0 x monic rounded to multiples of 5e-324). The controller would reject it.
+  if (PolyTrim(h3.den).size() > 1 && !(SpectralRadius(h3.den) < 1.0))
+    throw std::invalid_argument("zpetc-rc: H3's poles (roots of B_a) have radius " +
+                                Num(SpectralRadius(h3.den)) +
+                                " after rounding, allowed < 1 (unacceptable_radius = " +
+                                Num(spec.unacceptable_radius) + ")");
 
   ControllerDesign d;
   d.variant = "zpetc-rc";
@@ -151,7 +184,7 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
                                                    .unit_dc_gain = true});
   d.blocks.push_back({"H1", TransferFunction::Fir(h1, 0, ts)});
   d.blocks.push_back({"H2", TransferFunction::Delay(lead, ts)});
-  d.blocks.push_back({"H3", ZpetcInverse(f, ts)});
+  d.blocks.push_back({"H3", h3});
   d.notes.push_back("model dead time d = " + std::to_string(f.d) + ", unacceptable zeros s = " +
                     std::to_string(f.s) + " (|z| >= " + Num(spec.unacceptable_radius) + ")");
   if (SpectralRadius(f.a) >= 1.0)
@@ -165,28 +198,32 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
   return d;
 }
 
-Fig2RcController::Fig2RcController(ControllerDesign design)
+namespace {
+
+// H3's numerator taps over den = 1; a constant den[0] is folded in here, otherwise the
+// SOS of 1/den carries 1/den[0] as its gain.
+std::vector<double> H3NumeratorTaps(const ControllerDesign& d) {
+  const TransferFunction& h3 = d.Block("H3");
+  std::vector<double> taps =
+      FirTaps(TransferFunction{h3.num, {1.0}, h3.delay, d.sample_period_s}, "H3");
+  if (PolyTrim(h3.den).size() == 1)
+    for (double& c : taps) c /= h3.den.at(0);
+  return taps;
+}
+
+}  // namespace
+
+Fig2RcController::Fig2RcController(ControllerDesign design, FirPrecision precision)
     : design_(std::move(design)),
-      h1_reversed_(Reversed(FirTaps(design_.Block("H1"), "H1"))),
-      h3_reversed_(Reversed(FirTaps(
-          TransferFunction{
-              design_.Block("H3").num, {1.0}, design_.Block("H3").delay, design_.sample_period_s},
-          "H3"))),
       h3_has_den_(PolyTrim(design_.Block("H3").den).size() > 1),
       h3_den_(DenominatorSos(design_.Block("H3"))),
       guard_(ActuatorLimits::FromDesign(design_)),
-      h1_in_(h1_reversed_.size()),
-      h3_in_(h3_reversed_.size()),
+      h1_(FirTaps(design_.Block("H1"), "H1"), precision),
+      h3_num_(H3NumeratorTaps(design_), precision),
       u_past_(1) {
   if (design_.structure != "fig2-rc")
     throw std::invalid_argument("Fig2RcController: structure '" + design_.structure +
                                 "', allowed 'fig2-rc'");
-  // H3's num was taken over den = 1 above; a constant den[0] is folded into the taps,
-  // otherwise the SOS of 1/den carries 1/den[0] as its gain.
-  if (!h3_has_den_) {
-    const double den0 = design_.Block("H3").den.at(0);
-    for (double& c : h3_reversed_) c /= den0;
-  }
   if (h3_has_den_) {
     const Poly& den = design_.Block("H3").den;
     if (SpectralRadius(den) >= 1.0)
@@ -204,8 +241,8 @@ Fig2RcController::Fig2RcController(ControllerDesign design)
 }
 
 void Fig2RcController::Reset() noexcept {
-  h1_in_.Reset();
-  h3_in_.Reset();
+  h1_.Reset();
+  h3_num_.Reset();
   h3_den_.Reset();
   u_past_.Reset();
   guard_.Reset();
@@ -217,24 +254,23 @@ double Fig2RcController::Step(double reference, double measurement) noexcept {
   // gets the held command, and that is what H2 remembers.
   const bool ok = guard_.Accept(reference, measurement);
   const double e = ok ? reference - measurement : 0.0;
-  h3_in_.Push(e);
-  double w = DotAscending(h3_reversed_.data(), h3_in_.Window(), h3_reversed_.size());
+  double w = h3_num_.Step(e);
   if (h3_has_den_) w = h3_den_.Step(w);
   // Memory: the saturated command D samples ago (u_past_.At(D-1) = u_sat[n-D]).
   const double v = h2_gain_ * u_past_.At(h2_delay_ - 1) + w;
-  h1_in_.Push(v);
-  const double raw = DotAscending(h1_reversed_.data(), h1_in_.Window(), h1_reversed_.size());
+  const double raw = h1_.Step(v);  // h1[0] v[n] is added last
   const double u = ok ? guard_.Emit(raw) : guard_.held();
   u_past_.Push(u);
   return u;
 }
 
 std::size_t Fig2RcController::state_bytes() const noexcept {
-  return h1_in_.state_bytes() + h3_in_.state_bytes() + 2 * h2_delay_ * sizeof(double) +
-         sos_state_bytes_ + sizeof(double);
+  return h1_.state_bytes() + h3_num_.state_bytes() + u_past_.state_bytes() + sos_state_bytes_ +
+         sizeof(double);
 }
 
-ZpetcRc::ZpetcRc(ControllerDesign design) : Fig2RcController(std::move(design)) {
+ZpetcRc::ZpetcRc(ControllerDesign design, FirPrecision precision)
+    : Fig2RcController(std::move(design), precision) {
   if (this->design().variant != "zpetc-rc")
     throw std::invalid_argument("ZpetcRc: variant '" + this->design().variant +
                                 "', allowed 'zpetc-rc'");

@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/aligned_fir.h"
 #include "core/filters.h"
 #include "core/transfer_function.h"
 #include "variants/block_runtime.h"
@@ -18,7 +19,7 @@
 namespace rcbench {
 
 struct ZpetcRcSpec {
-  int period_samples = 250;             // N, > d + s (samples per reference period)
+  int period_samples = 250;             // N, (d + s, 1e6] (samples per reference period)
   double h1_cutoff_hz = 1000.0;         // H1 low-pass cut-off, (0, fs/2)
   Window h1_window = Window::kHamming;  // window of H1's windowed-sinc design
   // Zeros of B with |z| >= this radius are unacceptable (B_u, reversed); the others are
@@ -56,7 +57,8 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
 class Fig2RcController : public Controller {
  public:
   // Throws std::invalid_argument if the blocks are not of that form.
-  explicit Fig2RcController(ControllerDesign design);
+  explicit Fig2RcController(ControllerDesign design,
+                            FirPrecision precision = FirPrecision::kDouble);
   void Reset() noexcept override;
   double Step(double reference, double measurement) noexcept override;
   const ControllerDesign& design() const noexcept override { return design_; }
@@ -65,20 +67,20 @@ class Fig2RcController : public Controller {
 
  private:
   ControllerDesign design_;
-  std::vector<double> h1_reversed_, h3_reversed_;  // taps, highest lag first
   bool h3_has_den_ = false;
   SosFilter h3_den_;
   double h2_gain_ = 1.0;
   std::size_t h2_delay_ = 1;
   std::size_t sos_state_bytes_ = 0;
   StepGuard guard_;
-  OldestFirstWindow h1_in_, h3_in_;  // v and e, oldest first
-  MirroredWindow u_past_;            // At(k) = u_sat[n-1-k]
+  MemoryFir h1_, h3_num_;  // H1 over v; H3's numerator over e
+  MirroredWindow u_past_;  // At(k) = u_sat[n-1-k]
 };
 
 class ZpetcRc final : public Fig2RcController {
  public:
-  explicit ZpetcRc(ControllerDesign design);  // throws unless variant == "zpetc-rc"
+  // Throws unless variant == "zpetc-rc".
+  explicit ZpetcRc(ControllerDesign design, FirPrecision precision = FirPrecision::kDouble);
 };
 
 }  // namespace rcbench

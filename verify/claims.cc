@@ -73,7 +73,7 @@ ClaimConditions SensorConditions() {
 
 SimulationResult RunTracking(const ControllerDesign& d, const std::string& preset,
                              const ReferenceSpec& ref, const ClaimConditions& cond, int periods,
-                             unsigned long long seed) {
+                             unsigned long long seed, FirPrecision precision) {
   const PlantPreset pp = GetPlantPreset(preset);
   std::unique_ptr<Plant> p = std::make_unique<ModalPlant>(pp.spec);
   if (cond.noise.sensor_std_um > 0)
@@ -81,7 +81,7 @@ SimulationResult RunTracking(const ControllerDesign& d, const std::string& prese
   if (cond.noise.adc_lsb_um > 0)
     p = WithQuantization(std::move(p),
                          {.output_lsb_um = cond.noise.adc_lsb_um, .input_lsb_v = 0.0});
-  auto c = MakeController(d);
+  auto c = MakeController(d, precision);
   SimulationOptions so;
   so.periods = periods;
   return Simulate(*c, *p, ref, so);

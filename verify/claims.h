@@ -39,10 +39,12 @@ struct ClaimOptions {
   unsigned long long seed = 7;  // sensor-noise seed
 };
 
-// A run of one design on a preset stage under the given conditions.
+// A run of one design on a preset stage under the given conditions; `precision` selects
+// the FIR memories' arithmetic (variants/controller.h).
 SimulationResult RunTracking(const ControllerDesign& d, const std::string& plant_preset,
                              const ReferenceSpec& ref, const ClaimConditions& cond, int periods,
-                             unsigned long long seed);
+                             unsigned long long seed,
+                             FirPrecision precision = FirPrecision::kDouble);
 
 // Largest frequency shift (Hz) of the RC memory's poles from the ideal harmonics k/(N Ts),
 // over the harmonics up to band_hz: the roots of 1 - W (plug-in-rc), 1 - H (parallel-rc)

@@ -4,12 +4,15 @@
 //  (a) never let a NaN/Inf measurement reach its output or memory: the command stays
 //      finite, is held during the dropout, the fault counter counts each rejected sample,
 //      and the tracking error returns to its fault-free steady state afterwards;
-//  (b) after a saturation episode, return to its steady-state error within a stated
-//      number of periods (anti-windup of the RC memory).
+//  (b) after a saturation episode, return to its steady-state error within the number of
+//      periods its slowest closed-loop mode predicts (anti-windup of the RC memory).
+// Every variant on both stages (variants/presets.h, cross-stage presets included).
 // Self-contained: its own loop y = p.Output(); u = c.Step(r, y); p.Step(u).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -21,6 +24,8 @@
 #include "plant/presets.h"
 #include "variants/controller.h"
 #include "variants/presets.h"
+#include "verify/closed_loop.h"
+#include "verify/loop.h"
 
 namespace rcbench {
 namespace {
@@ -110,16 +115,53 @@ std::unique_ptr<ModalPlant> Stage(const Case& c) {
 // 1 nm for round-off-level differences once both have converged.
 constexpr double kRecoverRel = 0.05;
 constexpr double kRecoverAbsUm = 1e-3;
-// Stated recovery bounds (periods after the fault ends). Measured on the presets (see
-// docs/reliability.md): dropout 0 (pid-notch) .. 22 (fir-inverse-rc); saturation 1 .. 33.
-// The bounds are those measurements plus a margin, not derived from a convergence rate.
-constexpr int kMaxDropoutRecoveryPeriods = 25;
-constexpr int kMaxSaturationRecoveryPeriods = 40;
+
+// Slowest decay of the linear closed loop: the largest |eigenvalue| of its state matrix
+// (verify/closed_loop.h), leaving out the structurally hidden modes at z = 1 (parallel-rc,
+// verify/loop.h), which no fault excites. Cached per design.
+double SlowestModeRadius(const Case& c) {
+  static std::map<std::string, double> cache;
+  const std::string key = c.variant + "/" + c.preset;
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  const ControllerDesign d = DesignFromPreset(c.variant, c.preset);
+  const LoopModel loop = BuildLoop(d, PlantModelFromSpec(GetPlantPreset(c.preset).spec));
+  const ClosedLoopSpectrum s = ClosedLoopEigen(loop, /*keep_eigenvalues=*/true);
+  std::vector<std::complex<double>> ev = s.eigenvalues;
+  int hidden = loop.hidden_modes_at_one;
+  double radius = 0.0;
+  constexpr double kAtOne = 1e-6;  // hidden modes sit at z = 1 to eigenvalue accuracy
+  for (const auto& l : ev) {
+    if (hidden > 0 && std::abs(l - 1.0) < kAtOne) {
+      --hidden;
+      continue;
+    }
+    radius = std::max(radius, std::abs(l));
+  }
+  return cache[key] = radius;
+}
+
+// Periods after a fault until the excess error (faulty minus fault-free run, a free
+// response of the same linear loop once the fault is over) has decayed from e0_um to the
+// band's 1 nm, if it decays like rho^n at the slowest mode's rate; plus
+// kTransientPeriods for the transient before that rate dominates (non-normal loop, the
+// band's relative part). A bound from the loop's own dynamics, not from a measurement.
+constexpr int kTransientPeriods = 4;
+int PredictedRecoveryPeriods(const Case& c, double e0_um) {
+  const double rho = SlowestModeRadius(c);
+  const double decay_per_period = -c.period_samples * std::log(rho);
+  const double needed = std::log(std::max(e0_um, kRecoverAbsUm) / kRecoverAbsUm);
+  return static_cast<int>(std::ceil(needed / decay_per_period)) + kTransientPeriods;
+}
+
+// Periods to simulate after the fault: the prediction for an excess as large as twice the
+// reference amplitude (far above any post-fault error measured here), plus settling time.
+int HorizonPeriods(const Case& c) { return PredictedRecoveryPeriods(c, 2.0 * c.amplitude_um) + 5; }
 
 TEST_CASE("faults: a NaN or Inf dropout never reaches the command; error recovers",
           "[verify][faults]") {
-  constexpr int kPeriods = 60, kFaultPeriod = 30;
+  constexpr int kFaultPeriod = 30;
   for (const Case& c : AllCases()) {
+    const int kPeriods = kFaultPeriod + 1 + HorizonPeriods(c);
     for (const DropoutKind kind : {DropoutKind::kNaN, DropoutKind::kInf}) {
       CAPTURE(c.variant, c.preset, static_cast<int>(kind));
       const ControllerDesign d = DesignFromPreset(c.variant, c.preset);
@@ -147,20 +189,23 @@ TEST_CASE("faults: a NaN or Inf dropout never reaches the command; error recover
       CHECK(faulty.u_v[start - 1] == nominal.u_v[start - 1]);
       const int periods =
           PeriodsToRecover(faulty, nominal, kFaultPeriod + 1, kRecoverRel, kRecoverAbsUm);
+      const double e0 = faulty.period_rms_um[kFaultPeriod + 1];
+      const int predicted = PredictedRecoveryPeriods(c, e0);
       std::printf(
-          "dropout %-4s %-18s recovers in %d periods (e_rms after fault %.4g um, nominal %.4g "
-          "um)\n",
-          kind == DropoutKind::kNaN ? "NaN" : "Inf", c.variant.c_str(), periods,
-          faulty.period_rms_um[kFaultPeriod + 1], nominal.period_rms_um[kFaultPeriod + 1]);
-      CHECK(periods <= kMaxDropoutRecoveryPeriods);
+          "dropout %-4s %-18s %-20s recovers in %d periods, predicted <= %d (e_rms after "
+          "fault %.4g um, nominal %.4g um)\n",
+          kind == DropoutKind::kNaN ? "NaN" : "Inf", c.variant.c_str(), c.preset.c_str(), periods,
+          predicted, e0, nominal.period_rms_um[kFaultPeriod + 1]);
+      CHECK(periods <= predicted);
     }
   }
 }
 
 TEST_CASE("faults: saturation episode, anti-windup recovery", "[verify][faults]") {
-  constexpr int kPeriods = 80, kPushPeriod = 30;
+  constexpr int kPushPeriod = 30;
   for (const Case& c : AllCases()) {
     CAPTURE(c.variant, c.preset);
+    const int kPeriods = kPushPeriod + 1 + HorizonPeriods(c);
     ControllerDesign d = DesignFromPreset(c.variant, c.preset);
     // Limits 1.5x the steady-state peak command: the converged loop never clips.
     auto probe = MakeController(d);
@@ -195,12 +240,14 @@ TEST_CASE("faults: saturation episode, anti-windup recovery", "[verify][faults]"
     CHECK(pushed.max_abs_u_v <= limit_v);
     const int periods =
         PeriodsToRecover(pushed, nominal, kPushPeriod + 1, kRecoverRel, kRecoverAbsUm);
+    const double e0 = pushed.period_rms_um[kPushPeriod + 1];
+    const int predicted = PredictedRecoveryPeriods(c, e0);
     std::printf(
-        "saturation %-18s limit %.3g V, recovers in %d periods (e_rms after %.4g um, nominal %.4g "
-        "um)\n",
-        c.variant.c_str(), limit_v, periods, pushed.period_rms_um[kPushPeriod + 1],
+        "saturation %-18s %-20s limit %.3g V, recovers in %d periods, predicted <= %d (e_rms "
+        "after %.4g um, nominal %.4g um)\n",
+        c.variant.c_str(), c.preset.c_str(), limit_v, periods, predicted, e0,
         nominal.period_rms_um[kPushPeriod + 1]);
-    CHECK(periods <= kMaxSaturationRecoveryPeriods);
+    CHECK(periods <= predicted);
   }
 }
 
@@ -253,9 +300,10 @@ TEST_CASE("faults: random dropout bursts with jitter: error stays bounded", "[ve
   for (const Case& c : AllCases()) {
     CAPTURE(c.variant, c.preset);
     const BurstRun r = RunBursts(c);
-    // Bounded, not converged: dropouts keep arriving. A tenth of the reference amplitude
-    // is far below divergence and far above every fault-free floor here.
-    CHECK(r.faulty.period_rms_um.back() < 0.1 * c.amplitude_um);
+    // Bounded, not converged: dropouts keep arriving. The faults may add at most a tenth
+    // of the reference amplitude to the fault-free error (far below divergence; on the
+    // cross-stage presets pid-notch's fault-free error alone is 18 % of it).
+    CHECK(r.faulty.period_rms_um.back() < r.nominal.period_rms_um.back() + 0.1 * c.amplitude_um);
   }
 }
 

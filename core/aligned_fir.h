@@ -1,0 +1,104 @@
+// FIR over a sliding window laid out for the machine's aligned-load limit. A sliding
+// window is misaligned by a different amount every sample; a plain kernel then splits
+// every 64-byte load across two cache lines (about 1.55x the aligned dot here) and a
+// realigning kernel pays one permute per multiply-add (about 1.4x). AlignedFir instead
+//  - writes the window as whole aligned 64-byte blocks (read-modify-write of the block),
+//    so the aligned loads of the next Output() are forwarded from those stores instead of
+//    waiting for a partly overlapping scalar store to commit, and
+//  - keeps copies of the taps pre-shifted by the window's phase (its misalignment, 0..7
+//    doubles): with eight copies every sum reads both operands with aligned loads and no
+//    permutes; with C < 8 copies (long filters, whose eight copies would not stay in L1)
+//    phases that are a multiple of 8 / C do, and the others permute one tap block per
+//    multiply-add (about 1.4x; C = 1 is a single permuted copy),
+//  - keeps the newest sample in a register (pending_) and writes it to the window one
+//    Push() later, so the vector part of a sum only reads samples whose values were
+//    known a step earlier; h[0] times the newest sample is added last, from a scalar,
+//    so in a feedback loop only that one multiply-add waits for the sample just
+//    produced (the processor overlaps the rest with the previous step).
+// Lanes outside the window are excluded by masked multiply-adds, never multiplied by a
+// zero tap, so a stale non-finite sample cannot leak into the sum. Without AVX-512
+// (core/simd_dispatch.h) the same window is summed by the dispatched Dot().
+//   AlignedFir f(taps);   double y = f.Step(x);           // y = sum_k h[k] x[n-k]
+//   double s = f.Output(); f.Push(e + s);                  // strictly causal memory loop
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace rcbench {
+
+// 64-byte aligned, zero-initialised array of doubles; copies are deep.
+class AlignedDoubles {
+ public:
+  AlignedDoubles() = default;
+  explicit AlignedDoubles(std::size_t n);
+  AlignedDoubles(const AlignedDoubles& o);
+  AlignedDoubles& operator=(const AlignedDoubles& o);
+  AlignedDoubles(AlignedDoubles&&) noexcept = default;
+  AlignedDoubles& operator=(AlignedDoubles&&) noexcept = default;
+  double* data() noexcept { return p_.get(); }
+  const double* data() const noexcept { return p_.get(); }
+  std::size_t size() const noexcept { return n_; }
+
+ private:
+  struct Free {
+    void operator()(double* p) const noexcept;
+  };
+  std::unique_ptr<double[], Free> p_;
+  std::size_t n_ = 0;
+};
+
+class AlignedFir {
+ public:
+  // Automatic choice: the most copies (8, 4, 2, 1) whose bytes stay within this budget.
+  // Measured on Zen 5 (48 KiB L1D, 1 MiB L2), Step() over the aligned dot of the same taps
+  // in one run, copies 1 / 2 / 4 / 8: 493 taps 1.66 / 1.70 / 1.54 / 1.32; 999 taps
+  // 1.53 / 1.46 / 1.39 / 1.37 (8 copies = 64 KiB); 2000 taps 1.41 / 1.38 / 1.31 / 1.41
+  // (4 copies = 63 KiB): beyond about 64 KiB the copies stream from L2 and lose.
+  static constexpr std::size_t kPhaseCopyBudgetBytes = 64 * 1024;
+
+  // phase_copies: 0 (automatic), 1, 2, 4 or 8. Throws std::invalid_argument if taps is
+  // empty or phase_copies is another value.
+  explicit AlignedFir(std::span<const double> taps, std::size_t phase_copies = 0);
+
+  // Appends x as the newest sample x[n].
+  void Push(double x) noexcept { push_(*this, x); }
+  // sum_k h[k] x[n-k] over the pushed samples (zeros before the first push).
+  double Output() const noexcept { return output_(*this); }
+  // Push(x), then Output(), in one call.
+  double Step(double x) noexcept { return step_(*this, x); }
+  // x[n-k] for k < taps().size().
+  double At(std::size_t k) const noexcept {
+    return k == 0 ? pending_ : window_.data()[pos_ + k - 1];
+  }
+  void Reset() noexcept;
+
+  std::span<const double> taps() const noexcept { return taps_; }
+  std::size_t phase_copies() const noexcept { return copies_; }  // 1, 2, 4 or 8
+  bool vector_path() const noexcept { return vector_path_; }     // AVX-512 kernels in use
+  // Bytes of run-time state (the window; the tap copies are constant).
+  std::size_t state_bytes() const noexcept { return window_.size() * sizeof(double); }
+  std::size_t tap_bytes() const noexcept {
+    return (taps_.size() + phased_.size()) * sizeof(double);
+  }
+
+ private:
+  struct Kernels;  // per-ISA, per-layout Push/Output/Step, chosen at construction
+  friend struct Kernels;
+  void (*push_)(AlignedFir&, double) noexcept;
+  double (*output_)(const AlignedFir&) noexcept;
+  double (*step_)(AlignedFir&, double) noexcept;
+  std::vector<double> taps_;
+  std::size_t capacity_;    // window capacity M: taps - 1 rounded up to a multiple of 8
+  std::size_t pos_ = 0;     // x[n-1] at window_[pos_] and window_[pos_ + M]
+  double pending_ = 0.0;    // x[n], the newest sample
+  std::size_t stride_ = 0;  // doubles per phase copy
+  std::size_t copies_ = 1;
+  bool vector_path_;
+  AlignedDoubles window_;  // 2 M + 8
+  AlignedDoubles phased_;  // copies_ copies of h[1..], stride_ apart (see SumWindow)
+};
+
+}  // namespace rcbench

@@ -1,0 +1,115 @@
+#include "core/aligned_fir.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "core/dot.h"
+#include "testing/alloc_counter.h"
+
+namespace rcbench {
+namespace {
+
+std::vector<double> Gaussian(std::size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> d;
+  std::vector<double> v(n);
+  for (double& x : v) x = d(rng);
+  return v;
+}
+
+// Relative error bound of a reordered sum of n products: the usual n eps sum|a_i b_i|
+// (gamma_n); the check uses it per output, so any wrong lane or lag fails by O(1).
+double SumBound(std::size_t n, double abs_sum) {
+  return 2.0 * double(n) * std::numeric_limits<double>::epsilon() * abs_sum;
+}
+
+}  // namespace
+
+TEST_CASE("AlignedFir matches direct convolution for every length, phase and layout",
+          "[aligned_fir]") {
+  for (std::size_t n : {1, 2, 7, 8, 9, 15, 16, 17, 31, 33, 63, 64, 65, 250, 493, 512, 513, 999}) {
+    for (std::size_t copies : {0, 1, 2, 4, 8}) {
+      const std::vector<double> h = Gaussian(n, 7 + unsigned(n));
+      AlignedFir f(h, copies);
+      const std::vector<double> x = Gaussian(3 * n + 40, 3);  // every phase, several wraps
+      double worst = 0.0;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const double y = f.Step(x[i]);
+        double ref = 0.0, abs_sum = 0.0;
+        for (std::size_t k = 0; k < n && k <= i; ++k) {
+          ref += h[k] * x[i - k];
+          abs_sum += std::abs(h[k] * x[i - k]);
+        }
+        worst = std::max(worst, std::abs(y - ref) / SumBound(n, abs_sum));
+        if (i >= n) CHECK(f.At(n - 1) == x[i - (n - 1)]);
+      }
+      INFO("taps " << n << " phase copies " << f.phase_copies());
+      CHECK(worst <= 1.0);
+    }
+  }
+}
+
+TEST_CASE("AlignedFir adds h[0] times the newest sample last", "[aligned_fir]") {
+  const std::vector<double> h = Gaussian(300, 1);
+  AlignedFir f(h);
+  const std::vector<double> x = Gaussian(400, 2);
+  for (double v : x) f.Push(v);
+  const double past = f.Output() - h[0] * f.At(0);
+  AlignedFir g(h);
+  for (double v : x) g.Push(v);
+  // Output() == (sum over lags >= 1) + h0 x[n], the last operation a single rounding.
+  CHECK(f.Output() == past + h[0] * f.At(0));
+  CHECK(g.Output() == f.Output());  // deterministic for equal histories
+}
+
+TEST_CASE("AlignedFir: a non-finite sample leaves the sum once it leaves the window",
+          "[aligned_fir]") {
+  for (std::size_t n : {5, 64, 300, 700}) {
+    AlignedFir f(Gaussian(n, 4));
+    f.Push(std::numeric_limits<double>::infinity());
+    f.Push(std::numeric_limits<double>::quiet_NaN());
+    bool finite_after = true;
+    for (std::size_t i = 0; i < 3 * n + 16; ++i) {
+      const double y = f.Step(1.0);
+      if (i + 1 >= n)
+        finite_after = finite_after && std::isfinite(y);
+      else
+        CHECK_FALSE(std::isfinite(y));
+    }
+    INFO("taps " << n);
+    CHECK(finite_after);
+  }
+}
+
+TEST_CASE("AlignedFir Step allocates nothing and Reset replays", "[aligned_fir]") {
+  AlignedFir f(Gaussian(493, 5));
+  const std::vector<double> x = Gaussian(2000, 6);
+  std::vector<double> first;
+  first.reserve(x.size());
+  testing::AllocCounter allocs;
+  for (double v : x) first.push_back(f.Step(v));
+  CHECK(allocs.count() == 0);
+  f.Reset();
+  for (std::size_t i = 0; i < x.size(); ++i) CHECK(f.Step(x[i]) == first[i]);
+  AlignedFir copy = f;  // deep copy keeps its own window
+  CHECK(copy.Step(1.0) == f.Step(1.0));
+}
+
+TEST_CASE("AlignedFir rejects empty taps and bad copy counts; auto keeps copies in budget",
+          "[aligned_fir]") {
+  CHECK_THROWS_AS(AlignedFir(std::vector<double>{}), std::invalid_argument);
+  CHECK_THROWS_AS(AlignedFir(std::vector<double>(10, 1.0), 3), std::invalid_argument);
+  for (std::size_t n : {2, 100, 493, 600, 999, 2000, 65536}) {
+    const AlignedFir f(std::vector<double>(n, 1.0));
+    INFO("taps " << n);
+    if (f.vector_path())
+      CHECK((f.phase_copies() == 1 ||
+             f.tap_bytes() - n * sizeof(double) <= AlignedFir::kPhaseCopyBudgetBytes));
+  }
+  CHECK(AlignedFir(std::vector<double>(493, 1.0)).phase_copies() == 8);
+}
+
+}  // namespace rcbench
