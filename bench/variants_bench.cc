@@ -48,6 +48,13 @@ const std::vector<std::pair<std::string, std::string>>& Cases() {
 double ReferencePeriodSamples(const ControllerDesign& d) {
   return d.period_samples > 0 ? double(d.period_samples) : 500.0;
 }
+// One period of that sine, tabulated so that no std::sin is timed with the Step().
+std::vector<double> ReferenceTable(const ControllerDesign& d) {
+  const std::size_t period = static_cast<std::size_t>(ReferencePeriodSamples(d));
+  std::vector<double> r(period);
+  for (std::size_t k = 0; k < period; ++k) r[k] = std::sin(2.0 * M_PI * double(k) / double(period));
+  return r;
+}
 
 const ControllerDesign& CachedDesign(const std::string& variant, const std::string& preset) {
   static std::map<std::pair<std::string, std::string>, ControllerDesign> cache;
@@ -118,16 +125,17 @@ double LiquidNs(std::size_t taps) {
 }
 #endif
 
-void BM_ControllerStep(benchmark::State& state, std::string variant, std::string preset) {
+void BM_ControllerStep(benchmark::State& state, std::string variant, std::string preset,
+                       FirPrecision precision) {
   const ControllerDesign& d = CachedDesign(variant, preset);
-  std::unique_ptr<Controller> c = MakeController(d);
+  std::unique_ptr<Controller> c = MakeController(d, precision);
   const std::size_t taps = TotalTaps(d);
   // r: a 1 um sine of one period; y: r plus noise (the controller sees a plausible error).
-  const double w = 2.0 * M_PI / ReferencePeriodSamples(d);
-  const std::size_t period = static_cast<std::size_t>(ReferencePeriodSamples(d));
+  const std::vector<double> ref = ReferenceTable(d);
   std::size_t n = 0;
   RunStepBenchmark(state, taps, [&](double noise) {
-    const double r = std::sin(w * double(n++ % period));
+    const double r = ref[n];
+    n = n + 1 == ref.size() ? 0 : n + 1;
     return c->Step(r, r + 0.01 * noise);
   });
   const double ns = state.counters["ns_per_step"];
@@ -137,20 +145,21 @@ void BM_ControllerStep(benchmark::State& state, std::string variant, std::string
   state.counters["speedup_vs_liquid"] = LiquidNs(taps) / ns;
 #endif
   state.counters["faults"] = double(c->fault_count());
-  state.SetLabel(d.structure + ", " + IsaName(DotIsa()));
+  state.SetLabel(d.structure + ", " + IsaName(DotIsa()) +
+                 (precision == FirPrecision::kFloat ? ", float FIR memories" : ""));
 }
 
 void BM_ClosedLoop(benchmark::State& state, std::string variant, std::string preset) {
   const ControllerDesign& d = CachedDesign(variant, preset);
   std::unique_ptr<Controller> c = MakeController(d);
   ModalPlant plant(GetPlantPreset(preset).spec);
-  const double w = 2.0 * M_PI / ReferencePeriodSamples(d);
-  const std::size_t period = static_cast<std::size_t>(ReferencePeriodSamples(d));
+  const std::vector<double> ref = ReferenceTable(d);
   std::size_t n = 0;
   LoopTimer t;
   t.Start();
   for (auto _ : state) {
-    const double r = std::sin(w * double(n++ % period));
+    const double r = ref[n];
+    n = n + 1 == ref.size() ? 0 : n + 1;
     const double y = plant.Output();
     const double u = c->Step(r, y);
     benchmark::DoNotOptimize(plant.Step(u));
@@ -181,7 +190,13 @@ BENCHMARK(BM_DesignLowPassFir)->Arg(251)->Arg(1001)->Arg(4001)->Unit(benchmark::
 const bool kRegistered = [] {
   for (const auto& [v, p] : Cases()) {
     const std::string tag = v + "/" + p;
-    benchmark::RegisterBenchmark(("BM_ControllerStep/" + tag).c_str(), BM_ControllerStep, v, p);
+    benchmark::RegisterBenchmark(("BM_ControllerStep/" + tag).c_str(), BM_ControllerStep, v, p,
+                                 FirPrecision::kDouble);
+    // The float path of the FIR memories (variants/controller.h FirPrecision); its
+    // tracking-error cost is measured in verify/float_path_test.cc.
+    if (v == "noncausal-fir-rc" || v == "zpetc-rc" || v == "fir-inverse-rc")
+      benchmark::RegisterBenchmark(("BM_ControllerStepFloat/" + tag).c_str(), BM_ControllerStep, v,
+                                   p, FirPrecision::kFloat);
     benchmark::RegisterBenchmark(("BM_ClosedLoop/" + tag).c_str(), BM_ClosedLoop, v, p);
     benchmark::RegisterBenchmark(("BM_DesignFromPreset/" + tag).c_str(), BM_DesignFromPreset, v, p)
         ->Unit(benchmark::kMillisecond);
