@@ -27,24 +27,26 @@ constexpr std::uint32_t kFirstPasses = 3, kFirstGroup = 8;
 // Cost model of the schedule, in units of one complex multiply-add (a bin of one
 // partition). Fitted by least squares to the median time of Step() at each sample index
 // of the block (9 filters, 4096 ... 65536 taps, B = 32 ... 512; Release build, AMD Zen 5,
-// AVX-512), then refitted on the schedule it gave: one MAC ~0.85 TSC ticks (~0.4 ns); a
+// AVX-512), refitted on the schedules it gave: one MAC ~0.86 TSC ticks (~0.4 ns); a
 // gathered element with its share of the three first passes 3.1 MACs; a butterfly of a
-// later pass 1.15; a copied element 0.4; entering one piece (dispatch, loop set-up,
-// remainder loop) 13.
-constexpr double kMacCost = 1.0, kLoadCost = 3.1, kButterflyCost = 1.15, kMoveCost = 0.4,
-                 kPieceCost = 13.0;
+// later pass 1.25, plus 4 per contiguous run (one kernel call); a copied element 0.4;
+// entering one piece (dispatch, loop set-up, remainder loop) 18.
+constexpr double kMacCost = 1.0, kLoadCost = 3.1, kButterflyCost = 1.25, kMoveCost = 0.4,
+                 kPieceCost = 18.0, kRunCost = 4.0;
 // Pieces other than the last of an op are whole multiples of this many elements: the
 // fused first passes need groups of 8, and 8 doubles are one AVX-512 vector.
 constexpr std::uint32_t kAlign = 8;
 
-double ElementCost(std::uint32_t op) {
+// Per element, averaged over a pass: a pass of h = 2^pass butterflies per run pays one
+// kernel call per h butterflies.
+double ElementCost(std::uint32_t op, std::uint32_t pass) {
   switch (op) {
     case kLoad:
     case kHermLoad:
       return kLoadCost;
     case kFwdPass:
     case kInvPass:
-      return kButterflyCost;
+      return kButterflyCost + kRunCost / double(std::uint32_t{1} << pass);
     case kMac:
       return kMacCost;
     default:
@@ -219,7 +221,7 @@ void PartitionedFirFilter::BuildSchedule() {
     double used = 0.0, in_slice = 0.0, last = 0.0;
     std::size_t s = 0;
     for (const Job& j : jobs) {
-      const double c = ElementCost(j.op);
+      const double c = ElementCost(j.op, j.arg);
       for (std::uint32_t i = 0; i < j.n;) {
         std::uint32_t take = j.n - i;
         if (s + 1 < b_) {
@@ -249,7 +251,7 @@ void PartitionedFirFilter::BuildSchedule() {
   // smallest T (bisection) for which the last slice is not dearer than the mean T / B. A
   // T too large only leaves the last slices light.
   double lo = 0.0, hi = double(b_ + jobs.size()) * kPieceCost;
-  for (const Job& j : jobs) hi += ElementCost(j.op) * j.n;
+  for (const Job& j : jobs) hi += ElementCost(j.op, j.arg) * j.n;
   while (pack(hi) > hi / double(b_)) hi *= 1.25;
   for (int it = 0; it < 40; ++it) {
     const double mid = 0.5 * (lo + hi);
@@ -272,6 +274,7 @@ PartitionedFirFilter::SampleWork PartitionedFirFilter::ScheduledWork(std::size_t
       case kFwdPass:
       case kInvPass:
         w.butterflies += n;
+        w.runs += ((pc.end - 1) >> pc.arg) - (pc.begin >> pc.arg) + 1;
         break;
       case kMac:
         w.macs += n;
@@ -286,7 +289,8 @@ PartitionedFirFilter::SampleWork PartitionedFirFilter::ScheduledWork(std::size_t
 
 double PartitionedFirFilter::ScheduledCost(const SampleWork& w) noexcept {
   return kLoadCost * double(w.loads) + kButterflyCost * double(w.butterflies) +
-         kMacCost * double(w.macs) + kMoveCost * double(w.moves) + kPieceCost * double(w.pieces);
+         kRunCost * double(w.runs) + kMacCost * double(w.macs) + kMoveCost * double(w.moves) +
+         kPieceCost * double(w.pieces);
 }
 
 void PartitionedFirFilter::FftPass(std::uint32_t pass, std::uint32_t t0, std::uint32_t t1,
@@ -343,21 +347,28 @@ void PartitionedFirFilter::RunPiece(const Piece& pc) noexcept {
                  pc.arg == 0);
       break;
     }
-    case kHermLoad:
+    case kHermLoad: {
+      // The same group structure: even q read bins r0 + off (k < B), odd q the mirror of
+      // bin k = B + r0 + off, i.e. conj(acc[B - r0 - off]); k = B itself (r0 = 0, q = 1)
+      // is the real Nyquist bin, read as is.
+      const std::size_t st = m_ / 8, off[4] = {0, 2 * st, st, 3 * st};
       for (std::uint32_t g = pc.begin; g < pc.end; g += kFirstGroup) {
+        const std::size_t r0 = rev_[g];
         double r[8], i[8];
-        for (int q = 0; q < 8; ++q) {
-          const std::uint32_t k = rev_[g + q];
-          const bool low = k <= b_;
-          const std::size_t src = low ? k : m_ - k;
-          r[q] = acc_re_[src];
-          i[q] = low ? acc_im_[src] : -acc_im_[src];
+        for (int q = 0; q < 4; ++q) {
+          const std::size_t lo = r0 + off[q], hi = b_ - r0 - off[q];
+          r[2 * q] = acc_re_[lo];
+          i[2 * q] = acc_im_[lo];
+          r[2 * q + 1] = acc_re_[hi];
+          i[2 * q + 1] = -acc_im_[hi];
         }
+        if (r0 == 0) i[1] = acc_im_[b_];
         FirstPasses<true>(r, i);
         std::copy_n(r, 8, work_re + g);
         std::copy_n(i, 8, work_im + g);
       }
       break;
+    }
     case kInvPass:
       FftPass(pc.arg, pc.begin, pc.end, true);
       break;

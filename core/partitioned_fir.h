@@ -42,6 +42,7 @@ class PartitionedFirFilter {
   struct SampleWork {
     std::size_t loads = 0;        // frame elements gathered bit-reversed, with the first 3 passes
     std::size_t butterflies = 0;  // radix-2 butterflies of the later passes (forward + inverse)
+    std::size_t runs = 0;         // contiguous runs of them (one kernel call each)
     std::size_t macs = 0;         // complex multiply-adds (one bin of one partition)
     std::size_t moves = 0;        // bins stored into the delay line, tail samples written
     std::size_t pieces = 0;       // separate loops entered

@@ -106,10 +106,12 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
   // The issue's latency target is p99.9 within 2x of the median; on the measuring VM a
   // step of ~100 ns shows 2-3x from the ~10 ns TSC grid and interrupts alone, so the
   // schedule itself must stay close to even. In the cost model it balances (per-op costs
-  // fitted to timed steps, see partitioned_fir.cc) no slice exceeds the mean slice by more
-  // than half a group of 8 gathered elements (8 x 3.1 / 2 = 12.4 units), and the smallest
-  // mean slice below is ~73 units (16384 taps, B = 512): 1 + 12.4 / 73 = 1.17.
-  constexpr double kMaxOverMean = 1.17;
+  // fitted to timed steps, see partitioned_fir.cc) the cut rule lets no slice exceed the
+  // mean slice by more than half a group of 8 gathered elements (8 x 3.1 / 2 = 12.4
+  // units) plus the run-cost rounding of its pieces (the cut uses a pass's mean run cost,
+  // ~4 units); the smallest mean slice below is ~82 units (16384 taps, B = 512):
+  // 1 + 16.4 / 82 = 1.2.
+  constexpr double kMaxOverMean = 1.2;
   struct Case {
     std::size_t taps, block;
   };
@@ -126,6 +128,7 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
       const auto w = f.ScheduledWork(s);
       sum.loads += w.loads;
       sum.butterflies += w.butterflies;
+      sum.runs += w.runs;
       sum.macs += w.macs;
       sum.moves += w.moves;
       const double cost = PartitionedFirFilter::ScheduledCost(w);
@@ -140,6 +143,12 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
     CHECK(sum.butterflies == 2 * (log_m - 3) * (m / 2));
     CHECK(sum.macs == f.partitions() * (b + 1));
     CHECK(sum.moves == b + 1);
+    // A pass of h = 2^p butterflies per run has M / 2 / h runs, however it is cut; cuts
+    // inside a run add one each, at most one per slice.
+    std::size_t whole_runs = 0;
+    for (std::size_t p = 3; p < log_m; ++p) whole_runs += 2 * (m / 2) >> p;
+    CHECK(sum.runs >= whole_runs);
+    CHECK(sum.runs <= whole_runs + b);
     CHECK(worst / (total / double(b)) <= kMaxOverMean);
   }
   // Direct-only filters have no schedule.
