@@ -145,6 +145,63 @@ TEST_CASE("FIR inverse: bad ETFE and spec are rejected", "[fir-inverse-rc]") {
   CHECK_THROWS_AS(DesignFirInverseRc({.period_samples = 250}, none), std::invalid_argument);
 }
 
+bool AllTapsFinite(const ControllerDesign& d) {
+  for (const NamedBlock& b : d.blocks)
+    for (double c : b.tf.num)
+      if (!std::isfinite(c)) return false;
+  return true;
+}
+
+TEST_CASE("FIR inverse: an infinite inverse_max_hz is rejected, design.json keeps it (fuzz)",
+          "[fir-inverse-rc]") {
+  // regress-fir-inverse-max-hz-inf: +inf was accepted, stored in the spec and then
+  // rejected by the design.json reader.
+  const FrequencyResponseData frd = SampleOnGrid(TrueStage(), 250);
+  try {
+    DesignFirInverseRc(
+        {.period_samples = 250, .inverse_max_hz = std::numeric_limits<double>::infinity()}, frd);
+    FAIL("inverse_max_hz = inf accepted");
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    CHECK(what.find("inverse_max_hz = inf") != std::string::npos);
+    CHECK(what.find("finite") != std::string::npos);
+  }
+  // N is bounded before the ETFE grid is looked at (2 (N - N/2) + 1 would overflow int).
+  try {
+    DesignFirInverseRc({.period_samples = std::numeric_limits<int>::max()}, frd);
+    FAIL("period_samples = INT_MAX accepted");
+  } catch (const std::invalid_argument& e) {
+    CHECK(std::string(e.what()).find("allowed [4, 1e6]") != std::string::npos);
+  }
+}
+
+TEST_CASE("FIR inverse: ETFE values too small to invert never give non-finite taps (fuzz)",
+          "[fir-inverse-rc]") {
+  const FrequencyResponseData frd = SampleOnGrid(TrueStage(), 250);
+  // regress-fir-inverse-tiny-gain: 1/G of a denormal |G| is inf. Such a bin is as good as
+  // 0, so it is treated as unexcited and filled from its neighbours.
+  FrequencyResponseData denormal = frd;
+  const size_t k = 10;
+  REQUIRE(denormal.bin[k] == 10);
+  denormal.value[k] = Complex(1e-320, 0.0);
+  const InverseSpectrum inv = InverseOnGrid(denormal, 250, 0.0);
+  CHECK_FALSE(inv.measured[10]);
+  CHECK(inv.filled == InverseOnGrid(frd, 250, 0.0).filled + 1);
+  const ControllerDesign d = DesignFirInverseRc({.period_samples = 250}, denormal);
+  CHECK(AllTapsFinite(d));
+  // regress-fir-inverse-idft-overflow: each 1/G = 1e308 is finite, their IDFT sum is not.
+  FrequencyResponseData huge = frd;
+  for (size_t i = 10; i < 14; ++i) huge.value[i] = Complex(1e-308, 0.0);
+  try {
+    const ControllerDesign h = DesignFirInverseRc({.period_samples = 250}, huge);
+    FAIL("accepted, taps finite: " << AllTapsFinite(h));
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    CHECK(what.find("H3") != std::string::npos);
+    CHECK(what.find("overflows") != std::string::npos);
+  }
+}
+
 TEST_CASE("FirInverseRc: NaN held, never enters memory, allocation-free", "[fir-inverse-rc]") {
   const ControllerDesign d =
       DesignFirInverseRc({.period_samples = 250}, SampleOnGrid(TrueStage(), 250));

@@ -38,6 +38,13 @@ TransferFunction DesignPid(double kp, double ki, double kd, double ts) {
   //   Kp (1 - z^-1) + Ki Ts z^-1 + Kd/Ts (1 - z^-1)^2
   const double g = kd / ts;
   Poly num{kp + g, -kp + ki * ts - 2.0 * g, g};
+  // Finite gains can still overflow here (fuzz: kd_s = 1e300 with Ts = 1e-300).
+  for (double c : num)
+    if (!std::isfinite(c)) {
+      std::ostringstream range;
+      range << "finite V s/um with |kp| + 2 |kd_s| / Ts finite (Ts = " << ts << " s)";
+      Bad("DesignPid", "kd_s", kd, range.str());
+    }
   if (kp == 0.0 && ki == 0.0 && kd == 0.0) return TransferFunction::Gain(0.0, ts);
   if (ki == 0.0) {
     // No integrator: Kp + Kd/Ts (1 - z^-1), FIR.

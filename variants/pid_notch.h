@@ -31,7 +31,7 @@ TransferFunction PrintedNotch14(double sample_period_s);
 struct PidNotchSpec {
   double kp = 0.0;                                            // V/um, finite
   double ki_per_s = 500.0;                                    // V/(um s), [0, 1e6]
-  double kd_s = 0.0;                                          // V s/um, finite
+  double kd_s = 0.0;                                          // V s/um, kp + 2 kd_s/Ts finite
   bool notch = true;                                          // include N(z)
   double notch_freq_hz = 509.0;                               // (0, 1/(2 Ts))
   double notch_zeta = 0.0045;                                 // [0, 1)

@@ -90,6 +90,22 @@ TEST_CASE("PID discretisation: forward-Euler integral, backward-difference deriv
   CHECK_THROWS_WITH(DesignInverseNotch(509, 1.0, kTs), Catch::Contains("[0, 1)"));
 }
 
+TEST_CASE("PID: finite gains whose kd/Ts overflows are rejected naming kd_s (fuzz)",
+          "[pid_notch]") {
+  // fuzz/corpus/design_spec/regress-pid-kd-over-ts: kd_s = 1e300, Ts = 1e-300 gave a PID
+  // block with an infinite coefficient in a returned design.
+  CHECK_THROWS_WITH(DesignPid(1e-300, 1e-300, 1e300, 1e-300),
+                    Catch::Contains("kd_s = 1e+300") && Catch::Contains("|kd_s| / Ts finite"));
+  PidNotchSpec spec;
+  spec.kd_s = 1e300;
+  spec.sample_period_s = 1e-300;
+  spec.notch = false;
+  CHECK_THROWS_WITH(DesignPidNotch(spec), Catch::Contains("kd_s"));
+  // Largest kd/Ts that is still finite: accepted, with finite coefficients.
+  const TransferFunction edge = DesignPid(0.0, 0.0, 1e300, 1e-7);
+  for (double c : edge.num) CHECK(std::isfinite(c));
+}
+
 TEST_CASE("pid-notch preset: closed loop with the stage is stable, |S| peak", "[pid_notch]") {
   const ControllerDesign d = DesignFromPreset("pid-notch", "paper-noncausal-fir");
   const PlantPreset pp = GetPlantPreset("paper-noncausal-fir");

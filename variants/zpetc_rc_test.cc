@@ -151,6 +151,80 @@ TEST_CASE("ZPETC: infeasible specifications throw naming the value", "[zpetc-rc]
       std::invalid_argument);
 }
 
+// Every block of a design must be finite; Validate() is what the fuzz target checks.
+bool AllBlocksValid(const ControllerDesign& d) {
+  for (const NamedBlock& b : d.blocks) {
+    try {
+      b.tf.Validate();
+    } catch (const std::invalid_argument&) {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string RejectionOf(const ZpetcRcSpec& spec, const TransferFunction& model) {
+  try {
+    const ControllerDesign d = DesignZpetcRc(spec, model);
+    return AllBlocksValid(d) ? "accepted" : "accepted with a non-finite block";
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+}
+
+TEST_CASE("ZPETC: a finite model whose den[0]-normalisation overflows is rejected (fuzz)",
+          "[zpetc-rc]") {
+  // fuzz/corpus/design_spec/regress-zpetc-den0-overflow: den / den[0] = {1, 1e300 / 5e-324}
+  // = {1, inf}, which made H3 = A B_u_reversed / ... non-finite in a returned design.
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  const TransferFunction overflowing{{tiny}, {tiny, 1e300}, 2, 1e-4};
+  REQUIRE_NOTHROW(overflowing.Validate());  // the model itself is finite
+  const std::string what = RejectionOf({.period_samples = 92}, overflowing);
+  CAPTURE(what);
+  CHECK(what.find("den[0]") != std::string::npos);
+  CHECK(what.find("overflow") != std::string::npos);
+  CHECK_THROWS_AS(FactorForZpetc(overflowing, 1.0), std::invalid_argument);
+  // The same structure with a representable ratio designs, with finite blocks.
+  const TransferFunction scaled{{1.0}, {1.0, 0.5}, 2, 1e-4};
+  CHECK(RejectionOf({.period_samples = 92}, scaled) == "accepted");
+}
+
+TEST_CASE("ZPETC: N and the model delay near INT_MAX are rejected, not overflowed (fuzz)",
+          "[zpetc-rc]") {
+  const TransferFunction g{{1.0}, {1.0, 0.5}, 2, 1e-4};
+  // regress-zpetc-period-int-max: 2 (N - d - s) + 1 overflowed int.
+  const std::string big_n = RejectionOf({.period_samples = std::numeric_limits<int>::max()}, g);
+  CAPTURE(big_n);
+  CHECK(big_n.find("period_samples = 2147483647") != std::string::npos);
+  CHECK(big_n.find("1e6") != std::string::npos);
+  // regress-zpetc-delay-int-max: d = delay + leading zeros overflowed int.
+  TransferFunction late = g;
+  late.delay = std::numeric_limits<int>::max();
+  const std::string big_d = RejectionOf({.period_samples = 250}, late);
+  CAPTURE(big_d);
+  CHECK(big_d.find("dead time d = 2147483647") != std::string::npos);
+  CHECK(big_d.find("1e6") != std::string::npos);
+  // The bound itself is allowed.
+  CHECK(RejectionOf({.period_samples = 1000000}, g) == "accepted");
+}
+
+TEST_CASE("ZPETC: a subnormal numerator whose B_a rounds onto the unit circle is rejected (fuzz)",
+          "[zpetc-rc]") {
+  // regress-zpetc-subnormal-numerator: every acceptable zero is inside the radius, but
+  // B_a = b0 x monic is rounded to multiples of 5e-324, and its recomputed roots (the poles
+  // of H3) reach |z| = 1: the design was returned and MakeController then rejected it.
+  const double t = std::numeric_limits<double>::denorm_min();
+  const TransferFunction g{{2 * t, -4 * t, 2 * t, 0.0, -t, 0.0, 0.0, 2 * t}, {1.0}, 2, 1e-4};
+  const ZpetcRcSpec spec{.period_samples = 1592, .unacceptable_radius = 0.99876685049012226};
+  CHECK_THROWS_WITH(DesignZpetcRc(spec, g),
+                    Catch::Contains("H3's poles") && Catch::Contains("allowed < 1"));
+  // The same zeros at a normal scale: designed, and the controller builds.
+  const TransferFunction normal{{2.0, -4.0, 2.0, 0.0, -1.0, 0.0, 0.0, 2.0}, {1.0}, 2, 1e-4};
+  const ControllerDesign d = DesignZpetcRc(spec, normal);
+  CHECK(SpectralRadius(d.Block("H3").den) < 1.0);
+  CHECK_NOTHROW(MakeController(d));
+}
+
 TEST_CASE("fig2-rc run-time equals the block equation, with and without limits", "[zpetc-rc]") {
   std::mt19937 rng(11);
   std::normal_distribution<double> noise(0.0, 1.0);
