@@ -1,5 +1,6 @@
 # Google Benchmark binaries: every bench/<name>_bench.cc becomes build/bin/rcbench_<name>.
-# bench_util.cc is shared by all of them. liquid-dsp is a benchmark-only dependency
+# bench_util.cc is shared by all of them, with testing/alloc_counter.cc (the operator-new
+# counter the tests use) for allocs_per_step. liquid-dsp is a benchmark-only dependency
 # (Debian ships no pkg-config file for it), used as an anchor when found.
 find_path(LIQUID_INCLUDE_DIR liquid/liquid.h)
 find_library(LIQUID_LIBRARY NAMES libliquid.a liquid)
@@ -11,7 +12,8 @@ foreach(_opt rcbench_variants rcbench_verify)
   endif()
 endforeach()
 
-add_library(rcbench_bench_util STATIC ${CMAKE_CURRENT_SOURCE_DIR}/bench_util.cc)
+add_library(rcbench_bench_util STATIC ${CMAKE_CURRENT_SOURCE_DIR}/bench_util.cc
+  ${PROJECT_SOURCE_DIR}/testing/alloc_counter.cc)
 target_link_libraries(rcbench_bench_util PUBLIC rcbench_core benchmark::benchmark)
 
 file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)

@@ -5,7 +5,6 @@
 #include <x86intrin.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <map>
@@ -15,29 +14,7 @@
 
 #include "core/dot.h"
 
-namespace {
-std::atomic<std::size_t> g_allocations{0};
-}
-
-// Counting global operator new, so that benchmarks can report allocations per step.
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 namespace rcbench::bench {
-
-std::size_t AllocationsSoFar() noexcept { return g_allocations.load(std::memory_order_relaxed); }
 
 AlignedBuffer::AlignedBuffer(std::size_t n) : n_(n) {
   const std::size_t bytes = ((std::max<std::size_t>(n, 1) * sizeof(double) + 63) / 64) * 64;

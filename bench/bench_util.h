@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "testing/alloc_counter.h"
+
 namespace rcbench::bench {
 
 // 64-byte aligned, zero-initialised doubles (std::vector's allocator gives only 16 bytes).
@@ -38,8 +40,9 @@ std::vector<double> Noise(std::size_t n, unsigned seed);
 // value and cached for the process (median of 11 batches).
 double AlignedDotNs(std::size_t taps);
 
-// Operator-new calls so far in this process (bench_util overrides global new).
-std::size_t AllocationsSoFar() noexcept;
+// Heap allocations so far in this process, counted by testing/alloc_counter (which
+// replaces global operator new, or hooks the sanitizer's malloc under ASan).
+inline std::size_t AllocationsSoFar() noexcept { return testing::AllocationsSoFar(); }
 
 // Per-step latency histogram from `steps` single calls, each timed with rdtsc.
 struct StepStats {
