@@ -190,6 +190,19 @@ struct AlignedFir::Kernels {
 
 #undef RCBENCH_AVX512
 
+namespace {
+// Doubles per tap copy for n = taps - 1: 8 leading zeros, h[1..] shifted by up to 7, and
+// zeros up to one block past the last block a sum reads (block (n + 14) / 8 + 1).
+std::size_t CopyStride(std::size_t n) { return kLanes * ((n + 2 * kLanes - 2) / kLanes + 2); }
+}  // namespace
+
+std::size_t AlignedFir::AutoPhaseCopies(std::size_t taps, std::size_t budget_bytes) noexcept {
+  const std::size_t bytes = CopyStride(taps > 0 ? taps - 1 : 0) * sizeof(double);
+  std::size_t copies = kLanes;
+  while (copies > 1 && copies * bytes > budget_bytes) copies /= 2;
+  return copies;
+}
+
 AlignedFir::AlignedFir(std::span<const double> taps, std::size_t phase_copies)
     : push_(&Kernels::PushPlain),
       output_(&Kernels::OutputPlain),
@@ -204,14 +217,8 @@ AlignedFir::AlignedFir(std::span<const double> taps, std::size_t phase_copies)
                                 ", allowed 0 (auto), 1, 2, 4, 8");
   const std::size_t n = taps_.size() - 1;  // taps h[1..] over the samples in memory
   window_ = AlignedDoubles(2 * capacity_ + kLanes);
-  // A copy: 8 leading zeros, h[1..] shifted by up to 7, and zeros up to one block past the
-  // last block a sum reads (block (n + 14) / 8 + 1).
-  stride_ = kLanes * ((n + 2 * kLanes - 2) / kLanes + 2);
-  copies_ = phase_copies;
-  if (copies_ == 0) {
-    copies_ = kLanes;
-    while (copies_ > 1 && copies_ * stride_ * sizeof(double) > kPhaseCopyBudgetBytes) copies_ /= 2;
-  }
+  stride_ = CopyStride(n);
+  copies_ = phase_copies == 0 ? AutoPhaseCopies(taps_.size()) : phase_copies;
   if (!vector_path_) return;
   const std::size_t group = kLanes / copies_;
   phased_ = AlignedDoubles(copies_ * stride_);

@@ -59,6 +59,11 @@ class AlignedFir {
   // (4 copies = 63 KiB): beyond about 64 KiB the copies stream from L2 and lose.
   static constexpr std::size_t kPhaseCopyBudgetBytes = 64 * 1024;
 
+  // The automatic copy count for `taps` taps within `budget_bytes` (8, 4, 2 or 1). Several
+  // filters that run every sample should share one budget (e.g. in proportion to taps).
+  static std::size_t AutoPhaseCopies(std::size_t taps,
+                                     std::size_t budget_bytes = kPhaseCopyBudgetBytes) noexcept;
+
   // phase_copies: 0 (automatic), 1, 2, 4 or 8. Throws std::invalid_argument if taps is
   // empty or phase_copies is another value.
   explicit AlignedFir(std::span<const double> taps, std::size_t phase_copies = 0);

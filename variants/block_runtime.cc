@@ -71,11 +71,12 @@ void BlockFilter::Reset() noexcept {
   if (sos_) sos_->Reset();
 }
 
-MemoryFir::MemoryFir(std::span<const double> taps, FirPrecision precision) {
+MemoryFir::MemoryFir(std::span<const double> taps, FirPrecision precision,
+                     std::size_t phase_copies) {
   if (precision == FirPrecision::kFloat)
     single_.emplace(taps);
   else
-    double_.emplace(taps);
+    double_.emplace(taps, phase_copies);
 }
 
 ActuatorLimits ActuatorLimits::FromDesign(const ControllerDesign& d) {

@@ -43,7 +43,8 @@ class BlockFilter {
 // (double) or core FloatFirFilter (float). One well-predicted branch per call.
 class MemoryFir {
  public:
-  MemoryFir(std::span<const double> taps, FirPrecision precision);
+  // phase_copies: as core AlignedFir (0 = automatic within its budget); ignored for float.
+  MemoryFir(std::span<const double> taps, FirPrecision precision, std::size_t phase_copies = 0);
   void Push(double x) noexcept { single_ ? single_->Push(x) : double_->Push(x); }
   double Output() const noexcept { return single_ ? single_->Output() : double_->Output(); }
   double Step(double x) noexcept { return single_ ? single_->Step(x) : double_->Step(x); }

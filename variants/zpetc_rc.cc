@@ -157,10 +157,10 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
   // although every acceptable zero lies inside the radius (fuzz: a subnormal numerator,
   // B_a = b0 x monic rounded to multiples of 5e-324). The controller would reject it.
   if (PolyTrim(h3.den).size() > 1 && !(SpectralRadius(h3.den) < 1.0))
-    throw std::invalid_argument("zpetc-rc: H3's poles (roots of B_a) have radius " +
-                                Num(SpectralRadius(h3.den)) +
-                                " after rounding, allowed < 1 (unacceptable_radius = " +
-                                Num(spec.unacceptable_radius) + ")");
+    throw std::invalid_argument(
+        "zpetc-rc: H3's poles (roots of B_a) have radius " + Num(SpectralRadius(h3.den)) +
+        " after rounding, allowed < 1 (unacceptable_radius = " + Num(spec.unacceptable_radius) +
+        ")");
 
   ControllerDesign d;
   d.variant = "zpetc-rc";
@@ -211,6 +211,14 @@ std::vector<double> H3NumeratorTaps(const ControllerDesign& d) {
   return taps;
 }
 
+// H1 and H3 run every sample: their tap copies share one AlignedFir budget, split in
+// proportion to their taps (two 501-tap filters with eight copies each would not stay in
+// L1 together).
+std::size_t SharedPhaseCopies(const ControllerDesign& d, std::size_t taps) {
+  const std::size_t total = FirTaps(d.Block("H1"), "H1").size() + H3NumeratorTaps(d).size();
+  return AlignedFir::AutoPhaseCopies(taps, AlignedFir::kPhaseCopyBudgetBytes * taps / total);
+}
+
 }  // namespace
 
 Fig2RcController::Fig2RcController(ControllerDesign design, FirPrecision precision)
@@ -218,8 +226,10 @@ Fig2RcController::Fig2RcController(ControllerDesign design, FirPrecision precisi
       h3_has_den_(PolyTrim(design_.Block("H3").den).size() > 1),
       h3_den_(DenominatorSos(design_.Block("H3"))),
       guard_(ActuatorLimits::FromDesign(design_)),
-      h1_(FirTaps(design_.Block("H1"), "H1"), precision),
-      h3_num_(H3NumeratorTaps(design_), precision),
+      h1_(FirTaps(design_.Block("H1"), "H1"), precision,
+          SharedPhaseCopies(design_, FirTaps(design_.Block("H1"), "H1").size())),
+      h3_num_(H3NumeratorTaps(design_), precision,
+              SharedPhaseCopies(design_, H3NumeratorTaps(design_).size())),
       u_past_(1) {
   if (design_.structure != "fig2-rc")
     throw std::invalid_argument("Fig2RcController: structure '" + design_.structure +
