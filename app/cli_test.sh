@@ -236,6 +236,15 @@ else
   skip=$((skip + 2)); skipped+=("design: cut-off at/above Nyquist (no cut-off flag)")
   echo "SKIP design: cut-off at/above Nyquist: no cut-off flag on 'rcbench design'"
 fi
+# Overrides start from the chosen preset's specification (paper-fir-inversion: N = 250).
+if expect_ok "design: override on paper-fir-inversion" "$T/out/override.json" design \
+  --variant standard-rc --preset paper-fir-inversion --cutoff-hz 150 --out "$T/out/override.json"; then
+  if ! grep -q '"period_samples": *250' "$T/out/override.json"; then
+    pass=$((pass - 1)); fail=$((fail + 1))
+    failed+=("design: an override on paper-fir-inversion lost the preset's N = 250")
+    echo "FAIL design: an override on paper-fir-inversion lost the preset's N = 250"
+  fi
+fi
 expect_error "design: negative cut-off" absent "$T/out/design.json" "cutoff|-100" \
   design --variant noncausal-fir-rc --preset paper-noncausal-fir --cutoff-hz -100 \
   --out "$T/out/design.json"

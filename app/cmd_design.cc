@@ -91,24 +91,26 @@ ControllerDesign Design(const DesignOptions& o) {
     throw std::invalid_argument("variant '" + o.variant +
                                 "' is designed from physical specifications; use --preset or "
                                 "--model (for the sample period)");
-  // pid-notch, standard-rc, noncausal-fir-rc: the paper's physical specification at the
-  // model's sample period (the model itself is not inverted by these designs).
+  // pid-notch, standard-rc, noncausal-fir-rc: the preset's physical specification (paper
+  // 002's without --preset) at the model's sample period (the model itself is not
+  // inverted by these designs).
+  const std::string spec_preset = o.preset.empty() ? "paper-noncausal-fir" : o.preset;
   double ts = 1e-4;
   if (!o.model.empty()) ts = ReadModelFile(o.model).sample_period_s;
   if (o.variant == "pid-notch") {
-    PidNotchSpec s = PaperNoncausalFirPidNotchSpec();
+    PidNotchSpec s = PidNotchPresetSpec(spec_preset);
     s.sample_period_s = ts;
     return DesignPidNotch(s);
   }
   if (o.variant == "standard-rc") {
-    StandardRcSpec s = PaperNoncausalFirStandardRcSpec();
+    StandardRcSpec s = StandardRcPresetSpec(spec_preset);
     s.sample_period_s = ts;
     if (o.period_samples) s.period_samples = o.period_samples;
     if (o.cutoff_hz > 0) s.q_cutoff_hz = o.cutoff_hz;
     return DesignStandardRc(s);
   }
   if (o.variant == "noncausal-fir-rc") {
-    NoncausalFirRcSpec s = PaperNoncausalFirNoncausalFirRcSpec();
+    NoncausalFirRcSpec s = NoncausalFirRcPresetSpec(spec_preset);
     s.sample_period_s = ts;
     if (o.period_samples) s.period_samples = o.period_samples;
     if (o.fir_taps) s.fir_taps = o.fir_taps;
