@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Gate: a short, seeded libFuzzer run of every target in fuzz/ (clang, ASan + UBSan) from
 # its committed corpus fuzz/corpus/<target>. Any crash, sanitizer report, leak, timeout
-# or broken invariant fails the gate. New inputs go to build-ci-fuzz/new/<target>, never
-# into the committed corpus. FUZZ_SECONDS (default 20) sets the time per target.
+# or broken invariant fails the gate, whether the committed corpus (seeds and regression
+# reproducers) or the seeded exploration from it triggers it. New inputs go to
+# build-ci-fuzz/new/<target> and reproducers to build-ci-fuzz/artifacts/, never into the
+# committed corpus. FUZZ_SECONDS (default 20) sets the time per target; the seed is fixed
+# (-seed=1), so a rerun on the same machine explores the same inputs first.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds=${FUZZ_SECONDS:-20}
@@ -31,13 +34,14 @@ for corpus in fuzz/corpus/*/; do
     continue
   fi
   rm -rf "build-ci-fuzz/new/$name"
-  mkdir -p "build-ci-fuzz/new/$name"
+  mkdir -p "build-ci-fuzz/new/$name" build-ci-fuzz/artifacts
   log=build-ci-fuzz/$name.log
   # RSS limit 6 GiB: under ASan the allocator caches freed chunks (design_spec builds
   # designs up to N = 1e6, live heap < 25 MB yet RSS passed 2 GiB); a single allocation
   # above 2 GiB is still an error (-malloc_limit_mb), and LeakSanitizer reports leaks.
   if "$bin" -seed=1 -max_total_time="$seconds" -timeout=10 -rss_limit_mb=6144 -malloc_limit_mb=2048 \
-    -print_final_stats=1 "build-ci-fuzz/new/$name" "$corpus" >"$log" 2>&1; then
+    -print_final_stats=1 -artifact_prefix="build-ci-fuzz/artifacts/$name-" \
+    "build-ci-fuzz/new/$name" "$corpus" >"$log" 2>&1; then
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
     cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 || true)
     total_execs=$((total_execs + execs))
@@ -48,9 +52,13 @@ for corpus in fuzz/corpus/*/; do
     echo "fuzz: $name: FAILED on the committed corpus"
     tail -30 "$log.replay"
   else
-    # A new finding of the exploration run is reported loudly but does not gate: its input
-    # is kept in build-ci-fuzz and is to be fixed and added to fuzz/corpus/<target>/regress-*.
-    echo "fuzz: $name: NEW FINDING in exploration (not gating; corpus replay passes)"
+    # A new finding of the exploration gates too: every target ran clean for 3+ minutes
+    # with several seeds, so a finding within the first FUZZ_SECONDS of seed 1 is most
+    # likely a bug the change under test brought in. Fix it, then add the minimised input
+    # (-minimize_crash=1) as fuzz/corpus/<target>/regress-<name>.
+    status=1
+    echo "fuzz: $name: FAILED, NEW FINDING in exploration (corpus replay passes;" \
+      "reproducer in build-ci-fuzz/artifacts/)"
     grep -E "ERROR|invariant|runtime error|SUMMARY|Test unit written" "$log" | head -20
     tail -30 "$log"
   fi
