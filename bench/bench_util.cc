@@ -16,22 +16,6 @@
 
 namespace rcbench::bench {
 
-AlignedBuffer::AlignedBuffer(std::size_t n) : n_(n) {
-  const std::size_t bytes = ((std::max<std::size_t>(n, 1) * sizeof(double) + 63) / 64) * 64;
-  p_ = static_cast<double*>(std::aligned_alloc(64, bytes));
-  if (!p_) throw std::bad_alloc();
-  std::fill(p_, p_ + bytes / sizeof(double), 0.0);
-}
-AlignedBuffer::~AlignedBuffer() { std::free(p_); }
-
-std::vector<double> Noise(std::size_t n, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> d;
-  std::vector<double> x(n);
-  for (double& v : x) v = d(rng);
-  return x;
-}
-
 double AlignedDotNs(std::size_t taps) {
   static std::mutex mu;
   static std::map<std::size_t, double> cache;

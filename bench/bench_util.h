@@ -12,28 +12,19 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/aligned_fir.h"
 #include "testing/alloc_counter.h"
+#include "testing/noise.h"
 
 namespace rcbench::bench {
 
 // 64-byte aligned, zero-initialised doubles (std::vector's allocator gives only 16 bytes).
-class AlignedBuffer {
- public:
-  explicit AlignedBuffer(std::size_t n);
-  ~AlignedBuffer();
-  AlignedBuffer(const AlignedBuffer&) = delete;
-  AlignedBuffer& operator=(const AlignedBuffer&) = delete;
-  double* data() noexcept { return p_; }
-  const double* data() const noexcept { return p_; }
-  std::size_t size() const noexcept { return n_; }
-
- private:
-  double* p_;
-  std::size_t n_;
-};
+using AlignedBuffer = AlignedDoubles;
 
 // Gaussian noise, deterministic.
-std::vector<double> Noise(std::size_t n, unsigned seed);
+inline std::vector<double> Noise(std::size_t n, unsigned seed) {
+  return testing::GaussianNoise(n, seed);
+}
 
 // ns per call of the dispatched Dot() over two 64-byte-aligned buffers of `taps`
 // doubles that stay put (the proxy for the machine's limit). Measured once per taps

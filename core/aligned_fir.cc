@@ -10,6 +10,7 @@
 
 #include "core/dot.h"
 #include "core/simd_dispatch.h"
+#include "core/simd_reduce.h"
 
 // GCC 12's AVX-512 reduce/extract intrinsics start from _mm256_undefined_*(), which
 // -Wmaybe-uninitialized reports wrongly once inlined.
@@ -55,15 +56,6 @@ RCBENCH_AVX512 inline void PushBlocks(double* window, std::size_t pos, std::size
   _mm512_store_pd(b, _mm512_mask_mov_pd(_mm512_load_pd(b), lane, v));
 }
 
-RCBENCH_AVX512 inline double ReduceAdd(__m512d s0, __m512d s1, __m512d s2, __m512d s3) noexcept {
-  const __m512d s = _mm512_add_pd(_mm512_add_pd(s0, s1), _mm512_add_pd(s2, s3));
-  const __m256d q =
-      _mm256_add_pd(_mm512_castpd512_pd256(s),
-                    _mm256_castsi256_pd(_mm512_extracti64x4_epi64(_mm512_castpd_si512(s), 1)));
-  const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(q), _mm256_extractf128_pd(q, 1));
-  return _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h)));
-}
-
 // Block t of the window (lane j = the sample 8t + j - m places older than the newest
 // sample in memory, at lane m of block 0) times the matching taps, from the oldest block
 // down to block 0, whose lanes below m are masked, as are lanes past the oldest one used
@@ -78,9 +70,9 @@ RCBENCH_AVX512 inline double WindowSum(const double* base, std::size_t m, std::s
   const __mmask8 low_mask = static_cast<__mmask8>(0xFFu << m);
   __m512d s0 = _mm512_setzero_pd(), s1 = s0, s2 = s0, s3 = s0;
   if (nb == 1)
-    return ReduceAdd(_mm512_maskz_mul_pd(static_cast<__mmask8>(top_mask & low_mask), tap_block(0),
-                                         _mm512_load_pd(base)),
-                     s1, s2, s3);
+    return internal::ReduceAdd4(_mm512_maskz_mul_pd(static_cast<__mmask8>(top_mask & low_mask),
+                                                    tap_block(0), _mm512_load_pd(base)),
+                                s1, s2, s3);
   std::size_t t = nb - 1;
   s3 = _mm512_maskz_mul_pd(top_mask, tap_block(t), _mm512_load_pd(base + kLanes * t));
   while (t >= 5) {  // blocks t-1 .. t-4, all >= 1
@@ -95,7 +87,7 @@ RCBENCH_AVX512 inline double WindowSum(const double* base, std::size_t m, std::s
     s0 = _mm512_fmadd_pd(tap_block(t), _mm512_load_pd(base + kLanes * t), s0);
   }
   s1 = _mm512_mask3_fmadd_pd(tap_block(0), _mm512_load_pd(base), s1, low_mask);
-  return ReduceAdd(s0, s1, s2, s3);
+  return internal::ReduceAdd4(s0, s1, s2, s3);
 }
 
 // Taps of window block t (lanes j = taps[8t + j - m]) from a tap copy (see SumWindow).

@@ -4,21 +4,17 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "core/dot.h"
 #include "testing/alloc_counter.h"
+#include "testing/noise.h"
 
 namespace rcbench {
 namespace {
 
-std::vector<double> Gaussian(std::size_t n, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> d;
-  std::vector<double> v(n);
-  for (double& x : v) x = d(rng);
-  return v;
-}
+using testing::GaussianNoise;
 
 // Relative error bound of a reordered sum of n products: the usual n eps sum|a_i b_i|
 // (gamma_n); the check uses it per output, so any wrong lane or lag fails by O(1).
@@ -32,9 +28,9 @@ TEST_CASE("AlignedFir matches direct convolution for every length, phase and lay
           "[aligned_fir]") {
   for (std::size_t n : {1, 2, 7, 8, 9, 15, 16, 17, 31, 33, 63, 64, 65, 250, 493, 512, 513, 999}) {
     for (std::size_t copies : {0, 1, 2, 4, 8}) {
-      const std::vector<double> h = Gaussian(n, 7 + unsigned(n));
+      const std::vector<double> h = GaussianNoise(n, 7 + unsigned(n));
       AlignedFir f(h, copies);
-      const std::vector<double> x = Gaussian(3 * n + 40, 3);  // every phase, several wraps
+      const std::vector<double> x = GaussianNoise(3 * n + 40, 3);  // every phase, several wraps
       double worst = 0.0;
       for (std::size_t i = 0; i < x.size(); ++i) {
         const double y = f.Step(x[i]);
@@ -53,22 +49,29 @@ TEST_CASE("AlignedFir matches direct convolution for every length, phase and lay
 }
 
 TEST_CASE("AlignedFir adds h[0] times the newest sample last", "[aligned_fir]") {
-  const std::vector<double> h = Gaussian(300, 1);
-  AlignedFir f(h);
-  const std::vector<double> x = Gaussian(400, 2);
-  for (double v : x) f.Push(v);
-  const double past = f.Output() - h[0] * f.At(0);
-  AlignedFir g(h);
-  for (double v : x) g.Push(v);
-  // Output() == (sum over lags >= 1) + h0 x[n], the last operation a single rounding.
-  CHECK(f.Output() == past + h[0] * f.At(0));
-  CHECK(g.Output() == f.Output());  // deterministic for equal histories
+  // Three filters with the same history but a different newest sample: 0, x, y. With the
+  // newest sample outside the vector part, Output() is one rounding of P + h0 x where
+  // P = the output for newest sample 0 exactly (a fused or an unfused multiply-add). Had
+  // the newest sample entered the vector sum, a reordered sum would break this.
+  for (std::size_t n : {9, 300, 700}) {
+    const std::vector<double> h = GaussianNoise(n, 1), past = GaussianNoise(n + 40, 2);
+    AlignedFir z(h), f(h), g(h);
+    for (double v : past) z.Push(v), f.Push(v), g.Push(v);
+    const double x = 0.7311, y = -1.9034;
+    z.Push(0.0), f.Push(x), g.Push(y);
+    const double p = z.Output();
+    INFO("taps " << n);
+    for (const auto& [fir, v] : {std::pair<AlignedFir*, double>{&f, x}, {&g, y}}) {
+      const double out = fir->Output();
+      CHECK((out == std::fma(h[0], v, p) || out == p + h[0] * v));
+    }
+  }
 }
 
 TEST_CASE("AlignedFir: a non-finite sample leaves the sum once it leaves the window",
           "[aligned_fir]") {
   for (std::size_t n : {5, 64, 300, 700}) {
-    AlignedFir f(Gaussian(n, 4));
+    AlignedFir f(GaussianNoise(n, 4));
     f.Push(std::numeric_limits<double>::infinity());
     f.Push(std::numeric_limits<double>::quiet_NaN());
     bool finite_after = true;
@@ -85,8 +88,8 @@ TEST_CASE("AlignedFir: a non-finite sample leaves the sum once it leaves the win
 }
 
 TEST_CASE("AlignedFir Step allocates nothing and Reset replays", "[aligned_fir]") {
-  AlignedFir f(Gaussian(493, 5));
-  const std::vector<double> x = Gaussian(2000, 6);
+  AlignedFir f(GaussianNoise(493, 5));
+  const std::vector<double> x = GaussianNoise(2000, 6);
   std::vector<double> first;
   first.reserve(x.size());
   testing::AllocCounter allocs;

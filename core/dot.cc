@@ -4,6 +4,8 @@
 
 #include <cstdint>
 
+#include "core/simd_reduce.h"
+
 // GCC 12's AVX-512 extract intrinsics start from _mm256_undefined_*(), which
 // -Wmaybe-uninitialized reports wrongly once inlined.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -126,12 +128,7 @@ RCBENCH_AVX512 double DotAvx512Realigned(const double* a, const double* b, std::
     const __mmask8 m = static_cast<__mmask8>((1u << (i - 1)) - 1);
     s3 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(m, a + 1), _mm512_maskz_loadu_pd(m, b + 1), s3);
   }
-  const __m512d s = _mm512_add_pd(_mm512_add_pd(s0, s1), _mm512_add_pd(s2, s3));
-  const __m256d q =
-      _mm256_add_pd(_mm512_castpd512_pd256(s),
-                    _mm256_castsi256_pd(_mm512_extracti64x4_epi64(_mm512_castpd_si512(s), 1)));
-  const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(q), _mm256_extractf128_pd(q, 1));
-  return _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h))) + a[0] * b[0];
+  return internal::ReduceAdd4(s0, s1, s2, s3) + a[0] * b[0];
 }
 
 RCBENCH_AVX512 double DotAvx512D(const double* a, const double* b, std::size_t n) noexcept {
@@ -164,12 +161,7 @@ RCBENCH_AVX512 double DotAvx512D(const double* a, const double* b, std::size_t n
     const __mmask8 m = static_cast<__mmask8>((1u << (i - 1)) - 1);
     s3 = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(m, a + 1), _mm512_maskz_loadu_pd(m, b + 1), s3);
   }
-  const __m512d s = _mm512_add_pd(_mm512_add_pd(s0, s1), _mm512_add_pd(s2, s3));
-  const __m256d q =
-      _mm256_add_pd(_mm512_castpd512_pd256(s),
-                    _mm256_castsi256_pd(_mm512_extracti64x4_epi64(_mm512_castpd_si512(s), 1)));
-  const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(q), _mm256_extractf128_pd(q, 1));
-  return _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h))) + a[0] * b[0];
+  return internal::ReduceAdd4(s0, s1, s2, s3) + a[0] * b[0];
 }
 
 RCBENCH_AVX512 float DotAvx512F(const float* a, const float* b, std::size_t n) noexcept {

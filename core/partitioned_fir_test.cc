@@ -8,6 +8,7 @@
 
 #include "core/dot.h"
 #include "testing/alloc_counter.h"
+#include "testing/noise.h"
 
 using namespace rcbench;
 
@@ -17,13 +18,7 @@ namespace {
 // (max error over max |y|); FFT round-off is ~ eps log2(M) per partition.
 constexpr double kRelTol = 1e-12;
 
-std::vector<double> Noise(std::size_t n, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> d;
-  std::vector<double> x(n);
-  for (double& v : x) v = d(rng);
-  return x;
-}
+using testing::GaussianNoise;
 
 // Direct convolution, in order, from a zero initial state.
 std::vector<double> Direct(const std::vector<double>& h, const std::vector<double>& x) {
@@ -55,8 +50,8 @@ TEST_CASE("Partitioned FIR equals direct convolution to 1e-12 relative") {
   // default block size at the issue's 4096 and 16384 taps.
   for (Case c : {Case{50, 32}, Case{64, 32}, Case{65, 32}, Case{100, 8}, Case{1000, 32},
                  Case{1024, 64}, Case{5003, 64}, Case{4096, 0}, Case{16384, 0}, Case{16384, 512}}) {
-    const auto h = Noise(c.taps, 10 + c.taps);
-    const auto x = Noise(2 * c.taps + 3000, 20 + c.taps);
+    const auto h = GaussianNoise(c.taps, 10 + c.taps);
+    const auto x = GaussianNoise(2 * c.taps + 3000, 20 + c.taps);
     PartitionedFirFilter f(h, c.block);
     std::vector<double> y(x.size());
     for (std::size_t n = 0; n < x.size(); ++n) y[n] = f.Step(x[n]);
@@ -66,7 +61,7 @@ TEST_CASE("Partitioned FIR equals direct convolution to 1e-12 relative") {
 }
 
 TEST_CASE("Partitioned FIR impulse response is the taps, and Reset restarts it") {
-  const auto h = Noise(3000, 5);
+  const auto h = GaussianNoise(3000, 5);
   PartitionedFirFilter f(h, 64);
   REQUIRE(f.partitions() == (3000 - 128 + 63) / 64);
   for (int round = 0; round < 2; ++round) {
@@ -85,7 +80,7 @@ TEST_CASE("Partitioned FIR impulse response is the taps, and Reset restarts it")
 }
 
 TEST_CASE("Partitioned FIR Step allocates nothing") {
-  const auto h = Noise(4096, 6);
+  const auto h = GaussianNoise(4096, 6);
   PartitionedFirFilter f(h);
   double sink = 0.0;
   testing::AllocCounter counter;
@@ -95,7 +90,7 @@ TEST_CASE("Partitioned FIR Step allocates nothing") {
 }
 
 TEST_CASE("Partitioned FIR rejects bad block sizes") {
-  const auto h = Noise(100, 7);
+  const auto h = GaussianNoise(100, 7);
   CHECK_THROWS_AS(PartitionedFirFilter(h, 48), std::invalid_argument);
   CHECK_THROWS_AS(PartitionedFirFilter(h, 4), std::invalid_argument);
   CHECK_THROWS_AS(PartitionedFirFilter(std::vector<double>{}), std::invalid_argument);
@@ -120,7 +115,7 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
   for (Case c :
        {Case{4096, 0}, Case{16384, 0}, Case{65536, 0}, Case{5003, 64}, Case{4096, 32},
         Case{16384, 32}, Case{16384, 64}, Case{16384, 256}, Case{16384, 512}, Case{65536, 128}}) {
-    PartitionedFirFilter f(Noise(c.taps, 30), c.block);
+    PartitionedFirFilter f(GaussianNoise(c.taps, 30), c.block);
     const std::size_t b = f.block_size(), m = 2 * b, log_m = std::bit_width(m) - 1;
     PartitionedFirFilter::SampleWork sum;
     double worst = 0.0, total = 0.0;
@@ -152,6 +147,6 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
     CHECK(worst / (total / double(b)) <= kMaxOverMean);
   }
   // Direct-only filters have no schedule.
-  PartitionedFirFilter direct(Noise(50, 31), 32);
+  PartitionedFirFilter direct(GaussianNoise(50, 31), 32);
   CHECK(PartitionedFirFilter::ScheduledCost(direct.ScheduledWork(0)) == 0.0);
 }

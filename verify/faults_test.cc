@@ -153,6 +153,21 @@ int PredictedRecoveryPeriods(const Case& c, double e0_um) {
   return static_cast<int>(std::ceil(needed / decay_per_period)) + kTransientPeriods;
 }
 
+// Periods until `faulty` is back in the band of `nominal` after period `from`, printed
+// with its prediction and checked against it.
+void CheckRecovery(const std::string& label, const Case& c, const Trace& faulty,
+                   const Trace& nominal, int from) {
+  const int periods = PeriodsToRecover(faulty, nominal, from, kRecoverRel, kRecoverAbsUm);
+  const double e0 = faulty.period_rms_um[from];
+  const int predicted = PredictedRecoveryPeriods(c, e0);
+  std::printf(
+      "%-24s %-18s %-20s recovers in %d periods, predicted <= %d (e_rms after %.4g um, "
+      "nominal %.4g um)\n",
+      label.c_str(), c.variant.c_str(), c.preset.c_str(), periods, predicted, e0,
+      nominal.period_rms_um[from]);
+  CHECK(periods <= predicted);
+}
+
 // Periods to simulate after the fault: the prediction for an excess as large as twice the
 // reference amplitude (far above any post-fault error measured here), plus settling time.
 int HorizonPeriods(const Case& c) { return PredictedRecoveryPeriods(c, 2.0 * c.amplitude_um) + 5; }
@@ -187,16 +202,8 @@ TEST_CASE("faults: a NaN or Inf dropout never reaches the command; error recover
       CHECK(held);
       // Before the fault both runs are the same loop, sample for sample.
       CHECK(faulty.u_v[start - 1] == nominal.u_v[start - 1]);
-      const int periods =
-          PeriodsToRecover(faulty, nominal, kFaultPeriod + 1, kRecoverRel, kRecoverAbsUm);
-      const double e0 = faulty.period_rms_um[kFaultPeriod + 1];
-      const int predicted = PredictedRecoveryPeriods(c, e0);
-      std::printf(
-          "dropout %-4s %-18s %-20s recovers in %d periods, predicted <= %d (e_rms after "
-          "fault %.4g um, nominal %.4g um)\n",
-          kind == DropoutKind::kNaN ? "NaN" : "Inf", c.variant.c_str(), c.preset.c_str(), periods,
-          predicted, e0, nominal.period_rms_um[kFaultPeriod + 1]);
-      CHECK(periods <= predicted);
+      CheckRecovery(std::string("dropout ") + (kind == DropoutKind::kNaN ? "NaN" : "Inf"), c,
+                    faulty, nominal, kFaultPeriod + 1);
     }
   }
 }
@@ -238,16 +245,8 @@ TEST_CASE("faults: saturation episode, anti-windup recovery", "[verify][faults]"
     CHECK(pushed.non_finite_commands == 0);
     CHECK(plant.saturated_samples() == 0);  // the controller clips itself first
     CHECK(pushed.max_abs_u_v <= limit_v);
-    const int periods =
-        PeriodsToRecover(pushed, nominal, kPushPeriod + 1, kRecoverRel, kRecoverAbsUm);
-    const double e0 = pushed.period_rms_um[kPushPeriod + 1];
-    const int predicted = PredictedRecoveryPeriods(c, e0);
-    std::printf(
-        "saturation %-18s %-20s limit %.3g V, recovers in %d periods, predicted <= %d (e_rms "
-        "after %.4g um, nominal %.4g um)\n",
-        c.variant.c_str(), c.preset.c_str(), limit_v, periods, predicted, e0,
-        nominal.period_rms_um[kPushPeriod + 1]);
-    CHECK(periods <= predicted);
+    CheckRecovery("saturation, limit " + std::to_string(limit_v).substr(0, 5) + " V", c, pushed,
+                  nominal, kPushPeriod + 1);
   }
 }
 
