@@ -274,7 +274,9 @@ void BM_PartitionedStep(benchmark::State& state) {
     ReportStep(state, ns, n, s);
     // The machine's floor for a step of this cost, in the same run: a direct FirFilter
     // (the same work every sample, no schedule) whose median step matches this median,
-    // sized by one proportional correction of a first guess (same ns per step).
+    // sized from a first guess (same ns per step) by proportional corrections until its
+    // median is within 10% (one correction left it 2-3x off at 65536 taps: the direct
+    // FIR's ns per tap there is L2/L3-bound, not that of a few thousand taps).
     auto ref_taps = std::clamp<std::size_t>(
         8 * static_cast<std::size_t>(double(n) * ns / DirectFirNs(n) / 8.0 + 0.5), 8, n);
     auto ref_stats = [&](std::size_t taps, std::size_t count) {
@@ -282,11 +284,13 @@ void BM_PartitionedStep(benchmark::State& state) {
       return MeasureStepLatency([&](std::size_t k) { return ref.Step(x[k & 4095]); }, count,
                                 LatencyChunk(ns));
     };
-    const double guess_median = ref_stats(ref_taps, 20'000).median_ns;
-    if (guess_median > 0.0)
+    for (int round = 0; round < 4; ++round) {
+      const double guess_median = ref_stats(ref_taps, 20'000).median_ns;
+      if (guess_median <= 0.0 || std::abs(guess_median / s.median_ns - 1.0) < 0.1) break;
       ref_taps = std::clamp<std::size_t>(
           8 * static_cast<std::size_t>(double(ref_taps) * s.median_ns / guess_median / 8.0 + 0.5),
           8, n);
+    }
     const StepStats r = ref_stats(ref_taps, steps);
     state.counters["floor_taps"] = double(ref_taps);
     state.counters["floor_median_ns"] = r.median_ns;
@@ -308,9 +312,9 @@ void BM_PartitionedStep(benchmark::State& state) {
 }
 BENCHMARK(BM_PartitionedStep)
     ->ArgsProduct({{4096, 16384, 65536}, {0}})
-    ->ArgsProduct({{4096}, {16, 32, 64}})
-    ->ArgsProduct({{16384}, {32, 64, 128, 256, 512}})
-    ->ArgsProduct({{65536}, {64, 128, 256}});
+    ->ArgsProduct({{4096}, {16, 32, 64, 128}})
+    ->ArgsProduct({{16384}, {32, 64, 128, 256, 512, 1024}})
+    ->ArgsProduct({{65536}, {64, 128, 256, 512, 1024}});
 
 void BM_PartitionedConstruct(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));

@@ -133,9 +133,15 @@ RCBENCH_CLONES void ComplexMac(double* __restrict acc_re, double* __restrict acc
 }  // namespace
 
 std::size_t PartitionedFirFilter::DefaultBlockSize(std::size_t taps) noexcept {
-  // Head cost ~ 2B taps and MAC cost ~ taps / B per sample balance near B ~ sqrt(taps).
+  // Head cost ~ 2B taps and MAC cost ~ taps / B per sample balance near B ~ sqrt(taps);
+  // but the tail streams 32 taps / B bytes of spectra and delay line per sample, which
+  // set the slow samples once that is more than ~2 KiB (measured at 16384 and 65536
+  // taps, docs/performance.md): B >= taps / kMaxDefaultPartitions, up to the clamp.
   const auto root = static_cast<std::size_t>(std::sqrt(double(taps)));
-  return std::clamp<std::size_t>(std::bit_floor(std::max<std::size_t>(root, 1)), 32, 1024);
+  const std::size_t by_bytes =
+      std::bit_ceil((taps + kMaxDefaultPartitions - 1) / kMaxDefaultPartitions);
+  const std::size_t b = std::max(std::bit_floor(std::max<std::size_t>(root, 1)), by_bytes);
+  return std::clamp<std::size_t>(b, kMinDefaultBlock, kMaxDefaultBlock);
 }
 
 PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,

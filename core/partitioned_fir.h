@@ -19,8 +19,8 @@ namespace rcbench {
 
 class PartitionedFirFilter {
  public:
-  // block_size_samples: B, a power of two in [8, 8192]; 0 picks
-  // clamp(bit_floor(sqrt(taps)), 32, 1024). Filters with taps <= 2B run direct only.
+  // block_size_samples: B, a power of two in [8, 8192]; 0 picks DefaultBlockSize(taps).
+  // Filters with taps <= 2B run direct only.
   // Throws std::invalid_argument for empty taps or a bad block size.
   explicit PartitionedFirFilter(std::span<const double> taps, std::size_t block_size_samples = 0);
 
@@ -35,7 +35,11 @@ class PartitionedFirFilter {
   // Bytes of run-time state (delay lines, spectra of past inputs, FFT work space).
   std::size_t state_bytes() const noexcept;
 
+  // clamp(max(bit_floor(sqrt(taps)), bit_ceil(taps / 64)), 32, 1024): 64 at 4096 taps,
+  // 256 at 16384, 1024 at 65536; up to 65536 taps at most 64 - 2 partitions.
   static std::size_t DefaultBlockSize(std::size_t taps) noexcept;
+  static constexpr std::size_t kMaxDefaultPartitions = 64, kMinDefaultBlock = 32,
+                               kMaxDefaultBlock = 1024;
 
   // The work the schedule gives to sample s of a block (s < block_size()), for tests and
   // tuning. All zero for a direct-only filter (the head's 2B taps run every sample).

@@ -46,10 +46,12 @@ TEST_CASE("Partitioned FIR equals direct convolution to 1e-12 relative") {
   struct Case {
     std::size_t taps, block;
   };
-  // Direct-only (taps <= 2B), exact multiples of B, a ragged last partition, and the
-  // default block size at the issue's 4096 and 16384 taps.
+  // Direct-only (taps <= 2B), exact multiples of B, a ragged last partition, the
+  // default block size at the issue's 4096 and 16384 taps, and 8192 (B = 128), and the
+  // blocks around the 16384 default up to the one the 65536 default uses (1024).
   for (Case c : {Case{50, 32}, Case{64, 32}, Case{65, 32}, Case{100, 8}, Case{1000, 32},
-                 Case{1024, 64}, Case{5003, 64}, Case{4096, 0}, Case{16384, 0}, Case{16384, 512}}) {
+                 Case{1024, 64}, Case{5003, 64}, Case{4096, 0}, Case{8192, 0}, Case{16384, 0},
+                 Case{16384, 128}, Case{16384, 512}, Case{16384, 1024}}) {
     const auto h = GaussianNoise(c.taps, 10 + c.taps);
     const auto x = GaussianNoise(2 * c.taps + 3000, 20 + c.taps);
     PartitionedFirFilter f(h, c.block);
@@ -94,7 +96,30 @@ TEST_CASE("Partitioned FIR rejects bad block sizes") {
   CHECK_THROWS_AS(PartitionedFirFilter(h, 48), std::invalid_argument);
   CHECK_THROWS_AS(PartitionedFirFilter(h, 4), std::invalid_argument);
   CHECK_THROWS_AS(PartitionedFirFilter(std::vector<double>{}), std::invalid_argument);
-  CHECK(PartitionedFirFilter::DefaultBlockSize(16384) == 128);
+}
+
+TEST_CASE("Partitioned FIR default block size: sqrt(taps), at most 64 partitions") {
+  using F = PartitionedFirFilter;
+  // The values measured for docs/performance.md (p99.9 / median and speed at 4096, 16384
+  // and 65536 taps), and the clamps.
+  CHECK(F::DefaultBlockSize(100) == 32);
+  CHECK(F::DefaultBlockSize(4096) == 64);
+  CHECK(F::DefaultBlockSize(8192) == 128);
+  CHECK(F::DefaultBlockSize(16384) == 256);
+  CHECK(F::DefaultBlockSize(65536) == 1024);
+  CHECK(F::DefaultBlockSize(std::size_t{1} << 20) == 1024);
+  // The rule between them: a power of two, never below bit_floor(sqrt(taps)) (the head /
+  // multiply-add balance), and up to 65536 taps at most 64 partitions (the tail's bytes
+  // streamed per sample).
+  for (std::size_t taps : {1000, 3000, 4096, 5003, 8191, 12000, 16384, 30000, 40000, 65536}) {
+    PartitionedFirFilter f(GaussianNoise(taps, 40), 0);
+    const std::size_t b = f.block_size();
+    CAPTURE(taps, b, f.partitions());
+    CHECK(b == F::DefaultBlockSize(taps));
+    CHECK(std::has_single_bit(b));
+    CHECK(b >= std::bit_floor(static_cast<std::size_t>(std::sqrt(double(taps)))));
+    CHECK(f.partitions() + 2 <= F::kMaxDefaultPartitions);
+  }
 }
 
 TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the block") {
@@ -114,7 +139,8 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
   // benchmark sweeps.
   for (Case c :
        {Case{4096, 0}, Case{16384, 0}, Case{65536, 0}, Case{5003, 64}, Case{4096, 32},
-        Case{16384, 32}, Case{16384, 64}, Case{16384, 256}, Case{16384, 512}, Case{65536, 128}}) {
+        Case{4096, 128}, Case{16384, 32}, Case{16384, 64}, Case{16384, 128}, Case{16384, 512},
+        Case{16384, 1024}, Case{65536, 128}, Case{65536, 256}, Case{65536, 512}}) {
     PartitionedFirFilter f(GaussianNoise(c.taps, 30), c.block);
     const std::size_t b = f.block_size(), m = 2 * b, log_m = std::bit_width(m) - 1;
     PartitionedFirFilter::SampleWork sum;
