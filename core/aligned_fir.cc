@@ -45,15 +45,19 @@ std::size_t RoundUp8(std::size_t n) { return (n + kLanes - 1) / kLanes * kLanes;
 
 #define RCBENCH_AVX512 __attribute__((target("avx512f,avx512dq,avx2,fma")))
 
-RCBENCH_AVX512 inline void PushBlocks(double* window, std::size_t pos, std::size_t capacity,
-                                      double x) noexcept {
+// Writes x at pos and pos + capacity; returns the new block holding pos, so that the sum
+// can take it from the register instead of reloading what was just stored.
+RCBENCH_AVX512 inline __m512d PushBlocks(double* window, std::size_t pos, std::size_t capacity,
+                                         double x) noexcept {
   const std::size_t blk = pos & ~(kLanes - 1);
   const __mmask8 lane = static_cast<__mmask8>(1u << (pos & (kLanes - 1)));
   const __m512d v = _mm512_set1_pd(x);
   double* a = window + blk;
   double* b = window + blk + capacity;  // capacity is a multiple of 8: same lane
-  _mm512_store_pd(a, _mm512_mask_mov_pd(_mm512_load_pd(a), lane, v));
+  const __m512d first = _mm512_mask_mov_pd(_mm512_load_pd(a), lane, v);
+  _mm512_store_pd(a, first);
   _mm512_store_pd(b, _mm512_mask_mov_pd(_mm512_load_pd(b), lane, v));
+  return first;
 }
 
 // Block t of the window (lane j = the sample 8t + j - m places older than the newest
@@ -62,17 +66,17 @@ RCBENCH_AVX512 inline void PushBlocks(double* window, std::size_t pos, std::size
 // in the top block. TapBlock(t) returns the
 // taps of block t; it is called with t descending, which the permuted layout relies on.
 template <typename TapBlock>
-RCBENCH_AVX512 inline double WindowSum(const double* base, std::size_t m, std::size_t taps,
-                                       TapBlock& tap_block) noexcept {
+RCBENCH_AVX512 inline double WindowSum(const double* base, __m512d first, std::size_t m,
+                                       std::size_t taps, TapBlock& tap_block) noexcept {
   const std::size_t nb = (m + taps + kLanes - 1) / kLanes;     // blocks touched
   const std::size_t top_lanes = m + taps - kLanes * (nb - 1);  // 1..8
   const __mmask8 top_mask = static_cast<__mmask8>((1u << top_lanes) - 1);
   const __mmask8 low_mask = static_cast<__mmask8>(0xFFu << m);
   __m512d s0 = _mm512_setzero_pd(), s1 = s0, s2 = s0, s3 = s0;
   if (nb == 1)
-    return internal::ReduceAdd4(_mm512_maskz_mul_pd(static_cast<__mmask8>(top_mask & low_mask),
-                                                    tap_block(0), _mm512_load_pd(base)),
-                                s1, s2, s3);
+    return internal::ReduceAdd4(
+        _mm512_maskz_mul_pd(static_cast<__mmask8>(top_mask & low_mask), tap_block(0), first), s1,
+        s2, s3);
   std::size_t t = nb - 1;
   s3 = _mm512_maskz_mul_pd(top_mask, tap_block(t), _mm512_load_pd(base + kLanes * t));
   while (t >= 5) {  // blocks t-1 .. t-4, all >= 1
@@ -86,7 +90,7 @@ RCBENCH_AVX512 inline double WindowSum(const double* base, std::size_t m, std::s
     --t;
     s0 = _mm512_fmadd_pd(tap_block(t), _mm512_load_pd(base + kLanes * t), s0);
   }
-  s1 = _mm512_mask3_fmadd_pd(tap_block(0), _mm512_load_pd(base), s1, low_mask);
+  s1 = _mm512_mask3_fmadd_pd(tap_block(0), first, s1, low_mask);
   return internal::ReduceAdd4(s0, s1, s2, s3);
 }
 
@@ -116,21 +120,86 @@ struct PermutedTaps {
 // lanes j - r of the copy's block t + 1, r = m mod g: an aligned load when r = 0, else
 // one permute of the aligned pair (blocks t, t + 1).
 template <std::size_t kGroup>
-RCBENCH_AVX512 inline double SumWindow(const double* window, std::size_t pos, std::size_t n,
-                                       const double* copies, std::size_t stride) noexcept {
+RCBENCH_AVX512 inline double SumWindow(const double* window, __m512d first, std::size_t pos,
+                                       std::size_t n, const double* copies,
+                                       std::size_t stride) noexcept {
   const std::size_t m = pos & (kLanes - 1);
   const std::size_t r = m % kGroup;
   const double* copy = copies + (m / kGroup) * stride;
   const double* base = window + pos - m;
   if (kGroup == 1 || r == 0) {
     PhaseCopyTaps tap_block{copy + kLanes};
-    return WindowSum(base, m, n, tap_block);
+    return WindowSum(base, first, m, n, tap_block);
   }
   const __m512i idx = _mm512_add_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7),
                                        _mm512_set1_epi64(static_cast<long long>(kLanes - r)));
   const std::size_t nb = (m + n + kLanes - 1) / kLanes;
   PermutedTaps tap_block{copy, idx, _mm512_load_pd(copy + kLanes * nb)};
-  return WindowSum(base, m, n, tap_block);
+  return WindowSum(base, first, m, n, tap_block);
+}
+
+// Folded sum over exactly symmetric taps (see the header): sum_{j < half} f[j] (w[pos + j]
+// + w[pos + m - 1 - j]) with f from a tap copy (TapBlock, t descending as above). The
+// forward lanes are block t of the aligned window as in WindowSum; their partners run
+// backwards from q = pos + ph + m - 1 and are gathered from the aligned pair (lower,
+// upper) around q - 8t by one permute that reverses and shifts: lane i takes element
+// 8 + r - i of (lower, upper), r = q mod 8. Each block loads one new aligned window block
+// going up; the lower block is the previous upper one. Masked lanes as in WindowSum.
+template <typename TapBlock>
+RCBENCH_AVX512 inline double FoldedSum(const double* window, __m512d first, std::size_t pos,
+                                       std::size_t m, std::size_t half,
+                                       TapBlock& tap_block) noexcept {
+  const std::size_t ph = pos & (kLanes - 1);
+  const double* base = window + pos - ph;
+  const std::size_t q = pos + ph + m - 1;
+  const std::size_t r = q & (kLanes - 1);
+  const double* back = window + (q - r);  // upper block of t = 0; block t's is back - 8t
+  const __m512i idx = _mm512_sub_epi64(_mm512_set1_epi64(static_cast<long long>(kLanes + r)),
+                                       _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7));
+  const std::size_t nb = (ph + half + kLanes - 1) / kLanes;
+  const std::size_t top_lanes = ph + half - kLanes * (nb - 1);  // 1..8
+  const __mmask8 top_mask = static_cast<__mmask8>((1u << top_lanes) - 1);
+  const __mmask8 low_mask = static_cast<__mmask8>(0xFFu << ph);
+  std::size_t t = nb - 1;
+  __m512d lower = _mm512_load_pd(back - kLanes * t - kLanes);
+  __m512d upper = _mm512_load_pd(back - kLanes * t);
+  // Forward block blk plus its reversed partners; step_down: (lower, upper) of block blk
+  // from block blk + 1's.
+  auto pair = [&](std::size_t blk) RCBENCH_AVX512 {
+    return _mm512_add_pd(blk == 0 ? first : _mm512_load_pd(base + kLanes * blk),
+                         _mm512_permutex2var_pd(lower, idx, upper));
+  };
+  auto step_down = [&](std::size_t blk) RCBENCH_AVX512 {
+    lower = upper;
+    upper = _mm512_load_pd(back - kLanes * blk);
+    // Keep it in a register: vpermt2pd overwrites a source, and GCC 12 would otherwise
+    // load every partner block twice (once per pair), which costs the fold its gain.
+    __asm__("" : "+v"(upper));
+  };
+  if (nb == 1)
+    return internal::ReduceAdd(
+        _mm512_maskz_mul_pd(static_cast<__mmask8>(top_mask & low_mask), tap_block(0), pair(0)));
+  __m512d s0 = _mm512_setzero_pd(), s1 = s0, s2 = s0;
+  __m512d s3 = _mm512_maskz_mul_pd(top_mask, tap_block(t), pair(t));
+  while (t >= 5) {  // blocks t-1 .. t-4, all >= 1
+    step_down(t - 1);
+    s0 = _mm512_fmadd_pd(tap_block(t - 1), pair(t - 1), s0);
+    step_down(t - 2);
+    s1 = _mm512_fmadd_pd(tap_block(t - 2), pair(t - 2), s1);
+    step_down(t - 3);
+    s2 = _mm512_fmadd_pd(tap_block(t - 3), pair(t - 3), s2);
+    step_down(t - 4);
+    s3 = _mm512_fmadd_pd(tap_block(t - 4), pair(t - 4), s3);
+    t -= 4;
+  }
+  while (t >= 2) {
+    --t;
+    step_down(t);
+    s0 = _mm512_fmadd_pd(tap_block(t), pair(t), s0);
+  }
+  step_down(0);
+  s3 = _mm512_mask3_fmadd_pd(tap_block(0), pair(0), s3, low_mask);
+  return internal::ReduceAdd4(s0, s1, s2, s3);
 }
 
 }  // namespace
@@ -153,30 +222,108 @@ struct AlignedFir::Kernels {
     return OutputPlain(f);
   }
 
-  RCBENCH_AVX512 static inline void PushVector(AlignedFir& f, double x) noexcept {
+  // Returns the window block holding pos_ (see PushBlocks).
+  RCBENCH_AVX512 static inline __m512d PushVector(AlignedFir& f, double x) noexcept {
     f.pos_ = (f.pos_ == 0 ? f.capacity_ : f.pos_) - 1;
-    PushBlocks(f.window_.data(), f.pos_, f.capacity_, f.pending_);
+    const __m512d first = PushBlocks(f.window_.data(), f.pos_, f.capacity_, f.pending_);
     f.pending_ = x;
+    return first;
+  }
+  RCBENCH_AVX512 static inline __m512d FirstBlock(const AlignedFir& f) noexcept {
+    return _mm512_load_pd(f.window_.data() + (f.pos_ & ~(kLanes - 1)));
   }
   template <std::size_t kGroup>
-  RCBENCH_AVX512 static inline double Sum(const AlignedFir& f) noexcept {
-    return SumWindow<kGroup>(f.window_.data(), f.pos_, f.taps_.size() - 1, f.phased_.data(),
+  RCBENCH_AVX512 static inline double Sum(const AlignedFir& f, __m512d first) noexcept {
+    return SumWindow<kGroup>(f.window_.data(), first, f.pos_, f.taps_.size() - 1, f.phased_.data(),
                              f.stride_);
   }
-  RCBENCH_AVX512 static void PushAvx512(AlignedFir& f, double x) noexcept { PushVector(f, x); }
+  RCBENCH_AVX512 static void PushAvx512(AlignedFir& f, double x) noexcept {
+    static_cast<void>(PushVector(f, x));
+  }
   template <std::size_t kGroup>
   RCBENCH_AVX512 static double OutputAvx512(const AlignedFir& f) noexcept {
-    return Sum<kGroup>(f) + f.taps_[0] * f.pending_;
+    return Sum<kGroup>(f, FirstBlock(f)) + f.taps_[0] * f.pending_;
   }
   template <std::size_t kGroup>
   RCBENCH_AVX512 static double StepAvx512(AlignedFir& f, double x) noexcept {
-    PushVector(f, x);
-    return Sum<kGroup>(f) + f.taps_[0] * x;
+    const __m512d first = PushVector(f, x);
+    return Sum<kGroup>(f, first) + f.taps_[0] * x;
+  }
+  // Short layout (taps <= kShortTaps): the window is kVectors registers' worth at
+  // window_[0..8 kVectors), lane j = x[n-1-j] (pos_ stays 0), shifted one lane per Push()
+  // by valignq and stored back whole, so the next load is forwarded from that store. The
+  // top vector's lanes past the taps are masked (they hold older samples).
+  template <std::size_t kVectors>
+  RCBENCH_AVX512 static void PushShort(AlignedFir& f, double x) noexcept {
+    double* w = f.window_.data();
+    const __m512i lo = _mm512_load_si512(w);
+    if constexpr (kVectors == 2)
+      _mm512_store_si512(w + kLanes, _mm512_alignr_epi64(_mm512_load_si512(w + kLanes), lo, 7));
+    _mm512_store_si512(w,
+                       _mm512_alignr_epi64(lo, _mm512_castpd_si512(_mm512_set1_pd(f.pending_)), 7));
+    f.pending_ = x;
+  }
+  template <std::size_t kVectors>
+  RCBENCH_AVX512 static inline double SumShort(const AlignedFir& f) noexcept {
+    const double* w = f.window_.data();
+    const double* h = f.phased_.data();
+    const std::size_t top_lanes = f.taps_.size() - 1 - kLanes * (kVectors - 1);  // 1..8
+    const __mmask8 top = static_cast<__mmask8>((1u << top_lanes) - 1);
+    if constexpr (kVectors == 1)
+      return internal::ReduceAdd(_mm512_maskz_mul_pd(top, _mm512_load_pd(h), _mm512_load_pd(w)));
+    const __m512d s =
+        _mm512_maskz_mul_pd(top, _mm512_load_pd(h + kLanes), _mm512_load_pd(w + kLanes));
+    return internal::ReduceAdd(_mm512_fmadd_pd(_mm512_load_pd(h), _mm512_load_pd(w), s));
+  }
+  template <std::size_t kVectors>
+  RCBENCH_AVX512 static double OutputShort(const AlignedFir& f) noexcept {
+    return SumShort<kVectors>(f) + f.taps_[0] * f.pending_;
+  }
+  template <std::size_t kVectors>
+  RCBENCH_AVX512 static double StepShort(AlignedFir& f, double x) noexcept {
+    PushShort<kVectors>(f, x);
+    return SumShort<kVectors>(f) + f.taps_[0] * x;
+  }
+  template <std::size_t kVectors>
+  static void SelectShort(AlignedFir& f) noexcept {
+    f.push_ = &PushShort<kVectors>;
+    f.output_ = &OutputShort<kVectors>;
+    f.step_ = &StepShort<kVectors>;
+  }
+
+  // Folded layout: the copies hold f[0..half) (see FoldedSum); the lone oldest term
+  // h[n] x[n-n] = h[0] x[n-n] is added after the vector part.
+  template <std::size_t kGroup>
+  RCBENCH_AVX512 static inline double FoldedPast(const AlignedFir& f, __m512d first) noexcept {
+    const std::size_t pos = f.pos_, m = f.taps_.size() - 2;
+    const double* copy = f.phased_.data() + ((pos & (kLanes - 1)) / kGroup) * f.stride_;
+    const std::size_t r = (pos & (kLanes - 1)) % kGroup;
+    double sum;
+    if (kGroup == 1 || r == 0) {
+      PhaseCopyTaps tap_block{copy + kLanes};
+      sum = FoldedSum(f.window_.data(), first, pos, m, f.half_, tap_block);
+    } else {
+      const __m512i idx = _mm512_add_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7),
+                                           _mm512_set1_epi64(static_cast<long long>(kLanes - r)));
+      const std::size_t nb = ((pos & (kLanes - 1)) + f.half_ + kLanes - 1) / kLanes;
+      PermutedTaps tap_block{copy, idx, _mm512_load_pd(copy + kLanes * nb)};
+      sum = FoldedSum(f.window_.data(), first, pos, m, f.half_, tap_block);
+    }
+    return sum + f.taps_[0] * f.window_.data()[pos + m];
+  }
+  template <std::size_t kGroup>
+  RCBENCH_AVX512 static double OutputFolded(const AlignedFir& f) noexcept {
+    return FoldedPast<kGroup>(f, FirstBlock(f)) + f.taps_[0] * f.pending_;
+  }
+  template <std::size_t kGroup>
+  RCBENCH_AVX512 static double StepFolded(AlignedFir& f, double x) noexcept {
+    const __m512d first = PushVector(f, x);
+    return FoldedPast<kGroup>(f, first) + f.taps_[0] * x;
   }
   template <std::size_t kGroup>
   static void Select(AlignedFir& f) noexcept {
-    f.output_ = &OutputAvx512<kGroup>;
-    f.step_ = &StepAvx512<kGroup>;
+    f.output_ = f.half_ > 0 ? &OutputFolded<kGroup> : &OutputAvx512<kGroup>;
+    f.step_ = f.half_ > 0 ? &StepFolded<kGroup> : &StepAvx512<kGroup>;
   }
 };
 
@@ -195,12 +342,18 @@ std::size_t AlignedFir::AutoPhaseCopies(std::size_t taps, std::size_t budget_byt
   return copies;
 }
 
-AlignedFir::AlignedFir(std::span<const double> taps, std::size_t phase_copies)
+bool AlignedFir::IsExactlySymmetric(std::span<const double> taps) noexcept {
+  for (std::size_t k = 0; k < taps.size() / 2; ++k)
+    if (!(taps[k] == taps[taps.size() - 1 - k])) return false;  // NaN is not symmetric
+  return true;
+}
+
+AlignedFir::AlignedFir(std::span<const double> taps, std::size_t phase_copies, Fold fold)
     : push_(&Kernels::PushPlain),
       output_(&Kernels::OutputPlain),
       step_(&Kernels::StepPlain),
       taps_(taps.begin(), taps.end()),
-      capacity_(RoundUp8(std::max<std::size_t>(taps.size(), 2) - 1)),
+      capacity_(RoundUp8(std::max<std::size_t>(taps.size(), 2) - 1)),  // plain and short
       vector_path_(ActiveIsa() == Isa::kAvx512 && taps.size() >= 2) {
   if (taps_.empty()) throw std::invalid_argument("AlignedFir: taps is empty (need >= 1)");
   if (phase_copies != 0 && phase_copies != 1 && phase_copies != 2 && phase_copies != 4 &&
@@ -208,14 +361,40 @@ AlignedFir::AlignedFir(std::span<const double> taps, std::size_t phase_copies)
     throw std::invalid_argument("AlignedFir: phase_copies = " + std::to_string(phase_copies) +
                                 ", allowed 0 (auto), 1, 2, 4, 8");
   const std::size_t n = taps_.size() - 1;  // taps h[1..] over the samples in memory
-  window_ = AlignedDoubles(2 * capacity_ + kLanes);
-  stride_ = CopyStride(n);
-  copies_ = phase_copies == 0 ? AutoPhaseCopies(taps_.size()) : phase_copies;
+  const bool folded = vector_path_ && fold == Fold::kIfSymmetric && taps_.size() >= kFoldMinTaps &&
+                      IsExactlySymmetric(taps_);
+  // Vector path: the mirrored copy of the block just written (at pos + M) must lie above
+  // every block this step's sum reads, or the sum's loads alias a store in flight (the
+  // processor then replays them: measured 20 ns instead of 6.6 ns for 64 taps). The sum
+  // reads below pos + n + 7 (folded: its partner blocks below pos + n + 13).
+  if (vector_path_ && taps_.size() > kShortTaps) capacity_ = RoundUp8(n + (folded ? 13 : 7));
+  // The folded sum's partner blocks reach up to 15 doubles past the mirrored window.
+  window_ = AlignedDoubles(2 * capacity_ + 3 * kLanes);
+  // Folded: the m = taps - 2 terms h[1..taps-2] pair up (h[1 + j] = h[m - j]); the copies
+  // hold f[j] = h[1 + j] for j < m / 2, and half the middle tap when m is odd.
+  half_ = folded ? n / 2 : 0;  // ceil(m / 2), m = n - 1
+  const std::size_t copy_taps = folded ? half_ : n;
+  stride_ = CopyStride(copy_taps);
+  copies_ = phase_copies == 0 ? AutoPhaseCopies(copy_taps + 1) : phase_copies;
   if (!vector_path_) return;
+  if (taps_.size() <= kShortTaps) {
+    copies_ = 1;
+    phased_ = AlignedDoubles(2 * kLanes);
+    std::copy(taps_.begin() + 1, taps_.end(), phased_.data());
+    short_layout_ = true;
+    if (n <= kLanes)
+      Kernels::SelectShort<1>(*this);
+    else
+      Kernels::SelectShort<2>(*this);
+    return;
+  }
   const std::size_t group = kLanes / copies_;
   phased_ = AlignedDoubles(copies_ * stride_);
+  std::vector<double> copy_taps_v(taps_.begin() + 1, taps_.begin() + 1 + copy_taps);
+  if (folded && (n - 1) % 2 == 1) copy_taps_v.back() *= 0.5;  // exact: the middle pairs with itself
   for (std::size_t c = 0; c < copies_; ++c)
-    std::copy(taps_.begin() + 1, taps_.end(), phased_.data() + c * stride_ + kLanes + c * group);
+    std::copy(copy_taps_v.begin(), copy_taps_v.end(),
+              phased_.data() + c * stride_ + kLanes + c * group);
   push_ = &Kernels::PushAvx512;
   switch (group) {
     case 1:

@@ -14,7 +14,13 @@
 //    Push() later, so the vector part of a sum only reads samples whose values were
 //    known a step earlier; h[0] times the newest sample is added last, from a scalar,
 //    so in a feedback loop only that one multiply-add waits for the sample just
-//    produced (the processor overlaps the rest with the previous step).
+//    produced (the processor overlaps the rest with the previous step),
+//  - keeps the mirrored copy of each written block above every block the next sum reads
+//    (capacity >= taps + 6), so no load of a sum aliases a store still in flight
+//    (measured: 64 taps 6.9 ns instead of 14.6 ns per Step, same run),
+//  - folds exactly symmetric (linear-phase) taps: f (x[n-k] + x[n-L+1+k]), one tap block
+//    per two window blocks, the partners gathered by one reversing permute per block,
+//  - keeps filters of up to kShortTaps taps as a shift register of two vectors.
 // Lanes outside the window are excluded by masked multiply-adds, never multiplied by a
 // zero tap, so a stale non-finite sample cannot leak into the sum. Without AVX-512
 // (core/simd_dispatch.h) the same window is summed by the dispatched Dot().
@@ -58,6 +64,17 @@ class AlignedFir {
   // 1.53 / 1.46 / 1.39 / 1.37 (8 copies = 64 KiB); 2000 taps 1.41 / 1.38 / 1.31 / 1.41
   // (4 copies = 63 KiB): beyond about 64 KiB the copies stream from L2 and lose.
   static constexpr std::size_t kPhaseCopyBudgetBytes = 64 * 1024;
+  // Up to this many taps (h[0] plus 16 past samples, two registers) the vector path keeps
+  // the window as a shift register instead (no phases, no copies): a short FIR then costs
+  // one lane shift, a multiply-add and a horizontal sum.
+  static constexpr std::size_t kShortTaps = 17;
+  // Linear-phase filters (h[k] == h[L-1-k] exactly, as DesignLowPassFir gives) of at
+  // least this many taps are folded on the vector path: the sum pairs the two samples of
+  // each tap, f (x[n-k] + x[n-L+1+k]), so it loads one tap block per two window blocks
+  // (3 loads per 16 taps instead of 4) and beats the aligned dot of the same taps.
+  static constexpr std::size_t kFoldMinTaps = 64;
+  enum class Fold { kIfSymmetric, kNever };
+  static bool IsExactlySymmetric(std::span<const double> taps) noexcept;
 
   // The automatic copy count for `taps` taps within `budget_bytes` (8, 4, 2 or 1). Several
   // filters that run every sample should share one budget (e.g. in proportion to taps).
@@ -66,7 +83,8 @@ class AlignedFir {
 
   // phase_copies: 0 (automatic), 1, 2, 4 or 8. Throws std::invalid_argument if taps is
   // empty or phase_copies is another value.
-  explicit AlignedFir(std::span<const double> taps, std::size_t phase_copies = 0);
+  explicit AlignedFir(std::span<const double> taps, std::size_t phase_copies = 0,
+                      Fold fold = Fold::kIfSymmetric);
 
   // Appends x as the newest sample x[n].
   void Push(double x) noexcept { push_(*this, x); }
@@ -81,8 +99,10 @@ class AlignedFir {
   void Reset() noexcept;
 
   std::span<const double> taps() const noexcept { return taps_; }
-  std::size_t phase_copies() const noexcept { return copies_; }  // 1, 2, 4 or 8
+  std::size_t phase_copies() const noexcept { return copies_; }  // 1, 2, 4 or 8 (short: 1)
   bool vector_path() const noexcept { return vector_path_; }     // AVX-512 kernels in use
+  bool short_layout() const noexcept { return short_layout_; }   // shift register (kShortTaps)
+  bool folded() const noexcept { return half_ > 0; }             // symmetric taps folded
   // Bytes of run-time state (the window; the tap copies are constant).
   std::size_t state_bytes() const noexcept { return window_.size() * sizeof(double); }
   std::size_t tap_bytes() const noexcept {
@@ -96,12 +116,14 @@ class AlignedFir {
   double (*output_)(const AlignedFir&) noexcept;
   double (*step_)(AlignedFir&, double) noexcept;
   std::vector<double> taps_;
-  std::size_t capacity_;    // window capacity M: taps - 1 rounded up to a multiple of 8
+  std::size_t capacity_;    // window capacity M, a multiple of 8 >= taps - 1 (see the .cc)
   std::size_t pos_ = 0;     // x[n-1] at window_[pos_] and window_[pos_ + M]
   double pending_ = 0.0;    // x[n], the newest sample
   std::size_t stride_ = 0;  // doubles per phase copy
   std::size_t copies_ = 1;
+  std::size_t half_ = 0;  // folded: taps per copy (0 = not folded)
   bool vector_path_;
+  bool short_layout_ = false;
   AlignedDoubles window_;  // 2 M + 8
   AlignedDoubles phased_;  // copies_ copies of h[1..], stride_ apart (see SumWindow)
 };

@@ -22,6 +22,32 @@ double SumBound(std::size_t n, double abs_sum) {
   return 2.0 * double(n) * std::numeric_limits<double>::epsilon() * abs_sum;
 }
 
+// Exactly symmetric (linear-phase) taps, which the vector path folds from kFoldMinTaps.
+std::vector<double> SymmetricNoise(std::size_t n, unsigned seed) {
+  std::vector<double> h = GaussianNoise(n, seed);
+  for (std::size_t k = 0; k < n / 2; ++k) h[n - 1 - k] = h[k];
+  return h;
+}
+
+// Worst |y - direct convolution| over SumBound for x through f (every phase, several
+// wraps); also checks At() against the input.
+double WorstConvolutionError(AlignedFir& f, const std::vector<double>& h,
+                             const std::vector<double>& x) {
+  const std::size_t n = h.size();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double y = f.Step(x[i]);
+    double ref = 0.0, abs_sum = 0.0;
+    for (std::size_t k = 0; k < n && k <= i; ++k) {
+      ref += h[k] * x[i - k];
+      abs_sum += std::abs(h[k] * x[i - k]);
+    }
+    worst = std::max(worst, std::abs(y - ref) / SumBound(n, abs_sum));
+    if (i >= n) CHECK(f.At(n - 1) == x[i - (n - 1)]);
+  }
+  return worst;
+}
+
 }  // namespace
 
 TEST_CASE("AlignedFir matches direct convolution for every length, phase and layout",
@@ -31,20 +57,50 @@ TEST_CASE("AlignedFir matches direct convolution for every length, phase and lay
       const std::vector<double> h = GaussianNoise(n, 7 + unsigned(n));
       AlignedFir f(h, copies);
       const std::vector<double> x = GaussianNoise(3 * n + 40, 3);  // every phase, several wraps
-      double worst = 0.0;
-      for (std::size_t i = 0; i < x.size(); ++i) {
-        const double y = f.Step(x[i]);
-        double ref = 0.0, abs_sum = 0.0;
-        for (std::size_t k = 0; k < n && k <= i; ++k) {
-          ref += h[k] * x[i - k];
-          abs_sum += std::abs(h[k] * x[i - k]);
-        }
-        worst = std::max(worst, std::abs(y - ref) / SumBound(n, abs_sum));
-        if (i >= n) CHECK(f.At(n - 1) == x[i - (n - 1)]);
-      }
+      CHECK_FALSE(f.folded());
       INFO("taps " << n << " phase copies " << f.phase_copies());
-      CHECK(worst <= 1.0);
+      CHECK(WorstConvolutionError(f, h, x) <= 1.0);
     }
+  }
+}
+
+TEST_CASE("AlignedFir folds exactly symmetric taps and still matches direct convolution",
+          "[aligned_fir]") {
+  // Odd and even lengths (odd m = taps - 2 has a middle tap), every copy count, and
+  // lengths whose half is 1 block, a few blocks, or many.
+  for (std::size_t n : {64, 65, 66, 67, 72, 80, 81, 127, 251, 493, 500, 501, 999, 1002, 4001}) {
+    for (std::size_t copies : {0, 1, 2, 4, 8}) {
+      const std::vector<double> h = SymmetricNoise(n, 11 + unsigned(n));
+      AlignedFir f(h, copies);
+      INFO("taps " << n << " phase copies " << f.phase_copies());
+      CHECK(f.folded() == f.vector_path());
+      CHECK(WorstConvolutionError(f, h, GaussianNoise(3 * n + 40, 5)) <= 1.0);
+    }
+  }
+  // Not folded: asymmetric in one tap, too short, or asked not to.
+  std::vector<double> h = SymmetricNoise(493, 3);
+  CHECK_FALSE(AlignedFir(SymmetricNoise(AlignedFir::kFoldMinTaps - 1, 3)).folded());
+  CHECK_FALSE(AlignedFir(h, 0, AlignedFir::Fold::kNever).folded());
+  h[7] = std::nextafter(h[7], 1.0);
+  CHECK_FALSE(AlignedFir(h).folded());
+}
+
+TEST_CASE("AlignedFir folded: a non-finite sample leaves the sum once it leaves the window",
+          "[aligned_fir]") {
+  for (std::size_t n : {64, 67, 300, 701}) {
+    AlignedFir f(SymmetricNoise(n, 4));
+    f.Push(std::numeric_limits<double>::infinity());
+    f.Push(std::numeric_limits<double>::quiet_NaN());
+    bool finite_after = true;
+    for (std::size_t i = 0; i < 3 * n + 16; ++i) {
+      const double y = f.Step(1.0);
+      if (i + 1 >= n)
+        finite_after = finite_after && std::isfinite(y);
+      else
+        CHECK_FALSE(std::isfinite(y));
+    }
+    INFO("taps " << n << " folded " << f.folded());
+    CHECK(finite_after);
   }
 }
 
@@ -53,8 +109,10 @@ TEST_CASE("AlignedFir adds h[0] times the newest sample last", "[aligned_fir]") 
   // newest sample outside the vector part, Output() is one rounding of P + h0 x where
   // P = the output for newest sample 0 exactly (a fused or an unfused multiply-add). Had
   // the newest sample entered the vector sum, a reordered sum would break this.
-  for (std::size_t n : {9, 300, 700}) {
-    const std::vector<double> h = GaussianNoise(n, 1), past = GaussianNoise(n + 40, 2);
+  for (std::size_t n : {9, 300, 700, 701}) {
+    // 701: symmetric, so the folded layout is covered too.
+    const std::vector<double> h = n == 701 ? SymmetricNoise(n, 1) : GaussianNoise(n, 1);
+    const std::vector<double> past = GaussianNoise(n + 40, 2);
     AlignedFir z(h), f(h), g(h);
     for (double v : past) z.Push(v), f.Push(v), g.Push(v);
     const double x = 0.7311, y = -1.9034;
@@ -113,6 +171,13 @@ TEST_CASE("AlignedFir rejects empty taps and bad copy counts; auto keeps copies 
              f.tap_bytes() - n * sizeof(double) <= AlignedFir::kPhaseCopyBudgetBytes));
   }
   CHECK(AlignedFir(std::vector<double>(493, 1.0)).phase_copies() == 8);
+  // Short filters use the shift-register layout on the vector path (covered by the
+  // convolution test above for 2..17 taps), longer ones the phased window.
+  for (std::size_t n : {2, 9, 10, 17, 18}) {
+    const AlignedFir f(std::vector<double>(n, 1.0));
+    INFO("taps " << n);
+    CHECK(f.short_layout() == (f.vector_path() && n <= AlignedFir::kShortTaps));
+  }
 }
 
 }  // namespace rcbench

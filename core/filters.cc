@@ -140,6 +140,7 @@ double SosFilter::Step(double x) noexcept {
     s[1] = q.b2 * v - q.a2 * y;
     v = y;
   }
+  if (design_.delay == 0) return v;  // no window: its store and reload sit on the path
   delay_.Push(v);
   return delay_.At(static_cast<std::size_t>(design_.delay));
 }
