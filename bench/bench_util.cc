@@ -11,6 +11,7 @@
 #include <mutex>
 #include <new>
 #include <random>
+#include <utility>
 
 #include "core/dot.h"
 
@@ -41,6 +42,29 @@ double AlignedDotNs(std::size_t taps) {
   const double ns = batch_ns[batch_ns.size() / 2];
   cache[taps] = ns;
   return ns;
+}
+
+double AlignedDotBatchNs(std::size_t taps, std::size_t calls) {
+  // Same buffers and contents as AlignedDotNs(), kept for the process.
+  static std::mutex mu;
+  static std::map<std::size_t, std::pair<AlignedBuffer, AlignedBuffer>> buffers;
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = buffers.find(taps);
+  if (it == buffers.end()) {
+    AlignedBuffer a(taps), b(taps);
+    const auto na = Noise(taps, 1), nb = Noise(taps, 2);
+    std::copy(na.begin(), na.end(), a.data());
+    std::copy(nb.begin(), nb.end(), b.data());
+    it = buffers.emplace(taps, std::make_pair(std::move(a), std::move(b))).first;
+  }
+  const double* a = it->second.first.data();
+  const double* b = it->second.second.data();
+  const double t0 = ThreadCpuNs();
+  for (std::size_t c = 0; c < calls; ++c) {
+    benchmark::DoNotOptimize(a);
+    benchmark::DoNotOptimize(Dot(a, b, taps));
+  }
+  return (ThreadCpuNs() - t0) / double(calls);
 }
 
 std::uint64_t ReadTsc() noexcept {
@@ -119,10 +143,11 @@ double LoopTimer::StopNsPerIteration(const benchmark::State& state) {
 }
 
 void ReportStep(benchmark::State& state, double ns_per_step, std::size_t total_taps,
-                const StepStats& stats) {
+                const StepStats& stats, double ratio) {
   state.SetItemsProcessed(state.iterations());
   state.counters["taps"] = double(total_taps);
-  if (total_taps > 0) state.counters["ratio_to_limit"] = ns_per_step / AlignedDotNs(total_taps);
+  if (total_taps > 0)
+    state.counters["ratio_to_limit"] = ratio > 0.0 ? ratio : ns_per_step / AlignedDotNs(total_taps);
   state.counters["ns_per_step"] = ns_per_step;
   state.counters["mean_ns"] = stats.mean_ns;
   state.counters["median_ns"] = stats.median_ns;

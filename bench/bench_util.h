@@ -106,11 +106,42 @@ class LoopTimer {
   double t0_ = 0;
 };
 
+const std::vector<double>& StepInput();  // below
+
+// Thread-CPU ns per call of the aligned dot over `taps` (the limit), one batch of `calls`.
+double AlignedDotBatchNs(std::size_t taps, std::size_t calls);
+
+// ratio_to_limit measured robustly on a shared machine: kRatioRounds rounds, each a batch
+// of steps (about 0.5 ms) right next to a batch of the aligned dot of `taps` (about as
+// long), and the median of the per-round ratios. A neighbour's load that slows one
+// round slows both halves alike (the cached AlignedDotNs() and a step time taken
+// seconds apart do not share it).
+inline constexpr int kRatioRounds = 15;
+template <typename F>
+double InterleavedRatioToLimit(F&& step, std::size_t taps, double ns_per_step) {
+  const std::vector<double>& x = StepInput();
+  const std::size_t steps = std::max<std::size_t>(64, std::size_t(500'000.0 / (ns_per_step + 1)));
+  const std::size_t calls =
+      std::max<std::size_t>(64, std::size_t(500'000.0 / (AlignedDotNs(taps) + 1)));
+  std::vector<double> ratios;
+  std::size_t k = 0;
+  for (int round = 0; round <= kRatioRounds; ++round) {
+    const double t0 = ThreadCpuNs();
+    for (std::size_t i = 0; i < steps; ++i, ++k) benchmark::DoNotOptimize(step(x[k & 4095]));
+    const double step_ns = (ThreadCpuNs() - t0) / double(steps);
+    const double dot_ns = AlignedDotBatchNs(taps, calls);
+    if (round > 0 && dot_ns > 0.0) ratios.push_back(step_ns / dot_ns);  // round 0 warms up
+  }
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  return ratios[ratios.size() / 2];
+}
+
 // Sets the counters of a Step() benchmark: ratio_to_limit (ns per step over the aligned
-// dot of total_taps, same process), taps, mean/median/p999/max ns from the histogram,
-// p999_over_median, allocs_per_step; plus items processed (one per iteration).
+// dot of total_taps, same process; `ratio` if given, else against AlignedDotNs()), taps,
+// mean/median/p999/max ns from the histogram, p999_over_median, allocs_per_step; plus
+// items processed (one per iteration).
 void ReportStep(benchmark::State& state, double ns_per_step, std::size_t total_taps,
-                const StepStats& stats);
+                const StepStats& stats, double ratio = 0.0);
 
 // Number of single steps timed for the latency histogram: at least 20000 (p99.9 then
 // rests on 20 samples), fewer for long filters to bound the run time.
@@ -131,7 +162,8 @@ void RunStepBenchmark(benchmark::State& state, std::size_t total_taps, F&& step)
   const double ns = timer.StopNsPerIteration(state);
   const StepStats stats = MeasureStepLatency([&](std::size_t k) { return step(x[k & 4095]); },
                                              LatencySteps(total_taps), LatencyChunk(ns));
-  ReportStep(state, ns, total_taps, stats);
+  const double ratio = total_taps > 0 ? InterleavedRatioToLimit(step, total_taps, ns) : 0.0;
+  ReportStep(state, ns, total_taps, stats, ratio);
 }
 
 }  // namespace rcbench::bench

@@ -221,6 +221,12 @@ struct AlignedFir::Kernels {
     PushPlain(f, x);
     return OutputPlain(f);
   }
+  // FeedbackStep through the selected output_ and push_ (plain, short and folded).
+  static double FeedbackIndirect(AlignedFir& f, double e) noexcept {
+    const double s = f.output_(f);
+    f.push_(f, e + s);
+    return s;
+  }
 
   // Returns the window block holding pos_ (see PushBlocks).
   RCBENCH_AVX512 static inline __m512d PushVector(AlignedFir& f, double x) noexcept {
@@ -248,6 +254,12 @@ struct AlignedFir::Kernels {
   RCBENCH_AVX512 static double StepAvx512(AlignedFir& f, double x) noexcept {
     const __m512d first = PushVector(f, x);
     return Sum<kGroup>(f, first) + f.taps_[0] * x;
+  }
+  template <std::size_t kGroup>
+  RCBENCH_AVX512 static double FeedbackAvx512(AlignedFir& f, double e) noexcept {
+    const double s = Sum<kGroup>(f, FirstBlock(f)) + f.taps_[0] * f.pending_;
+    static_cast<void>(PushVector(f, e + s));
+    return s;
   }
   // Short layout (taps <= kShortTaps): the window is kVectors registers' worth at
   // window_[0..8 kVectors), lane j = x[n-1-j] (pos_ stays 0), shifted one lane per Push()
@@ -321,9 +333,16 @@ struct AlignedFir::Kernels {
     return FoldedPast<kGroup>(f, first) + f.taps_[0] * x;
   }
   template <std::size_t kGroup>
+  RCBENCH_AVX512 static double FeedbackFolded(AlignedFir& f, double e) noexcept {
+    const double s = FoldedPast<kGroup>(f, FirstBlock(f)) + f.taps_[0] * f.pending_;
+    static_cast<void>(PushVector(f, e + s));
+    return s;
+  }
+  template <std::size_t kGroup>
   static void Select(AlignedFir& f) noexcept {
     f.output_ = f.half_ > 0 ? &OutputFolded<kGroup> : &OutputAvx512<kGroup>;
     f.step_ = f.half_ > 0 ? &StepFolded<kGroup> : &StepAvx512<kGroup>;
+    f.feedback_ = f.half_ > 0 ? &FeedbackFolded<kGroup> : &FeedbackAvx512<kGroup>;
   }
 };
 
@@ -352,6 +371,7 @@ AlignedFir::AlignedFir(std::span<const double> taps, std::size_t phase_copies, F
     : push_(&Kernels::PushPlain),
       output_(&Kernels::OutputPlain),
       step_(&Kernels::StepPlain),
+      feedback_(&Kernels::FeedbackIndirect),
       taps_(taps.begin(), taps.end()),
       capacity_(RoundUp8(std::max<std::size_t>(taps.size(), 2) - 1)),  // plain and short
       vector_path_(ActiveIsa() == Isa::kAvx512 && taps.size() >= 2) {

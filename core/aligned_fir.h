@@ -92,6 +92,8 @@ class AlignedFir {
   double Output() const noexcept { return output_(*this); }
   // Push(x), then Output(), in one call.
   double Step(double x) noexcept { return step_(*this, x); }
+  // A strictly causal memory loop in one call: s = Output(); Push(e + s); returns s.
+  double FeedbackStep(double e) noexcept { return feedback_(*this, e); }
   // x[n-k] for k < taps().size().
   double At(std::size_t k) const noexcept {
     return k == 0 ? pending_ : window_.data()[pos_ + k - 1];
@@ -115,6 +117,7 @@ class AlignedFir {
   void (*push_)(AlignedFir&, double) noexcept;
   double (*output_)(const AlignedFir&) noexcept;
   double (*step_)(AlignedFir&, double) noexcept;
+  double (*feedback_)(AlignedFir&, double) noexcept;
   std::vector<double> taps_;
   std::size_t capacity_;    // window capacity M, a multiple of 8 >= taps - 1 (see the .cc)
   std::size_t pos_ = 0;     // x[n-1] at window_[pos_] and window_[pos_ + M]

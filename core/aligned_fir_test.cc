@@ -126,6 +126,25 @@ TEST_CASE("AlignedFir adds h[0] times the newest sample last", "[aligned_fir]") 
   }
 }
 
+TEST_CASE("AlignedFir FeedbackStep is Output then Push of e + Output, in every layout",
+          "[aligned_fir]") {
+  for (std::size_t n : {1, 5, 17, 18, 250, 493, 501}) {
+    for (bool symmetric : {false, true}) {
+      const std::vector<double> h = symmetric ? SymmetricNoise(n, 8) : GaussianNoise(n, 8);
+      AlignedFir loop(h), ref(h);
+      const std::vector<double> e = GaussianNoise(2 * n + 20, 9);
+      bool same = true;
+      for (double v : e) {
+        const double s = ref.Output();
+        ref.Push(v + s);
+        same = same && loop.FeedbackStep(v) == s && loop.At(0) == ref.At(0);
+      }
+      INFO("taps " << n << " symmetric " << symmetric << " folded " << loop.folded());
+      CHECK(same);
+    }
+  }
+}
+
 TEST_CASE("AlignedFir: a non-finite sample leaves the sum once it leaves the window",
           "[aligned_fir]") {
   for (std::size_t n : {5, 64, 300, 700}) {

@@ -48,6 +48,13 @@ class MemoryFir {
   void Push(double x) noexcept { single_ ? single_->Push(x) : double_->Push(x); }
   double Output() const noexcept { return single_ ? single_->Output() : double_->Output(); }
   double Step(double x) noexcept { return single_ ? single_->Step(x) : double_->Step(x); }
+  // s = Output(); Push(e + s); returns s (a strictly causal memory loop, one call).
+  double FeedbackStep(double e) noexcept {
+    if (!single_) return double_->FeedbackStep(e);
+    const double s = single_->Output();
+    single_->Push(e + s);
+    return s;
+  }
   void Reset() noexcept { single_ ? single_->Reset() : double_->Reset(); }
   std::size_t state_bytes() const noexcept {
     return single_ ? single_->state_bytes() : double_->state_bytes();

@@ -115,14 +115,15 @@ void NoncausalFirRcController::Reset() noexcept {
 }
 
 double NoncausalFirRcController::Step(double r, double y) noexcept {
-  const double s = xfir_.Output();  // x[n-1] .. x[n-hi] pushed so far
+  // The memory: s = sum over x[n-1] .. x[n-hi] pushed so far, then x[n] = e + s (or s on
+  // a rejected sample, or while frozen at a limit).
   if (!guard_.Accept(r, y)) {
-    xfir_.Push(s);
+    xfir_.FeedbackStep(0.0);
     return guard_.held();
   }
   const double e = r - y;
   const bool freeze = guard_.Freeze(e);
-  xfir_.Push(freeze ? s : e + s);
+  const double s = xfir_.FeedbackStep(freeze ? 0.0 : e);
   return guard_.Emit(c_.Step(freeze ? 0.0 : e) + k_ * s);
 }
 
