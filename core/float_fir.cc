@@ -7,18 +7,27 @@
 
 namespace rcbench {
 
+namespace {
+constexpr std::size_t kVectorFloats = 16;  // one AVX-512 register of floats
+}
+
 FloatFirFilter::FloatFirFilter(std::span<const double> taps)
-    : taps_(taps.begin(), taps.end()), buf_(2 * taps.size(), 0.0f) {
+    : taps_(taps.begin(), taps.end()),
+      capacity_(std::max<std::size_t>(taps.size(), 1) - 1 + kVectorFloats),
+      buf_(2 * capacity_, 0.0f) {
   if (taps_.empty()) throw std::invalid_argument("FloatFirFilter: taps is empty (need >= 1)");
 }
 
 double FloatFirFilter::Output() const noexcept {
-  return Dot(taps_.data(), buf_.data() + pos_, taps_.size());
+  const std::size_t n = taps_.size() - 1;
+  const float past = n == 0 ? 0.0f : Dot(taps_.data() + 1, buf_.data() + pos_, n);
+  return past + taps_[0] * pending_;
 }
 
 void FloatFirFilter::Reset() noexcept {
   std::fill(buf_.begin(), buf_.end(), 0.0f);
   pos_ = 0;
+  pending_ = 0.0f;
 }
 
 }  // namespace rcbench

@@ -15,10 +15,14 @@ class FloatFirFilter {
  public:
   // Throws std::invalid_argument if taps is empty.
   explicit FloatFirFilter(std::span<const double> taps);
-  // Appends x (rounded to float) as the newest sample x[n].
+  // Appends x (rounded to float) as the newest sample x[n]. It waits in pending_ and
+  // reaches the window one Push() later (as in core AlignedFir): the window's scalar
+  // stores are then a step old when the next sum's vector loads read them, instead of
+  // in flight (a store that a wider load only partly covers cannot be forwarded).
   void Push(double x) noexcept {
-    pos_ = (pos_ == 0 ? taps_.size() : pos_) - 1;
-    buf_[pos_] = buf_[pos_ + taps_.size()] = static_cast<float>(x);
+    pos_ = (pos_ == 0 ? capacity_ : pos_) - 1;
+    buf_[pos_] = buf_[pos_ + capacity_] = pending_;
+    pending_ = static_cast<float>(x);
   }
   // sum_k h[k] x[n-k] in float; the newest sample is consumed last.
   double Output() const noexcept;
@@ -27,14 +31,19 @@ class FloatFirFilter {
     return Output();
   }
   // x[n-k] (as stored, in float) for k < taps.
-  double At(std::size_t k) const noexcept { return buf_[pos_ + k]; }
+  double At(std::size_t k) const noexcept { return k == 0 ? pending_ : buf_[pos_ + k - 1]; }
   void Reset() noexcept;
   std::size_t state_bytes() const noexcept { return buf_.size() * sizeof(float); }
 
  private:
   std::vector<float> taps_;
-  std::vector<float> buf_;  // mirrored window, 2 L floats; newest at buf_[pos_]
+  // Mirrored window of x[n-1] .. : buf_[pos_] = buf_[pos_ + capacity_] = x[n-1]. The
+  // capacity is taps - 1 plus one vector, so the mirror store of a Push() never shares a
+  // vector load with the sum's read range.
+  std::size_t capacity_;
+  std::vector<float> buf_;
   std::size_t pos_ = 0;
+  float pending_ = 0.0f;  // x[n]
 };
 
 }  // namespace rcbench
