@@ -302,7 +302,8 @@ Floor MatchedFloor(double median_ns, std::size_t steps, std::size_t chunk, Make 
 void BM_PartitionedStep(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const auto block = static_cast<std::size_t>(state.range(1));
-  PartitionedFirFilter f(Taps(n), block);
+  const auto far_block = static_cast<std::size_t>(state.range(2));
+  PartitionedFirFilter f(Taps(n), block, far_block);
   double ns = 0.0;
   {
     const auto& x = StepInput();
@@ -342,8 +343,10 @@ void BM_PartitionedStep(benchmark::State& state) {
   }
   state.counters["block_size"] = double(f.block_size());
   state.counters["partitions"] = double(f.partitions());
-  // Deterministic balance of the schedule: the dearest sample's scheduled work over the
-  // mean, in the class's cost model (1 = perfectly even slices).
+  state.counters["far_block_size"] = double(f.far_block_size());
+  state.counters["far_partitions"] = double(f.far_partitions());
+  // Deterministic balance of the (near level's) schedule: the dearest sample's scheduled
+  // work over the mean, in the class's cost model (1 = perfectly even slices).
   double worst = 0.0, mean = 0.0;
   for (std::size_t s = 0; s < f.block_size(); ++s) {
     const double c = PartitionedFirFilter::ScheduledCost(f.ScheduledWork(s));
@@ -355,10 +358,19 @@ void BM_PartitionedStep(benchmark::State& state) {
   state.counters["state_bytes"] = double(f.state_bytes());
 }
 BENCHMARK(BM_PartitionedStep)
-    ->ArgsProduct({{4096, 16384, 65536}, {0}})
-    ->ArgsProduct({{4096}, {16, 32, 64, 128}})
-    ->ArgsProduct({{16384}, {32, 64, 128, 256, 512, 1024}})
-    ->ArgsProduct({{65536}, {64, 128, 256, 512, 1024}});
+    ->ArgsProduct({{4096, 16384, 65536}, {0}, {0}})
+    ->ArgsProduct({{4096}, {16, 32, 64, 128}, {0}})
+    ->ArgsProduct({{16384}, {32, 64, 128, 256, 512, 1024}, {0}})
+    ->ArgsProduct({{65536}, {64, 128, 256, 512, 1024}, {0}})
+    // Two levels: block, far block (65536 / 0 / 0 is 256 / 4096).
+    ->Args({16384, 64, 1024})
+    ->Args({16384, 128, 1024})
+    ->Args({16384, 64, 512})
+    ->Args({65536, 64, 2048})
+    ->Args({65536, 128, 2048})
+    ->Args({65536, 256, 2048})
+    ->Args({65536, 128, 1024})
+    ->Args({65536, 256, 4096});
 
 void BM_PartitionedConstruct(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -132,7 +133,19 @@ RCBENCH_CLONES void ComplexMac(double* __restrict acc_re, double* __restrict acc
 
 }  // namespace
 
+std::size_t PartitionedFirFilter::DefaultFarBlockSize(std::size_t taps) noexcept {
+  // Above kTwoLevelMinTaps one level streams too many bytes per sample (32 taps / B) or
+  // needs too long a head (2B); a far level of B2 ~ taps / 16 streams ~0.5 KiB per
+  // sample and leaves 2 B2 taps to the near level (measured at 65536 taps,
+  // docs/performance.md).
+  if (taps <= kTwoLevelMinTaps) return 0;
+  const std::size_t far = std::bit_ceil((taps + kFarPartitions - 1) / kFarPartitions);
+  return std::min<std::size_t>(far, 8192);
+}
+
 std::size_t PartitionedFirFilter::DefaultBlockSize(std::size_t taps) noexcept {
+  // Two levels: the near level's 2 B2 taps in partitions of B2 / 16 (30 partitions).
+  if (const std::size_t far = DefaultFarBlockSize(taps)) return far / kFarPartitions;
   // Head cost ~ 2B taps and MAC cost ~ taps / B per sample balance near B ~ sqrt(taps);
   // but the tail streams 32 taps / B bytes of spectra and delay line per sample, which
   // set the slow samples once that is more than ~2 KiB (measured at 16384 and 65536
@@ -145,14 +158,35 @@ std::size_t PartitionedFirFilter::DefaultBlockSize(std::size_t taps) noexcept {
 }
 
 PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
-                                           std::size_t block_size_samples)
+                                           std::size_t block_size_samples,
+                                           std::size_t far_block_size_samples)
+    : PartitionedFirFilter(taps, block_size_samples,
+                           block_size_samples == 0 && far_block_size_samples == 0
+                               ? DefaultFarBlockSize(taps.size())
+                               : far_block_size_samples,
+                           true) {}
+
+PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
+                                           std::size_t block_size_samples,
+                                           std::size_t far_block_size_samples, bool with_head)
     : taps_(taps.size()),
       b_(block_size_samples ? block_size_samples : DefaultBlockSize(taps.size())),
       m_(2 * b_),
       log_m_(std::bit_width(m_) - 1),
-      head_taps_(std::min(taps.size(), 2 * b_)),
-      p_(taps.size() > 2 * b_ ? (taps.size() - 2 * b_ + b_ - 1) / b_ : 0),
-      head_(taps.empty() ? std::span<const double>() : taps.first(head_taps_)) {
+      head_taps_(with_head ? std::min(taps.size(), 2 * b_) : 0),
+      tail_end_(far_block_size_samples ? std::min(taps.size(), 2 * far_block_size_samples)
+                                       : taps.size()),
+      p_(tail_end_ > 2 * b_ ? (tail_end_ - 2 * b_ + b_ - 1) / b_ : 0),
+      with_head_(with_head),
+      head_(taps.empty() ? std::span<const double>() : taps.first(with_head ? head_taps_ : 1)) {
+  if (far_block_size_samples && taps.size() > 2 * far_block_size_samples) {
+    if (far_block_size_samples <= b_)
+      throw std::invalid_argument("PartitionedFirFilter: far_block_size_samples = " +
+                                  std::to_string(far_block_size_samples) +
+                                  " must be larger than the block size " + std::to_string(b_));
+    far_ = std::unique_ptr<PartitionedFirFilter>(
+        new PartitionedFirFilter(taps, far_block_size_samples, 0, false));
+  }
   if (b_ < 8 || b_ > 8192 || !std::has_single_bit(b_))
     throw std::invalid_argument("PartitionedFirFilter: block_size_samples = " + std::to_string(b_) +
                                 " must be a power of two in [8, 8192]");
@@ -188,7 +222,7 @@ PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
     std::fill(work_im_.begin(), work_im_.end(), 0.0);
     for (std::size_t m = 0; m < b_; ++m) {
       const std::size_t k = 2 * b_ + p * b_ + m;
-      if (k < taps_) work_re_[rev_[m]] = taps[k];
+      if (k < tail_end_) work_re_[rev_[m]] = taps[k];
     }
     for (std::uint32_t pass = 0; pass < log_m_; ++pass)
       FftPass(pass, 0, static_cast<std::uint32_t>(m_ / 2), false);
@@ -382,7 +416,8 @@ void PartitionedFirFilter::RunPiece(const Piece& pc) noexcept {
 }
 
 double PartitionedFirFilter::Step(double x) noexcept {
-  const double head = head_.Step(x);
+  double head = with_head_ ? head_.Step(x) : 0.0;
+  if (far_) head += far_->Step(x);
   if (p_ == 0) return head;
   blocks_[cur_ * b_ + s_] = x;
   const double y = head + work_re_[(1 - wbuf_) * m_ + b_ + s_];
@@ -400,6 +435,7 @@ double PartitionedFirFilter::Step(double x) noexcept {
 
 void PartitionedFirFilter::Reset() noexcept {
   head_.Reset();
+  if (far_) far_->Reset();
   for (auto* v : {&fdl_re_, &fdl_im_, &acc_re_, &acc_im_, &work_re_, &work_im_, &blocks_})
     std::fill(v->begin(), v->end(), 0.0);
   s_ = cur_ = wbuf_ = fdl_new_ = 0;
@@ -408,7 +444,7 @@ void PartitionedFirFilter::Reset() noexcept {
 std::size_t PartitionedFirFilter::state_bytes() const noexcept {
   const std::size_t doubles = 2 * head_taps_ + fdl_re_.size() + fdl_im_.size() + acc_re_.size() +
                               acc_im_.size() + work_re_.size() + work_im_.size() + blocks_.size();
-  return doubles * sizeof(double);
+  return doubles * sizeof(double) + (far_ ? far_->state_bytes() : 0);
 }
 
 }  // namespace rcbench

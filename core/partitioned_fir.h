@@ -3,13 +3,15 @@
 // partitions of B taps convolved in the frequency domain (overlap-save, a frequency-
 // domain delay line), whose inputs are known a block ahead. Each block's work (FFT,
 // spectral multiply-adds, inverse FFT) is cut into B slices of equal estimated cost, one
-// per Step(), so no sample pays for a whole FFT.
-//   PartitionedFirFilter f(taps);          // block size picked from taps.size()
+// per Step(), so no sample pays for a whole FFT. Long filters (default: beyond 16384
+// taps) add a far level, the same scheme with blocks of B2 > B over taps [2 B2, L).
+//   PartitionedFirFilter f(taps);          // block size(s) picked from taps.size()
 //   double y = f.Step(x);                  // same contract as FirFilter::Step
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -19,10 +21,15 @@ namespace rcbench {
 
 class PartitionedFirFilter {
  public:
-  // block_size_samples: B, a power of two in [8, 8192]; 0 picks DefaultBlockSize(taps).
-  // Filters with taps <= 2B run direct only.
+  // block_size_samples: B, a power of two in [8, 8192]; 0 picks DefaultBlockSize(taps)
+  // and DefaultFarBlockSize(taps). Filters with taps <= 2B run direct only.
+  // far_block_size_samples: 0 (one level), or B2, a power of two in (B, 8192]: taps
+  // [2B, 2B2) in partitions of B and taps [2B2, taps) in partitions of B2, each level
+  // with its own block schedule (the far level's inputs are known 2 B2 samples ahead).
   // Throws std::invalid_argument for empty taps or a bad block size.
-  explicit PartitionedFirFilter(std::span<const double> taps, std::size_t block_size_samples = 0);
+  explicit PartitionedFirFilter(std::span<const double> taps, std::size_t block_size_samples = 0,
+                                std::size_t far_block_size_samples = 0);
+  PartitionedFirFilter(PartitionedFirFilter&&) noexcept = default;
 
   // y[n] = sum_k h[k] x[n-k]. noexcept, allocation-free, O(B + taps / B + log B) per call.
   double Step(double x) noexcept;
@@ -31,18 +38,25 @@ class PartitionedFirFilter {
   std::size_t taps() const noexcept { return taps_; }
   std::size_t block_size() const noexcept { return b_; }
   std::size_t head_taps() const noexcept { return head_taps_; }
-  std::size_t partitions() const noexcept { return p_; }
+  std::size_t partitions() const noexcept { return p_; }  // near level
+  std::size_t far_block_size() const noexcept { return far_ ? far_->b_ : 0; }
+  std::size_t far_partitions() const noexcept { return far_ ? far_->p_ : 0; }
   // Bytes of run-time state (delay lines, spectra of past inputs, FFT work space).
   std::size_t state_bytes() const noexcept;
 
-  // clamp(max(bit_floor(sqrt(taps)), bit_ceil(taps / 64)), 32, 1024): 64 at 4096 taps,
-  // 256 at 16384, 1024 at 65536; up to 65536 taps at most 64 - 2 partitions.
+  // One level up to kTwoLevelMinTaps: clamp(max(bit_floor(sqrt(taps)), bit_ceil(taps /
+  // 64)), 32, 1024), i.e. 64 at 4096 taps, 256 at 16384, at most 64 - 2 partitions.
+  // Beyond: DefaultFarBlockSize(taps) / 16 (256 at 65536 taps).
   static std::size_t DefaultBlockSize(std::size_t taps) noexcept;
+  // 0 up to kTwoLevelMinTaps, else min(bit_ceil(taps / 16), 8192) (4096 at 65536 taps).
+  static std::size_t DefaultFarBlockSize(std::size_t taps) noexcept;
   static constexpr std::size_t kMaxDefaultPartitions = 64, kMinDefaultBlock = 32,
-                               kMaxDefaultBlock = 1024;
+                               kMaxDefaultBlock = 1024, kTwoLevelMinTaps = 16384,
+                               kFarPartitions = 16;
 
-  // The work the schedule gives to sample s of a block (s < block_size()), for tests and
-  // tuning. All zero for a direct-only filter (the head's 2B taps run every sample).
+  // The work the near level's schedule gives to sample s of a block (s < block_size()),
+  // for tests and tuning (the far level's is that of a one-level filter of its block). All zero for
+  // a direct-only filter (the head's 2B taps run every sample).
   struct SampleWork {
     std::size_t loads = 0;        // frame elements gathered bit-reversed, with the first 3 passes
     std::size_t butterflies = 0;  // radix-2 butterflies of the later passes (forward + inverse)
@@ -64,9 +78,13 @@ class PartitionedFirFilter {
   void RunPiece(const Piece& pc) noexcept;
   void FftPass(std::uint32_t pass, std::uint32_t t0, std::uint32_t t1, bool inverse) noexcept;
   void BuildSchedule();
+  PartitionedFirFilter(std::span<const double> taps, std::size_t block_size_samples,
+                       std::size_t far_block_size_samples, bool with_head);
 
-  std::size_t taps_, b_, m_, log_m_, head_taps_, p_;
+  std::size_t taps_, b_, m_, log_m_, head_taps_, tail_end_, p_;
+  bool with_head_;
   FirFilter head_;
+  std::unique_ptr<PartitionedFirFilter> far_;
   // Spectra, split re/im, B+1 bins each: partitions of h, and the delay line of inputs.
   std::vector<double> h_re_, h_im_, fdl_re_, fdl_im_;
   std::vector<double> acc_re_, acc_im_;

@@ -82,13 +82,16 @@ TEST_CASE("Partitioned FIR impulse response is the taps, and Reset restarts it")
 }
 
 TEST_CASE("Partitioned FIR Step allocates nothing") {
-  const auto h = GaussianNoise(4096, 6);
-  PartitionedFirFilter f(h);
-  double sink = 0.0;
-  testing::AllocCounter counter;
-  for (int n = 0; n < 10000; ++n) sink += f.Step(0.5 * n);
-  CHECK(counter.count() == 0);
-  CHECK(std::isfinite(sink));
+  for (std::size_t taps : {4096, 65536}) {  // one level; two levels
+    const auto h = GaussianNoise(taps, 6);
+    PartitionedFirFilter f(h);
+    double sink = 0.0;
+    CAPTURE(taps, f.far_block_size());
+    testing::AllocCounter counter;
+    for (int n = 0; n < 20000; ++n) sink += f.Step(0.5 * n);
+    CHECK(counter.count() == 0);
+    CHECK(std::isfinite(sink));
+  }
 }
 
 TEST_CASE("Partitioned FIR rejects bad block sizes") {
@@ -98,7 +101,7 @@ TEST_CASE("Partitioned FIR rejects bad block sizes") {
   CHECK_THROWS_AS(PartitionedFirFilter(std::vector<double>{}), std::invalid_argument);
 }
 
-TEST_CASE("Partitioned FIR default block size: sqrt(taps), at most 64 partitions") {
+TEST_CASE("Partitioned FIR default block size: sqrt(taps), at most 64 partitions, two levels") {
   using F = PartitionedFirFilter;
   // The values measured for docs/performance.md (p99.9 / median and speed at 4096, 16384
   // and 65536 taps), and the clamps.
@@ -106,20 +109,57 @@ TEST_CASE("Partitioned FIR default block size: sqrt(taps), at most 64 partitions
   CHECK(F::DefaultBlockSize(4096) == 64);
   CHECK(F::DefaultBlockSize(8192) == 128);
   CHECK(F::DefaultBlockSize(16384) == 256);
-  CHECK(F::DefaultBlockSize(65536) == 1024);
-  CHECK(F::DefaultBlockSize(std::size_t{1} << 20) == 1024);
+  CHECK(F::DefaultFarBlockSize(16384) == 0);
+  CHECK(F::DefaultBlockSize(65536) == 256);
+  CHECK(F::DefaultFarBlockSize(65536) == 4096);
+  CHECK(F::DefaultFarBlockSize(std::size_t{1} << 20) == 8192);
+  CHECK(F::DefaultBlockSize(std::size_t{1} << 20) == 512);
   // The rule between them: a power of two, never below bit_floor(sqrt(taps)) (the head /
-  // multiply-add balance), and up to 65536 taps at most 64 partitions (the tail's bytes
-  // streamed per sample).
-  for (std::size_t taps : {1000, 3000, 4096, 5003, 8191, 12000, 16384, 30000, 40000, 65536}) {
+  // multiply-add balance), and at most 64 partitions per level up to 65536 taps (the
+  // bytes each level streams per sample); beyond 16384 taps a far level.
+  for (std::size_t taps :
+       {1000, 3000, 4096, 5003, 8191, 12000, 16384, 16385, 30000, 40000, 65536}) {
     PartitionedFirFilter f(GaussianNoise(taps, 40), 0);
-    const std::size_t b = f.block_size();
-    CAPTURE(taps, b, f.partitions());
+    const std::size_t b = f.block_size(), far = f.far_block_size();
+    CAPTURE(taps, b, f.partitions(), far, f.far_partitions());
     CHECK(b == F::DefaultBlockSize(taps));
+    CHECK(far == F::DefaultFarBlockSize(taps));
     CHECK(std::has_single_bit(b));
     CHECK(b >= std::bit_floor(static_cast<std::size_t>(std::sqrt(double(taps)))));
     CHECK(f.partitions() + 2 <= F::kMaxDefaultPartitions);
+    CHECK((far == 0) == (taps <= F::kTwoLevelMinTaps));
+    if (far != 0) {
+      CHECK(std::has_single_bit(far));
+      CHECK(far > b);
+      CHECK(f.far_partitions() + 2 <= F::kMaxDefaultPartitions);
+      CHECK(2 * b + b * f.partitions() == 2 * far);  // the near level ends where the far starts
+    }
   }
+}
+
+TEST_CASE("Partitioned FIR with two levels equals direct convolution, also after Reset") {
+  struct Case {
+    std::size_t taps, block, far;
+  };
+  // Ragged far partitions, a far level barely used (taps just above 2 B2), the 16384-tap
+  // split the benchmark sweeps, and the default two-level rule just above 16384 taps.
+  for (Case c :
+       {Case{5003, 16, 128}, Case{1100, 32, 512}, Case{16384, 64, 1024}, Case{20000, 0, 0}}) {
+    const auto h = GaussianNoise(c.taps, 50 + c.taps);
+    const auto x = GaussianNoise(c.taps + 5000, 60 + c.taps);
+    PartitionedFirFilter f(h, c.block, c.far);
+    CAPTURE(c.taps, f.block_size(), f.partitions(), f.far_block_size(), f.far_partitions());
+    REQUIRE(f.far_block_size() > 0);
+    for (int round = 0; round < 2; ++round) {
+      std::vector<double> y(x.size());
+      for (std::size_t n = 0; n < x.size(); ++n) y[n] = f.Step(x[n]);
+      CAPTURE(round);
+      CHECK(RelError(y, Direct(h, x)) < kRelTol);
+      f.Reset();
+    }
+  }
+  CHECK_THROWS_AS(PartitionedFirFilter(GaussianNoise(3000, 8), 64, 64), std::invalid_argument);
+  CHECK_THROWS_AS(PartitionedFirFilter(GaussianNoise(3000, 8), 64, 96), std::invalid_argument);
 }
 
 TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the block") {
@@ -137,10 +177,10 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
   };
   // The defaults at the issue's lengths, a ragged length, and the block sizes the
   // benchmark sweeps.
-  for (Case c :
-       {Case{4096, 0}, Case{16384, 0}, Case{65536, 0}, Case{5003, 64}, Case{4096, 32},
-        Case{4096, 128}, Case{16384, 32}, Case{16384, 64}, Case{16384, 128}, Case{16384, 512},
-        Case{16384, 1024}, Case{65536, 128}, Case{65536, 256}, Case{65536, 512}}) {
+  for (Case c : {Case{4096, 0}, Case{16384, 0}, Case{65536, 0}, Case{5003, 64}, Case{4096, 32},
+                 Case{4096, 128}, Case{16384, 32}, Case{16384, 64}, Case{16384, 128},
+                 Case{16384, 512}, Case{16384, 1024}, Case{65536, 128}, Case{65536, 256},
+                 Case{65536, 512}, Case{65536, 4096}, Case{20000, 2048}, Case{4096, 256}}) {
     PartitionedFirFilter f(GaussianNoise(c.taps, 30), c.block);
     const std::size_t b = f.block_size(), m = 2 * b, log_m = std::bit_width(m) - 1;
     PartitionedFirFilter::SampleWork sum;
