@@ -17,7 +17,10 @@
 #include "plant/presets.h"
 #include "variants/controller.h"
 #include "variants/fir_design.h"
+#include "variants/fir_inverse_rc.h"
+#include "variants/inverse_presets.h"
 #include "variants/presets.h"
+#include "variants/zpetc_rc.h"
 
 #ifdef RCBENCH_HAVE_LIQUID
 #include <complex.h>
@@ -149,6 +152,47 @@ void BM_ControllerStep(benchmark::State& state, std::string variant, std::string
                  (precision == FirPrecision::kFloat ? ", float FIR memories" : ""));
 }
 
+// The FIR-based variants designed at period N on paper 000's stage (its identification
+// for the inverse RCs: an experiment at M = N for fir-inverse-rc, the N = 250 fit for
+// zpetc-rc; noncausal-fir-rc with its full L = 2N - 1): how Step() scales with N.
+const ControllerDesign& DesignAtPeriod(const std::string& variant, int n) {
+  static std::map<std::pair<std::string, int>, ControllerDesign> cache;
+  auto key = std::make_pair(variant, n);
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  const std::string preset = "paper-fir-inversion";
+  ControllerDesign d;
+  if (variant == "noncausal-fir-rc") {
+    NoncausalFirRcSpec s = NoncausalFirRcPresetSpec(preset);
+    s.period_samples = n;
+    s.fir_taps = 0;  // 2N - 1
+    d = DesignNoncausalFirRc(s);
+  } else if (variant == "zpetc-rc") {
+    static const TransferFunction model = IdentifyPaperFirInversionStage().fitted_model;
+    d = DesignZpetcRc({.period_samples = n}, model);
+  } else {
+    InversePresetIdentification id = InversePresetIdentificationFor(preset);
+    id.period_samples = n;
+    d = DesignFirInverseRc({.period_samples = n}, IdentifyStage(preset, id).etfe);
+  }
+  return cache.emplace(key, std::move(d)).first->second;
+}
+
+void BM_ControllerStepN(benchmark::State& state, std::string variant) {
+  const int n = static_cast<int>(state.range(0));
+  const ControllerDesign& d = DesignAtPeriod(variant, n);
+  std::unique_ptr<Controller> c = MakeController(d);
+  const std::vector<double> ref = ReferenceTable(d);
+  std::size_t k = 0;
+  RunStepBenchmark(state, TotalTaps(d), [&](double noise) {
+    const double r = ref[k];
+    k = k + 1 == ref.size() ? 0 : k + 1;
+    return c->Step(r, r + 0.01 * noise);
+  });
+  state.counters["period_samples"] = n;
+  state.counters["state_bytes"] = double(c->state_bytes());
+  state.SetLabel(d.structure + ", " + IsaName(DotIsa()));
+}
+
 void BM_ClosedLoop(benchmark::State& state, std::string variant, std::string preset) {
   const ControllerDesign& d = CachedDesign(variant, preset);
   std::unique_ptr<Controller> c = MakeController(d);
@@ -203,6 +247,14 @@ const bool kRegistered = [] {
     benchmark::RegisterBenchmark(("BM_MakeController/" + tag).c_str(), BM_MakeController, v, p)
         ->Unit(benchmark::kMicrosecond);
   }
+  for (const std::string v : {"noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"})
+    benchmark::RegisterBenchmark(("BM_ControllerStepN/" + v).c_str(), BM_ControllerStepN, v)
+        ->ArgName("N")
+        ->Arg(125)
+        ->Arg(250)
+        ->Arg(500)
+        ->Arg(1000)
+        ->Arg(2000);
   return true;
 }();
 
