@@ -175,8 +175,9 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
   struct Case {
     std::size_t taps, block;
   };
-  // The defaults at the issue's lengths, a ragged length, and the block sizes the
-  // benchmark sweeps.
+  // The defaults at the issue's lengths (near level), a ragged length, the block sizes the
+  // benchmark sweeps, and the default far levels' blocks (a one-level filter of B2 over the
+  // same taps has the far level's schedule: it depends on B and the partition count only).
   for (Case c : {Case{4096, 0}, Case{16384, 0}, Case{65536, 0}, Case{5003, 64}, Case{4096, 32},
                  Case{4096, 128}, Case{16384, 32}, Case{16384, 64}, Case{16384, 128},
                  Case{16384, 512}, Case{16384, 1024}, Case{65536, 128}, Case{65536, 256},
