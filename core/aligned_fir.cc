@@ -228,37 +228,62 @@ struct AlignedFir::Kernels {
     return s;
   }
 
-  // Returns the window block holding pos_ (see PushBlocks).
-  RCBENCH_AVX512 static inline __m512d PushVector(AlignedFir& f, double x) noexcept {
-    f.pos_ = (f.pos_ == 0 ? f.capacity_ : f.pos_) - 1;
-    const __m512d first = PushBlocks(f.window_.data(), f.pos_, f.capacity_, f.pending_);
+  // The fields a step reads, loaded once before its stores: the intrinsics' vector stores
+  // may alias anything, so a field read after them would be reloaded, and a reload of
+  // pos_ (just stored) waits for store forwarding on the path to every load of the sum.
+  struct View {
+    double* window;
+    const double* copies;
+    std::size_t pos, n, capacity, stride, half;
+    double h0, pending;
+  };
+  static inline View Load(const AlignedFir& f) noexcept {
+    return {const_cast<double*>(f.window_.data()),
+            f.phased_.data(),
+            f.pos_,
+            f.taps_.size() - 1,
+            f.capacity_,
+            f.stride_,
+            f.half_,
+            f.taps_[0],
+            f.pending_};
+  }
+  // Moves the view to the next position and writes the pending sample there; returns
+  // the window block holding it (see PushBlocks). x becomes the pending sample.
+  RCBENCH_AVX512 static inline __m512d PushVector(AlignedFir& f, View& v, double x) noexcept {
+    v.pos = (v.pos == 0 ? v.capacity : v.pos) - 1;
+    f.pos_ = v.pos;
+    const __m512d first = PushBlocks(v.window, v.pos, v.capacity, v.pending);
     f.pending_ = x;
     return first;
   }
-  RCBENCH_AVX512 static inline __m512d FirstBlock(const AlignedFir& f) noexcept {
-    return _mm512_load_pd(f.window_.data() + (f.pos_ & ~(kLanes - 1)));
+  RCBENCH_AVX512 static inline __m512d FirstBlock(const View& v) noexcept {
+    return _mm512_load_pd(v.window + (v.pos & ~(kLanes - 1)));
   }
   template <std::size_t kGroup>
-  RCBENCH_AVX512 static inline double Sum(const AlignedFir& f, __m512d first) noexcept {
-    return SumWindow<kGroup>(f.window_.data(), first, f.pos_, f.taps_.size() - 1, f.phased_.data(),
-                             f.stride_);
+  RCBENCH_AVX512 static inline double Sum(const View& v, __m512d first) noexcept {
+    return SumWindow<kGroup>(v.window, first, v.pos, v.n, v.copies, v.stride);
   }
   RCBENCH_AVX512 static void PushAvx512(AlignedFir& f, double x) noexcept {
-    static_cast<void>(PushVector(f, x));
+    View v = Load(f);
+    static_cast<void>(PushVector(f, v, x));
   }
   template <std::size_t kGroup>
   RCBENCH_AVX512 static double OutputAvx512(const AlignedFir& f) noexcept {
-    return Sum<kGroup>(f, FirstBlock(f)) + f.taps_[0] * f.pending_;
+    const View v = Load(f);
+    return Sum<kGroup>(v, FirstBlock(v)) + v.h0 * v.pending;
   }
   template <std::size_t kGroup>
   RCBENCH_AVX512 static double StepAvx512(AlignedFir& f, double x) noexcept {
-    const __m512d first = PushVector(f, x);
-    return Sum<kGroup>(f, first) + f.taps_[0] * x;
+    View v = Load(f);
+    const __m512d first = PushVector(f, v, x);
+    return Sum<kGroup>(v, first) + v.h0 * x;
   }
   template <std::size_t kGroup>
   RCBENCH_AVX512 static double FeedbackAvx512(AlignedFir& f, double e) noexcept {
-    const double s = Sum<kGroup>(f, FirstBlock(f)) + f.taps_[0] * f.pending_;
-    static_cast<void>(PushVector(f, e + s));
+    View v = Load(f);
+    const double s = Sum<kGroup>(v, FirstBlock(v)) + v.h0 * v.pending;
+    static_cast<void>(PushVector(f, v, e + s));
     return s;
   }
   // Short layout (taps <= kShortTaps): the window is kVectors registers' worth at
@@ -306,36 +331,39 @@ struct AlignedFir::Kernels {
   // Folded layout: the copies hold f[0..half) (see FoldedSum); the lone oldest term
   // h[n] x[n-n] = h[0] x[n-n] is added after the vector part.
   template <std::size_t kGroup>
-  RCBENCH_AVX512 static inline double FoldedPast(const AlignedFir& f, __m512d first) noexcept {
-    const std::size_t pos = f.pos_, m = f.taps_.size() - 2;
-    const double* copy = f.phased_.data() + ((pos & (kLanes - 1)) / kGroup) * f.stride_;
+  RCBENCH_AVX512 static inline double FoldedPast(const View& v, __m512d first) noexcept {
+    const std::size_t pos = v.pos, m = v.n - 1;
+    const double* copy = v.copies + ((pos & (kLanes - 1)) / kGroup) * v.stride;
     const std::size_t r = (pos & (kLanes - 1)) % kGroup;
     double sum;
     if (kGroup == 1 || r == 0) {
       PhaseCopyTaps tap_block{copy + kLanes};
-      sum = FoldedSum(f.window_.data(), first, pos, m, f.half_, tap_block);
+      sum = FoldedSum(v.window, first, pos, m, v.half, tap_block);
     } else {
       const __m512i idx = _mm512_add_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7),
                                            _mm512_set1_epi64(static_cast<long long>(kLanes - r)));
-      const std::size_t nb = ((pos & (kLanes - 1)) + f.half_ + kLanes - 1) / kLanes;
+      const std::size_t nb = ((pos & (kLanes - 1)) + v.half + kLanes - 1) / kLanes;
       PermutedTaps tap_block{copy, idx, _mm512_load_pd(copy + kLanes * nb)};
-      sum = FoldedSum(f.window_.data(), first, pos, m, f.half_, tap_block);
+      sum = FoldedSum(v.window, first, pos, m, v.half, tap_block);
     }
-    return sum + f.taps_[0] * f.window_.data()[pos + m];
+    return sum + v.h0 * v.window[pos + m];
   }
   template <std::size_t kGroup>
   RCBENCH_AVX512 static double OutputFolded(const AlignedFir& f) noexcept {
-    return FoldedPast<kGroup>(f, FirstBlock(f)) + f.taps_[0] * f.pending_;
+    const View v = Load(f);
+    return FoldedPast<kGroup>(v, FirstBlock(v)) + v.h0 * v.pending;
   }
   template <std::size_t kGroup>
   RCBENCH_AVX512 static double StepFolded(AlignedFir& f, double x) noexcept {
-    const __m512d first = PushVector(f, x);
-    return FoldedPast<kGroup>(f, first) + f.taps_[0] * x;
+    View v = Load(f);
+    const __m512d first = PushVector(f, v, x);
+    return FoldedPast<kGroup>(v, first) + v.h0 * x;
   }
   template <std::size_t kGroup>
   RCBENCH_AVX512 static double FeedbackFolded(AlignedFir& f, double e) noexcept {
-    const double s = FoldedPast<kGroup>(f, FirstBlock(f)) + f.taps_[0] * f.pending_;
-    static_cast<void>(PushVector(f, e + s));
+    View v = Load(f);
+    const double s = FoldedPast<kGroup>(v, FirstBlock(v)) + v.h0 * v.pending;
+    static_cast<void>(PushVector(f, v, e + s));
     return s;
   }
   template <std::size_t kGroup>
