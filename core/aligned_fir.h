@@ -17,7 +17,7 @@
 //    produced (the processor overlaps the rest with the previous step),
 //  - keeps the mirrored copy of each written block above every block the next sum reads
 //    (capacity >= taps + 6), so no load of a sum aliases a store still in flight
-//    (measured: 64 taps 6.9 ns instead of 14.6 ns per Step, same run),
+//    (measured: 65 taps 6.9 ns instead of 14.6 ns per Step, same run),
 //  - folds exactly symmetric (linear-phase) taps: f (x[n-k] + x[n-L+1+k]), one tap block
 //    per two window blocks, the partners gathered by one reversing permute per block,
 //  - keeps filters of up to kShortTaps taps as a shift register of two vectors.
@@ -71,7 +71,8 @@ class AlignedFir {
   // Linear-phase filters (h[k] == h[L-1-k] exactly, as DesignLowPassFir gives) of at
   // least this many taps are folded on the vector path: the sum pairs the two samples of
   // each tap, f (x[n-k] + x[n-L+1+k]), so it loads one tap block per two window blocks
-  // (3 loads per 16 taps instead of 4) and beats the aligned dot of the same taps.
+  // (3 loads per 16 taps instead of 4): measured 0.91-1.03x the aligned dot of all the
+  // taps from 493 to 2001 taps (docs/performance.md).
   static constexpr std::size_t kFoldMinTaps = 64;
   enum class Fold { kIfSymmetric, kNever };
   static bool IsExactlySymmetric(std::span<const double> taps) noexcept;
@@ -127,8 +128,8 @@ class AlignedFir {
   std::size_t half_ = 0;  // folded: taps per copy (0 = not folded)
   bool vector_path_;
   bool short_layout_ = false;
-  AlignedDoubles window_;  // 2 M + 8
-  AlignedDoubles phased_;  // copies_ copies of h[1..], stride_ apart (see SumWindow)
+  AlignedDoubles window_;  // 2 M + 24
+  AlignedDoubles phased_;  // copies_ copies of h[1..] (folded: f[0..half_)), stride_ apart
 };
 
 }  // namespace rcbench
