@@ -268,24 +268,6 @@ struct AlignedFir::Kernels {
     View v = Load(f);
     static_cast<void>(PushVector(f, v, x));
   }
-  template <std::size_t kGroup>
-  RCBENCH_AVX512 static double OutputAvx512(const AlignedFir& f) noexcept {
-    const View v = Load(f);
-    return Sum<kGroup>(v, FirstBlock(v)) + v.h0 * v.pending;
-  }
-  template <std::size_t kGroup>
-  RCBENCH_AVX512 static double StepAvx512(AlignedFir& f, double x) noexcept {
-    View v = Load(f);
-    const __m512d first = PushVector(f, v, x);
-    return Sum<kGroup>(v, first) + v.h0 * x;
-  }
-  template <std::size_t kGroup>
-  RCBENCH_AVX512 static double FeedbackAvx512(AlignedFir& f, double e) noexcept {
-    View v = Load(f);
-    const double s = Sum<kGroup>(v, FirstBlock(v)) + v.h0 * v.pending;
-    static_cast<void>(PushVector(f, v, e + s));
-    return s;
-  }
   // Short layout (taps <= kShortTaps): the window is kVectors registers' worth at
   // window_[0..8 kVectors), lane j = x[n-1-j] (pos_ stays 0), shifted one lane per Push()
   // by valignq and stored back whole, so the next load is forwarded from that store. The
@@ -348,29 +330,38 @@ struct AlignedFir::Kernels {
     }
     return sum + v.h0 * v.window[pos + m];
   }
-  template <std::size_t kGroup>
-  RCBENCH_AVX512 static double OutputFolded(const AlignedFir& f) noexcept {
-    const View v = Load(f);
-    return FoldedPast<kGroup>(v, FirstBlock(v)) + v.h0 * v.pending;
+  // The vector kernels of both long layouts: the past sum is the direct or the folded one.
+  template <std::size_t kGroup, bool kFolded>
+  RCBENCH_AVX512 static inline double Past(const View& v, __m512d first) noexcept {
+    if constexpr (kFolded)
+      return FoldedPast<kGroup>(v, first);
+    else
+      return Sum<kGroup>(v, first);
   }
-  template <std::size_t kGroup>
-  RCBENCH_AVX512 static double StepFolded(AlignedFir& f, double x) noexcept {
+  template <std::size_t kGroup, bool kFolded>
+  RCBENCH_AVX512 static double OutputVector(const AlignedFir& f) noexcept {
+    const View v = Load(f);
+    return Past<kGroup, kFolded>(v, FirstBlock(v)) + v.h0 * v.pending;
+  }
+  template <std::size_t kGroup, bool kFolded>
+  RCBENCH_AVX512 static double StepVector(AlignedFir& f, double x) noexcept {
     View v = Load(f);
     const __m512d first = PushVector(f, v, x);
-    return FoldedPast<kGroup>(v, first) + v.h0 * x;
+    return Past<kGroup, kFolded>(v, first) + v.h0 * x;
   }
-  template <std::size_t kGroup>
-  RCBENCH_AVX512 static double FeedbackFolded(AlignedFir& f, double e) noexcept {
+  template <std::size_t kGroup, bool kFolded>
+  RCBENCH_AVX512 static double FeedbackVector(AlignedFir& f, double e) noexcept {
     View v = Load(f);
-    const double s = FoldedPast<kGroup>(v, FirstBlock(v)) + v.h0 * v.pending;
+    const double s = Past<kGroup, kFolded>(v, FirstBlock(v)) + v.h0 * v.pending;
     static_cast<void>(PushVector(f, v, e + s));
     return s;
   }
   template <std::size_t kGroup>
   static void Select(AlignedFir& f) noexcept {
-    f.output_ = f.half_ > 0 ? &OutputFolded<kGroup> : &OutputAvx512<kGroup>;
-    f.step_ = f.half_ > 0 ? &StepFolded<kGroup> : &StepAvx512<kGroup>;
-    f.feedback_ = f.half_ > 0 ? &FeedbackFolded<kGroup> : &FeedbackAvx512<kGroup>;
+    const bool folded = f.half_ > 0;
+    f.output_ = folded ? &OutputVector<kGroup, true> : &OutputVector<kGroup, false>;
+    f.step_ = folded ? &StepVector<kGroup, true> : &StepVector<kGroup, false>;
+    f.feedback_ = folded ? &FeedbackVector<kGroup, true> : &FeedbackVector<kGroup, false>;
   }
 };
 

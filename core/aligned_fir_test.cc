@@ -85,25 +85,6 @@ TEST_CASE("AlignedFir folds exactly symmetric taps and still matches direct conv
   CHECK_FALSE(AlignedFir(h).folded());
 }
 
-TEST_CASE("AlignedFir folded: a non-finite sample leaves the sum once it leaves the window",
-          "[aligned_fir]") {
-  for (std::size_t n : {64, 67, 300, 701}) {
-    AlignedFir f(SymmetricNoise(n, 4));
-    f.Push(std::numeric_limits<double>::infinity());
-    f.Push(std::numeric_limits<double>::quiet_NaN());
-    bool finite_after = true;
-    for (std::size_t i = 0; i < 3 * n + 16; ++i) {
-      const double y = f.Step(1.0);
-      if (i + 1 >= n)
-        finite_after = finite_after && std::isfinite(y);
-      else
-        CHECK_FALSE(std::isfinite(y));
-    }
-    INFO("taps " << n << " folded " << f.folded());
-    CHECK(finite_after);
-  }
-}
-
 TEST_CASE("AlignedFir adds h[0] times the newest sample last", "[aligned_fir]") {
   // Three filters with the same history but a different newest sample: 0, x, y. With the
   // newest sample outside the vector part, Output() is one rounding of P + h0 x where
@@ -147,8 +128,9 @@ TEST_CASE("AlignedFir FeedbackStep is Output then Push of e + Output, in every l
 
 TEST_CASE("AlignedFir: a non-finite sample leaves the sum once it leaves the window",
           "[aligned_fir]") {
-  for (std::size_t n : {5, 64, 300, 700}) {
-    AlignedFir f(GaussianNoise(n, 4));
+  // 64 ... 701 symmetric taps: the folded layout (its partner blocks) too.
+  for (std::size_t n : {5, 64, 67, 300, 700, 701}) {
+    AlignedFir f(n == 67 || n == 701 ? SymmetricNoise(n, 4) : GaussianNoise(n, 4));
     f.Push(std::numeric_limits<double>::infinity());
     f.Push(std::numeric_limits<double>::quiet_NaN());
     bool finite_after = true;
@@ -159,7 +141,7 @@ TEST_CASE("AlignedFir: a non-finite sample leaves the sum once it leaves the win
       else
         CHECK_FALSE(std::isfinite(y));
     }
-    INFO("taps " << n);
+    INFO("taps " << n << " folded " << f.folded());
     CHECK(finite_after);
   }
 }
