@@ -118,14 +118,15 @@ struct PermutedTaps {
 // sum_{k < n} taps[k] window[pos + k], n >= 1. Phase m = pos mod 8 uses copy c = m / g
 // (g = 8 / copies), which holds the taps at offset 8 + c g, so the window's block t needs
 // lanes j - r of the copy's block t + 1, r = m mod g: an aligned load when r = 0, else
-// one permute of the aligned pair (blocks t, t + 1).
+// one permute of the aligned pair (blocks t, t + 1). kGroup = 0: g = 1 << group_log2, known
+// only at run time.
 template <std::size_t kGroup>
 RCBENCH_AVX512 inline double SumWindow(const double* window, __m512d first, std::size_t pos,
-                                       std::size_t n, const double* copies,
-                                       std::size_t stride) noexcept {
+                                       std::size_t n, const double* copies, std::size_t stride,
+                                       unsigned group_log2 = 0) noexcept {
   const std::size_t m = pos & (kLanes - 1);
-  const std::size_t r = m % kGroup;
-  const double* copy = copies + (m / kGroup) * stride;
+  const std::size_t r = kGroup ? m % kGroup : m & ((std::size_t{1} << group_log2) - 1);
+  const double* copy = copies + (kGroup ? m / kGroup : m >> group_log2) * stride;
   const double* base = window + pos - m;
   if (kGroup == 1 || r == 0) {
     PhaseCopyTaps tap_block{copy + kLanes};
@@ -261,8 +262,9 @@ struct AlignedFir::Kernels {
     return _mm512_load_pd(v.window + (v.pos & ~(kLanes - 1)));
   }
   template <std::size_t kGroup>
-  RCBENCH_AVX512 static inline double Sum(const View& v, __m512d first) noexcept {
-    return SumWindow<kGroup>(v.window, first, v.pos, v.n, v.copies, v.stride);
+  RCBENCH_AVX512 static inline double Sum(const View& v, __m512d first,
+                                          unsigned group_log2 = 0) noexcept {
+    return SumWindow<kGroup>(v.window, first, v.pos, v.n, v.copies, v.stride, group_log2);
   }
   RCBENCH_AVX512 static void PushAvx512(AlignedFir& f, double x) noexcept {
     View v = Load(f);
@@ -312,11 +314,13 @@ struct AlignedFir::Kernels {
 
   // Folded layout: the copies hold f[0..half) (see FoldedSum); the lone oldest term
   // h[n] x[n-n] = h[0] x[n-n] is added after the vector part.
+  // kGroup = 0: as SumWindow.
   template <std::size_t kGroup>
-  RCBENCH_AVX512 static inline double FoldedPast(const View& v, __m512d first) noexcept {
-    const std::size_t pos = v.pos, m = v.n - 1;
-    const double* copy = v.copies + ((pos & (kLanes - 1)) / kGroup) * v.stride;
-    const std::size_t r = (pos & (kLanes - 1)) % kGroup;
+  RCBENCH_AVX512 static inline double FoldedPast(const View& v, __m512d first,
+                                                 unsigned group_log2 = 0) noexcept {
+    const std::size_t pos = v.pos, m = v.n - 1, ph = pos & (kLanes - 1);
+    const double* copy = v.copies + (kGroup ? ph / kGroup : ph >> group_log2) * v.stride;
+    const std::size_t r = kGroup ? ph % kGroup : ph & ((std::size_t{1} << group_log2) - 1);
     double sum;
     if (kGroup == 1 || r == 0) {
       PhaseCopyTaps tap_block{copy + kLanes};
@@ -332,11 +336,12 @@ struct AlignedFir::Kernels {
   }
   // The vector kernels of both long layouts: the past sum is the direct or the folded one.
   template <std::size_t kGroup, bool kFolded>
-  RCBENCH_AVX512 static inline double Past(const View& v, __m512d first) noexcept {
+  RCBENCH_AVX512 static inline double Past(const View& v, __m512d first,
+                                           unsigned group_log2 = 0) noexcept {
     if constexpr (kFolded)
-      return FoldedPast<kGroup>(v, first);
+      return FoldedPast<kGroup>(v, first, group_log2);
     else
-      return Sum<kGroup>(v, first);
+      return Sum<kGroup>(v, first, group_log2);
   }
   template <std::size_t kGroup, bool kFolded>
   RCBENCH_AVX512 static double OutputVector(const AlignedFir& f) noexcept {
@@ -356,9 +361,33 @@ struct AlignedFir::Kernels {
     static_cast<void>(PushVector(f, v, e + s));
     return s;
   }
+  // StepSeries on two long layouts: both pushes, then a's sum, then b's (a kernel per
+  // pair of layouts; the copy groups are known at run time). b's pending sample is set
+  // once offset + a's output is known.
+  template <bool kFoldA, bool kFoldB>
+  RCBENCH_AVX512 static double SeriesVector(AlignedFir& a, double x, AlignedFir& b,
+                                            double offset) noexcept {
+    View va = Load(a), vb = Load(b);
+    const __m512d first_a = PushVector(a, va, x);
+    const __m512d first_b = PushVector(b, vb, 0.0);
+    const double v = offset + (Past<0, kFoldA>(va, first_a, a.group_log2_) + va.h0 * x);
+    b.pending_ = v;
+    return Past<0, kFoldB>(vb, first_b, b.group_log2_) + vb.h0 * v;
+  }
+  static double SeriesTwoCalls(AlignedFir& a, double x, AlignedFir& b, double offset) noexcept {
+    return b.step_(b, offset + a.step_(a, x));
+  }
+  using SeriesKernel = double (*)(AlignedFir&, double, AlignedFir&, double) noexcept;
+  static constexpr SeriesKernel kSeries[3][3] = {
+      {&SeriesTwoCalls, &SeriesTwoCalls, &SeriesTwoCalls},
+      {&SeriesTwoCalls, &SeriesVector<false, false>, &SeriesVector<false, true>},
+      {&SeriesTwoCalls, &SeriesVector<true, false>, &SeriesVector<true, true>}};
+
   template <std::size_t kGroup>
   static void Select(AlignedFir& f) noexcept {
     const bool folded = f.half_ > 0;
+    f.series_layout_ = folded ? 2 : 1;
+    f.group_log2_ = kGroup == 8 ? 3 : kGroup == 4 ? 2 : kGroup == 2 ? 1 : 0;
     f.output_ = folded ? &OutputVector<kGroup, true> : &OutputVector<kGroup, false>;
     f.step_ = folded ? &StepVector<kGroup, true> : &StepVector<kGroup, false>;
     f.feedback_ = folded ? &FeedbackVector<kGroup, true> : &FeedbackVector<kGroup, false>;
@@ -449,6 +478,10 @@ AlignedFir::AlignedFir(std::span<const double> taps, std::size_t phase_copies, F
       Kernels::Select<8>(*this);
       break;
   }
+}
+
+double AlignedFir::StepSeries(AlignedFir& a, double x, AlignedFir& b, double offset) noexcept {
+  return Kernels::kSeries[a.series_layout_][b.series_layout_](a, x, b, offset);
 }
 
 void AlignedFir::Reset() noexcept {

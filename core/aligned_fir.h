@@ -95,6 +95,12 @@ class AlignedFir {
   double Step(double x) noexcept { return step_(*this, x); }
   // A strictly causal memory loop in one call: s = Output(); Push(e + s); returns s.
   double FeedbackStep(double e) noexcept { return feedback_(*this, e); }
+  // Two filters in series, a then b, one sample: b.Step(offset + a.Step(x)) bit for bit,
+  // in one call (a and b distinct). On the vector path's long layouts both windows take
+  // their pending samples first and the two sums follow; measured on fir-inverse-rc's
+  // 250 + 251 taps 1.13-1.16x the 501-tap aligned dot against 1.33-1.36x for the two
+  // calls (docs/performance.md). Other layouts make the two calls.
+  static double StepSeries(AlignedFir& a, double x, AlignedFir& b, double offset) noexcept;
   // x[n-k] for k < taps().size().
   double At(std::size_t k) const noexcept {
     return k == 0 ? pending_ : window_.data()[pos_ + k - 1];
@@ -126,6 +132,8 @@ class AlignedFir {
   std::size_t stride_ = 0;  // doubles per phase copy
   std::size_t copies_ = 1;
   std::size_t half_ = 0;  // folded: taps per copy (0 = not folded)
+  // StepSeries: 0 = two calls, 1 = long direct, 2 = long folded; log2(8 / copies_).
+  unsigned series_layout_ = 0, group_log2_ = 0;
   bool vector_path_;
   bool short_layout_ = false;
   AlignedDoubles window_;  // 2 M + 24

@@ -126,6 +126,40 @@ TEST_CASE("AlignedFir FeedbackStep is Output then Push of e + Output, in every l
   }
 }
 
+TEST_CASE("AlignedFir StepSeries is b.Step(offset + a.Step(x)) bit for bit, every layout pair",
+          "[aligned_fir]") {
+  // Short, direct and folded layouts (and the plain path without AVX-512), every copy
+  // count, as a and as b; fir-inverse-rc's 250 + 251 taps among them.
+  struct Layout {
+    std::size_t taps, copies;
+    bool symmetric;
+  };
+  const std::vector<Layout> layouts = {
+      {1, 0, false},   {9, 0, false},  {17, 0, false}, {18, 0, false}, {250, 8, false},
+      {250, 4, false}, {251, 8, true}, {251, 2, true}, {501, 1, true}, {493, 0, false}};
+  for (const Layout& la : layouts) {
+    for (const Layout& lb : layouts) {
+      const std::vector<double> ha =
+          la.symmetric ? SymmetricNoise(la.taps, 21) : GaussianNoise(la.taps, 21);
+      const std::vector<double> hb =
+          lb.symmetric ? SymmetricNoise(lb.taps, 22) : GaussianNoise(lb.taps, 22);
+      AlignedFir a(ha, la.copies), b(hb, lb.copies), ra(ha, la.copies), rb(hb, lb.copies);
+      const std::vector<double> x = GaussianNoise(2 * (la.taps + lb.taps) + 40, 23);
+      const std::vector<double> offset = GaussianNoise(x.size(), 24);
+      bool same = true;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const double ref = rb.Step(offset[i] + ra.Step(x[i]));
+        same = same && AlignedFir::StepSeries(a, x[i], b, offset[i]) == ref &&
+               a.At(0) == ra.At(0) && b.At(0) == rb.At(0) && b.Output() == rb.Output();
+      }
+      INFO("a: " << la.taps << " taps, " << a.phase_copies() << " copies, folded " << a.folded()
+                 << "; b: " << lb.taps << " taps, " << b.phase_copies() << " copies, folded "
+                 << b.folded());
+      CHECK(same);
+    }
+  }
+}
+
 TEST_CASE("AlignedFir: a non-finite sample leaves the sum once it leaves the window",
           "[aligned_fir]") {
   // 64 ... 701 symmetric taps: the folded layout (its partner blocks) too.

@@ -55,6 +55,11 @@ class MemoryFir {
     single_->Push(e + s);
     return s;
   }
+  // b.Step(offset + a.Step(x)), in one call for two double memories (AlignedFir::StepSeries).
+  static double StepSeries(MemoryFir& a, double x, MemoryFir& b, double offset) noexcept {
+    if (a.double_ && b.double_) return AlignedFir::StepSeries(*a.double_, x, *b.double_, offset);
+    return b.Step(offset + a.Step(x));
+  }
   void Reset() noexcept { single_ ? single_->Reset() : double_->Reset(); }
   std::size_t state_bytes() const noexcept {
     return single_ ? single_->state_bytes() : double_->state_bytes();

@@ -264,11 +264,15 @@ double Fig2RcController::Step(double reference, double measurement) noexcept {
   // gets the held command, and that is what H2 remembers.
   const bool ok = guard_.Accept(reference, measurement);
   const double e = ok ? reference - measurement : 0.0;
-  double w = h3_num_.Step(e);
-  if (h3_has_den_) w = h3_den_.Step(w);
-  // Memory: the saturated command D samples ago (u_past_.At(D-1) = u_sat[n-D]).
-  const double v = h2_gain_ * u_past_.At(h2_delay_ - 1) + w;
-  const double raw = h1_.Step(v);  // h1[0] v[n] is added last
+  // Memory: the saturated command D samples ago (u_past_.At(D-1) = u_sat[n-D]); v = memory
+  // + w enters H1, whose h1[0] v[n] is added last.
+  const double memory = h2_gain_ * u_past_.At(h2_delay_ - 1);
+  double raw;
+  if (h3_has_den_) {
+    raw = h1_.Step(memory + h3_den_.Step(h3_num_.Step(e)));
+  } else {
+    raw = MemoryFir::StepSeries(h3_num_, e, h1_, memory);  // H3 then H1 in one call
+  }
   const double u = ok ? guard_.Emit(raw) : guard_.held();
   u_past_.Push(u);
   return u;
