@@ -101,6 +101,10 @@ class AlignedFir {
   // 250 + 251 taps 1.13-1.16x the 501-tap aligned dot against 1.33-1.36x for the two
   // calls (docs/performance.md). Other layouts make the two calls.
   static double StepSeries(AlignedFir& a, double x, AlignedFir& b, double offset) noexcept;
+  // True when StepSeries(a, ., b, .) runs as one kernel rather than the two calls.
+  static bool FusesSeries(const AlignedFir& a, const AlignedFir& b) noexcept {
+    return a.series_layout_ != 0 && b.series_layout_ != 0;
+  }
   // x[n-k] for k < taps().size().
   double At(std::size_t k) const noexcept {
     return k == 0 ? pending_ : window_.data()[pos_ + k - 1];

@@ -55,7 +55,10 @@ class MemoryFir {
     single_->Push(e + s);
     return s;
   }
-  // b.Step(offset + a.Step(x)), in one call for two double memories (AlignedFir::StepSeries).
+  // b.Step(offset + a.Step(x)); one kernel (AlignedFir::StepSeries) when FusesSeries(a, b).
+  static bool FusesSeries(const MemoryFir& a, const MemoryFir& b) noexcept {
+    return a.double_ && b.double_ && AlignedFir::FusesSeries(*a.double_, *b.double_);
+  }
   static double StepSeries(MemoryFir& a, double x, MemoryFir& b, double offset) noexcept {
     if (a.double_ && b.double_) return AlignedFir::StepSeries(*a.double_, x, *b.double_, offset);
     return b.Step(offset + a.Step(x));

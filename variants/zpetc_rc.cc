@@ -240,6 +240,7 @@ Fig2RcController::Fig2RcController(ControllerDesign design, FirPrecision precisi
       throw std::invalid_argument("fig2-rc: H3 is unstable (pole radius " +
                                   Num(SpectralRadius(den)) + "), allowed < 1");
   }
+  fused_h3_h1_ = !h3_has_den_ && MemoryFir::FusesSeries(h3_num_, h1_);
   const auto [gain, lag] = PureDelay(design_.Block("H2"));
   h2_gain_ = gain;
   h2_delay_ = static_cast<std::size_t>(lag);
@@ -268,10 +269,12 @@ double Fig2RcController::Step(double reference, double measurement) noexcept {
   // + w enters H1, whose h1[0] v[n] is added last.
   const double memory = h2_gain_ * u_past_.At(h2_delay_ - 1);
   double raw;
-  if (h3_has_den_) {
-    raw = h1_.Step(memory + h3_den_.Step(h3_num_.Step(e)));
+  if (fused_h3_h1_) {
+    raw = MemoryFir::StepSeries(h3_num_, e, h1_, memory);  // H3 then H1 in one kernel
   } else {
-    raw = MemoryFir::StepSeries(h3_num_, e, h1_, memory);  // H3 then H1 in one call
+    double w = h3_num_.Step(e);
+    if (h3_has_den_) w = h3_den_.Step(w);
+    raw = h1_.Step(memory + w);
   }
   const double u = ok ? guard_.Emit(raw) : guard_.held();
   u_past_.Push(u);

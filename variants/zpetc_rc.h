@@ -68,6 +68,7 @@ class Fig2RcController : public Controller {
  private:
   ControllerDesign design_;
   bool h3_has_den_ = false;
+  bool fused_h3_h1_ = false;  // no H3 denominator and MemoryFir::FusesSeries(h3_num_, h1_)
   SosFilter h3_den_;
   double h2_gain_ = 1.0;
   std::size_t h2_delay_ = 1;
