@@ -98,7 +98,7 @@ class AlignedFir {
   // Two filters in series, a then b, one sample: b.Step(offset + a.Step(x)) bit for bit,
   // in one call (a and b distinct). On the vector path's long layouts both windows take
   // their pending samples first and the two sums follow; measured on fir-inverse-rc's
-  // 250 + 251 taps 1.13-1.16x the 501-tap aligned dot against 1.33-1.36x for the two
+  // 250 + 251 taps 1.14-1.22x the 501-tap aligned dot against 1.32-1.37x for the two
   // calls (docs/performance.md). Other layouts make the two calls.
   static double StepSeries(AlignedFir& a, double x, AlignedFir& b, double offset) noexcept;
   // True when StepSeries(a, ., b, .) runs as one kernel rather than the two calls.
