@@ -128,8 +128,9 @@ TEST_CASE("AlignedFir FeedbackStep is Output then Push of e + Output, in every l
 
 TEST_CASE("AlignedFir StepSeries is b.Step(offset + a.Step(x)) bit for bit, every layout pair",
           "[aligned_fir]") {
-  // Short, direct and folded layouts (and the plain path without AVX-512), every copy
-  // count, as a and as b; fir-inverse-rc's 250 + 251 taps among them.
+  // Short, direct and folded layouts, every copy count, as a and as b; fir-inverse-rc's
+  // 250 + 251 taps among them. Pairs of long vector layouts must take the fused kernel
+  // (without AVX-512, every pair makes the two calls, as RCBENCH_ISA=avx2 checks).
   struct Layout {
     std::size_t taps, copies;
     bool symmetric;
@@ -144,6 +145,10 @@ TEST_CASE("AlignedFir StepSeries is b.Step(offset + a.Step(x)) bit for bit, ever
       const std::vector<double> hb =
           lb.symmetric ? SymmetricNoise(lb.taps, 22) : GaussianNoise(lb.taps, 22);
       AlignedFir a(ha, la.copies), b(hb, lb.copies), ra(ha, la.copies), rb(hb, lb.copies);
+      const auto long_vector = [](const AlignedFir& f) {
+        return f.vector_path() && !f.short_layout();
+      };
+      CHECK(AlignedFir::FusesSeries(a, b) == (long_vector(a) && long_vector(b)));
       const std::vector<double> x = GaussianNoise(2 * (la.taps + lb.taps) + 40, 23);
       const std::vector<double> offset = GaussianNoise(x.size(), 24);
       bool same = true;
