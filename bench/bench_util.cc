@@ -1,10 +1,11 @@
 #include "bench/bench_util.h"
 
-#include <sys/resource.h>
+#include <sched.h>
 #include <time.h>
 #include <x86intrin.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdlib>
 #include <map>
@@ -99,6 +100,16 @@ std::uint64_t TscOverheadTicks() {
   return overhead;
 }
 
+std::uint64_t AwayTicks(const std::uint64_t* first_chunk_ticks, std::size_t n) {
+  std::array<std::uint64_t, 512> c;  // on the stack: the histogram counts allocations
+  const std::size_t m = std::min(n, c.size());
+  std::copy_n(first_chunk_ticks, m, c.begin());
+  std::nth_element(c.begin(), c.begin() + m / 2, c.begin() + m);
+  const std::uint64_t median = m > 0 ? c[m / 2] : 0;
+  return std::max(static_cast<std::uint64_t>(kAwayNs * TscTicksPerNs()),
+                  static_cast<std::uint64_t>(kAwayOverMedian * double(median)));
+}
+
 StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs) {
   StepStats s;
   if (ticks.empty()) return s;
@@ -131,12 +142,6 @@ double ThreadCpuNs() noexcept {
   return double(ts.tv_sec) * 1e9 + double(ts.tv_nsec);
 }
 
-long ContextSwitches() noexcept {
-  rusage ru;
-  getrusage(RUSAGE_THREAD, &ru);
-  return ru.ru_nvcsw + ru.ru_nivcsw;
-}
-
 double LoopTimer::StopNsPerIteration(const benchmark::State& state) {
   const double ns = ThreadCpuNs() - t0_;
   return state.iterations() > 0 ? ns / double(state.iterations()) : 0.0;
@@ -155,6 +160,13 @@ void ReportStep(benchmark::State& state, double ns_per_step, std::size_t total_t
   state.counters["max_ns"] = stats.max_ns;
   state.counters["p999_over_median"] = stats.median_ns > 0 ? stats.p999_ns / stats.median_ns : 0;
   state.counters["allocs_per_step"] = stats.allocs_per_step;
+  // Chunks of the histogram re-run because the thread was away (MeasureStepLatency), and
+  // the core the step ran on: on a shared VM the cores differ (docs/performance.md).
+  state.counters["away_chunks"] = double(stats.discarded_chunks);
+  state.counters["kept_chunks"] = double(stats.kept_chunks);
+  state.counters["all_p999_over_median"] =
+      stats.median_ns > 0 ? stats.all_p999_ns / stats.median_ns : 0;
+  state.counters["cpu"] = double(sched_getcpu());
 }
 
 }  // namespace rcbench::bench

@@ -39,6 +39,9 @@ inline std::size_t AllocationsSoFar() noexcept { return testing::AllocationsSoFa
 struct StepStats {
   double mean_ns = 0, median_ns = 0, p999_ns = 0, max_ns = 0;
   double allocs_per_step = 0;
+  std::size_t discarded_chunks = 0;  // chunks re-run because the thread was away (see below)
+  std::size_t kept_chunks = 0;
+  double all_p999_ns = 0, all_max_ns = 0;  // over every timed step, discarded chunks included
 };
 
 // TSC ticks per ns, calibrated once against steady_clock.
@@ -49,45 +52,76 @@ std::uint64_t TscOverheadTicks();
 
 StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs);
 
-// Context switches (voluntary + involuntary) of the calling thread so far.
-long ContextSwitches() noexcept;
-
-// Steps are timed in chunks of about 50 us; a chunk during which the thread was switched
-// out is discarded and re-run (at most 4x as many chunks), so that the histogram shows
-// the step's own cost, not the other processes on this shared machine. The context-switch
-// probe is a system call, which leaves caches and branch predictors cold for the next
-// step or two; kLatencyWarmupSteps untimed steps follow every probe (measured on
-// zpetc-rc: p99.9/median 2.8 with a probe every 256 timed steps, 1.7 with the warm-up,
-// 2.0 without any probe).
-inline constexpr std::size_t kLatencyWarmupSteps = 4;
+// Steps are timed back to back in chunks of about 50 us, each step's rdtscp stamps
+// following the last one's, so that every moment of a chunk is inside some interval. A
+// chunk with an interval longer than kAwayNs (or kAwayOverMedian x the first chunk's
+// median step, for long steps) is set aside, its steps re-run untimed (the caches are
+// re-warmed), and the chunk timed again, up to 4x as many chunks: the thread was away,
+// held by the timer interrupt, the hypervisor or a context switch, and the histogram is
+// to show the step's own cost, not this shared machine's. StepStats also keeps p99.9
+// and max over every timed step (all_*).
+// Measured on this VM (pinned core, a 250-tap AlignedFir timed back to back, 50M steps):
+// 1331 intervals per second above 0.5 us, 99 % of them above 10 us (the 1 kHz timer tick
+// costs 10-50 us here), none between 0.5 and 1 us; on the other core 1608 per second, 9 %
+// of them 2-10 us. Context switches (getrusage, 9 chunks) were all above 27 us. No step
+// of this suite is dearer than a few times its median (AlignedFir's window wrap ~2x, the
+// partitioned schedule's slices within ~1.2x), so 5 us, 50x a 100 ns step, cuts no step
+// short.
+// No system call runs inside the timed stream: the getrusage probe this harness used
+// before, every chunk, made fir-inverse-rc's N = 1000 steps slow (2.4x the median) 0.53 %
+// of the time instead of 0.08 % (ad-hoc driver, pinned core), however many untimed steps
+// followed it (4 or 32), and so set the p99.9.
+inline constexpr double kAwayNs = 5'000.0;
+inline constexpr double kAwayOverMedian = 20.0;
+// The away threshold in ticks: max(kAwayNs, kAwayOverMedian x the median of the first
+// chunk's n steps), so that a step that is itself long never counts as the thread away.
+std::uint64_t AwayTicks(const std::uint64_t* first_chunk_ticks, std::size_t n);
 inline std::size_t LatencyChunk(double ns_per_step) noexcept {
   return std::clamp<std::size_t>(static_cast<std::size_t>(50'000.0 / (ns_per_step + 1.0)), 4, 512);
 }
 
 template <typename F>
 StepStats MeasureStepLatency(F&& step, std::size_t steps, std::size_t chunk = 256) {
-  std::vector<std::uint64_t> ticks(steps);
+  const std::size_t max_chunks = 4 * (steps / chunk + 1);
+  std::vector<std::uint64_t> ticks(steps), away(max_chunks * chunk);  // kept / discarded
   const std::size_t allocs0 = AllocationsSoFar();
-  std::size_t kept = 0, k = 0;
-  for (std::size_t attempt = 0; kept < steps && attempt < 4 * (steps / chunk + 1); ++attempt) {
+  std::size_t kept = 0, k = 0, discarded = 0, away_steps = 0;
+  std::uint64_t away_ticks = 0;
+  for (std::size_t i = 0; i < 64; ++i, ++k) benchmark::DoNotOptimize(step(k));  // warm
+  std::uint64_t prev = ReadTsc();
+  for (std::size_t attempt = 0; kept < steps && attempt < max_chunks; ++attempt) {
     const std::size_t n = std::min(chunk, steps - kept);
-    const long cs0 = ContextSwitches();
-    for (std::size_t i = 0; i < kLatencyWarmupSteps; ++i, ++k) benchmark::DoNotOptimize(step(k));
+    std::uint64_t longest = 0;
     for (std::size_t i = 0; i < n; ++i, ++k) {
       const std::uint64_t t0 = ReadTsc();
       benchmark::DoNotOptimize(step(k));
       const std::uint64_t t1 = ReadTsc();
+      longest = std::max(longest, std::max(t0 - prev, t1 - t0));
       ticks[kept + i] = t1 - t0;
+      prev = t1;
     }
-    if (ContextSwitches() == cs0) {
+    if (attempt == 0) away_ticks = AwayTicks(ticks.data(), n);
+    if (longest <= away_ticks) {
       kept += n;
-    } else {  // switched out: discard, and re-warm the caches before the next chunk
+    } else {  // away: keep the chunk aside, re-warm the caches the other tenant took
+      std::copy_n(ticks.begin() + kept, n, away.begin() + away_steps);
+      away_steps += n;
+      ++discarded;
       for (std::size_t i = 0; i < n; ++i, ++k) benchmark::DoNotOptimize(step(k));
+      prev = ReadTsc();
     }
   }
+  const std::size_t allocs = AllocationsSoFar() - allocs0;
   ticks.resize(kept);
-  StepStats s = SummariseTicks(ticks, AllocationsSoFar() - allocs0);
-  s.allocs_per_step = double(AllocationsSoFar() - allocs0) / double(std::max<std::size_t>(k, 1));
+  away.resize(away_steps);
+  away.insert(away.end(), ticks.begin(), ticks.end());  // every timed step
+  StepStats s = SummariseTicks(ticks, allocs);
+  const StepStats all = SummariseTicks(away, allocs);
+  s.allocs_per_step = double(allocs) / double(std::max<std::size_t>(k, 1));
+  s.discarded_chunks = discarded;
+  s.kept_chunks = (kept + chunk - 1) / chunk;
+  s.all_p999_ns = all.p999_ns;
+  s.all_max_ns = all.max_ns;
   return s;
 }
 
