@@ -349,7 +349,7 @@ void BM_PartitionedStep(benchmark::State& state) {
   // work over the mean, in the class's cost model (1 = perfectly even slices).
   double worst = 0.0, mean = 0.0;
   for (std::size_t s = 0; s < f.block_size(); ++s) {
-    const double c = PartitionedFirFilter::ScheduledCost(f.ScheduledWork(s));
+    const double c = f.ScheduledCost(f.ScheduledWork(s));
     worst = std::max(worst, c);
     mean += c / double(f.block_size());
   }

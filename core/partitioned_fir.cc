@@ -34,13 +34,22 @@ constexpr std::uint32_t kFirstPasses = 3, kFirstGroup = 8;
 // entering one piece (dispatch, loop set-up, remainder loop) 18.
 constexpr double kMacCost = 1.0, kLoadCost = 3.1, kButterflyCost = 1.25, kMoveCost = 0.4,
                  kPieceCost = 18.0, kRunCost = 4.0;
+// A level whose spectra (H and the delay line, 32 bytes per bin and partition) exceed
+// the L2 (1 MiB on Zen 5) streams them from L3: its multiply-adds and its stores into the
+// delay line cost kStreamedCostScale times as much. Measured on the 65536-tap default's far level
+// (B2 = 4096, 14 partitions, 1.8 MiB), the mean time of each of its 4096 sample slots by
+// the kind of work in it, scale 1 / 1.6 / 2: MAC slots 266 / 241 / 227 TSC ticks against
+// FFT-pass slots 240 / 245 / 250 and gather slots 243 / 254 / 264; the dearest 0.1 % of
+// slots 370 / 327 / 328 ticks. At 16384 taps (one level, 510 KiB) the kinds balance at
+// scale 1 (MAC 185, FFT 176, gather 194 ticks).
+constexpr double kL2Bytes = 1024.0 * 1024.0, kStreamedCostScale = 1.6;
 // Pieces other than the last of an op are whole multiples of this many elements: the
 // fused first passes need groups of 8, and 8 doubles are one AVX-512 vector.
 constexpr std::uint32_t kAlign = 8;
 
 // Per element, averaged over a pass: a pass of h = 2^pass butterflies per run pays one
 // kernel call per h butterflies.
-double ElementCost(std::uint32_t op, std::uint32_t pass) {
+double ElementCost(std::uint32_t op, std::uint32_t pass, double spectra_scale) {
   switch (op) {
     case kLoad:
     case kHermLoad:
@@ -49,9 +58,9 @@ double ElementCost(std::uint32_t op, std::uint32_t pass) {
     case kInvPass:
       return kButterflyCost + kRunCost / double(std::uint32_t{1} << pass);
     case kMac:
-      return kMacCost;
+      return kMacCost * spectra_scale;
     default:
-      return kMoveCost;
+      return kMoveCost * spectra_scale;
   }
 }
 
@@ -234,6 +243,7 @@ PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
   }
   std::fill(work_re_.begin(), work_re_.end(), 0.0);
   std::fill(work_im_.begin(), work_im_.end(), 0.0);
+  if (2.0 * double(p_) * double(bins) * 16.0 > kL2Bytes) spectra_scale_ = kStreamedCostScale;
   BuildSchedule();
 }
 
@@ -261,7 +271,7 @@ void PartitionedFirFilter::BuildSchedule() {
     double used = 0.0, in_slice = 0.0, last = 0.0;
     std::size_t s = 0;
     for (const Job& j : jobs) {
-      const double c = ElementCost(j.op, j.arg);
+      const double c = ElementCost(j.op, j.arg, spectra_scale_);
       for (std::uint32_t i = 0; i < j.n;) {
         std::uint32_t take = j.n - i;
         if (s + 1 < b_) {
@@ -291,7 +301,7 @@ void PartitionedFirFilter::BuildSchedule() {
   // smallest T (bisection) for which the last slice is not dearer than the mean T / B. A
   // T too large only leaves the last slices light.
   double lo = 0.0, hi = double(b_ + jobs.size()) * kPieceCost;
-  for (const Job& j : jobs) hi += ElementCost(j.op, j.arg) * j.n;
+  for (const Job& j : jobs) hi += ElementCost(j.op, j.arg, spectra_scale_) * j.n;
   while (pack(hi) > hi / double(b_)) hi *= 1.25;
   for (int it = 0; it < 40; ++it) {
     const double mid = 0.5 * (lo + hi);
@@ -327,9 +337,10 @@ PartitionedFirFilter::SampleWork PartitionedFirFilter::ScheduledWork(std::size_t
   return w;
 }
 
-double PartitionedFirFilter::ScheduledCost(const SampleWork& w) noexcept {
+double PartitionedFirFilter::ScheduledCost(const SampleWork& w) const noexcept {
   return kLoadCost * double(w.loads) + kButterflyCost * double(w.butterflies) +
-         kRunCost * double(w.runs) + kMacCost * double(w.macs) + kMoveCost * double(w.moves) +
+         kRunCost * double(w.runs) +
+         (kMacCost * double(w.macs) + kMoveCost * double(w.moves)) * spectra_scale_ +
          kPieceCost * double(w.pieces);
 }
 

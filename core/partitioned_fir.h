@@ -67,8 +67,11 @@ class PartitionedFirFilter {
   };
   SampleWork ScheduledWork(std::size_t s) const noexcept;
   // The cost model the schedule balances, in units of one complex multiply-add
-  // (calibrated by timing each op on AMD Zen 5, AVX-512; see docs/performance.md).
-  static double ScheduledCost(const SampleWork& w) noexcept;
+  // (calibrated by timing each op on AMD Zen 5, AVX-512; see docs/performance.md). A
+  // level whose spectra exceed the L2 prices its multiply-adds and delay-line stores
+  // higher (spectra_cost_scale(), 1 or 1.6).
+  double ScheduledCost(const SampleWork& w) const noexcept;
+  double spectra_cost_scale() const noexcept { return spectra_scale_; }
 
  private:
   // One slice of the block's work; op codes in the .cc.
@@ -98,6 +101,7 @@ class PartitionedFirFilter {
   std::size_t cur_ = 0;                     // block being written (0..2)
   std::size_t wbuf_ = 0;                    // work_ half being written (0..1)
   std::size_t fdl_new_ = 0;                 // FDL slot of the newest spectrum
+  double spectra_scale_ = 1.0;              // cost scale of MACs and stores (see the .cc)
 };
 
 }  // namespace rcbench

@@ -193,7 +193,7 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
       sum.runs += w.runs;
       sum.macs += w.macs;
       sum.moves += w.moves;
-      const double cost = PartitionedFirFilter::ScheduledCost(w);
+      const double cost = f.ScheduledCost(w);
       worst = std::max(worst, cost);
       total += cost;
     }
@@ -213,7 +213,14 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
     CHECK(sum.runs <= whole_runs + b);
     CHECK(worst / (total / double(b)) <= kMaxOverMean);
   }
+  // Only a level whose spectra exceed the L2 prices its MACs and stores as streamed from
+  // L3: the 65536-tap default's far level (a one-level filter of B2 = 4096, 1.8 MiB of
+  // spectra), not its near level (247 KiB) nor the 16384-tap default (510 KiB).
+  CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 4096).spectra_cost_scale() > 1.0);
+  CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 256).spectra_cost_scale() > 1.0);
+  CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 256, 4096).spectra_cost_scale() == 1.0);
+  CHECK(PartitionedFirFilter(GaussianNoise(16384, 32)).spectra_cost_scale() == 1.0);
   // Direct-only filters have no schedule.
   PartitionedFirFilter direct(GaussianNoise(50, 31), 32);
-  CHECK(PartitionedFirFilter::ScheduledCost(direct.ScheduledWork(0)) == 0.0);
+  CHECK(direct.ScheduledCost(direct.ScheduledWork(0)) == 0.0);
 }
