@@ -16,6 +16,14 @@ add_library(rcbench_bench_util STATIC ${CMAKE_CURRENT_SOURCE_DIR}/bench_util.cc
   ${PROJECT_SOURCE_DIR}/testing/alloc_counter.cc)
 target_link_libraries(rcbench_bench_util PUBLIC rcbench_core benchmark::benchmark)
 
+# The harness's own tests (bench_util_test.cc: what MeasureStepLatency sets aside).
+if(RCBENCH_BUILD_TESTS)
+  add_executable(rcbench_bench_tests ${CMAKE_CURRENT_SOURCE_DIR}/bench_util_test.cc
+    ${PROJECT_SOURCE_DIR}/cmake/catch_main.cc)
+  target_link_libraries(rcbench_bench_tests PRIVATE rcbench_bench_util Catch2::Catch2)
+  catch_discover_tests(rcbench_bench_tests TEST_PREFIX "rcbench_bench:")
+endif()
+
 file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
 foreach(_src ${_benches})
   get_filename_component(_name ${_src} NAME_WE)

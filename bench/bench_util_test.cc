@@ -1,0 +1,76 @@
+// MeasureStepLatency's bookkeeping: what it sets aside as "the thread away", what it
+// must keep, and its allocation count. The steps busy-wait on the TSC, so the injected
+// delays do not depend on the machine's speed; the machine's own interruptions can only
+// add set-aside chunks, never remove one.
+#include "bench/bench_util.h"
+
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace rcbench::bench {
+namespace {
+
+void SpinNs(double ns) {
+  const std::uint64_t until = ReadTsc() + static_cast<std::uint64_t>(ns * TscTicksPerNs());
+  while (ReadTsc() < until) {
+  }
+}
+
+TEST_CASE("MeasureStepLatency sets aside chunks in which a step was held up") {
+  // A 1 us step held up for 200 us once every 1000 calls: the away threshold is
+  // max(kAwayNs, kAwayOverMedian x median) = 20 us here, so every such chunk is set
+  // aside, no kept step is that long, and the held-up steps are still in the all-steps
+  // figures.
+  constexpr double kStepNs = 1'000.0, kHeldNs = 200'000.0;
+  constexpr std::size_t kEvery = 1000, kSteps = 20'000, kChunk = 50;
+  const StepStats s = MeasureStepLatency(
+      [&](std::size_t k) {
+        SpinNs(k % kEvery == kEvery - 1 ? kHeldNs : kStepNs);
+        return 0.0;
+      },
+      kSteps, kChunk);
+  CHECK(s.kept_chunks * kChunk >= kSteps);
+  // At least one held-up step per 1000 timed steps fell in a set-aside chunk.
+  CHECK(s.discarded_chunks >= kSteps / kEvery);
+  // The threshold is 20x the first chunk's raw median, which also holds rdtscp's overhead
+  // and SpinNs's overshoot (tens of ns, under 10 % of the 1 us step).
+  constexpr double kRawMedianMargin = 1.1;
+  CHECK(s.max_ns <= kRawMedianMargin * kAwayOverMedian * kStepNs);
+  CHECK(s.all_max_ns >= kHeldNs);
+  CHECK(s.median_ns >= 0.8 * kStepNs);
+  CHECK(s.median_ns < 2.0 * kStepNs);
+}
+
+TEST_CASE("MeasureStepLatency keeps steps that are themselves long") {
+  // 30 us per step, above kAwayNs: the threshold follows the median (kAwayOverMedian), so
+  // the steps are kept and the histogram fills.
+  constexpr double kStepNs = 30'000.0;
+  constexpr std::size_t kSteps = 400, kChunk = 8;
+  const StepStats s = MeasureStepLatency(
+      [&](std::size_t) {
+        SpinNs(kStepNs);
+        return 0.0;
+      },
+      kSteps, kChunk);
+  CHECK(s.kept_chunks * kChunk >= kSteps);
+  CHECK(s.median_ns >= 0.9 * kStepNs);
+  CHECK(s.p999_ns >= s.median_ns);
+}
+
+TEST_CASE("MeasureStepLatency counts the step's allocations and no others") {
+  const StepStats none = MeasureStepLatency([](std::size_t k) { return double(k); }, 5000, 100);
+  CHECK(none.allocs_per_step == 0.0);
+  const StepStats one = MeasureStepLatency(
+      [](std::size_t k) {
+        auto p = std::make_unique<double>(double(k));
+        benchmark::DoNotOptimize(p.get());
+        return *p;
+      },
+      5000, 100);
+  CHECK(one.allocs_per_step == Approx(1.0));
+}
+
+}  // namespace
+}  // namespace rcbench::bench
