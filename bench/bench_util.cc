@@ -1,6 +1,5 @@
 #include "bench/bench_util.h"
 
-#include <sched.h>
 #include <time.h>
 #include <x86intrin.h>
 
@@ -12,6 +11,7 @@
 #include <mutex>
 #include <new>
 #include <random>
+#include <string>
 #include <utility>
 
 #include "core/dot.h"
@@ -73,6 +73,13 @@ std::uint64_t ReadTsc() noexcept {
   return __rdtscp(&aux);
 }
 
+std::uint64_t ReadTsc(unsigned& cpu) noexcept {
+  unsigned aux;
+  const std::uint64_t t = __rdtscp(&aux);
+  cpu = aux & 0xfffu;
+  return t;
+}
+
 double TscTicksPerNs() {
   static const double ticks_per_ns = [] {
     const auto t0 = std::chrono::steady_clock::now();
@@ -100,14 +107,15 @@ std::uint64_t TscOverheadTicks() {
   return overhead;
 }
 
-std::uint64_t AwayTicks(const std::uint64_t* first_chunk_ticks, std::size_t n) {
-  std::array<std::uint64_t, 512> c;  // on the stack: the histogram counts allocations
-  const std::size_t m = std::min(n, c.size());
-  std::copy_n(first_chunk_ticks, m, c.begin());
-  std::nth_element(c.begin(), c.begin() + m / 2, c.begin() + m);
-  const std::uint64_t median = m > 0 ? c[m / 2] : 0;
-  return std::max(static_cast<std::uint64_t>(kAwayNs * TscTicksPerNs()),
-                  static_cast<std::uint64_t>(kAwayOverMedian * double(median)));
+std::uint64_t AwayThresholdTicks(std::uint64_t base_ticks, std::vector<std::uint64_t>& scratch,
+                                 const std::uint64_t* first_chunk_ticks, std::size_t n) {
+  n = std::min(n, scratch.size());
+  if (n == 0) return base_ticks;
+  std::copy_n(first_chunk_ticks, n, scratch.begin());
+  std::nth_element(scratch.begin(), scratch.begin() + n / 2, scratch.begin() + n);
+  const double by_median = kAwayOverMedian * double(scratch[n / 2]);
+  constexpr double kMaxTicks = 1.8e19;  // below 2^64
+  return std::max(base_ticks, static_cast<std::uint64_t>(std::min(by_median, kMaxTicks)));
 }
 
 StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs) {
@@ -160,13 +168,21 @@ void ReportStep(benchmark::State& state, double ns_per_step, std::size_t total_t
   state.counters["max_ns"] = stats.max_ns;
   state.counters["p999_over_median"] = stats.median_ns > 0 ? stats.p999_ns / stats.median_ns : 0;
   state.counters["allocs_per_step"] = stats.allocs_per_step;
-  // Chunks of the histogram re-run because the thread was away (MeasureStepLatency), and
-  // the core the step ran on: on a shared VM the cores differ (docs/performance.md).
-  state.counters["away_chunks"] = double(stats.discarded_chunks);
+  // The histogram's bookkeeping (MeasureStepLatency): chunks set aside as the thread
+  // away or migrated, the threshold used, every timed step's p99.9 and max, the core.
+  state.counters["away_chunks"] = double(stats.away_chunks);
   state.counters["kept_chunks"] = double(stats.kept_chunks);
+  state.counters["migrations"] = double(stats.migrations);
+  state.counters["away_threshold_ns"] = stats.away_threshold_ns;
   state.counters["all_p999_over_median"] =
-      stats.median_ns > 0 ? stats.all_p999_ns / stats.median_ns : 0;
-  state.counters["cpu"] = double(sched_getcpu());
+      stats.all_median_ns > 0 ? stats.all_p999_ns / stats.all_median_ns : 0;
+  state.counters["all_max_ns"] = stats.all_max_ns;
+  state.counters["cpu"] = double(stats.cpu);
+  if (stats.kept_steps < stats.steps)
+    state.SkipWithError(("latency histogram incomplete: " + std::to_string(stats.kept_steps) +
+                         " of " + std::to_string(stats.steps) +
+                         " steps kept; the rest fell in chunks set aside as the thread away")
+                            .c_str());
 }
 
 }  // namespace rcbench::bench

@@ -1,7 +1,7 @@
 // Shared helpers for the rcbench benchmarks: the aligned-dot "machine limit" anchor
 // measured in the same process, per-step latency histograms (rdtsc), allocation counts,
 // and the standard counters every Step() benchmark reports.
-//   StepStats s = MeasureStepLatency([&](std::size_t i) { return f.Step(x[i]); }, 200000);
+//   StepStats s = MeasureStepLatency([&](std::size_t i) { return f.Step(x[i & 4095]); }, 200000);
 //   ReportStep(state, ns_per_step, total_taps, s);   // ratio_to_limit, p999_ns, ...
 #pragma once
 
@@ -35,93 +35,134 @@ double AlignedDotNs(std::size_t taps);
 // replaces global operator new, or hooks the sanitizer's malloc under ASan).
 inline std::size_t AllocationsSoFar() noexcept { return testing::AllocationsSoFar(); }
 
-// Per-step latency histogram from `steps` single calls, each timed with rdtsc.
+// Per-step latency histogram from `steps` single calls, each timed with rdtscp.
 struct StepStats {
-  double mean_ns = 0, median_ns = 0, p999_ns = 0, max_ns = 0;
+  double mean_ns = 0, median_ns = 0, p999_ns = 0, max_ns = 0;  // kept chunks
   double allocs_per_step = 0;
-  std::size_t discarded_chunks = 0;  // chunks re-run because the thread was away (see below)
+  std::size_t steps = 0;        // asked for
+  std::size_t kept_steps = 0;   // == steps unless too many chunks were set aside
+  std::size_t away_chunks = 0;  // chunks set aside because the thread was away (below)
   std::size_t kept_chunks = 0;
-  double all_p999_ns = 0, all_max_ns = 0;  // over every timed step, discarded chunks included
+  std::size_t migrations = 0;    // chunks set aside because the thread changed cores
+  double away_threshold_ns = 0;  // the threshold this histogram used
+  // Over every timed step, set-aside chunks included (migrated chunks excepted: their
+  // stamps come from two cores' TSCs).
+  double all_median_ns = 0, all_p999_ns = 0, all_max_ns = 0;
+  unsigned cpu = 0;  // the core of the last timed step (rdtscp's TSC_AUX)
 };
 
 // TSC ticks per ns, calibrated once against steady_clock.
 double TscTicksPerNs();
 std::uint64_t ReadTsc() noexcept;
+// rdtscp, and the core it ran on (Linux keeps the CPU number in TSC_AUX's low 12 bits).
+std::uint64_t ReadTsc(unsigned& cpu) noexcept;
 // Timer overhead (ticks) of an empty timed region, subtracted from every sample.
 std::uint64_t TscOverheadTicks();
 
 StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs);
 
-// Steps are timed back to back in chunks of about 50 us, each step's rdtscp stamps
-// following the last one's, so that every moment of a chunk is inside some interval. A
-// chunk with an interval longer than kAwayNs (or kAwayOverMedian x the first chunk's
-// median step, for long steps) is set aside, its steps re-run untimed (the caches are
-// re-warmed), and the chunk timed again, up to 4x as many chunks: the thread was away,
-// held by the timer interrupt, the hypervisor or a context switch, and the histogram is
-// to show the step's own cost, not this shared machine's. StepStats also keeps p99.9
-// and max over every timed step (all_*).
+// Steps are timed back to back in chunks (LatencyChunk: about 50 us, 4-512 steps), each
+// step's rdtscp stamps following the last one's, so that every moment of a chunk is
+// inside some interval: a step, or the gap before it. A chunk with an interval longer
+// than the away threshold, max(kAwayNs, kAwayOverMedian x the first chunk's median step),
+// is set aside (its steps stay in the all_* figures), the next chunk's worth of steps
+// runs untimed to re-warm the caches, and a fresh chunk is timed, up to 4x as many
+// chunks: the thread was away, held by the timer interrupt, the hypervisor or a context
+// switch, and the histogram is to show the step's own cost, not this shared machine's.
+// What it cannot tell apart: a step that itself takes longer than the threshold is set
+// aside like an interruption, and interruptions shorter than it stay in. So
+//  - steps of more than ~250 ns median (threshold above 5 us) keep the timer ticks that
+//    fit under 20x their median; above ~2.5 us they keep them all (the direct FIRs' and
+//    anchors' p99.9 of 2-16x are those ticks);
+//  - a rare, genuinely slow step (one per schedule period, say) is only in all_max_ns
+//    and all_p999_ns; the partitioned filter's balance is also checked without timing
+//    (schedule_max_over_mean, core/partitioned_fir_test.cc).
 // Measured on this VM (pinned core, a 250-tap AlignedFir timed back to back, 50M steps):
-// 1331 intervals per second above 0.5 us, 99 % of them above 10 us (the 1 kHz timer tick
-// costs 10-50 us here), none between 0.5 and 1 us; on the other core 1608 per second, 9 %
-// of them 2-10 us. Context switches (getrusage, 9 chunks) were all above 27 us. No step
-// of this suite is dearer than a few times its median (AlignedFir's window wrap ~2x, the
-// partitioned schedule's slices within ~1.2x), so 5 us, 50x a 100 ns step, cuts no step
-// short.
+// 1331 intervals per second above 0.5 us, 99 % of them above 10 us (the 1 kHz timer
+// tick costs 10-50 us here); on the other core 1608 per second, 9 % of them 2-10 us.
+// Context switches (getrusage, 9 chunks) were all above 27 us.
 // No system call runs inside the timed stream: the getrusage probe this harness used
 // before, every chunk, made fir-inverse-rc's N = 1000 steps slow (2.4x the median) 0.53 %
 // of the time instead of 0.08 % (ad-hoc driver, pinned core), however many untimed steps
 // followed it (4 or 32), and so set the p99.9.
 inline constexpr double kAwayNs = 5'000.0;
 inline constexpr double kAwayOverMedian = 20.0;
-// The away threshold in ticks: max(kAwayNs, kAwayOverMedian x the median of the first
-// chunk's n steps), so that a step that is itself long never counts as the thread away.
-std::uint64_t AwayTicks(const std::uint64_t* first_chunk_ticks, std::size_t n);
+// Untimed steps before the first chunk: at least this many, and at least this long
+// (the histogram's buffers were just written, and a 65536-tap filter's 1.5 MiB of
+// state must come back into the caches).
+inline constexpr std::size_t kWarmupSteps = 64;
+inline constexpr double kWarmupNs = 1'000'000.0;
+// The away threshold in ticks: max(base_ticks, kAwayOverMedian x the median of the first
+// chunk's n raw step ticks), so that a step that is itself long never counts as away.
+std::uint64_t AwayThresholdTicks(std::uint64_t base_ticks, std::vector<std::uint64_t>& scratch,
+                                 const std::uint64_t* first_chunk_ticks, std::size_t n);
 inline std::size_t LatencyChunk(double ns_per_step) noexcept {
   return std::clamp<std::size_t>(static_cast<std::size_t>(50'000.0 / (ns_per_step + 1.0)), 4, 512);
 }
 
 template <typename F>
 StepStats MeasureStepLatency(F&& step, std::size_t steps, std::size_t chunk = 256) {
+  chunk = std::max<std::size_t>(chunk, 1);
   const std::size_t max_chunks = 4 * (steps / chunk + 1);
-  std::vector<std::uint64_t> ticks(steps), away(max_chunks * chunk);  // kept / discarded
+  std::vector<std::uint64_t> ticks(steps);  // kept steps, written before the warm-up
+  std::vector<std::uint64_t> all_ticks;     // set-aside steps, then every step
+  all_ticks.reserve(max_chunks * chunk);    // pages touched only when a chunk is set aside
+  std::vector<std::uint64_t> scratch(chunk);
+  const std::uint64_t base_ticks = static_cast<std::uint64_t>(kAwayNs * TscTicksPerNs());
+  const std::uint64_t warm_ticks = static_cast<std::uint64_t>(kWarmupNs * TscTicksPerNs());
   const std::size_t allocs0 = AllocationsSoFar();
-  std::size_t kept = 0, k = 0, discarded = 0, away_steps = 0;
-  std::uint64_t away_ticks = 0;
-  for (std::size_t i = 0; i < 64; ++i, ++k) benchmark::DoNotOptimize(step(k));  // warm
-  std::uint64_t prev = ReadTsc();
+  std::size_t kept = 0, k = 0, away = 0, migrations = 0;
+  std::uint64_t threshold = ~std::uint64_t{0};
+  unsigned cpu = 0, cpu_prev = 0;
+  for (const std::uint64_t w0 = ReadTsc(); k < kWarmupSteps || ReadTsc() - w0 < warm_ticks; ++k)
+    benchmark::DoNotOptimize(step(k));
+  std::uint64_t prev = ReadTsc(cpu_prev);
   for (std::size_t attempt = 0; kept < steps && attempt < max_chunks; ++attempt) {
     const std::size_t n = std::min(chunk, steps - kept);
     std::uint64_t longest = 0;
+    bool migrated = false;
     for (std::size_t i = 0; i < n; ++i, ++k) {
-      const std::uint64_t t0 = ReadTsc();
+      const std::uint64_t t0 = ReadTsc(cpu);
+      migrated |= cpu != cpu_prev;
       benchmark::DoNotOptimize(step(k));
-      const std::uint64_t t1 = ReadTsc();
-      longest = std::max(longest, std::max(t0 - prev, t1 - t0));
-      ticks[kept + i] = t1 - t0;
+      const std::uint64_t t1 = ReadTsc(cpu_prev);
+      migrated |= cpu != cpu_prev;
+      const std::uint64_t gap = t0 >= prev ? t0 - prev : 0, dt = t1 >= t0 ? t1 - t0 : 0;
+      longest = std::max(longest, std::max(gap, dt));
+      ticks[kept + i] = dt;
       prev = t1;
     }
-    if (attempt == 0) away_ticks = AwayTicks(ticks.data(), n);
-    if (longest <= away_ticks) {
+    if (threshold == ~std::uint64_t{0} && !migrated)  // the first chunk on one core
+      threshold = AwayThresholdTicks(base_ticks, scratch, ticks.data(), n);
+    if (!migrated && longest <= threshold) {
       kept += n;
-    } else {  // away: keep the chunk aside, re-warm the caches the other tenant took
-      std::copy_n(ticks.begin() + kept, n, away.begin() + away_steps);
-      away_steps += n;
-      ++discarded;
+    } else {  // set aside, and re-warm the caches the other tenant took
+      if (migrated) {
+        ++migrations;
+      } else {
+        all_ticks.insert(all_ticks.end(), ticks.begin() + kept, ticks.begin() + kept + n);
+        ++away;
+      }
       for (std::size_t i = 0; i < n; ++i, ++k) benchmark::DoNotOptimize(step(k));
-      prev = ReadTsc();
     }
+    prev = ReadTsc(cpu_prev);  // the threshold's median and the copy are not timed
   }
   const std::size_t allocs = AllocationsSoFar() - allocs0;
   ticks.resize(kept);
-  away.resize(away_steps);
-  away.insert(away.end(), ticks.begin(), ticks.end());  // every timed step
+  all_ticks.insert(all_ticks.end(), ticks.begin(), ticks.end());
   StepStats s = SummariseTicks(ticks, allocs);
-  const StepStats all = SummariseTicks(away, allocs);
+  const StepStats all = SummariseTicks(all_ticks, allocs);
   s.allocs_per_step = double(allocs) / double(std::max<std::size_t>(k, 1));
-  s.discarded_chunks = discarded;
+  s.steps = steps;
+  s.kept_steps = kept;
+  s.away_chunks = away;
   s.kept_chunks = (kept + chunk - 1) / chunk;
+  s.migrations = migrations;
+  s.away_threshold_ns = double(threshold) / TscTicksPerNs();
+  s.all_median_ns = all.median_ns;
   s.all_p999_ns = all.p999_ns;
   s.all_max_ns = all.max_ns;
+  s.cpu = cpu_prev;
   return s;
 }
 

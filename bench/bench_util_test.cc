@@ -1,7 +1,8 @@
 // MeasureStepLatency's bookkeeping: what it sets aside as "the thread away", what it
 // must keep, and its allocation count. The steps busy-wait on the TSC, so the injected
-// delays do not depend on the machine's speed; the machine's own interruptions can only
-// add set-aside chunks, never remove one.
+// delays do not depend on the machine's speed; the machine's own interruptions only add
+// set-aside chunks (each can move one held-up step into untimed re-warm steps, and
+// counts itself).
 #include "bench/bench_util.h"
 
 #include <catch2/catch.hpp>
@@ -20,9 +21,10 @@ void SpinNs(double ns) {
 
 TEST_CASE("MeasureStepLatency sets aside chunks in which a step was held up") {
   // A 1 us step held up for 200 us once every 1000 calls: the away threshold is
-  // max(kAwayNs, kAwayOverMedian x median) = 20 us here, so every such chunk is set
+  // max(kAwayNs, kAwayOverMedian x median) = ~20 us here, so every such chunk is set
   // aside, no kept step is that long, and the held-up steps are still in the all-steps
-  // figures.
+  // figures. (A genuinely slow step is set aside just the same: the harness's documented
+  // limit, bench_util.h.)
   constexpr double kStepNs = 1'000.0, kHeldNs = 200'000.0;
   constexpr std::size_t kEvery = 1000, kSteps = 20'000, kChunk = 50;
   const StepStats s = MeasureStepLatency(
@@ -31,13 +33,13 @@ TEST_CASE("MeasureStepLatency sets aside chunks in which a step was held up") {
         return 0.0;
       },
       kSteps, kChunk);
-  CHECK(s.kept_chunks * kChunk >= kSteps);
-  // At least one held-up step per 1000 timed steps fell in a set-aside chunk.
-  CHECK(s.discarded_chunks >= kSteps / kEvery);
-  // The threshold is 20x the first chunk's raw median, which also holds rdtscp's overhead
-  // and SpinNs's overshoot (tens of ns, under 10 % of the 1 us step).
-  constexpr double kRawMedianMargin = 1.1;
-  CHECK(s.max_ns <= kRawMedianMargin * kAwayOverMedian * kStepNs);
+  CHECK(s.kept_steps == kSteps);
+  // Each held-up step fell in a timed chunk (set aside) or in the untimed steps after a
+  // chunk the machine's own interruptions set aside: at least one per 1000 timed steps.
+  CHECK(s.away_chunks + s.migrations >= kSteps / kEvery);
+  CHECK(s.away_threshold_ns >= kAwayOverMedian * kStepNs);
+  CHECK(s.away_threshold_ns < kHeldNs);
+  CHECK(s.max_ns <= s.away_threshold_ns);
   CHECK(s.all_max_ns >= kHeldNs);
   CHECK(s.median_ns >= 0.8 * kStepNs);
   CHECK(s.median_ns < 2.0 * kStepNs);
@@ -54,7 +56,7 @@ TEST_CASE("MeasureStepLatency keeps steps that are themselves long") {
         return 0.0;
       },
       kSteps, kChunk);
-  CHECK(s.kept_chunks * kChunk >= kSteps);
+  CHECK(s.kept_steps == kSteps);
   CHECK(s.median_ns >= 0.9 * kStepNs);
   CHECK(s.p999_ns >= s.median_ns);
 }

@@ -58,14 +58,16 @@ class AlignedDoubles {
 
 class AlignedFir {
  public:
-  // Automatic choice: the most copies (8, 4, 2, 1) whose bytes stay within this budget,
-  // the L1D of Zen 5 (48 KiB). Measured there (Step() over the aligned dot of the same
-  // taps in one run, copies 1 / 2 / 4 / 8): 493 taps 1.66 / 1.70 / 1.54 / 1.32; 999 taps
-  // 1.53 / 1.46 / 1.39 / 1.37; 2000 taps 1.41 / 1.38 / 1.31 / 1.41. Copies beyond L1D
-  // cost little in the mean but make the step at which the window wraps about 2x the
-  // median, once per period, which is the p99.9 of the filter (1M single steps, pinned
-  // core: 900 taps, 8 copies = 57 KiB, p99.9/median 2.00 against 1.14 with 4 copies, mean
-  // +2.7 %; 1000 taps 1.86 against 1.29, mean +4 %; 700 taps, 44 KiB, no wrap spike).
+  // Automatic choice: the most copies (8, 4, 2, 1) whose bytes (padded copies,
+  // CopyStride) stay within this budget, the L1D of Zen 5 (48 KiB): 8 copies up to 746
+  // taps, 4 up to 1514. Measured there (Step() over the aligned dot of the same taps in
+  // one run, copies 1 / 2 / 4 / 8): 493 taps 1.66 / 1.70 / 1.54 / 1.32; 999 taps 1.53 /
+  // 1.46 / 1.39 / 1.37; 2000 taps 1.41 / 1.38 / 1.31 / 1.41. Copies beyond L1D cost little
+  // in the mean (at 2000 taps the budget's 2 copies cost ~5 % against 4) but make the
+  // step at which the window wraps about 2x the median, once per period, which is the
+  // p99.9 of the filter (1M single steps, pinned core: 900 taps, 8 copies = 58 KiB,
+  // p99.9/median 2.00 against 1.14 with 4 copies, mean +2.7 %; 1000 taps 1.86 against
+  // 1.29, mean +4 %; 700 taps, 45.5 KiB, no wrap spike).
   static constexpr std::size_t kPhaseCopyBudgetBytes = 48 * 1024;
   // Up to this many taps (h[0] plus 16 past samples, two registers) the vector path keeps
   // the window as a shift register instead (no phases, no copies): a short FIR then costs

@@ -37,11 +37,12 @@ constexpr double kMacCost = 1.0, kLoadCost = 3.1, kButterflyCost = 1.25, kMoveCo
 // A level whose spectra (H and the delay line, 32 bytes per bin and partition) exceed
 // the L2 (1 MiB on Zen 5) streams them from L3: its multiply-adds and its stores into the
 // delay line cost kStreamedCostScale times as much. Measured on the 65536-tap default's far level
-// (B2 = 4096, 14 partitions, 1.8 MiB), the mean time of each of its 4096 sample slots by
+// (B2 = 4096, 14 partitions, 1.75 MiB), the mean time of each of its 4096 sample slots by
 // the kind of work in it, scale 1 / 1.6 / 2: MAC slots 266 / 241 / 227 TSC ticks against
 // FFT-pass slots 240 / 245 / 250 and gather slots 243 / 254 / 264; the dearest 0.1 % of
-// slots 370 / 327 / 328 ticks. At 16384 taps (one level, 510 KiB) the kinds balance at
-// scale 1 (MAC 185, FFT 176, gather 194 ticks).
+// slots 370 / 327 / 328 ticks. At 16384 taps (one level, 498 KiB) the kinds balance at
+// scale 1 (MAC 185, FFT 176, gather 194 ticks). The L2 size is the reference machine's,
+// fixed rather than queried, so that a filter's schedule does not depend on the host.
 constexpr double kL2Bytes = 1024.0 * 1024.0, kStreamedCostScale = 1.6;
 // Pieces other than the last of an op are whole multiples of this many elements: the
 // fused first passes need groups of 8, and 8 doubles are one AVX-512 vector.
@@ -59,9 +60,10 @@ double ElementCost(std::uint32_t op, std::uint32_t pass, double spectra_scale) {
       return kButterflyCost + kRunCost / double(std::uint32_t{1} << pass);
     case kMac:
       return kMacCost * spectra_scale;
-    default:
+    case kStore:
       return kMoveCost * spectra_scale;
   }
+  return kMoveCost;
 }
 
 // The first three passes (h = 1, 2, 4) of the radix-2 FFT on one group of 8 held in

@@ -214,8 +214,9 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
     CHECK(worst / (total / double(b)) <= kMaxOverMean);
   }
   // Only a level whose spectra exceed the L2 prices its MACs and stores as streamed from
-  // L3: the 65536-tap default's far level (a one-level filter of B2 = 4096, 1.8 MiB of
-  // spectra), not its near level (247 KiB) nor the 16384-tap default (510 KiB).
+  // L3: the 65536-tap default's far level (its schedule is that of a one-level filter of
+  // B2 = 4096 over the same taps; 1.75 MiB of spectra), not its near level (241 KiB) nor
+  // the 16384-tap default (498 KiB).
   CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 4096).spectra_cost_scale() > 1.0);
   CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 256).spectra_cost_scale() > 1.0);
   CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 256, 4096).spectra_cost_scale() == 1.0);
