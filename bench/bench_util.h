@@ -73,7 +73,7 @@ StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs);
 // aside like an interruption, and interruptions shorter than it stay in. So
 //  - steps of more than ~250 ns median (threshold above 5 us) keep the timer ticks that
 //    fit under 20x their median; above ~2.5 us they keep them all (the direct FIRs' and
-//    anchors' p99.9 of 2-16x are those ticks);
+//    anchors' p99.9 of 1.4-16x are those ticks);
 //  - a rare, genuinely slow step (one per schedule period, say) is only in all_max_ns
 //    and all_p999_ns; the partitioned filter's balance is also checked without timing
 //    (schedule_max_over_mean, core/partitioned_fir_test.cc).
