@@ -138,8 +138,17 @@ std::size_t LatencySteps(std::size_t total_taps) noexcept {
   return std::clamp<std::size_t>(30'000'000 / (total_taps + 50), 20'000, 200'000);
 }
 
-const std::vector<double>& StepInput() {
-  static const std::vector<double> x = Noise(4096, 12345);
+void StepInputPage::Free::operator()(double* p) const noexcept { std::free(p); }
+
+StepInputPage::StepInputPage()
+    : x_(static_cast<double*>(std::aligned_alloc(4096, kStepInputSamples * sizeof(double)))) {
+  if (!x_) throw std::bad_alloc();
+  const std::vector<double> x = Noise(kStepInputSamples, 12345);
+  std::copy(x.begin(), x.end(), x_.get());
+}
+
+const StepInputPage& StepInput() {
+  static const StepInputPage x;
   return x;
 }
 

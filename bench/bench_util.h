@@ -1,7 +1,7 @@
 // Shared helpers for the rcbench benchmarks: the aligned-dot "machine limit" anchor
 // measured in the same process, per-step latency histograms (rdtsc), allocation counts,
 // and the standard counters every Step() benchmark reports.
-//   StepStats s = MeasureStepLatency([&](std::size_t i) { return f.Step(x[i & 4095]); }, 200000);
+//   StepStats s = MeasureStepLatency([&](std::size_t i) { return f.Step(x[i]); }, 200000);
 //   ReportStep(state, ns_per_step, total_taps, s);   // ratio_to_limit, p999_ns, ...
 #pragma once
 
@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/aligned_fir.h"
@@ -43,18 +44,21 @@ struct StepStats {
   std::size_t kept_steps = 0;   // == steps unless too many chunks were set aside
   std::size_t away_chunks = 0;  // chunks set aside because the thread was away (below)
   std::size_t kept_chunks = 0;
-  std::size_t migrations = 0;    // chunks set aside because the thread changed cores
+  std::size_t migrations = 0;    // chunks set aside because TSC_AUX changed (below)
   double away_threshold_ns = 0;  // the threshold this histogram used
   // Over every timed step, set-aside chunks included (migrated chunks excepted: their
   // stamps come from two cores' TSCs).
   double all_median_ns = 0, all_p999_ns = 0, all_max_ns = 0;
-  unsigned cpu = 0;  // the core of the last timed step (rdtscp's TSC_AUX)
+  unsigned cpu = 0;  // TSC_AUX of the last timed step (see ReadTsc)
 };
 
 // TSC ticks per ns, calibrated once against steady_clock.
 double TscTicksPerNs();
 std::uint64_t ReadTsc() noexcept;
-// rdtscp, and the core it ran on (Linux keeps the CPU number in TSC_AUX's low 12 bits).
+// rdtscp, and TSC_AUX's low 12 bits. On bare metal Linux keeps its CPU number there; on
+// this VM rdtscp returns the host's value, the physical CPU the vCPU runs on (105-308
+// seen while pinned to vCPU 0 or 1; sched_getcpu() said 0 or 1), so a change means the
+// hypervisor moved the vCPU, with cold caches and TLB.
 std::uint64_t ReadTsc(unsigned& cpu) noexcept;
 // Timer overhead (ticks) of an empty timed region, subtracted from every sample.
 std::uint64_t TscOverheadTicks();
@@ -104,9 +108,13 @@ template <typename F>
 StepStats MeasureStepLatency(F&& step, std::size_t steps, std::size_t chunk = 256) {
   chunk = std::max<std::size_t>(chunk, 1);
   const std::size_t max_chunks = 4 * (steps / chunk + 1);
-  std::vector<std::uint64_t> ticks(steps);  // kept steps, written before the warm-up
-  std::vector<std::uint64_t> all_ticks;     // set-aside steps, then every step
-  all_ticks.reserve(max_chunks * chunk);    // pages touched only when a chunk is set aside
+  std::vector<std::uint64_t> ticks(steps);  // kept steps, copied from chunk_ticks
+  // A chunk's steps are recorded here (at most 4 KiB, re-touched every chunk) and copied
+  // to ticks after it, outside the timed stream: storing into the 1.6 MiB ticks directly
+  // would enter a new page, with a possible TLB miss, every 512 steps.
+  std::vector<std::uint64_t> chunk_ticks(chunk);
+  std::vector<std::uint64_t> all_ticks;   // set-aside steps, then every step
+  all_ticks.reserve(max_chunks * chunk);  // pages touched only when a chunk is set aside
   std::vector<std::uint64_t> scratch(chunk);
   const std::uint64_t base_ticks = static_cast<std::uint64_t>(kAwayNs * TscTicksPerNs());
   const std::uint64_t warm_ticks = static_cast<std::uint64_t>(kWarmupNs * TscTicksPerNs());
@@ -129,18 +137,19 @@ StepStats MeasureStepLatency(F&& step, std::size_t steps, std::size_t chunk = 25
       migrated |= cpu != cpu_prev;
       const std::uint64_t gap = t0 >= prev ? t0 - prev : 0, dt = t1 >= t0 ? t1 - t0 : 0;
       longest = std::max(longest, std::max(gap, dt));
-      ticks[kept + i] = dt;
+      chunk_ticks[i] = dt;
       prev = t1;
     }
     if (threshold == ~std::uint64_t{0} && !migrated)  // the first chunk on one core
-      threshold = AwayThresholdTicks(base_ticks, scratch, ticks.data(), n);
+      threshold = AwayThresholdTicks(base_ticks, scratch, chunk_ticks.data(), n);
     if (!migrated && longest <= threshold) {
+      std::copy(chunk_ticks.begin(), chunk_ticks.begin() + n, ticks.begin() + kept);
       kept += n;
     } else {  // set aside, and re-warm the caches the other tenant took
       if (migrated) {
         ++migrations;
       } else {
-        all_ticks.insert(all_ticks.end(), ticks.begin() + kept, ticks.begin() + kept + n);
+        all_ticks.insert(all_ticks.end(), chunk_ticks.begin(), chunk_ticks.begin() + n);
         ++away;
       }
       for (std::size_t i = 0; i < n; ++i, ++k) benchmark::DoNotOptimize(step(k));
@@ -181,7 +190,26 @@ class LoopTimer {
   double t0_ = 0;
 };
 
-const std::vector<double>& StepInput();  // below
+// The input of every Step() benchmark: kStepInputSamples of unit Gaussian noise in one
+// page-aligned 4 KiB page, read as x[k] for any step index k (wrapping). A real-time loop
+// reads its sample from one ADC register; an input stream that enters a new page every
+// 512 steps pays a TLB miss there once the hypervisor has flushed the TLB (about 1/512
+// of the steps: on this VM it made 2000-tap AlignedFir steps 2.3x the median at p99.9,
+// against 1.3x from one page, ad-hoc driver, pinned core), which is the harness's cost,
+// not the controller's.
+inline constexpr std::size_t kStepInputSamples = 4096 / sizeof(double);
+class StepInputPage {
+ public:
+  StepInputPage();
+  double operator[](std::size_t k) const noexcept { return x_[k % kStepInputSamples]; }
+
+ private:
+  struct Free {
+    void operator()(double* p) const noexcept;
+  };
+  std::unique_ptr<double[], Free> x_;
+};
+const StepInputPage& StepInput();
 
 // Thread-CPU ns per call of the aligned dot over `taps` (the limit), one batch of `calls`.
 double AlignedDotBatchNs(std::size_t taps, std::size_t calls);
@@ -194,7 +222,7 @@ double AlignedDotBatchNs(std::size_t taps, std::size_t calls);
 inline constexpr int kRatioRounds = 15;
 template <typename F>
 double InterleavedRatioToLimit(F&& step, std::size_t taps, double ns_per_step) {
-  const std::vector<double>& x = StepInput();
+  const StepInputPage& x = StepInput();
   const std::size_t steps = std::max<std::size_t>(64, std::size_t(500'000.0 / (ns_per_step + 1)));
   const std::size_t calls =
       std::max<std::size_t>(64, std::size_t(500'000.0 / (AlignedDotNs(taps) + 1)));
@@ -202,7 +230,7 @@ double InterleavedRatioToLimit(F&& step, std::size_t taps, double ns_per_step) {
   std::size_t k = 0;
   for (int round = 0; round <= kRatioRounds; ++round) {
     const double t0 = ThreadCpuNs();
-    for (std::size_t i = 0; i < steps; ++i, ++k) benchmark::DoNotOptimize(step(x[k & 4095]));
+    for (std::size_t i = 0; i < steps; ++i, ++k) benchmark::DoNotOptimize(step(x[k]));
     const double step_ns = (ThreadCpuNs() - t0) / double(steps);
     const double dot_ns = AlignedDotBatchNs(taps, calls);
     if (round > 0 && dot_ns > 0.0) ratios.push_back(step_ns / dot_ns);  // round 0 warms up
@@ -222,20 +250,17 @@ void ReportStep(benchmark::State& state, double ns_per_step, std::size_t total_t
 // rests on 20 samples), fewer for long filters to bound the run time.
 std::size_t LatencySteps(std::size_t total_taps) noexcept;
 
-// 4096 samples of unit Gaussian noise, shared by all Step() benchmarks.
-const std::vector<double>& StepInput();
-
 // The standard Step() benchmark body: a timed loop of step(x) over StepInput(), then a
 // latency histogram of single steps, then ReportStep(). `step` is double(double).
 template <typename F>
 void RunStepBenchmark(benchmark::State& state, std::size_t total_taps, F&& step) {
-  const std::vector<double>& x = StepInput();
+  const StepInputPage& x = StepInput();
   std::size_t i = 0;
   LoopTimer timer;
   timer.Start();
-  for (auto _ : state) benchmark::DoNotOptimize(step(x[i++ & 4095]));
+  for (auto _ : state) benchmark::DoNotOptimize(step(x[i++]));
   const double ns = timer.StopNsPerIteration(state);
-  const StepStats stats = MeasureStepLatency([&](std::size_t k) { return step(x[k & 4095]); },
+  const StepStats stats = MeasureStepLatency([&](std::size_t k) { return step(x[k]); },
                                              LatencySteps(total_taps), LatencyChunk(ns));
   const double ratio = total_taps > 0 ? InterleavedRatioToLimit(step, total_taps, ns) : 0.0;
   ReportStep(state, ns, total_taps, stats, ratio);

@@ -121,8 +121,8 @@ void BM_FloatFirStep(benchmark::State& state) {
   double err = 0.0, scale = 0.0;
   const auto& x = StepInput();
   for (std::size_t i = 0; i < 4 * n + 4096; ++i) {
-    const double yd = fd.Step(x[i & 4095]);
-    err = std::max(err, std::abs(ff.Step(x[i & 4095]) - yd));
+    const double yd = fd.Step(x[i]);
+    err = std::max(err, std::abs(ff.Step(x[i]) - yd));
     scale = std::max(scale, std::abs(yd));
   }
   state.counters["max_rel_err_vs_double"] = err / scale;
@@ -247,7 +247,7 @@ double DirectFirNs(std::size_t taps) {
   std::vector<double> ns;
   for (int rep = 0; rep < 8; ++rep) {
     const double t0 = ThreadCpuNs();
-    for (std::size_t i = 0; i < steps; ++i) benchmark::DoNotOptimize(f.Step(x[i & 4095]));
+    for (std::size_t i = 0; i < steps; ++i) benchmark::DoNotOptimize(f.Step(x[i]));
     const double t1 = ThreadCpuNs();
     if (rep > 0) ns.push_back((t1 - t0) / steps);
   }
@@ -310,19 +310,17 @@ void BM_PartitionedStep(benchmark::State& state) {
     std::size_t i = 0;
     LoopTimer t;
     t.Start();
-    for (auto _ : state) benchmark::DoNotOptimize(f.Step(x[i++ & 4095]));
+    for (auto _ : state) benchmark::DoNotOptimize(f.Step(x[i++]));
     ns = t.StopNsPerIteration(state);
     // Whole blocks in the histogram so that every slice of the schedule is sampled.
     const std::size_t steps = std::max<std::size_t>(200'000 / f.block_size(), 100) * f.block_size();
-    const StepStats s = MeasureStepLatency([&](std::size_t k) { return f.Step(x[k & 4095]); },
-                                           steps, LatencyChunk(ns));
+    const StepStats s =
+        MeasureStepLatency([&](std::size_t k) { return f.Step(x[k]); }, steps, LatencyChunk(ns));
     ReportStep(state, ns, n, s);
     // The machine's floor for a step of this cost, in the same run (see MatchedFloor): a
     // direct FirFilter, and a Dot over two fixed buffers (no moving window).
     const Floor fir = MatchedFloor(s.median_ns, steps, LatencyChunk(ns), [&](std::size_t taps) {
-      return [ref = FirFilter(Taps(taps)), &x](std::size_t k) mutable {
-        return ref.Step(x[k & 4095]);
-      };
+      return [ref = FirFilter(Taps(taps)), &x](std::size_t k) mutable { return ref.Step(x[k]); };
     });
     state.counters["floor_taps"] = double(fir.taps);
     state.counters["floor_reps"] = double(fir.reps);

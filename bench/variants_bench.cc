@@ -51,13 +51,26 @@ const std::vector<std::pair<std::string, std::string>>& Cases() {
 double ReferencePeriodSamples(const ControllerDesign& d) {
   return d.period_samples > 0 ? double(d.period_samples) : 500.0;
 }
-// One period of that sine, tabulated so that no std::sin is timed with the Step().
-std::vector<double> ReferenceTable(const ControllerDesign& d) {
-  const std::size_t period = static_cast<std::size_t>(ReferencePeriodSamples(d));
-  std::vector<double> r(period);
-  for (std::size_t k = 0; k < period; ++k) r[k] = std::sin(2.0 * M_PI * double(k) / double(period));
-  return r;
-}
+// r[k] = sin(2 pi k / period), by rotating (cos, sin) once per call: no table, so the
+// timed steps read no memory that enters a new page every 512 samples (a one-period
+// table spans four pages at N = 2000; see StepInputPage in bench_util.h). The rotation's
+// rounding changes the amplitude by about 1e-16 per step, 1e-8 after 1e8 steps.
+class SineReference {
+ public:
+  explicit SineReference(double period_samples)
+      : cos_w_(std::cos(2.0 * M_PI / period_samples)),
+        sin_w_(std::sin(2.0 * M_PI / period_samples)) {}
+  double Next() noexcept {
+    const double r = sin_;
+    const double c = cos_ * cos_w_ - sin_ * sin_w_;
+    sin_ = sin_ * cos_w_ + cos_ * sin_w_;
+    cos_ = c;
+    return r;
+  }
+
+ private:
+  double cos_w_, sin_w_, cos_ = 1.0, sin_ = 0.0;
+};
 
 const ControllerDesign& CachedDesign(const std::string& variant, const std::string& preset) {
   static std::map<std::pair<std::string, std::string>, ControllerDesign> cache;
@@ -85,7 +98,7 @@ double MedianNsPerStep(std::size_t taps, F&& step) {
   std::vector<double> ns;
   for (int rep = 0; rep < 8; ++rep) {
     const double t0 = ThreadCpuNs();
-    for (std::size_t i = 0; i < steps; ++i) benchmark::DoNotOptimize(step(x[i & 4095]));
+    for (std::size_t i = 0; i < steps; ++i) benchmark::DoNotOptimize(step(x[i]));
     const double t1 = ThreadCpuNs();
     if (rep > 0) ns.push_back((t1 - t0) / steps);
   }
@@ -134,11 +147,9 @@ void BM_ControllerStep(benchmark::State& state, std::string variant, std::string
   std::unique_ptr<Controller> c = MakeController(d, precision);
   const std::size_t taps = TotalTaps(d);
   // r: a 1 um sine of one period; y: r plus noise (the controller sees a plausible error).
-  const std::vector<double> ref = ReferenceTable(d);
-  std::size_t n = 0;
+  SineReference ref(ReferencePeriodSamples(d));
   RunStepBenchmark(state, taps, [&](double noise) {
-    const double r = ref[n];
-    n = n + 1 == ref.size() ? 0 : n + 1;
+    const double r = ref.Next();
     return c->Step(r, r + 0.01 * noise);
   });
   const double ns = state.counters["ns_per_step"];
@@ -181,11 +192,9 @@ void BM_ControllerStepN(benchmark::State& state, std::string variant) {
   const int n = static_cast<int>(state.range(0));
   const ControllerDesign& d = DesignAtPeriod(variant, n);
   std::unique_ptr<Controller> c = MakeController(d);
-  const std::vector<double> ref = ReferenceTable(d);
-  std::size_t k = 0;
+  SineReference ref(ReferencePeriodSamples(d));
   RunStepBenchmark(state, TotalTaps(d), [&](double noise) {
-    const double r = ref[k];
-    k = k + 1 == ref.size() ? 0 : k + 1;
+    const double r = ref.Next();
     return c->Step(r, r + 0.01 * noise);
   });
   state.counters["period_samples"] = n;
@@ -197,13 +206,11 @@ void BM_ClosedLoop(benchmark::State& state, std::string variant, std::string pre
   const ControllerDesign& d = CachedDesign(variant, preset);
   std::unique_ptr<Controller> c = MakeController(d);
   ModalPlant plant(GetPlantPreset(preset).spec);
-  const std::vector<double> ref = ReferenceTable(d);
-  std::size_t n = 0;
+  SineReference ref(ReferencePeriodSamples(d));
   LoopTimer t;
   t.Start();
   for (auto _ : state) {
-    const double r = ref[n];
-    n = n + 1 == ref.size() ? 0 : n + 1;
+    const double r = ref.Next();
     const double y = plant.Output();
     const double u = c->Step(r, y);
     benchmark::DoNotOptimize(plant.Step(u));
