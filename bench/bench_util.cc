@@ -193,4 +193,25 @@ void ReportStep(benchmark::State& state, double ns_per_step, std::size_t total_t
                             .c_str());
 }
 
+namespace {
+AlignedBuffer AlignedNoise(std::size_t n, unsigned seed) {
+  AlignedBuffer a(n);
+  const std::vector<double> x = Noise(n, seed);
+  std::copy(x.begin(), x.end(), a.data());
+  return a;
+}
+}  // namespace
+
+void ReportDotFloor(benchmark::State& state, double median_ns, std::size_t steps,
+                    std::size_t chunk) {
+  const Floor dot = MatchedFloor(median_ns, steps, chunk, [](std::size_t taps) {
+    return [a = AlignedNoise(taps, 1), b = AlignedNoise(taps, 2), taps](std::size_t) mutable {
+      benchmark::DoNotOptimize(a.data());
+      return Dot(a.data(), b.data(), taps);
+    };
+  });
+  state.counters["floor_dot_median_ns"] = dot.stats.median_ns;
+  state.counters["floor_dot_p999_over_median"] = dot.p999_over_median();
+}
+
 }  // namespace rcbench::bench

@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -175,6 +176,57 @@ StepStats MeasureStepLatency(F&& step, std::size_t steps, std::size_t chunk = 25
   return s;
 }
 
+// The machine's noise floor, in the same run, for a step of a given median: `reps` calls of one
+// kernel of `taps` per timed step (the same work every step, no schedule), sized so that its median
+// matches (proportional corrections until within 10%). FirFilter's time per tap jumps ~4x
+// between ~2900 and ~4400 taps (measured here: 150 ns at 2848 taps, 600 ns at 4432), so a
+// longer step repeats a kernel of at most kFloorMaxTaps instead of growing it.
+// make(taps) returns the kernel, a callable double(std::size_t step index).
+struct Floor {
+  std::size_t taps = 0, reps = 1;
+  StepStats stats;
+  double p999_over_median() const {
+    return stats.median_ns > 0 ? stats.p999_ns / stats.median_ns : 0.0;
+  }
+};
+inline constexpr std::size_t kFloorMaxTaps = 2048;
+template <typename Make>
+Floor MatchedFloor(double median_ns, std::size_t steps, std::size_t chunk, Make make) {
+  auto measure = [&](std::size_t taps, std::size_t reps, std::size_t count) {
+    auto kernel = make(taps);
+    return MeasureStepLatency(
+        [&](std::size_t k) {
+          double y = 0.0;
+          for (std::size_t r = 0; r < reps; ++r) y += kernel(k * reps + r);
+          return y;
+        },
+        count, chunk);
+  };
+  auto sized = [](double taps) {
+    return std::clamp<std::size_t>(8 * static_cast<std::size_t>(taps / 8.0 + 0.5), 8,
+                                   kFloorMaxTaps);
+  };
+  Floor f;
+  const double max_median = measure(kFloorMaxTaps, 1, 20'000).median_ns;
+  if (max_median <= 0.0 || median_ns <= 0.0) return f;
+  f.reps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(median_ns / max_median)));
+  f.taps = sized(double(kFloorMaxTaps) * median_ns / (double(f.reps) * max_median));
+  for (int round = 0; round < 4; ++round) {
+    const double guess = measure(f.taps, f.reps, 20'000).median_ns;
+    if (guess <= 0.0 || std::abs(guess / median_ns - 1.0) < 0.1) break;
+    f.taps = sized(double(f.taps) * median_ns / guess);
+  }
+  f.stats = measure(f.taps, f.reps, steps);
+  return f;
+}
+
+// Sets floor_dot_median_ns and floor_dot_p999_over_median: the MatchedFloor of a Dot()
+// over two fixed buffers (no moving window, no state), timed like the step. Where this
+// fixed work reads p99.9/median above 2, the machine at that moment cannot show 2 for
+// any step of that median.
+void ReportDotFloor(benchmark::State& state, double median_ns, std::size_t steps,
+                    std::size_t chunk);
+
 // Thread CPU time in ns (CLOCK_THREAD_CPUTIME_ID): unaffected by time the thread spends
 // switched out, which on a shared 2-core machine dominates wall-clock noise.
 double ThreadCpuNs() noexcept;
@@ -201,7 +253,7 @@ inline constexpr std::size_t kStepInputSamples = 4096 / sizeof(double);
 class StepInputPage {
  public:
   StepInputPage();
-  double operator[](std::size_t k) const noexcept { return x_[k % kStepInputSamples]; }
+  const double& operator[](std::size_t k) const noexcept { return x_[k % kStepInputSamples]; }
 
  private:
   struct Free {
@@ -264,6 +316,7 @@ void RunStepBenchmark(benchmark::State& state, std::size_t total_taps, F&& step)
                                              LatencySteps(total_taps), LatencyChunk(ns));
   const double ratio = total_taps > 0 ? InterleavedRatioToLimit(step, total_taps, ns) : 0.0;
   ReportStep(state, ns, total_taps, stats, ratio);
+  ReportDotFloor(state, stats.median_ns, LatencySteps(total_taps), LatencyChunk(ns));
 }
 
 }  // namespace rcbench::bench

@@ -6,6 +6,7 @@
 #include "bench/bench_util.h"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -72,6 +73,23 @@ TEST_CASE("MeasureStepLatency counts the step's allocations and no others") {
       },
       5000, 100);
   CHECK(one.allocs_per_step == Approx(1.0));
+}
+
+TEST_CASE("StepInput is one page-aligned 4 KiB page of noise, read with wrap-around") {
+  const StepInputPage& x = StepInput();
+  const auto first = reinterpret_cast<std::uintptr_t>(&x[0]);
+  CHECK(first % 4096 == 0);
+  CHECK(reinterpret_cast<std::uintptr_t>(&x[kStepInputSamples - 1]) - first == 4096 - 8);
+  double sum = 0.0, sum2 = 0.0;
+  for (std::size_t k = 0; k < kStepInputSamples; ++k) {
+    CHECK(&x[k + 3 * kStepInputSamples] == &x[k]);
+    sum += x[k];
+    sum2 += x[k] * x[k];
+  }
+  // Unit Gaussian noise: 512 samples give a mean within ~4 / sqrt(512) = 0.18 of 0 and a
+  // variance within 0.3 of 1 at more than 4 sigma (the seed is fixed; this checks the copy).
+  CHECK(std::abs(sum / kStepInputSamples) < 0.18);
+  CHECK(std::abs(sum2 / kStepInputSamples - 1.0) < 0.3);
 }
 
 }  // namespace

@@ -255,50 +255,6 @@ double DirectFirNs(std::size_t taps) {
   return cache[taps] = ns[ns.size() / 2];
 }
 
-// The machine's noise floor for a step of a given median: `reps` calls of one kernel of
-// `taps` per timed step (the same work every step, no schedule), sized so that its median
-// matches (proportional corrections until within 10%). FirFilter's time per tap jumps ~4x
-// between ~2900 and ~4400 taps (measured here: 150 ns at 2848 taps, 600 ns at 4432), so a
-// longer step repeats a kernel of at most kFloorMaxTaps instead of growing it.
-// make(taps) returns the kernel, a callable double(std::size_t step index).
-struct Floor {
-  std::size_t taps = 0, reps = 1;
-  StepStats stats;
-  double p999_over_median() const {
-    return stats.median_ns > 0 ? stats.p999_ns / stats.median_ns : 0.0;
-  }
-};
-constexpr std::size_t kFloorMaxTaps = 2048;
-template <typename Make>
-Floor MatchedFloor(double median_ns, std::size_t steps, std::size_t chunk, Make make) {
-  auto measure = [&](std::size_t taps, std::size_t reps, std::size_t count) {
-    auto kernel = make(taps);
-    return MeasureStepLatency(
-        [&](std::size_t k) {
-          double y = 0.0;
-          for (std::size_t r = 0; r < reps; ++r) y += kernel(k * reps + r);
-          return y;
-        },
-        count, chunk);
-  };
-  auto sized = [](double taps) {
-    return std::clamp<std::size_t>(8 * static_cast<std::size_t>(taps / 8.0 + 0.5), 8,
-                                   kFloorMaxTaps);
-  };
-  Floor f;
-  const double max_median = measure(kFloorMaxTaps, 1, 20'000).median_ns;
-  if (max_median <= 0.0 || median_ns <= 0.0) return f;
-  f.reps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(median_ns / max_median)));
-  f.taps = sized(double(kFloorMaxTaps) * median_ns / (double(f.reps) * max_median));
-  for (int round = 0; round < 4; ++round) {
-    const double guess = measure(f.taps, f.reps, 20'000).median_ns;
-    if (guess <= 0.0 || std::abs(guess / median_ns - 1.0) < 0.1) break;
-    f.taps = sized(double(f.taps) * median_ns / guess);
-  }
-  f.stats = measure(f.taps, f.reps, steps);
-  return f;
-}
-
 void BM_PartitionedStep(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const auto block = static_cast<std::size_t>(state.range(1));
@@ -326,18 +282,7 @@ void BM_PartitionedStep(benchmark::State& state) {
     state.counters["floor_reps"] = double(fir.reps);
     state.counters["floor_median_ns"] = fir.stats.median_ns;
     state.counters["floor_p999_over_median"] = fir.p999_over_median();
-    const Floor dot = MatchedFloor(s.median_ns, steps, LatencyChunk(ns), [&](std::size_t taps) {
-      AlignedBuffer a(taps), b(taps);
-      const auto na = Noise(taps, 1), nb = Noise(taps, 2);
-      std::copy(na.begin(), na.end(), a.data());
-      std::copy(nb.begin(), nb.end(), b.data());
-      return [a = std::move(a), b = std::move(b), taps](std::size_t) mutable {
-        benchmark::DoNotOptimize(a.data());
-        return Dot(a.data(), b.data(), taps);
-      };
-    });
-    state.counters["floor_dot_median_ns"] = dot.stats.median_ns;
-    state.counters["floor_dot_p999_over_median"] = dot.p999_over_median();
+    ReportDotFloor(state, s.median_ns, steps, LatencyChunk(ns));
   }
   state.counters["block_size"] = double(f.block_size());
   state.counters["partitions"] = double(f.partitions());
