@@ -72,6 +72,8 @@ std::uint64_t ReadTsc() noexcept {
   return __rdtscp(&aux);
 }
 
+void DrainStores() noexcept { _mm_mfence(); }
+
 std::uint64_t ReadTsc(unsigned& cpu) noexcept {
   unsigned aux;
   const std::uint64_t t = __rdtscp(&aux);

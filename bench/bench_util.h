@@ -105,6 +105,9 @@ inline std::size_t LatencyChunk(double ns_per_step) noexcept {
   return std::clamp<std::size_t>(static_cast<std::size_t>(50'000.0 / (ns_per_step + 1.0)), 4, 512);
 }
 
+// mfence: every store so far is globally visible before the next instruction runs.
+void DrainStores() noexcept;
+
 template <typename F>
 StepStats MeasureStepLatency(F&& step, std::size_t steps, std::size_t chunk = 256) {
   chunk = std::max<std::size_t>(chunk, 1);
@@ -112,7 +115,10 @@ StepStats MeasureStepLatency(F&& step, std::size_t steps, std::size_t chunk = 25
   std::vector<std::uint64_t> ticks(steps);  // kept steps, copied from chunk_ticks
   // A chunk's steps are recorded here (at most 4 KiB, re-touched every chunk) and copied
   // to ticks after it, outside the timed stream: storing into the 1.6 MiB ticks directly
-  // would enter a new page, with a possible TLB miss, every 512 steps.
+  // would enter a new page, with a possible TLB miss, every 512 steps. The copy's stores
+  // then drain (DrainStores) before the next chunk: without that the first step of
+  // nearly every chunk waited for them (4096-tap partitioned filter, 512-step chunks:
+  // 361-381 of 400 first steps above 1.9x the median, 3-7 with the fence, ad-hoc driver).
   std::vector<std::uint64_t> chunk_ticks(chunk);
   std::vector<std::uint64_t> all_ticks;   // set-aside steps, then every step
   all_ticks.reserve(max_chunks * chunk);  // pages touched only when a chunk is set aside
@@ -155,6 +161,7 @@ StepStats MeasureStepLatency(F&& step, std::size_t steps, std::size_t chunk = 25
       }
       for (std::size_t i = 0; i < n; ++i, ++k) benchmark::DoNotOptimize(step(k));
     }
+    DrainStores();  // the copy's stores (new lines of ticks) must not delay the next step
     prev = ReadTsc(cpu_prev);  // the threshold's median and the copy are not timed
   }
   const std::size_t allocs = AllocationsSoFar() - allocs0;
