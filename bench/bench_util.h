@@ -57,7 +57,7 @@ struct StepStats {
 double TscTicksPerNs();
 std::uint64_t ReadTsc() noexcept;
 // rdtscp, and TSC_AUX's low 12 bits. On bare metal Linux keeps its CPU number there; on
-// this VM rdtscp returns the host's value, the physical CPU the vCPU runs on (105-308
+// this VM rdtscp returns the host's value, the physical CPU the vCPU runs on (84-311
 // seen while pinned to vCPU 0 or 1; sched_getcpu() said 0 or 1), so a change means the
 // hypervisor moved the vCPU, with cold caches and TLB.
 std::uint64_t ReadTsc(unsigned& cpu) noexcept;
@@ -183,10 +183,10 @@ StepStats MeasureStepLatency(F&& step, std::size_t steps, std::size_t chunk = 25
   return s;
 }
 
-// The machine's noise floor, in the same run, for a step of a given median: `reps` calls of one
-// kernel of `taps` per timed step (the same work every step, no schedule), sized so that its median
-// matches (proportional corrections until within 10%). FirFilter's time per tap jumps ~4x
-// between ~2900 and ~4400 taps (measured here: 150 ns at 2848 taps, 600 ns at 4432), so a
+// The machine's noise floor, in the same run, for a step of a given median: `reps` calls
+// of one kernel of `taps` per timed step (the same work every step, no schedule), sized
+// so that its median matches (proportional corrections until within 10%). FirFilter's time per tap
+// jumps ~4x between ~2900 and ~4400 taps (measured here: 150 ns at 2848 taps, 600 ns at 4432), so a
 // longer step repeats a kernel of at most kFloorMaxTaps instead of growing it.
 // make(taps) returns the kernel, a callable double(std::size_t step index).
 struct Floor {
@@ -251,11 +251,11 @@ class LoopTimer {
 
 // The input of every Step() benchmark: kStepInputSamples of unit Gaussian noise in one
 // page-aligned 4 KiB page, read as x[k] for any step index k (wrapping). A real-time loop
-// reads its sample from one ADC register; an input stream that enters a new page every
-// 512 steps pays a TLB miss there once the hypervisor has flushed the TLB (about 1/512
-// of the steps: on this VM it made 2000-tap AlignedFir steps 2.3x the median at p99.9,
-// against 1.3x from one page, ad-hoc driver, pinned core), which is the harness's cost,
-// not the controller's.
+// reads its sample from one ADC register. On this VM a page untouched for some hundreds
+// of steps often costs a TLB miss when touched again, so an input stream that enters a
+// new page every 512 steps charged that miss to about 1 step in 512 (2000-tap AlignedFir,
+// ad-hoc driver, pinned core: p99.9/median 2.33 from eight pages, 1.33 from one), which
+// is the harness's cost, not the controller's.
 inline constexpr std::size_t kStepInputSamples = 4096 / sizeof(double);
 class StepInputPage {
  public:
