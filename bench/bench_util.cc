@@ -179,7 +179,8 @@ void ReportStep(benchmark::State& state, double ns_per_step, std::size_t total_t
   state.counters["p999_over_median"] = stats.median_ns > 0 ? stats.p999_ns / stats.median_ns : 0;
   state.counters["allocs_per_step"] = stats.allocs_per_step;
   // The histogram's bookkeeping (MeasureStepLatency): chunks set aside as the thread
-  // away or migrated, the threshold used, every timed step's p99.9 and max, the core.
+  // away or migrated, the threshold used, every timed step's p99.9 and max, the host
+  // CPU's TSC_AUX.
   state.counters["away_chunks"] = double(stats.away_chunks);
   state.counters["kept_chunks"] = double(stats.kept_chunks);
   state.counters["migrations"] = double(stats.migrations);

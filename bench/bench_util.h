@@ -48,7 +48,7 @@ struct StepStats {
   std::size_t migrations = 0;    // chunks set aside because TSC_AUX changed (below)
   double away_threshold_ns = 0;  // the threshold this histogram used
   // Over every timed step, set-aside chunks included (migrated chunks excepted: their
-  // stamps come from two cores' TSCs).
+  // stamps come from two host CPUs' TSCs).
   double all_median_ns = 0, all_p999_ns = 0, all_max_ns = 0;
   unsigned cpu = 0;  // TSC_AUX of the last timed step (see ReadTsc)
 };
@@ -78,7 +78,7 @@ StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs);
 // aside like an interruption, and interruptions shorter than it stay in. So
 //  - steps of more than ~250 ns median (threshold above 5 us) keep the timer ticks that
 //    fit under 20x their median; above ~2.5 us they keep them all (the direct FIRs' and
-//    anchors' p99.9 of 1.4-16x are those ticks);
+//    anchors' p99.9 of 1.4-15x are those ticks);
 //  - a rare, genuinely slow step (one per schedule period, say) is only in all_max_ns
 //    and all_p999_ns; the partitioned filter's balance is also checked without timing
 //    (schedule_max_over_mean, core/partitioned_fir_test.cc).
