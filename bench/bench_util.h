@@ -57,7 +57,7 @@ struct StepStats {
 double TscTicksPerNs();
 std::uint64_t ReadTsc() noexcept;
 // rdtscp, and TSC_AUX's low 12 bits. On bare metal Linux keeps its CPU number there; on
-// this VM rdtscp returns the host's value, the physical CPU the vCPU runs on (84-311
+// this VM rdtscp returns the host's value, the physical CPU the vCPU runs on (81-318
 // seen while pinned to vCPU 0 or 1; sched_getcpu() said 0 or 1), so a change means the
 // hypervisor moved the vCPU, with cold caches and TLB.
 std::uint64_t ReadTsc(unsigned& cpu) noexcept;

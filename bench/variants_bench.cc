@@ -54,7 +54,8 @@ double ReferencePeriodSamples(const ControllerDesign& d) {
 // r[k] = sin(2 pi k / period), by rotating (cos, sin) once per call: no table, so the
 // timed steps read no memory that enters a new page every 512 samples (a one-period
 // table spans four pages at N = 2000; see StepInputPage in bench_util.h). The rotation's
-// rounding changes the amplitude by about 1e-16 per step, 1e-8 after 1e8 steps.
+// rounding moves the amplitude off 1 by at most 4.7e-9 after 1e8 steps (measured for
+// periods 250, 500 and 2000).
 class SineReference {
  public:
   explicit SineReference(double period_samples)
