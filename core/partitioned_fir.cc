@@ -182,6 +182,7 @@ PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
                                            std::size_t far_block_size_samples, bool with_head)
     : taps_(taps.size()),
       b_(block_size_samples ? block_size_samples : DefaultBlockSize(taps.size())),
+      stride_((b_ + 1 + kAlign - 1) / kAlign * kAlign),
       m_(2 * b_),
       log_m_(std::bit_width(m_) - 1),
       head_taps_(with_head ? std::min(taps.size(), 2 * b_) : 0),
@@ -221,13 +222,13 @@ PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
   work_im_.assign(2 * m_, 0.0);
   acc_re_.assign(bins, 0.0);
   acc_im_.assign(bins, 0.0);
-  fdl_re_.assign(p_ * bins, 0.0);
-  fdl_im_.assign(p_ * bins, 0.0);
+  fdl_re_.assign(p_ * stride_, 0.0);
+  fdl_im_.assign(p_ * stride_, 0.0);
   blocks_.assign(3 * b_, 0.0);
   // Spectra of the partitions: taps [2B + pB, 2B + (p+1)B), zero-padded to M, times 1/M
   // (the inverse FFT's scale; exact, M is a power of two).
-  h_re_.resize(p_ * bins);
-  h_im_.resize(p_ * bins);
+  h_re_.assign(p_ * stride_, 0.0);
+  h_im_.assign(p_ * stride_, 0.0);
   for (std::size_t p = 0; p < p_; ++p) {
     std::fill(work_re_.begin(), work_re_.end(), 0.0);
     std::fill(work_im_.begin(), work_im_.end(), 0.0);
@@ -239,8 +240,8 @@ PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
       FftPass(pass, 0, static_cast<std::uint32_t>(m_ / 2), false);
     const double inv_m = 1.0 / double(m_);
     for (std::size_t k = 0; k < bins; ++k) {
-      h_re_[p * bins + k] = work_re_[k] * inv_m;
-      h_im_[p * bins + k] = work_im_[k] * inv_m;
+      h_re_[p * stride_ + k] = work_re_[k] * inv_m;
+      h_im_[p * stride_ + k] = work_im_[k] * inv_m;
     }
   }
   std::fill(work_re_.begin(), work_re_.end(), 0.0);
@@ -364,7 +365,6 @@ void PartitionedFirFilter::FftPass(std::uint32_t pass, std::uint32_t t0, std::ui
 }
 
 void PartitionedFirFilter::RunPiece(const Piece& pc) noexcept {
-  const std::size_t bins = b_ + 1;
   double* work_re = work_re_.data() + wbuf_ * m_;
   double* work_im = work_im_.data() + wbuf_ * m_;
   switch (pc.op) {
@@ -389,12 +389,14 @@ void PartitionedFirFilter::RunPiece(const Piece& pc) noexcept {
       FftPass(pc.arg, pc.begin, pc.end, false);
       break;
     case kStore:
-      std::copy(work_re + pc.begin, work_re + pc.end, fdl_re_.begin() + fdl_new_ * bins + pc.begin);
-      std::copy(work_im + pc.begin, work_im + pc.end, fdl_im_.begin() + fdl_new_ * bins + pc.begin);
+      std::copy(work_re + pc.begin, work_re + pc.end,
+                fdl_re_.begin() + fdl_new_ * stride_ + pc.begin);
+      std::copy(work_im + pc.begin, work_im + pc.end,
+                fdl_im_.begin() + fdl_new_ * stride_ + pc.begin);
       break;
     case kMac: {
       const std::size_t slot = (fdl_new_ + pc.arg) % p_;
-      const std::size_t h = pc.arg * bins + pc.begin, x = slot * bins + pc.begin;
+      const std::size_t h = pc.arg * stride_ + pc.begin, x = slot * stride_ + pc.begin;
       ComplexMac(acc_re_.data() + pc.begin, acc_im_.data() + pc.begin, h_re_.data() + h,
                  h_im_.data() + h, fdl_re_.data() + x, fdl_im_.data() + x, pc.end - pc.begin,
                  pc.arg == 0);

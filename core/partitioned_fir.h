@@ -15,6 +15,7 @@
 #include <span>
 #include <vector>
 
+#include "core/cache_aligned.h"
 #include "core/filters.h"
 
 namespace rcbench {
@@ -84,17 +85,19 @@ class PartitionedFirFilter {
   PartitionedFirFilter(std::span<const double> taps, std::size_t block_size_samples,
                        std::size_t far_block_size_samples, bool with_head);
 
-  std::size_t taps_, b_, m_, log_m_, head_taps_, tail_end_, p_;
+  std::size_t taps_, b_, stride_, m_, log_m_, head_taps_, tail_end_, p_;
   bool with_head_;
   FirFilter head_;
   std::unique_ptr<PartitionedFirFilter> far_;
-  // Spectra, split re/im, B+1 bins each: partitions of h, and the delay line of inputs.
-  std::vector<double> h_re_, h_im_, fdl_re_, fdl_im_;
-  std::vector<double> acc_re_, acc_im_;
-  std::vector<double> work_re_, work_im_;  // 2 FFT buffers of M: written / read as the tail
-  std::vector<double> tw_re_, tw_im_;      // per pass, h entries at offset h-1
-  std::vector<std::uint32_t> rev_;         // bit reversal of log_m_ bits
-  std::vector<double> blocks_;             // 3 input blocks of B (ring)
+  // Spectra, split re/im, B+1 bins each, stride_ apart (B+1 rounded up to a whole cache
+  // line, so that every partition starts on one): partitions of h, and the delay line of
+  // inputs. All buffers start on a cache line.
+  CacheAlignedVector h_re_, h_im_, fdl_re_, fdl_im_;
+  CacheAlignedVector acc_re_, acc_im_;
+  CacheAlignedVector work_re_, work_im_;  // 2 FFT buffers of M: written / read as the tail
+  CacheAlignedVector tw_re_, tw_im_;      // per pass, h entries at offset h-1
+  std::vector<std::uint32_t> rev_;        // bit reversal of log_m_ bits
+  CacheAlignedVector blocks_;             // 3 input blocks of B (ring)
   std::vector<Piece> pieces_;
   std::vector<std::uint32_t> group_begin_;  // B + 1 offsets into pieces_
   std::size_t s_ = 0;                       // sample index within the block
