@@ -305,12 +305,12 @@ BENCHMARK(BM_PartitionedStep)
     ->ArgsProduct({{4096}, {16, 32, 64, 128}, {0}})
     ->ArgsProduct({{16384}, {32, 64, 128, 256, 512, 1024}, {0}})
     ->ArgsProduct({{65536}, {64, 128, 256, 512, 1024}, {0}})
-    // Two levels: block, far block (65536 / 0 / 0 is 256 / 4096).
+    // Two levels: block, far block (65536 / 0 / 0 is 128 / 2048; 256 / 4096 was the
+    // default before the buffers were cache-line aligned).
     ->Args({16384, 64, 1024})
     ->Args({16384, 128, 1024})
     ->Args({16384, 64, 512})
     ->Args({65536, 64, 2048})
-    ->Args({65536, 128, 2048})
     ->Args({65536, 256, 2048})
     ->Args({65536, 128, 1024})
     ->Args({65536, 256, 4096});

@@ -31,18 +31,22 @@ constexpr std::uint32_t kFirstPasses = 3, kFirstGroup = 8;
 // AVX-512), refitted on the schedules it gave: one MAC ~0.86 TSC ticks (~0.4 ns); a
 // gathered element with its share of the three first passes 3.1 MACs; a butterfly of a
 // later pass 1.25, plus 4 per contiguous run (one kernel call); a copied element 0.4;
-// entering one piece (dispatch, loop set-up, remainder loop) 18.
+// entering one piece (dispatch, loop set-up, remainder loop) 18. Fitted before the
+// buffers were cache-line aligned. A refit on aligned buffers (per-slot mean times,
+// 65536-tap default) priced a gather at ~6 MACs and a piece at 40-80, but its schedules
+// were not more even in the far level (dearest 1 % of slots 178-182 ticks against 157),
+// so the model stays.
 constexpr double kMacCost = 1.0, kLoadCost = 3.1, kButterflyCost = 1.25, kMoveCost = 0.4,
                  kPieceCost = 18.0, kRunCost = 4.0;
 // A level whose spectra (H and the delay line, 32 bytes per bin and partition) exceed
 // the L2 (1 MiB on Zen 5) streams them from L3: its multiply-adds and its stores into the
-// delay line cost kStreamedCostScale times as much. Measured on the 65536-tap default's far level
-// (B2 = 4096, 14 partitions, 1.75 MiB), the mean time of each of its 4096 sample slots by
-// the kind of work in it, scale 1 / 1.6 / 2: MAC slots 266 / 241 / 227 TSC ticks against
-// FFT-pass slots 240 / 245 / 250 and gather slots 243 / 254 / 264; the dearest 0.1 % of
-// slots 370 / 327 / 328 ticks. At 16384 taps (one level, 498 KiB) the kinds balance at
-// scale 1 (MAC 185, FFT 176, gather 194 ticks). The L2 size is the reference machine's,
-// fixed rather than queried, so that a filter's schedule does not depend on the host.
+// delay line cost kStreamedCostScale times as much. Measured on the 65536-tap filter's far
+// level of B2 = 4096 (14 partitions, 1.75 MiB, buffers not yet aligned), the mean time of each of
+// its 4096 sample slots by the kind of work in it, scale 1 / 1.6 / 2: MAC slots 266 / 241 / 227 TSC
+// ticks against FFT-pass slots 240 / 245 / 250 and gather slots 243 / 254 / 264; the dearest 0.1 %
+// of slots 370 / 327 / 328 ticks. At 16384 taps (one level, 498 KiB) the kinds balance at scale 1
+// (MAC 185, FFT 176, gather 194 ticks). The L2 size is the reference machine's, fixed rather than
+// queried, so that a filter's schedule does not depend on the host.
 constexpr double kL2Bytes = 1024.0 * 1024.0, kStreamedCostScale = 1.6;
 // Pieces other than the last of an op are whole multiples of this many elements: the
 // fused first passes need groups of 8, and 8 doubles are one AVX-512 vector.
@@ -146,9 +150,9 @@ RCBENCH_CLONES void ComplexMac(double* __restrict acc_re, double* __restrict acc
 
 std::size_t PartitionedFirFilter::DefaultFarBlockSize(std::size_t taps) noexcept {
   // Above kTwoLevelMinTaps one level streams too many bytes per sample (32 taps / B) or
-  // needs too long a head (2B); a far level of B2 ~ taps / 16 streams ~0.5 KiB per
-  // sample and leaves 2 B2 taps to the near level (measured at 65536 taps,
-  // docs/performance.md).
+  // needs too long a head (2B); a far level of B2 ~ taps / 32 streams ~1 KiB per sample
+  // and leaves 2 B2 taps to the near level. At 65536 taps 2048 was faster than 4096, with
+  // a lower p99.9 in ns, and at 131072 taps 4096 than 8192 (docs/performance.md).
   if (taps <= kTwoLevelMinTaps) return 0;
   const std::size_t far = std::bit_ceil((taps + kFarPartitions - 1) / kFarPartitions);
   return std::min<std::size_t>(far, 8192);
@@ -156,7 +160,7 @@ std::size_t PartitionedFirFilter::DefaultFarBlockSize(std::size_t taps) noexcept
 
 std::size_t PartitionedFirFilter::DefaultBlockSize(std::size_t taps) noexcept {
   // Two levels: the near level's 2 B2 taps in partitions of B2 / 16 (30 partitions).
-  if (const std::size_t far = DefaultFarBlockSize(taps)) return far / kFarPartitions;
+  if (const std::size_t far = DefaultFarBlockSize(taps)) return far / kNearBlocksPerFar;
   // Head cost ~ 2B taps and MAC cost ~ taps / B per sample balance near B ~ sqrt(taps);
   // but the tail streams 32 taps / B bytes of spectra and delay line per sample, which
   // set the slow samples once that is more than ~2 KiB (measured at 16384 and 65536

@@ -47,13 +47,14 @@ class PartitionedFirFilter {
 
   // One level up to kTwoLevelMinTaps: clamp(max(bit_floor(sqrt(taps)), bit_ceil(taps /
   // 64)), 32, 1024), i.e. 64 at 4096 taps, 256 at 16384, at most 64 - 2 partitions.
-  // Beyond: DefaultFarBlockSize(taps) / 16 (256 at 65536 taps).
+  // Beyond: DefaultFarBlockSize(taps) / kNearBlocksPerFar (128 at 65536 taps).
   static std::size_t DefaultBlockSize(std::size_t taps) noexcept;
-  // 0 up to kTwoLevelMinTaps, else min(bit_ceil(taps / 16), 8192) (4096 at 65536 taps).
+  // 0 up to kTwoLevelMinTaps, else min(bit_ceil(taps / kFarPartitions), 8192) (2048 at
+  // 65536 taps: 30 far partitions).
   static std::size_t DefaultFarBlockSize(std::size_t taps) noexcept;
   static constexpr std::size_t kMaxDefaultPartitions = 64, kMinDefaultBlock = 32,
                                kMaxDefaultBlock = 1024, kTwoLevelMinTaps = 16384,
-                               kFarPartitions = 16;
+                               kFarPartitions = 32, kNearBlocksPerFar = 16;
 
   // The work the near level's schedule gives to sample s of a block (s < block_size()),
   // for tests and tuning (the far level's is that of a one-level filter of its block). All zero for

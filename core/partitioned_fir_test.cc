@@ -110,13 +110,14 @@ TEST_CASE("Partitioned FIR default block size: sqrt(taps), at most 64 partitions
   CHECK(F::DefaultBlockSize(8192) == 128);
   CHECK(F::DefaultBlockSize(16384) == 256);
   CHECK(F::DefaultFarBlockSize(16384) == 0);
-  CHECK(F::DefaultBlockSize(65536) == 256);
-  CHECK(F::DefaultFarBlockSize(65536) == 4096);
+  CHECK(F::DefaultBlockSize(65536) == 128);
+  CHECK(F::DefaultFarBlockSize(65536) == 2048);
   CHECK(F::DefaultFarBlockSize(std::size_t{1} << 20) == 8192);
   CHECK(F::DefaultBlockSize(std::size_t{1} << 20) == 512);
   // The rule between them: a power of two, never below bit_floor(sqrt(taps)) (the head /
-  // multiply-add balance), and at most 64 partitions per level up to 65536 taps (the
-  // bytes each level streams per sample); beyond 16384 taps a far level.
+  // multiply-add balance; with two levels, sqrt of the near level's 2 B2 taps), and at
+  // most 64 partitions per level up to 65536 taps (the bytes each level streams per
+  // sample); beyond 16384 taps a far level.
   for (std::size_t taps :
        {1000, 3000, 4096, 5003, 8191, 12000, 16384, 16385, 30000, 40000, 65536}) {
     PartitionedFirFilter f(GaussianNoise(taps, 40), 0);
@@ -125,7 +126,8 @@ TEST_CASE("Partitioned FIR default block size: sqrt(taps), at most 64 partitions
     CHECK(b == F::DefaultBlockSize(taps));
     CHECK(far == F::DefaultFarBlockSize(taps));
     CHECK(std::has_single_bit(b));
-    CHECK(b >= std::bit_floor(static_cast<std::size_t>(std::sqrt(double(taps)))));
+    const std::size_t span = far ? 2 * far : taps;
+    CHECK(b >= std::bit_floor(static_cast<std::size_t>(std::sqrt(double(span)))));
     CHECK(f.partitions() + 2 <= F::kMaxDefaultPartitions);
     CHECK((far == 0) == (taps <= F::kTwoLevelMinTaps));
     if (far != 0) {
@@ -178,10 +180,11 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
   // The defaults at the issue's lengths (near level), a ragged length, the block sizes the
   // benchmark sweeps, and the default far levels' blocks (a one-level filter of B2 over the
   // same taps has the far level's schedule: it depends on B and the partition count only).
-  for (Case c : {Case{4096, 0}, Case{16384, 0}, Case{65536, 0}, Case{5003, 64}, Case{4096, 32},
-                 Case{4096, 128}, Case{16384, 32}, Case{16384, 64}, Case{16384, 128},
-                 Case{16384, 512}, Case{16384, 1024}, Case{65536, 128}, Case{65536, 256},
-                 Case{65536, 512}, Case{65536, 4096}, Case{20000, 2048}, Case{4096, 256}}) {
+  for (Case c :
+       {Case{4096, 0}, Case{16384, 0}, Case{65536, 0}, Case{5003, 64}, Case{4096, 32},
+        Case{4096, 128}, Case{16384, 32}, Case{16384, 64}, Case{16384, 128}, Case{16384, 512},
+        Case{16384, 1024}, Case{65536, 128}, Case{65536, 256}, Case{65536, 512}, Case{65536, 2048},
+        Case{65536, 4096}, Case{20000, 1024}, Case{4096, 256}}) {
     PartitionedFirFilter f(GaussianNoise(c.taps, 30), c.block);
     const std::size_t b = f.block_size(), m = 2 * b, log_m = std::bit_width(m) - 1;
     PartitionedFirFilter::SampleWork sum;
@@ -215,10 +218,12 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
   }
   // Only a level whose spectra exceed the L2 prices its MACs and stores as streamed from
   // L3: the 65536-tap default's far level (its schedule is that of a one-level filter of
-  // B2 = 4096 over the same taps; 1.75 MiB of spectra), not its near level (241 KiB) nor
+  // B2 = 2048 over the same taps; 1.88 MiB of spectra), not its near level (121 KiB) nor
   // the 16384-tap default (498 KiB).
+  CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 2048).spectra_cost_scale() > 1.0);
   CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 4096).spectra_cost_scale() > 1.0);
   CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 256).spectra_cost_scale() > 1.0);
+  CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 128, 2048).spectra_cost_scale() == 1.0);
   CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 256, 4096).spectra_cost_scale() == 1.0);
   CHECK(PartitionedFirFilter(GaussianNoise(16384, 32)).spectra_cost_scale() == 1.0);
   // Direct-only filters have no schedule.
