@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <new>
+#include <numeric>
 #include <random>
 #include <string>
 #include <utility>
@@ -119,9 +120,35 @@ std::uint64_t AwayThresholdTicks(std::uint64_t base_ticks, std::vector<std::uint
   return std::max(base_ticks, static_cast<std::uint64_t>(std::min(by_median, kMaxTicks)));
 }
 
+std::uint64_t TickStep(const std::vector<std::uint64_t>& raw_ticks) noexcept {
+  std::uint64_t q = 0;
+  for (const std::uint64_t t : raw_ticks) {
+    q = std::gcd(q, t);
+    if (q == 1) break;
+  }
+  return q == 0 ? 1 : q;
+}
+
+double GridPercentile(const std::vector<std::uint64_t>& sorted, double p, double q) noexcept {
+  if (sorted.empty()) return 0.0;
+  const std::size_t n = sorted.size();
+  const double rank = std::clamp(p, 0.0, 1.0) * double(n);  // in [0, n]
+  const auto at = std::min(n - 1, static_cast<std::size_t>(rank));
+  // The run of values equal to sorted[at]: [lo, hi).
+  const auto lo =
+      std::size_t(std::lower_bound(sorted.begin(), sorted.end(), sorted[at]) - sorted.begin());
+  const auto hi =
+      std::size_t(std::upper_bound(sorted.begin(), sorted.end(), sorted[at]) - sorted.begin());
+  const double within = (rank - double(lo)) / double(hi - lo);
+  return std::max(0.0, double(sorted[at]) - 0.5 * q + q * std::clamp(within, 0.0, 1.0));
+}
+
 StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs) {
   StepStats s;
   if (ticks.empty()) return s;
+  // The step of the raw intervals (the overhead subtracted below is one such interval).
+  const auto q = double(TickStep(ticks));
+  s.tick_step = q;
   const std::uint64_t oh = TscOverheadTicks();
   for (auto& t : ticks) t = t > oh ? t - oh : 0;
   const double k = 1.0 / TscTicksPerNs();
@@ -129,8 +156,10 @@ StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs) 
   for (auto t : ticks) sum += double(t);
   s.mean_ns = sum / ticks.size() * k;
   std::sort(ticks.begin(), ticks.end());
-  s.median_ns = ticks[ticks.size() / 2] * k;
-  s.p999_ns = ticks[std::min(ticks.size() - 1, ticks.size() * 999 / 1000)] * k;
+  s.median_grid_ns = ticks[ticks.size() / 2] * k;
+  s.p999_grid_ns = ticks[std::min(ticks.size() - 1, ticks.size() * 999 / 1000)] * k;
+  s.median_ns = GridPercentile(ticks, 0.5, q) * k;
+  s.p999_ns = GridPercentile(ticks, 0.999, q) * k;
   s.max_ns = ticks.back() * k;
   s.allocs_per_step = double(allocs) / ticks.size();
   return s;
@@ -177,6 +206,10 @@ void ReportStep(benchmark::State& state, double ns_per_step, std::size_t total_t
   state.counters["p999_ns"] = stats.p999_ns;
   state.counters["max_ns"] = stats.max_ns;
   state.counters["p999_over_median"] = stats.median_ns > 0 ? stats.p999_ns / stats.median_ns : 0;
+  // The same on the clock's grid (order statistics), and the grid's step.
+  state.counters["p999_over_median_grid"] =
+      stats.median_grid_ns > 0 ? stats.p999_grid_ns / stats.median_grid_ns : 0;
+  state.counters["tick_step"] = stats.tick_step;
   state.counters["allocs_per_step"] = stats.allocs_per_step;
   // The histogram's bookkeeping (MeasureStepLatency): chunks set aside as the thread
   // away or migrated, the threshold used, every timed step's p99.9 and max, the host

@@ -5,10 +5,12 @@
 // counts itself).
 #include "bench/bench_util.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <random>
 #include <vector>
 
 namespace rcbench::bench {
@@ -90,6 +92,55 @@ TEST_CASE("StepInput is one page-aligned 4 KiB page of noise, read with wrap-aro
   // variance within 0.3 of 1 at more than 4 sigma (the seed is fixed; this checks the copy).
   CHECK(std::abs(sum / kStepInputSamples) < 0.18);
   CHECK(std::abs(sum2 / kStepInputSamples - 1.0) < 0.3);
+}
+
+// Intervals of known length timed on a clock that advances in steps of q ticks, with
+// random phase: a step of d ticks reads q (floor((t0 + d) / q) - floor(t0 / q)).
+std::vector<std::uint64_t> OnGrid(const std::vector<double>& d, std::uint64_t q,
+                                  std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> phase(0.0, 1e6);
+  std::vector<std::uint64_t> m;
+  for (const double x : d) {
+    const double t0 = phase(rng);
+    m.push_back(q * (std::uint64_t(std::floor((t0 + x) / double(q))) -
+                     std::uint64_t(std::floor(t0 / double(q)))));
+  }
+  std::sort(m.begin(), m.end());
+  return m;
+}
+
+double TruePercentile(std::vector<double> d, double p) {
+  std::sort(d.begin(), d.end());
+  return d[std::size_t(p * double(d.size()))];
+}
+
+TEST_CASE("GridPercentile recovers percentiles that the clock's grid hides") {
+  constexpr std::uint64_t kQ = 21;  // this VM's TSC step
+  // The grouped-data percentile's error on smooth distributions, simulated offline for
+  // six shapes: at most 2.6 ticks of 21 for the median, 2.3 for the p99.9 of an
+  // exponential tail (it reads high, by up to 19, for the p99.9 of a distribution with a
+  // hard edge). The order statistic is off by up to a whole step: the bell below has its
+  // median midway between grid points (168 or 189), the exponential's p99.9 reads 273
+  // for 264.
+  constexpr double kMedianTol = kQ / 8.0, kTailTol = kQ / 4.0;
+  std::mt19937_64 rng(7);
+  std::exponential_distribution<double> tail(1.0 / 15.0);
+  std::normal_distribution<double> bell(178.5, 8.0);
+  std::vector<double> exp_d, norm_d;
+  for (int i = 0; i < 400'000; ++i) {
+    exp_d.push_back(160.0 + tail(rng));
+    norm_d.push_back(bell(rng));
+  }
+  const auto exp_m = OnGrid(exp_d, kQ, rng), norm_m = OnGrid(norm_d, kQ, rng);
+  CHECK(TickStep(exp_m) == kQ);
+  CHECK(std::abs(GridPercentile(exp_m, 0.5, kQ) - TruePercentile(exp_d, 0.5)) < kMedianTol);
+  CHECK(std::abs(GridPercentile(norm_m, 0.5, kQ) - TruePercentile(norm_d, 0.5)) < kMedianTol);
+  CHECK(std::abs(GridPercentile(exp_m, 0.999, kQ) - TruePercentile(exp_d, 0.999)) < kTailTol);
+  // On a clock that counts every tick it is the order statistic, within half a tick.
+  const std::vector<std::uint64_t> fine = {3, 5, 5, 8, 13, 21, 34};
+  CHECK(TickStep(fine) == 1);
+  CHECK(std::abs(GridPercentile(fine, 0.5, 1.0) - 8.0) <= 0.5);
+  CHECK(GridPercentile({}, 0.5, 21.0) == 0.0);
 }
 
 }  // namespace

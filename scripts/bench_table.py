@@ -12,6 +12,7 @@ COLUMNS = [("taps", "taps", "{:.0f}"), ("ratio_to_limit", "ratio_to_limit", "{:.
            ("speedup_vs_direct", "vs direct", "{:.2f}"), ("ns_per_step", "ns/step", "{:.1f}"),
            ("median_ns", "median ns", "{:.0f}"), ("p999_ns", "p99.9 ns", "{:.0f}"),
            ("p999_over_median", "p99.9/median", "{:.2f}"),
+           ("p999_over_median_grid", "same, on the grid", "{:.2f}"),
            ("all_p999_over_median", "all steps p99.9/median", "{:.2f}"),
            ("floor_dot_p999_over_median", "floor p99.9/median", "{:.2f}"),
            ("allocs_per_step", "allocs/step", "{:.0f}"), ("state_bytes", "state bytes", "{:.0f}")]
