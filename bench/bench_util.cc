@@ -9,7 +9,6 @@
 #include <map>
 #include <mutex>
 #include <new>
-#include <numeric>
 #include <random>
 #include <string>
 #include <utility>
@@ -120,13 +119,52 @@ std::uint64_t AwayThresholdTicks(std::uint64_t base_ticks, std::vector<std::uint
   return std::max(base_ticks, static_cast<std::uint64_t>(std::min(by_median, kMaxTicks)));
 }
 
-std::uint64_t TickStep(const std::vector<std::uint64_t>& raw_ticks) noexcept {
-  std::uint64_t q = 0;
-  for (const std::uint64_t t : raw_ticks) {
-    q = std::gcd(q, t);
-    if (q == 1) break;
+namespace {
+// Readings of one grid point: a run of distinct values each one tick from the next (a
+// step of 24.5 ticks reads 73 or 74). [lo, hi) in `sorted`, count-weighted centre.
+struct GridRun {
+  std::size_t lo, hi;
+  double centre;
+};
+GridRun RunAt(const std::vector<std::uint64_t>& sorted, std::size_t at, bool merge) noexcept {
+  std::size_t lo = at, hi = at + 1;
+  const auto joins = [merge](std::uint64_t a, std::uint64_t b) {
+    return b == a || (merge && b == a + 1);
+  };
+  while (lo > 0 && joins(sorted[lo - 1], sorted[lo])) --lo;
+  while (hi < sorted.size() && joins(sorted[hi - 1], sorted[hi])) ++hi;
+  double sum = 0.0;
+  for (std::size_t i = lo; i < hi; ++i) sum += double(sorted[i]);
+  return {lo, hi, sum / double(hi - lo)};
+}
+}  // namespace
+
+double TickStep(const std::vector<std::uint64_t>& sorted) noexcept {
+  // Runs of adjacent values; a run wider than kJitterTicks is a clock that counts single
+  // ticks (step 1). Else each run is a grid point: its index is the gaps so far in units
+  // of the smallest gap (a gap of two steps is a grid point no interval hit), and the
+  // step is the count-weighted least-squares slope of the runs' centres over the index
+  // (sparse tail runs, whose centres are off by up to half a tick, weigh little).
+  constexpr std::uint64_t kJitterTicks = 1;
+  std::vector<GridRun> runs;
+  for (std::size_t at = 0; at < sorted.size();) {
+    const GridRun r = RunAt(sorted, at, true);
+    if (sorted[r.hi - 1] - sorted[r.lo] > kJitterTicks) return 1.0;
+    runs.push_back(r);
+    at = r.hi;
   }
-  return q == 0 ? 1 : q;
+  if (runs.size() < 2) return 1.0;
+  double min_gap = runs[1].centre - runs[0].centre;
+  for (std::size_t i = 2; i < runs.size(); ++i)
+    min_gap = std::min(min_gap, runs[i].centre - runs[i - 1].centre);
+  double w = 0, wj = 0, wc = 0, wjj = 0, wjc = 0, j = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (i > 0) j += std::max(1.0, std::round((runs[i].centre - runs[i - 1].centre) / min_gap));
+    const double n = double(runs[i].hi - runs[i].lo), c = runs[i].centre;
+    w += n, wj += n * j, wc += n * c, wjj += n * j * j, wjc += n * j * c;
+  }
+  const double var = wjj - wj * wj / w;
+  return var > 0 ? std::max(1.0, (wjc - wj * wc / w) / var) : 1.0;
 }
 
 double GridPercentile(const std::vector<std::uint64_t>& sorted, double p, double q) noexcept {
@@ -134,21 +172,16 @@ double GridPercentile(const std::vector<std::uint64_t>& sorted, double p, double
   const std::size_t n = sorted.size();
   const double rank = std::clamp(p, 0.0, 1.0) * double(n);  // in [0, n]
   const auto at = std::min(n - 1, static_cast<std::size_t>(rank));
-  // The run of values equal to sorted[at]: [lo, hi).
-  const auto lo =
-      std::size_t(std::lower_bound(sorted.begin(), sorted.end(), sorted[at]) - sorted.begin());
-  const auto hi =
-      std::size_t(std::upper_bound(sorted.begin(), sorted.end(), sorted[at]) - sorted.begin());
-  const double within = (rank - double(lo)) / double(hi - lo);
-  return std::max(0.0, double(sorted[at]) - 0.5 * q + q * std::clamp(within, 0.0, 1.0));
+  // The readings of sorted[at]'s grid point (equal values on a fine clock) are spread
+  // evenly over [centre - q/2, centre + q/2).
+  const GridRun r = RunAt(sorted, at, q >= 2.0);
+  const double within = (rank - double(r.lo)) / double(r.hi - r.lo);
+  return std::max(0.0, r.centre - 0.5 * q + q * std::clamp(within, 0.0, 1.0));
 }
 
 StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs) {
   StepStats s;
   if (ticks.empty()) return s;
-  // The step of the raw intervals (the overhead subtracted below is one such interval).
-  const auto q = double(TickStep(ticks));
-  s.tick_step = q;
   const std::uint64_t oh = TscOverheadTicks();
   for (auto& t : ticks) t = t > oh ? t - oh : 0;
   const double k = 1.0 / TscTicksPerNs();
@@ -156,6 +189,8 @@ StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs) 
   for (auto t : ticks) sum += double(t);
   s.mean_ns = sum / ticks.size() * k;
   std::sort(ticks.begin(), ticks.end());
+  const double q = TickStep(ticks);
+  s.tick_step = q;
   s.median_grid_ns = ticks[ticks.size() / 2] * k;
   s.p999_grid_ns = ticks[std::min(ticks.size() - 1, ticks.size() * 999 / 1000)] * k;
   s.median_ns = GridPercentile(ticks, 0.5, q) * k;

@@ -43,7 +43,7 @@ struct StepStats {
   // (GridPercentile); the *_grid_ns are the plain order statistics, on the clock's grid.
   double mean_ns = 0, median_ns = 0, p999_ns = 0, max_ns = 0;
   double median_grid_ns = 0, p999_grid_ns = 0;
-  double tick_step = 1;  // the clock's step in ticks (TickStep), 21 on this VM
+  double tick_step = 1;  // the clock's step in ticks (TickStep)
   double allocs_per_step = 0;
   std::size_t steps = 0;        // asked for
   std::size_t kept_steps = 0;   // == steps unless too many chunks were set aside
@@ -68,16 +68,17 @@ std::uint64_t ReadTsc(unsigned& cpu) noexcept;
 // Timer overhead (ticks) of an empty timed region, subtracted from every sample.
 std::uint64_t TscOverheadTicks();
 
-// The step in which the clock advances: the gcd of the timed intervals, in ticks. On
-// this VM (AMD Zen 5) the TSC advances by 21 ticks every 10 ns; on a clock that counts
-// every tick it is 1.
-std::uint64_t TickStep(const std::vector<std::uint64_t>& raw_ticks) noexcept;
+// The step in which the clock advances, in ticks, from sorted intervals: the TSC of
+// these VMs counts in 10 ns steps, 21 ticks on a 2.1 GHz host and 24.5 on a 2.445 GHz
+// one (readings 49, 73 or 74, 98, ...); 1 for a clock that counts every tick.
+double TickStep(const std::vector<std::uint64_t>& sorted) noexcept;
 // Percentile p (0..1) of sorted times on a clock that advances in steps of q ticks. An
 // interval timed as v lasted between v - q and v + q (the two stamps' phases on the
 // grid are random), so the order statistic can be off by up to a step: a 75 ns step
 // reads 70 or 80 ns here, and a median of 40 ns moves p99.9/median in steps of 0.25.
-// The grouped-data percentile spreads the values equal to v evenly over [v - q/2,
-// v + q/2) and interpolates; for q = 1 it is the order statistic within half a tick.
+// The grouped-data percentile spreads the readings of one grid point evenly over
+// [c - q/2, c + q/2) around their mean c and interpolates; for q < 2 it is the order
+// statistic within half a tick.
 double GridPercentile(const std::vector<std::uint64_t>& sorted, double p, double q) noexcept;
 StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs);
 

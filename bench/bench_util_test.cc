@@ -94,16 +94,16 @@ TEST_CASE("StepInput is one page-aligned 4 KiB page of noise, read with wrap-aro
   CHECK(std::abs(sum2 / kStepInputSamples - 1.0) < 0.3);
 }
 
-// Intervals of known length timed on a clock that advances in steps of q ticks, with
-// random phase: a step of d ticks reads q (floor((t0 + d) / q) - floor(t0 / q)).
-std::vector<std::uint64_t> OnGrid(const std::vector<double>& d, std::uint64_t q,
-                                  std::mt19937_64& rng) {
+// Intervals of known length timed on a clock that advances in steps of q ticks (not
+// always a whole number), with random phase: the counter reads floor(k q) at its k-th
+// step, so a step of d ticks reads floor(k1 q) - floor(k0 q), k = floor(t / q).
+std::vector<std::uint64_t> OnGrid(const std::vector<double>& d, double q, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> phase(0.0, 1e6);
+  const auto counter = [q](double t) { return std::uint64_t(std::floor(std::floor(t / q) * q)); };
   std::vector<std::uint64_t> m;
   for (const double x : d) {
     const double t0 = phase(rng);
-    m.push_back(q * (std::uint64_t(std::floor((t0 + x) / double(q))) -
-                     std::uint64_t(std::floor(t0 / double(q)))));
+    m.push_back(counter(t0 + x) - counter(t0));
   }
   std::sort(m.begin(), m.end());
   return m;
@@ -115,32 +115,39 @@ double TruePercentile(std::vector<double> d, double p) {
 }
 
 TEST_CASE("GridPercentile recovers percentiles that the clock's grid hides") {
-  constexpr std::uint64_t kQ = 21;  // this VM's TSC step
   // The grouped-data percentile's error on smooth distributions, simulated offline for
-  // six shapes: at most 2.6 ticks of 21 for the median, 2.3 for the p99.9 of an
-  // exponential tail (it reads high, by up to 19, for the p99.9 of a distribution with a
-  // hard edge). The order statistic is off by up to a whole step: the bell below has its
-  // median midway between grid points (168 or 189), the exponential's p99.9 reads 273
-  // for 264.
-  constexpr double kMedianTol = kQ / 8.0, kTailTol = kQ / 4.0;
-  std::mt19937_64 rng(7);
-  std::exponential_distribution<double> tail(1.0 / 15.0);
-  std::normal_distribution<double> bell(178.5, 8.0);
-  std::vector<double> exp_d, norm_d;
-  for (int i = 0; i < 400'000; ++i) {
-    exp_d.push_back(160.0 + tail(rng));
-    norm_d.push_back(bell(rng));
+  // six shapes at a step of 21 ticks: at most 2.6 ticks for the median, 2.3 for the p99.9
+  // of an exponential tail (it reads high, by up to 19, for the p99.9 of a distribution
+  // with a hard edge). The order statistic is off by up to a whole step: the bell below
+  // has its median midway between grid points (168 or 189), the exponential's p99.9
+  // reads 273 for 264. Both VMs' clocks: 10 ns at 2.1 GHz (21 ticks) and 2.445 GHz
+  // (24.5 ticks, readings alternate 24 and 25 ticks apart).
+  for (const double q : {21.0, 24.5}) {
+    CAPTURE(q);
+    const double median_tol = q / 8.0, tail_tol = q / 4.0, step_tol = 0.05;
+    std::mt19937_64 rng(7);
+    std::exponential_distribution<double> tail(1.0 / 15.0);
+    std::normal_distribution<double> bell(178.5, 8.0);
+    std::vector<double> exp_d, norm_d;
+    for (int i = 0; i < 400'000; ++i) {
+      exp_d.push_back(160.0 + tail(rng));
+      norm_d.push_back(bell(rng));
+    }
+    const auto exp_m = OnGrid(exp_d, q, rng), norm_m = OnGrid(norm_d, q, rng);
+    CHECK(std::abs(TickStep(exp_m) - q) < step_tol);
+    CHECK(std::abs(TickStep(norm_m) - q) < step_tol);
+    const double q_est = TickStep(exp_m);
+    CHECK(std::abs(GridPercentile(exp_m, 0.5, q_est) - TruePercentile(exp_d, 0.5)) < median_tol);
+    CHECK(std::abs(GridPercentile(norm_m, 0.5, q_est) - TruePercentile(norm_d, 0.5)) < median_tol);
+    CHECK(std::abs(GridPercentile(exp_m, 0.999, q_est) - TruePercentile(exp_d, 0.999)) < tail_tol);
   }
-  const auto exp_m = OnGrid(exp_d, kQ, rng), norm_m = OnGrid(norm_d, kQ, rng);
-  CHECK(TickStep(exp_m) == kQ);
-  CHECK(std::abs(GridPercentile(exp_m, 0.5, kQ) - TruePercentile(exp_d, 0.5)) < kMedianTol);
-  CHECK(std::abs(GridPercentile(norm_m, 0.5, kQ) - TruePercentile(norm_d, 0.5)) < kMedianTol);
-  CHECK(std::abs(GridPercentile(exp_m, 0.999, kQ) - TruePercentile(exp_d, 0.999)) < kTailTol);
   // On a clock that counts every tick it is the order statistic, within half a tick.
-  const std::vector<std::uint64_t> fine = {3, 5, 5, 8, 13, 21, 34};
-  CHECK(TickStep(fine) == 1);
-  CHECK(std::abs(GridPercentile(fine, 0.5, 1.0) - 8.0) <= 0.5);
+  std::vector<std::uint64_t> fine;
+  for (std::uint64_t t = 100; t < 140; ++t) fine.insert(fine.end(), 1 + t % 3, t);
+  CHECK(TickStep(fine) == 1.0);
+  CHECK(std::abs(GridPercentile(fine, 0.5, 1.0) - double(fine[fine.size() / 2])) <= 0.5);
   CHECK(GridPercentile({}, 0.5, 21.0) == 0.0);
+  CHECK(TickStep({}) == 1.0);
 }
 
 }  // namespace
