@@ -76,8 +76,8 @@ std::vector<Case> Cases() {
       {"fir-256", 20000, MakeFilter<rcbench::FirFilter>(256)},
       {"fir-1024", 10000, MakeFilter<rcbench::FirFilter>(1024)},
       {"float-fir-1024", 10000, MakeFilter<rcbench::FloatFirFilter>(1024)},
-      // Whole blocks (the default B = 256 at 16384 taps: 20 of them), so that every slice
-      // of the FFT schedule counts equally.
+      // Whole blocks (the default at 16384 taps is 64 / 1024: 80 near blocks, 5 far
+      // ones), so that every slice of both FFT schedules counts equally.
       {"partitioned-16384", 128 * 40, MakeFilter<rcbench::PartitionedFirFilter>(16384)},
   };
   for (const std::string& v : rcbench::VariantNames())

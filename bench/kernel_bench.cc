@@ -305,9 +305,13 @@ BENCHMARK(BM_PartitionedStep)
     ->ArgsProduct({{4096}, {16, 32, 64, 128}, {0}})
     ->ArgsProduct({{16384}, {32, 64, 128, 256, 512, 1024}, {0}})
     ->ArgsProduct({{65536}, {64, 128, 256, 512, 1024}, {0}})
-    // Two levels: block, far block (65536 / 0 / 0 is 128 / 2048; 256 / 4096 was the
-    // default before the buffers were cache-line aligned).
-    ->Args({16384, 64, 1024})
+    // The boundary of the two-level default (8192 taps is one level of 128), and two
+    // levels: block, far block (16384 / 0 / 0 is 64 / 1024, 65536 / 0 / 0 128 / 2048;
+    // 16384 / 32 / 512 is the rule without its 1024 floor, 256 / 4096 the 65536 default
+    // before the buffers were cache-line aligned).
+    ->Args({8192, 0, 0})
+    ->Args({8192, 64, 512})
+    ->Args({16384, 32, 512})
     ->Args({16384, 128, 1024})
     ->Args({16384, 64, 512})
     ->Args({65536, 64, 2048})

@@ -152,10 +152,13 @@ std::size_t PartitionedFirFilter::DefaultFarBlockSize(std::size_t taps) noexcept
   // Above kTwoLevelMinTaps one level streams too many bytes per sample (32 taps / B) or
   // needs too long a head (2B); a far level of B2 ~ taps / 32 streams ~1 KiB per sample
   // and leaves 2 B2 taps to the near level. At 65536 taps 2048 was faster than 4096, with
-  // a lower p99.9 in ns, and at 131072 taps 4096 than 8192 (docs/performance.md).
+  // a lower p99.9 in ns, and at 131072 taps 4096 than 8192; at 16384 taps 1024 (64 /
+  // 1024) was faster than one level of 256 with a lower p99.9 in ns on Zen 3, whose
+  // 512 KiB L2 the one level's 498 KiB of spectra fill, and no worse on Zen 5
+  // (docs/performance.md).
   if (taps <= kTwoLevelMinTaps) return 0;
   const std::size_t far = std::bit_ceil((taps + kFarPartitions - 1) / kFarPartitions);
-  return std::min<std::size_t>(far, 8192);
+  return std::clamp<std::size_t>(far, kMinDefaultFarBlock, 8192);
 }
 
 std::size_t PartitionedFirFilter::DefaultBlockSize(std::size_t taps) noexcept {

@@ -46,15 +46,17 @@ class PartitionedFirFilter {
   std::size_t state_bytes() const noexcept;
 
   // One level up to kTwoLevelMinTaps: clamp(max(bit_floor(sqrt(taps)), bit_ceil(taps /
-  // 64)), 32, 1024), i.e. 64 at 4096 taps, 256 at 16384, at most 64 - 2 partitions.
-  // Beyond: DefaultFarBlockSize(taps) / kNearBlocksPerFar (128 at 65536 taps).
+  // 64)), 32, 1024), i.e. 64 at 4096 taps, 128 at 8192, at most 64 - 2 partitions.
+  // Beyond: DefaultFarBlockSize(taps) / kNearBlocksPerFar (64 at 16384 taps, 128 at
+  // 65536).
   static std::size_t DefaultBlockSize(std::size_t taps) noexcept;
-  // 0 up to kTwoLevelMinTaps, else min(bit_ceil(taps / kFarPartitions), 8192) (2048 at
-  // 65536 taps: 30 far partitions).
+  // 0 up to kTwoLevelMinTaps, else clamp(bit_ceil(taps / kFarPartitions), 1024, 8192)
+  // (1024 at 16384 taps: 14 far partitions; 2048 at 65536: 30).
   static std::size_t DefaultFarBlockSize(std::size_t taps) noexcept;
   static constexpr std::size_t kMaxDefaultPartitions = 64, kMinDefaultBlock = 32,
-                               kMaxDefaultBlock = 1024, kTwoLevelMinTaps = 16384,
-                               kFarPartitions = 32, kNearBlocksPerFar = 16;
+                               kMaxDefaultBlock = 1024, kTwoLevelMinTaps = 8192,
+                               kFarPartitions = 32, kNearBlocksPerFar = 16,
+                               kMinDefaultFarBlock = 1024;
 
   // The work the near level's schedule gives to sample s of a block (s < block_size()),
   // for tests and tuning (the far level's is that of a one-level filter of its block). All zero for

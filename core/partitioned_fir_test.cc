@@ -47,11 +47,13 @@ TEST_CASE("Partitioned FIR equals direct convolution to 1e-12 relative") {
     std::size_t taps, block;
   };
   // Direct-only (taps <= 2B), exact multiples of B, a ragged last partition, the
-  // default block size at the issue's 4096 and 16384 taps, and 8192 (B = 128), and the
-  // blocks around the 16384 default up to the one the 65536 default uses (1024).
+  // defaults at 4096 and 8192 taps (one level, B = 64 and 128) and 16384 (two levels,
+  // 64 / 1024), and one-level blocks at 16384 taps up to the far block of the 65536
+  // default (2048).
   for (Case c : {Case{50, 32}, Case{64, 32}, Case{65, 32}, Case{100, 8}, Case{1000, 32},
                  Case{1024, 64}, Case{5003, 64}, Case{4096, 0}, Case{8192, 0}, Case{16384, 0},
-                 Case{16384, 128}, Case{16384, 512}, Case{16384, 1024}}) {
+                 Case{16384, 128}, Case{16384, 256}, Case{16384, 512}, Case{16384, 1024},
+                 Case{16384, 2048}}) {
     const auto h = GaussianNoise(c.taps, 10 + c.taps);
     const auto x = GaussianNoise(2 * c.taps + 3000, 20 + c.taps);
     PartitionedFirFilter f(h, c.block);
@@ -108,8 +110,10 @@ TEST_CASE("Partitioned FIR default block size: sqrt(taps), at most 64 partitions
   CHECK(F::DefaultBlockSize(100) == 32);
   CHECK(F::DefaultBlockSize(4096) == 64);
   CHECK(F::DefaultBlockSize(8192) == 128);
-  CHECK(F::DefaultBlockSize(16384) == 256);
-  CHECK(F::DefaultFarBlockSize(16384) == 0);
+  CHECK(F::DefaultFarBlockSize(8192) == 0);
+  CHECK(F::DefaultBlockSize(16384) == 64);
+  CHECK(F::DefaultFarBlockSize(16384) == 1024);
+  CHECK(F::DefaultFarBlockSize(8193) == 1024);
   CHECK(F::DefaultBlockSize(65536) == 128);
   CHECK(F::DefaultFarBlockSize(65536) == 2048);
   CHECK(F::DefaultFarBlockSize(std::size_t{1} << 20) == 8192);
@@ -117,9 +121,9 @@ TEST_CASE("Partitioned FIR default block size: sqrt(taps), at most 64 partitions
   // The rule between them: a power of two, never below bit_floor(sqrt(taps)) (the head /
   // multiply-add balance; with two levels, sqrt of the near level's 2 B2 taps), and at
   // most 64 partitions per level up to 65536 taps (the bytes each level streams per
-  // sample); beyond 16384 taps a far level.
+  // sample); beyond 8192 taps a far level.
   for (std::size_t taps :
-       {1000, 3000, 4096, 5003, 8191, 12000, 16384, 16385, 30000, 40000, 65536}) {
+       {1000, 3000, 4096, 5003, 8191, 8192, 8193, 12000, 16384, 16385, 30000, 40000, 65536}) {
     PartitionedFirFilter f(GaussianNoise(taps, 40), 0);
     const std::size_t b = f.block_size(), far = f.far_block_size();
     CAPTURE(taps, b, f.partitions(), far, f.far_partitions());
@@ -144,7 +148,8 @@ TEST_CASE("Partitioned FIR with two levels equals direct convolution, also after
     std::size_t taps, block, far;
   };
   // Ragged far partitions, a far level barely used (taps just above 2 B2), the 16384-tap
-  // split the benchmark sweeps, and the default two-level rule just above 16384 taps.
+  // default (64 / 1024), and the default rule at 20000 taps (64 / 1024, a ragged far
+  // partition).
   for (Case c :
        {Case{5003, 16, 128}, Case{1100, 32, 512}, Case{16384, 64, 1024}, Case{20000, 0, 0}}) {
     const auto h = GaussianNoise(c.taps, 50 + c.taps);
@@ -219,13 +224,15 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
   // Only a level whose spectra exceed the L2 prices its MACs and stores as streamed from
   // L3: the 65536-tap default's far level (its schedule is that of a one-level filter of
   // B2 = 2048 over the same taps; 1.88 MiB of spectra), not its near level (121 KiB) nor
-  // the 16384-tap default (498 KiB).
+  // a 16384-tap level (498 KiB as one level of 256, 448 KiB as the default's far level).
   CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 2048).spectra_cost_scale() > 1.0);
   CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 4096).spectra_cost_scale() > 1.0);
   CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 256).spectra_cost_scale() > 1.0);
   CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 128, 2048).spectra_cost_scale() == 1.0);
   CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 256, 4096).spectra_cost_scale() == 1.0);
+  CHECK(PartitionedFirFilter(GaussianNoise(16384, 32), 256).spectra_cost_scale() == 1.0);
   CHECK(PartitionedFirFilter(GaussianNoise(16384, 32)).spectra_cost_scale() == 1.0);
+  CHECK(PartitionedFirFilter(GaussianNoise(16384, 32), 1024).spectra_cost_scale() == 1.0);
   // Direct-only filters have no schedule.
   PartitionedFirFilter direct(GaussianNoise(50, 31), 32);
   CHECK(direct.ScheduledCost(direct.ScheduledWork(0)) == 0.0);
