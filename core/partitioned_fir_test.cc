@@ -50,10 +50,10 @@ TEST_CASE("Partitioned FIR equals direct convolution to 1e-12 relative") {
   // defaults at 4096 and 8192 taps (one level, B = 64 and 128) and 16384 (two levels,
   // 64 / 1024), and one-level blocks at 16384 taps up to the far block of the 65536
   // default (2048).
-  for (Case c : {Case{50, 32}, Case{64, 32}, Case{65, 32}, Case{100, 8}, Case{1000, 32},
-                 Case{1024, 64}, Case{5003, 64}, Case{4096, 0}, Case{8192, 0}, Case{16384, 0},
-                 Case{16384, 128}, Case{16384, 256}, Case{16384, 512}, Case{16384, 1024},
-                 Case{16384, 2048}}) {
+  for (Case c :
+       {Case{50, 32}, Case{64, 32}, Case{65, 32}, Case{100, 8}, Case{1000, 32}, Case{1024, 64},
+        Case{5003, 64}, Case{4096, 0}, Case{8192, 0}, Case{16384, 0}, Case{16384, 128},
+        Case{16384, 256}, Case{16384, 512}, Case{16384, 1024}, Case{16384, 2048}}) {
     const auto h = GaussianNoise(c.taps, 10 + c.taps);
     const auto x = GaussianNoise(2 * c.taps + 3000, 20 + c.taps);
     PartitionedFirFilter f(h, c.block);
