@@ -1,6 +1,7 @@
 #include "core/aligned_fir.h"
 
 #include <immintrin.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -40,6 +41,21 @@ AlignedDoubles& AlignedDoubles::operator=(const AlignedDoubles& o) {
 namespace {
 
 constexpr std::size_t kLanes = 8;  // doubles per 64-byte block
+// The plain path's tap copies (AVX2: one per 32-byte alignment of the window), from
+// this many past taps (below it the copy's varying peel costs more than the split
+// loads: Zen 3, 64 / 128 taps 11.6 / 17.3 ns with copies against 10.2 / 16.1 without;
+// 250 taps 27.7 against 29.6, 500 taps 47.2 against 55.2).
+constexpr std::size_t kPlainPhases = 4, kPlainPhasedMinTaps = 192;
+
+// This processor's L1D (glibc's cpuid reading); 32 KiB, the smallest of the x86-64
+// processors this targets, when it is not known.
+std::size_t L1DataCacheBytes() noexcept {
+  static const std::size_t bytes = [] {
+    const long b = sysconf(_SC_LEVEL1_DCACHE_SIZE);
+    return b > 0 ? static_cast<std::size_t>(b) : std::size_t{32 * 1024};
+  }();
+  return bytes;
+}
 
 std::size_t RoundUp8(std::size_t n) { return (n + kLanes - 1) / kLanes * kLanes; }
 
@@ -221,6 +237,18 @@ struct AlignedFir::Kernels {
   static double StepPlain(AlignedFir& f, double x) noexcept {
     PushPlain(f, x);
     return OutputPlain(f);
+  }
+  // Plain path with kPlainPhases copies of h[1..], copy c starting c doubles past a
+  // 64-byte boundary: the copy for pos_ mod 4 shares the window's 32-byte alignment, so
+  // none of the dispatched Dot()'s loads split a cache line (AVX2: 4 lanes).
+  static double OutputPlainPhased(const AlignedFir& f) noexcept {
+    const std::size_t n = f.taps_.size() - 1;
+    const double* h = f.phased_.data() + (f.pos_ % kPlainPhases) * (f.stride_ + 1);
+    return Dot(h, f.window_.data() + f.pos_, n) + f.taps_[0] * f.pending_;
+  }
+  static double StepPlainPhased(AlignedFir& f, double x) noexcept {
+    PushPlain(f, x);
+    return OutputPlainPhased(f);
   }
   // FeedbackStep through the selected output_ and push_ (plain, short and folded).
   static double FeedbackIndirect(AlignedFir& f, double e) noexcept {
@@ -435,7 +463,9 @@ AlignedFir::AlignedFir(std::span<const double> taps, std::size_t phase_copies, F
   // every block this step's sum reads, or the sum's loads alias a store in flight (the
   // processor then replays them: measured 20 ns instead of 6.6 ns for 64 taps). The sum
   // reads below pos + n + 7 (folded: its partner blocks below pos + n + 13).
-  if (vector_path_ && taps_.size() > kShortTaps) capacity_ = RoundUp8(n + (folded ? 13 : 7));
+  // The plain path likewise: Dot()'s masked blocks span up to 3 doubles past the window
+  // (on Zen 3 a masked load over the mirrored sample just stored cost ~13 ns a step).
+  if (taps_.size() > kShortTaps) capacity_ = RoundUp8(n + (folded ? 13 : 7));
   // The folded sum's partner blocks reach up to 15 doubles past the mirrored window.
   window_ = AlignedDoubles(2 * capacity_ + 3 * kLanes);
   // Folded: the m = taps - 2 terms h[1..taps-2] pair up (h[1 + j] = h[m - j]); the copies
@@ -444,7 +474,28 @@ AlignedFir::AlignedFir(std::span<const double> taps, std::size_t phase_copies, F
   const std::size_t copy_taps = folded ? half_ : n;
   stride_ = CopyStride(copy_taps);
   copies_ = phase_copies == 0 ? AutoPhaseCopies(copy_taps + 1) : phase_copies;
-  if (!vector_path_) return;
+  if (!vector_path_) {
+    // AVX2 (or scalar) through Dot(): a sliding window is misaligned against the taps 3
+    // samples in 4, and then half of the 32-byte loads split a cache line (Zen 3, 1001
+    // taps: 114-124 ns against 81-88 ns co-aligned). Four tap copies fix that where they
+    // and the window fit twice the L1D: the copies are read-only and stream from L2
+    // well (Zen 3, noncausal-fir-rc on paper 002's stage, 1001 taps and 48 KiB: 106-108
+    // ns per step against 132 ns with one copy, p99.9/median 1.61-1.62, floor 1.60-1.72).
+    copies_ = 1;
+    const std::size_t plain_stride = RoundUp8(n) + kLanes;
+    const std::size_t bytes = (window_.size() + kPlainPhases * plain_stride) * sizeof(double);
+    const bool phased = ActiveIsa() == Isa::kAvx2 && n >= kPlainPhasedMinTaps &&
+                        (phase_copies == 0 ? bytes <= 2 * L1DataCacheBytes() : phase_copies >= 4);
+    if (!phased) return;
+    copies_ = kPlainPhases;
+    stride_ = plain_stride;
+    phased_ = AlignedDoubles(kPlainPhases * (stride_ + 1));
+    for (std::size_t c = 0; c < kPlainPhases; ++c)
+      std::copy(taps_.begin() + 1, taps_.end(), phased_.data() + c * (stride_ + 1));
+    output_ = &Kernels::OutputPlainPhased;
+    step_ = &Kernels::StepPlainPhased;
+    return;
+  }
   if (taps_.size() <= kShortTaps) {
     copies_ = 1;
     phased_ = AlignedDoubles(2 * kLanes);

@@ -33,6 +33,8 @@
 #include <span>
 #include <vector>
 
+#include "core/cache_aligned.h"
+
 namespace rcbench {
 
 // 64-byte aligned, zero-initialised array of doubles; copies are deep.
@@ -88,7 +90,9 @@ class AlignedFir {
                                      std::size_t budget_bytes = kPhaseCopyBudgetBytes) noexcept;
 
   // phase_copies: 0 (automatic), 1, 2, 4 or 8. Throws std::invalid_argument if taps is
-  // empty or phase_copies is another value.
+  // empty or phase_copies is another value. Without AVX-512 (the plain path through
+  // Dot()) there are 4 copies or none: 4 when asked for 4 or 8, or automatically when the
+  // copies and the window fit twice the L1D, from 192 past taps (aligned_fir.cc).
   explicit AlignedFir(std::span<const double> taps, std::size_t phase_copies = 0,
                       Fold fold = Fold::kIfSymmetric);
 
@@ -134,11 +138,11 @@ class AlignedFir {
   double (*output_)(const AlignedFir&) noexcept;
   double (*step_)(AlignedFir&, double) noexcept;
   double (*feedback_)(AlignedFir&, double) noexcept;
-  std::vector<double> taps_;
-  std::size_t capacity_;    // window capacity M, a multiple of 8 >= taps - 1 (see the .cc)
-  std::size_t pos_ = 0;     // x[n-1] at window_[pos_] and window_[pos_ + M]
-  double pending_ = 0.0;    // x[n], the newest sample
-  std::size_t stride_ = 0;  // doubles per phase copy
+  CacheAlignedVector taps_;  // on a cache line: Dot()'s order depends on its alignment
+  std::size_t capacity_;     // window capacity M, a multiple of 8 >= taps - 1 (see the .cc)
+  std::size_t pos_ = 0;      // x[n-1] at window_[pos_] and window_[pos_ + M]
+  double pending_ = 0.0;     // x[n], the newest sample
+  std::size_t stride_ = 0;   // doubles per phase copy
   std::size_t copies_ = 1;
   std::size_t half_ = 0;  // folded: taps per copy (0 = not folded)
   // StepSeries: 0 = two calls, 1 = long direct, 2 = long folded; log2(8 / copies_).

@@ -37,5 +37,6 @@ struct CacheAlignedAllocator {
 };
 
 using CacheAlignedVector = std::vector<double, CacheAlignedAllocator<double>>;
+using CacheAlignedFloats = std::vector<float, CacheAlignedAllocator<float>>;
 
 }  // namespace rcbench

@@ -204,10 +204,28 @@ RCBENCH_AVX512 float DotAvx512F(const float* a, const float* b, std::size_t n) n
 // Lane masks for AVX2 masked loads: kMask + 8 - r has its first r lanes set.
 alignas(32) constexpr int kMask32[16] = {-1, -1, -1, -1, -1, -1, -1, -1, 0, 0, 0, 0, 0, 0, 0, 0};
 
+// From this length the AVX2 kernels peel a masked top block so that the blocks below
+// it start 32-byte aligned in `a` (and in `b` when it shares a's alignment, as the
+// aligned dot does). Anchored at n instead, a length that is not a multiple of the
+// vector split loads across cache lines: on Zen 3 a 1002-tap dot of two 64-byte-aligned
+// buffers ran 150 ns against 80 ns at 1000 or 1004 taps, and 80 ns with the peel. The
+// summation order then depends on a's address mod 32 bytes (as the AVX-512 kernel's
+// depends on it mod 64): callers that need the same result from two buffers keep `a` at
+// the same alignment (AlignedFir and FloatFirFilter store their taps on cache lines).
+constexpr std::size_t kAvx2PeelMin = 32;
+
 RCBENCH_AVX2 double DotAvx2D(const double* a, const double* b, std::size_t n) noexcept {
   if (n == 0) return 0.0;
   __m256d s0 = _mm256_setzero_pd(), s1 = s0, s2 = s0, s3 = s0;
   std::size_t i = n;
+  if (n >= kAvx2PeelMin) {
+    const std::size_t r = ((reinterpret_cast<std::uintptr_t>(a) / sizeof(double)) + n) % 4;
+    if (r != 0) {
+      i = n - r;
+      const __m256i m = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kMask32 + 8 - 2 * r));
+      s1 = _mm256_fmadd_pd(_mm256_maskload_pd(a + i, m), _mm256_maskload_pd(b + i, m), s1);
+    }
+  }
   while (i >= 17) {
     i -= 16;
     s0 = _mm256_fmadd_pd(_mm256_loadu_pd(a + i + 12), _mm256_loadu_pd(b + i + 12), s0);
@@ -243,6 +261,14 @@ RCBENCH_AVX2 float DotAvx2F(const float* a, const float* b, std::size_t n) noexc
   if (n == 0) return 0.0f;
   __m256 s0 = _mm256_setzero_ps(), s1 = s0, s2 = s0, s3 = s0;
   std::size_t i = n;
+  if (n >= 2 * kAvx2PeelMin) {
+    const std::size_t r = ((reinterpret_cast<std::uintptr_t>(a) / sizeof(float)) + n) % 8;
+    if (r != 0) {
+      i = n - r;
+      const __m256i m = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kMask32 + 8 - r));
+      s1 = _mm256_fmadd_ps(_mm256_maskload_ps(a + i, m), _mm256_maskload_ps(b + i, m), s1);
+    }
+  }
   while (i >= 33) {
     i -= 32;
     s0 = _mm256_fmadd_ps(_mm256_loadu_ps(a + i + 24), _mm256_loadu_ps(b + i + 24), s0);

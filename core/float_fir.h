@@ -8,6 +8,8 @@
 #include <span>
 #include <vector>
 
+#include "core/cache_aligned.h"
+
 namespace rcbench {
 
 // y[n] = sum_k h[k] x[n-k], h and x rounded to float, accumulated in float.
@@ -36,7 +38,7 @@ class FloatFirFilter {
   std::size_t state_bytes() const noexcept { return buf_.size() * sizeof(float); }
 
  private:
-  std::vector<float> taps_;
+  CacheAlignedFloats taps_;  // on a cache line: Dot()'s order depends on its alignment
   // Mirrored window of x[n-1] .. : buf_[pos_] = buf_[pos_ + capacity_] = x[n-1]. The
   // capacity is taps - 1 plus one vector, so the mirror store of a Push() never shares a
   // vector load with the sum's read range.
