@@ -3,7 +3,7 @@
 // partitions of B taps convolved in the frequency domain (overlap-save, a frequency-
 // domain delay line), whose inputs are known a block ahead. Each block's work (FFT,
 // spectral multiply-adds, inverse FFT) is cut into B slices of equal estimated cost, one
-// per Step(), so no sample pays for a whole FFT. Long filters (default: beyond 16384
+// per Step(), so no sample pays for a whole FFT. Long filters (default: beyond 8192
 // taps) add a far level, the same scheme with blocks of B2 > B over taps [2 B2, L).
 //   PartitionedFirFilter f(taps);          // block size(s) picked from taps.size()
 //   double y = f.Step(x);                  // same contract as FirFilter::Step
