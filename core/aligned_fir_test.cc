@@ -1,5 +1,6 @@
 #include "core/aligned_fir.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "core/dot.h"
+#include "core/simd_dispatch.h"
 #include "testing/alloc_counter.h"
 #include "testing/noise.h"
 
@@ -218,6 +220,37 @@ TEST_CASE("AlignedFir rejects empty taps and bad copy counts; auto keeps copies 
     INFO("taps " << n);
     CHECK(f.short_layout() == (f.vector_path() && n <= AlignedFir::kShortTaps));
   }
+}
+
+TEST_CASE("AlignedFir without AVX-512 keeps 4 tap copies from 192 past taps while they fit",
+          "[aligned_fir]") {
+  if (ActiveIsa() != Isa::kAvx2) return;  // the plain path's copies are for AVX2's Dot()
+  // Below the threshold, at it, well within twice the L1D (500 taps: ~24 KiB), and when
+  // asked for 1 or 4 explicitly.
+  CHECK(AlignedFir(GaussianNoise(192, 1)).phase_copies() == 1);
+  CHECK(AlignedFir(GaussianNoise(193, 1)).phase_copies() == 4);
+  CHECK(AlignedFir(GaussianNoise(500, 1)).phase_copies() == 4);
+  CHECK(AlignedFir(GaussianNoise(500, 1), 1).phase_copies() == 1);
+  CHECK(AlignedFir(GaussianNoise(100, 1), 4).phase_copies() == 1);
+  CHECK(AlignedFir(GaussianNoise(500, 1), 8).phase_copies() == 4);
+  // Far beyond any L1D (16384 taps: 640 KiB of copies and window): one copy.
+  CHECK(AlignedFir(GaussianNoise(16384, 1)).phase_copies() == 1);
+  // The copied layout gives the direct sum at every window phase (all four copies).
+  const auto h = GaussianNoise(301, 2);
+  const auto x = GaussianNoise(1200, 3);
+  AlignedFir f(h);
+  REQUIRE(f.phase_copies() == 4);
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t n = 0; n < x.size(); ++n) {
+    const double y = f.Step(x[n]);
+    double want = 0.0;
+    for (std::size_t k = 0; k < h.size() && k <= n; ++k) want += h[k] * x[n - k];
+    worst = std::max(worst, std::abs(y - want));
+    scale = std::max(scale, std::abs(want));
+  }
+  // 301 products of O(1) terms summed in another order: a few hundred ulps of max |y|.
+  constexpr double kReorderTol = 1e-13;
+  CHECK(worst <= kReorderTol * scale);
 }
 
 }  // namespace rcbench
