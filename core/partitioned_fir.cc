@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/simd_dispatch.h"
+
 namespace rcbench {
 
 namespace {
@@ -25,50 +27,9 @@ enum Op : std::uint32_t {
 // The first passes (h = 1, 2, 4) run inside groups of 8 as they are loaded.
 constexpr std::uint32_t kFirstPasses = 3, kFirstGroup = 8;
 
-// Cost model of the schedule, in units of one complex multiply-add (a bin of one
-// partition). Fitted by least squares to the median time of Step() at each sample index
-// of the block (9 filters, 4096 ... 65536 taps, B = 32 ... 512; Release build, AMD Zen 5,
-// AVX-512), refitted on the schedules it gave: one MAC ~0.86 TSC ticks (~0.4 ns); a
-// gathered element with its share of the three first passes 3.1 MACs; a butterfly of a
-// later pass 1.25, plus 4 per contiguous run (one kernel call); a copied element 0.4;
-// entering one piece (dispatch, loop set-up, remainder loop) 18. Fitted before the
-// buffers were cache-line aligned. A refit on aligned buffers (per-slot mean times,
-// 65536-tap default) priced a gather at ~6 MACs and a piece at 40-80, but its schedules
-// were not more even in the far level (dearest 1 % of slots 178-182 ticks against 157),
-// so the model stays.
-constexpr double kMacCost = 1.0, kLoadCost = 3.1, kButterflyCost = 1.25, kMoveCost = 0.4,
-                 kPieceCost = 18.0, kRunCost = 4.0;
-// A level whose spectra (H and the delay line, 32 bytes per bin and partition) exceed
-// the L2 (1 MiB on Zen 5) streams them from L3: its multiply-adds and its stores into the
-// delay line cost kStreamedCostScale times as much. Measured on the 65536-tap filter's far
-// level of B2 = 4096 (14 partitions, 1.75 MiB, buffers not yet aligned), the mean time of each of
-// its 4096 sample slots by the kind of work in it, scale 1 / 1.6 / 2: MAC slots 266 / 241 / 227 TSC
-// ticks against FFT-pass slots 240 / 245 / 250 and gather slots 243 / 254 / 264; the dearest 0.1 %
-// of slots 370 / 327 / 328 ticks. At 16384 taps (one level, 498 KiB) the kinds balance at scale 1
-// (MAC 185, FFT 176, gather 194 ticks). The L2 size is the reference machine's, fixed rather than
-// queried, so that a filter's schedule does not depend on the host.
-constexpr double kL2Bytes = 1024.0 * 1024.0, kStreamedCostScale = 1.6;
 // Pieces other than the last of an op are whole multiples of this many elements: the
 // fused first passes need groups of 8, and 8 doubles are one AVX-512 vector.
 constexpr std::uint32_t kAlign = 8;
-
-// Per element, averaged over a pass: a pass of h = 2^pass butterflies per run pays one
-// kernel call per h butterflies.
-double ElementCost(std::uint32_t op, std::uint32_t pass, double spectra_scale) {
-  switch (op) {
-    case kLoad:
-    case kHermLoad:
-      return kLoadCost;
-    case kFwdPass:
-    case kInvPass:
-      return kButterflyCost + kRunCost / double(std::uint32_t{1} << pass);
-    case kMac:
-      return kMacCost * spectra_scale;
-    case kStore:
-      return kMoveCost * spectra_scale;
-  }
-  return kMoveCost;
-}
 
 // The first three passes (h = 1, 2, 4) of the radix-2 FFT on one group of 8 held in
 // registers: a DFT of 8 with the constant twiddles 1, -+i and (1 -+ i)/sqrt(2) (forward:
@@ -148,6 +109,70 @@ RCBENCH_CLONES void ComplexMac(double* __restrict acc_re, double* __restrict acc
 
 }  // namespace
 
+// Zen 5 (AVX-512 clones): fitted to the median time of Step() at each sample index of the
+// block (9 filters, 4096 ... 65536 taps, B = 32 ... 512; Release build), refitted on the
+// schedules it gave: one MAC ~0.86 TSC ticks (~0.4 ns). Fitted before the buffers were
+// cache-line aligned; a refit on aligned buffers priced a gather at ~6 and a piece at
+// 40-80, but its schedules were not more even in the far level (dearest 1 % of slots
+// 178-182 ticks against 157), so the model stayed. Streamed scale: the 65536-tap filter's
+// far level of B2 = 4096 (1.75 MiB of spectra), scale 1 / 1.6 / 2: MAC slots 266 / 241 /
+// 227 ticks against FFT-pass slots 240 / 245 / 250 and gather slots 243 / 254 / 264.
+ScheduleCostModel ScheduleCostModel::Zen5Avx512() noexcept {
+  return {.mac = 1.0,
+          .load = 3.1,
+          .butterfly = 1.25,
+          .run = 4.0,
+          .move = 0.4,
+          .piece = 18.0,
+          .streamed_scale = 1.6,
+          .l2_bytes = 1024.0 * 1024.0};
+}
+
+// Zen 3 (AVX2 clones): one least-squares fit, prices shared by both levels and a constant
+// per schedule, to the 99th percentile of Step()'s time at each sample index of the
+// schedule's period (rdtscp around each step, the benchmarks' input page; 400-4000
+// periods; 4096 taps / B 64, 16384 / 64 + 1024 and 65536 / 128 + 2048, each cut by both
+// models, and 65536 / 256: 6528 indices): one MAC ~1.4 TSC ticks at the 99th percentile,
+// a gather 4.0, a butterfly 0.95, a run 6.5, a store 0.95, a piece 25.5, streamed MACs
+// 1.5x. The tail, not the mean, because the target is p99.9: fitted to the trimmed mean
+// the same data price a gather 4.6, a butterfly 1.3 and streamed MACs only 1.13x (the
+// spectra streamed from L3 vary more than the in-cache FFT passes).
+ScheduleCostModel ScheduleCostModel::Zen3Avx2() noexcept {
+  return {.mac = 1.0,
+          .load = 4.0,
+          .butterfly = 0.95,
+          .run = 6.5,
+          .move = 0.95,
+          .piece = 25.5,
+          .streamed_scale = 1.5,
+          .l2_bytes = 512.0 * 1024.0};
+}
+
+ScheduleCostModel ScheduleCostModel::ForThisCpu() noexcept {
+  // The kernels below are target_clones resolved by the CPU's features, not by
+  // RCBENCH_ISA, so the model follows the same test.
+  static const ScheduleCostModel model = IsaSupported(Isa::kAvx512) ? Zen5Avx512() : Zen3Avx2();
+  return model;
+}
+
+// Per element, averaged over a pass: a pass of h = 2^pass butterflies per run pays one
+// kernel call per h butterflies.
+double PartitionedFirFilter::ElementCost(std::uint32_t op, std::uint32_t pass) const noexcept {
+  switch (op) {
+    case kLoad:
+    case kHermLoad:
+      return costs_.load;
+    case kFwdPass:
+    case kInvPass:
+      return costs_.butterfly + costs_.run / double(std::uint32_t{1} << pass);
+    case kMac:
+      return costs_.mac * spectra_scale_;
+    case kStore:
+      return costs_.move * spectra_scale_;
+  }
+  return costs_.move;
+}
+
 std::size_t PartitionedFirFilter::DefaultFarBlockSize(std::size_t taps) noexcept {
   // Above kTwoLevelMinTaps one level streams too many bytes per sample (32 taps / B) or
   // needs too long a head (2B); a far level of B2 ~ taps / 32 streams ~1 KiB per sample
@@ -177,16 +202,18 @@ std::size_t PartitionedFirFilter::DefaultBlockSize(std::size_t taps) noexcept {
 
 PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
                                            std::size_t block_size_samples,
-                                           std::size_t far_block_size_samples)
+                                           std::size_t far_block_size_samples,
+                                           const ScheduleCostModel& costs)
     : PartitionedFirFilter(taps, block_size_samples,
                            block_size_samples == 0 && far_block_size_samples == 0
                                ? DefaultFarBlockSize(taps.size())
                                : far_block_size_samples,
-                           true) {}
+                           costs, true) {}
 
 PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
                                            std::size_t block_size_samples,
-                                           std::size_t far_block_size_samples, bool with_head)
+                                           std::size_t far_block_size_samples,
+                                           const ScheduleCostModel& costs, bool with_head)
     : taps_(taps.size()),
       b_(block_size_samples ? block_size_samples : DefaultBlockSize(taps.size())),
       stride_((b_ + 1 + kAlign - 1) / kAlign * kAlign),
@@ -197,6 +224,7 @@ PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
                                        : taps.size()),
       p_(tail_end_ > 2 * b_ ? (tail_end_ - 2 * b_ + b_ - 1) / b_ : 0),
       with_head_(with_head),
+      costs_(costs),
       head_(taps.empty() ? std::span<const double>() : taps.first(with_head ? head_taps_ : 1)) {
   if (far_block_size_samples && taps.size() > 2 * far_block_size_samples) {
     if (far_block_size_samples <= b_)
@@ -204,11 +232,16 @@ PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
                                   std::to_string(far_block_size_samples) +
                                   " must be larger than the block size " + std::to_string(b_));
     far_ = std::unique_ptr<PartitionedFirFilter>(
-        new PartitionedFirFilter(taps, far_block_size_samples, 0, false));
+        new PartitionedFirFilter(taps, far_block_size_samples, 0, costs, false));
   }
   if (b_ < 8 || b_ > 8192 || !std::has_single_bit(b_))
     throw std::invalid_argument("PartitionedFirFilter: block_size_samples = " + std::to_string(b_) +
                                 " must be a power of two in [8, 8192]");
+  for (const double price : {costs.mac, costs.load, costs.butterfly, costs.run, costs.move,
+                             costs.piece, costs.streamed_scale, costs.l2_bytes})
+    if (!(price > 0.0) || !std::isfinite(price))
+      throw std::invalid_argument(
+          "PartitionedFirFilter: every price of the ScheduleCostModel must be finite and > 0");
   if (p_ == 0) return;
   const std::size_t bins = b_ + 1;
   rev_.resize(m_);
@@ -253,7 +286,8 @@ PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
   }
   std::fill(work_re_.begin(), work_re_.end(), 0.0);
   std::fill(work_im_.begin(), work_im_.end(), 0.0);
-  if (2.0 * double(p_) * double(bins) * 16.0 > kL2Bytes) spectra_scale_ = kStreamedCostScale;
+  if (2.0 * double(p_) * double(bins) * 16.0 > costs_.l2_bytes)
+    spectra_scale_ = costs_.streamed_scale;
   BuildSchedule();
 }
 
@@ -281,14 +315,14 @@ void PartitionedFirFilter::BuildSchedule() {
     double used = 0.0, in_slice = 0.0, last = 0.0;
     std::size_t s = 0;
     for (const Job& j : jobs) {
-      const double c = ElementCost(j.op, j.arg, spectra_scale_);
+      const double c = ElementCost(j.op, j.arg);
       for (std::uint32_t i = 0; i < j.n;) {
         std::uint32_t take = j.n - i;
         if (s + 1 < b_) {
           // Cumulative target, but never more than one mean slice in this sample.
           const double room =
               std::min(total * double(s + 1) / double(b_) - used, total / double(b_) - in_slice) -
-              kPieceCost;
+              costs_.piece;
           const double groups = std::floor(room / (c * kAlign) + 0.5);
           take = groups < 1.0 ? 0 : std::min(take, static_cast<std::uint32_t>(groups) * kAlign);
         }
@@ -298,9 +332,9 @@ void PartitionedFirFilter::BuildSchedule() {
           continue;
         }
         pieces_.push_back({j.op, j.arg, i, i + take});
-        used += kPieceCost + c * take;
-        in_slice += kPieceCost + c * take;
-        if (s + 1 == b_) last += kPieceCost + c * take;
+        used += costs_.piece + c * take;
+        in_slice += costs_.piece + c * take;
+        if (s + 1 == b_) last += costs_.piece + c * take;
         i += take;
       }
     }
@@ -310,8 +344,8 @@ void PartitionedFirFilter::BuildSchedule() {
   // The number of pieces depends on the cuts, so T is not known in advance: take the
   // smallest T (bisection) for which the last slice is not dearer than the mean T / B. A
   // T too large only leaves the last slices light.
-  double lo = 0.0, hi = double(b_ + jobs.size()) * kPieceCost;
-  for (const Job& j : jobs) hi += ElementCost(j.op, j.arg, spectra_scale_) * j.n;
+  double lo = 0.0, hi = double(b_ + jobs.size()) * costs_.piece;
+  for (const Job& j : jobs) hi += ElementCost(j.op, j.arg) * j.n;
   while (pack(hi) > hi / double(b_)) hi *= 1.25;
   for (int it = 0; it < 40; ++it) {
     const double mid = 0.5 * (lo + hi);
@@ -348,10 +382,10 @@ PartitionedFirFilter::SampleWork PartitionedFirFilter::ScheduledWork(std::size_t
 }
 
 double PartitionedFirFilter::ScheduledCost(const SampleWork& w) const noexcept {
-  return kLoadCost * double(w.loads) + kButterflyCost * double(w.butterflies) +
-         kRunCost * double(w.runs) +
-         (kMacCost * double(w.macs) + kMoveCost * double(w.moves)) * spectra_scale_ +
-         kPieceCost * double(w.pieces);
+  return costs_.load * double(w.loads) + costs_.butterfly * double(w.butterflies) +
+         costs_.run * double(w.runs) +
+         (costs_.mac * double(w.macs) + costs_.move * double(w.moves)) * spectra_scale_ +
+         costs_.piece * double(w.pieces);
 }
 
 void PartitionedFirFilter::FftPass(std::uint32_t pass, std::uint32_t t0, std::uint32_t t1,

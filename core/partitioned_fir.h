@@ -20,6 +20,31 @@
 
 namespace rcbench {
 
+// Prices of the block schedule's operations, in units of one complex multiply-add (a bin
+// of one partition), fitted by least squares to the mean time of Step() at each sample
+// index of the block (docs/performance.md, "The schedule's cost model"). The schedule
+// balances these prices, so they decide how even the slow samples are, never the output.
+struct ScheduleCostModel {
+  double mac = 1.0;        // one complex multiply-add
+  double load = 0.0;       // a gathered element with its share of the three first passes
+  double butterfly = 0.0;  // a radix-2 butterfly of a later pass
+  double run = 0.0;        // one contiguous run of butterflies (one kernel call)
+  double move = 0.0;       // a bin stored into the delay line
+  double piece = 0.0;      // entering one piece (dispatch, loop set-up, remainder loop)
+  // A level whose spectra (H and the delay line, 32 bytes per bin and partition) exceed
+  // l2_bytes streams them from L3: its MACs and stores cost streamed_scale times as much.
+  double streamed_scale = 1.0;
+  double l2_bytes = 0.0;
+
+  // AMD Zen 5, AVX-512 kernels, 1 MiB L2 (9 filters, 4096 ... 65536 taps).
+  static ScheduleCostModel Zen5Avx512() noexcept;
+  // AMD Zen 3, AVX2 kernels, 512 KiB L2 (4096, 16384 and 65536 taps, one and two levels).
+  static ScheduleCostModel Zen3Avx2() noexcept;
+  // The model of the kernels this CPU runs: Zen5Avx512() where the FFT and MAC kernels'
+  // AVX-512 clones run, else Zen3Avx2() (also for scalar kernels, which were not fitted).
+  static ScheduleCostModel ForThisCpu() noexcept;
+};
+
 class PartitionedFirFilter {
  public:
   // block_size_samples: B, a power of two in [8, 8192]; 0 picks DefaultBlockSize(taps)
@@ -27,9 +52,11 @@ class PartitionedFirFilter {
   // far_block_size_samples: 0 (one level), or B2, a power of two in (B, 8192]: taps
   // [2B, 2B2) in partitions of B and taps [2B2, taps) in partitions of B2, each level
   // with its own block schedule (the far level's inputs are known 2 B2 samples ahead).
-  // Throws std::invalid_argument for empty taps or a bad block size.
+  // costs: the prices the block schedules balance (default: this CPU's).
+  // Throws std::invalid_argument for empty taps, a bad block size or a non-positive price.
   explicit PartitionedFirFilter(std::span<const double> taps, std::size_t block_size_samples = 0,
-                                std::size_t far_block_size_samples = 0);
+                                std::size_t far_block_size_samples = 0,
+                                const ScheduleCostModel& costs = ScheduleCostModel::ForThisCpu());
   PartitionedFirFilter(PartitionedFirFilter&&) noexcept = default;
 
   // y[n] = sum_k h[k] x[n-k]. noexcept, allocation-free, O(B + taps / B + log B) per call.
@@ -70,12 +97,12 @@ class PartitionedFirFilter {
     std::size_t pieces = 0;       // separate loops entered
   };
   SampleWork ScheduledWork(std::size_t s) const noexcept;
-  // The cost model the schedule balances, in units of one complex multiply-add
-  // (calibrated by timing each op on AMD Zen 5, AVX-512; see docs/performance.md). A
-  // level whose spectra exceed the L2 prices its multiply-adds and delay-line stores
-  // higher (spectra_cost_scale(), 1 or 1.6).
+  // w priced by the cost model the schedule balances (cost_model()), in units of one
+  // complex multiply-add; a level whose spectra exceed the model's L2 prices its
+  // multiply-adds and delay-line stores higher (spectra_cost_scale()).
   double ScheduledCost(const SampleWork& w) const noexcept;
   double spectra_cost_scale() const noexcept { return spectra_scale_; }
+  const ScheduleCostModel& cost_model() const noexcept { return costs_; }
 
  private:
   // One slice of the block's work; op codes in the .cc.
@@ -86,10 +113,13 @@ class PartitionedFirFilter {
   void FftPass(std::uint32_t pass, std::uint32_t t0, std::uint32_t t1, bool inverse) noexcept;
   void BuildSchedule();
   PartitionedFirFilter(std::span<const double> taps, std::size_t block_size_samples,
-                       std::size_t far_block_size_samples, bool with_head);
+                       std::size_t far_block_size_samples, const ScheduleCostModel& costs,
+                       bool with_head);
+  double ElementCost(std::uint32_t op, std::uint32_t pass) const noexcept;
 
   std::size_t taps_, b_, stride_, m_, log_m_, head_taps_, tail_end_, p_;
   bool with_head_;
+  ScheduleCostModel costs_;
   FirFilter head_;
   std::unique_ptr<PartitionedFirFilter> far_;
   // Spectra, split re/im, B+1 bins each, stride_ apart (B+1 rounded up to a whole cache

@@ -3,10 +3,12 @@
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
 #include "core/dot.h"
+#include "core/simd_dispatch.h"
 #include "testing/alloc_counter.h"
 #include "testing/noise.h"
 
@@ -171,17 +173,20 @@ TEST_CASE("Partitioned FIR with two levels equals direct convolution, also after
 
 TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the block") {
   // The issue's latency target is p99.9 within 2x of the median; on the measuring VM a
-  // step of ~100 ns shows 2-3x from the ~10 ns TSC grid and interrupts alone, so the
-  // schedule itself must stay close to even. In the cost model it balances (per-op costs
-  // fitted to timed steps, see partitioned_fir.cc) the cut rule lets no slice exceed the
-  // mean slice by more than half a group of 8 gathered elements (8 x 3.1 / 2 = 12.4
-  // units) plus the run-cost rounding of its pieces (the cut uses a pass's mean run cost,
-  // ~4 units); the smallest mean slice below is ~82 units (16384 taps, B = 512):
-  // 1 + 16.4 / 82 = 1.2.
-  constexpr double kMaxOverMean = 1.2;
+  // step of ~100 ns shows 1.6-2.4x from the ~10 ns TSC grid and interrupts alone, so the
+  // schedule itself must stay close to even in the cost model it balances (prices fitted
+  // to timed steps, see partitioned_fir.cc). Slices are cut at whole groups of 8
+  // elements, rounded to the nearer group, so the dearest slice may exceed its target by
+  // half a group of the dearest element (4 gathers) plus the run-cost rounding of a pass
+  // piece (the cut uses a pass's mean run cost); the target (bisection) sits within a few
+  // units above the mean slice. That is the schedule's granularity whatever the mean
+  // slice (74-1241 units below), for both fitted models, on any host.
   struct Case {
     std::size_t taps, block;
   };
+  const auto model =
+      GENERATE(values({ScheduleCostModel::Zen5Avx512(), ScheduleCostModel::Zen3Avx2()}));
+  const double granularity = 4.0 * model.load + model.run;
   // The defaults at the issue's lengths (near level), a ragged length, the block sizes the
   // benchmark sweeps, and the default far levels' blocks (a one-level filter of B2 over the
   // same taps has the far level's schedule: it depends on B and the partition count only).
@@ -190,7 +195,7 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
         Case{4096, 128}, Case{16384, 32}, Case{16384, 64}, Case{16384, 128}, Case{16384, 512},
         Case{16384, 1024}, Case{65536, 128}, Case{65536, 256}, Case{65536, 512}, Case{65536, 2048},
         Case{65536, 4096}, Case{20000, 1024}, Case{4096, 256}}) {
-    PartitionedFirFilter f(GaussianNoise(c.taps, 30), c.block);
+    PartitionedFirFilter f(GaussianNoise(c.taps, 30), c.block, 0, model);
     const std::size_t b = f.block_size(), m = 2 * b, log_m = std::bit_width(m) - 1;
     PartitionedFirFilter::SampleWork sum;
     double worst = 0.0, total = 0.0;
@@ -205,7 +210,7 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
       worst = std::max(worst, cost);
       total += cost;
     }
-    CAPTURE(c.taps, b, f.partitions());
+    CAPTURE(model.load, c.taps, b, f.partitions(), worst, total / double(b));
     // Every element of every op once per block: two gathers of M (forward, inverse), the
     // butterflies of the passes after the three fused ones (M/2 each, both FFTs), one MAC
     // per bin and partition, the B+1 bins stored into the delay line.
@@ -219,21 +224,61 @@ TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the b
     for (std::size_t p = 3; p < log_m; ++p) whole_runs += 2 * (m / 2) >> p;
     CHECK(sum.runs >= whole_runs);
     CHECK(sum.runs <= whole_runs + b);
-    CHECK(worst / (total / double(b)) <= kMaxOverMean);
+    CHECK(worst - total / double(b) <= granularity);
   }
-  // Only a level whose spectra exceed the L2 prices its MACs and stores as streamed from
-  // L3: the 65536-tap default's far level (its schedule is that of a one-level filter of
-  // B2 = 2048 over the same taps; 1.88 MiB of spectra), not its near level (121 KiB) nor
-  // a 16384-tap level (498 KiB as one level of 256, 448 KiB as the default's far level).
-  CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 2048).spectra_cost_scale() > 1.0);
-  CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 4096).spectra_cost_scale() > 1.0);
-  CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 256).spectra_cost_scale() > 1.0);
-  CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 128, 2048).spectra_cost_scale() == 1.0);
-  CHECK(PartitionedFirFilter(GaussianNoise(65536, 32), 256, 4096).spectra_cost_scale() == 1.0);
-  CHECK(PartitionedFirFilter(GaussianNoise(16384, 32), 256).spectra_cost_scale() == 1.0);
-  CHECK(PartitionedFirFilter(GaussianNoise(16384, 32)).spectra_cost_scale() == 1.0);
-  CHECK(PartitionedFirFilter(GaussianNoise(16384, 32), 1024).spectra_cost_scale() == 1.0);
+  // Only a level whose spectra exceed the model's L2 (Zen 5: 1 MiB, Zen 3: 512 KiB)
+  // prices its MACs and stores as streamed from L3: the 65536-tap default's far level (its
+  // schedule is that of a one-level filter of B2 = 2048 over the same taps; 1.88 MiB of
+  // spectra), not its near level (121 KiB) nor a 16384-tap level (498 KiB as one level of
+  // 256, 448 KiB as the default's far level).
+  const auto scale = [&](std::size_t taps, std::size_t block, std::size_t far) {
+    return PartitionedFirFilter(GaussianNoise(taps, 32), block, far, model).spectra_cost_scale();
+  };
+  CHECK(scale(65536, 2048, 0) == model.streamed_scale);
+  CHECK(scale(65536, 4096, 0) == model.streamed_scale);
+  CHECK(scale(65536, 256, 0) == model.streamed_scale);
+  CHECK(scale(65536, 128, 2048) == 1.0);
+  CHECK(scale(65536, 256, 4096) == 1.0);
+  CHECK(scale(16384, 256, 0) == 1.0);
+  CHECK(scale(16384, 0, 0) == 1.0);
+  CHECK(scale(16384, 1024, 0) == 1.0);
   // Direct-only filters have no schedule.
   PartitionedFirFilter direct(GaussianNoise(50, 31), 32);
   CHECK(direct.ScheduledCost(direct.ScheduledWork(0)) == 0.0);
+}
+
+TEST_CASE(
+    "Partitioned FIR cost model: this CPU's kernels pick it, and it never changes the output") {
+  // The FFT and MAC kernels are target_clones resolved by the CPU's features.
+  const ScheduleCostModel mine = ScheduleCostModel::ForThisCpu();
+  const ScheduleCostModel expected =
+      IsaSupported(Isa::kAvx512) ? ScheduleCostModel::Zen5Avx512() : ScheduleCostModel::Zen3Avx2();
+  CHECK(mine.load == expected.load);
+  CHECK(mine.piece == expected.piece);
+  CHECK(mine.l2_bytes == expected.l2_bytes);
+  const auto h = GaussianNoise(16384, 33);
+  CHECK(PartitionedFirFilter(h).cost_model().load == mine.load);
+  // Different prices cut the block differently but compute the same sums: both models'
+  // outputs equal direct convolution to kRelTol.
+  PartitionedFirFilter a(h, 0, 0, ScheduleCostModel::Zen5Avx512());
+  PartitionedFirFilter b(h, 0, 0, ScheduleCostModel::Zen3Avx2());
+  bool cut_differently = false;
+  for (std::size_t s = 0; s < a.block_size(); ++s)
+    cut_differently |= a.ScheduledWork(s).loads != b.ScheduledWork(s).loads;
+  CHECK(cut_differently);
+  const auto x = GaussianNoise(h.size() + 3 * 1024 + 77, 34);
+  std::vector<double> ya(x.size()), yb(x.size());
+  for (std::size_t n = 0; n < x.size(); ++n) {
+    ya[n] = a.Step(x[n]);
+    yb[n] = b.Step(x[n]);
+  }
+  const auto ref = Direct(h, x);
+  CHECK(RelError(ya, ref) <= kRelTol);
+  CHECK(RelError(yb, ref) <= kRelTol);
+  // A price that is not positive and finite is refused.
+  ScheduleCostModel bad = ScheduleCostModel::Zen3Avx2();
+  bad.piece = 0.0;
+  CHECK_THROWS_AS(PartitionedFirFilter(h, 0, 0, bad), std::invalid_argument);
+  bad.piece = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(PartitionedFirFilter(h, 0, 0, bad), std::invalid_argument);
 }
