@@ -21,7 +21,7 @@ if(RCBENCH_BUILD_TESTS)
   add_executable(rcbench_bench_tests ${CMAKE_CURRENT_SOURCE_DIR}/bench_util_test.cc
     ${PROJECT_SOURCE_DIR}/cmake/catch_main.cc)
   target_link_libraries(rcbench_bench_tests PRIVATE rcbench_bench_util Catch2::Catch2)
-  catch_discover_tests(rcbench_bench_tests TEST_PREFIX "rcbench_bench:")
+  catch_discover_tests(rcbench_bench_tests TEST_PREFIX "rcbench_bench:" EXTRA_ARGS -w NoTests)
 endif()
 
 file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)

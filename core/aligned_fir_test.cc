@@ -201,7 +201,7 @@ TEST_CASE("AlignedFir Step allocates nothing and Reset replays", "[aligned_fir]"
   CHECK(copy.Step(1.0) == f.Step(1.0));
 }
 
-TEST_CASE("AlignedFir rejects empty taps and bad copy counts; auto keeps copies in budget",
+TEST_CASE("AlignedFir rejects empty taps and bad copy counts, auto keeps copies in budget",
           "[aligned_fir]") {
   CHECK_THROWS_AS(AlignedFir(std::vector<double>{}), std::invalid_argument);
   CHECK_THROWS_AS(AlignedFir(std::vector<double>(10, 1.0), 3), std::invalid_argument);
@@ -212,7 +212,11 @@ TEST_CASE("AlignedFir rejects empty taps and bad copy counts; auto keeps copies 
       CHECK((f.phase_copies() == 1 ||
              f.tap_bytes() - n * sizeof(double) <= AlignedFir::kPhaseCopyBudgetBytes));
   }
-  CHECK(AlignedFir(std::vector<double>(493, 1.0)).phase_copies() == 8);
+  // 493 taps: 8 copies of 4160 bytes fit the AVX-512 path's 48 KiB budget. The plain
+  // path has 4 copies or one (its own test below).
+  const AlignedFir f493(std::vector<double>(493, 1.0));
+  if (f493.vector_path()) CHECK(f493.phase_copies() == 8);
+  CHECK(AlignedFir::AutoPhaseCopies(493) == 8);
   // Short filters use the shift-register layout on the vector path (covered by the
   // convolution test above for 2..17 taps), longer ones the phased window.
   for (std::size_t n : {2, 9, 10, 17, 18}) {

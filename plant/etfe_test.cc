@@ -73,7 +73,7 @@ TEST_CASE("noise-free steady-state ETFE equals the true response on every excite
   }
 }
 
-TEST_CASE("DC and Nyquist bins are explicit; unexcited bins are dropped") {
+TEST_CASE("DC and Nyquist bins are explicit, unexcited bins are dropped") {
   ModalPlant plant = PaperStage();
   // Band-limited multisine: bins 1..40 only.
   const Excitation e = FlatMultisine({.period_samples = 250, .last_bin = 40});

@@ -109,7 +109,7 @@ TEST_CASE("fault decorators: invalid specifications are rejected", "[plant][faul
   CHECK_THROWS_AS(JitteredPlant(nullptr, {}), std::invalid_argument);
 }
 
-TEST_CASE("jitter: zero bounds change nothing; sensor jitter interpolates", "[plant][faults]") {
+TEST_CASE("jitter: zero bounds change nothing, sensor jitter interpolates", "[plant][faults]") {
   auto ref = Stage();
   JitteredPlant none(Stage(), {});
   JitteredPlant sensor(Stage(), {.sensor_max_s = 1e-4, .seed = 5});

@@ -222,7 +222,7 @@ TEST_CASE("order-6 fit of the paper-000 stage within 5 % of the true response up
   }
 }
 
-TEST_CASE("fit never throws on hard data; bad options throw") {
+TEST_CASE("fit never throws on hard data, bad options throw") {
   // Pure noise data: the fit returns a result with a termination reason.
   std::mt19937_64 rng(5);
   std::normal_distribution<double> noise(0.0, 1.0);

@@ -172,7 +172,7 @@ void CheckRecovery(const std::string& label, const Case& c, const Trace& faulty,
 // reference amplitude (far above any post-fault error measured here), plus settling time.
 int HorizonPeriods(const Case& c) { return PredictedRecoveryPeriods(c, 2.0 * c.amplitude_um) + 5; }
 
-TEST_CASE("faults: a NaN or Inf dropout never reaches the command; error recovers",
+TEST_CASE("faults: a NaN or Inf dropout never reaches the command, error recovers",
           "[verify][faults]") {
   constexpr int kFaultPeriod = 30;
   for (const Case& c : AllCases()) {

@@ -16,7 +16,7 @@ SweepSpec Small() {
   return s;
 }
 
-TEST_CASE("shards merge to the unsharded sweep; merge rejects duplicates and gaps") {
+TEST_CASE("shards merge to the unsharded sweep, merge rejects duplicates and gaps") {
   const SweepSpec s = Small();
   REQUIRE(EnumerateSweep(s).size() == 8);
   const std::vector<SweepRow> all = RunSweep(s, {0, 1}, 2);
