@@ -23,7 +23,8 @@ function(rcbench_library name)
     target_link_libraries(${name}_tests PRIVATE ${name} ${ARG_TEST_DEPS} Catch2::Catch2)
     target_compile_definitions(${name}_tests PRIVATE RCBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     # -w NoTests: a ctest entry whose name matches no test case fails instead of passing
-    # empty (a ';' in a test name once split six tests into twelve entries that ran nothing).
+    # empty (a ';' in a test name once split six tests into twelve entries that ran
+    # nothing). Catch2 v2 takes one -w only.
     catch_discover_tests(${name}_tests TEST_PREFIX "${name}:" EXTRA_ARGS -w NoTests
       PROPERTIES ENVIRONMENT "RCBENCH_BUILD_DIR=${CMAKE_BINARY_DIR}")
   endif()
