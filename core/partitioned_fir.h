@@ -21,9 +21,10 @@
 namespace rcbench {
 
 // Prices of the block schedule's operations, in units of one complex multiply-add (a bin
-// of one partition), fitted by least squares to the mean time of Step() at each sample
-// index of the block (docs/performance.md, "The schedule's cost model"). The schedule
-// balances these prices, so they decide how even the slow samples are, never the output.
+// of one partition), fitted by least squares to Step()'s time at each sample index of the
+// block (Zen 5: median times; Zen 3: 99th percentiles; partitioned_fir.cc and
+// docs/performance.md, "This machine"). The schedule balances these prices, so they
+// decide how even the slow samples are, never the output.
 struct ScheduleCostModel {
   double mac = 1.0;        // one complex multiply-add
   double load = 0.0;       // a gathered element with its share of the three first passes
