@@ -37,9 +37,13 @@ std::vector<std::pair<std::string, std::string>> AllCombinations() {
   return out;
 }
 
-std::string MeasurementsPath() {
-  const char* dir = std::getenv("RCBENCH_BUILD_DIR");
-  return std::string(dir ? dir : ".") + "/cross_presets_measurements.txt";
+// The measurements log, written only under ctest (which sets RCBENCH_BUILD_DIR), so that
+// a test binary run by hand leaves nothing in its working directory.
+std::ofstream MeasurementsLog() {
+  std::ofstream log;  // unopened: writes go nowhere
+  if (const char* dir = std::getenv("RCBENCH_BUILD_DIR"))
+    log.open(std::string(dir) + "/cross_presets_measurements.txt");
+  return log;
 }
 
 TEST_CASE("every variant has a preset on both stages", "[verify][presets]") {
@@ -92,7 +96,7 @@ TEST_CASE("cross-stage specs follow the stated rules", "[verify][presets]") {
 
 TEST_CASE("all ten presets are stable on their own stage (exact and small-gain)",
           "[verify][presets]") {
-  std::ofstream log(MeasurementsPath());
+  std::ofstream log = MeasurementsLog();
   for (const auto& [variant, preset] : AllCombinations()) {
     CAPTURE(variant, preset);
     const ControllerDesign d = DesignFromPreset(variant, preset);
