@@ -12,6 +12,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <span>
+#include <type_traits>
 #include <vector>
 
 #include "core/aligned_fir.h"
@@ -204,7 +206,8 @@ StepStats MeasureStepLatency(F&& step, std::size_t steps, std::size_t chunk = 25
 // so that its median matches (proportional corrections until within 10%). FirFilter's time per tap
 // jumps ~4x between ~2900 and ~4400 taps (measured here: 150 ns at 2848 taps, 600 ns at 4432), so a
 // longer step repeats a kernel of at most kFloorMaxTaps instead of growing it.
-// make(taps) returns the kernel, a callable double(std::size_t step index).
+// make(taps) returns the kernel, a callable double(std::size_t call index), called reps
+// times per step; make(taps, reps), where it takes both, is told reps.
 struct Floor {
   std::size_t taps = 0, reps = 1;
   StepStats stats;
@@ -216,7 +219,12 @@ inline constexpr std::size_t kFloorMaxTaps = 2048;
 template <typename Make>
 Floor MatchedFloor(double median_ns, std::size_t steps, std::size_t chunk, Make make) {
   auto measure = [&](std::size_t taps, std::size_t reps, std::size_t count) {
-    auto kernel = make(taps);
+    auto kernel = [&] {
+      if constexpr (std::is_invocable_v<Make&, std::size_t, std::size_t>)
+        return make(taps, reps);
+      else
+        return make(taps);
+    }();
     return MeasureStepLatency(
         [&](std::size_t k) {
           double y = 0.0;
@@ -249,6 +257,20 @@ Floor MatchedFloor(double median_ns, std::size_t steps, std::size_t chunk, Make 
 // any step of that median.
 void ReportDotFloor(benchmark::State& state, double median_ns, std::size_t steps,
                     std::size_t chunk);
+
+// Sets floor_stream_median_ns and floor_stream_p999_over_median: ReportDotFloor's fixed
+// Dot plus, every step, the memory traffic of a long filter's spectra: per level, its
+// bytes per step read in sequence (wrapping) from four arrays that together fill its
+// region (the re and im parts of H and of the delay line). A step that moves this much
+// memory, from where the filter's spectra live (L2 or beyond), reads this p99.9/median on
+// this machine at this moment; the fixed Dot alone shows what is not the memory system.
+struct StreamedLevel {
+  std::size_t region_bytes = 0;
+  double bytes_per_step = 0.0;
+};
+void ReportStreamFloor(benchmark::State& state, double median_ns,
+                       std::span<const StreamedLevel> levels, std::size_t steps,
+                       std::size_t chunk);
 
 // Thread CPU time in ns (CLOCK_THREAD_CPUTIME_ID): unaffected by time the thread spends
 // switched out, which on a shared 2-core machine dominates wall-clock noise.

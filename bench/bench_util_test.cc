@@ -77,6 +77,24 @@ TEST_CASE("MeasureStepLatency counts the step's allocations and no others") {
   CHECK(one.allocs_per_step == Approx(1.0));
 }
 
+TEST_CASE("MatchedFloor tells a two-argument kernel factory how many calls make a step") {
+  // A kernel of `taps` spins 0.05 ns per tap: 102 ns at kFloorMaxTaps, so a 1 us step
+  // needs about 10 calls. ReportStreamFloor divides its per-step traffic by this count.
+  std::vector<std::size_t> reps_seen;
+  const Floor f = MatchedFloor(1000.0, 2000, 100, [&](std::size_t taps, std::size_t reps) {
+    reps_seen.push_back(reps);
+    return [taps](std::size_t k) {
+      SpinNs(0.05 * double(taps));
+      return double(k);
+    };
+  });
+  REQUIRE(reps_seen.size() >= 2);
+  CHECK(reps_seen.front() == 1);  // the probe of the longest kernel, one call per step
+  CHECK(f.reps > 1);
+  CHECK(reps_seen.back() == f.reps);
+  CHECK(f.stats.steps == 2000);
+}
+
 TEST_CASE("StepInput is one page-aligned 4 KiB page of noise, read with wrap-around") {
   const StepInputPage& x = StepInput();
   const auto first = reinterpret_cast<std::uintptr_t>(&x[0]);

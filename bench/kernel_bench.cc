@@ -283,6 +283,17 @@ void BM_PartitionedStep(benchmark::State& state) {
     state.counters["floor_median_ns"] = fir.stats.median_ns;
     state.counters["floor_p999_over_median"] = fir.p999_over_median();
     ReportDotFloor(state, s.median_ns, steps, LatencyChunk(ns));
+    // And the same Dot plus the spectra's memory traffic, level by level (ReportStreamFloor).
+    std::vector<StreamedLevel> levels;
+    if (f.spectra_bytes() > 0)
+      levels.push_back({f.spectra_bytes(), double(f.spectra_bytes()) / double(f.block_size())});
+    if (f.far_spectra_bytes() > 0)
+      levels.push_back(
+          {f.far_spectra_bytes(), double(f.far_spectra_bytes()) / double(f.far_block_size())});
+    if (!levels.empty()) ReportStreamFloor(state, s.median_ns, levels, steps, LatencyChunk(ns));
+    double per_step = 0.0;
+    for (const StreamedLevel& l : levels) per_step += l.bytes_per_step;
+    state.counters["spectra_bytes_per_step"] = per_step;
   }
   state.counters["block_size"] = double(f.block_size());
   state.counters["partitions"] = double(f.partitions());

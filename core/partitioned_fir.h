@@ -72,6 +72,12 @@ class PartitionedFirFilter {
   std::size_t far_partitions() const noexcept { return far_ ? far_->p_ : 0; }
   // Bytes of run-time state (delay lines, spectra of past inputs, FFT work space).
   std::size_t state_bytes() const noexcept;
+  // Bytes of the near level's spectra, H and the delay line (each read once per block,
+  // so spectra_bytes() / block_size() per sample), and the far level's (0 without one).
+  std::size_t spectra_bytes() const noexcept {
+    return (h_re_.size() + h_im_.size() + fdl_re_.size() + fdl_im_.size()) * sizeof(double);
+  }
+  std::size_t far_spectra_bytes() const noexcept { return far_ ? far_->spectra_bytes() : 0; }
 
   // One level up to kTwoLevelMinTaps: clamp(max(bit_floor(sqrt(taps)), bit_ceil(taps /
   // 64)), 32, 1024), i.e. 64 at 4096 taps, 128 at 8192, at most 64 - 2 partitions.

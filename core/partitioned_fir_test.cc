@@ -169,6 +169,16 @@ TEST_CASE("Partitioned FIR with two levels equals direct convolution, also after
   }
   CHECK_THROWS_AS(PartitionedFirFilter(GaussianNoise(3000, 8), 64, 64), std::invalid_argument);
   CHECK_THROWS_AS(PartitionedFirFilter(GaussianNoise(3000, 8), 64, 96), std::invalid_argument);
+  // Spectra per level (what the benchmarks' memory floor streams): H and the delay line,
+  // re and im, P partitions of B+1 bins padded to a cache line. 65536-tap default:
+  // 30 of 136 doubles near (128 / 2048), 30 of 2056 far.
+  const PartitionedFirFilter big(GaussianNoise(65536, 9));
+  CHECK(big.spectra_bytes() == 4 * 30 * 136 * sizeof(double));
+  CHECK(big.far_spectra_bytes() == 4 * 30 * 2056 * sizeof(double));
+  const PartitionedFirFilter one(GaussianNoise(4096, 9));  // one level: 62 of 72
+  CHECK(one.spectra_bytes() == 4 * 62 * 72 * sizeof(double));
+  CHECK(one.far_spectra_bytes() == 0);
+  CHECK(PartitionedFirFilter(GaussianNoise(50, 9), 32).spectra_bytes() == 0);  // direct only
 }
 
 TEST_CASE("Partitioned FIR schedule does the whole job, spread evenly over the block") {
