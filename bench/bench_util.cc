@@ -302,30 +302,30 @@ void ReportStreamFloor(benchmark::State& state, double median_ns,
     for (unsigned a = 0; a < 4; ++a) r.arrays[a] = AlignedNoise(r.doubles, 3 + a);
     regions.push_back(std::move(r));
   }
-  const Floor f = MatchedFloor(
-      median_ns, steps, chunk, [&](std::size_t taps, std::size_t reps) {
-        // Each of the step's reps calls streams its share; the read position of every
-        // region carries over from call to call.
-        std::vector<std::size_t> pos(regions.size(), 0), n(regions.size(), 0);
-        for (std::size_t i = 0; i < regions.size(); ++i)
-          n[i] = std::min(regions[i].doubles, std::max<std::size_t>(static_cast<std::size_t>(
-                                                 std::ceil(regions[i].per_step / double(reps))),
-                                             1));
-        return [a = AlignedNoise(taps, 1), b = AlignedNoise(taps, 2), taps, &regions, pos,
-                n](std::size_t) mutable {
-          benchmark::DoNotOptimize(a.data());
-          double y = Dot(a.data(), b.data(), taps);
-          for (std::size_t i = 0; i < regions.size(); ++i) {
-            const Region& r = regions[i];
-            if (pos[i] + n[i] > r.doubles) pos[i] = 0;
-            const std::size_t p = pos[i];
-            y += Dot(r.arrays[0].data() + p, r.arrays[2].data() + p, n[i]) +
-                 Dot(r.arrays[1].data() + p, r.arrays[3].data() + p, n[i]);
-            pos[i] += n[i];
-          }
-          return y;
-        };
-      });
+  const Floor f = MatchedFloor(median_ns, steps, chunk, [&](std::size_t taps, std::size_t reps) {
+    // Each of the step's reps calls streams its share; the read position of every
+    // region carries over from call to call.
+    std::vector<std::size_t> pos(regions.size(), 0), n(regions.size(), 0);
+    for (std::size_t i = 0; i < regions.size(); ++i)
+      n[i] =
+          std::min(regions[i].doubles,
+                   std::max<std::size_t>(
+                       static_cast<std::size_t>(std::ceil(regions[i].per_step / double(reps))), 1));
+    return [a = AlignedNoise(taps, 1), b = AlignedNoise(taps, 2), taps, &regions, pos,
+            n](std::size_t) mutable {
+      benchmark::DoNotOptimize(a.data());
+      double y = Dot(a.data(), b.data(), taps);
+      for (std::size_t i = 0; i < regions.size(); ++i) {
+        const Region& r = regions[i];
+        if (pos[i] + n[i] > r.doubles) pos[i] = 0;
+        const std::size_t p = pos[i];
+        y += Dot(r.arrays[0].data() + p, r.arrays[2].data() + p, n[i]) +
+             Dot(r.arrays[1].data() + p, r.arrays[3].data() + p, n[i]);
+        pos[i] += n[i];
+      }
+      return y;
+    };
+  });
   state.counters["floor_stream_median_ns"] = f.stats.median_ns;
   state.counters["floor_stream_p999_over_median"] = f.p999_over_median();
 }

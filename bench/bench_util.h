@@ -259,7 +259,7 @@ void ReportDotFloor(benchmark::State& state, double median_ns, std::size_t steps
                     std::size_t chunk);
 
 // Sets floor_stream_median_ns and floor_stream_p999_over_median: ReportDotFloor's fixed
-// Dot plus, every step, the memory traffic of a long filter's spectra: per level, its
+// Dot plus, every step, the mean memory traffic of a long filter's spectra: per level, its
 // bytes per step read in sequence (wrapping) from four arrays that together fill its
 // region (the re and im parts of H and of the delay line). A step that moves this much
 // memory, from where the filter's spectra live (L2 or beyond), reads this p99.9/median on
@@ -269,8 +269,7 @@ struct StreamedLevel {
   double bytes_per_step = 0.0;
 };
 void ReportStreamFloor(benchmark::State& state, double median_ns,
-                       std::span<const StreamedLevel> levels, std::size_t steps,
-                       std::size_t chunk);
+                       std::span<const StreamedLevel> levels, std::size_t steps, std::size_t chunk);
 
 // Thread CPU time in ns (CLOCK_THREAD_CPUTIME_ID): unaffected by time the thread spends
 // switched out, which on a shared 2-core machine dominates wall-clock noise.
