@@ -272,15 +272,23 @@ AlignedBuffer AlignedNoise(std::size_t n, unsigned seed) {
   std::copy(x.begin(), x.end(), a.data());
   return a;
 }
+// The floors' fixed work: a Dot() over two buffers that stay put.
+struct FixedDot {
+  explicit FixedDot(std::size_t taps)
+      : a(AlignedNoise(taps, 1)), b(AlignedNoise(taps, 2)), n(taps) {}
+  double operator()() {
+    benchmark::DoNotOptimize(a.data());
+    return Dot(a.data(), b.data(), n);
+  }
+  AlignedBuffer a, b;
+  std::size_t n;
+};
 }  // namespace
 
 void ReportDotFloor(benchmark::State& state, double median_ns, std::size_t steps,
                     std::size_t chunk) {
   const Floor dot = MatchedFloor(median_ns, steps, chunk, [](std::size_t taps) {
-    return [a = AlignedNoise(taps, 1), b = AlignedNoise(taps, 2), taps](std::size_t) mutable {
-      benchmark::DoNotOptimize(a.data());
-      return Dot(a.data(), b.data(), taps);
-    };
+    return [dot = FixedDot(taps)](std::size_t) mutable { return dot(); };
   });
   state.counters["floor_dot_median_ns"] = dot.stats.median_ns;
   state.counters["floor_dot_p999_over_median"] = dot.p999_over_median();
@@ -311,10 +319,8 @@ void ReportStreamFloor(benchmark::State& state, double median_ns,
           std::min(regions[i].doubles,
                    std::max<std::size_t>(
                        static_cast<std::size_t>(std::ceil(regions[i].per_step / double(reps))), 1));
-    return [a = AlignedNoise(taps, 1), b = AlignedNoise(taps, 2), taps, &regions, pos,
-            n](std::size_t) mutable {
-      benchmark::DoNotOptimize(a.data());
-      double y = Dot(a.data(), b.data(), taps);
+    return [dot = FixedDot(taps), &regions, pos, n](std::size_t) mutable {
+      double y = dot();
       for (std::size_t i = 0; i < regions.size(); ++i) {
         const Region& r = regions[i];
         if (pos[i] + n[i] > r.doubles) pos[i] = 0;
