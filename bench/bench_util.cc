@@ -285,44 +285,56 @@ struct FixedDot {
 };
 }  // namespace
 
-void ReportDotFloor(benchmark::State& state, double median_ns, std::size_t steps,
-                    std::size_t chunk) {
-  const Floor dot = MatchedFloor(median_ns, steps, chunk, [](std::size_t taps) {
-    return [dot = FixedDot(taps)](std::size_t) mutable { return dot(); };
-  });
-  state.counters["floor_dot_median_ns"] = dot.stats.median_ns;
-  state.counters["floor_dot_p999_over_median"] = dot.p999_over_median();
+void ReportFloor(benchmark::State& state, const char* prefix, const StepStats& floor) {
+  const std::string p(prefix);
+  state.counters[p + "_median_ns"] = floor.median_ns;
+  state.counters[p + "_p999_over_median"] =
+      floor.median_ns > 0 ? floor.p999_ns / floor.median_ns : 0.0;
 }
 
-void ReportStreamFloor(benchmark::State& state, double median_ns,
-                       std::span<const StreamedLevel> levels, std::size_t steps,
-                       std::size_t chunk) {
+void RecordInterleaved(std::span<LatencyStream* const> streams, std::size_t steps) {
+  for (std::size_t s = 0; s < kInterleavedSegments; ++s) {
+    const std::size_t n = steps * (s + 1) / kInterleavedSegments - steps * s / kInterleavedSegments;
+    for (std::size_t j = 0; j < streams.size(); ++j)
+      streams[s % 2 == 0 ? j : streams.size() - 1 - j]->Record(n);
+  }
+}
+
+FloorStream DotFloor(double median_ns, std::size_t steps, std::size_t chunk) {
+  return MatchedFloor(median_ns, steps, chunk, [](std::size_t taps) {
+    return [dot = FixedDot(taps)](std::size_t) mutable { return dot(); };
+  });
+}
+
+FloorStream StreamFloor(double median_ns, std::span<const StreamedLevel> levels, std::size_t steps,
+                        std::size_t chunk) {
   struct Region {
     std::size_t doubles = 0;  // per array
     double per_step = 0.0;    // doubles per array and step
     std::array<AlignedBuffer, 4> arrays;
   };
-  std::vector<Region> regions;
+  auto regions = std::make_shared<std::vector<Region>>();
   for (const StreamedLevel& l : levels) {
     Region r;
     r.doubles = std::max<std::size_t>(l.region_bytes / (4 * sizeof(double)), 8);
     r.per_step = l.bytes_per_step / (4 * sizeof(double));
     for (unsigned a = 0; a < 4; ++a) r.arrays[a] = AlignedNoise(r.doubles, 3 + a);
-    regions.push_back(std::move(r));
+    regions->push_back(std::move(r));
   }
-  const Floor f = MatchedFloor(median_ns, steps, chunk, [&](std::size_t taps, std::size_t reps) {
+  return MatchedFloor(median_ns, steps, chunk, [regions](std::size_t taps, std::size_t reps) {
     // Each of the step's reps calls streams its share; the read position of every
     // region carries over from call to call.
-    std::vector<std::size_t> pos(regions.size(), 0), n(regions.size(), 0);
-    for (std::size_t i = 0; i < regions.size(); ++i)
-      n[i] =
-          std::min(regions[i].doubles,
-                   std::max<std::size_t>(
-                       static_cast<std::size_t>(std::ceil(regions[i].per_step / double(reps))), 1));
-    return [dot = FixedDot(taps), &regions, pos, n](std::size_t) mutable {
+    const std::vector<Region>& rs = *regions;
+    std::vector<std::size_t> pos(rs.size(), 0), n(rs.size(), 0);
+    for (std::size_t i = 0; i < rs.size(); ++i)
+      n[i] = std::min(rs[i].doubles,
+                      std::max<std::size_t>(
+                          static_cast<std::size_t>(std::ceil(rs[i].per_step / double(reps))), 1));
+    return [dot = FixedDot(taps), regions, pos, n](std::size_t) mutable {
       double y = dot();
-      for (std::size_t i = 0; i < regions.size(); ++i) {
-        const Region& r = regions[i];
+      const std::vector<Region>& rs = *regions;
+      for (std::size_t i = 0; i < rs.size(); ++i) {
+        const Region& r = rs[i];
         if (pos[i] + n[i] > r.doubles) pos[i] = 0;
         const std::size_t p = pos[i];
         y += Dot(r.arrays[0].data() + p, r.arrays[2].data() + p, n[i]) +
@@ -332,8 +344,6 @@ void ReportStreamFloor(benchmark::State& state, double median_ns,
       return y;
     };
   });
-  state.counters["floor_stream_median_ns"] = f.stats.median_ns;
-  state.counters["floor_stream_p999_over_median"] = f.p999_over_median();
 }
 
 }  // namespace rcbench::bench

@@ -8,12 +8,14 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "core/aligned_fir.h"
@@ -126,150 +128,232 @@ inline std::size_t LatencyChunk(double ns_per_step) noexcept {
 // mfence: every store so far is globally visible before the next instruction runs.
 void DrainStores() noexcept;
 
+// One step function's latency histogram, recorded in one or more runs of chunks
+// (Record), so that several step functions can be timed in alternation
+// (RecordInterleaved) and each still gets the histogram MeasureStepLatency gives it.
+// The step index passed to the step continues from run to run.
+template <typename F>
+class LatencyRecorder {
+ public:
+  LatencyRecorder(F step, std::size_t steps, std::size_t chunk)
+      : step_(std::move(step)),
+        steps_(steps),
+        chunk_(std::max<std::size_t>(chunk, 1)),
+        max_chunks_(4 * (steps / chunk_ + 1)),
+        ticks_(steps),
+        // A chunk's steps are recorded here (at most 4 KiB, re-touched every chunk) and
+        // copied to ticks_ after it, outside the timed stream: storing into the 1.6 MiB
+        // ticks_ directly would enter a new page, with a possible TLB miss, every 512
+        // steps. The copy's stores then drain (DrainStores) before the next chunk: without
+        // that the first step of nearly every chunk waited for them (4096-tap partitioned
+        // filter, 512-step chunks: 361-381 of 400 first steps above 1.9x the median, 3-7
+        // with the fence, ad-hoc driver).
+        chunk_ticks_(chunk_),
+        scratch_(chunk_) {
+    all_ticks_.reserve(max_chunks_ * chunk_);  // pages touched only when a chunk is set aside
+  }
+
+  // Times up to n more kept steps (fewer once steps are kept or 4x as many chunks as
+  // steps need were tried), after untimed warm-up steps: at least kWarmupSteps and
+  // kWarmupNs, since whatever ran before may have taken the caches.
+  void Record(std::size_t n) {
+    const std::uint64_t base_ticks = static_cast<std::uint64_t>(kAwayNs * TscTicksPerNs());
+    const std::uint64_t warm_ticks = static_cast<std::uint64_t>(kWarmupNs * TscTicksPerNs());
+    const std::size_t allocs0 = AllocationsSoFar();
+    const std::size_t target = std::min(steps_, kept_ + n);
+    unsigned cpu = 0, cpu_prev = 0;
+    const std::uint64_t w0 = ReadTsc();
+    for (std::size_t w = 0; w < kWarmupSteps || ReadTsc() - w0 < warm_ticks; ++w, ++k_)
+      benchmark::DoNotOptimize(step_(k_));
+    std::uint64_t prev = ReadTsc(cpu_prev);
+    for (; kept_ < target && attempts_ < max_chunks_; ++attempts_) {
+      const std::size_t m = std::min(chunk_, target - kept_);
+      std::uint64_t longest = 0;
+      bool migrated = false;
+      for (std::size_t i = 0; i < m; ++i, ++k_) {
+        const std::uint64_t t0 = ReadTsc(cpu);
+        migrated |= cpu != cpu_prev;
+        benchmark::DoNotOptimize(step_(k_));
+        const std::uint64_t t1 = ReadTsc(cpu_prev);
+        migrated |= cpu != cpu_prev;
+        const std::uint64_t gap = t0 >= prev ? t0 - prev : 0, dt = t1 >= t0 ? t1 - t0 : 0;
+        longest = std::max(longest, std::max(gap, dt));
+        chunk_ticks_[i] = dt;
+        prev = t1;
+      }
+      if (threshold_ == ~std::uint64_t{0} && !migrated)  // the first chunk on one core
+        threshold_ = AwayThresholdTicks(base_ticks, scratch_, chunk_ticks_.data(), m);
+      if (!migrated && longest <= threshold_) {
+        std::copy(chunk_ticks_.begin(), chunk_ticks_.begin() + m, ticks_.begin() + kept_);
+        kept_ += m;
+      } else {  // set aside, and re-warm the caches the other tenant took
+        if (migrated) {
+          ++migrations_;
+        } else {
+          all_ticks_.insert(all_ticks_.end(), chunk_ticks_.begin(), chunk_ticks_.begin() + m);
+          ++away_;
+        }
+        for (std::size_t i = 0; i < m; ++i, ++k_) benchmark::DoNotOptimize(step_(k_));
+      }
+      DrainStores();  // the copy's stores (new lines of ticks) must not delay the next step
+      prev = ReadTsc(cpu_prev);  // the threshold's median and the copy are not timed
+    }
+    cpu_ = cpu_prev;
+    allocs_ += AllocationsSoFar() - allocs0;
+  }
+
+  // The histogram so far. Call once, after the last Record.
+  StepStats Summary() {
+    ticks_.resize(kept_);
+    all_ticks_.insert(all_ticks_.end(), ticks_.begin(), ticks_.end());
+    StepStats s = SummariseTicks(ticks_, allocs_);
+    const StepStats all = SummariseTicks(all_ticks_, allocs_);
+    s.allocs_per_step = double(allocs_) / double(std::max<std::size_t>(k_, 1));
+    s.steps = steps_;
+    s.kept_steps = kept_;
+    s.away_chunks = away_;
+    s.kept_chunks = (kept_ + chunk_ - 1) / chunk_;
+    s.migrations = migrations_;
+    s.away_threshold_ns = double(threshold_) / TscTicksPerNs();
+    s.all_median_ns = all.median_ns;
+    s.all_p999_ns = all.p999_ns;
+    s.all_max_ns = all.max_ns;
+    s.cpu = cpu_;
+    return s;
+  }
+
+ private:
+  F step_;
+  std::size_t steps_, chunk_, max_chunks_;
+  std::vector<std::uint64_t> ticks_;        // kept steps, copied from chunk_ticks_
+  std::vector<std::uint64_t> chunk_ticks_;  // the chunk being timed
+  std::vector<std::uint64_t> all_ticks_;    // set-aside steps, then every step
+  std::vector<std::uint64_t> scratch_;
+  std::size_t kept_ = 0, k_ = 0, attempts_ = 0, away_ = 0, migrations_ = 0, allocs_ = 0;
+  std::uint64_t threshold_ = ~std::uint64_t{0};
+  unsigned cpu_ = 0;
+};
+
 template <typename F>
 StepStats MeasureStepLatency(F&& step, std::size_t steps, std::size_t chunk = 256) {
-  chunk = std::max<std::size_t>(chunk, 1);
-  const std::size_t max_chunks = 4 * (steps / chunk + 1);
-  std::vector<std::uint64_t> ticks(steps);  // kept steps, copied from chunk_ticks
-  // A chunk's steps are recorded here (at most 4 KiB, re-touched every chunk) and copied
-  // to ticks after it, outside the timed stream: storing into the 1.6 MiB ticks directly
-  // would enter a new page, with a possible TLB miss, every 512 steps. The copy's stores
-  // then drain (DrainStores) before the next chunk: without that the first step of
-  // nearly every chunk waited for them (4096-tap partitioned filter, 512-step chunks:
-  // 361-381 of 400 first steps above 1.9x the median, 3-7 with the fence, ad-hoc driver).
-  std::vector<std::uint64_t> chunk_ticks(chunk);
-  std::vector<std::uint64_t> all_ticks;   // set-aside steps, then every step
-  all_ticks.reserve(max_chunks * chunk);  // pages touched only when a chunk is set aside
-  std::vector<std::uint64_t> scratch(chunk);
-  const std::uint64_t base_ticks = static_cast<std::uint64_t>(kAwayNs * TscTicksPerNs());
-  const std::uint64_t warm_ticks = static_cast<std::uint64_t>(kWarmupNs * TscTicksPerNs());
-  const std::size_t allocs0 = AllocationsSoFar();
-  std::size_t kept = 0, k = 0, away = 0, migrations = 0;
-  std::uint64_t threshold = ~std::uint64_t{0};
-  unsigned cpu = 0, cpu_prev = 0;
-  for (const std::uint64_t w0 = ReadTsc(); k < kWarmupSteps || ReadTsc() - w0 < warm_ticks; ++k)
-    benchmark::DoNotOptimize(step(k));
-  std::uint64_t prev = ReadTsc(cpu_prev);
-  for (std::size_t attempt = 0; kept < steps && attempt < max_chunks; ++attempt) {
-    const std::size_t n = std::min(chunk, steps - kept);
-    std::uint64_t longest = 0;
-    bool migrated = false;
-    for (std::size_t i = 0; i < n; ++i, ++k) {
-      const std::uint64_t t0 = ReadTsc(cpu);
-      migrated |= cpu != cpu_prev;
-      benchmark::DoNotOptimize(step(k));
-      const std::uint64_t t1 = ReadTsc(cpu_prev);
-      migrated |= cpu != cpu_prev;
-      const std::uint64_t gap = t0 >= prev ? t0 - prev : 0, dt = t1 >= t0 ? t1 - t0 : 0;
-      longest = std::max(longest, std::max(gap, dt));
-      chunk_ticks[i] = dt;
-      prev = t1;
-    }
-    if (threshold == ~std::uint64_t{0} && !migrated)  // the first chunk on one core
-      threshold = AwayThresholdTicks(base_ticks, scratch, chunk_ticks.data(), n);
-    if (!migrated && longest <= threshold) {
-      std::copy(chunk_ticks.begin(), chunk_ticks.begin() + n, ticks.begin() + kept);
-      kept += n;
-    } else {  // set aside, and re-warm the caches the other tenant took
-      if (migrated) {
-        ++migrations;
-      } else {
-        all_ticks.insert(all_ticks.end(), chunk_ticks.begin(), chunk_ticks.begin() + n);
-        ++away;
-      }
-      for (std::size_t i = 0; i < n; ++i, ++k) benchmark::DoNotOptimize(step(k));
-    }
-    DrainStores();  // the copy's stores (new lines of ticks) must not delay the next step
-    prev = ReadTsc(cpu_prev);  // the threshold's median and the copy are not timed
-  }
-  const std::size_t allocs = AllocationsSoFar() - allocs0;
-  ticks.resize(kept);
-  all_ticks.insert(all_ticks.end(), ticks.begin(), ticks.end());
-  StepStats s = SummariseTicks(ticks, allocs);
-  const StepStats all = SummariseTicks(all_ticks, allocs);
-  s.allocs_per_step = double(allocs) / double(std::max<std::size_t>(k, 1));
-  s.steps = steps;
-  s.kept_steps = kept;
-  s.away_chunks = away;
-  s.kept_chunks = (kept + chunk - 1) / chunk;
-  s.migrations = migrations;
-  s.away_threshold_ns = double(threshold) / TscTicksPerNs();
-  s.all_median_ns = all.median_ns;
-  s.all_p999_ns = all.p999_ns;
-  s.all_max_ns = all.max_ns;
-  s.cpu = cpu_prev;
-  return s;
+  LatencyRecorder recorder([&](std::size_t k) { return step(k); }, steps, chunk);
+  recorder.Record(steps);
+  return recorder.Summary();
 }
 
-// The machine's noise floor, in the same run, for a step of a given median: `reps` calls
-// of one kernel of `taps` per timed step (the same work every step, no schedule), sized
-// so that its median matches (proportional corrections until within 10%). FirFilter's time per tap
-// jumps ~4x between ~2900 and ~4400 taps (measured here: 150 ns at 2848 taps, 600 ns at 4432), so a
-// longer step repeats a kernel of at most kFloorMaxTaps instead of growing it.
+// A LatencyRecorder behind an interface, so that step functions of different types
+// (a controller, the floors beside it) can be timed in alternation. Record's timed
+// loop is the recorder's own, not a virtual call per step.
+class LatencyStream {
+ public:
+  virtual ~LatencyStream() = default;
+  virtual void Record(std::size_t n) = 0;
+  virtual StepStats Summary() = 0;
+};
+template <typename F>
+std::unique_ptr<LatencyStream> MakeLatencyStream(F step, std::size_t steps, std::size_t chunk) {
+  struct Stream final : LatencyStream {
+    Stream(F f, std::size_t steps, std::size_t chunk) : recorder(std::move(f), steps, chunk) {}
+    void Record(std::size_t n) override { recorder.Record(n); }
+    StepStats Summary() override { return recorder.Summary(); }
+    LatencyRecorder<F> recorder;
+  };
+  return std::make_unique<Stream>(std::move(step), steps, chunk);
+}
+
+// Times `steps` steps of every stream in kInterleavedSegments runs each, alternating
+// streams (forward order, then reversed: A B B A A B ...), so that a Step() and the
+// floors beside it meet the same host within a few milliseconds of each other instead
+// of one after the other: the host's load moves on a scale of seconds to minutes here
+// (docs/performance.md), and a floor timed after the step answered for another moment.
+inline constexpr std::size_t kInterleavedSegments = 8;
+void RecordInterleaved(std::span<LatencyStream* const> streams, std::size_t steps);
+
+// The machine's noise floor for a step of a given median, timed in alternation with the
+// step (RecordInterleaved): `reps` calls of one kernel of `taps` per timed step (the same
+// work every step, no schedule), sized so that its median matches the step's (a probe;
+// proportional corrections until within 10%). FirFilter's time per tap jumps ~4x between
+// ~2900 and ~4400 taps (measured here: 150 ns at 2848 taps, 600 ns at 4432), so a longer
+// step repeats a kernel of at most kFloorMaxTaps instead of growing it.
 // make(taps) returns the kernel, a callable double(std::size_t call index), called reps
 // times per step; make(taps, reps), where it takes both, is told reps.
-struct Floor {
+struct FloorSize {
   std::size_t taps = 0, reps = 1;
-  StepStats stats;
-  double p999_over_median() const {
-    return stats.median_ns > 0 ? stats.p999_ns / stats.median_ns : 0.0;
-  }
 };
 inline constexpr std::size_t kFloorMaxTaps = 2048;
+// Steps per probe while sizing a floor (and for the step's own median before it).
+inline constexpr std::size_t kFloorProbeSteps = 20'000;
+
 template <typename Make>
-Floor MatchedFloor(double median_ns, std::size_t steps, std::size_t chunk, Make make) {
-  auto measure = [&](std::size_t taps, std::size_t reps, std::size_t count) {
-    auto kernel = [&] {
-      if constexpr (std::is_invocable_v<Make&, std::size_t, std::size_t>)
-        return make(taps, reps);
-      else
-        return make(taps);
-    }();
-    return MeasureStepLatency(
-        [&](std::size_t k) {
-          double y = 0.0;
-          for (std::size_t r = 0; r < reps; ++r) y += kernel(k * reps + r);
-          return y;
-        },
-        count, chunk);
+auto FloorStep(Make& make, FloorSize size) {
+  auto kernel = [&] {
+    if constexpr (std::is_invocable_v<Make&, std::size_t, std::size_t>)
+      return make(size.taps, size.reps);
+    else
+      return make(size.taps);
+  }();
+  return [kernel = std::move(kernel), reps = size.reps](std::size_t k) mutable {
+    double y = 0.0;
+    for (std::size_t r = 0; r < reps; ++r) y += kernel(k * reps + r);
+    return y;
+  };
+}
+
+template <typename Make>
+FloorSize SizeFloor(double median_ns, std::size_t chunk, Make& make) {
+  auto probe = [&](FloorSize size) {
+    return MeasureStepLatency(FloorStep(make, size), kFloorProbeSteps, chunk).median_ns;
   };
   auto sized = [](double taps) {
     return std::clamp<std::size_t>(8 * static_cast<std::size_t>(taps / 8.0 + 0.5), 8,
                                    kFloorMaxTaps);
   };
-  Floor f;
-  const double max_median = measure(kFloorMaxTaps, 1, 20'000).median_ns;
+  FloorSize f{8, 1};
+  const double max_median = probe({kFloorMaxTaps, 1});
   if (max_median <= 0.0 || median_ns <= 0.0) return f;
   f.reps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(median_ns / max_median)));
   f.taps = sized(double(kFloorMaxTaps) * median_ns / (double(f.reps) * max_median));
   for (int round = 0; round < 4; ++round) {
-    const double guess = measure(f.taps, f.reps, 20'000).median_ns;
+    const double guess = probe(f);
     if (guess <= 0.0 || std::abs(guess / median_ns - 1.0) < 0.1) break;
     f.taps = sized(double(f.taps) * median_ns / guess);
   }
-  f.stats = measure(f.taps, f.reps, steps);
   return f;
 }
 
-// Sets floor_dot_median_ns and floor_dot_p999_over_median: the MatchedFloor of a Dot()
-// over two fixed buffers (no moving window, no state), timed like the step. Where this
-// fixed work reads p99.9/median above 2, the machine at that moment cannot show 2 for
-// any step of that median.
-void ReportDotFloor(benchmark::State& state, double median_ns, std::size_t steps,
-                    std::size_t chunk);
+// A sized floor, ready to be recorded beside the step.
+struct FloorStream {
+  FloorSize size;
+  std::unique_ptr<LatencyStream> stream;
+};
+template <typename Make>
+FloorStream MatchedFloor(double median_ns, std::size_t steps, std::size_t chunk, Make make) {
+  FloorStream f;
+  f.size = SizeFloor(median_ns, chunk, make);
+  f.stream = MakeLatencyStream(FloorStep(make, f.size), steps, chunk);
+  return f;
+}
 
-// Sets floor_stream_median_ns and floor_stream_p999_over_median: ReportDotFloor's fixed
-// Dot plus, every step, the mean memory traffic of a long filter's spectra: per level, its
-// bytes per step read in sequence (wrapping) from four arrays that together fill its
-// region (the re and im parts of H and of the delay line). A step that moves this much
-// memory, from where the filter's spectra live (L2 or beyond), reads this p99.9/median on
-// this machine at this moment; the fixed Dot alone shows what is not the memory system.
+// Sets <prefix>_median_ns and <prefix>_p999_over_median from a floor's histogram.
+void ReportFloor(benchmark::State& state, const char* prefix, const StepStats& floor);
+
+// The Dot floor (counters floor_dot_*): a Dot() over two fixed buffers (no moving window,
+// no state), timed like the step. Where this fixed work reads p99.9/median above 2, the
+// machine at that moment cannot show 2 for any step of that median.
+FloorStream DotFloor(double median_ns, std::size_t steps, std::size_t chunk);
+
+// The memory floor (counters floor_stream_*): DotFloor's fixed Dot plus, every step, the
+// mean memory traffic of a long filter's spectra: per level, its bytes per step read in
+// sequence (wrapping) from four arrays that together fill its region (the re and im parts
+// of H and of the delay line). A step that moves this much memory, from where the
+// filter's spectra live (L2 or beyond), reads this p99.9/median on this machine at this
+// moment; the fixed Dot alone shows what is not the memory system.
 struct StreamedLevel {
   std::size_t region_bytes = 0;
   double bytes_per_step = 0.0;
 };
-void ReportStreamFloor(benchmark::State& state, double median_ns,
-                       std::span<const StreamedLevel> levels, std::size_t steps, std::size_t chunk);
+FloorStream StreamFloor(double median_ns, std::span<const StreamedLevel> levels, std::size_t steps,
+                        std::size_t chunk);
 
 // Thread CPU time in ns (CLOCK_THREAD_CPUTIME_ID): unaffected by time the thread spends
 // switched out, which on a shared 2-core machine dominates wall-clock noise.
@@ -356,11 +440,18 @@ void RunStepBenchmark(benchmark::State& state, std::size_t total_taps, F&& step)
   timer.Start();
   for (auto _ : state) benchmark::DoNotOptimize(step(x[i++]));
   const double ns = timer.StopNsPerIteration(state);
-  const StepStats stats = MeasureStepLatency([&](std::size_t k) { return step(x[k]); },
-                                             LatencySteps(total_taps), LatencyChunk(ns));
+  auto step_k = [&](std::size_t k) { return step(x[k]); };
+  const std::size_t steps = LatencySteps(total_taps), chunk = LatencyChunk(ns);
+  // The floor is sized to a probe's median, then timed in alternation with the step.
+  const double probe_median_ns = MeasureStepLatency(step_k, kFloorProbeSteps, chunk).median_ns;
+  const std::unique_ptr<LatencyStream> own = MakeLatencyStream(step_k, steps, chunk);
+  const FloorStream dot = DotFloor(probe_median_ns, steps, chunk);
+  const std::array<LatencyStream*, 2> streams = {own.get(), dot.stream.get()};
+  RecordInterleaved(streams, steps);
+  const StepStats stats = own->Summary();
   const double ratio = total_taps > 0 ? InterleavedRatioToLimit(step, total_taps, ns) : 0.0;
   ReportStep(state, ns, total_taps, stats, ratio);
-  ReportDotFloor(state, stats.median_ns, LatencySteps(total_taps), LatencyChunk(ns));
+  ReportFloor(state, "floor_dot", dot.stream->Summary());
 }
 
 }  // namespace rcbench::bench

@@ -6,6 +6,7 @@
 #include "bench/bench_util.h"
 
 #include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
@@ -79,9 +80,9 @@ TEST_CASE("MeasureStepLatency counts the step's allocations and no others") {
 
 TEST_CASE("MatchedFloor tells a two-argument kernel factory how many calls make a step") {
   // A kernel of `taps` spins 0.05 ns per tap: 102 ns at kFloorMaxTaps, so a 1 us step
-  // needs about 10 calls. ReportStreamFloor divides its per-step traffic by this count.
+  // needs about 10 calls. StreamFloor divides its per-step traffic by this count.
   std::vector<std::size_t> reps_seen;
-  const Floor f = MatchedFloor(1000.0, 2000, 100, [&](std::size_t taps, std::size_t reps) {
+  const FloorStream f = MatchedFloor(1000.0, 2000, 100, [&](std::size_t taps, std::size_t reps) {
     reps_seen.push_back(reps);
     return [taps](std::size_t k) {
       SpinNs(0.05 * double(taps));
@@ -90,9 +91,65 @@ TEST_CASE("MatchedFloor tells a two-argument kernel factory how many calls make 
   });
   REQUIRE(reps_seen.size() >= 2);
   CHECK(reps_seen.front() == 1);  // the probe of the longest kernel, one call per step
-  CHECK(f.reps > 1);
-  CHECK(reps_seen.back() == f.reps);
-  CHECK(f.stats.steps == 2000);
+  CHECK(f.size.reps > 1);
+  CHECK(reps_seen.back() == f.size.reps);  // the kernel the stream times
+  REQUIRE(f.stream);
+  f.stream->Record(2000);
+  const StepStats s = f.stream->Summary();
+  CHECK(s.steps == 2000);
+  CHECK(s.kept_steps == 2000);
+  // Sized to within 10 % of 1 us by the probes; allow the host's drift between them.
+  CHECK(s.median_ns > 700.0);
+  CHECK(s.median_ns < 1400.0);
+}
+
+TEST_CASE("RecordInterleaved alternates the streams and keeps their histograms apart") {
+  // Two steps of 1 us and 3 us that log which of them ran. Each stream must be timed in
+  // kInterleavedSegments runs, A B then B A (so kInterleavedSegments switches between
+  // them), get all its steps, and keep its own median.
+  constexpr std::size_t kSteps = 4000, kChunk = 50;
+  std::vector<int> log;
+  log.reserve(4 * (kSteps + 2 * kInterleavedSegments * 2000));  // no allocation while timed
+  auto make = [&](int id, double ns) {
+    return MakeLatencyStream(
+        [&log, id, ns](std::size_t) {
+          log.push_back(id);
+          SpinNs(ns);
+          return 0.0;
+        },
+        kSteps, kChunk);
+  };
+  const auto a = make(0, 1'000.0), b = make(1, 3'000.0);
+  const std::array<LatencyStream*, 2> streams = {a.get(), b.get()};
+  RecordInterleaved(streams, kSteps);
+  std::size_t switches = 0;
+  for (std::size_t i = 1; i < log.size(); ++i) switches += log[i] != log[i - 1];
+  CHECK(switches == kInterleavedSegments);
+  const StepStats sa = a->Summary(), sb = b->Summary();
+  CHECK(sa.kept_steps == kSteps);
+  CHECK(sb.kept_steps == kSteps);
+  CHECK(sa.median_ns == Approx(1'000.0).epsilon(0.2));
+  CHECK(sb.median_ns == Approx(3'000.0).epsilon(0.2));
+  CHECK(sa.allocs_per_step == 0.0);
+}
+
+TEST_CASE("LatencyRecorder's step index runs on from one run to the next") {
+  // The warm-up and the set-aside chunks' re-warm steps take indices too, so a second
+  // run starts above the first run's last index.
+  std::vector<std::size_t> seen;
+  seen.reserve(1 << 20);
+  LatencyRecorder r(
+      [&](std::size_t k) {
+        seen.push_back(k);
+        return double(k);
+      },
+      1000, 100);
+  r.Record(500);
+  const std::size_t after_first = seen.size();
+  r.Record(500);
+  REQUIRE(seen.size() > after_first);
+  for (std::size_t i = 1; i < seen.size(); ++i) REQUIRE(seen[i] == seen[i - 1] + 1);
+  CHECK(r.Summary().kept_steps == 1000);
 }
 
 TEST_CASE("StepInput is one page-aligned 4 KiB page of noise, read with wrap-around") {

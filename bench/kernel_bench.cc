@@ -270,27 +270,36 @@ void BM_PartitionedStep(benchmark::State& state) {
     ns = t.StopNsPerIteration(state);
     // Whole blocks in the histogram so that every slice of the schedule is sampled.
     const std::size_t steps = std::max<std::size_t>(200'000 / f.block_size(), 100) * f.block_size();
-    const StepStats s =
-        MeasureStepLatency([&](std::size_t k) { return f.Step(x[k]); }, steps, LatencyChunk(ns));
-    ReportStep(state, ns, n, s);
-    // The machine's floor for a step of this cost, in the same run (see MatchedFloor): a
-    // direct FirFilter, and a Dot over two fixed buffers (no moving window).
-    const Floor fir = MatchedFloor(s.median_ns, steps, LatencyChunk(ns), [&](std::size_t taps) {
-      return [ref = FirFilter(Taps(taps)), &x](std::size_t k) mutable { return ref.Step(x[k]); };
-    });
-    state.counters["floor_taps"] = double(fir.taps);
-    state.counters["floor_reps"] = double(fir.reps);
-    state.counters["floor_median_ns"] = fir.stats.median_ns;
-    state.counters["floor_p999_over_median"] = fir.p999_over_median();
-    ReportDotFloor(state, s.median_ns, steps, LatencyChunk(ns));
-    // And the same Dot plus the spectra's memory traffic, level by level (ReportStreamFloor).
+    const std::size_t chunk = LatencyChunk(ns);
+    auto step_k = [&](std::size_t k) { return f.Step(x[k]); };
+    const double probe_median_ns = MeasureStepLatency(step_k, kFloorProbeSteps, chunk).median_ns;
+    // The machine's floors for a step of this cost, timed in alternation with it (see
+    // RecordInterleaved): a direct FirFilter, a Dot over two fixed buffers (no moving
+    // window), and the same Dot plus the spectra's memory traffic, level by level.
     std::vector<StreamedLevel> levels;
     if (f.spectra_bytes() > 0)
       levels.push_back({f.spectra_bytes(), double(f.spectra_bytes()) / double(f.block_size())});
     if (f.far_spectra_bytes() > 0)
       levels.push_back(
           {f.far_spectra_bytes(), double(f.far_spectra_bytes()) / double(f.far_block_size())});
-    if (!levels.empty()) ReportStreamFloor(state, s.median_ns, levels, steps, LatencyChunk(ns));
+    const std::unique_ptr<LatencyStream> own = MakeLatencyStream(step_k, steps, chunk);
+    const FloorStream fir = MatchedFloor(probe_median_ns, steps, chunk, [&](std::size_t taps) {
+      return [ref = FirFilter(Taps(taps)), &x](std::size_t k) mutable { return ref.Step(x[k]); };
+    });
+    const FloorStream dot = DotFloor(probe_median_ns, steps, chunk);
+    std::vector<LatencyStream*> streams = {own.get(), fir.stream.get(), dot.stream.get()};
+    FloorStream stream;
+    if (!levels.empty()) {
+      stream = StreamFloor(probe_median_ns, levels, steps, chunk);
+      streams.push_back(stream.stream.get());
+    }
+    RecordInterleaved(streams, steps);
+    ReportStep(state, ns, n, own->Summary());
+    state.counters["floor_taps"] = double(fir.size.taps);
+    state.counters["floor_reps"] = double(fir.size.reps);
+    ReportFloor(state, "floor", fir.stream->Summary());
+    ReportFloor(state, "floor_dot", dot.stream->Summary());
+    if (stream.stream) ReportFloor(state, "floor_stream", stream.stream->Summary());
     double per_step = 0.0;
     for (const StreamedLevel& l : levels) per_step += l.bytes_per_step;
     state.counters["spectra_bytes_per_step"] = per_step;
