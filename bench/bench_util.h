@@ -266,7 +266,11 @@ std::unique_ptr<LatencyStream> MakeLatencyStream(F step, std::size_t steps, std:
 // floors beside it meet the same host within a few milliseconds of each other instead
 // of one after the other: the host's load moves on a scale of seconds to minutes here
 // (docs/performance.md), and a floor timed after the step answered for another moment.
-inline constexpr std::size_t kInterleavedSegments = 8;
+// 32 runs, not 8: with 8 (runs of 2-20 ms), 10 of 42 FIR-variant rows read more than 0.1
+// above their floor (up to 0.95), with 32 4 of 42 (up to 0.49), two full runs each, the
+// median difference -0.01 and -0.07 (2026-12-17, vCPU 0): a burst shorter than a run
+// still meets one stream only. Each run's 1 ms warm-up bounds how fine this can go.
+inline constexpr std::size_t kInterleavedSegments = 32;
 void RecordInterleaved(std::span<LatencyStream* const> streams, std::size_t steps);
 
 // The machine's noise floor for a step of a given median, timed in alternation with the
