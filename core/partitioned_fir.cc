@@ -26,6 +26,8 @@ enum Op : std::uint32_t {
 
 // The first passes (h = 1, 2, 4) run inside groups of 8 as they are loaded.
 constexpr std::uint32_t kFirstPasses = 3, kFirstGroup = 8;
+// Groups of the next frame WarmFirstSlice touches (m_ >= 16, so two groups exist).
+constexpr std::size_t kWarmGroups = 2;
 
 // Pieces other than the last of an op are whole multiples of this many elements: the
 // fused first passes need groups of 8, and 8 doubles are one AVX-512 vector.
@@ -485,8 +487,30 @@ double PartitionedFirFilter::Step(double x) noexcept {
     cur_ = (cur_ + 1) % 3;
     wbuf_ = 1 - wbuf_;
     fdl_new_ = (fdl_new_ + p_ - 1) % p_;
+    WarmFirstSlice();
   }
   return y;
+}
+
+// At the end of a block, part of what the next block's first slice gathers: the 8 lines
+// of the two older blocks for each of its first kWarmGroups groups, and the first line
+// it writes of the work buffer. Slice 0 met those lines and their pages cold, untouched
+// since the last frame's gather (up to 2 B samples ago), and was the dearest sample of
+// the far level (16384 taps: median 417-465 ticks against 270-294 for the next gather
+// slices, p99 858-1078). Touching all of slice 0's lines only moved that cost to the
+// block's last slice (median 123 -> 294 ticks, p99 833-1053; 65536 taps: 221 -> 490,
+// p99 1495); these two groups split it (slice 0 343-392, p99 514-759; last slice 221,
+// p99 710-784). docs/performance.md, "This machine".
+void PartitionedFirFilter::WarmFirstSlice() noexcept {
+  const double* older = blocks_.data() + ((cur_ + 1) % 3) * b_;
+  const double* newer = blocks_.data() + ((cur_ + 2) % 3) * b_;
+  const std::size_t st = m_ / 8;
+  double s = blocks_[cur_ * b_] + work_re_[wbuf_ * m_] + work_im_[wbuf_ * m_];
+  for (std::size_t k = 0; k < kWarmGroups; ++k) {
+    const std::size_t r0 = rev_[k * kFirstGroup];
+    for (std::size_t q = 0; q < 4; ++q) s += older[r0 + q * st] + newer[r0 + q * st];
+  }
+  warm_sink_ = s;  // keeps the loads; never read
 }
 
 void PartitionedFirFilter::Reset() noexcept {

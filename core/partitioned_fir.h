@@ -117,6 +117,7 @@ class PartitionedFirFilter {
     std::uint32_t op, arg, begin, end;
   };
   void RunPiece(const Piece& pc) noexcept;
+  void WarmFirstSlice() noexcept;  // at a block's end: touch what slice 0 reads and writes
   void FftPass(std::uint32_t pass, std::uint32_t t0, std::uint32_t t1, bool inverse) noexcept;
   void BuildSchedule();
   PartitionedFirFilter(std::span<const double> taps, std::size_t block_size_samples,
@@ -145,6 +146,7 @@ class PartitionedFirFilter {
   std::size_t wbuf_ = 0;                    // work_ half being written (0..1)
   std::size_t fdl_new_ = 0;                 // FDL slot of the newest spectrum
   double spectra_scale_ = 1.0;              // cost scale of MACs and stores (see the .cc)
+  double warm_sink_ = 0.0;                  // WarmFirstSlice's loads end here
 };
 
 }  // namespace rcbench
