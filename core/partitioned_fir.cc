@@ -496,8 +496,8 @@ double PartitionedFirFilter::Step(double x) noexcept {
 // of the two older blocks for each of its first kWarmGroups groups, and the first line
 // it writes of the work buffer. Slice 0 met those lines and their pages cold, untouched
 // since the last frame's gather (up to 2 B samples ago), and was the dearest sample of
-// the far level (16384 taps: median 417-465 ticks against 270-294 for the next gather
-// slices, p99 858-1078). Touching all of slice 0's lines only moved that cost to the
+// the far level (16384 taps: median 417-465 ticks against 270-294 for slot 2, p99
+// 759-1494). Touching all of slice 0's lines only moved that cost to the
 // block's last slice (median 123 -> 294 ticks, p99 833-1053; 65536 taps: 221 -> 490,
 // p99 1495); these two groups split it (slice 0 343-392, p99 514-759; last slice 221,
 // p99 710-784). docs/performance.md, "This machine".
