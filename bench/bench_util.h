@@ -338,6 +338,28 @@ FloorStream MatchedFloor(double median_ns, std::size_t steps, std::size_t chunk,
   return f;
 }
 
+// A step's latency histogram beside its floors: a probe of the step (kFloorProbeSteps)
+// gives the median the floors are sized to (make_floors(median_ns) returns them, each a
+// FloorStream of `steps`), then the step and every floor are recorded in alternation
+// (RecordInterleaved). step_k: double(std::size_t step index).
+struct StepBesideFloors {
+  StepStats step;
+  std::vector<FloorStream> floors;  // make_floors' order, recorded
+};
+template <typename F, typename MakeFloors>
+StepBesideFloors RecordBesideFloors(F& step_k, std::size_t steps, std::size_t chunk,
+                                    MakeFloors&& make_floors) {
+  const double probe_median_ns = MeasureStepLatency(step_k, kFloorProbeSteps, chunk).median_ns;
+  const std::unique_ptr<LatencyStream> own = MakeLatencyStream(step_k, steps, chunk);
+  StepBesideFloors r;
+  r.floors = make_floors(probe_median_ns);
+  std::vector<LatencyStream*> streams = {own.get()};
+  for (const FloorStream& f : r.floors) streams.push_back(f.stream.get());
+  RecordInterleaved(streams, steps);
+  r.step = own->Summary();
+  return r;
+}
+
 // Sets <prefix>_median_ns and <prefix>_p999_over_median from a floor's histogram.
 void ReportFloor(benchmark::State& state, const char* prefix, const StepStats& floor);
 
@@ -398,29 +420,60 @@ const StepInputPage& StepInput();
 // Thread-CPU ns per call of the aligned dot over `taps` (the limit), one batch of `calls`.
 double AlignedDotBatchNs(std::size_t taps, std::size_t calls);
 
-// ratio_to_limit measured robustly on a shared machine: kRatioRounds rounds, each a batch
-// of steps (about 0.5 ms) right next to a batch of the aligned dot of `taps` (about as
-// long), and the median of the per-round ratios. A neighbour's load that slows one
-// round slows both halves alike (the cached AlignedDotNs() and a step time taken
-// seconds apart do not share it).
+// A cost ratio measured robustly on a shared machine: kRatioRounds rounds, each a batch
+// of A (about kRatioBatchNs) right next to a batch of B (about as long), and the median
+// of the per-round ratios A/B. A neighbour's load that slows one round slows both halves
+// alike; a cost cached at start-up and a step timed seconds later do not share it.
+// a_batch_ns, b_batch_ns: double(std::size_t calls), thread-CPU ns per call of one batch.
+// Each batch's size comes from a calibration batch of kRatioCalibrationCalls; round 0
+// warms caches and is dropped.
 inline constexpr int kRatioRounds = 15;
-template <typename F>
-double InterleavedRatioToLimit(F&& step, std::size_t taps, double ns_per_step) {
-  const StepInputPage& x = StepInput();
-  const std::size_t steps = std::max<std::size_t>(64, std::size_t(500'000.0 / (ns_per_step + 1)));
-  const std::size_t calls =
-      std::max<std::size_t>(64, std::size_t(500'000.0 / (AlignedDotNs(taps) + 1)));
+inline constexpr double kRatioBatchNs = 500'000.0;
+inline constexpr std::size_t kRatioCalibrationCalls = 64;
+inline std::size_t RatioBatchCalls(double ns_per_call) noexcept {
+  return std::max<std::size_t>(kRatioCalibrationCalls,
+                               static_cast<std::size_t>(kRatioBatchNs / (ns_per_call + 1.0)));
+}
+template <typename A, typename B>
+double InterleavedBatchRatio(A&& a_batch_ns, B&& b_batch_ns) {
+  const std::size_t a_calls = RatioBatchCalls(a_batch_ns(kRatioCalibrationCalls));
+  const std::size_t b_calls = RatioBatchCalls(b_batch_ns(kRatioCalibrationCalls));
   std::vector<double> ratios;
-  std::size_t k = 0;
   for (int round = 0; round <= kRatioRounds; ++round) {
-    const double t0 = ThreadCpuNs();
-    for (std::size_t i = 0; i < steps; ++i, ++k) benchmark::DoNotOptimize(step(x[k]));
-    const double step_ns = (ThreadCpuNs() - t0) / double(steps);
-    const double dot_ns = AlignedDotBatchNs(taps, calls);
-    if (round > 0 && dot_ns > 0.0) ratios.push_back(step_ns / dot_ns);  // round 0 warms up
+    const double a_ns = a_batch_ns(a_calls);
+    const double b_ns = b_batch_ns(b_calls);
+    if (round > 0 && b_ns > 0.0) ratios.push_back(a_ns / b_ns);
   }
+  if (ratios.empty()) return 0.0;
   std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
   return ratios[ratios.size() / 2];
+}
+
+// A batch function for InterleavedBatchRatio from a step double(double): each batch runs
+// `calls` steps over StepInput(), its index running on from batch to batch.
+template <typename F>
+auto StepBatch(F& step) {
+  return [&step, k = std::size_t{0}](std::size_t calls) mutable {
+    const StepInputPage& x = StepInput();
+    const double t0 = ThreadCpuNs();
+    for (std::size_t i = 0; i < calls; ++i, ++k) benchmark::DoNotOptimize(step(x[k]));
+    return (ThreadCpuNs() - t0) / double(calls);
+  };
+}
+
+// ratio_to_limit: the step against the aligned dot of `taps`, interleaved.
+template <typename F>
+double InterleavedRatioToLimit(F& step, std::size_t taps) {
+  return InterleavedBatchRatio(
+      StepBatch(step), [taps](std::size_t calls) { return AlignedDotBatchNs(taps, calls); });
+}
+
+// The speedup of `step` over an anchor step (both double(double)), interleaved: the
+// anchor's ns over the step's ns, as speedup_vs_* counters report it.
+template <typename F, typename G>
+double InterleavedSpeedup(F& step, G& anchor) {
+  const double r = InterleavedBatchRatio(StepBatch(step), StepBatch(anchor));
+  return r > 0.0 ? 1.0 / r : 0.0;
 }
 
 // Sets the counters of a Step() benchmark: ratio_to_limit (ns per step over the aligned
@@ -446,16 +499,14 @@ void RunStepBenchmark(benchmark::State& state, std::size_t total_taps, F&& step)
   const double ns = timer.StopNsPerIteration(state);
   auto step_k = [&](std::size_t k) { return step(x[k]); };
   const std::size_t steps = LatencySteps(total_taps), chunk = LatencyChunk(ns);
-  // The floor is sized to a probe's median, then timed in alternation with the step.
-  const double probe_median_ns = MeasureStepLatency(step_k, kFloorProbeSteps, chunk).median_ns;
-  const std::unique_ptr<LatencyStream> own = MakeLatencyStream(step_k, steps, chunk);
-  const FloorStream dot = DotFloor(probe_median_ns, steps, chunk);
-  const std::array<LatencyStream*, 2> streams = {own.get(), dot.stream.get()};
-  RecordInterleaved(streams, steps);
-  const StepStats stats = own->Summary();
-  const double ratio = total_taps > 0 ? InterleavedRatioToLimit(step, total_taps, ns) : 0.0;
-  ReportStep(state, ns, total_taps, stats, ratio);
-  ReportFloor(state, "floor_dot", dot.stream->Summary());
+  const StepBesideFloors r = RecordBesideFloors(step_k, steps, chunk, [&](double median_ns) {
+    std::vector<FloorStream> floors;
+    floors.push_back(DotFloor(median_ns, steps, chunk));
+    return floors;
+  });
+  const double ratio = total_taps > 0 ? InterleavedRatioToLimit(step, total_taps) : 0.0;
+  ReportStep(state, ns, total_taps, r.step, ratio);
+  ReportFloor(state, "floor_dot", r.floors[0].stream->Summary());
 }
 
 }  // namespace rcbench::bench

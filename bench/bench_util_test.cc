@@ -23,6 +23,13 @@ void SpinNs(double ns) {
   }
 }
 
+// Burns `ns` of this thread's CPU time.
+void SpinCpuNs(double ns) {
+  const double until = ThreadCpuNs() + ns;
+  while (ThreadCpuNs() < until) {
+  }
+}
+
 TEST_CASE("MeasureStepLatency sets aside chunks in which a step was held up") {
   // A 1 us step held up for 200 us once every 1000 calls: the away threshold is
   // max(kAwayNs, kAwayOverMedian x median) = ~20 us here, so every such chunk is set
@@ -133,6 +140,35 @@ TEST_CASE("RecordInterleaved alternates the streams and keeps their histograms a
   CHECK(sa.allocs_per_step == 0.0);
 }
 
+TEST_CASE("RecordBesideFloors sizes the floors to the step's probe and records them all") {
+  // A 2 us step and one floor of 1 us: make_floors is told the probe's median (about
+  // 2 us), and the step and the floor each get all their steps.
+  constexpr std::size_t kSteps = 3000, kChunk = 50;
+  auto step = [](std::size_t) {
+    SpinNs(2'000.0);
+    return 0.0;
+  };
+  double told_median_ns = 0.0;
+  const StepBesideFloors r = RecordBesideFloors(step, kSteps, kChunk, [&](double median_ns) {
+    told_median_ns = median_ns;
+    std::vector<FloorStream> floors(1);
+    floors[0].stream = MakeLatencyStream(
+        [](std::size_t) {
+          SpinNs(1'000.0);
+          return 0.0;
+        },
+        kSteps, kChunk);
+    return floors;
+  });
+  CHECK(told_median_ns == Approx(2'000.0).epsilon(0.2));
+  CHECK(r.step.kept_steps == kSteps);
+  CHECK(r.step.median_ns == Approx(2'000.0).epsilon(0.2));
+  REQUIRE(r.floors.size() == 1);
+  const StepStats floor = r.floors[0].stream->Summary();
+  CHECK(floor.kept_steps == kSteps);
+  CHECK(floor.median_ns == Approx(1'000.0).epsilon(0.2));
+}
+
 TEST_CASE("LatencyRecorder's step index runs on from one run to the next") {
   // The warm-up and the set-aside chunks' re-warm steps take indices too, so a second
   // run starts above the first run's last index.
@@ -150,6 +186,51 @@ TEST_CASE("LatencyRecorder's step index runs on from one run to the next") {
   REQUIRE(seen.size() > after_first);
   for (std::size_t i = 1; i < seen.size(); ++i) REQUIRE(seen[i] == seen[i - 1] + 1);
   CHECK(r.Summary().kept_steps == 1000);
+}
+
+TEST_CASE("InterleavedBatchRatio alternates the batches and takes the median round") {
+  // Batch functions that report a fixed ns per call (no clock): A costs 6 ns, B 2 ns, except
+  // one round where a burst slows only B four-fold and one where it slows only A. The
+  // batches must alternate A B A B ..., be sized from the calibration batch, and the
+  // median of the per-round ratios must ignore both bursts.
+  std::vector<char> order;
+  std::vector<std::size_t> a_calls, b_calls;
+  auto a = [&](std::size_t calls) {
+    order.push_back('a');
+    a_calls.push_back(calls);
+    return a_calls.size() == 5 ? 24.0 : 6.0;
+  };
+  auto b = [&](std::size_t calls) {
+    order.push_back('b');
+    b_calls.push_back(calls);
+    return b_calls.size() == 9 ? 8.0 : 2.0;
+  };
+  CHECK(InterleavedBatchRatio(a, b) == Approx(3.0));
+  // Calibration of each, then kRatioRounds + 1 rounds (round 0 warms up).
+  REQUIRE(order.size() == 2 + 2 * (kRatioRounds + 1));
+  CHECK(order[0] == 'a');
+  CHECK(order[1] == 'b');
+  for (std::size_t i = 2; i < order.size(); ++i) CHECK(order[i] == (i % 2 == 0 ? 'a' : 'b'));
+  CHECK(a_calls[0] == kRatioCalibrationCalls);
+  CHECK(a_calls[1] == RatioBatchCalls(6.0));
+  CHECK(b_calls[1] == RatioBatchCalls(2.0));
+  CHECK(b_calls[1] > a_calls[1]);  // the cheaper call gets the longer batch
+}
+
+TEST_CASE("InterleavedSpeedup is the anchor's cost over the step's") {
+  // Two steps that burn 100 us and 300 us of this thread's CPU time (the clock the batches
+  // read, so time switched out does not count): the anchor is 3x the step. Polling the
+  // clock overshoots each step by about one read of it (1-2.5 us on this VM, where the
+  // thread CPU clock is a system call), so 3 becomes at least 2.9.
+  auto step = [](double) {
+    SpinCpuNs(100'000.0);
+    return 0.0;
+  };
+  auto anchor = [](double) {
+    SpinCpuNs(300'000.0);
+    return 0.0;
+  };
+  CHECK(InterleavedSpeedup(step, anchor) == Approx(3.0).epsilon(0.1));
 }
 
 TEST_CASE("StepInput is one page-aligned 4 KiB page of noise, read with wrap-around") {

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <vector>
 
 #include "bench/bench_util.h"
@@ -237,24 +236,6 @@ BENCHMARK(BM_FeedbackStep)->ArgsProduct({{0, 1}, {64, 256, 500, 1000, 4096}});
 
 // --- Long filters: partitioned vs direct ---------------------------------------------------
 
-// ns per FirFilter::Step at `taps`, measured once per process (median of 7 batches).
-double DirectFirNs(std::size_t taps) {
-  static std::map<std::size_t, double> cache;
-  if (auto it = cache.find(taps); it != cache.end()) return it->second;
-  FirFilter f(Taps(taps));
-  const auto& x = StepInput();
-  const std::size_t steps = std::max<std::size_t>(2000, 20'000'000 / taps);
-  std::vector<double> ns;
-  for (int rep = 0; rep < 8; ++rep) {
-    const double t0 = ThreadCpuNs();
-    for (std::size_t i = 0; i < steps; ++i) benchmark::DoNotOptimize(f.Step(x[i]));
-    const double t1 = ThreadCpuNs();
-    if (rep > 0) ns.push_back((t1 - t0) / steps);
-  }
-  std::nth_element(ns.begin(), ns.begin() + ns.size() / 2, ns.end());
-  return cache[taps] = ns[ns.size() / 2];
-}
-
 void BM_PartitionedStep(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const auto block = static_cast<std::size_t>(state.range(1));
@@ -272,7 +253,6 @@ void BM_PartitionedStep(benchmark::State& state) {
     const std::size_t steps = std::max<std::size_t>(200'000 / f.block_size(), 100) * f.block_size();
     const std::size_t chunk = LatencyChunk(ns);
     auto step_k = [&](std::size_t k) { return f.Step(x[k]); };
-    const double probe_median_ns = MeasureStepLatency(step_k, kFloorProbeSteps, chunk).median_ns;
     // The machine's floors for a step of this cost, timed in alternation with it (see
     // RecordInterleaved): a direct FirFilter, a Dot over two fixed buffers (no moving
     // window), and the same Dot plus the spectra's memory traffic, level by level.
@@ -282,24 +262,21 @@ void BM_PartitionedStep(benchmark::State& state) {
     if (f.far_spectra_bytes() > 0)
       levels.push_back(
           {f.far_spectra_bytes(), double(f.far_spectra_bytes()) / double(f.far_block_size())});
-    const std::unique_ptr<LatencyStream> own = MakeLatencyStream(step_k, steps, chunk);
-    const FloorStream fir = MatchedFloor(probe_median_ns, steps, chunk, [&](std::size_t taps) {
-      return [ref = FirFilter(Taps(taps)), &x](std::size_t k) mutable { return ref.Step(x[k]); };
+    const StepBesideFloors r = RecordBesideFloors(step_k, steps, chunk, [&](double median_ns) {
+      std::vector<FloorStream> floors;
+      floors.push_back(MatchedFloor(median_ns, steps, chunk, [&](std::size_t taps) {
+        return [ref = FirFilter(Taps(taps)), &x](std::size_t k) mutable { return ref.Step(x[k]); };
+      }));
+      floors.push_back(DotFloor(median_ns, steps, chunk));
+      if (!levels.empty()) floors.push_back(StreamFloor(median_ns, levels, steps, chunk));
+      return floors;
     });
-    const FloorStream dot = DotFloor(probe_median_ns, steps, chunk);
-    std::vector<LatencyStream*> streams = {own.get(), fir.stream.get(), dot.stream.get()};
-    FloorStream stream;
-    if (!levels.empty()) {
-      stream = StreamFloor(probe_median_ns, levels, steps, chunk);
-      streams.push_back(stream.stream.get());
-    }
-    RecordInterleaved(streams, steps);
-    ReportStep(state, ns, n, own->Summary());
-    state.counters["floor_taps"] = double(fir.size.taps);
-    state.counters["floor_reps"] = double(fir.size.reps);
-    ReportFloor(state, "floor", fir.stream->Summary());
-    ReportFloor(state, "floor_dot", dot.stream->Summary());
-    if (stream.stream) ReportFloor(state, "floor_stream", stream.stream->Summary());
+    ReportStep(state, ns, n, r.step);
+    state.counters["floor_taps"] = double(r.floors[0].size.taps);
+    state.counters["floor_reps"] = double(r.floors[0].size.reps);
+    ReportFloor(state, "floor", r.floors[0].stream->Summary());
+    ReportFloor(state, "floor_dot", r.floors[1].stream->Summary());
+    if (r.floors.size() > 2) ReportFloor(state, "floor_stream", r.floors[2].stream->Summary());
     double per_step = 0.0;
     for (const StreamedLevel& l : levels) per_step += l.bytes_per_step;
     state.counters["spectra_bytes_per_step"] = per_step;
@@ -317,7 +294,11 @@ void BM_PartitionedStep(benchmark::State& state) {
     mean += c / double(f.block_size());
   }
   state.counters["schedule_max_over_mean"] = mean > 0.0 ? worst / mean : 1.0;
-  state.counters["speedup_vs_direct"] = DirectFirNs(n) / ns;
+  // The direct FirFilter of the same taps, timed in alternation with the filter.
+  FirFilter direct(Taps(n));
+  auto partitioned_step = [&](double x) { return f.Step(x); };
+  auto direct_step = [&](double x) { return direct.Step(x); };
+  state.counters["speedup_vs_direct"] = InterleavedSpeedup(partitioned_step, direct_step);
   state.counters["state_bytes"] = double(f.state_bytes());
 }
 BENCHMARK(BM_PartitionedStep)

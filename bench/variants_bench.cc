@@ -1,6 +1,6 @@
 // Step() of every variant at both papers' presets (ten designs, issue 6) against the
 // machine's limit (the aligned dot of the same total taps), the plain strict-IEEE loop and
-// liquid-dsp over the same taps, all measured in this process; closed-loop simulation
+// liquid-dsp over the same taps, each timed in alternation with the step; closed-loop simulation
 // throughput; design costs.
 #include <cmath>
 #include <map>
@@ -90,56 +90,50 @@ std::size_t TotalTaps(const ControllerDesign& d) {
   return taps;
 }
 
-// Anchors at a given number of taps, measured once per process (median of 7 batches of
-// thread CPU time).
-template <typename F>
-double MedianNsPerStep(std::size_t taps, F&& step) {
-  const auto& x = StepInput();
-  const std::size_t steps = std::max<std::size_t>(2000, 4'000'000 / (taps + 20));
-  std::vector<double> ns;
-  for (int rep = 0; rep < 8; ++rep) {
-    const double t0 = ThreadCpuNs();
-    for (std::size_t i = 0; i < steps; ++i) benchmark::DoNotOptimize(step(x[i]));
-    const double t1 = ThreadCpuNs();
-    if (rep > 0) ns.push_back((t1 - t0) / steps);
-  }
-  std::nth_element(ns.begin(), ns.begin() + ns.size() / 2, ns.end());
-  return ns[ns.size() / 2];
-}
-
 std::vector<double> Taps(std::size_t n) {
   auto h = Noise(n, 99);
   for (double& v : h) v /= double(n);
   return h;
 }
 
-double PlainLoopNs(std::size_t taps) {
-  static std::map<std::size_t, double> cache;
-  if (auto it = cache.find(taps); it != cache.end()) return it->second;
-  const auto h = Taps(taps);
-  MirroredWindow w(taps);
-  return cache[taps] = MedianNsPerStep(taps, [&](double x) {
-           w.Push(x);
-           return DotReference(h.data(), w.Window(), taps);
-         });
-}
+// The anchors over the same total taps, each a step double(double), timed in alternation
+// with the controller's step (InterleavedSpeedup).
+// The plain strict-IEEE loop: DotReference over a mirrored window.
+class PlainLoopAnchor {
+ public:
+  explicit PlainLoopAnchor(std::size_t taps) : h_(Taps(taps)), w_(taps) {}
+  double operator()(double x) noexcept {
+    w_.Push(x);
+    return DotReference(h_.data(), w_.Window(), h_.size());
+  }
+
+ private:
+  std::vector<double> h_;
+  MirroredWindow w_;
+};
 
 #ifdef RCBENCH_HAVE_LIQUID
-double LiquidNs(std::size_t taps) {
-  static std::map<std::size_t, double> cache;
-  if (auto it = cache.find(taps); it != cache.end()) return it->second;
-  const auto hd = Taps(taps);
-  std::vector<float> h(hd.begin(), hd.end());
-  firfilt_rrrf q = firfilt_rrrf_create(h.data(), static_cast<unsigned>(taps));
-  const double ns = MedianNsPerStep(taps, [&](double x) {
+// liquid-dsp's float FIR (firfilt_rrrf: push, then execute; liquid has no real-double FIR).
+class LiquidAnchor {
+ public:
+  explicit LiquidAnchor(std::size_t taps) {
+    const auto hd = Taps(taps);
+    std::vector<float> h(hd.begin(), hd.end());
+    q_ = firfilt_rrrf_create(h.data(), static_cast<unsigned>(taps));
+  }
+  LiquidAnchor(const LiquidAnchor&) = delete;
+  LiquidAnchor& operator=(const LiquidAnchor&) = delete;
+  ~LiquidAnchor() { firfilt_rrrf_destroy(q_); }
+  double operator()(double x) noexcept {
     float y;
-    firfilt_rrrf_push(q, static_cast<float>(x));
-    firfilt_rrrf_execute(q, &y);
+    firfilt_rrrf_push(q_, static_cast<float>(x));
+    firfilt_rrrf_execute(q_, &y);
     return double(y);
-  });
-  firfilt_rrrf_destroy(q);
-  return cache[taps] = ns;
-}
+  }
+
+ private:
+  firfilt_rrrf q_;
+};
 #endif
 
 void BM_ControllerStep(benchmark::State& state, std::string variant, std::string preset,
@@ -149,15 +143,17 @@ void BM_ControllerStep(benchmark::State& state, std::string variant, std::string
   const std::size_t taps = TotalTaps(d);
   // r: a 1 um sine of one period; y: r plus noise (the controller sees a plausible error).
   SineReference ref(ReferencePeriodSamples(d));
-  RunStepBenchmark(state, taps, [&](double noise) {
+  auto step = [&](double noise) {
     const double r = ref.Next();
     return c->Step(r, r + 0.01 * noise);
-  });
-  const double ns = state.counters["ns_per_step"];
+  };
+  RunStepBenchmark(state, taps, step);
   state.counters["state_bytes"] = double(c->state_bytes());
-  state.counters["speedup_vs_plain_loop"] = PlainLoopNs(taps) / ns;
+  PlainLoopAnchor plain(taps);
+  state.counters["speedup_vs_plain_loop"] = InterleavedSpeedup(step, plain);
 #ifdef RCBENCH_HAVE_LIQUID
-  state.counters["speedup_vs_liquid"] = LiquidNs(taps) / ns;
+  LiquidAnchor liquid(taps);
+  state.counters["speedup_vs_liquid"] = InterleavedSpeedup(step, liquid);
 #endif
   state.counters["faults"] = double(c->fault_count());
   state.SetLabel(d.structure + ", " + IsaName(DotIsa()) +
