@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "core/dot.h"
 
@@ -77,6 +78,12 @@ Biquad Quadratic(const std::vector<Complex>& z, const std::vector<Complex>& p) {
 SosDesign SosFromTransferFunction(const TransferFunction& g_in) {
   g_in.Validate();
   if (g_in.delay < 0) throw std::invalid_argument("SosFromTransferFunction: negative delay");
+  for (const Poly* p : {&g_in.num, &g_in.den})
+    if (p->size() > kMaxSosOrder + 1)
+      throw std::invalid_argument(
+          "SosFromTransferFunction: " + std::string(p == &g_in.num ? "num" : "den") +
+          " of degree " + std::to_string(p->size() - 1) +
+          ", above kMaxSosOrder = " + std::to_string(kMaxSosOrder));
   TransferFunction g = g_in.Normalized();
   // Leading zeros of num are extra delay; trailing zeros of den/num are roots at z = 0.
   int lead = 0;

@@ -64,8 +64,16 @@ struct SosDesign {
   int delay = 0;  // extra pure delay in samples (>= 0)
 };
 
+// The highest degree of num or den that SosFromTransferFunction factors. Its roots come
+// from an eigenvalue solve of the companion matrix: O(n^3) time (a degree-740 numerator
+// from the design-file fuzzer took 13 s under ASan), and accuracy that falls with the
+// degree. rcbench's own IIR blocks are of order 9 at most (zpetc-rc's H3 on paper 000's
+// stage); 64 leaves room for a cascade of 32 notches.
+inline constexpr std::size_t kMaxSosOrder = 64;
+
 // Factors num and den by their roots and pairs each pole pair with its nearest zero pair
-// (factored form keeps lightly damped poles accurate). Throws for a negative delay.
+// (factored form keeps lightly damped poles accurate). Throws std::invalid_argument for a
+// negative delay or a num or den of degree above kMaxSosOrder.
 SosDesign SosFromTransferFunction(const TransferFunction& g);
 TransferFunction ToTransferFunction(const SosDesign& sos, double sample_period_s);
 

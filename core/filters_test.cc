@@ -68,6 +68,21 @@ TEST_CASE("SOS Step equals the difference equation of the original transfer func
   for (double f : {10.0, 509.0, 2000.0}) CHECK(std::abs(back.AtHz(f) - g.AtHz(f)) < 1e-12);
 }
 
+TEST_CASE("SosFromTransferFunction factors up to kMaxSosOrder and refuses more") {
+  // A cascade of kMaxSosOrder / 2 identical stable biquads (degree kMaxSosOrder) factors
+  // and runs; one more degree in num or den is refused before any root is sought.
+  const TransferFunction biquad{{1.0, -1.6, 0.9}, {1.0, -1.5, 0.8}, 0, 1e-4};
+  TransferFunction g = biquad;
+  for (std::size_t k = 2; k < kMaxSosOrder; k += 2) g = Series(g, biquad);
+  REQUIRE(g.den.size() == kMaxSosOrder + 1);
+  CHECK(SosFromTransferFunction(g).sections.size() == kMaxSosOrder / 2);
+  TransferFunction longer_num = g, longer_den = g;
+  longer_num.num.push_back(0.01);
+  longer_den.den.push_back(0.01);
+  CHECK_THROWS_WITH(SosFromTransferFunction(longer_num), Catch::Contains("num of degree 65"));
+  CHECK_THROWS_WITH(SosFromTransferFunction(longer_den), Catch::Contains("den of degree 65"));
+}
+
 TEST_CASE("delay line returns x[n-d] and taps") {
   DelayLine d(5);
   for (int n = 0; n < 20; ++n) {

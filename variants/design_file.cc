@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/filters.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
 
@@ -112,6 +113,18 @@ ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::stri
         Integer(Field(it.value(), "delay", file, where), file, where + ".delay", -1000000, 1000000);
     b.tf.sample_period_s = d.sample_period_s;
     if (b.tf.den[0] == 0.0) Fail(file, where + ".den[0]", "must be nonzero");
+    // A block with a denominator runs as second-order sections (variants/block_runtime.h).
+    if (b.tf.den.size() > 1)
+      for (const char* part : {"num", "den"}) {
+        const std::size_t n = (part[0] == 'n' ? b.tf.num : b.tf.den).size();
+        if (n > kMaxSosOrder + 1)
+          Fail(file, where + "." + part,
+               "has " + std::to_string(n) +
+                   " coefficients; a block with a denominator (den longer than 1) runs as "
+                   "second-order sections and allows 1 to " +
+                   std::to_string(kMaxSosOrder + 1) +
+                   " (degree <= " + std::to_string(kMaxSosOrder) + ")");
+      }
     d.blocks.push_back(std::move(b));
   }
   if (j.contains("notes")) {

@@ -4,7 +4,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
+#include "core/filters.h"
 #include "io/input_error.h"
 #include "variants/presets.h"
 
@@ -78,6 +80,17 @@ TEST_CASE("design files: wrong variant and bad fields are rejected with file and
     FAIL("bad den accepted");
   } catch (const InputError& e) {
     CHECK(e.field() == "blocks.N.den");
+  }
+  // An IIR block longer than second-order sections allow (found by the design fuzzer: a
+  // 741-coefficient notch numerator took 13 s to factor under ASan).
+  j = DesignToJson(d);
+  j["blocks"]["N"]["num"] = std::vector<double>(kMaxSosOrder + 2, 0.01);
+  try {
+    ReadDesignFile(write(j));
+    FAIL("an IIR block of degree kMaxSosOrder + 1 accepted");
+  } catch (const InputError& e) {
+    CHECK(e.field() == "blocks.N.num");
+    CHECK_THAT(e.what(), Catch::Contains("allows 1 to 65"));
   }
   j = DesignToJson(d);
   j.erase("sample_period_s");

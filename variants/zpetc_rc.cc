@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "core/dot.h"
+#include "core/filters.h"
 
 namespace rcbench {
 
@@ -96,6 +97,13 @@ ZpetcFactors FactorForZpetc(const TransferFunction& model_in, double radius) {
   f.d = static_cast<int>(d);
   const Poly b = PolyTrim(std::span<const double>(model.num).subspan(lead));
   f.a = PolyTrim(model.den);
+  // The zeros are sought by an eigenvalue solve and the acceptable ones run as H3's
+  // second-order sections: bounded like every SOS block (core/filters.h).
+  if (b.size() > kMaxSosOrder + 1)
+    throw std::invalid_argument(
+        "zpetc-rc: model numerator of degree " + std::to_string(b.size() - 1) +
+        " (after its leading zeros), allowed <= " + std::to_string(kMaxSosOrder) +
+        " (kMaxSosOrder)");
   for (const Complex& z : Roots(b))
     (std::abs(z) >= radius ? f.unacceptable_zeros : f.acceptable_zeros).push_back(z);
   f.s = static_cast<int>(f.unacceptable_zeros.size());

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/filters.h"
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
 #include "testing/alloc_counter.h"
@@ -187,6 +188,21 @@ TEST_CASE("ZPETC: a finite model whose den[0]-normalisation overflows is rejecte
   // The same structure with a representable ratio designs, with finite blocks.
   const TransferFunction scaled{{1.0}, {1.0, 0.5}, 2, 1e-4};
   CHECK(RejectionOf({.period_samples = 92}, scaled) == "accepted");
+}
+
+TEST_CASE("ZPETC: a model numerator above kMaxSosOrder is refused before its roots are sought",
+          "[zpetc-rc]") {
+  // Degree kMaxSosOrder + 1 after two leading zeros (which are dead time, not degree).
+  Poly num(kMaxSosOrder + 4, 0.01);
+  num[0] = num[1] = 0.0;
+  const TransferFunction model{num, {1.0, -0.5}, 0, 1e-4};
+  const std::string what = RejectionOf({.period_samples = 250}, model);
+  CAPTURE(what);
+  CHECK(what.find("degree 65") != std::string::npos);
+  CHECK(what.find("kMaxSosOrder") != std::string::npos);
+  // Degree kMaxSosOrder is factored (what follows may still reject the design).
+  num.pop_back();
+  CHECK_NOTHROW(FactorForZpetc({num, {1.0, -0.5}, 0, 1e-4}, 1.0));
 }
 
 TEST_CASE("ZPETC: N and the model delay near INT_MAX are rejected, not overflowed (fuzz)",
