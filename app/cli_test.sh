@@ -288,6 +288,13 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
   expect_error "verify: malformed reference" absent "$T/out/verify.json" "reference" \
     verify --design "$T/zpetc.json" --plant paper-fir-inversion \
     --reference wobble:40Hz --out "$T/out/verify.json"
+  # A plant den above the degree whose poles verify seeks (202 coefficients).
+  printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1%s], "delay": 1}\n' \
+    "$(printf ', 0%.0s' $(seq 201))" >"$T/model_long_den.json"
+  expect_error "verify: plant model den above degree 200" absent "$T/out/verify.json" \
+    "model_long_den.json|den|202 coefficients" \
+    verify --design "$T/zpetc.json" --plant "$T/model_long_den.json" \
+    --reference triangle:40Hz:5um --out "$T/out/verify.json"
   # An unstable loop is a result, not an input error: it must be reported as such.
   if has_command verify; then
     rc=0
@@ -302,7 +309,7 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
     fi
   fi
 else
-  skip=$((skip + 7)); skipped+=("design-file cases (no 'rcbench design' to make one)")
+  skip=$((skip + 8)); skipped+=("design-file cases (no 'rcbench design' to make one)")
 fi
 
 echo "== gates and report"

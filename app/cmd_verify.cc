@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "app/commands.h"
 #include "io/atomic_file.h"
@@ -29,6 +30,11 @@
 
 namespace rcbench::cli {
 namespace {
+
+// The plant's poles are sought by an eigenvalue solve of its den's companion matrix (the
+// argument-principle check), O(n^3): degree 200 took 0.03 s here, 1000 3.8 s, 2000 76 s
+// (Release, 2026-12-17). A stage of 100 lightly damped modes has degree 200.
+constexpr std::size_t kMaxPlantDenDegree = 200;
 
 bool EndsWith(const std::string& s, const std::string& suf) {
   return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
@@ -134,6 +140,13 @@ void RegisterVerify(CLI::App& app) {
       PlantModel pm;
       if (EndsWith(a->plant, ".json")) {
         pm.tf = ReadModelFile(a->plant);
+        if (pm.tf.den.size() > kMaxPlantDenDegree + 1)
+          throw InputError(a->plant, 0, "den",
+                           "has " + std::to_string(pm.tf.den.size()) +
+                               " coefficients; a plant model allows 1 to " +
+                               std::to_string(kMaxPlantDenDegree + 1) +
+                               " (degree <= " + std::to_string(kMaxPlantDenDegree) +
+                               "): its poles are sought by an eigenvalue solve");
         plant = std::make_unique<LtiPlant>(pm.tf);
       } else {
         const PlantPreset pp = GetPlantPreset(a->plant);
