@@ -33,7 +33,8 @@ namespace {
 
 // The plant's poles are sought by an eigenvalue solve of its den's companion matrix (the
 // argument-principle check), O(n^3): degree 200 took 0.03 s here, 1000 3.8 s, 2000 76 s
-// (Release, 2026-12-17). A stage of 100 lightly damped modes has degree 200.
+// (Release, 2026-12-17, a build running on the other vCPU). A stage of 100 lightly
+// damped modes has degree 200.
 constexpr std::size_t kMaxPlantDenDegree = 200;
 
 bool EndsWith(const std::string& s, const std::string& suf) {
