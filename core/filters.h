@@ -66,7 +66,8 @@ struct SosDesign {
 
 // The highest degree of num or den that SosFromTransferFunction factors. Its roots come
 // from an eigenvalue solve of the companion matrix: O(n^3) time (a degree-740 numerator
-// from the design-file fuzzer took 13 s under ASan), and accuracy that falls with the
+// from the design-file fuzzer was still being factored when libFuzzer stopped it at 13 s,
+// under ASan), and accuracy that falls with the
 // degree. rcbench's own IIR blocks are of order 9 at most (zpetc-rc's H3 on paper 000's
 // stage); 64 leaves room for a cascade of 32 notches.
 inline constexpr std::size_t kMaxSosOrder = 64;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "core/filters.h"
 #include "io/atomic_file.h"
@@ -115,8 +116,8 @@ ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::stri
     if (b.tf.den[0] == 0.0) Fail(file, where + ".den[0]", "must be nonzero");
     // A block with a denominator runs as second-order sections (variants/block_runtime.h).
     if (b.tf.den.size() > 1)
-      for (const char* part : {"num", "den"}) {
-        const std::size_t n = (part[0] == 'n' ? b.tf.num : b.tf.den).size();
+      for (const auto& [part, poly] : {std::pair{"num", &b.tf.num}, std::pair{"den", &b.tf.den}}) {
+        const std::size_t n = poly->size();
         if (n > kMaxSosOrder + 1)
           Fail(file, where + "." + part,
                "has " + std::to_string(n) +

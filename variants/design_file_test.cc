@@ -82,7 +82,7 @@ TEST_CASE("design files: wrong variant and bad fields are rejected with file and
     CHECK(e.field() == "blocks.N.den");
   }
   // An IIR block longer than second-order sections allow (found by the design fuzzer: a
-  // 741-coefficient notch numerator took 13 s to factor under ASan).
+  // 741-coefficient notch numerator was still being factored after 13 s under ASan).
   j = DesignToJson(d);
   j["blocks"]["N"]["num"] = std::vector<double>(kMaxSosOrder + 2, 0.01);
   try {
