@@ -5,6 +5,12 @@
 //   rcbench_callgrind_driver --list
 //   valgrind --tool=callgrind --collect-atstart=no --toggle-collect=rcbench_cg_run
 //     rcbench_callgrind_driver fir-1024
+// Slot profiles: the partitioned filters' cost of each single step over one period of
+// their block schedules (rcbench_cg_slot_step collected, one dump per step), so that the
+// dearest sample's instructions can be set against the median sample's.
+//   rcbench_callgrind_driver --list-slots
+//   valgrind --tool=callgrind --collect-atstart=no --toggle-collect=rcbench_cg_slot_step
+//     rcbench_callgrind_driver --slots partitioned-65536
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -13,6 +19,11 @@
 #include <random>
 #include <string>
 #include <vector>
+
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#define RCBENCH_HAVE_CALLGRIND_H 1
+#endif
 
 #include "core/dot.h"
 #include "core/filters.h"
@@ -86,6 +97,60 @@ std::vector<Case> Cases() {
   return cases;
 }
 
+// The partitioned filters at their default block sizes (one level at 4096 and 8192 taps,
+// two at 16384 and 65536): a slot profile steps one period of the schedule, the far
+// block where there is one.
+struct SlotCase {
+  std::string name;
+  std::size_t taps;
+};
+std::vector<SlotCase> SlotCases() {
+  return {{"partitioned-4096", 4096},
+          {"partitioned-8192", 8192},
+          {"partitioned-16384", 16384},
+          {"partitioned-65536", 65536}};
+}
+std::size_t SchedulePeriod(const rcbench::PartitionedFirFilter& f) {
+  return f.far_block_size() ? f.far_block_size() : f.block_size();
+}
+
+}  // namespace
+
+// One step of a slot profile, collected alone (--toggle-collect).
+extern "C" __attribute__((noinline)) double rcbench_cg_slot_step(rcbench::PartitionedFirFilter& f,
+                                                                 double x) {
+  return f.Step(x);
+}
+
+namespace {
+
+// Untimed warm-up periods, then one period with a callgrind dump after each step (the
+// dumps are numbered in step order; the client request is a no-op outside valgrind).
+int RunSlots(const SlotCase& c) {
+#ifdef RCBENCH_HAVE_CALLGRIND_H
+  rcbench::PartitionedFirFilter f(Noise(c.taps, 1));
+  const std::vector<double> x = Noise(4096, 7);
+  const std::size_t period = SchedulePeriod(f);
+  constexpr std::size_t kWarmupPeriods = 3;
+  double sink = 0.0;
+  std::size_t k = 0;
+  for (; k < kWarmupPeriods * period; ++k) sink += f.Step(x[k & 4095]);
+  CALLGRIND_ZERO_STATS;
+  for (std::size_t i = 0; i < period; ++i, ++k) {
+    sink += rcbench_cg_slot_step(f, x[k & 4095]);
+    CALLGRIND_DUMP_STATS;
+  }
+  std::printf("%s period=%zu block=%zu far_block=%zu isa=%s sink=%.17g\n", c.name.c_str(), period,
+              f.block_size(), f.far_block_size(), rcbench::IsaName(rcbench::ActiveIsa()), sink);
+  return std::isfinite(sink) ? 0 : 1;
+#else
+  std::fprintf(stderr,
+               "%s: built without <valgrind/callgrind.h> (Debian: apt-get install valgrind)\n",
+               c.name.c_str());
+  return 2;
+#endif
+}
+
 }  // namespace
 
 // The collected region: no inlining, C linkage, so --toggle-collect can name it.
@@ -102,8 +167,18 @@ int main(int argc, char** argv) {
     for (const Case& c : cases) std::printf("%s %ld\n", c.name.c_str(), c.steps);
     return 0;
   }
+  if (argc == 2 && std::strcmp(argv[1], "--list-slots") == 0) {
+    for (const SlotCase& c : SlotCases()) std::printf("%s\n", c.name.c_str());
+    return 0;
+  }
+  if (argc == 3 && std::strcmp(argv[1], "--slots") == 0) {
+    for (const SlotCase& c : SlotCases())
+      if (c.name == argv[2]) return RunSlots(c);
+    std::fprintf(stderr, "unknown slot case '%s' (run --list-slots)\n", argv[2]);
+    return 2;
+  }
   if (argc != 2) {
-    std::fprintf(stderr, "usage: %s --list | <case>\n", argv[0]);
+    std::fprintf(stderr, "usage: %s --list | --list-slots | --slots <case> | <case>\n", argv[0]);
     return 2;
   }
   for (const Case& c : cases) {

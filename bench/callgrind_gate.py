@@ -3,6 +3,12 @@
 with bench/callgrind_baseline.json. Fails if any case exceeds its baseline by more than
 --tolerance (default 10 %). --update rewrites the baseline from this run.
 
+Slot profiles (--list-slots cases): the partitioned filters' instructions in each single
+step over one period of their block schedules. Fails if the dearest step retires more than
+SLOT_MAX_OVER_MEDIAN times the median step's instructions: issue 6 asks that the tail's
+FFT work be spread so that the worst sample stays within 2x the median, and this is that
+spread measured without the host's noise (the timed p99.9 is in the benchmarks).
+
   python3 bench/callgrind_gate.py --driver build-ci-callgrind/bin/rcbench_callgrind_driver
 """
 import argparse
@@ -30,6 +36,41 @@ def measure(driver, case, steps, workdir):
     return int(m.group(1)) / steps
 
 
+# Issue 6's bound on the worst sample over the median, applied to instructions per step.
+SLOT_MAX_OVER_MEDIAN = 2.0
+
+
+def slot_profile(driver, case, workdir):
+    """Instructions of each step of one schedule period, in step order."""
+    out_dir = os.path.join(workdir, f"slots.{case}")
+    os.makedirs(out_dir)
+    out = os.path.join(out_dir, "cg.out")
+    env = dict(os.environ, RCBENCH_ISA="avx2")
+    cmd = ["valgrind", "--tool=callgrind", "--collect-atstart=no",
+           "--toggle-collect=rcbench_cg_slot_step", f"--callgrind-out-file={out}", driver,
+           "--slots", case]
+    run = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    if run.returncode != 0:
+        raise RuntimeError(f"{case}: driver failed ({run.returncode}):\n{run.stderr[-2000:]}")
+    period = int(re.search(r"period=(\d+)", run.stdout).group(1))
+    ir = []
+    for n in range(1, period + 1):  # one dump per step: cg.out.1 ... cg.out.<period>
+        with open(f"{out}.{n}") as f:
+            m = re.search(r"^totals:\s+(\d+)", f.read(), re.M)
+        if not m:
+            raise RuntimeError(f"{case}: no totals line in dump {n}")
+        ir.append(int(m.group(1)))
+    return ir
+
+
+def slot_summary(ir):
+    srt = sorted(ir)
+    median = srt[len(srt) // 2] if len(srt) % 2 else 0.5 * (srt[len(srt) // 2 - 1] + srt[len(srt) // 2])
+    worst = max(ir)
+    return {"steps": len(ir), "median_ir": median, "mean_ir": sum(ir) / len(ir), "max_ir": worst,
+            "dearest_step": ir.index(worst), "max_over_median": worst / median}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--driver", required=True)
@@ -41,9 +82,14 @@ def main():
 
     listing = subprocess.run([args.driver, "--list"], capture_output=True, text=True, check=True)
     cases = [(name, int(steps)) for name, steps in (l.split() for l in listing.stdout.splitlines())]
+    slot_listing = subprocess.run([args.driver, "--list-slots"], capture_output=True, text=True,
+                                  check=True)
+    slot_cases = slot_listing.stdout.split()
     with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(args.jobs) as pool:
         futures = {name: pool.submit(measure, args.driver, name, steps, tmp) for name, steps in cases}
+        slot_futures = {name: pool.submit(slot_profile, args.driver, name, tmp) for name in slot_cases}
         got = {name: f.result() for name, f in futures.items()}
+        slots = {name: slot_summary(f.result()) for name, f in slot_futures.items()}
 
     if args.update:
         doc = {
@@ -76,8 +122,19 @@ def main():
         print(f"{name:52s} {base[name]:10.1f} {now:10.1f} {100 * change:+7.1f}%{flag}")
     for name in sorted(set(base) - set(got)):
         print(f"{name:52s} missing from the driver (baseline has it)")
+    print(f"\nslot profiles: instructions of each step over one schedule period "
+          f"(limit: dearest <= {SLOT_MAX_OVER_MEDIAN:g} x median)")
+    print(f"{'case':24s} {'steps':>6s} {'median':>8s} {'mean':>8s} {'dearest':>8s} {'at step':>8s} "
+          f"{'dearest/median':>15s}")
+    for name, r in slots.items():
+        flag = ""
+        if r["max_over_median"] > SLOT_MAX_OVER_MEDIAN:
+            flag, failed = "  FAIL", True
+        print(f"{name:24s} {r['steps']:6d} {r['median_ir']:8.0f} {r['mean_ir']:8.1f} "
+              f"{r['max_ir']:8d} {r['dearest_step']:8d} {r['max_over_median']:15.2f}{flag}")
     print("callgrind gate:", "FAILED" if failed else "passed",
-          f"(limit +{100 * args.tolerance:.0f} % instructions per step)")
+          f"(limits: +{100 * args.tolerance:.0f} % instructions per step; slot profiles "
+          f"dearest <= {SLOT_MAX_OVER_MEDIAN:g} x median)")
     return 1 if failed else 0
 
 
