@@ -5,9 +5,10 @@
 //   rcbench_callgrind_driver --list
 //   valgrind --tool=callgrind --collect-atstart=no --toggle-collect=rcbench_cg_run
 //     rcbench_callgrind_driver fir-1024
-// Slot profiles: the partitioned filters' cost of each single step over one period of
-// their block schedules (rcbench_cg_slot_step collected, one dump per step), so that the
-// dearest sample's instructions can be set against the median sample's.
+// Slot profiles: the cost of each single step over one period of a partitioned filter's
+// block schedules, or of a controller's delay lines (rcbench_cg_slot_step collected, one
+// dump per step), so that the dearest sample's instructions can be set against the
+// median sample's.
 //   rcbench_callgrind_driver --list-slots
 //   valgrind --tool=callgrind --collect-atstart=no --toggle-collect=rcbench_cg_slot_step
 //     rcbench_callgrind_driver --slots partitioned-65536
@@ -97,29 +98,43 @@ std::vector<Case> Cases() {
   return cases;
 }
 
-// The partitioned filters at their default block sizes (one level at 4096 and 8192 taps,
-// two at 16384 and 65536): a slot profile steps one period of the schedule, the far
-// block where there is one.
+// Slot profiles: the partitioned filters at their default block sizes (one level at 4096
+// and 8192 taps, two at 16384 and 65536), over one period of the block schedule (the far
+// block where there is one); and every controller at every preset, over kControllerSlots
+// steps (longer than any of their delay lines and windows, so that every wrap is in it).
+struct SlotRun {
+  std::function<double(double)> step;
+  std::size_t period = 0;
+};
 struct SlotCase {
   std::string name;
-  std::size_t taps;
+  std::function<SlotRun()> make;
 };
+constexpr std::size_t kControllerSlots = 2048;
+
 std::vector<SlotCase> SlotCases() {
-  return {{"partitioned-4096", 4096},
-          {"partitioned-8192", 8192},
-          {"partitioned-16384", 16384},
-          {"partitioned-65536", 65536}};
-}
-std::size_t SchedulePeriod(const rcbench::PartitionedFirFilter& f) {
-  return f.far_block_size() ? f.far_block_size() : f.block_size();
+  std::vector<SlotCase> cases;
+  for (const std::size_t taps : {4096, 8192, 16384, 65536})
+    cases.push_back({"partitioned-" + std::to_string(taps), [taps] {
+                       auto f = std::make_shared<rcbench::PartitionedFirFilter>(Noise(taps, 1));
+                       const std::size_t period =
+                           f->far_block_size() ? f->far_block_size() : f->block_size();
+                       return SlotRun{[f](double x) { return f->Step(x); }, period};
+                     }});
+  for (const std::string& v : rcbench::VariantNames())
+    for (const std::string& p : rcbench::ControllerPresetNames(v))
+      cases.push_back({"controller-" + v + "-" + p, [v, p] {
+                         return SlotRun{MakeVariant(v, p)(), kControllerSlots};
+                       }});
+  return cases;
 }
 
 }  // namespace
 
 // One step of a slot profile, collected alone (--toggle-collect).
-extern "C" __attribute__((noinline)) double rcbench_cg_slot_step(rcbench::PartitionedFirFilter& f,
-                                                                 double x) {
-  return f.Step(x);
+extern "C" __attribute__((noinline)) double rcbench_cg_slot_step(
+    const std::function<double(double)>& step, double x) {
+  return step(x);
 }
 
 namespace {
@@ -128,20 +143,19 @@ namespace {
 // dumps are numbered in step order; the client request is a no-op outside valgrind).
 int RunSlots(const SlotCase& c) {
 #ifdef RCBENCH_HAVE_CALLGRIND_H
-  rcbench::PartitionedFirFilter f(Noise(c.taps, 1));
+  const SlotRun run = c.make();
   const std::vector<double> x = Noise(4096, 7);
-  const std::size_t period = SchedulePeriod(f);
   constexpr std::size_t kWarmupPeriods = 3;
   double sink = 0.0;
   std::size_t k = 0;
-  for (; k < kWarmupPeriods * period; ++k) sink += f.Step(x[k & 4095]);
+  for (; k < kWarmupPeriods * run.period; ++k) sink += run.step(x[k & 4095]);
   CALLGRIND_ZERO_STATS;
-  for (std::size_t i = 0; i < period; ++i, ++k) {
-    sink += rcbench_cg_slot_step(f, x[k & 4095]);
+  for (std::size_t i = 0; i < run.period; ++i, ++k) {
+    sink += rcbench_cg_slot_step(run.step, x[k & 4095]);
     CALLGRIND_DUMP_STATS;
   }
-  std::printf("%s period=%zu block=%zu far_block=%zu isa=%s sink=%.17g\n", c.name.c_str(), period,
-              f.block_size(), f.far_block_size(), rcbench::IsaName(rcbench::ActiveIsa()), sink);
+  std::printf("%s period=%zu isa=%s sink=%.17g\n", c.name.c_str(), run.period,
+              rcbench::IsaName(rcbench::ActiveIsa()), sink);
   return std::isfinite(sink) ? 0 : 1;
 #else
   std::fprintf(stderr,

@@ -3,11 +3,13 @@
 with bench/callgrind_baseline.json. Fails if any case exceeds its baseline by more than
 --tolerance (default 10 %). --update rewrites the baseline from this run.
 
-Slot profiles (--list-slots cases): the partitioned filters' instructions in each single
-step over one period of their block schedules. Fails if the dearest step retires more than
-SLOT_MAX_OVER_MEDIAN times the median step's instructions: issue 6 asks that the tail's
-FFT work be spread so that the worst sample stays within 2x the median, and this is that
-spread measured without the host's noise (the timed p99.9 is in the benchmarks).
+Slot profiles (--list-slots cases): the instructions of each single step of the
+partitioned filters over one period of their block schedules, and of every controller over
+2048 steps (every wrap of its delay lines). Fails if the dearest step retires more than
+SLOT_MAX_OVER_MEDIAN times the median step's instructions: issue 6 asks for p99.9 within
+2x the median and for the tail's FFT work spread so that the worst sample stays within
+it, and this is the spread of the work measured without the host's noise (the timed
+p99.9 is in the benchmarks).
 
   python3 bench/callgrind_gate.py --driver build-ci-callgrind/bin/rcbench_callgrind_driver
 """
@@ -122,15 +124,16 @@ def main():
         print(f"{name:52s} {base[name]:10.1f} {now:10.1f} {100 * change:+7.1f}%{flag}")
     for name in sorted(set(base) - set(got)):
         print(f"{name:52s} missing from the driver (baseline has it)")
-    print(f"\nslot profiles: instructions of each step over one schedule period "
+    print(f"\nslot profiles: instructions of each step over one period (block schedule, or 2048 "
+          f"controller steps) "
           f"(limit: dearest <= {SLOT_MAX_OVER_MEDIAN:g} x median)")
-    print(f"{'case':24s} {'steps':>6s} {'median':>8s} {'mean':>8s} {'dearest':>8s} {'at step':>8s} "
+    print(f"{'case':52s} {'steps':>6s} {'median':>8s} {'mean':>8s} {'dearest':>8s} {'at step':>8s} "
           f"{'dearest/median':>15s}")
     for name, r in slots.items():
         flag = ""
         if r["max_over_median"] > SLOT_MAX_OVER_MEDIAN:
             flag, failed = "  FAIL", True
-        print(f"{name:24s} {r['steps']:6d} {r['median_ir']:8.0f} {r['mean_ir']:8.1f} "
+        print(f"{name:52s} {r['steps']:6d} {r['median_ir']:8.0f} {r['mean_ir']:8.1f} "
               f"{r['max_ir']:8d} {r['dearest_step']:8d} {r['max_over_median']:15.2f}{flag}")
     print("callgrind gate:", "FAILED" if failed else "passed",
           f"(limits: +{100 * args.tolerance:.0f} % instructions per step; slot profiles "
