@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace rcbench {
@@ -66,6 +67,10 @@ std::vector<Complex> Roots(std::span<const double> p_in) {
   // Balancing is done inside EigenSolver's Hessenberg reduction; the companion form is
   // well enough conditioned for the orders used here (<= 64).
   Eigen::EigenSolver<Eigen::MatrixXd> es(comp, /*computeEigenvectors=*/false);
+  if (es.info() != Eigen::Success) {  // no roots to report: say so with NaN, not garbage
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return std::vector<Complex>(static_cast<size_t>(n), Complex(nan, nan));
+  }
   for (int i = 0; i < n; ++i) roots.push_back(es.eigenvalues()(i));
   return roots;
 }
@@ -87,7 +92,13 @@ Poly PolyFromRoots(std::span<const Complex> roots_z) {
 
 double SpectralRadius(std::span<const double> p) {
   double r = 0.0;
-  for (const Complex& z : Roots(p)) r = std::max(r, std::abs(z));
+  for (const Complex& z : Roots(p)) {
+    const double m = std::abs(z);
+    // A NaN or infinite root (an overflowing coefficient ratio, or no convergence) must
+    // not read as radius 0: std::max(0, NaN) is 0, which every "< 1" check would pass.
+    if (!std::isfinite(m)) return std::numeric_limits<double>::infinity();
+    r = std::max(r, m);
+  }
   return r;
 }
 

@@ -27,13 +27,15 @@ Complex PolyEvalZinv(std::span<const double> p, Complex zinv);
 
 // Roots in z of z^n p(z^-1), n = p.size()-1 after trimming trailing zeros;
 // leading zero coefficients (p[0] == 0) give roots at infinity and are not returned.
+// If the eigenvalue iteration fails, all n roots are NaN.
 std::vector<Complex> Roots(std::span<const double> p);
 
 // Monic product of (1 - r z^-1) over the roots; complex roots must come in
 // conjugate pairs (the imaginary residue is dropped).
 Poly PolyFromRoots(std::span<const Complex> roots_z);
 
-// Largest root magnitude in z (0 for a constant).
+// Largest root magnitude in z (0 for a constant; +inf if any root is NaN or infinite, so
+// that a "radius < 1" stability check fails on a polynomial it cannot resolve).
 double SpectralRadius(std::span<const double> p);
 
 }  // namespace rcbench

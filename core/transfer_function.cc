@@ -98,6 +98,17 @@ TransferFunction TransferFunction::Normalized() const {
   const double a0 = den.at(0);
   for (double& c : out.num) c /= a0;
   for (double& c : out.den) c /= a0;
+  // A finite model can overflow here (den = {5e-324, 1e300}); every realisation of it
+  // (BlockFilter, SOS, state space, the C export) would then carry inf or NaN coefficients.
+  for (const Poly* p : {&out.num, &out.den})
+    for (std::size_t k = 0; k < p->size(); ++k)
+      if (!std::isfinite((*p)[k])) {
+        std::ostringstream os;
+        os << "transfer function: " << (p == &out.num ? "num" : "den") << "[" << k
+           << "] divided by den[0] = " << a0
+           << " overflows; allowed: coefficients whose ratios to den[0] are finite";
+        throw std::invalid_argument(os.str());
+      }
   return out;
 }
 

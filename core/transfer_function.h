@@ -44,7 +44,7 @@ struct TransferFunction {
   bool IsStable(double margin = 0.0) const;
   // Number of samples the impulse response takes to appear: delay + leading zeros of num.
   int RelativeDelay() const;
-  // Divides num and den by den[0].
+  // Divides num and den by den[0]. Throws std::invalid_argument if a ratio overflows.
   TransferFunction Normalized() const;
 };
 

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/polynomial.h"
@@ -87,6 +88,30 @@ TEST_CASE("roots and poly-from-roots are inverse") {
     CHECK(best < 1e-12);
   }
   CHECK(SpectralRadius(p) == Approx(std::abs(Complex(0.9, 0.3))).epsilon(1e-12));
+}
+
+TEST_CASE("Normalized: a finite model whose ratios to den[0] overflow is rejected") {
+  // num[0] / den[0] = 1e-320 / 5e-324 ~ 2000 is finite; den[1] / den[0] is not.
+  const TransferFunction g{{1e-320}, {std::numeric_limits<double>::denorm_min(), 1e300}, 0, 1e-4};
+  REQUIRE_NOTHROW(g.Validate());
+  CHECK_THROWS_WITH(g.Normalized(),
+                    Catch::Contains("den[1] divided by den[0]") && Catch::Contains("overflows"));
+  const TransferFunction q{{1.0}, {1e-310}, 0, 1e-4};  // gain 1e310
+  CHECK_THROWS_WITH(q.Normalized(), Catch::Contains("num[0]"));
+  const TransferFunction ok{{2.0, 1.0}, {4.0, -2.0}, 0, 1e-4};
+  CHECK(ok.Normalized().num == Poly{0.5, 0.25});
+  CHECK(ok.Normalized().den == Poly{1.0, -0.5});
+}
+
+TEST_CASE("SpectralRadius: an overflowing coefficient ratio reads unstable, not 0") {
+  // den = {1e-300, 1e10}: the companion entry -1e10 / 1e-300 is inf, and Eigen's scaling
+  // turns it into NaN roots; std::max(0, NaN) would have made the radius 0, "stable".
+  const std::vector<double> den{1e-300, 1e10};
+  CHECK(SpectralRadius(den) == std::numeric_limits<double>::infinity());
+  const TransferFunction g{{1.0}, den, 0, 1e-4};
+  CHECK_FALSE(g.IsStable(0.0));
+  // Finite, huge roots are still reported as they are.
+  CHECK(SpectralRadius(std::vector<double>{1.0, -1e200}) == Approx(1e200));
 }
 
 TEST_CASE("invalid coefficients are rejected with the field named") {

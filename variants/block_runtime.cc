@@ -79,17 +79,35 @@ MemoryFir::MemoryFir(std::span<const double> taps, FirPrecision precision,
     double_.emplace(taps, phase_copies);
 }
 
-ActuatorLimits ActuatorLimits::FromDesign(const ControllerDesign& d) {
-  ActuatorLimits l;
-  l.u_min_v = d.Gain("u_min_v", l.u_min_v);
-  l.u_max_v = d.Gain("u_max_v", l.u_max_v);
-  if (std::isnan(l.u_min_v) || std::isnan(l.u_max_v) || !(l.u_min_v < l.u_max_v)) {
+void CheckFiniteTaps(const std::vector<double>& taps, const std::string& what) {
+  for (std::size_t k = 0; k < taps.size(); ++k)
+    if (!std::isfinite(taps[k])) {
+      std::ostringstream os;
+      os << what << ": tap " << k << " is " << taps[k]
+         << " (a coefficient over den[0] overflows); allowed: finite taps";
+      throw std::invalid_argument(os.str());
+    }
+}
+
+ActuatorLimits ActuatorLimits::Checked(double u_min_v, double u_max_v) {
+  if (!(u_min_v < u_max_v)) {
     std::ostringstream os;
-    os << "actuator limits u_min_v = " << l.u_min_v << ", u_max_v = " << l.u_max_v
+    os << "actuator limits u_min_v = " << u_min_v << ", u_max_v = " << u_max_v
        << ": need u_min_v < u_max_v";
     throw std::invalid_argument(os.str());
   }
-  return l;
+  return {u_min_v, u_max_v};
+}
+
+ActuatorLimits ActuatorLimits::FromDesign(const ControllerDesign& d) {
+  const ActuatorLimits none;
+  return Checked(d.Gain("u_min_v", none.u_min_v), d.Gain("u_max_v", none.u_max_v));
+}
+
+void SetActuatorLimits(ControllerDesign& d, double u_min_v, double u_max_v) {
+  ActuatorLimits::Checked(u_min_v, u_max_v);
+  if (std::isfinite(u_min_v)) d.gains["u_min_v"] = u_min_v;
+  if (std::isfinite(u_max_v)) d.gains["u_max_v"] = u_max_v;
 }
 
 }  // namespace rcbench

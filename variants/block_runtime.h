@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/aligned_fir.h"
@@ -79,8 +80,19 @@ struct ActuatorLimits {
   double u_min_v = -std::numeric_limits<double>::infinity();
   double u_max_v = std::numeric_limits<double>::infinity();
   static ActuatorLimits FromDesign(const ControllerDesign& d);
+  // Throws std::invalid_argument unless u_min_v < u_max_v (NaN fails; so does u_min_v = 5
+  // with u_max_v = -inf, which dropping the infinite bound would have hidden).
+  static ActuatorLimits Checked(double u_min_v, double u_max_v);
   bool limited() const noexcept { return std::isfinite(u_min_v) || std::isfinite(u_max_v); }
 };
+
+// Throws std::invalid_argument naming `what` if a tap is not finite (taps scaled by
+// 1 / den[0] can overflow although every coefficient of the design is finite).
+void CheckFiniteTaps(const std::vector<double>& taps, const std::string& what);
+
+// Validates a spec's limits (ActuatorLimits::Checked) and stores the finite ones in
+// d.gains as "u_min_v" / "u_max_v".
+void SetActuatorLimits(ControllerDesign& d, double u_min_v, double u_max_v);
 
 // Shared per-sample bookkeeping: fault counting, command hold, clipping, and the
 // conditional-integration flag. Usage in Step():
@@ -88,11 +100,20 @@ struct ActuatorLimits {
 //   const bool freeze = guard.Freeze(e);                // e would drive deeper into a limit
 //   ... compute u_raw ...
 //   return guard.Emit(u_raw);                           // clip, remember
+// A reading or reference beyond kSignalLimitUm (1e6 m: no sensor reads it) is a sensor
+// fault like a NaN: finite extremes such as r = 1e308, y = -1e308 would make e = r - y
+// infinite, and inf x 0 taps a NaN in a memory for good. Within the limit, |e| <= 2e12
+// and a stable design's memories stay decades below overflow, in float (3.4e38) too. It
+// is set this high so that no test input (ControllerLaw's growing exponential probe
+// reaches 7e10) and no choice of units is cut.
+inline constexpr double kSignalLimitUm = 1e12;
+
 class StepGuard {
  public:
   explicit StepGuard(ActuatorLimits limits) : limits_(limits) {}
+  // False (and a fault counted) for a NaN, an infinity or |r| or |y| > kSignalLimitUm.
   bool Accept(double r, double y) noexcept {
-    if (std::isfinite(r) && std::isfinite(y)) return true;
+    if (std::abs(r) <= kSignalLimitUm && std::abs(y) <= kSignalLimitUm) return true;
     ++faults_;
     return false;
   }
@@ -106,7 +127,7 @@ class StepGuard {
     saturated_ = 0;
     if (u > limits_.u_max_v) u = limits_.u_max_v, saturated_ = 1;
     if (u < limits_.u_min_v) u = limits_.u_min_v, saturated_ = -1;
-    if (!std::isfinite(u)) u = last_u_;  // never emit a non-finite command
+    if (!std::isfinite(u)) u = last_u_, ++faults_;  // never emit a non-finite command
     last_u_ = u;
     return u;
   }

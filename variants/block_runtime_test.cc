@@ -58,6 +58,38 @@ TEST_CASE("BlockFilter realises gains, delays, FIRs and IIRs like their transfer
     }
   }
   CHECK_THROWS_WITH(BlockFilter(TransferFunction::Delay(-4, ts)), Catch::Contains("lead"));
+  // A design file's Q = 1 / 1e-310: finite, but its gain is not.
+  CHECK_THROWS_WITH(BlockFilter(TransferFunction{{1.0}, {1e-310}, 0, ts}),
+                    Catch::Contains("overflows"));
+}
+
+TEST_CASE("SetActuatorLimits: validates the raw limits, stores the finite ones",
+          "[block_runtime]") {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ControllerDesign d;
+  SetActuatorLimits(d, -inf, 2.0);
+  CHECK(d.gains.count("u_min_v") == 0);
+  CHECK(d.gains.at("u_max_v") == 2.0);
+  CHECK(ActuatorLimits::FromDesign(d).u_max_v == 2.0);
+  // Dropping the infinite bound would leave [5, inf): reject the spec itself.
+  CHECK_THROWS_WITH(SetActuatorLimits(d, 5.0, -inf), Catch::Contains("need u_min_v < u_max_v"));
+  CHECK_THROWS_AS(SetActuatorLimits(d, nan, 1.0), std::invalid_argument);
+  CHECK_THROWS_AS(SetActuatorLimits(d, -1.0, nan), std::invalid_argument);
+  CHECK_THROWS_AS(SetActuatorLimits(d, 1.0, 1.0), std::invalid_argument);
+  CHECK_THROWS_AS(SetActuatorLimits(d, inf, inf), std::invalid_argument);
+}
+
+TEST_CASE("StepGuard: readings beyond kSignalLimitUm are faults, and so is a non-finite command",
+          "[block_runtime]") {
+  StepGuard g({-1.0, 2.0});
+  CHECK(g.Accept(kSignalLimitUm, -kSignalLimitUm));
+  CHECK_FALSE(g.Accept(std::nextafter(kSignalLimitUm, 2 * kSignalLimitUm), 0.0));
+  CHECK_FALSE(g.Accept(0.0, -std::numeric_limits<double>::max()));
+  CHECK(g.faults() == 2);
+  CHECK(g.Emit(0.5) == 0.5);
+  CHECK(g.Emit(std::numeric_limits<double>::quiet_NaN()) == 0.5);
+  CHECK(g.faults() == 3);
 }
 
 TEST_CASE("StepGuard: fault counting, hold, clipping and the freeze flag", "[block_runtime]") {

@@ -219,8 +219,10 @@ typedef struct {
   long faults;
 } PFX_guard_t;
 static PFX_guard_t PFX_guard;
+/* |r|, |y| above this (in um) are sensor faults like NaN (kSignalLimitUm). */
+#define PFX_SIGNAL_LIMIT_UM SIGNAL_LIMIT_VALUE
 static inline int PFX_accept(double r, double y) {
-  if (isfinite(r) && isfinite(y)) return 1;
+  if (fabs(r) <= PFX_SIGNAL_LIMIT_UM && fabs(y) <= PFX_SIGNAL_LIMIT_UM) return 1;
   ++PFX_guard.faults;
   return 0;
 }
@@ -231,11 +233,11 @@ static inline double PFX_emit(double u) {
   PFX_guard.saturated = 0;
   if (u > PFX_guard.u_max) u = PFX_guard.u_max, PFX_guard.saturated = 1;
   if (u < PFX_guard.u_min) u = PFX_guard.u_min, PFX_guard.saturated = -1;
-  if (!isfinite(u)) u = PFX_guard.last;
+  if (!isfinite(u)) u = PFX_guard.last, ++PFX_guard.faults;
   PFX_guard.last = u;
   return u;
 }
-/* Faults (non-finite r or y) since the last reset. */
+/* Faults (non-finite or out-of-range r or y) since the last reset. */
 static inline long PFX_fault_count(void) { return PFX_guard.faults; }
 )C";
 
@@ -269,12 +271,13 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
     << ", N = " << d.period_samples << ", Ts = " << D17(ts) << " s.\n"
     << " * C99, no dependencies beyond <math.h>. Call " << p << "_init() once, then u = " << p
     << "_step(r, y) every sample; " << p << "_reset() clears the state.\n"
-    << " * Non-finite r or y: the last command is held, "
+    << " * Non-finite r or y, or |r| or |y| above " << p
+    << "_SIGNAL_LIMIT_UM: the last command is held, "
     << (d.structure == "feedback" ? "no state is updated"
                                   : "no error enters the memory (which keeps circulating)")
     << ";\n * " << p << "_fault_count() counts them. */\n"
     << "#ifndef " << guard_macro << "\n#define " << guard_macro << "\n\n"
-    << Replace(kRuntime, "PFX", p) << "\n";
+    << Replace(Replace(kRuntime, "SIGNAL_LIMIT_VALUE", D17(kSignalLimitUm)), "PFX", p) << "\n";
 
   std::ostringstream step;  // body of <prefix>_step
   const std::string P = p + "_";

@@ -14,6 +14,7 @@
 
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
+#include "variants/block_runtime.h"
 #include "variants/inverse_presets.h"
 #include "variants/presets.h"
 
@@ -46,7 +47,8 @@ struct Run {
   std::vector<double> r, y, u;
 };
 
-// Closed loop of the C++ controller with the stage; a few sensor faults (NaN, inf).
+// Closed loop of the C++ controller with the stage; a few sensor faults (NaN, inf, finite
+// readings beyond kSignalLimitUm).
 Run ClosedLoop(const ControllerDesign& d, const ModalSpec& stage) {
   ModalPlant plant(stage);
   std::unique_ptr<Controller> c = MakeController(d);
@@ -57,13 +59,15 @@ Run ClosedLoop(const ControllerDesign& d, const ModalSpec& stage) {
     double y = plant.Output();
     if (n == 5000 || n == 5001) y = std::numeric_limits<double>::quiet_NaN();
     if (n == 60000) y = std::numeric_limits<double>::infinity();
+    if (n == 70000) y = 1e308;                  // finite, but r - y would overflow
+    if (n == 80000) y = -2.0 * kSignalLimitUm;  // finite, beyond the signal limit
     const double u = c->Step(r, y);
     plant.Step(u);
     run.r.push_back(r);
     run.y.push_back(y);
     run.u.push_back(u);
   }
-  CHECK(c->fault_count() == 3);
+  CHECK(c->fault_count() == 5);
   return run;
 }
 
@@ -120,7 +124,7 @@ void CheckExport(const std::string& name, const ControllerDesign& d, const Modal
   for (double& v : uc) REQUIRE(out >> v);
   long faults = -1;
   REQUIRE(out >> faults);
-  CHECK(faults == 3);
+  CHECK(faults == 5);
   double scale = 0.0, worst = 0.0;
   for (int n = 0; n < kSamples; ++n) {
     scale = std::max(scale, std::abs(run.u[n]));

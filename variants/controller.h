@@ -65,8 +65,9 @@ class Controller {
   // Clears state only; the design is immutable.
   virtual void Reset() noexcept = 0;
   // u[n] from r[n] and y[n]. noexcept, allocation-free, O(taps). A non-finite
-  // measurement or reference is rejected: the last good command is held, the fault
-  // counter rises and no error enters any memory.
+  // measurement or reference, or one beyond kSignalLimitUm (variants/block_runtime.h), is
+  // rejected: the last good command is held, the fault counter rises and no error enters
+  // any memory.
   virtual double Step(double reference, double measurement) noexcept = 0;
   virtual const ControllerDesign& design() const noexcept = 0;
   // Bytes of run-time state (delay lines, filter states).

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "testing/alloc_counter.h"
+#include "variants/block_runtime.h"
 #include "variants/presets.h"
 
 namespace rcbench {
@@ -48,6 +49,55 @@ TEST_CASE("every variant: allocation-free Step over 1e5 samples", "[controller]"
   CHECK(count.count() == 0);
   CHECK(std::isfinite(sink));
   CHECK(c->fault_count() == 101);  // n = 0, 997, ..., 99703
+}
+
+TEST_CASE("every variant: finite readings beyond the signal limit are faults like NaN",
+          "[controller]") {
+  // r = 1e308, y = -1e308 are finite, but e = r - y is not: before the limit, inf x 0 lead
+  // taps put a NaN into the FIR memories for good. Each such sample must be handled exactly
+  // like a NaN one: the same outputs, the same fault count, no non-finite state afterwards.
+  const std::string variant = GENERATE(from_range(VariantNames()));
+  const FirPrecision precision = GENERATE(from_range(kPrecisions));
+  CAPTURE(variant, Name(precision));
+  const ControllerDesign d = PresetOf(variant);
+  auto extreme = MakeController(d, precision);
+  auto nan = MakeController(d, precision);
+  const std::vector<double> e = Noise(20000, 4);
+  const double kNan = std::numeric_limits<double>::quiet_NaN();
+  const double max = std::numeric_limits<double>::max();
+  bool same = true, finite = true;
+  for (std::size_t n = 0; n < e.size(); ++n) {
+    double r = 0.3 * e[n], y = e[n];
+    double rx = r, ry = y, nr = r, ny = y;
+    if (n % 1009 == 5) rx = max, ry = -max, ny = kNan;  // e would be +inf
+    if (n % 1013 == 7) ry = 1.5 * kSignalLimitUm, ny = kNan;
+    if (n % 1019 == 9) rx = -max, nr = kNan;
+    const double ux = extreme->Step(rx, ry), un = nan->Step(nr, ny);
+    same = same && ux == un;
+    finite = finite && std::isfinite(ux);
+  }
+  CHECK(same);
+  CHECK(finite);
+  CHECK(extreme->fault_count() == nan->fault_count());
+  CHECK(extreme->fault_count() == 60);  // 20 + 20 + 20 samples
+  // Readings at the limit are still accepted.
+  const long before = extreme->fault_count();
+  CHECK(std::isfinite(extreme->Step(kSignalLimitUm, -kSignalLimitUm)));
+  CHECK(extreme->fault_count() == before);
+}
+
+TEST_CASE("every variant: a block whose coefficients over den[0] overflow is rejected",
+          "[controller]") {
+  // A design file can carry finite coefficients whose ratios to den[0] are not (den[0] =
+  // 5e-324): no run-time may build on inf or NaN taps, gains or sections.
+  const std::string variant = GENERATE(from_range(VariantNames()));
+  const ControllerDesign d = PresetOf(variant);
+  for (std::size_t b = 0; b < d.blocks.size(); ++b) {
+    ControllerDesign bad = d;
+    for (double& c : bad.blocks[b].tf.den) c *= std::numeric_limits<double>::denorm_min();
+    CAPTURE(variant, bad.blocks[b].name);
+    CHECK_THROWS_AS(MakeController(bad), std::invalid_argument);
+  }
 }
 
 TEST_CASE("every variant: Reset restores the initial output sequence", "[controller]") {

@@ -53,9 +53,7 @@ ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& s) {
   d.blocks.push_back({"H", TransferFunction::Fir(f, lo_lag, ts)});
   d.blocks.push_back({"C", DesignPid(0.0, s.c_ki_per_s, 0.0, ts)});
   d.gains = {{"K", s.rc_gain}, {"L", taps}, {"Ki", s.c_ki_per_s}};
-  if (std::isfinite(s.u_min_v)) d.gains["u_min_v"] = s.u_min_v;
-  if (std::isfinite(s.u_max_v)) d.gains["u_max_v"] = s.u_max_v;
-  ActuatorLimits::FromDesign(d);
+  SetActuatorLimits(d, s.u_min_v, s.u_max_v);
   d.spec = {
       {"period_samples", n},          {"fir_taps", taps},
       {"cutoff_hz", s.cutoff_hz},     {"window", static_cast<double>(static_cast<int>(s.window))},
@@ -96,6 +94,7 @@ const ControllerDesign& CheckNoncausal(const ControllerDesign& d) {
 std::vector<double> MemoryTaps(const TransferFunction& h) {
   std::vector<double> g(static_cast<std::size_t>(h.delay - 1), 0.0);
   for (double c : h.num) g.push_back(c / h.den[0]);
+  CheckFiniteTaps(g, "parallel-rc: block H");
   return g;
 }
 

@@ -98,9 +98,7 @@ ControllerDesign DesignPidNotch(const PidNotchSpec& s) {
       DesignInverseNotch(s.notch_freq_hz, s.notch_zeta, s.sample_period_s);
   if (s.notch) d.blocks.push_back({"N", notch});
   d.gains = {{"Kp", s.kp}, {"Ki", s.ki_per_s}, {"Kd", s.kd_s}};
-  if (std::isfinite(s.u_min_v)) d.gains["u_min_v"] = s.u_min_v;
-  if (std::isfinite(s.u_max_v)) d.gains["u_max_v"] = s.u_max_v;
-  ActuatorLimits::FromDesign(d);  // validates u_min_v < u_max_v
+  SetActuatorLimits(d, s.u_min_v, s.u_max_v);
   d.spec = {{"kp", s.kp},
             {"ki_per_s", s.ki_per_s},
             {"kd_s", s.kd_s},

@@ -69,9 +69,7 @@ ControllerDesign DesignStandardRc(const StandardRcSpec& s) {
   const TransferFunction notch = DesignInverseNotch(s.notch_freq_hz, s.notch_zeta, ts);
   if (s.notch) d.blocks.push_back({"N", notch});
   d.gains = {{"m1", s.m1_samples}, {"m2", s.m2_samples}, {"Ki", s.d_ki_per_s}};
-  if (std::isfinite(s.u_min_v)) d.gains["u_min_v"] = s.u_min_v;
-  if (std::isfinite(s.u_max_v)) d.gains["u_max_v"] = s.u_max_v;
-  ActuatorLimits::FromDesign(d);
+  SetActuatorLimits(d, s.u_min_v, s.u_max_v);
   d.spec = {{"period_samples", s.period_samples}, {"q_cutoff_hz", s.q_cutoff_hz},
             {"m1_samples", s.m1_samples},         {"m2_samples", s.m2_samples},
             {"d_ki_per_s", s.d_ki_per_s},         {"notch", s.notch ? 1.0 : 0.0},

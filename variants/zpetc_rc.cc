@@ -38,7 +38,9 @@ std::vector<double> FirTaps(const TransferFunction& g, const char* name) {
   if (g.delay < 0)
     throw std::invalid_argument(std::string("fig2-rc: block ") + name + " has a lead (delay " +
                                 std::to_string(g.delay) + "), allowed delay >= 0");
-  return PolyShift(PolyScale(g.num, 1.0 / g.den[0]), g.delay);
+  std::vector<double> taps = PolyShift(PolyScale(g.num, 1.0 / g.den[0]), g.delay);
+  CheckFiniteTaps(taps, std::string("fig2-rc: block ") + name);
+  return taps;
 }
 
 std::vector<double> Reversed(std::vector<double> v) {
@@ -216,6 +218,7 @@ std::vector<double> H3NumeratorTaps(const ControllerDesign& d) {
       FirTaps(TransferFunction{h3.num, {1.0}, h3.delay, d.sample_period_s}, "H3");
   if (PolyTrim(h3.den).size() == 1)
     for (double& c : taps) c /= h3.den.at(0);
+  CheckFiniteTaps(taps, "fig2-rc: block H3");
   return taps;
 }
 
