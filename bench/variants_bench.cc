@@ -2,6 +2,7 @@
 // machine's limit (the aligned dot of the same total taps), the plain strict-IEEE loop and
 // liquid-dsp over the same taps, each timed in alternation with the step; closed-loop simulation
 // throughput; design costs.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -160,6 +161,13 @@ void BM_ControllerStep(benchmark::State& state, std::string variant, std::string
                  (precision == FirPrecision::kFloat ? ", float FIR memories" : ""));
 }
 
+// The FIR-based variants (long FIR memories: a float path, scaling over N). A new FIR
+// variant is added here and to DesignAtPeriod (docs/architecture.md, adding a variant).
+const std::vector<std::string> kFirVariants{"noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"};
+bool IsFirVariant(const std::string& v) {
+  return std::find(kFirVariants.begin(), kFirVariants.end(), v) != kFirVariants.end();
+}
+
 // The FIR-based variants designed at period N on paper 000's stage (its identification
 // for the inverse RCs: an experiment at M = N for fir-inverse-rc, the N = 250 fit for
 // zpetc-rc; noncausal-fir-rc with its full L = 2N - 1): how Step() scales with N.
@@ -177,10 +185,12 @@ const ControllerDesign& DesignAtPeriod(const std::string& variant, int n) {
   } else if (variant == "zpetc-rc") {
     static const TransferFunction model = IdentifyPaperFirInversionStage().fitted_model;
     d = DesignZpetcRc({.period_samples = n}, model);
-  } else {
+  } else if (variant == "fir-inverse-rc") {
     InversePresetIdentification id = InversePresetIdentificationFor(preset);
     id.period_samples = n;
     d = DesignFirInverseRc({.period_samples = n}, IdentifyStage(preset, id).etfe);
+  } else {
+    throw std::logic_error("variants_bench: no design at period N for '" + variant + "'");
   }
   return cache.emplace(key, std::move(d)).first->second;
 }
@@ -242,7 +252,7 @@ const bool kRegistered = [] {
                                  FirPrecision::kDouble);
     // The float path of the FIR memories (variants/controller.h FirPrecision); its
     // tracking-error cost is measured in verify/float_path_test.cc.
-    if (v == "noncausal-fir-rc" || v == "zpetc-rc" || v == "fir-inverse-rc")
+    if (IsFirVariant(v))
       benchmark::RegisterBenchmark(("BM_ControllerStepFloat/" + tag).c_str(), BM_ControllerStep, v,
                                    p, FirPrecision::kFloat);
     benchmark::RegisterBenchmark(("BM_ClosedLoop/" + tag).c_str(), BM_ClosedLoop, v, p);
@@ -251,7 +261,7 @@ const bool kRegistered = [] {
     benchmark::RegisterBenchmark(("BM_MakeController/" + tag).c_str(), BM_MakeController, v, p)
         ->Unit(benchmark::kMicrosecond);
   }
-  for (const std::string v : {"noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"})
+  for (const std::string& v : kFirVariants)
     benchmark::RegisterBenchmark(("BM_ControllerStepN/" + v).c_str(), BM_ControllerStepN, v)
         ->ArgName("N")
         ->Arg(125)

@@ -78,10 +78,9 @@ BENCHMARK(BM_ClosedLoopEigen)
 // Closed-loop simulation throughput: Args {variant index in VariantNames()}.
 void BM_Simulate(benchmark::State& st) {
   const std::string v = VariantNames()[st.range(0)];
-  const bool inv = v == "zpetc-rc" || v == "fir-inverse-rc";
-  const std::string preset = inv ? "paper-fir-inversion" : "paper-noncausal-fir";
+  const std::string preset = OwnPreset(v);
   const ControllerDesign d = DesignFromPreset(v, preset);
-  const ReferenceSpec ref = ParseReference(inv ? "triangle:40Hz:5um" : "triangle:20Hz:1um");
+  const ReferenceSpec ref = ParseReference(PaperTriangleReference(preset));
   ModalPlant p(GetPlantPreset(preset).spec);
   auto c = MakeController(d);
   SimulationOptions so;
@@ -92,7 +91,9 @@ void BM_Simulate(benchmark::State& st) {
       benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
   st.SetLabel(v);
 }
-BENCHMARK(BM_Simulate)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Simulate)
+    ->DenseRange(0, static_cast<int>(VariantNames().size()) - 1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace rcbench

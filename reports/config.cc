@@ -9,13 +9,15 @@
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
+#include "plant/presets.h"
+#include "variants/controller.h"
 
 namespace rcbench {
 namespace {
 
-const std::vector<std::string> kPresets{"paper-fir-inversion", "paper-noncausal-fir"};
-const std::vector<std::string> kVariants{"pid-notch", "standard-rc", "noncausal-fir-rc", "zpetc-rc",
-                                         "fir-inverse-rc"};
+// The allowed names are the registries' (plant/presets.h, variants/controller.h).
+const std::vector<std::string> kPresets = PlantPresetNames();
+const std::vector<std::string> kVariants = VariantNames();
 const std::vector<std::string> kReferences{"sine", "triangle"};
 
 std::string Join(const std::vector<std::string>& v) {

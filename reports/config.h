@@ -9,14 +9,16 @@
 #include <string>
 #include <vector>
 
+#include "plant/presets.h"
+#include "variants/controller.h"
+
 namespace rcbench {
 
 struct ReportConfig {
   std::uint64_t seed = 1;  // every random generator of the run derives from it
-  // Which stages and controllers to run ("paper-fir-inversion" and/or "paper-noncausal-fir").
-  std::vector<std::string> presets{"paper-fir-inversion", "paper-noncausal-fir"};
-  std::vector<std::string> variants{"pid-notch", "standard-rc", "noncausal-fir-rc", "zpetc-rc",
-                                    "fir-inverse-rc"};
+  // Which stages and controllers to run: all of them by default.
+  std::vector<std::string> presets = PlantPresetNames();
+  std::vector<std::string> variants = VariantNames();
   // Reference shapes for the paper-002 stage ("sine", "triangle"); the paper-000 stage always
   // runs its Table I triangle.
   std::vector<std::string> references{"sine", "triangle"};

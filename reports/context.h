@@ -42,10 +42,11 @@ struct VariantRun {
   ControllerDesign design;
 };
 
-// The paper's stage of each variant.
+// The paper's stage of each variant (variants/presets.h OwnPreset).
 std::string PresetOfVariant(const std::string& variant);
-// The papers' references for a stage: paper 002 sine/triangle +-1 um at 20 Hz, paper 000
-// triangle +-5 um at 40 Hz (the reference text of verify/reference.h).
+// The stage's paper references (variants/presets.h PaperReferences: paper 002 sine/triangle
+// +-1 um at 20 Hz, paper 000 triangle +-5 um at 40 Hz) of the given shapes, in their order;
+// all of the stage's references if it tracks none of them.
 std::vector<std::string> ReferencesOf(const std::string& preset,
                                       const std::vector<std::string>& shapes);
 

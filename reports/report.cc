@@ -12,6 +12,7 @@
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "reports/context.h"
+#include "variants/presets.h"
 #include "verify/claims.h"
 
 namespace rcbench {
@@ -98,17 +99,16 @@ const StageRun* ReportContext::Run(const std::string& preset) const {
   return nullptr;
 }
 
-std::string PresetOfVariant(const std::string& variant) {
-  return variant == "zpetc-rc" || variant == "fir-inverse-rc" ? "paper-fir-inversion"
-                                                              : "paper-noncausal-fir";
-}
+std::string PresetOfVariant(const std::string& variant) { return OwnPreset(variant); }
 
 std::vector<std::string> ReferencesOf(const std::string& preset,
                                       const std::vector<std::string>& shapes) {
-  if (preset == "paper-fir-inversion") return {"triangle:40Hz:5um"};
+  const std::vector<std::string> paper = PaperReferences(preset);
   std::vector<std::string> r;
-  for (const auto& s : shapes) r.push_back(s + ":20Hz:1um");
-  return r;
+  for (const std::string& shape : shapes)
+    for (const std::string& ref : paper)
+      if (ref.rfind(shape + ":", 0) == 0) r.push_back(ref);
+  return r.empty() ? paper : r;  // a stage whose paper tracks none of the shapes: its own
 }
 
 void ReportContext::Unavailable(Section& s, const std::string& what) {

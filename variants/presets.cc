@@ -116,6 +116,20 @@ std::vector<std::string> ControllerPresetNames(const std::string& variant) {
                               "fir-inverse-rc)");
 }
 
+std::string OwnPreset(const std::string& variant) { return ControllerPresetNames(variant).front(); }
+
+std::vector<std::string> PaperReferences(const std::string& preset) {
+  PresetPeriodSamples(preset);  // throws for an unknown preset
+  if (preset == "paper-fir-inversion") return {"triangle:40Hz:5um"};  // paper 000
+  return {"sine:20Hz:1um", "triangle:20Hz:1um"};                      // paper 002
+}
+
+std::string PaperTriangleReference(const std::string& preset) {
+  for (const std::string& r : PaperReferences(preset))
+    if (r.rfind("triangle:", 0) == 0) return r;
+  throw std::logic_error("stage '" + preset + "' has no triangle reference");
+}
+
 ControllerDesign DesignFromPreset(const std::string& variant, const std::string& preset) {
   const std::vector<std::string> names = ControllerPresetNames(variant);
   bool known = false;

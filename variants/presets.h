@@ -23,6 +23,16 @@ ControllerDesign DesignFromPreset(const std::string& variant, const std::string&
 // Presets that exist for a variant (both stages for every variant; the variant's own
 // paper's stage first). Throws std::invalid_argument for an unknown variant.
 std::vector<std::string> ControllerPresetNames(const std::string& variant);
+// The variant's own paper's stage: the first of ControllerPresetNames(variant). Every
+// place that pairs a variant with "its" stage (claims, sweeps, the report, benchmarks)
+// asks here. Throws std::invalid_argument for an unknown variant.
+std::string OwnPreset(const std::string& variant);
+// The references the stage's paper tracks, as verify's ParseReference specs:
+// "paper-fir-inversion" {triangle:40Hz:5um}; "paper-noncausal-fir" {sine:20Hz:1um,
+// triangle:20Hz:1um}. Throws std::invalid_argument for other names.
+std::vector<std::string> PaperReferences(const std::string& preset);
+// The triangle among them (what the robustness sweeps and the simulation benchmark track).
+std::string PaperTriangleReference(const std::string& preset);
 
 // N of a preset: the reference period of its paper in samples (250: 40 Hz, paper 000;
 // 500: 20 Hz, paper 002, both at 10 kHz). Throws std::invalid_argument for other names.

@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
+#include <vector>
 
+#include "plant/presets.h"
 #include "variants/inverse_presets.h"
 
 namespace rcbench {
@@ -74,6 +76,32 @@ TEST_CASE("presets: cross-stage paper-002 designs use N = 250 and the stage's fi
   const ControllerDesign i = DesignFromPreset("fir-inverse-rc", "paper-noncausal-fir");
   CHECK(i.period_samples == 500);
   CHECK(i.Block("H3").num.size() == 500);  // M = N taps
+}
+
+TEST_CASE("presets: every variant's own stage and every stage's paper references") {
+  // The papers' pairings: paper 002 designs pid-notch, standard-rc and noncausal-fir-rc on
+  // its stage; paper 000 designs zpetc-rc and fir-inverse-rc on its own.
+  CHECK(OwnPreset("pid-notch") == "paper-noncausal-fir");
+  CHECK(OwnPreset("standard-rc") == "paper-noncausal-fir");
+  CHECK(OwnPreset("noncausal-fir-rc") == "paper-noncausal-fir");
+  CHECK(OwnPreset("zpetc-rc") == "paper-fir-inversion");
+  CHECK(OwnPreset("fir-inverse-rc") == "paper-fir-inversion");
+  for (const std::string& v : VariantNames())
+    CHECK(OwnPreset(v) == ControllerPresetNames(v).front());
+  CHECK(PaperReferences("paper-fir-inversion") == std::vector<std::string>{"triangle:40Hz:5um"});
+  CHECK(PaperReferences("paper-noncausal-fir") ==
+        std::vector<std::string>{"sine:20Hz:1um", "triangle:20Hz:1um"});
+  for (const std::string& p : PlantPresetNames()) {
+    const std::string t = PaperTriangleReference(p);
+    CHECK(t.rfind("triangle:", 0) == 0);
+    // The stage's rate over the reference frequency is the preset's N (250 at 40 Hz, 500
+    // at 20 Hz, both at 10 kHz).
+    const double hz = std::stod(t.substr(t.find(':') + 1));
+    CHECK(std::lround(1.0 / (hz * GetPlantPreset(p).spec.sample_period_s)) ==
+          PresetPeriodSamples(p));
+  }
+  CHECK_THROWS_AS(OwnPreset("lqr"), std::invalid_argument);
+  CHECK_THROWS_WITH(PaperReferences("paper-x"), Catch::Contains("paper-noncausal-fir"));
 }
 
 TEST_CASE("presets: unknown names are rejected with the allowed names") {

@@ -224,12 +224,9 @@ ResultSet ComputeDefaultResults(const DefaultResultsOptions& opt) {
     std::string variant, preset;
     std::vector<std::string> refs;
   };
-  const std::vector<Case> cases = {
-      {"pid-notch", "paper-noncausal-fir", {"sine:20Hz:1um", "triangle:20Hz:1um"}},
-      {"standard-rc", "paper-noncausal-fir", {"sine:20Hz:1um", "triangle:20Hz:1um"}},
-      {"noncausal-fir-rc", "paper-noncausal-fir", {"sine:20Hz:1um", "triangle:20Hz:1um"}},
-      {"zpetc-rc", "paper-fir-inversion", {"triangle:40Hz:5um"}},
-      {"fir-inverse-rc", "paper-fir-inversion", {"triangle:40Hz:5um"}}};
+  std::vector<Case> cases;  // every variant's own paper design, on every stage
+  for (const std::string& v : VariantNames())
+    cases.push_back({v, OwnPreset(v), PaperReferences(OwnPreset(v))});
   const std::vector<ClaimConditions> conds = {IdealConditions(), SensorConditions()};
   for (const Case& c : cases) {
     const ControllerDesign d = DesignFromPreset(c.variant, c.preset);

@@ -27,9 +27,9 @@ namespace {
 struct VariantSetup {
   std::string preset, reference;
 };
+// The variant's own stage and its paper's triangle reference.
 VariantSetup SetupOf(const std::string& v) {
-  if (v == "zpetc-rc" || v == "fir-inverse-rc") return {"paper-fir-inversion", "triangle:40Hz:5um"};
-  return {"paper-noncausal-fir", "triangle:20Hz:1um"};
+  return {OwnPreset(v), PaperTriangleReference(OwnPreset(v))};
 }
 
 ModalSpec Perturb(ModalSpec s, const SweepPoint& p) {
