@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Callgrind gate: instructions per step of every rcbench_callgrind_driver case, compared
 with bench/callgrind_baseline.json. Fails if any case exceeds its baseline by more than
---tolerance (default 10 %). --update rewrites the baseline from this run.
+--tolerance (default: the baseline's, 10 %), if a case collected nothing, if the driver
+lists a case the baseline lacks or lacks one the baseline has (an ungated case is a hole
+in the gate). --update rewrites the baseline from this run.
 
 Slot profiles (--list-slots cases): the instructions of each single step of the
 partitioned filters over one period of their block schedules, and of every controller over
@@ -70,14 +72,16 @@ def slot_summary(ir):
     median = srt[len(srt) // 2] if len(srt) % 2 else 0.5 * (srt[len(srt) // 2 - 1] + srt[len(srt) // 2])
     worst = max(ir)
     return {"steps": len(ir), "median_ir": median, "mean_ir": sum(ir) / len(ir), "max_ir": worst,
-            "dearest_step": ir.index(worst), "max_over_median": worst / median}
+            "dearest_step": ir.index(worst),
+            "max_over_median": worst / median if median > 0 else float("inf")}  # 0: nothing collected
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--driver", required=True)
     ap.add_argument("--baseline", default="bench/callgrind_baseline.json")
-    ap.add_argument("--tolerance", type=float, default=0.10)
+    ap.add_argument("--tolerance", type=float, default=None,
+                    help="allowed rise in instructions per step (default: the baseline's)")
     ap.add_argument("--update", action="store_true")
     ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args()
@@ -87,6 +91,9 @@ def main():
     slot_listing = subprocess.run([args.driver, "--list-slots"], capture_output=True, text=True,
                                   check=True)
     slot_cases = slot_listing.stdout.split()
+    if not cases or not slot_cases:
+        print("callgrind gate: FAILED (the driver listed no cases)")
+        return 1
     with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(args.jobs) as pool:
         futures = {name: pool.submit(measure, args.driver, name, steps, tmp) for name, steps in cases}
         slot_futures = {name: pool.submit(slot_profile, args.driver, name, tmp) for name in slot_cases}
@@ -98,7 +105,7 @@ def main():
             "about": "Instructions per step under callgrind (valgrind 3.19, Debian 12 GCC 12), "
                      "build-ci-callgrind with -march=x86-64-v3, RCBENCH_ISA=avx2. "
                      "Regenerate: .ci/gates.d/30-callgrind.sh --update",
-            "tolerance": args.tolerance,
+            "tolerance": 0.10 if args.tolerance is None else args.tolerance,
             "ir_per_step": {k: round(v, 2) for k, v in sorted(got.items())},
         }
         with open(args.baseline, "w") as f:
@@ -108,12 +115,20 @@ def main():
         return 0
 
     with open(args.baseline) as f:
-        base = json.load(f)["ir_per_step"]
+        doc = json.load(f)
+    base = doc["ir_per_step"]
+    if args.tolerance is None:
+        args.tolerance = float(doc["tolerance"])
     failed = False
     print(f"{'case':52s} {'baseline':>10s} {'now':>10s} {'change':>8s}")
     for name, now in sorted(got.items()):
-        if name not in base:
-            print(f"{name:52s} {'(new)':>10s} {now:10.1f}  -- not in baseline; run --update")
+        if name not in base:  # an ungated case: its count must enter the baseline first
+            print(f"{name:52s} {'(new)':>10s} {now:10.1f}  FAIL: not in the baseline; run --update")
+            failed = True
+            continue
+        if now <= 0:  # the collected function no longer matched (renamed or inlined)
+            print(f"{name:52s} {base[name]:10.1f} {now:10.1f}  FAIL: nothing collected")
+            failed = True
             continue
         change = now / base[name] - 1.0
         flag = ""
@@ -123,7 +138,8 @@ def main():
             flag = "  (faster: consider --update)"
         print(f"{name:52s} {base[name]:10.1f} {now:10.1f} {100 * change:+7.1f}%{flag}")
     for name in sorted(set(base) - set(got)):
-        print(f"{name:52s} missing from the driver (baseline has it)")
+        print(f"{name:52s} FAIL: missing from the driver (baseline has it; --update drops it)")
+        failed = True
     print(f"\nslot profiles: instructions of each step over one period (block schedule, or 2048 "
           f"controller steps) "
           f"(limit: dearest <= {SLOT_MAX_OVER_MEDIAN:g} x median)")
