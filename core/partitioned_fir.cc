@@ -228,11 +228,12 @@ PartitionedFirFilter::PartitionedFirFilter(std::span<const double> taps,
       with_head_(with_head),
       costs_(costs),
       head_(taps.empty() ? std::span<const double>() : taps.first(with_head ? head_taps_ : 1)) {
+  if (far_block_size_samples && (far_block_size_samples <= b_ || far_block_size_samples > 8192 ||
+                                 !std::has_single_bit(far_block_size_samples)))
+    throw std::invalid_argument(
+        "PartitionedFirFilter: far_block_size_samples = " + std::to_string(far_block_size_samples) +
+        " must be 0 or a power of two in (B, 8192], B = block size " + std::to_string(b_));
   if (far_block_size_samples && taps.size() > 2 * far_block_size_samples) {
-    if (far_block_size_samples <= b_)
-      throw std::invalid_argument("PartitionedFirFilter: far_block_size_samples = " +
-                                  std::to_string(far_block_size_samples) +
-                                  " must be larger than the block size " + std::to_string(b_));
     far_ = std::unique_ptr<PartitionedFirFilter>(
         new PartitionedFirFilter(taps, far_block_size_samples, 0, costs, false));
   }
@@ -325,7 +326,9 @@ void PartitionedFirFilter::BuildSchedule() {
           const double room =
               std::min(total * double(s + 1) / double(b_) - used, total / double(b_) - in_slice) -
               costs_.piece;
-          const double groups = std::floor(room / (c * kAlign) + 0.5);
+          // Clamped to the op's size first: extreme prices must not overflow the cast.
+          const double groups =
+              std::min(std::floor(room / (c * kAlign) + 0.5), double(j.n) / kAlign + 1.0);
           take = groups < 1.0 ? 0 : std::min(take, static_cast<std::uint32_t>(groups) * kAlign);
         }
         if (take == 0) {

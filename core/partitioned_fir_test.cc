@@ -169,6 +169,10 @@ TEST_CASE("Partitioned FIR with two levels equals direct convolution, also after
   }
   CHECK_THROWS_AS(PartitionedFirFilter(GaussianNoise(3000, 8), 64, 64), std::invalid_argument);
   CHECK_THROWS_AS(PartitionedFirFilter(GaussianNoise(3000, 8), 64, 96), std::invalid_argument);
+  // A bad far block size is refused even when the filter is too short to use it.
+  CHECK_THROWS_WITH(PartitionedFirFilter(GaussianNoise(300, 8), 64, 3),
+                    Catch::Contains("(B, 8192]"));
+  CHECK_THROWS_AS(PartitionedFirFilter(GaussianNoise(300, 8), 64, 16384), std::invalid_argument);
   // Spectra per level (what the benchmarks' memory floor streams): H and the delay line,
   // re and im, P partitions of B+1 bins padded to a cache line. 65536-tap default:
   // 30 of 136 doubles near (128 / 2048), 30 of 2056 far.
@@ -291,4 +295,12 @@ TEST_CASE(
   CHECK_THROWS_AS(PartitionedFirFilter(h, 0, 0, bad), std::invalid_argument);
   bad.piece = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_AS(PartitionedFirFilter(h, 0, 0, bad), std::invalid_argument);
+  // Extreme but valid prices (a multiply-add 1e11 times cheaper than the rest) must still
+  // give an exact filter: the slice sizes are clamped before their integer cast.
+  ScheduleCostModel skew = ScheduleCostModel::Zen3Avx2();
+  skew.mac = 1e-11;
+  PartitionedFirFilter c(h, 0, 0, skew);
+  std::vector<double> yc(x.size());
+  for (std::size_t n = 0; n < x.size(); ++n) yc[n] = c.Step(x[n]);
+  CHECK(RelError(yc, ref) <= kRelTol);
 }

@@ -44,6 +44,13 @@ Poly Coefficients(const Json& v, const std::string& file, const std::string& pat
 
 int Integer(const Json& v, const std::string& file, const std::string& path, long lo, long hi) {
   if (!v.is_number_integer()) Fail(file, path, "must be an integer");
+  // An unsigned JSON integer above LONG_MAX would wrap in get<long>() (2^64 - 1 read as -1).
+  if (v.is_number_unsigned() &&
+      (hi < 0 || v.get<unsigned long>() > static_cast<unsigned long>(hi))) {
+    std::ostringstream os;
+    os << "must be in [" << lo << ", " << hi << "], got " << v.get<unsigned long>();
+    Fail(file, path, os.str());
+  }
   const long x = v.get<long>();
   if (x < lo || x > hi) {
     std::ostringstream os;

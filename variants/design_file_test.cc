@@ -95,6 +95,25 @@ TEST_CASE("design files: wrong variant and bad fields are rejected with file and
   j = DesignToJson(d);
   j.erase("sample_period_s");
   CHECK_THROWS_AS(ReadDesignFile(write(j)), InputError);
+  // 2^64 - 1 is an unsigned JSON integer: it must not wrap to a delay of -1 (a lead).
+  j = DesignToJson(d);
+  {
+    std::ofstream out(path);
+    std::string text = j.dump();
+    const std::string key = "\"delay\":";
+    const std::size_t at = text.find(key);
+    REQUIRE(at != std::string::npos);
+    const std::size_t end = text.find_first_of(",}", at);
+    text.replace(at + key.size(), end - at - key.size(), "18446744073709551615");
+    out << text;
+  }
+  try {
+    ReadDesignFile(path);
+    FAIL("delay 2^64 - 1 accepted");
+  } catch (const InputError& e) {
+    CHECK_THAT(std::string(e.field()), Catch::EndsWith(".delay"));
+    CHECK_THAT(e.what(), Catch::Contains("18446744073709551615"));
+  }
   j = DesignToJson(d);
   j["structure"] = "plug-in-rc";  // blocks of a pid-notch do not form a plug-in RC
   try {

@@ -48,8 +48,8 @@ std::string WindowName(Window w) {
 
 std::vector<double> WindowCoefficients(Window w, int length, double kaiser_beta) {
   if (length < 1) Bad("window length", length, "[1, inf)");
-  if (w == Window::kKaiser && !(kaiser_beta >= 0.0 && std::isfinite(kaiser_beta)))
-    Bad("kaiser_beta", kaiser_beta, "[0, inf)");
+  if (w == Window::kKaiser && !(kaiser_beta >= 0.0 && kaiser_beta <= kMaxKaiserBeta))
+    Bad("kaiser_beta", kaiser_beta, "[0, 100] (kMaxKaiserBeta)");
   std::vector<double> v(static_cast<std::size_t>(length), 1.0);
   if (length == 1) return v;
   const double m = length - 1;

@@ -18,15 +18,18 @@ std::string WindowName(Window w);
 
 // Symmetric window of `length` >= 1 points (Matlab hann(L), hamming(L), blackman(L),
 // kaiser(L, beta) conventions: w[0] = w[L-1]; for Hann/Blackman the end points are 0).
-// length == 1 gives {1}. kaiser_beta >= 0 is used by kKaiser only.
+// length == 1 gives {1}. kaiser_beta in [0, kMaxKaiserBeta] is used by kKaiser only.
 std::vector<double> WindowCoefficients(Window w, int length, double kaiser_beta = 8.0);
+// Kaiser's beta = 0.1102 (A - 8.7) reaches a 120 dB stop band at 12.3; I0(beta) overflows
+// double near 713, where the window would turn NaN. 100 bounds it far from both.
+inline constexpr double kMaxKaiserBeta = 100.0;
 
 struct LowPassFirSpec {
   int taps = 0;                   // L, >= 1; group delay (L-1)/2 samples
   double cutoff_hz = 0.0;         // ideal-sinc edge (about -6 dB), (0, 1/(2 Ts))
   double sample_period_s = 1e-4;  // Ts, > 0
   Window window = Window::kHamming;
-  double kaiser_beta = 8.0;  // >= 0, kKaiser only
+  double kaiser_beta = 8.0;  // [0, kMaxKaiserBeta], kKaiser only
   bool unit_dc_gain = true;  // scale so that sum(h) = 1 (fir1's default)
 };
 

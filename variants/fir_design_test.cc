@@ -152,6 +152,10 @@ TEST_CASE("invalid specifications are rejected with the value and range", "[fir_
   CHECK_THROWS_AS(DesignLowPassFir({.taps = 11, .cutoff_hz = 100, .sample_period_s = 0}),
                   std::invalid_argument);
   CHECK_THROWS_AS(WindowCoefficients(Window::kKaiser, 5, -1.0), std::invalid_argument);
+  // beta = 800: I0 overflows and the window would be NaN (with unit_dc_gain = false the
+  // taps were returned NaN); the bound rejects it, and the largest allowed beta is finite.
+  CHECK_THROWS_WITH(WindowCoefficients(Window::kKaiser, 5, 800.0), Catch::Contains("[0, 100]"));
+  for (double v : WindowCoefficients(Window::kKaiser, 65, kMaxKaiserBeta)) CHECK(std::isfinite(v));
 }
 
 }  // namespace

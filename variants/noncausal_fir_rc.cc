@@ -35,8 +35,8 @@ ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& s) {
   if (!(s.c_ki_per_s >= 0.0 && s.c_ki_per_s <= 1e6))
     Bad("c_ki_per_s", s.c_ki_per_s, "[0, 1e6] V/(um s)");
   // Checked even for other windows: the value is stored in the design (fuzz finding).
-  if (!(s.kaiser_beta >= 0.0 && s.kaiser_beta <= 100.0))
-    Bad("kaiser_beta", s.kaiser_beta, "[0, 100]");
+  if (!(s.kaiser_beta >= 0.0 && s.kaiser_beta <= kMaxKaiserBeta))
+    Bad("kaiser_beta", s.kaiser_beta, "[0, 100] (kMaxKaiserBeta)");
   const double ts = s.sample_period_s;
   const std::vector<double> f = DesignLowPassFir({.taps = taps,
                                                   .cutoff_hz = s.cutoff_hz,
