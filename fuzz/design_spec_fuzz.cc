@@ -240,8 +240,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   double last = 0.0;
   for (int n = 0; n < 64; ++n) last = c->Step(std::sin(0.1 * n), 0.0);
+  // Faults so far: none from the inputs; a command that came out non-finite (a wild but
+  // accepted design) is replaced by the held one and counted too.
+  const long before = c->fault_count();
   const double held = c->Step(1.0, std::numeric_limits<double>::quiet_NaN());
-  Check(c->fault_count() == 1, "a NaN measurement counts as one fault");
+  Check(c->fault_count() == before + 1, "a NaN measurement counts as one fault");
   Check(held == last || (std::isnan(held) && std::isnan(last)), "NaN holds the last command");
   ControllerDesign e;
   try {
