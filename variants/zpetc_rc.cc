@@ -77,14 +77,8 @@ ZpetcFactors FactorForZpetc(const TransferFunction& model_in, double radius) {
     throw std::invalid_argument("zpetc-rc: unacceptable_radius = " + Num(radius) +
                                 ", allowed (0, 1]");
   model_in.Validate();
+  // Throws when a ratio to den[0] overflows (fuzz: den = {5e-324, 1e300}).
   const TransferFunction model = model_in.Normalized();
-  // Dividing by a tiny den[0] can overflow a finite model (fuzz: den = {5e-324, 1e300}).
-  for (const Poly* p : {&model.num, &model.den})
-    for (double c : *p)
-      if (!std::isfinite(c))
-        throw std::invalid_argument(
-            "zpetc-rc: model coefficients divided by den[0] = " + Num(model_in.den[0]) +
-            " overflow, allowed: finite num/den[0] and den/den[0]");
   ZpetcFactors f;
   size_t lead = 0;
   while (lead < model.num.size() && model.num[lead] == 0.0) ++lead;
@@ -171,6 +165,14 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
         "zpetc-rc: H3's poles (roots of B_a) have radius " + Num(SpectralRadius(h3.den)) +
         " after rounding, allowed < 1 (unacceptable_radius = " + Num(spec.unacceptable_radius) +
         ")");
+  // The controller runs H3 over den[0] (its numerator taps, or the SOS gain 1/den[0]):
+  // that quotient can overflow although num and den are finite (fuzz: H3 tap -inf).
+  try {
+    (void)h3.Normalized();
+  } catch (const std::invalid_argument& err) {
+    throw std::invalid_argument(std::string("zpetc-rc: the model's ZPETC inverse H3: ") +
+                                err.what());
+  }
 
   ControllerDesign d;
   d.variant = "zpetc-rc";

@@ -190,6 +190,24 @@ TEST_CASE("ZPETC: a finite model whose den[0]-normalisation overflows is rejecte
   CHECK(RejectionOf({.period_samples = 92}, scaled) == "accepted");
 }
 
+TEST_CASE("ZPETC: an inverse whose ratio to den[0] overflows is rejected at design (fuzz)",
+          "[zpetc-rc]") {
+  // fuzz/corpus/design_spec/regress-zpetc-h3-den0-overflow: G = 5e-324 / -0.366 has a
+  // finite inverse A / B_a = 1 / 5e-324 in num and den, but the controller runs H3 over
+  // den[0], 1 / -1.35e-323 = -inf: the design was returned and MakeController refused it.
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  const TransferFunction subnormal_gain{{tiny}, {-0.36607776658959601}, 5, 1e-4};
+  const ZpetcRcSpec spec{.period_samples = 1539, .unacceptable_radius = 0.43527505305017833};
+  const std::string what = RejectionOf(spec, subnormal_gain);
+  CAPTURE(what);
+  CHECK(what.find("H3") != std::string::npos);
+  CHECK(what.find("overflow") != std::string::npos);
+  // A small but invertible gain designs, and its controller builds.
+  const TransferFunction small_gain{{1e-300}, {-0.36607776658959601}, 5, 1e-4};
+  const ControllerDesign d = DesignZpetcRc(spec, small_gain);
+  CHECK_NOTHROW(MakeController(d));
+}
+
 TEST_CASE("ZPETC: a model numerator above kMaxSosOrder is refused before its roots are sought",
           "[zpetc-rc]") {
   // Degree kMaxSosOrder + 1 after two leading zeros (which are dead time, not degree).
