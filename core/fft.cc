@@ -5,6 +5,7 @@
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 
 namespace rcbench {
 namespace {
@@ -21,17 +22,29 @@ RealFft::RealFft(int size) : size_(size) {
   auto* spec = static_cast<fftw_complex*>(fftw_malloc(sizeof(fftw_complex) * (size / 2 + 1)));
   spec_ = spec;
   // FFTW_ESTIMATE: plans are deterministic (no timing), so results are reproducible.
-  fwd_ = fftw_plan_dft_r2c_1d(size, real_, spec, FFTW_ESTIMATE);
-  inv_ = fftw_plan_dft_c2r_1d(size, spec, real_, FFTW_ESTIMATE);
-  if (!real_ || !spec || !fwd_ || !inv_) throw std::runtime_error("RealFft: FFTW planning failed");
+  if (real_ && spec) {
+    fwd_ = fftw_plan_dft_r2c_1d(size, real_, spec, FFTW_ESTIMATE);
+    inv_ = fftw_plan_dft_c2r_1d(size, spec, real_, FFTW_ESTIMATE);
+  }
+  if (!real_ || !spec || !fwd_ || !inv_) {
+    Release();  // the destructor does not run for a constructor that throws
+    throw std::runtime_error("RealFft: FFTW allocation or planning failed for size " +
+                             std::to_string(size));
+  }
 }
 
 RealFft::~RealFft() {
   std::lock_guard<std::mutex> lock(PlannerMutex());
-  fftw_destroy_plan(static_cast<fftw_plan>(fwd_));
-  fftw_destroy_plan(static_cast<fftw_plan>(inv_));
-  fftw_free(real_);
+  Release();
+}
+
+void RealFft::Release() noexcept {
+  if (fwd_) fftw_destroy_plan(static_cast<fftw_plan>(fwd_));
+  if (inv_) fftw_destroy_plan(static_cast<fftw_plan>(inv_));
+  fftw_free(real_);  // fftw_free(nullptr) is a no-op, as free()
   fftw_free(spec_);
+  fwd_ = inv_ = spec_ = nullptr;
+  real_ = nullptr;
 }
 
 void RealFft::Forward(std::span<const double> x, std::span<std::complex<double>> X) {

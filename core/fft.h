@@ -24,11 +24,13 @@ class RealFft {
   void Inverse(std::span<const std::complex<double>> X, std::span<double> x);
 
  private:
+  void Release() noexcept;  // frees what exists; the caller holds the planner mutex
+
   int size_;
-  double* real_;
-  void* spec_;  // fftw_complex*
-  void* fwd_;   // fftw_plan
-  void* inv_;   // fftw_plan
+  double* real_ = nullptr;
+  void* spec_ = nullptr;  // fftw_complex*
+  void* fwd_ = nullptr;   // fftw_plan
+  void* inv_ = nullptr;   // fftw_plan
 };
 
 }  // namespace rcbench

@@ -31,6 +31,10 @@
 
 namespace rcbench {
 
+// The longest reference period N any design or design.json accepts: it bounds each delay
+// line (8 MB in double) and keeps tap counts such as 2 N + 1 far inside int.
+inline constexpr int kMaxPeriodSamples = 1000000;
+
 struct NamedBlock {
   std::string name;     // the paper's name: H1, H2, H3, Q, P1, P2, D, N, H, C, PID
   TransferFunction tf;  // in z^-1; a lead z^m is delay = -m

@@ -10,9 +10,15 @@
 #include <random>
 #include <vector>
 
+#include "plant/frequency_response_data.h"
 #include "testing/alloc_counter.h"
 #include "variants/block_runtime.h"
+#include "variants/design_file.h"
+#include "variants/fir_inverse_rc.h"
+#include "variants/noncausal_fir_rc.h"
 #include "variants/presets.h"
+#include "variants/standard_rc.h"
+#include "variants/zpetc_rc.h"
 
 namespace rcbench {
 namespace {
@@ -241,6 +247,40 @@ TEST_CASE("MakeController and ControllerLaw reject unknown variants and structur
   d.structure = "series-magic";
   CHECK_THROWS_WITH(ControllerLaw(d), Catch::Contains("unknown structure"));
   CHECK(VariantNames().size() == 5);
+}
+
+TEST_CASE("every design and design.json share the period limit kMaxPeriodSamples", "[controller]") {
+  constexpr int kOver = kMaxPeriodSamples + 1;
+  const auto names_period = Catch::Contains("period_samples");
+  StandardRcSpec standard = StandardRcPresetSpec(OwnPreset("standard-rc"));
+  standard.period_samples = kOver;
+  CHECK_THROWS_WITH(DesignStandardRc(standard), names_period);
+  NoncausalFirRcSpec noncausal = NoncausalFirRcPresetSpec(OwnPreset("noncausal-fir-rc"));
+  noncausal.period_samples = kOver;
+  CHECK_THROWS_WITH(DesignNoncausalFirRc(noncausal), names_period);
+  const TransferFunction model{{0.0, 1.0}, {1.0, -0.5}, 0, 1e-4};
+  CHECK_THROWS_WITH(DesignZpetcRc({.period_samples = kOver}, model), names_period);
+  FrequencyResponseData etfe;
+  etfe.sample_period_s = 1e-4;
+  CHECK_THROWS_WITH(DesignFirInverseRc({.period_samples = kOver}, etfe), names_period);
+  // design.json, for every variant (pid-notch included: N is read for all of them).
+  const std::string variant = GENERATE(from_range(VariantNames()));
+  CAPTURE(variant);
+  nlohmann::ordered_json j = DesignToJson(PresetOf(variant));
+  j["period_samples"] = kOver;
+  CHECK_THROWS_WITH(DesignFromJson(j, "design.json"), names_period);
+  j["period_samples"] = kMaxPeriodSamples;
+  CHECK_NOTHROW(DesignFromJson(j, "design.json"));
+}
+
+TEST_CASE("ControllerLaw refuses a programmatic design with an empty block, reading nothing",
+          "[controller]") {
+  // MakeController validates every block; ControllerLaw, called directly on a programmatic
+  // design, must refuse an empty block (1 - H with H = {}/{}) rather than index into it.
+  ControllerDesign d = PresetOf("noncausal-fir-rc");
+  for (NamedBlock& b : d.blocks)
+    if (b.name == "H") b.tf.num.clear(), b.tf.den.clear();
+  CHECK_THROWS_WITH(ControllerLaw(d), Catch::Contains("ControllerLaw: division by"));
 }
 
 }  // namespace

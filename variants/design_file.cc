@@ -105,7 +105,7 @@ ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::stri
   d.sample_period_s = Number(Field(j, "sample_period_s", file, ""), file, "sample_period_s");
   if (!(d.sample_period_s > 0.0)) Fail(file, "sample_period_s", "must be > 0 s");
   d.period_samples =
-      Integer(Field(j, "period_samples", file, ""), file, "period_samples", 0, 1000000);
+      Integer(Field(j, "period_samples", file, ""), file, "period_samples", 0, kMaxPeriodSamples);
   d.gains = NumberMap(Field(j, "gains", file, ""), file, "gains");
   if (j.contains("spec")) d.spec = NumberMap(j["spec"], file, "spec");
   const Json& blocks = Field(j, "blocks", file, "");
@@ -117,8 +117,8 @@ ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::stri
     b.name = it.key();
     b.tf.num = Coefficients(Field(it.value(), "num", file, where), file, where + ".num");
     b.tf.den = Coefficients(Field(it.value(), "den", file, where), file, where + ".den");
-    b.tf.delay =
-        Integer(Field(it.value(), "delay", file, where), file, where + ".delay", -1000000, 1000000);
+    b.tf.delay = Integer(Field(it.value(), "delay", file, where), file, where + ".delay",
+                         -kMaxPeriodSamples, kMaxPeriodSamples);
     b.tf.sample_period_s = d.sample_period_s;
     if (b.tf.den[0] == 0.0) Fail(file, where + ".den[0]", "must be nonzero");
     // A block with a denominator runs as second-order sections (variants/block_runtime.h).

@@ -138,8 +138,8 @@ ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
                                     const FrequencyResponseData& etfe) {
   const double ts = etfe.sample_period_s;
   const int n = spec.period_samples;
-  // At most 1e6 (as design.json): bounds the grid allocation and 2 (N - N/2) + 1 in int.
-  if (n < 4 || n > 1000000)
+  // At most kMaxPeriodSamples: bounds the grid allocation and 2 (N - N/2) + 1 in int.
+  if (n < 4 || n > kMaxPeriodSamples)
     throw std::invalid_argument("fir-inverse-rc: period_samples = " + std::to_string(n) +
                                 ", allowed [4, 1e6]");
   const double nyquist_hz = ts > 0 ? 0.5 / ts : 0.0;

@@ -43,7 +43,7 @@ TransferFunction PrintedQ17(double ts) { return {{0.1122, 0.1122}, {1.0, -0.7757
 ControllerDesign DesignStandardRc(const StandardRcSpec& s) {
   if (!(s.sample_period_s > 0.0) || !std::isfinite(s.sample_period_s))
     Bad("sample_period_s", s.sample_period_s, "(0, inf) s");
-  if (s.period_samples < 2 || s.period_samples > 1000000)
+  if (s.period_samples < 2 || s.period_samples > kMaxPeriodSamples)
     Bad("period_samples", s.period_samples, "[2, 1e6]");
   if (s.m1_samples < 0) Bad("m1_samples", s.m1_samples, "[0, N-1]");
   if (s.m2_samples < 0) Bad("m2_samples", s.m2_samples, "[0, N-1]");

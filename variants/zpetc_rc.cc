@@ -86,7 +86,7 @@ ZpetcFactors FactorForZpetc(const TransferFunction& model_in, double radius) {
     throw std::invalid_argument("zpetc-rc: the model numerator is zero");
   // In 64 bits: a model delay near INT_MAX overflowed d (fuzz finding).
   const long long d = static_cast<long long>(model.delay) + static_cast<long long>(lead);
-  constexpr long long kMaxDeadTime = 1000000;  // < the largest period N (1e6)
+  constexpr long long kMaxDeadTime = kMaxPeriodSamples;  // d < N <= kMaxPeriodSamples
   if (d < 0 || d > kMaxDeadTime)
     throw std::invalid_argument("zpetc-rc: model dead time d = " + std::to_string(d) +
                                 ", allowed 0 <= d <= 1e6 (a causal model)");
@@ -132,7 +132,6 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
                                 ", u_max_v = " + Num(spec.u_max_v) + ", allowed u_min_v < u_max_v");
   const int n = spec.period_samples;
   // Bounds 2 (N - d - s) + 1 (H1's taps) in int (fuzz: N = INT_MAX overflowed it).
-  constexpr int kMaxPeriodSamples = 1000000;  // as standard-rc, noncausal-fir-rc, design.json
   if (n > kMaxPeriodSamples)
     throw std::invalid_argument("zpetc-rc: period_samples = " + std::to_string(n) +
                                 ", allowed d + s < N <= 1e6");
