@@ -15,7 +15,7 @@ namespace rcbench {
 // y[n] = sum_k h[k] x[n-k], h and x rounded to float, accumulated in float.
 class FloatFirFilter {
  public:
-  // Throws std::invalid_argument if taps is empty.
+  // Throws std::invalid_argument if taps is empty or a tap is NaN or beyond FLT_MAX.
   explicit FloatFirFilter(std::span<const double> taps);
   // Appends x (rounded to float) as the newest sample x[n]. It waits in pending_ and
   // reaches the window one Push() later (as in core AlignedFir): the window's scalar

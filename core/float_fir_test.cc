@@ -45,3 +45,13 @@ TEST_CASE("Float FIR Step allocates nothing") {
   CHECK(c.count() == 0);
   CHECK(sink > 0.0);
 }
+
+TEST_CASE("Float FIR refuses taps beyond float's range, naming the tap") {
+  // 1e39 is a finite double but rounds to inf in float: every output would be inf or NaN.
+  CHECK_THROWS_WITH(FloatFirFilter(std::vector<double>{0.5, -1e39, 0.25}),
+                    Catch::Contains("tap 1") && Catch::Contains("float's range"));
+  CHECK_THROWS_AS(FloatFirFilter(std::vector<double>{std::numeric_limits<double>::quiet_NaN()}),
+                  std::invalid_argument);
+  const double largest = std::numeric_limits<float>::max();
+  CHECK_NOTHROW(FloatFirFilter(std::vector<double>{largest, -largest}));
+}

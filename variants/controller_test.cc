@@ -273,6 +273,23 @@ TEST_CASE("every design and design.json share the period limit kMaxPeriodSamples
   CHECK_NOTHROW(DesignFromJson(j, "design.json"));
 }
 
+TEST_CASE("every variant: an FIR tap beyond float's range is refused in float, built in double",
+          "[controller]") {
+  const std::string variant = GENERATE(from_range(VariantNames()));
+  CAPTURE(variant);
+  ControllerDesign d = PresetOf(variant);
+  bool scaled = false;  // the first FIR block of at least 8 taps (a float memory)
+  for (NamedBlock& b : d.blocks)
+    if (!scaled && b.tf.den.size() == 1 && b.tf.num.size() >= 8) {
+      CAPTURE(b.name);
+      b.tf.num[b.tf.num.size() / 2] = 1e39;  // finite in double, inf in float
+      scaled = true;
+    }
+  if (!scaled) return;  // standard-rc, pid-notch: no long FIR block, no float memory
+  CHECK_NOTHROW(MakeController(d, FirPrecision::kDouble));
+  CHECK_THROWS_WITH(MakeController(d, FirPrecision::kFloat), Catch::Contains("float's range"));
+}
+
 TEST_CASE("ControllerLaw refuses a programmatic design with an empty block, reading nothing",
           "[controller]") {
   // MakeController validates every block; ControllerLaw, called directly on a programmatic
