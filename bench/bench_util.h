@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <type_traits>
 #include <utility>
@@ -202,8 +203,10 @@ class LatencyRecorder {
     allocs_ += AllocationsSoFar() - allocs0;
   }
 
-  // The histogram so far. Call once, after the last Record.
+  // The histogram, after the last Record. Later calls return the same summary (the first
+  // one moves the kept ticks into all_ticks_; a second pass would count them twice).
   StepStats Summary() {
+    if (summary_) return *summary_;
     ticks_.resize(kept_);
     all_ticks_.insert(all_ticks_.end(), ticks_.begin(), ticks_.end());
     StepStats s = SummariseTicks(ticks_, allocs_);
@@ -219,6 +222,7 @@ class LatencyRecorder {
     s.all_p999_ns = all.p999_ns;
     s.all_max_ns = all.max_ns;
     s.cpu = cpu_;
+    summary_ = s;
     return s;
   }
 
@@ -232,6 +236,7 @@ class LatencyRecorder {
   std::size_t kept_ = 0, k_ = 0, attempts_ = 0, away_ = 0, migrations_ = 0, allocs_ = 0;
   std::uint64_t threshold_ = ~std::uint64_t{0};
   unsigned cpu_ = 0;
+  std::optional<StepStats> summary_;
 };
 
 template <typename F>

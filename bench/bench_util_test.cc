@@ -188,6 +188,27 @@ TEST_CASE("LatencyRecorder's step index runs on from one run to the next") {
   CHECK(r.Summary().kept_steps == 1000);
 }
 
+TEST_CASE("LatencyRecorder's Summary can be asked twice without counting kept steps twice") {
+  // 40 steps held up for 200 us in 20000 of 1 us: their 40 set-aside chunks of 50 steps
+  // make 0.18 % of the 22000 timed steps slow, so the all-steps p99.9 is a held one. Kept
+  // steps merged into "all" a second time would dilute them to 0.095 %, below p99.9.
+  constexpr double kStepNs = 1'000.0, kHeldNs = 200'000.0;
+  constexpr std::size_t kEvery = 500, kSteps = 20'000, kChunk = 50;
+  LatencyRecorder r(
+      [&](std::size_t k) {
+        SpinNs(k % kEvery == kEvery - 1 ? kHeldNs : kStepNs);
+        return 0.0;
+      },
+      kSteps, kChunk);
+  r.Record(kSteps);
+  const StepStats first = r.Summary();
+  REQUIRE(first.all_p999_ns >= kHeldNs);
+  const StepStats again = r.Summary();
+  CHECK(again.all_p999_ns == first.all_p999_ns);
+  CHECK(again.all_median_ns == first.all_median_ns);
+  CHECK(again.kept_steps == first.kept_steps);
+}
+
 TEST_CASE("InterleavedBatchRatio alternates the batches and takes the median round") {
   // Batch functions that report a fixed ns per call (no clock): A costs 6 ns, B 2 ns, except
   // one round where a burst slows only B four-fold and one where it slows only A. The

@@ -525,9 +525,11 @@ void PartitionedFirFilter::Reset() noexcept {
 }
 
 std::size_t PartitionedFirFilter::state_bytes() const noexcept {
-  const std::size_t doubles = 2 * head_taps_ + fdl_re_.size() + fdl_im_.size() + acc_re_.size() +
-                              acc_im_.size() + work_re_.size() + work_im_.size() + blocks_.size();
-  return doubles * sizeof(double) + (far_ ? far_->state_bytes() : 0);
+  const std::size_t doubles = fdl_re_.size() + fdl_im_.size() + acc_re_.size() + acc_im_.size() +
+                              work_re_.size() + work_im_.size() + blocks_.size();
+  // The head's window as its AlignedFir holds it (mirrored, padded), not 2 x its taps.
+  const std::size_t head = with_head_ ? head_.state_bytes() : 0;
+  return doubles * sizeof(double) + head + (far_ ? far_->state_bytes() : 0);
 }
 
 }  // namespace rcbench

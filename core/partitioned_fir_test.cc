@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/dot.h"
+#include "core/filters.h"
 #include "core/simd_dispatch.h"
 #include "testing/alloc_counter.h"
 #include "testing/noise.h"
@@ -303,4 +304,16 @@ TEST_CASE(
   std::vector<double> yc(x.size());
   for (std::size_t n = 0; n < x.size(); ++n) yc[n] = c.Step(x[n]);
   CHECK(RelError(yc, ref) <= kRelTol);
+}
+
+TEST_CASE("Partitioned FIR: state_bytes counts the head's window as held, and every level") {
+  std::vector<double> taps(16384, 0.0);
+  for (std::size_t k = 0; k < taps.size(); ++k) taps[k] = std::cos(0.01 * double(k)) / 100.0;
+  const PartitionedFirFilter f(taps);
+  const FirFilter head(std::span<const double>(taps).first(f.head_taps()));
+  REQUIRE(f.head_taps() > 0);
+  // The head's mirrored, padded window is more than 2 x its taps (what used to be counted);
+  // the filter holds that window and the tail's spectra, FFT work space and input blocks.
+  CHECK(head.state_bytes() > 2 * f.head_taps() * sizeof(double));
+  CHECK(f.state_bytes() > head.state_bytes() + 3 * f.block_size() * sizeof(double));
 }
