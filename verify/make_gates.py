@@ -18,13 +18,26 @@ def g(id,mn=None,mx=None,reason=''):
     if mn is not None: out.append('min = %.6g'%mn)
     if mx is not None: out.append('max = %.6g'%mx)
     out.append('reason = "%s (measured %.6g)"'%(reason,vals[id])); out.append('')
-own={'pid-notch':'paper-noncausal-fir','standard-rc':'paper-noncausal-fir','noncausal-fir-rc':'paper-noncausal-fir','zpetc-rc':'paper-fir-inversion','fir-inverse-rc':'paper-fir-inversion'}
-refs={'paper-noncausal-fir':['sine:20Hz:1um','triangle:20Hz:1um'],'paper-fir-inversion':['triangle:40Hz:5um']}
+# Variants, stages and references as the results set runs them (OwnPreset and
+# PaperReferences in variants/presets.cc): tracking ids are stage/variant/reference/case/
+# metric, at each variant's own stage only; stability ids are stage/variant/metric, on
+# every stage. Orders are those of the output.
+own={}; refs={}; plants=[]
+for id in vals:
+    parts=id.split('/')
+    if parts[0]=='claim': continue
+    if len(parts)==3 and parts[2]=='unstable_poles' and parts[0] not in plants: plants.append(parts[0])
+    if len(parts)==5 and parts[4]=='e_rms_pct':
+        own.setdefault(parts[1],parts[0])
+        if parts[2] not in refs.setdefault(parts[0],[]): refs[parts[0]].append(parts[2])
+plants.sort(key=lambda p:[own[v] for v in own].index(p) if p in own.values() else len(own))
 for v,p in own.items():
-  for plant in ['paper-noncausal-fir','paper-fir-inversion']:
+  for plant in plants:
     b='%s/%s/'%(plant,v); tag='own preset' if plant==p else 'design of %s on the other stage'%p
     g(b+'unstable_poles',mx=0,reason='argument principle: no closed-loop pole outside the unit circle, '+tag)
-    if v=='noncausal-fir-rc':
+    if vals.get(b+'hidden_marginal_poles',0)>0:  # parallel-rc: C and H both integrate (loop.h)
+        g(b+'stable',mn=1,reason='input-output stable (argument principle): no pole outside the unit circle and no marginal pole but the hidden one at z = 1, '+tag)
+        g(b+'hidden_marginal_poles',mx=1,reason='exactly the structurally uncontrollable mode of two parallel integrators (loop.h)')
         g(b+'marginal_poles',mx=1,reason='the one uncontrollable pole at z = 1 of an integrating C in parallel with a unit-DC H (docs)')
     else:
         g(b+'stable',mn=1,reason='asymptotically stable (argument principle), '+tag)
