@@ -306,14 +306,20 @@ TEST_CASE(
   CHECK(RelError(yc, ref) <= kRelTol);
 }
 
-TEST_CASE("Partitioned FIR: state_bytes counts the head's window as held, and every level") {
-  std::vector<double> taps(16384, 0.0);
+TEST_CASE("Partitioned FIR: state_bytes counts the head's window as held") {
+  // One level (4096 taps < kTwoLevelMinTaps): the head's AlignedFir window (mirrored and
+  // padded, more than the 2 x head taps once counted), then the tail's delay line of
+  // spectra (half of spectra_bytes: h and it have the same layout), 2 accumulators of B + 1
+  // bins, 2 x 2 work buffers of M = 2B, and 3 input blocks of B.
+  std::vector<double> taps(4096, 0.0);
   for (std::size_t k = 0; k < taps.size(); ++k) taps[k] = std::cos(0.01 * double(k)) / 100.0;
   const PartitionedFirFilter f(taps);
-  const FirFilter head(std::span<const double>(taps).first(f.head_taps()));
+  REQUIRE(f.far_block_size() == 0);
   REQUIRE(f.head_taps() > 0);
-  // The head's mirrored, padded window is more than 2 x its taps (what used to be counted);
-  // the filter holds that window and the tail's spectra, FFT work space and input blocks.
+  const FirFilter head(std::span<const double>(taps).first(f.head_taps()));
   CHECK(head.state_bytes() > 2 * f.head_taps() * sizeof(double));
-  CHECK(f.state_bytes() > head.state_bytes() + 3 * f.block_size() * sizeof(double));
+  const std::size_t b = f.block_size();
+  const std::size_t tail_doubles =
+      f.spectra_bytes() / 2 / sizeof(double) + 2 * (b + 1) + 2 * 2 * (2 * b) + 3 * b;
+  CHECK(f.state_bytes() == head.state_bytes() + tail_doubles * sizeof(double));
 }

@@ -15,8 +15,6 @@ namespace {
 // a / b, with b's leading numerator zeros moved into the delay (b must not be 0).
 TransferFunction Divide(const TransferFunction& a, const TransferFunction& b) {
   Poly bn = PolyTrim(b.num);
-  if (bn.empty())
-    throw std::invalid_argument("ControllerLaw: division by a block with no numerator");
   std::size_t lead = 0;
   while (lead + 1 < bn.size() && bn[lead] == 0.0) ++lead;
   if (bn[lead] == 0.0) throw std::invalid_argument("ControllerLaw: division by a zero block");

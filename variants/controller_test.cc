@@ -290,10 +290,10 @@ TEST_CASE("every variant: an FIR tap beyond float's range is refused in float, b
   CHECK_THROWS_WITH(MakeController(d, FirPrecision::kFloat), Catch::Contains("float's range"));
 }
 
-TEST_CASE("ControllerLaw refuses a programmatic design with an empty block, reading nothing",
-          "[controller]") {
-  // MakeController validates every block; ControllerLaw, called directly on a programmatic
-  // design, must refuse an empty block (1 - H with H = {}/{}) rather than index into it.
+TEST_CASE("ControllerLaw refuses a programmatic design with an empty block", "[controller]") {
+  // MakeController validates every block; ControllerLaw, called directly, does not. With
+  // H = {}/{}, 1 - H still has a (zero) numerator, since Parallel pads it, so Divide's
+  // zero-block check refuses it before any coefficient is read out of range.
   ControllerDesign d = PresetOf("noncausal-fir-rc");
   for (NamedBlock& b : d.blocks)
     if (b.name == "H") b.tf.num.clear(), b.tf.den.clear();

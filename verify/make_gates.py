@@ -30,7 +30,7 @@ for id in vals:
     if len(parts)==5 and parts[4]=='e_rms_pct':
         own.setdefault(parts[1],parts[0])
         if parts[2] not in refs.setdefault(parts[0],[]): refs[parts[0]].append(parts[2])
-plants.sort(key=lambda p:[own[v] for v in own].index(p) if p in own.values() else len(own))
+plants=list(dict.fromkeys(own.values()))+[p for p in plants if p not in own.values()]  # own stages first
 for v,p in own.items():
   for plant in plants:
     b='%s/%s/'%(plant,v); tag='own preset' if plant==p else 'design of %s on the other stage'%p
