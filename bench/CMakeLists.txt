@@ -18,9 +18,8 @@ target_link_libraries(rcbench_bench_util PUBLIC rcbench_core benchmark::benchmar
 
 # The harness's own tests (bench_util_test.cc: what MeasureStepLatency sets aside).
 if(RCBENCH_BUILD_TESTS)
-  add_executable(rcbench_bench_tests ${CMAKE_CURRENT_SOURCE_DIR}/bench_util_test.cc
-    ${PROJECT_SOURCE_DIR}/cmake/catch_main.cc)
-  target_link_libraries(rcbench_bench_tests PRIVATE rcbench_bench_util Catch2::Catch2)
+  add_executable(rcbench_bench_tests ${CMAKE_CURRENT_SOURCE_DIR}/bench_util_test.cc)
+  target_link_libraries(rcbench_bench_tests PRIVATE rcbench_bench_util rcbench_catch_main)
   catch_discover_tests(rcbench_bench_tests TEST_PREFIX "rcbench_bench:" EXTRA_ARGS -w NoTests)
 endif()
 

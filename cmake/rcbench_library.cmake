@@ -18,9 +18,8 @@ function(rcbench_library name)
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
   if(RCBENCH_BUILD_TESTS AND _tests)
-    add_executable(${name}_tests ${_tests} ${PROJECT_SOURCE_DIR}/cmake/catch_main.cc
-      ${PROJECT_SOURCE_DIR}/testing/alloc_counter.cc)
-    target_link_libraries(${name}_tests PRIVATE ${name} ${ARG_TEST_DEPS} Catch2::Catch2)
+    add_executable(${name}_tests ${_tests} ${PROJECT_SOURCE_DIR}/testing/alloc_counter.cc)
+    target_link_libraries(${name}_tests PRIVATE ${name} ${ARG_TEST_DEPS} rcbench_catch_main)
     target_compile_definitions(${name}_tests PRIVATE RCBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     # -w NoTests: a ctest entry whose name matches no test case fails instead of passing
     # empty (a ';' in a test name once split six tests into twelve entries that ran
