@@ -335,6 +335,11 @@ expect_error "report --data: length not whole periods" absent "$T/out/report" "u
 expect_error "report --data: no excited bins" absent "$T/out/report" "uy_silent.csv|excited" \
   report --data "$T/uy_silent.csv" --period-samples 8 --sample-rate-hz 10000 \
   --out "$T/out/report"
+# N = 8 has 3 bins below 40 % of the rate, too few for the order-6 fit (it used to stop in
+# FitRational with neither the file nor the flag named).
+expect_error "report --data: period too short for the fit" absent "$T/out/report" \
+  "uy.csv|--period-samples|too few" \
+  report --data "$T/uy.csv" --period-samples 8 --sample-rate-hz 10000 --out "$T/out/report"
 expect_error "report --data: sample rate 0" absent "$T/out/report" "sample" \
   report --data "$T/uy.csv" --period-samples 8 --sample-rate-hz 0 --out "$T/out/report"
 

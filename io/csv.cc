@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <set>
 
 #include "io/atomic_file.h"
@@ -52,7 +53,8 @@ std::string Quote(std::string_view s) {
 }
 
 // Strict decimal number: optional sign, digits, optional fraction and exponent. Returns
-// false for anything else (hex, "nan", "inf", trailing garbage, a doubled sign).
+// false for hex, trailing garbage or a doubled sign; "nan" and "inf" parse (from_chars reads
+// them) as non-finite values, which the callers reject by name.
 bool ParseNumber(const std::string& cell, double* v) {
   const char* b = cell.data();
   const char* e = b + cell.size();
@@ -62,9 +64,11 @@ bool ParseNumber(const std::string& cell, double* v) {
   if (b == e || *b == '+' || (*b == '-' && (plus || b + 1 == e || b[1] == '+' || b[1] == '-')))
     return false;
   const auto [ptr, ec] = std::from_chars(b, e, *v, std::chars_format::general);
-  // Out-of-range values (1e999) set ec = result_out_of_range: reported as not finite.
+  // Out of range sets ec = result_out_of_range and leaves *v alone, for overflow (1e999:
+  // +-HUGE_VAL, reported as not finite) and underflow (1e-400: rounds to +-0 or a subnormal,
+  // a finite value) alike; strtod, in the C locale rcbench runs in, tells them apart.
   if (ec == std::errc::result_out_of_range && ptr == e) {
-    *v = HUGE_VAL;
+    *v = std::strtod(cell.c_str(), nullptr);
     return true;
   }
   return ec == std::errc() && ptr == e;

@@ -54,6 +54,16 @@ TEST_CASE("csv: rejects NaN and Inf in any spelling, naming line and column", "[
   }
 }
 
+TEST_CASE("csv: numbers below the smallest double round to zero, not to 'not finite'",
+          "[io][csv]") {
+  // from_chars reports underflow as result_out_of_range, as it does overflow.
+  const CsvTable t = ParseCsv("u,y\n1e-400,-1e-400\n1e-310,4.9e-324\n", "tiny.csv", {"u", "y"});
+  CHECK(t.Column("u") == std::vector<double>{0.0, 1e-310});
+  CHECK(t.Column("y")[0] == 0.0);
+  CHECK(std::signbit(t.Column("y")[0]));
+  CHECK(t.Column("y")[1] == std::numeric_limits<double>::denorm_min());
+}
+
 TEST_CASE("csv: rejects malformed numbers", "[io][csv]") {
   for (const std::string bad : {"abc", "1.2.3", "0x10", "1e", "--1", "+-1", "-+1", "++1", "1 2",
                                 "1;2", "\"1\"", "-", "+", "."}) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace rcbench {
 
@@ -36,8 +37,11 @@ double Quantize(double v, double lsb) { return lsb > 0.0 ? lsb * std::nearbyint(
 
 QuantizedPlant::QuantizedPlant(std::unique_ptr<Plant> inner, QuantizationSpec spec)
     : PlantDecorator(std::move(inner)), spec_(spec) {
-  if (!(spec_.output_lsb_um >= 0.0) || !(spec_.input_lsb_v >= 0.0))
-    throw std::invalid_argument("quantization: output_lsb_um and input_lsb_v must be >= 0");
+  if (!(spec_.output_lsb_um >= 0.0 && std::isfinite(spec_.output_lsb_um)) ||
+      !(spec_.input_lsb_v >= 0.0 && std::isfinite(spec_.input_lsb_v)))
+    throw std::invalid_argument(
+        "quantization: output_lsb_um and input_lsb_v must be finite and >= 0 (0 = off), got " +
+        std::to_string(spec_.output_lsb_um) + " and " + std::to_string(spec_.input_lsb_v));
 }
 
 double QuantizedPlant::Output() const noexcept {
@@ -83,11 +87,37 @@ void HysteresisPlant::Reset() {
   h_ = 0.0;
 }
 
+namespace {
+// The Bouc-Wen state after u moves by du, exact for u linear between samples: the model is
+// rate independent, so along v = |du| it is the linear ODE dh/dv = s alpha d - k h with
+// s = sign(du) and k = beta + gamma s sign(h), piecewise in the sign of h. (An explicit
+// Euler step, h += dh, diverges once beta |du| > 2: h grew by |1 - (beta - gamma) |du||
+// per sample under a +-3 V alternating input and overflowed after ~2000 samples.)
+double BoucWenAdvance(double h, double du, const HysteresisSpec& p) {
+  if (!(du != 0.0)) return h;
+  const double s = du > 0.0 ? 1.0 : -1.0;
+  const double a = s * p.alpha * p.d;  // drives h towards sign s
+  double v = std::abs(du);
+  auto rate = [&](double sign_h) { return p.beta + p.gamma * s * sign_h; };  // >= 0
+  if (h != 0.0 && (h > 0.0) != (s > 0.0) && a != 0.0) {
+    // h opposes the motion: it reaches 0 after v0, then continues in the other region.
+    const double k = rate(h > 0.0 ? 1.0 : -1.0);
+    const double v0 = k > 0.0 ? std::log1p(-h * k / a) / k : -h / a;
+    if (!(v0 < v)) {
+      return k > 0.0 ? h - (a / k - h) * std::expm1(-k * v) : h + a * v;
+    }
+    h = 0.0;
+    v -= v0;
+  }
+  const double sign_h = h != 0.0 ? (h > 0.0 ? 1.0 : -1.0) : s;
+  const double k = rate(sign_h);
+  return k > 0.0 ? h - (a / k - h) * std::expm1(-k * v) : h + a * v;
+}
+}  // namespace
+
 double HysteresisPlant::Step(double u) noexcept {
-  const double du = u - u_prev_;
+  h_ = BoucWenAdvance(h_, u - u_prev_, spec_);
   u_prev_ = u;
-  h_ +=
-      spec_.alpha * spec_.d * du - spec_.beta * std::abs(du) * h_ - spec_.gamma * du * std::abs(h_);
   return inner_->Step(spec_.d * u - h_);
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "plant/decorators.h"
@@ -198,4 +199,19 @@ TEST_CASE("experiment: automatic P0 from the slowest pole, and through decorator
   CHECK(d.discard_periods == p0);
   CHECK(d.u.size() == 750);
   CHECK_THROWS_AS(TransientPeriods(1.0, 250, 1e-6), std::invalid_argument);
+  // A pole within 3e-13 of the circle asks for ~4e8 periods of 250 samples at 1e-12 tolerance
+  // and ~2e11 at N = 1: saturated at INT_MAX (the cast used to be undefined), then capped.
+  const double r_slow = 1.0 - 3e-13;
+  CHECK(TransientPeriods(r_slow, 1, 1e-12) == std::numeric_limits<int>::max());
+  CHECK(TransientPeriods(r_slow, 250, 1e-12) > 0);
+  CHECK(TransientPeriods(0.0, 250, 1e-6) == 1);
+  ModalSpec slow;
+  slow.sample_period_s = 1e-4;
+  slow.modes = {{.freq_hz = 500.0, .zeta = 1e-12, .dc_gain = 1.0}};
+  ModalPlant slow_plant(slow);
+  ExperimentSpec es{.periods = 1};
+  es.max_discard_periods = 3;
+  const ExperimentData ds =
+      RunPeriodicExperiment(slow_plant, FlatBinary({.period_samples = 4}).period, es);
+  CHECK(ds.discard_periods == 3);
 }

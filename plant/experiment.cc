@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -36,8 +37,12 @@ int TransientPeriods(double r, int period_samples, double tol) {
     throw std::invalid_argument("TransientPeriods: pole radius = " + std::to_string(r) +
                                 " must be in [0, 1) (a steady state must exist)");
   if (r == 0.0) return 1;  // a pure delay / FIR settles within its length; one period covers it
-  const double samples = std::log(tol) / std::log(r);
-  return static_cast<int>(std::ceil(samples / period_samples));
+  // In double, saturated before the cast: r within 1e-12 of 1 (zeta ~ 1e-12) asks for ~1e11
+  // periods, beyond int, and the cast of such a value is undefined.
+  const double periods = std::ceil(std::log(tol) / std::log(r) / period_samples);
+  return periods >= static_cast<double>(std::numeric_limits<int>::max())
+             ? std::numeric_limits<int>::max()
+             : static_cast<int>(periods);
 }
 
 ExperimentData RunPeriodicExperiment(Plant& plant, std::span<const double> period,

@@ -32,7 +32,7 @@ struct ExperimentData {
 // through any PlantDecorator); nullopt for other Plant types.
 std::optional<double> SlowestPoleRadius(const Plant& plant);
 
-// P0 = ceil(ln(tol) / (N ln r)) for pole radius r (0 for r == 0). Throws
+// P0 = ceil(ln(tol) / (N ln r)) for pole radius r, saturated at INT_MAX (1 for r == 0). Throws
 // std::invalid_argument if r >= 1 (no steady state) or tol not in (0, 1).
 int TransientPeriods(double pole_radius, int period_samples, double tolerance);
 

@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "plant/decorators.h"
 #include "plant/lti_plant.h"
@@ -52,6 +54,10 @@ TEST_CASE("decorators: noise is seeded, quantisation rounds, saturation clips") 
   again->Reset();
   CHECK(noisy->Output() == again->Output());
 
+  CHECK_THROWS_WITH(WithQuantization(base->Clone(), {.output_lsb_um = INFINITY}),
+                    Catch::Contains("output_lsb_um") && Catch::Contains("finite"));
+  CHECK_THROWS_WITH(WithQuantization(base->Clone(), {.input_lsb_v = NAN}),
+                    Catch::Contains("input_lsb_v"));
   auto q = WithQuantization(base->Clone(), {.output_lsb_um = 0.1});
   for (int n = 0; n < 100; ++n) {
     const double y = q->Step(1.0);
@@ -82,6 +88,46 @@ TEST_CASE("Bouc-Wen hysteresis makes a loop whose width grows with amplitude") {
   const double w1 = loop_width(1.0), w3 = loop_width(3.0);
   CHECK(w1 > 0.02);
   CHECK(w3 > 2.0 * w1);
+}
+
+TEST_CASE("Bouc-Wen hysteresis: exact per step, bounded for any input") {
+  // Output after Step(u[k]) through a one-sample delay is v[k] = d u[k] - h[k].
+  const HysteresisSpec hs{};
+  const double h_bound = hs.alpha * hs.d / (hs.beta + hs.gamma);
+  auto make = [&] {
+    return WithHysteresis(std::make_unique<LtiPlant>(TransferFunction{{1.0}, {1.0}, 1, 1e-4}), hs);
+  };
+  // Alternating +-3 V: the explicit Euler update grew h by |1 - (beta - gamma) 6| = 1.4 per
+  // sample and overflowed; the exact step keeps |h| <= alpha d / (beta + gamma).
+  auto p = make();
+  double worst = 0.0;
+  for (int k = 0; k < 5000; ++k) {
+    const double u = (k % 2 ? 3.0 : -3.0);
+    p->Step(u);
+    worst = std::max(worst, std::abs(hs.d * u - p->Output()));
+  }
+  CHECK(std::isfinite(worst));
+  CHECK(worst <= h_bound * (1.0 + 1e-12));
+  CHECK(worst > 0.9 * h_bound);  // large steps drive h to its bound
+  // Against explicit Euler in 20000 substeps per sample along a linear u (the model is rate
+  // independent, so this is the same path): Euler's error is O(beta |du| / 20000) per sample.
+  constexpr int kSubsteps = 20000;
+  constexpr double kEulerReferenceTol = 1e-3;  // V; Euler's global error here is ~1e-4
+  auto q = make();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> dist(-3.0, 3.0);
+  double h_ref = 0.0, u_prev = 0.0, max_diff = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const double u = dist(rng);
+    const double dv = (u - u_prev) / kSubsteps;
+    for (int j = 0; j < kSubsteps; ++j)
+      h_ref +=
+          hs.alpha * hs.d * dv - hs.beta * std::abs(dv) * h_ref - hs.gamma * dv * std::abs(h_ref);
+    u_prev = u;
+    q->Step(u);
+    max_diff = std::max(max_diff, std::abs((hs.d * u - q->Output()) - h_ref));
+  }
+  CHECK(max_diff < kEulerReferenceTol);
 }
 
 TEST_CASE("plant Step makes no heap allocation") {

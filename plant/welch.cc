@@ -53,11 +53,16 @@ FrequencyResponseData WelchH1(std::span<const double> u, std::span<const double>
   for (int k = o.include_dc ? 0 : 1; k < nb; ++k) {
     if (suu[k] <= 0.0) continue;
     const Complex h = syu[k] / suu[k];
-    const double coh = syy[k] > 0.0 ? std::norm(syu[k]) / (suu[k] * syy[k]) : 1.0;
+    // Coherence is <= 1 by Cauchy-Schwarz, but rounding can put it an ulp above (one segment
+    // gives exactly 1 in exact arithmetic), which made the variance negative: clamped.
+    const double coh = syy[k] > 0.0 ? std::min(1.0, std::norm(syu[k]) / (suu[k] * syy[k])) : 1.0;
+    // No output correlated with the input at all: H is undetermined there, like a bin without
+    // input power (its variance would be infinite, and a 0 would read as exact).
+    if (!(coh > 0.0)) continue;
     g.bin.push_back(k);
     g.freq_hz.push_back(k / (l * o.sample_period_s));
     g.value.push_back(h);
-    g.variance.push_back(coh > 0.0 ? (1.0 - coh) / (n_eff * coh) * std::norm(h) : 0.0);
+    g.variance.push_back((1.0 - coh) / (n_eff * coh) * std::norm(h));
   }
   return g;
 }

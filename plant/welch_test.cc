@@ -58,6 +58,24 @@ TEST_CASE("Welch H1 converges on a smooth plant") {
                   std::invalid_argument);
 }
 
+TEST_CASE("Welch H1: variances are >= 0 even when the coherence rounds above 1") {
+  // One segment: coherence 1 in exact arithmetic at every bin, so 1 - coh is rounding only;
+  // unclamped it came out negative at some bins, which FitRational refuses.
+  LtiPlant plant(TransferFunction{{0.5}, {1.0, -0.5}, 1, 1e-4});
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int bins = 0;
+  for (int run = 0; run < 20; ++run) {
+    plant.Reset();
+    std::vector<double> u(256), y(u.size());
+    for (std::size_t i = 0; i < u.size(); ++i) u[i] = normal(rng), y[i] = plant.Step(u[i]);
+    const FrequencyResponseData g = WelchH1(u, y, {.segment_samples = 256});
+    for (double v : g.variance) CHECK(v >= 0.0);
+    bins += static_cast<int>(g.size());
+  }
+  CHECK(bins == 20 * 128);
+}
+
 TEST_CASE(
     "paper-000 stage at 30 and 60 dB: periodic ETFE beats Welch H1 with equal sample counts") {
   const ModalSpec spec = GetPlantPreset("paper-fir-inversion").spec;

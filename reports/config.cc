@@ -11,6 +11,7 @@
 #include "io/input_error.h"
 #include "plant/presets.h"
 #include "variants/controller.h"
+#include "verify/metrics.h"
 
 namespace rcbench {
 namespace {
@@ -152,7 +153,7 @@ ReportConfig ParseReportConfig(const std::string& text, const std::string& file,
   }
   if (const toml::table* t = r.Sub("tracking")) {
     r.CheckKeys(*t, "tracking", {"periods"});
-    r.Int(*t, "tracking", "periods", 2, 10000, c.tracking_periods);
+    r.Int(*t, "tracking", "periods", kMinTrackingPeriods, 10000, c.tracking_periods);
   }
   if (const toml::table* t = r.Sub("sweep")) {
     r.CheckKeys(*t, "sweep", {"enabled", "points"});
@@ -170,6 +171,9 @@ ReportConfig ParseReportConfig(const std::string& text, const std::string& file,
   }
   return c;
 }
+
+static_assert(kMinTrackingPeriods == MetricOptions{}.metric_periods,
+              "a tracking run must cover the metrics' window");
 
 ReportConfig LoadReportConfig(const std::string& path, ReportConfig base) {
   return ParseReportConfig(ReadFile(path), path, std::move(base));
@@ -189,8 +193,8 @@ void ValidateReportConfig(const ReportConfig& c) {
     fail("identification.periods", "must be in [1, 1000]");
   if (c.ident_discard_periods < -1 || c.ident_discard_periods > 10000)
     fail("identification.discard_periods", "must be in [0, 10000] or -1 (automatic)");
-  if (c.tracking_periods < 2 || c.tracking_periods > 10000)
-    fail("tracking.periods", "must be in [2, 10000]");
+  if (c.tracking_periods < kMinTrackingPeriods || c.tracking_periods > 10000)
+    fail("tracking.periods", "must be in [" + std::to_string(kMinTrackingPeriods) + ", 10000]");
   if (c.sweep_points < 2 || c.sweep_points > 15) fail("sweep.points", "must be in [2, 15]");
   if (!c.data_csv.empty()) {
     if (c.data_period_samples < 4 || c.data_period_samples > 1000000)

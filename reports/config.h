@@ -14,6 +14,10 @@
 
 namespace rcbench {
 
+// The tracking metrics are taken over the last 5 periods (MetricOptions::metric_periods), so
+// a run needs at least that many.
+inline constexpr int kMinTrackingPeriods = 5;
+
 struct ReportConfig {
   std::uint64_t seed = 1;  // every random generator of the run derives from it
   // Which stages and controllers to run: all of them by default.
@@ -30,7 +34,7 @@ struct ReportConfig {
   double ident_amplitude_v = 1.0;     // excitation amplitude, (0, 100]
 
   // Closed-loop tracking simulation.
-  int tracking_periods = 40;  // simulated reference periods, [2, 10000]
+  int tracking_periods = 40;  // simulated reference periods, [kMinTrackingPeriods, 10000]
 
   // Robustness sweep (resonance frequency x damping grid per variant).
   bool sweep = true;

@@ -53,6 +53,19 @@ TEST_CASE("report config: the example file parses and bad keys are named", "[rep
   CHECK_THROWS_AS(ParseReportConfig("[sweep]\npoints = 99\n", "x.toml"), InputError);
   CHECK_THROWS_AS(ParseReportConfig("variants = [\"pid\"]\n", "x.toml"), InputError);
   CHECK_THROWS_AS(ParseReportConfig("seed = \n", "x.toml"), InputError);
+  // Fewer tracking periods than the metrics' window used to pass here and abort the run later,
+  // in Simulate, with no file or key named.
+  try {
+    ParseReportConfig("[tracking]\nperiods = 4\n", "x.toml");
+    FAIL("tracking.periods below the metrics' window must be rejected");
+  } catch (const InputError& e) {
+    CHECK(e.field() == "tracking.periods");
+    CHECK_THAT(e.what(), Catch::Contains("[5, 10000]"));
+  }
+  CHECK(ParseReportConfig("[tracking]\nperiods = 5\n", "x.toml").tracking_periods == 5);
+  ReportConfig short_run;
+  short_run.tracking_periods = kMinTrackingPeriods - 1;
+  CHECK_THROWS_WITH(ValidateReportConfig(short_run), Catch::Contains("tracking.periods"));
 }
 
 TEST_CASE("report document: numbers are formatted once for HTML and markdown", "[report]") {

@@ -47,7 +47,20 @@ void StageMeasuredData(ReportContext& ctx) {
   fo.num_order = 6;
   fo.den_order = 6;
   fo.max_freq_hz = 0.4 / ts;
-  const RationalFitResult fit = FitRational(etfe, fo);
+  RationalFitResult fit;
+  try {
+    fit = FitRational(etfe, fo);
+  } catch (const std::invalid_argument& e) {
+    // Too few bins below 40 % of the sample rate for orders 6/6 (N < 18): the period sets them.
+    throw InputError(cfg.data_csv, 0, "--period-samples",
+                     "N = " + std::to_string(n) + " gives " + std::to_string(etfe.size()) +
+                         " ETFE bins, too few for the order-6 fit: " + e.what());
+  }
+  // The designs below (zpetc-rc's model, the notch's resonance) need the fitted model.
+  if (!fit.success)
+    throw InputError(
+        cfg.data_csv, 0, "u,y",
+        "the order-6 rational fit of the ETFE failed (" + fit.termination + "): " + fit.message);
   const ModelCharacteristics mc = Characterize(fit.model);
   const double f1 = mc.resonances.empty() ? 0.2 / ts : mc.resonances.front().freq_hz;
   const double z1 =
