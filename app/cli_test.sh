@@ -295,6 +295,13 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
     "model_long_den.json|den|202 coefficients" \
     verify --design "$T/zpetc.json" --plant "$T/model_long_den.json" \
     --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  # A model at another sample rate than the design: every check would describe another loop.
+  printf '{"sample_period_s": 5e-5, "num": [0.1], "den": [1, -0.5], "delay": 1}\n' \
+    >"$T/model_20khz.json"
+  expect_error "verify: plant model at another sample period" absent "$T/out/verify.json" \
+    "model_20khz.json|sample_period_s|5e-05" \
+    verify --design "$T/zpetc.json" --plant "$T/model_20khz.json" \
+    --reference triangle:40Hz:5um --out "$T/out/verify.json"
   # An unstable loop is a result, not an input error: it must be reported as such.
   if has_command verify; then
     rc=0

@@ -148,6 +148,11 @@ void RegisterVerify(CLI::App& app) {
                                std::to_string(kMaxPlantDenDegree + 1) +
                                " (degree <= " + std::to_string(kMaxPlantDenDegree) +
                                "): its poles are sought by an eigenvalue solve");
+        try {
+          RequireSameSamplePeriod(d, pm.tf.sample_period_s);
+        } catch (const std::invalid_argument& e) {
+          throw InputError(a->plant, 0, "sample_period_s", e.what());
+        }
         plant = std::make_unique<LtiPlant>(pm.tf);
       } else {
         const PlantPreset pp = GetPlantPreset(a->plant);

@@ -50,13 +50,24 @@ Complex ReturnDifference(const Eigen::MatrixXd& m, const Complex* g, int k) {
   return k <= 4 ? ReturnDifferenceN<4>(m, g, k) : ReturnDifferenceN<kMaxBlocks>(m, g, k);
 }
 
+// Throws std::runtime_error if the block's poles cannot be found: a failed root would
+// otherwise compare as inside (NaN > rho is false) and lower the open-loop count P.
 int PolesOutside(const LoopBlock& b, double rho) {
   int n = 0;
+  auto count = [&](Complex z) {
+    if (!std::isfinite(z.real()) || !std::isfinite(z.imag()))
+      throw std::runtime_error("ArgumentPrincipleTest: the poles of block " + b.name +
+                               " could not be computed (eigenvalue solver failed)");
+    n += std::abs(z) > rho;
+  };
   if (b.ss) {
     Eigen::EigenSolver<Eigen::MatrixXd> es(b.ss->a, false);
-    for (int i = 0; i < es.eigenvalues().size(); ++i) n += std::abs(es.eigenvalues()(i)) > rho;
+    if (es.info() != Eigen::Success)
+      throw std::runtime_error("ArgumentPrincipleTest: the eigenvalues of block " + b.name +
+                               "'s state matrix did not converge");
+    for (int i = 0; i < es.eigenvalues().size(); ++i) count(es.eigenvalues()(i));
   } else {
-    for (const Complex& z : Roots(b.tf.den)) n += std::abs(z) > rho;
+    for (const Complex& z : Roots(b.tf.den)) count(z);
   }
   return n;
 }

@@ -2,10 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
 namespace rcbench {
 namespace {
+
+std::string FormatPeriod(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g s", s);
+  return buf;
+}
 
 const TransferFunction* Find(const ControllerDesign& d, const std::string& name) {
   for (const NamedBlock& b : d.blocks)
@@ -120,7 +128,18 @@ StructureParts ExtractParts(const ControllerDesign& d) {
   return p;
 }
 
+void RequireSameSamplePeriod(const ControllerDesign& d, double plant_ts) {
+  const double ts = d.sample_period_s;
+  if (!(std::abs(ts - plant_ts) <=
+        kSamplePeriodRelTol * std::max(std::abs(ts), std::abs(plant_ts))))
+    throw std::invalid_argument("the design (" + d.variant + ") runs at sample_period_s = " +
+                                FormatPeriod(ts) + " but the plant at " + FormatPeriod(plant_ts) +
+                                ": a design is checked on a plant of its own sample rate");
+}
+
 LoopModel BuildLoop(const ControllerDesign& d, const PlantModel& plant) {
+  RequireSameSamplePeriod(d, plant.tf.sample_period_s);
+  if (plant.ss) RequireSameSamplePeriod(d, plant.ss->sample_period_s);
   const StructureParts p = ExtractParts(d);
   LoopModel loop;
   loop.structure = d.structure;

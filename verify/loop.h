@@ -28,6 +28,14 @@ struct PlantModel {
 };
 PlantModel PlantModelFromSpec(const ModalSpec& spec);
 
+// Relative tolerance on the design's and the plant's sample periods: any two printings of
+// the same period to 10 or more significant digits agree within it; a real mismatch (1e-4
+// against 5e-5 s) is a factor, not a rounding.
+inline constexpr double kSamplePeriodRelTol = 1e-9;
+// Throws std::invalid_argument, naming both periods, unless the design and the plant run at
+// the same sample period: every check evaluates both at the same normalised frequency.
+void RequireSameSamplePeriod(const ControllerDesign& d, double plant_sample_period_s);
+
 struct LoopBlock {
   std::string name;
   TransferFunction tf;           // causal: delay >= 0

@@ -44,9 +44,15 @@ for v,p in own.items():
     for k in ['small-gain','cond2']:
         if b+k in vals and vals[b+k]<1:
             g(b+k,mx=0.999999,reason='sufficient small-gain condition < 1, '+tag)
-    for k in ['S-stable','closed-loop-stable']:
+    # The small-gain verdicts hold only with these stable (stability.cc, SideConditions).
+    side={'S-stable':'spectral radius < 1','closed-loop-stable':'spectral radius < 1',
+          'G-stable':'plant pole radius < 1 (cond2 needs G stable)',
+          'P2-stable':'P2 pole radius < 1 (the small-gain factor needs it stable)',
+          '1-W-stable':'W pole radius < 1','H-stable':'H pole radius < 1',
+          'H-blocks-stable':'H1, H2, H3 pole radius < 1'}
+    for k,why in side.items():
         if b+k in vals and vals[b+k]<1:
-            g(b+k,mx=0.999999,reason='spectral radius < 1, '+tag)
+            g(b+k,mx=0.999999,reason=why+', '+tag)
   for r in refs[p]:
     for c in ['ideal','sensor']:
       b='%s/%s/%s/%s/'%(p,v,r,c)

@@ -50,6 +50,21 @@ std::vector<Condition> ConditionsOf(const std::string& structure) {
 
 double DenRadius(const TransferFunction& g) { return SpectralRadius(g.den); }
 
+// A pole on the unit circle (an integrating I or C at z = 1) makes a condition inf * 0 = NaN
+// at exactly that frequency, although the condition itself is continuous there (I G S -> 1).
+// Such a point is read at this offset instead, a millionth of the finest grid step (2 pi /
+// 2^22), where the response is finite and within rounding of the limit. A condition that is
+// still not a number there is reported as +inf: it cannot pass.
+constexpr double kPoleOffsetRadPerSample = 1.5e-12;
+
+template <class AbsAt>
+double AbsOrLimit(double a, double w, AbsAt&& abs_at) {
+  if (!std::isnan(a)) return a;
+  a = abs_at(w > kPi - kPoleOffsetRadPerSample ? w - kPoleOffsetRadPerSample
+                                               : w + kPoleOffsetRadPerSample);
+  return std::isnan(a) ? std::numeric_limits<double>::infinity() : a;
+}
+
 void SideConditions(const ControllerDesign& d, const StructureParts& p, const TransferFunction* g,
                     std::vector<CheckResult>& out) {
   auto add = [&](std::string n, double v, std::string msg) {
@@ -60,6 +75,8 @@ void SideConditions(const ControllerDesign& d, const StructureParts& p, const Tr
       add("S-stable", FeedbackSpectralRadius(p.Get("I"), *g),
           "spectral radius of the loop without RC, S = 1/(1 + I G)");
     add("1-W-stable", DenRadius(p.Get("W")), "pole radius of W = Q P1 z^-N ([1 - W] stable)");
+    add("P2-stable", DenRadius(p.Get("P2")),
+        "pole radius of P2 (the small-gain factor 1 - P2 I G S must be stable)");
   } else if (d.structure == "parallel-rc") {
     if (g)
       add("S-stable", FeedbackSpectralRadius(p.Get("Cfb"), *g),
@@ -69,6 +86,8 @@ void SideConditions(const ControllerDesign& d, const StructureParts& p, const Tr
     add("H-blocks-stable",
         std::max({DenRadius(p.Get("H1")), DenRadius(p.Get("H2")), DenRadius(p.Get("H3"))}),
         "pole radius of H1, H2, H3 (the small-gain argument needs stable blocks)");
+    // cond2 bounds the norm of H1 (H2 - H3 G), which proves nothing unless that is stable.
+    if (g) add("G-stable", DenRadius(*g), "pole radius of the plant G (cond2 needs G stable)");
   }
 }
 
@@ -127,6 +146,7 @@ double FeedbackSpectralRadius(const TransferFunction& c, const TransferFunction&
 std::vector<CheckResult> SmallGainChecks(const ControllerDesign& d, const TransferFunction& g,
                                          const GridOptions& opt) {
   if (opt.oversample < 16) throw std::invalid_argument("GridOptions.oversample must be >= 16");
+  RequireSameSamplePeriod(d, g.sample_period_s);
   const StructureParts p = ExtractParts(d);
   std::vector<CheckResult> out;
   if (d.structure == "feedback") {
@@ -153,17 +173,17 @@ std::vector<CheckResult> SmallGainChecks(const ControllerDesign& d, const Transf
   const size_t bins = resp[0].size();
   std::vector<Complex> v(resp.size());
   for (const Condition& c : ConditionsOf(d.structure)) {
-    std::vector<double> a(bins);
-    for (size_t k = 0; k < bins; ++k) {
-      for (size_t i = 0; i < resp.size(); ++i) v[i] = resp[i][k];
-      a[k] = std::abs(c.f(v, p.k));
-    }
     auto abs_at = [&](double w) {
       std::vector<Complex> u(resp.size());
       u[0] = g.AtOmega(w);
       for (size_t i = 0; i < p.tfs.size(); ++i) u[i + 1] = p.tfs[i].AtOmega(w);
       return std::abs(c.f(u, p.k));
     };
+    std::vector<double> a(bins);
+    for (size_t k = 0; k < bins; ++k) {
+      for (size_t i = 0; i < resp.size(); ++i) v[i] = resp[i][k];
+      a[k] = AbsOrLimit(std::abs(c.f(v, p.k)), 2.0 * kPi * k / m, abs_at);
+    }
     const Peak pk = RefinedPeak(a, m, abs_at, opt.refine_peaks);
     const double f_hz = pk.omega_rad_per_sample / (2.0 * kPi * d.sample_period_s);
     out.push_back({c.name, pk.value, 1.0, pk.value < 1.0, f_hz,
@@ -176,6 +196,7 @@ std::vector<CheckResult> SmallGainChecks(const ControllerDesign& d, const Transf
 std::vector<CheckResult> SmallGainChecksOnData(const ControllerDesign& d,
                                                const FrequencyResponseData& data) {
   if (data.size() == 0) throw std::invalid_argument("frequency-response data has no points");
+  RequireSameSamplePeriod(d, data.sample_period_s);
   const StructureParts p = ExtractParts(d);
   std::vector<CheckResult> out;
   std::vector<Condition> conds = ConditionsOf(d.structure);
@@ -190,9 +211,14 @@ std::vector<CheckResult> SmallGainChecksOnData(const ControllerDesign& d,
     std::vector<Complex> v(p.tfs.size() + 1);
     for (size_t k = 0; k < data.size(); ++k) {
       v[0] = data.value[k];
-      for (size_t i = 0; i < p.tfs.size(); ++i) v[i + 1] = p.tfs[i].AtHz(data.freq_hz[k]);
-      const double a = std::abs(c.f(v, p.k));
-      if (!(a <= r.value) || k == 0) {
+      // The data point stays; only the controller parts are read beside a pole of their own.
+      auto abs_at = [&](double w) {
+        for (size_t i = 0; i < p.tfs.size(); ++i) v[i + 1] = p.tfs[i].AtOmega(w);
+        return std::abs(c.f(v, p.k));
+      };
+      const double w = 2.0 * kPi * data.freq_hz[k] * d.sample_period_s;
+      const double a = AbsOrLimit(abs_at(w), w, abs_at);
+      if (k == 0 || a > r.value) {
         r.value = a;
         r.worst_freq_hz = data.freq_hz[k];
       }
@@ -210,6 +236,7 @@ CheckResult ConditionInBand(const ControllerDesign& d, const TransferFunction& g
   const double to_w = 2.0 * kPi * d.sample_period_s;
   const double w_lo = std::max(0.0, f_lo_hz * to_w), w_hi = std::min(kPi, f_hi_hz * to_w);
   if (!(w_lo < w_hi)) throw std::invalid_argument("ConditionInBand: empty band");
+  RequireSameSamplePeriod(d, g.sample_period_s);
   const StructureParts p = ExtractParts(d);
   for (const Condition& c : ConditionsOf(d.structure)) {
     if (c.name != name) continue;
@@ -234,7 +261,7 @@ CheckResult ConditionInBand(const ControllerDesign& d, const TransferFunction& g
     for (size_t k = 0; k < a.size(); ++k) {
       if (k * dw < w_lo || k * dw > w_hi) continue;
       for (size_t i = 0; i < resp.size(); ++i) v[i] = resp[i][k];
-      a[k] = std::abs(c.f(v, p.k));
+      a[k] = AbsOrLimit(std::abs(c.f(v, p.k)), k * dw, abs_at);
     }
     Peak pk = RefinedPeak(a, m, abs_at, opt.refine_peaks);
     for (double w : {w_lo, w_hi})
@@ -284,7 +311,9 @@ Margins LoopMargins(const TransferFunction& l, const GridOptions& opt) {
     }
     if ((std::abs(v[k - 1]) > 1.0) != (std::abs(v[k]) > 1.0)) {
       const double w = bisect(w0, w1, [](Complex z) { return std::abs(z) > 1.0; });
-      const double pm = 180.0 + std::arg(l.AtOmega(w)) * 180.0 / kPi;
+      // In (-180, 180]: a loop whose phase is -200 deg at crossover has -20 deg, not 340.
+      double pm = 180.0 + std::arg(l.AtOmega(w)) * 180.0 / kPi;
+      if (pm > 180.0) pm -= 360.0;
       if (pm < mg.phase_margin_deg) {
         mg.phase_margin_deg = pm;
         mg.gain_crossover_hz = w * to_hz;

@@ -63,7 +63,7 @@ CheckResult ConditionInBand(const ControllerDesign& d, const TransferFunction& p
 struct Margins {
   double gain_margin = 0.0;  // 1/|L| at the phase crossover (inf if none)
   double gain_crossover_hz = 0.0;
-  double phase_margin_deg = 0.0;  // 180 + arg L at |L| = 1 (inf if none)
+  double phase_margin_deg = 0.0;  // 180 + arg L at |L| = 1, in (-180, 180] (inf if none)
   double phase_crossover_hz = 0.0;
 };
 Margins LoopMargins(const TransferFunction& loop, const GridOptions& opt = {});

@@ -71,8 +71,11 @@ TEST_CASE("RefinedPeak finds the continuous maximum of a lightly damped resonanc
 TEST_CASE("fig2-rc conditions: an exact inverse passes, a doubled gain violates (4)") {
   const TransferFunction g = SimplePlant();
   const auto ok = SmallGainChecks(ExactInverseFig2(100, 3, 1.0), g);
-  REQUIRE(ok.size() == 4);
+  REQUIRE(ok.size() == 5);
   CHECK(ok[0].name == "cond2");
+  CHECK(ok[4].name == "G-stable");
+  CHECK(ok[4].value == Approx(0.5).epsilon(1e-12));
+  CHECK(ok[4].pass);
   constexpr double kExact = 1e-12;  // H2 - H3 G cancels exactly up to roundoff
   CHECK(ok[2].value < kExact);
   CHECK(ok[0].value < kExact);
@@ -86,6 +89,74 @@ TEST_CASE("fig2-rc conditions: an exact inverse passes, a doubled gain violates 
   CHECK_FALSE(bad[2].pass);
 }
 
+TEST_CASE("fig2-rc: the three norms pass on an unstable plant, G-stable fails") {
+  // cond2 bounds ||H1 (H2 - H3 G)||, which proves stability only if G is stable. Here H1 =
+  // 0.5, H2 = 0, H3 = 0.9 and G = z^-1 / (1 - 2 z^-1): cond2 0.45, cond3 0.5, cond4 0.9, and
+  // the closed loop has a pole at 1.55.
+  ControllerDesign d;
+  d.variant = "hand-fig2";
+  d.structure = "fig2-rc";
+  d.sample_period_s = kTs;
+  d.period_samples = 100;
+  d.blocks.push_back({"H1", TransferFunction::Gain(0.5, kTs)});
+  d.blocks.push_back({"H2", TransferFunction::Gain(0.0, kTs)});
+  d.blocks.push_back({"H3", TransferFunction::Gain(0.9, kTs)});
+  const TransferFunction g{{1.0}, {1.0, -2.0}, 1, kTs};
+  const auto r = SmallGainChecks(d, g);
+  REQUIRE(r.size() == 5);
+  CHECK(r[0].value == Approx(0.45).epsilon(1e-9));
+  CHECK(r[1].value == Approx(0.5).epsilon(1e-12));
+  CHECK(r[2].value == Approx(0.9).epsilon(1e-9));
+  CHECK(AllPass({r[0], r[1], r[2], r[3]}));
+  CHECK(r[4].name == "G-stable");
+  CHECK(r[4].value == Approx(2.0).epsilon(1e-12));
+  CHECK_FALSE(r[4].pass);
+  CHECK_FALSE(AllPass(r));
+}
+
+TEST_CASE("plug-in-rc: a condition at an integrator's pole is read as its limit, not lost") {
+  // I integrates, so at DC I G S = inf * 0 on the grid; its limit is 1. With P2 = 0 the
+  // condition is |W| = |Q|, a 1.6 Hz low-pass of DC gain 1.01 that falls below 1 within two
+  // grid bins: the NaN DC bin (and its neighbour) used to drop out of the peak search, and
+  // the check passed (it read 0.0 on the grid, 0.016 on the data, whose NaN DC bin
+  // the next bin overwrote).
+  ControllerDesign d;
+  d.variant = "hand-plug-in";
+  d.structure = "plug-in-rc";
+  d.sample_period_s = kTs;
+  d.period_samples = 100;
+  const double a = 0.999;
+  d.blocks.push_back({"Q", {{1.01 * (1 - a)}, {1.0, -a}, 0, kTs}});
+  d.blocks.push_back({"P2", TransferFunction::Gain(0.0, kTs)});
+  d.blocks.push_back({"D", {{0.02}, {1.0, -1.0}, 1, kTs}});
+  const auto r = SmallGainChecks(d, SimplePlant());
+  REQUIRE(r[0].name == "small-gain");
+  CHECK(r[0].value == Approx(1.01).epsilon(1e-9));
+  CHECK(r[0].worst_freq_hz < 1e-3);
+  CHECK_FALSE(r[0].pass);
+  // On data with a DC bin, the same limit.
+  const FrequencyResponseData data = SampleOnGrid(SimplePlant(), 100);
+  REQUIRE(data.freq_hz.front() == 0.0);
+  const auto rd = SmallGainChecksOnData(d, data);
+  CHECK(rd[0].value == Approx(1.01).epsilon(1e-9));
+  CHECK_FALSE(rd[0].pass);
+}
+
+TEST_CASE("checks refuse a plant at another sample period, naming both") {
+  const ControllerDesign d = ExactInverseFig2(100, 3, 1.0);
+  const TransferFunction g20k{{0.5}, {1.0, -0.5}, 1, 5e-5};
+  CHECK_THROWS_WITH(SmallGainChecks(d, g20k),
+                    Catch::Contains("sample_period_s = 0.0001 s") && Catch::Contains("5e-05 s"));
+  CHECK_THROWS_AS(BuildLoop(d, PlantModel{.tf = g20k, .ss = std::nullopt}), std::invalid_argument);
+  CHECK_THROWS_AS(ConditionInBand(d, g20k, "cond2", 0.0, 1000.0), std::invalid_argument);
+  FrequencyResponseData data = SampleOnGrid(g20k, 100);
+  CHECK_THROWS_AS(SmallGainChecksOnData(d, data), std::invalid_argument);
+  // The same period printed differently (1/10000 and 1e-4 are one double) is no mismatch,
+  // nor is a difference within kSamplePeriodRelTol.
+  CHECK_NOTHROW(SmallGainChecks(d, {{0.5}, {1.0, -0.5}, 1, 1.0 / 10000.0}));
+  CHECK_NOTHROW(SmallGainChecks(d, {{0.5}, {1.0, -0.5}, 1, 1e-4 * (1 + 1e-12)}));
+}
+
 TEST_CASE("checks on raw data agree with the model on the data's own bins") {
   const TransferFunction g = ToTransferFunction(ModalDiscrete({.modes = {{509.0, 0.0045, 1.9}},
                                                                .filter_poles_hz = {},
@@ -95,7 +166,9 @@ TEST_CASE("checks on raw data agree with the model on the data's own bins") {
   const FrequencyResponseData data = SampleOnGrid(g, 250);
   const auto on_data = SmallGainChecksOnData(d, data);
   const auto on_model = SmallGainChecks(d, g);
-  REQUIRE(on_data.size() == on_model.size());
+  // The model adds G-stable, the plant's pole radius, which data cannot show.
+  REQUIRE(on_data.size() + 1 == on_model.size());
+  CHECK(on_model.back().name == "G-stable");
   for (size_t i = 0; i < 3; ++i) {
     CAPTURE(on_data[i].name);
     // The model grid contains the data bins and more: its peak can only be higher.
@@ -120,6 +193,16 @@ TEST_CASE("feedback structure: margins of a known loop") {
   CHECK(r[0].pass);
   const Margins mg = LoopMargins(Series(d.blocks[0].tf, TransferFunction::Gain(1.0, kTs)));
   CHECK(mg.gain_margin == Approx(4.0).epsilon(1e-6));  // |L(-1)| = 0.5/2 = 0.25
+}
+
+TEST_CASE("phase margin is signed: a loop past -180 deg at crossover reads negative") {
+  // L = z^-3 / (1 - z^-1): |L| = 1 / (2 sin(w/2)) = 1 at w = pi/3, where arg L = -2.5 w -
+  // pi/2 = -240 deg: PM = -60 deg (the closed loop z^3 - z^2 + 1 has poles of radius 1.15).
+  const TransferFunction l{{1.0}, {1.0, -1.0}, 3, kTs};
+  const Margins mg = LoopMargins(l);
+  CHECK(mg.phase_margin_deg == Approx(-60.0).epsilon(1e-9));
+  CHECK(mg.gain_crossover_hz == Approx(1.0 / (6 * kTs)).epsilon(1e-9));
+  CHECK(FeedbackSpectralRadius(TransferFunction::Gain(1.0, kTs), l) > 1.0);
 }
 
 }  // namespace

@@ -46,9 +46,10 @@ SweepRow RunPoint(const ControllerDesign& d, const SweepPoint& p, int periods) {
   SweepRow row;
   row.point = p;
   const ArgumentPrincipleResult a = ArgumentPrincipleTest(BuildLoop(d, PlantModelFromSpec(spec)));
-  // "stable" here: no closed-loop pole outside the unit circle (a hidden marginal mode, as
-  // noncausal-fir-rc's at z = 1, does not grow and does not disqualify a point).
-  row.stable = a.grid_ok && a.unstable_closed_loop == 0;
+  // "stable" as the exact test says: no closed-loop pole outside the unit circle and none on
+  // it but the structure's hidden marginal modes (parallel-rc's at z = 1 does not grow and
+  // does not disqualify a point; any other pole on the circle does).
+  row.stable = a.stable;
   row.unstable_poles = a.unstable_closed_loop;
   row.e_rms_pct = row.e_max_pct = std::numeric_limits<double>::infinity();
   if (!row.stable) return row;
