@@ -364,7 +364,8 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
     r.iterations = static_cast<int>(sum.iterations.size()) - 1;
     r.termination = TerminationName(sum.termination_type);
     if (!std::isfinite(sum.final_cost) || sum.final_cost > best) {
-      b = b0, theta = t0;  // keep the linear fit if LM did not improve it
+      b = b0, theta = t0;             // keep the linear fit if LM did not improve it
+      r.termination = "LINEAR_ONLY";  // the result is the linear fit; the message says why
       msg << "LM did not improve the linear fit (" << sum.message << "); ";
     } else {
       r.final_cost = sum.final_cost;

@@ -42,7 +42,8 @@ struct RationalFitResult {
   int num_order = 0, den_order = 0, delay = 0;
   std::vector<Complex> poles;  // from the fitted second-order sections (accurate)
   bool success = false;        // a finite, stable model was produced
-  std::string termination;     // Ceres termination type, or "LINEAR_ONLY"
+  std::string termination;     // Ceres termination type of the LM result, or "LINEAR_ONLY"
+                               // when the linear fit is returned (no LM, or LM discarded)
   std::string message;         // human-readable summary (Ceres message, criterion, ...)
   double initial_cost = 0.0;   // 1/2 sum of squared weighted residuals, before LM
   double final_cost = 0.0;     // after LM

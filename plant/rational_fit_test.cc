@@ -6,8 +6,10 @@
 #include <cstdlib>
 #include <fstream>
 #include <random>
+#include <string>
 
 #include "core/fft.h"
+#include "plant/decorators.h"
 #include "plant/etfe.h"
 #include "plant/excitation.h"
 #include "plant/experiment.h"
@@ -118,6 +120,30 @@ TEST_CASE("noise-free fit of the lightly damped paper-002 stage") {
   const TransferFunction truth = ToTransferFunction(plant.model());
   CHECK(PoleError(truth.Poles(), r.poles) <= kPoleTol);
   CHECK(r.parameter_std.size() == 4);  // b0, b1, a1, a2
+}
+
+TEST_CASE("termination names the linear fit when LM's result is discarded") {
+  // Noise-free data of the exact order: the linear fit is already optimal, and LM's cost can
+  // end an ulp above it, so LM's result is discarded. The termination used to name Ceres's
+  // status (CONVERGENCE) for a model Ceres did not produce.
+  const PlantPreset p = GetPlantPreset("paper-noncausal-fir");
+  int discarded = 0;
+  for (double noise_um : {0.0, 1e-4, 1e-2}) {
+    for (int order : {2, 4, 6}) {
+      CAPTURE(noise_um, order);
+      auto plant = WithNoise(std::make_unique<ModalPlant>(p.spec), {.std_um = noise_um, .seed = 3});
+      const ExperimentData d =
+          RunPeriodicExperiment(*plant, FlatBinary({.period_samples = 250}).period, {.periods = 4});
+      const FrequencyResponseData g = Etfe(d.u, d.y, {.period_samples = 250});
+      const RationalFitResult r = FitRational(g, {.num_order = order, .den_order = order});
+      CAPTURE(r.message);
+      const bool lm_discarded = r.message.find("LM did not improve") != std::string::npos;
+      discarded += lm_discarded;
+      CHECK((r.termination == "LINEAR_ONLY") == lm_discarded);
+      if (lm_discarded) CHECK(r.final_cost == r.initial_cost);
+    }
+  }
+  CHECK(discarded >= 1);  // measured: 1 of 9 (noise-free, order 2)
 }
 
 TEST_CASE("order selection by the information criterion finds the true order") {
