@@ -350,6 +350,20 @@ expect_error "report --data: period too short for the fit" absent "$T/out/report
 expect_error "report --data: sample rate 0" absent "$T/out/report" "sample" \
   report --data "$T/uy.csv" --period-samples 8 --sample-rate-hz 0 --out "$T/out/report"
 
+echo "== good path: a pid-notch-only report, written twice into the same directory"
+# Only pid-notch: the memory-pole figure has nothing to show (its empty panel used to stop
+# gnuplot). The second run replaces the first report (RENAME_EXCHANGE), marker and all.
+printf 'variants = ["pid-notch"]\npresets = ["paper-noncausal-fir"]\nverification = false\n[identification]\nperiods = 2\n[tracking]\nperiods = 8\n[sweep]\nenabled = false\n[bench]\nenabled = false\n[figures]\npng = false\n' \
+  >"$T/config_pid_only.toml"
+rm -rf "$T/out/report_pid"
+for run in 1 2; do
+  expect_ok "report: pid-notch only, run $run" "$T/out/report_pid/results.json" \
+    report --config "$T/config_pid_only.toml" --out "$T/out/report_pid" --quiet || true
+done
+if [ ! -e "$T/out/report_pid/.rcbench-report" ] || compgen -G "$T/out/.report_pid.tmp.*" >/dev/null; then
+  fail=$((fail + 1)); failed+=("report: marker missing or temporary left"); echo "FAIL report marker/temporary"
+fi
+
 echo "== good path: plant writes a readable model, atomically"
 if expect_ok "plant --out" "$T/out/model.json" plant --preset paper-fir-inversion \
   --out "$T/out/model.json"; then

@@ -76,6 +76,15 @@ std::string GnuplotBody(const Figure& f) {
     o << (p.logy ? "set logscale y\n" : "unset logscale y\n");
     if (p.logx) o << "set format x '%g'\n";
     for (const auto& c : p.commands) o << c << "\n";
+    if (p.series.empty()) {
+      // gnuplot refuses to autoscale a plot without points ("all points y value undefined"):
+      // an empty panel gets fixed ranges where the plot has none, and says it is empty.
+      const std::pair<double, double> unit = {1.0, 10.0}, lin = {0.0, 1.0};
+      o << "set label 1 'no data' at graph 0.5, graph 0.5 center\n";
+      o << "plot " << Range(p.xrange ? p.xrange : (p.logx ? unit : lin))
+        << Range(p.yrange ? p.yrange : (p.logy ? unit : lin)) << " NaN notitle\n";
+      continue;
+    }
     o << "plot " << Range(p.xrange) << Range(p.yrange) << " ";
     for (size_t i = 0; i < p.series.size(); ++i) {
       const PlotSeries& s = p.series[i];
@@ -89,7 +98,6 @@ std::string GnuplotBody(const Figure& f) {
       else
         o << " title " << GnuplotQuote(s.title);
     }
-    if (p.series.empty()) o << "NaN notitle";
     o << "\n";
   }
   if (multi) o << "unset multiplot\n";

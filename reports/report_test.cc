@@ -129,6 +129,27 @@ TEST_CASE("report: the same seed gives a byte-identical results.json", "[report]
   CHECK(ReadFile(other.out_dir + "/results.json") != first);
 }
 
+TEST_CASE("gnuplot: a panel without data renders, marked 'no data'", "[report]") {
+  // gnuplot cannot autoscale a plot without points: a figure with an empty panel (the memory
+  // poles of a pid-notch-only report) used to stop the whole report.
+  const fs::path dir = fs::path(testing::TestOutputRoot()) / "empty-panel";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  WriteFileAtomic((dir / "d.csv").string(), "x,y\n1,2\n2,3\n");
+  Figure f{"fig-empty", "empty panels", {}, 600, 0};
+  Plot empty_lin{"linear", "x", "y", false, false, std::nullopt, std::nullopt, {}, {}};
+  Plot empty_log = empty_lin;
+  empty_log.logx = empty_log.logy = true;
+  Plot full = empty_lin;
+  full.series = {{"d.csv", 1, 2, "data", "lines", ""}};
+  f.panels = {empty_lin, full, empty_log};
+  REQUIRE_NOTHROW(RenderFigures(dir.string(), {f}, false));
+  CHECK(fs::file_size(dir / "fig-empty.svg") > 0);
+  CHECK_THAT(GnuplotBody(f), Catch::Contains("'no data'"));
+  Figure single{"fig-empty-single", "one empty panel", {empty_lin}, 600, 0};
+  CHECK_NOTHROW(RenderFigures(dir.string(), {single}, false));
+}
+
 TEST_CASE("report: bad options write nothing", "[report]") {
   ReportOptions o;
   o.out_dir = testing::TestOutputRoot() + "/no-such-parent/x";
@@ -139,6 +160,65 @@ TEST_CASE("report: bad options write nothing", "[report]") {
   o.config.data_period_samples = 1;
   CHECK_THROWS_AS(RunReport(o), std::invalid_argument);
   CHECK_FALSE(fs::exists(o.out_dir));
+}
+
+TEST_CASE("report: --out replaces only a previous report, checked before any work", "[report]") {
+  const fs::path root = fs::path(testing::TestOutputRoot()) / "out-guard";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  auto leftovers = [&] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(root))
+      n += e.path().filename().string().find(".tmp.") != std::string::npos;
+    return n;
+  };
+  ReportOptions o;
+  o.config = testing::ReducedConfig();
+  // A missing data file fails the first stage: an --out error instead shows the check ran
+  // before any work, and a data-file error that --out passed.
+  o.config.data_csv = (root / "missing.csv").string();
+  o.config.data_period_samples = 250;
+  o.config.data_sample_rate_hz = 1e4;
+  // A directory of someone's files: refused and left as it was (it used to be swapped out and
+  // removed, after the whole run).
+  const fs::path mine = root / "mydata";
+  fs::create_directories(mine);
+  WriteFileAtomic((mine / "thesis.tex").string(), "x\n");
+  o.out_dir = mine.string();
+  CHECK_THROWS_WITH(RunReport(o),
+                    Catch::Contains("not a report directory") && Catch::Contains("left alone"));
+  CHECK(fs::exists(mine / "thesis.tex"));
+  // A file: refused, no temporary directory left (one used to be left beside it).
+  const fs::path file = root / "afile";
+  WriteFileAtomic(file.string(), "x\n");
+  o.out_dir = file.string();
+  CHECK_THROWS_WITH(RunReport(o), Catch::Contains("not a directory"));
+  CHECK(leftovers() == 0);
+  // The working directory, or a directory holding it.
+  o.out_dir = ".";
+  CHECK_THROWS_WITH(RunReport(o), Catch::Contains("working directory"));
+  o.out_dir = fs::current_path().parent_path().string();
+  CHECK_THROWS_WITH(RunReport(o), Catch::Contains("working directory"));
+  CHECK(leftovers() == 0);
+  // A previous report (its marker, or a report's three files from before the marker) and an
+  // empty directory pass the check; the failed run then leaves them as they were.
+  const fs::path old_report = root / "old-report";
+  fs::create_directories(old_report);
+  WriteFileAtomic((old_report / ".rcbench-report").string(), "x\n");
+  const fs::path older = root / "older-report";
+  fs::create_directories(older);
+  for (const char* name : {"index.html", "results.json", "summary.md"})
+    WriteFileAtomic((older / name).string(), "x\n");
+  const fs::path empty = root / "empty";
+  fs::create_directories(empty);
+  for (const fs::path& d : {old_report, older, empty}) {
+    CAPTURE(d);
+    o.out_dir = d.string();
+    CHECK_THROWS_WITH(RunReport(o), Catch::Contains("missing.csv"));
+    CHECK(fs::is_directory(d));
+  }
+  CHECK(fs::exists(old_report / ".rcbench-report"));
+  CHECK(leftovers() == 0);
 }
 
 }  // namespace rcbench

@@ -273,7 +273,7 @@ void StageDesigns(ReportContext& ctx) {
     int k = 0;
     for (const VariantRun& vr : ctx.variants()) {
       ++k;
-      if (vr.design.structure == "feedback") continue;
+      if (vr.design.structure == "feedback") continue;  // pid-notch has no memory loop
       const std::vector<Complex> poles = MemoryPoles(vr.design);
       std::vector<double> f, r;
       for (const Complex& z : poles) {
@@ -288,6 +288,7 @@ void StageDesigns(ReportContext& ctx) {
                            "lt " + std::to_string(k) + " pt " + std::to_string(5 + k) + " ps 0.8"});
     }
     pf.panels = {pp};
+    if (pp.series.empty()) return;  // only pid-notch selected: no memory loop to show
     sec.figures.push_back(ctx.AddFigure(
         pf,
         "Roots of 1 - W (standard-rc), 1 - H (noncausal-fir-rc) and 1 - H1 H2 (paper-000 "
