@@ -10,6 +10,7 @@
 
 #include "core/filters.h"
 #include "variants/block_runtime.h"
+#include "variants/pid_notch.h"
 
 namespace rcbench {
 
@@ -81,6 +82,11 @@ class Emitter {
     out_ << "static double " << p_ << "_" << name << "[" << std::max<std::size_t>(size, 1)
          << "];\n";
   }
+  // A zero-initialised state buffer, cleared by <prefix>_reset().
+  void State(const std::string& name, std::size_t size) {
+    Buffer(name, size);
+    states_.push_back({name, size});
+  }
   // An oldest-first mirrored window of `length` samples.
   void Window(const std::string& name, std::size_t length) {
     length = std::max<std::size_t>(length, 1);
@@ -135,6 +141,8 @@ class Emitter {
       if (b.kind == 3)
         s << "  " << p_ << "_zero(" << p_ << "_" << b.name << "_st, " << 2 * b.sos.sections.size()
           << ");\n";
+    for (const auto& [name, size] : states_)
+      s << "  " << p_ << "_zero(" << p_ << "_" << name << ", " << size << ");\n";
     return s.str();
   }
 
@@ -142,6 +150,7 @@ class Emitter {
   std::string p_;
   std::ostringstream out_;
   std::vector<std::pair<std::string, std::size_t>> windows_;
+  std::vector<std::pair<std::string, std::size_t>> states_;
   std::vector<CBlock> blocks_;
 };
 
@@ -273,8 +282,10 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
     << "_step(r, y) every sample; " << p << "_reset() clears the state.\n"
     << " * Non-finite r or y, or |r| or |y| above " << p
     << "_SIGNAL_LIMIT_UM: the last command is held, "
-    << (d.structure == "feedback" ? "no state is updated"
-                                  : "no error enters the memory (which keeps circulating)")
+    << (d.structure == "feedback"  ? "no state is updated"
+        : d.structure == "fig2-rc" ? "e = 0 enters H3, the windows advance and the memory "
+                                     "records the held command"
+                                   : "no error enters the memory (which keeps circulating)")
     << ";\n * " << p << "_fault_count() counts them. */\n"
     << "#ifndef " << guard_macro << "\n#define " << guard_macro << "\n\n"
     << Replace(Replace(kRuntime, "SIGNAL_LIMIT_VALUE", D17(kSignalLimitUm)), "PFX", p) << "\n";
@@ -370,12 +381,16 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
   } else if (d.structure == "feedback") {
     // As PidNotchController (variants/pid_notch.cc).
     em.Block(AsBlockFilter("N", d.HasBlock("N") ? d.Block("N") : TransferFunction::Gain(1.0, ts)));
-    em.Block(AsBlockFilter("PID", d.Block("PID")));
-    step << "  double v;\n"
+    const PidTerms pid = PidTermsOf(d.Block("PID"));
+    em.State("pid", 2);  // [0] the integral, [1] the previous notch output
+    step << "  double v, u;\n"
          << "  if (!" << P << "accept(r, y)) return " << P << "guard.last;\n"
          << "  v = " << P << "block_step(&" << P << "N, r - y);\n"
-         << "  return " << P << "emit(" << P << "block_step(&" << P << "PID, " << P
-         << "freeze(v) ? 0.0 : v));\n";
+         << "  u = " << D17(pid.kp) << " * v + " << D17(pid.kd_over_ts) << " * (v - " << P
+         << "pid[1]) + " << P << "pid[0];\n"
+         << "  if (!" << P << "freeze(v)) " << P << "pid[0] += " << D17(pid.ki_ts) << " * v;\n"
+         << "  " << P << "pid[1] = v;\n"
+         << "  return " << P << "emit(u);\n";
   } else {
     throw std::invalid_argument("ExportC: unknown structure '" + d.structure +
                                 "' (allowed: fig2-rc, plug-in-rc, parallel-rc, feedback)");

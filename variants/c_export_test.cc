@@ -16,6 +16,7 @@
 #include "plant/presets.h"
 #include "variants/block_runtime.h"
 #include "variants/inverse_presets.h"
+#include "variants/pid_notch.h"
 #include "variants/presets.h"
 
 namespace rcbench {
@@ -177,6 +178,11 @@ TEST_CASE("C99 export of the paper-002 variants matches the C++ controller", "[c
     CheckExport(v, d, stage);
     CheckExport(v + "-limited", Limited(d, stage), stage);
   }
+  // P and D beside the integral, clipped: the parallel PID and its conditional integration.
+  PidNotchSpec s = PaperNoncausalFirPidNotchSpec();
+  s.kp = 0.2;
+  s.kd_s = 2e-5;
+  CheckExport("pid-notch-kp-kd-limited", Limited(DesignPidNotch(s), stage), stage);
 }
 
 TEST_CASE("C99 export rejects bad prefixes and unknown structures", "[c-export]") {

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace rcbench {
 namespace {
@@ -129,27 +131,61 @@ TransferFunction NotchOrOne(const ControllerDesign& d) {
 
 }  // namespace
 
+PidTerms PidTermsOf(const TransferFunction& pid) {
+  auto bad = [&](const std::string& why) {
+    throw std::invalid_argument(
+        "pid-notch: block PID must be Kp + Ki Ts z^-1/(1 - z^-1) + Kd (1 - z^-1)/Ts (den [1, "
+        "-1] with at most 3 num coefficients, or den [1] with at most 2, delay 0): " +
+        why);
+  };
+  if (pid.delay != 0) bad("delay " + std::to_string(pid.delay));
+  if (pid.den.empty() || !(pid.den[0] != 0.0)) bad("den[0] is 0");
+  const double d0 = pid.den[0];
+  std::vector<double> n(3, 0.0);
+  if (pid.num.size() > 3) bad(std::to_string(pid.num.size()) + " num coefficients");
+  for (std::size_t i = 0; i < pid.num.size(); ++i) n[i] = pid.num[i] / d0;
+  PidTerms t;
+  // The integral's pole exactly at 1 (a pole beside it is no integrator and has no such form).
+  if (pid.den.size() == 2 && pid.den[1] / d0 == -1.0) {
+    // (kp + g) + (-kp + ki Ts - 2 g) z^-1 + g z^-2 over 1 - z^-1, g = Kd / Ts.
+    t.kd_over_ts = n[2];
+    t.kp = n[0] - n[2];
+    t.ki_ts = n[0] + n[1] + n[2];
+  } else if (pid.den.size() == 1) {
+    if (n[2] != 0.0) bad("3 num coefficients without the integral's den");
+    t.kd_over_ts = -n[1];  // (kp + g) - g z^-1
+    t.kp = n[0] + n[1];
+  } else {
+    bad("den of " + std::to_string(pid.den.size()) + " coefficients");
+  }
+  if (!std::isfinite(t.kp) || !std::isfinite(t.ki_ts) || !std::isfinite(t.kd_over_ts))
+    bad("its terms overflow");
+  return t;
+}
+
 PidNotchController::PidNotchController(ControllerDesign d)
     : design_(std::move(CheckPidNotch(d))),
       notch_(NotchOrOne(design_)),
-      pid_(design_.Block("PID")),
+      pid_(PidTermsOf(design_.Block("PID"))),
       guard_(ActuatorLimits::FromDesign(design_)) {}
 
 void PidNotchController::Reset() noexcept {
   notch_.Reset();
-  pid_.Reset();
+  integral_ = v_prev_ = 0.0;
   guard_.Reset();
 }
 
 double PidNotchController::Step(double r, double y) noexcept {
   if (!guard_.Accept(r, y)) return guard_.held();
-  const double e = r - y;
-  const double v = notch_.Step(e);
-  return guard_.Emit(pid_.Step(guard_.Freeze(v) ? 0.0 : v));
+  const double v = notch_.Step(r - y);
+  const double u = pid_.kp * v + pid_.kd_over_ts * (v - v_prev_) + integral_;
+  if (!guard_.Freeze(v)) integral_ += pid_.ki_ts * v;  // forward Euler: v[n] enters at n + 1
+  v_prev_ = v;
+  return guard_.Emit(u);
 }
 
 std::size_t PidNotchController::state_bytes() const noexcept {
-  return notch_.state_bytes() + pid_.state_bytes() + sizeof(StepGuard);
+  return notch_.state_bytes() + 2 * sizeof(double) + sizeof(StepGuard);
 }
 
 }  // namespace rcbench

@@ -43,8 +43,19 @@ struct PidNotchSpec {
 // Blocks "PID", "N"; gains "Kp", "Ki", "Kd" (+ limits). Throws std::invalid_argument.
 ControllerDesign DesignPidNotch(const PidNotchSpec& spec);
 
-// Runs N first, then PID. Anti-windup: conditional integration (the PID input is 0 while
-// the command is clipped and e pushes further into the limit).
+// The three terms of a PID block of DesignPid's form, u = kp v + kd_over_ts (v[n] - v[n-1])
+// + i[n], i[n] = i[n-1] + ki_ts v[n-1]: den (1 - z^-1) with at most 3 numerator
+// coefficients, or den 1 with at most 2, delay 0 (read from the coefficients, exact up to
+// rounding). Throws std::invalid_argument for any other block.
+struct PidTerms {
+  double kp = 0.0, ki_ts = 0.0, kd_over_ts = 0.0;
+};
+PidTerms PidTermsOf(const TransferFunction& pid);
+
+// Runs N first, then the PID in its parallel form. Anti-windup: conditional integration,
+// the integral alone stops while the command is clipped and e pushes further into the
+// limit (P and D act throughout; freezing the whole PID input made the command chatter
+// between the limit and the integral alone when Kp or Kd is not 0).
 class PidNotchController final : public Controller {
  public:
   explicit PidNotchController(ControllerDesign d);  // throws if blocks/variant do not fit
@@ -56,7 +67,9 @@ class PidNotchController final : public Controller {
 
  private:
   ControllerDesign design_;
-  BlockFilter notch_, pid_;
+  BlockFilter notch_;
+  PidTerms pid_;
+  double integral_ = 0.0, v_prev_ = 0.0;
   StepGuard guard_;
 };
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <tuple>
+#include <vector>
 
 #include "core/state_space.h"
 #include "plant/modal_plant.h"
@@ -156,6 +158,52 @@ TEST_CASE("pid-notch anti-windup: conditional integration leaves the limit at on
   CHECK(leave >= 0);
   CHECK(leave < 20);  // the notch's own transient (poles at 0.73) is a few samples
   CHECK_THROWS_WITH(DesignPidNotch({.u_min_v = 1.0, .u_max_v = -1.0}), Catch::Contains("u_min_v"));
+}
+
+TEST_CASE("pid-notch anti-windup freezes the integral alone: no chatter with Kp, Kd != 0",
+          "[pid_notch]") {
+  // Kp 0.2, Ki 500, u_max 0.5 V, a 1 um step into the paper-002 stage (DC gain 1.9): the
+  // command reaches the limit after 21 samples with e still positive. Freezing the whole PID
+  // input dropped u to the integral alone on every other sample (0.5, 0.464, 0.5, 0.475, 0.5,
+  // ..., six one-sample dips): a Nyquist-rate chatter on the actuator.
+  for (const double kd_s : {0.0, 2e-5}) {
+    CAPTURE(kd_s);
+    PidNotchSpec s = PaperNoncausalFirPidNotchSpec();
+    s.kp = 0.2;
+    s.kd_s = kd_s;
+    s.u_max_v = 0.5;
+    PidNotchController c(DesignPidNotch(s));
+    ModalPlant plant(GetPlantPreset("paper-noncausal-fir").spec);
+    std::vector<double> u(3000);
+    double y = 0.0;
+    for (double& un : u) {
+      un = c.Step(1.0, y);
+      y = plant.Step(un);
+    }
+    int clipped = 0, dips = 0;  // dips: at the limit, one sample below, at the limit again
+    for (std::size_t n = 1; n + 1 < u.size(); ++n) {
+      clipped += u[n] == s.u_max_v;
+      dips += u[n - 1] == s.u_max_v && u[n] < s.u_max_v && u[n + 1] == s.u_max_v;
+    }
+    CHECK(clipped > 100);
+    CHECK(dips == 0);
+  }
+}
+
+TEST_CASE("PidTermsOf reads Kp, Ki Ts and Kd / Ts back from DesignPid's block", "[pid_notch]") {
+  const double ts = 1e-4;
+  for (const auto& [kp, ki, kd] : std::vector<std::tuple<double, double, double>>{
+           {0.0, 500.0, 0.0}, {0.2, 500.0, 2e-5}, {-0.3, 0.0, 1e-5}, {0.7, 0.0, 0.0}, {0, 0, 0}}) {
+    CAPTURE(kp, ki, kd);
+    const PidTerms t = PidTermsOf(DesignPid(kp, ki, kd, ts));
+    constexpr double kTermsTol = 1e-12;  // a few roundings of the coefficient sums
+    CHECK(t.kp == Approx(kp).margin(kTermsTol));
+    CHECK(t.ki_ts == Approx(ki * ts).margin(kTermsTol));
+    CHECK(t.kd_over_ts == Approx(kd / ts).margin(kTermsTol));
+  }
+  CHECK_THROWS_WITH(PidTermsOf({{1.0}, {1.0, -0.9}, 0, ts}), Catch::Contains("block PID"));
+  CHECK_THROWS_WITH(PidTermsOf({{1.0}, {1.0, -1.0}, 1, ts}), Catch::Contains("delay 1"));
+  CHECK_THROWS_AS(PidTermsOf({{1.0, 2.0, 3.0, 4.0}, {1.0, -1.0}, 0, ts}), std::invalid_argument);
 }
 
 }  // namespace
