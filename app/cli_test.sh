@@ -302,6 +302,17 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
     "model_20khz.json|sample_period_s|5e-05" \
     verify --design "$T/zpetc.json" --plant "$T/model_20khz.json" \
     --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  # ETFE data measured at another rate (metadata), and a descending frequency whose line is
+  # counted past the metadata lines (it used to be the row index + 2).
+  printf '# sample_rate_hz = 1000\nfreq_hz,re,im\n100,1,0\n200,1,0\n' >"$T/etfe_1khz.csv"
+  expect_error "verify: ETFE at another sample rate" absent "$T/out/verify.json" \
+    "etfe_1khz.csv:1|sample_rate_hz|1000" \
+    verify --design "$T/zpetc.json" --plant "$T/etfe_1khz.csv" --out "$T/out/verify.json"
+  printf '# sample_rate_hz = 10000\n# source = test\n# note = x\nfreq_hz,re,im\n100,1,0\n# gap\n300,1,0\n200,1,0\n' \
+    >"$T/etfe_descending.csv"
+  expect_error "verify: ETFE frequencies not ascending, line counted" absent "$T/out/verify.json" \
+    "etfe_descending.csv:8|freq_hz|ascend" \
+    verify --design "$T/zpetc.json" --plant "$T/etfe_descending.csv" --out "$T/out/verify.json"
   # An unstable loop is a result, not an input error: it must be reported as such.
   if has_command verify; then
     rc=0

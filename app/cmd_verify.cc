@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "app/commands.h"
@@ -37,21 +38,35 @@ namespace {
 // damped modes has degree 200.
 constexpr std::size_t kMaxPlantDenDegree = 200;
 
+std::string FormatG(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
 bool EndsWith(const std::string& s, const std::string& suf) {
   return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
 }
 
 // ETFE CSV: columns freq_hz, re, im (optional variance); "# sample_rate_hz = F" optional.
+// When the metadata names the rate, it must be the design's (`ts`): the data were measured
+// on a loop sampled at that rate.
 FrequencyResponseData ReadFrdCsv(const std::string& path, double ts) {
   const CsvTable t = ReadCsv(path, {"freq_hz", "re", "im"});
   FrequencyResponseData d;
   d.sample_period_s = ts;
+  if (const std::optional<double> fs = MetadataNumber(t, "sample_rate_hz", 1e-6, 1e12)) {
+    if (!(std::abs(*fs * ts - 1.0) <= kSamplePeriodRelTol))
+      throw InputError(path, t.metadata_lines.at("sample_rate_hz"), "sample_rate_hz",
+                       "is " + FormatG(*fs) + " Hz, but the design runs at " + FormatG(1.0 / ts) +
+                           " Hz: a design is checked on data of its own sample rate");
+  }
   const auto& f = t.Column("freq_hz");
   const auto& re = t.Column("re");
   const auto& im = t.Column("im");
   for (size_t i = 0; i < t.rows(); ++i) {
     if (i > 0 && !(f[i] > f[i - 1]))
-      throw InputError(path, static_cast<int>(i + 2), "freq_hz", "must ascend");
+      throw InputError(path, t.row_lines[i], "freq_hz", "must ascend");
     d.freq_hz.push_back(f[i]);
     d.value.emplace_back(re[i], im[i]);
     d.variance.push_back(0.0);

@@ -175,6 +175,7 @@ CsvTable ParseCsv(const std::string& text, const std::string& file,
         throw InputError(file, line_no, t.header[j], "must be finite, got " + Quote(cells[j]));
       t.columns[j].push_back(v);
     }
+    t.row_lines.push_back(line_no);
   }
   if (!have_header) throw InputError(file, 0, "", "empty file: no header line");
   for (const auto& name : required) (void)t.Column(name);

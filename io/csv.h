@@ -19,6 +19,7 @@ struct CsvTable {
   std::map<std::string, std::string> metadata;
   std::map<std::string, int> metadata_lines;  // line of each metadata key
   int header_line = 1;                        // line of the header (after metadata)
+  std::vector<int> row_lines;                 // line of each data row (comments skipped)
   std::size_t rows() const { return columns.empty() ? 0 : columns[0].size(); }
   const std::vector<double>& Column(const std::string& name) const;  // throws InputError
 };

@@ -36,6 +36,13 @@ TEST_CASE("csv: parses header, metadata, comments and rows", "[io][csv]") {
   CHECK_FALSE(MetadataNumber(t, "absent", 0.0, 1.0).has_value());
 }
 
+TEST_CASE("csv: each data row's line is kept, past metadata, comments and blank lines",
+          "[io][csv]") {
+  const CsvTable t = ParseCsv("# a = 1\n# b = 2\nu,y\n1,2\n\n# c\n3,4\n", "l.csv", {"u", "y"});
+  CHECK(t.header_line == 3);
+  CHECK(t.row_lines == std::vector<int>{4, 7});
+}
+
 TEST_CASE("csv: a UTF-8 byte-order mark and CRLF line ends are accepted", "[io][csv]") {
   const CsvTable t = ParseCsv("\xEF\xBB\xBFu,y\r\n1,2\r\n", "bom.csv", {"u", "y"});
   CHECK(t.header == std::vector<std::string>{"u", "y"});
