@@ -27,7 +27,9 @@ void RegisterReport(CLI::App& app) {
   auto a = std::make_shared<Args>();
   cmd->add_option("--out", a->out, "report directory (replaced atomically)")->capture_default_str();
   cmd->add_option("--config", a->config, "TOML scenario file (see reports/example-config.toml)");
-  cmd->add_option("--seed", a->seed, "seed of every random stream (overrides the config)");
+  cmd->add_option("--seed", a->seed,
+                  "seed of the report's identification experiments (overrides the config; "
+                  "designs, tracking and the verification set use fixed seeds)");
   cmd->add_option("--data", a->data, "measured u,y CSV: run the pipeline on it instead");
   cmd->add_option("--period-samples", a->period_samples, "samples per period of --data");
   cmd->add_option("--sample-rate-hz", a->sample_rate_hz, "sample rate of --data (Hz)");

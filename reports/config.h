@@ -19,7 +19,10 @@ namespace rcbench {
 inline constexpr int kMinTrackingPeriods = 5;
 
 struct ReportConfig {
-  std::uint64_t seed = 1;  // every random generator of the run derives from it
+  // Seeds the report's own identification experiments (stage 1). The designs come from the
+  // presets' identification (fixed seed), and tracking and the verification set use fixed
+  // noise seeds, so that results.json stays comparable with verify/gates.toml.
+  std::uint64_t seed = 1;
   // Which stages and controllers to run: all of them by default.
   std::vector<std::string> presets = PlantPresetNames();
   std::vector<std::string> variants = VariantNames();

@@ -180,7 +180,7 @@ void StageReproducibility(ReportContext& ctx) {
   auto num = [&](const std::string& k, double v) {
     t.rows.push_back({TextCell(k), NumberCell(v, 10)});
   };
-  num("seed", static_cast<double>(c.seed));
+  row("seed", std::to_string(c.seed));  // exact: a double prints 12345678901 as 1.23456789e+10
   row("presets", join(c.presets));
   row("variants", join(c.variants));
   row("references", join(c.references));

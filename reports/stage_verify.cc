@@ -93,8 +93,9 @@ void StageTracking(ReportContext& ctx) {
   sec.paragraphs.push_back(
       "Each controller tracks its paper's references in closed-loop simulation (y = p.Output(); "
       "u = c.Step(r, y); p.Step(u)) under two conditions: 'ideal' (the linear stage, no noise) "
-      "and 'sensor' (white sensor noise with the standard deviation of the identification "
-      "experiment plus a 16-bit ADC). The metrics are paper 000's (Sec. IV-C): e_max and "
+      "and 'sensor' (white sensor noise with the standard deviation of the preset "
+      "identification of paper 000's stage, the one its designs come from, seed 7, plus a "
+      "16-bit ADC). The metrics are paper 000's (Sec. IV-C): e_max and "
       "e_rms in percent of the output range, over the last 5 of " +
       std::to_string(cfg.tracking_periods) +
       " periods. The floor is a lower bound on e_rms that no error-driven LTI controller can "
