@@ -27,7 +27,7 @@ struct PlantPreset {
 PlantPreset GetPlantPreset(const std::string& name);
 std::vector<std::string> PlantPresetNames();
 
-// Paper 000's printed 6th-order model, read as described in ../shared/papers/README.md:
+// Paper 000's printed 6th-order model, read as described in docs/papers.md:
 // numerator -0.02 +0.08 -0.16 +0.21 -0.17 +0.15 -0.10 (the second z^-4 is z^-5),
 // denominator 1 -2.8 +3.4 -3.3 +3.2 -1.9 +0.43, in z^-1, Ts = 1e-4 s.
 TransferFunction PrintedFirInversionModel();

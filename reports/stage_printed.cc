@@ -1,6 +1,6 @@
 // Stage 2: the papers' printed numbers, recomputed. Each row states what the paper prints,
 // what that number implies when computed exactly, and the consequence
-// (see ../shared/papers/README.md).
+// (see docs/papers.md).
 #include <cmath>
 
 #include "plant/presets.h"
