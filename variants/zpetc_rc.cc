@@ -100,6 +100,12 @@ ZpetcFactors FactorForZpetc(const TransferFunction& model_in, double radius) {
         "zpetc-rc: model numerator of degree " + std::to_string(b.size() - 1) +
         " (after its leading zeros), allowed <= " + std::to_string(kMaxSosOrder) +
         " (kMaxSosOrder)");
+  // The denominator's radius is sought by an eigenvalue solve too (O(n^3): a 3000-coefficient
+  // model took minutes), and the companion roots are trusted to this order (core/polynomial).
+  if (f.a.size() > kMaxSosOrder + 1)
+    throw std::invalid_argument("zpetc-rc: model denominator of degree " +
+                                std::to_string(f.a.size() - 1) +
+                                ", allowed <= " + std::to_string(kMaxSosOrder) + " (kMaxSosOrder)");
   for (const Complex& z : Roots(b))
     (std::abs(z) >= radius ? f.unacceptable_zeros : f.acceptable_zeros).push_back(z);
   f.s = static_cast<int>(f.unacceptable_zeros.size());
@@ -198,8 +204,8 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
   d.blocks.push_back({"H3", h3});
   d.notes.push_back("model dead time d = " + std::to_string(f.d) + ", unacceptable zeros s = " +
                     std::to_string(f.s) + " (|z| >= " + Num(spec.unacceptable_radius) + ")");
-  if (SpectralRadius(f.a) >= 1.0)
-    d.notes.push_back("warning: the model is unstable (pole radius " + Num(SpectralRadius(f.a)) +
+  if (const double model_radius = SpectralRadius(f.a); model_radius >= 1.0)
+    d.notes.push_back("warning: the model is unstable (pole radius " + Num(model_radius) +
                       "); its poles become zeros of H3, check condition (2) on the real plant");
   d.notes.push_back("unacceptable zeros: " + ZeroList(f.unacceptable_zeros));
   d.notes.push_back("acceptable zeros (poles of H3): " + ZeroList(f.acceptable_zeros));

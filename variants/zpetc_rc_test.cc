@@ -223,6 +223,20 @@ TEST_CASE("ZPETC: a model numerator above kMaxSosOrder is refused before its roo
   CHECK_NOTHROW(FactorForZpetc({num, {1.0, -0.5}, 0, 1e-4}, 1.0));
 }
 
+TEST_CASE("ZPETC: a model denominator above kMaxSosOrder is refused before its radius is sought",
+          "[zpetc-rc]") {
+  // Its radius is an O(n^3) eigenvalue solve (a 3000-coefficient model took minutes).
+  Poly den(kMaxSosOrder + 2, 0.0);
+  den[0] = 1.0;
+  den.back() = 0.5;
+  const std::string what = RejectionOf({.period_samples = 250}, {{0.1}, den, 1, 1e-4});
+  CAPTURE(what);
+  CHECK(what.find("denominator of degree 65") != std::string::npos);
+  den.pop_back();
+  den.back() = 0.5;
+  CHECK_NOTHROW(FactorForZpetc({{0.1}, den, 1, 1e-4}, 1.0));
+}
+
 TEST_CASE("ZPETC: N and the model delay near INT_MAX are rejected, not overflowed (fuzz)",
           "[zpetc-rc]") {
   const TransferFunction g{{1.0}, {1.0, 0.5}, 2, 1e-4};
