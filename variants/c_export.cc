@@ -353,10 +353,7 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
          << "Q, m));\n    return " << P << "guard.last;\n  }\n"
          << "  e = r - y;\n  fr = " << P << "freeze(e);\n"
          << "  q = " << P << "block_step(&" << P << "Q, fr ? m : e + m);\n";
-    if (lead_lag == 0)
-      step << "  lead = q;\n";
-    else
-      step << "  lead = " << P << "win_lag(&" << P << "qbuf, " << lead_lag - 1 << ");\n";
+    step << "  lead = " << P << "win_lag(&" << P << "qbuf, " << lead_lag - 1 << ");\n";
     step << "  " << P << "win_push(&" << P << "qbuf, q);\n"
          << "  v = " << P << "block_step(&" << P << "N, e + lead);\n"
          << "  return " << P << "emit(" << P << "block_step(&" << P << "D, fr ? 0.0 : v));\n";

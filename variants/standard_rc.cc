@@ -137,7 +137,7 @@ double StandardRcController::Step(double r, double y) noexcept {
   const bool freeze = guard_.Freeze(e);
   const double q = q_.Step(freeze ? m : e + m);
   // P2 m[n] = m[n + m2] = q[n - (N - m1 - m2)].
-  const double lead = lead_lag_ == 0 ? q : qbuf_.At(lead_lag_ - 1);
+  const double lead = qbuf_.At(lead_lag_ - 1);  // lead_lag_ >= 1 (m1 + m2 <= N - 1)
   qbuf_.Push(q);
   const double v = notch_.Step(e + lead);
   return guard_.Emit(d_.Step(freeze ? 0.0 : v));

@@ -55,7 +55,7 @@ class StandardRcController final : public Controller {
 
  private:
   ControllerDesign design_;
-  std::size_t memory_lag_, lead_lag_;  // N - m1 >= 1, N - m1 - m2 >= 0
+  std::size_t memory_lag_, lead_lag_;  // N - m1 >= 1, N - m1 - m2 >= 1 (checked)
   BlockFilter q_, notch_, d_;
   MirroredWindow qbuf_;  // At(k) = q[n-1-k], k < N - m1
   StepGuard guard_;
