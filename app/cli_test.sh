@@ -261,6 +261,12 @@ expect_error "design: unknown window" absent "$T/out/design.json" "window|trapez
   design --variant noncausal-fir-rc --preset paper-noncausal-fir --window trapezoid \
   --out "$T/out/design.json"
 
+expect_error "design: an option the variant does not use" absent "$T/out/design.json" \
+  "--fir-taps|pid-notch|noncausal-fir-rc" \
+  design --variant pid-notch --preset paper-noncausal-fir --fir-taps 99 --out "$T/out/design.json"
+expect_error "design: --window for standard-rc" absent "$T/out/design.json" "--window|standard-rc" \
+  design --variant standard-rc --preset paper-noncausal-fir --window hann --out "$T/out/design.json"
+
 echo "== design files (export, verify)"
 if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
   design --variant zpetc-rc --preset paper-fir-inversion --out "$T/zpetc.json"; then

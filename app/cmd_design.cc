@@ -4,10 +4,12 @@
 // Designs one controller and writes its design file (variants/design_file.h).
 // etfe.csv: columns freq_hz, re, im (an optional bin column); metadata
 // "# sample_period_s = Ts" and "# period_samples = M" (the ETFE's DFT grid).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "io/csv.h"
@@ -51,16 +53,43 @@ FrequencyResponseData ReadEtfeCsv(const std::string& path) {
     const double kr = std::round(k);
     if (std::abs(k - kr) > 1e-6 || kr < 0)
       throw InputError(
-          path, t.header_line + 1 + static_cast<int>(i), "freq_hz",
+          path, t.row_lines[i], "freq_hz",
           "is not on the grid k / (M Ts) of period_samples = " + std::to_string(g.period_samples));
     g.bin.push_back(static_cast<int>(kr));
   }
   return g;
 }
 
+// An option the variant's design does not use is an error, not silently dropped.
+void RequireApplicable(const DesignOptions& o) {
+  struct Use {
+    const char* flag;
+    bool given;
+    std::vector<std::string> variants;
+  };
+  const std::vector<Use> uses = {
+      {"--period-samples",
+       o.period_samples != 0,
+       {"standard-rc", "noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"}},
+      {"--fir-taps", o.fir_taps != 0, {"noncausal-fir-rc"}},
+      {"--cutoff-hz",
+       o.cutoff_hz != 0.0,
+       {"standard-rc", "noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"}},
+      {"--window", !o.window.empty(), {"noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"}}};
+  for (const Use& u : uses) {
+    if (!u.given) continue;
+    if (std::find(u.variants.begin(), u.variants.end(), o.variant) != u.variants.end()) continue;
+    std::string list;
+    for (const std::string& v : u.variants) list += (list.empty() ? "" : ", ") + v;
+    throw std::invalid_argument(std::string(u.flag) + " does not apply to " + o.variant +
+                                " (it applies to " + list + ")");
+  }
+}
+
 ControllerDesign Design(const DesignOptions& o) {
   const int given = !o.preset.empty() + !o.model.empty() + !o.etfe.empty();
   if (given != 1) throw std::invalid_argument("give exactly one of --preset, --model, --etfe");
+  RequireApplicable(o);
   if (o.cutoff_hz < 0.0 || !std::isfinite(o.cutoff_hz))
     throw std::invalid_argument("--cutoff-hz must be > 0 and below Nyquist, got " +
                                 std::to_string(o.cutoff_hz));
