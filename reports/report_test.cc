@@ -5,7 +5,9 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <regex>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -108,6 +110,23 @@ TEST_CASE("report: results.json is the gate's format and every table agrees with
   // The markdown holds the same tables, row by row: compare the first cells.
   CHECK(md.find("Paper 000 Table I") != std::string::npos);
   CHECK(md.find("| RC with FIR inverse | 0.8571 | 0.1031 |") != std::string::npos);
+  // Without the verification set (this reduced report) the paper-002 table still shows the
+  // report's own sensor simulations: e_max, e_rms and the convergence (only e_rms used to).
+  const std::size_t t002 = md.find("Paper 002 comparison");
+  REQUIRE(t002 != std::string::npos);
+  const std::string table002 = md.substr(t002, md.find("\n\n", md.find("| ---", t002)) - t002);
+  CAPTURE(table002);
+  for (const char* v : {"| pid-notch |", "| standard-rc |", "| noncausal-fir-rc |"}) {
+    const std::size_t row = table002.find(v);
+    REQUIRE(row != std::string::npos);
+    std::vector<std::string> cells;  // controller, reference, ideal x2, sensor x2, floor, conv.
+    std::stringstream line(table002.substr(row + 1, table002.find('\n', row) - row - 1));
+    for (std::string c; std::getline(line, c, '|');) cells.push_back(c);
+    REQUIRE(cells.size() >= 8);
+    CAPTURE(cells[0]);
+    CHECK(cells[2].find("n/a") != std::string::npos);  // ideal: the verification set's alone
+    for (const int own : {4, 5, 7}) CHECK(cells[own].find("n/a") == std::string::npos);
+  }
   // bench.json exists and results.json holds no timings.
   CHECK(fs::file_size(dir + "/bench.json") > 0);
   for (const ResultValue& v : results.results) CHECK(v.id.find("_ns") == std::string::npos);

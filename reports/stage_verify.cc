@@ -170,9 +170,12 @@ void StageTracking(ReportContext& ctx) {
                            "lt " + std::to_string(++lt % 7 + 1) + " pt 7 ps 0.4"});
       // The simulation must reproduce the verification set's numbers (same design, stage,
       // noise seed and periods): record it so the test can compare.
-      ctx.Value(
-          "report/tracking/" + preset + "/" + vr.variant + "/" + ref_text + "/sensor/e_rms_pct",
-          s.metrics.e_rms_pct, 4);
+      // Also what the tables cite when the verification set is off (verification = false):
+      // without these, their e_max and convergence cells read n/a.
+      const std::string own = "report/tracking/" + preset + "/" + vr.variant + "/" + ref_text;
+      ctx.Value(own + "/sensor/e_rms_pct", s.metrics.e_rms_pct, 4);
+      ctx.Value(own + "/sensor/e_max_pct", s.metrics.e_max_pct, 4);
+      ctx.Value(own + "/sensor/periods_to_converge", s.metrics.periods_to_converge, 4);
     }
     if (!any) continue;
     f.panels = {py, pe};
