@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -46,12 +47,31 @@ bool WriteAll(int fd, const std::string& contents) {
 
 }  // namespace
 
-void WriteFileAtomic(const std::string& path, const std::string& contents) {
+void WriteFileAtomic(const std::string& given_path, const std::string& contents) {
   // Bad output paths are usage errors (InputError, exit 2); I/O failures are runtime errors.
-  if (path.empty()) throw InputError("(empty path)", 0, "", "no output file given");
+  if (given_path.empty()) throw InputError("(empty path)", 0, "", "no output file given");
+  std::string path = given_path;
   struct stat st;
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-    throw InputError(path, 0, "", "is a directory, cannot write a file there");
+  // A symbolic link is followed: the file it names is replaced, the link stays (a rename
+  // over the link would replace the link itself and leave its target stale).
+  if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
+    char* real = ::realpath(path.c_str(), nullptr);
+    if (!real)
+      throw InputError(given_path, 0, "",
+                       "is a symbolic link whose target cannot be resolved: " + ErrnoText(errno));
+    path = real;
+    std::free(real);
+  }
+  const bool exists = ::stat(path.c_str(), &st) == 0;
+  if (exists && S_ISDIR(st.st_mode))
+    throw InputError(given_path, 0, "", "is a directory, cannot write a file there");
+  // A device, FIFO or socket is not replaced by a file (as root, --out /dev/null would turn
+  // the system's /dev/null into a regular file).
+  if (exists && !S_ISREG(st.st_mode))
+    throw InputError(given_path, 0, "",
+                     "is not a regular file (a device, FIFO or socket); outputs are written "
+                     "to regular files only");
+  const mode_t old_mode = st.st_mode & 07777;
   const std::string dir = DirectoryOf(path);
   if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
     throw InputError(path, 0, "", "output directory '" + dir + "' does not exist");
@@ -60,7 +80,9 @@ void WriteFileAtomic(const std::string& path, const std::string& contents) {
   if (fd < 0)
     throw std::runtime_error(path + ": cannot open for writing (" + tmp + "): " + ErrnoText(errno));
   int err = 0;
-  if (!WriteAll(fd, contents) || ::fsync(fd) != 0) err = errno;
+  // The replaced file's permission bits are kept (a new file gets 0666 less the umask).
+  if (exists && ::fchmod(fd, old_mode) != 0) err = errno;
+  if (err == 0 && (!WriteAll(fd, contents) || ::fsync(fd) != 0)) err = errno;
   if (::close(fd) != 0 && err == 0) err = errno;
   if (err != 0) {
     ::unlink(tmp.c_str());

@@ -2,6 +2,7 @@
 
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 
 #include <catch2/catch.hpp>
 #include <cstdlib>
@@ -77,6 +78,34 @@ TEST_CASE("atomic file: a write that fails midway keeps the old file", "[io][ato
   CHECK_THAT(message, Catch::Contains("write failed"));
   CHECK(ReadFile(path) == "old contents");
   CHECK(EntriesIn(dir) == 1);
+}
+
+TEST_CASE("atomic file: a symlink's target is replaced, a FIFO is refused, modes are kept",
+          "[io][atomic]") {
+  const fs::path dir = ScratchDir("special");
+  // A link: the file it names gets the new contents and the link stays a link (rename over
+  // the link replaced the link with a plain file and left the target stale).
+  const fs::path target = dir / "real.json", link = dir / "link.json";
+  WriteFileAtomic(target.string(), "old");
+  fs::create_symlink("real.json", link);
+  WriteFileAtomic(link.string(), "new");
+  CHECK(fs::is_symlink(link));
+  CHECK(ReadFile(target.string()) == "new");
+  // A dangling link names itself.
+  fs::create_symlink("missing/x.json", dir / "dangling.json");
+  CHECK_THROWS_AS(WriteFileAtomic((dir / "dangling.json").string(), "x"), InputError);
+  // A FIFO (as /dev/null, a device) is not swapped for a regular file.
+  const fs::path fifo = dir / "pipe";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK_THROWS_WITH(WriteFileAtomic(fifo.string(), "x"),
+                    Catch::Contains("not a regular file") && Catch::Contains("pipe"));
+  CHECK(fs::is_fifo(fifo));
+  // The replaced file's permissions are kept.
+  fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write);
+  WriteFileAtomic(target.string(), "newer");
+  CHECK(fs::status(target).permissions() == (fs::perms::owner_read | fs::perms::owner_write));
+  CHECK(ReadFile(link.string()) == "newer");
+  CHECK(EntriesIn(dir) == 4);  // real, link, dangling, pipe: no temporary left
 }
 
 TEST_CASE("atomic file: ReadFile names the path of what it cannot read", "[io][atomic]") {
