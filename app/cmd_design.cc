@@ -37,7 +37,7 @@ FrequencyResponseData ReadEtfeCsv(const std::string& path) {
   if (!ts)
     throw InputError(path, 1, "sample_period_s", "metadata '# sample_period_s = Ts' missing");
   g.sample_period_s = *ts;
-  const auto m = MetadataNumber(t, "period_samples", 2, 1e7);
+  const auto m = MetadataInteger(t, "period_samples", 2, 10000000);
   if (!m) throw InputError(path, 1, "period_samples", "metadata '# period_samples = M' missing");
   g.period_samples = static_cast<int>(*m);
   g.freq_hz = t.Column("freq_hz");

@@ -42,14 +42,15 @@ FrequencyResponseData ReadEtfe(const std::string& path, double sample_rate_hz) {
   }
   FrequencyResponseData g;
   g.sample_period_s = ts;
-  if (const auto m = MetadataNumber(t, "period_samples", 2, 1e7)) g.period_samples = *m;
+  if (const auto m = MetadataInteger(t, "period_samples", 2, 10000000))
+    g.period_samples = static_cast<int>(*m);
   const auto& f = t.Column("freq_hz");
   const auto& re = t.Column("re");
   const auto& im = t.Column("im");
   const auto& var = t.Column("var");
   const double nyquist = 0.5 / ts;
   for (std::size_t i = 0; i < t.rows(); ++i) {
-    const int line = t.header_line + 1 + static_cast<int>(i);
+    const int line = t.row_lines[i];  // past comments and blank lines between rows
     if (!(f[i] >= 0.0 && f[i] <= nyquist * (1.0 + 1e-12)))
       throw InputError(path, line, "freq_hz",
                        "must be in [0, " + std::to_string(nyquist) + "] Hz (Nyquist)");

@@ -39,7 +39,7 @@ void Run(const IdentifyOptions& o) {
   const std::vector<double>& u = t.Column("u");
   const std::vector<double>& y = t.Column("y");
   const std::size_t n = o.period_samples;
-  const int last_line = t.header_line + static_cast<int>(t.rows());
+  const int last_line = t.rows() > 0 ? t.row_lines.back() : t.header_line;
   if (t.rows() % n != 0)
     throw InputError(o.data, last_line, "rows",
                      std::to_string(t.rows()) + " data rows is not a whole number of periods of " +

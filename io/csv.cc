@@ -89,6 +89,13 @@ bool LooksNumeric(const std::string& cell) {
   return ParseNumber(cell, &v) || IsNonFiniteLiteral(cell);
 }
 
+bool IsMetadataKey(const std::string& key) {
+  auto alpha = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
+  if (key.empty() || !alpha(key[0])) return false;
+  return std::all_of(key.begin(), key.end(),
+                     [&](char c) { return alpha(c) || (c >= '0' && c <= '9') || c == '.'; });
+}
+
 }  // namespace
 
 const std::vector<double>& CsvTable::Column(const std::string& name) const {
@@ -123,9 +130,11 @@ CsvTable ParseCsv(const std::string& text, const std::string& file,
     if (line.empty()) continue;
     if (line[0] == '#') {
       const auto eq = line.find('=');
-      if (!have_header && eq != std::string::npos) {
-        const std::string key = Trim(std::string_view(line).substr(1, eq - 1));
-        if (key.empty()) throw InputError(file, line_no, "", "metadata line with an empty key");
+      const std::string key =
+          eq == std::string::npos ? "" : Trim(std::string_view(line).substr(1, eq - 1));
+      // Only "# name = value" with a name of [A-Za-z_][A-Za-z0-9_.]* is metadata; any other
+      // comment ("# ===== run 3 =====", "# note: y = G u") is prose.
+      if (!have_header && IsMetadataKey(key)) {
         if (!t.metadata.emplace(key, Trim(std::string_view(line).substr(eq + 1))).second)
           throw InputError(file, line_no, key, "duplicate metadata key");
         t.metadata_lines[key] = line_no;
@@ -202,6 +211,19 @@ std::optional<double> MetadataNumber(const CsvTable& t, const std::string& key, 
     throw InputError(t.file, line_no, key, buf);
   }
   return v;
+}
+
+std::optional<long> MetadataInteger(const CsvTable& t, const std::string& key, long lo, long hi) {
+  const std::optional<double> v =
+      MetadataNumber(t, key, static_cast<double>(lo), static_cast<double>(hi));
+  if (!v) return std::nullopt;
+  if (*v != std::floor(*v)) {
+    const auto line = t.metadata_lines.find(key);
+    throw InputError(t.file, line == t.metadata_lines.end() ? 0 : line->second, key,
+                     "must be a whole number in [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "], got " + Quote(t.metadata.at(key)));
+  }
+  return static_cast<long>(*v);
 }
 
 std::string FormatCsv(const std::vector<std::string>& header,

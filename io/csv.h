@@ -1,6 +1,7 @@
 // Strict numeric CSV: a header line naming the columns, then rows of finite numbers.
 // Lines starting with '#' are comments; "# key = value" comment lines before the
-// header are returned as metadata (e.g. "# sample_rate_hz = 10000").
+// header, key of [A-Za-z_][A-Za-z0-9_.]*, are returned as metadata (e.g.
+// "# sample_rate_hz = 10000"; a key given twice is an error); other comments are prose.
 //   CsvTable t = ReadCsv("uy.csv", {"u", "y"});
 //   const std::vector<double>& u = t.Column("u");
 #pragma once
@@ -36,6 +37,8 @@ CsvTable ReadCsv(const std::string& path, const std::vector<std::string>& requir
 // InputError (file, line of the key, key) if it is not a number or out of range.
 std::optional<double> MetadataNumber(const CsvTable& t, const std::string& key, double lo,
                                      double hi);
+// The same for a count (period_samples): a whole number in [lo, hi]; 250.7 is refused.
+std::optional<long> MetadataInteger(const CsvTable& t, const std::string& key, long lo, long hi);
 
 // Writes columns with a header (and metadata as "# key = value" lines), 17 significant
 // digits, atomically. Throws std::invalid_argument if the header and columns do not
