@@ -186,14 +186,16 @@ TEST_CASE("ETFE Monte Carlo: RMS relative error 1/(sqrt(P) SNR_k), unbiased vari
 
 TEST_CASE("experiment: automatic P0 from the slowest pole, and through decorators") {
   ModalPlant plant = PaperStage();
-  const double r = *SlowestPoleRadius(plant);
+  const double r = LinearTransientOf(plant)->pole_radius;
   CHECK(r < 1.0);
   CHECK(r > 0.998);  // 509 Hz, zeta 0.0045 at 10 kHz: exp(-zeta wn Ts) = 0.99856
   auto noisy = WithNoise(plant.Clone(), {.std_um = 0.1, .seed = 3});
-  CHECK(SlowestPoleRadius(*noisy) == r);
-  const int p0 = TransientPeriods(r, 250, 1e-12);
-  CHECK(std::pow(r, p0 * 250) <= 1e-12);
-  CHECK(std::pow(r, (p0 - 1) * 250) > 1e-12);
+  CHECK(LinearTransientOf(*noisy)->pole_radius == r);
+  const int states = LinearTransientOf(*noisy)->states;
+  CHECK(states == plant.model().order());
+  const int p0 = TransientPeriods(r, 250, 1e-12, states);
+  CHECK(std::pow(r, p0 * 250 - states) <= 1e-12);
+  CHECK(std::pow(r, (p0 - 1) * 250 - states) > 1e-12);
   const Excitation e = FlatBinary({.period_samples = 250});
   const ExperimentData d = RunPeriodicExperiment(*noisy, e.period, {.periods = 3});
   CHECK(d.discard_periods == p0);
@@ -205,6 +207,8 @@ TEST_CASE("experiment: automatic P0 from the slowest pole, and through decorator
   CHECK(TransientPeriods(r_slow, 1, 1e-12) == std::numeric_limits<int>::max());
   CHECK(TransientPeriods(r_slow, 250, 1e-12) > 0);
   CHECK(TransientPeriods(0.0, 250, 1e-6) == 1);
+  CHECK(TransientPeriods(0.0, 8, 1e-6, 10) == 2);
+  CHECK_THROWS_AS(TransientPeriods(0.5, 8, 1e-6, -1), std::invalid_argument);
   ModalSpec slow;
   slow.sample_period_s = 1e-4;
   slow.modes = {{.freq_hz = 500.0, .zeta = 1e-12, .dc_gain = 1.0}};
@@ -214,4 +218,31 @@ TEST_CASE("experiment: automatic P0 from the slowest pole, and through decorator
   const ExperimentData ds =
       RunPeriodicExperiment(slow_plant, FlatBinary({.period_samples = 4}).period, es);
   CHECK(ds.discard_periods == 3);
+}
+
+TEST_CASE("experiment: automatic P0 waits for a delay longer than the period") {
+  // G = z^-10 (all poles at 0) excited with a period of 8: the pole radius alone gave P0 = 1,
+  // and the first recorded samples were still the rest state shifting out of the delay
+  // line, so the two recorded periods differed and biased the averaged ETFE silently.
+  LtiPlant delay(TransferFunction{{1.0}, {1.0}, 10, 1e-4});
+  const Excitation e = FlatBinary({.period_samples = 8});
+  const ExperimentData d = RunPeriodicExperiment(delay, e.period, {.periods = 2});
+  CHECK(d.discard_periods == 2);  // ceil(10 states / 8)
+  for (int i = 0; i < 16; ++i) {
+    CAPTURE(i);
+    CHECK(d.y[i] == e.period[(i + 16 - 10) % 8]);  // y[n] = u[n - 10], periodic
+  }
+  // A fast mode behind 300 samples of delay at N = 250: the delay sets P0.
+  ModalSpec fast;
+  fast.sample_period_s = 1e-4;
+  fast.modes = {{.freq_hz = 2000.0, .zeta = 0.7, .dc_gain = 1.0}};
+  fast.delay_samples = 300;
+  ModalPlant fast_plant(fast);
+  const ExperimentData df =
+      RunPeriodicExperiment(fast_plant, FlatBinary({.period_samples = 250}).period, {.periods = 2});
+  CHECK(df.discard_periods >= 2);
+  for (int i = 0; i < 250; ++i) {
+    CAPTURE(i);
+    CHECK(df.y[i] == Approx(df.y[i + 250]).margin(1e-12));
+  }
 }

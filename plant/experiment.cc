@@ -1,6 +1,7 @@
 #include "plant/experiment.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -20,26 +21,31 @@ double SpectralRadiusOf(const Eigen::MatrixXd& a) {
 
 }  // namespace
 
-std::optional<double> SlowestPoleRadius(const Plant& plant) {
+std::optional<LinearTransient> LinearTransientOf(const Plant& plant) {
   const Plant* p = &plant;
   while (const auto* d = dynamic_cast<const PlantDecorator*>(p)) p = &d->inner();
-  if (const auto* m = dynamic_cast<const ModalPlant*>(p)) return SpectralRadiusOf(m->model().a);
-  if (const auto* l = dynamic_cast<const LtiPlant*>(p)) return SpectralRadiusOf(l->model().a);
-  return std::nullopt;
+  const Eigen::MatrixXd* a = nullptr;
+  if (const auto* m = dynamic_cast<const ModalPlant*>(p)) a = &m->model().a;
+  if (const auto* l = dynamic_cast<const LtiPlant*>(p)) a = &l->model().a;
+  if (!a) return std::nullopt;
+  return LinearTransient{SpectralRadiusOf(*a), static_cast<int>(a->rows())};
 }
 
-int TransientPeriods(double r, int period_samples, double tol) {
+int TransientPeriods(double r, int period_samples, double tol, int states) {
   if (!(tol > 0.0 && tol < 1.0))
     throw std::invalid_argument("TransientPeriods: tolerance = " + std::to_string(tol) +
                                 " outside (0, 1)");
   if (period_samples < 1) throw std::invalid_argument("TransientPeriods: period_samples < 1");
+  if (states < 0) throw std::invalid_argument("TransientPeriods: states < 0");
   if (!(r >= 0.0 && r < 1.0))
     throw std::invalid_argument("TransientPeriods: pole radius = " + std::to_string(r) +
                                 " must be in [0, 1) (a steady state must exist)");
-  if (r == 0.0) return 1;  // a pure delay / FIR settles within its length; one period covers it
-  // In double, saturated before the cast: r within 1e-12 of 1 (zeta ~ 1e-12) asks for ~1e11
-  // periods, beyond int, and the cast of such a value is undefined.
-  const double periods = std::ceil(std::log(tol) / std::log(r) / period_samples);
+  // n samples first: a delay chain (z^-d, nilpotent) still holds the initial state until it
+  // has shifted out, and r^k bounds the decay only after that. In double, saturated before
+  // the cast: r within 1e-12 of 1 (zeta ~ 1e-12) asks for ~1e11 periods, beyond int, and
+  // the cast of such a value is undefined.
+  const double decay_samples = r == 0.0 ? 0.0 : std::log(tol) / std::log(r);
+  const double periods = std::max(1.0, std::ceil((states + decay_samples) / period_samples));
   return periods >= static_cast<double>(std::numeric_limits<int>::max())
              ? std::numeric_limits<int>::max()
              : static_cast<int>(periods);
@@ -54,11 +60,12 @@ ExperimentData RunPeriodicExperiment(Plant& plant, std::span<const double> perio
   const int n = static_cast<int>(period.size());
   int p0 = spec.discard_periods;
   if (p0 < 0) {
-    const std::optional<double> r = SlowestPoleRadius(plant);
-    if (!r)
+    const std::optional<LinearTransient> lt = LinearTransientOf(plant);
+    if (!lt)
       throw std::invalid_argument(
           "RunPeriodicExperiment: the plant's poles are unknown; set discard_periods >= 0");
-    p0 = std::min(TransientPeriods(*r, n, spec.transient_tolerance), spec.max_discard_periods);
+    p0 = std::min(TransientPeriods(lt->pole_radius, n, spec.transient_tolerance, lt->states),
+                  spec.max_discard_periods);
   }
   ExperimentData d;
   d.period_samples = n;

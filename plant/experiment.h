@@ -1,6 +1,6 @@
 // Simulated periodic identification experiment on any Plant: the excitation period is
-// repeated, P0 transient periods are discarded (chosen from the slowest pole of the plant
-// model, or set by the user), then P periods of u and y are recorded.
+// repeated, P0 transient periods are discarded (chosen from the slowest pole and the
+// state count of the plant model, or set by the user), then P periods of u and y are recorded.
 //   ExperimentData d = RunPeriodicExperiment(plant, e.period, {.periods = 16});
 //   FrequencyResponseData g = Etfe(d.u, d.y, {.period_samples = d.period_samples, ...});
 #pragma once
@@ -15,8 +15,8 @@ namespace rcbench {
 
 struct ExperimentSpec {
   int periods = 8;                     // P recorded periods, >= 1
-  int discard_periods = -1;            // P0 transient periods; -1 = from the slowest pole
-  double transient_tolerance = 1e-12;  // auto P0: slowest pole radius^(P0 N) <= this, (0, 1)
+  int discard_periods = -1;            // P0 transient periods; -1 = from the model
+  double transient_tolerance = 1e-12;  // auto P0: r^(P0 N - n) <= this, (0, 1)
   int max_discard_periods = 100000;    // cap on the automatic P0, >= 0
 };
 
@@ -28,13 +28,20 @@ struct ExperimentData {
   double sample_period_s = 0.0;
 };
 
-// Largest pole radius of the plant's linear model if it can be found (LtiPlant, ModalPlant,
-// through any PlantDecorator); nullopt for other Plant types.
-std::optional<double> SlowestPoleRadius(const Plant& plant);
+// What bounds a linear plant's transient: its largest pole radius r and its state count n
+// (a delay chain or FIR part is nilpotent, gone within n samples whatever r says).
+struct LinearTransient {
+  double pole_radius = 0.0;
+  int states = 0;
+};
+// From the plant's linear model if it can be found (LtiPlant, ModalPlant, through any
+// PlantDecorator); nullopt for other Plant types.
+std::optional<LinearTransient> LinearTransientOf(const Plant& plant);
 
-// P0 = ceil(ln(tol) / (N ln r)) for pole radius r, saturated at INT_MAX (1 for r == 0). Throws
-// std::invalid_argument if r >= 1 (no steady state) or tol not in (0, 1).
-int TransientPeriods(double pole_radius, int period_samples, double tolerance);
+// P0 = ceil((n + ln(tol) / ln r) / N) for pole radius r and n states, at least 1, saturated
+// at INT_MAX (ceil(n / N) for r == 0). Throws std::invalid_argument if r >= 1 (no steady
+// state), n < 0 or tol not in (0, 1).
+int TransientPeriods(double pole_radius, int period_samples, double tolerance, int states = 0);
 
 // Resets the plant and runs the experiment. Throws std::invalid_argument if the period is
 // empty, periods < 1, or P0 is automatic but the plant's poles are unknown or unstable.

@@ -22,6 +22,13 @@ struct Points {
   std::size_t size() const { return omega.size(); }
 };
 
+// A point's sigma below this fraction of |G| carries no noise information: it is below any
+// sensor's resolution (a 24-bit converter resolves 6e-8 of full scale) and is what a
+// simulated noise-free experiment leaves (transient residue, kept <= 1e-12 by the automatic
+// P0, and round-off). Weighting by it would spread the weights over orders of magnitude
+// at random.
+constexpr double kNoiseFreeRelSigma = 1e-9;
+
 Points SelectPoints(const FrequencyResponseData& d, const RationalFitOptions& o) {
   Points p;
   bool all_var = true;
@@ -34,7 +41,8 @@ Points SelectPoints(const FrequencyResponseData& d, const RationalFitOptions& o)
     if (var < 0.0 || !std::isfinite(var))
       throw std::invalid_argument("FitRational: variance[" + std::to_string(i) +
                                   "] must be finite and >= 0");
-    if (!(var > 0.0)) all_var = false;
+    const double sigma_floor = kNoiseFreeRelSigma * std::abs(d.value[i]);
+    if (!(var > sigma_floor * sigma_floor)) all_var = false;
     p.omega.push_back(2.0 * M_PI * d.freq_hz[i] * d.sample_period_s);
     p.g.push_back(d.value[i]);
     p.w.push_back(var);

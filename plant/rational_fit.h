@@ -16,7 +16,7 @@
 namespace rcbench {
 
 enum class FitWeighting {
-  kInverseSigma,  // 1/sqrt(variance) per point (falls back to kUniform if any variance is 0)
+  kInverseSigma,  // 1/sqrt(variance) per point; kUniform if any sigma <= 1e-9 |G| (noise-free)
   kUniform,       // absolute error
   kRelative,      // 1/|G_data|: relative error
 };

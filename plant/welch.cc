@@ -19,9 +19,14 @@ FrequencyResponseData WelchH1(std::span<const double> u, std::span<const double>
                                 " must be >= 4");
   if (!(o.overlap_fraction >= 0.0 && o.overlap_fraction < 1.0))
     throw std::invalid_argument("WelchH1: overlap_fraction outside [0, 1)");
-  if (!(o.sample_period_s > 0.0)) throw std::invalid_argument("WelchH1: sample_period_s <= 0");
+  if (!(o.sample_period_s > 0.0 && std::isfinite(o.sample_period_s)))
+    throw std::invalid_argument("WelchH1: sample_period_s must be finite and > 0");
   if (u.size() != y.size() || u.size() < static_cast<std::size_t>(l))
     throw std::invalid_argument("WelchH1: u and y must have equal lengths >= segment_samples");
+  // A NaN sample would give NaN spectra whose checks (suu <= 0, syy > 0) are all false.
+  for (std::size_t i = 0; i < u.size(); ++i)
+    if (!std::isfinite(u[i]) || !std::isfinite(y[i]))
+      throw std::invalid_argument("WelchH1: non-finite sample at index " + std::to_string(i));
   const int step = std::max(1, static_cast<int>(std::lround(l * (1.0 - o.overlap_fraction))));
   const int nb = l / 2 + 1;
   std::vector<double> w(l), su(l), sy(l);

@@ -18,7 +18,8 @@ struct WelchOptions {
 
 // Bins k = 1..L/2 (and 0 if include_dc). variance from the coherence gamma^2 (Bendat &
 // Piersol): var(H) ~ (1 - gamma^2) / (n_eff gamma^2) |H|^2, approximate, for weighting only.
-// Throws std::invalid_argument for u, y of different lengths or shorter than one segment.
+// Throws std::invalid_argument for u, y of different lengths or shorter than one segment,
+// a non-finite sample, or a sample period that is not finite and > 0.
 FrequencyResponseData WelchH1(std::span<const double> u, std::span<const double> y,
                               const WelchOptions& options);
 

@@ -58,6 +58,21 @@ TEST_CASE("Welch H1 converges on a smooth plant") {
                   std::invalid_argument);
 }
 
+TEST_CASE("Welch H1 refuses a non-finite sample and a non-finite sample period") {
+  // A NaN sample made suu NaN: "suu <= 0" and "syy > 0" were both false, so the bin came
+  // out as H = NaN with coherence 1 and no error; Etfe refuses the same data.
+  std::vector<double> u(64, 1.0), y(64, 0.5);
+  u[40] = std::nan("");
+  CHECK_THROWS_WITH(WelchH1(u, y, {.segment_samples = 16}), Catch::Contains("index 40"));
+  u[40] = 1.0;
+  y[3] = INFINITY;
+  CHECK_THROWS_WITH(WelchH1(u, y, {.segment_samples = 16}), Catch::Contains("index 3"));
+  y[3] = 0.5;
+  CHECK_NOTHROW(WelchH1(u, y, {.segment_samples = 16}));
+  CHECK_THROWS_AS(WelchH1(u, y, {.segment_samples = 16, .sample_period_s = INFINITY}),
+                  std::invalid_argument);
+}
+
 TEST_CASE("Welch H1: variances are >= 0 even when the coherence rounds above 1") {
   // One segment: coherence 1 in exact arithmetic at every bin, so 1 - coh is rounding only;
   // unclamped it came out negative at some bins, which FitRational refuses.
