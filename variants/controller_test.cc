@@ -12,6 +12,7 @@
 
 #include "plant/frequency_response_data.h"
 #include "testing/alloc_counter.h"
+#include "testing/controller_probe.h"
 #include "variants/block_runtime.h"
 #include "variants/design_file.h"
 #include "variants/fir_inverse_rc.h"
@@ -126,30 +127,6 @@ TEST_CASE("every variant: Reset restores the initial output sequence", "[control
   CHECK(energy > 0.0);
 }
 
-// Drives the controller with e[n] = Re(z0^n), |z0| = rho > 1. Every pole of C(z) has
-// |p| <= 1, so the transient decays relative to z0^n like rho^-n and u[n] -> Re(C(z0) z0^n).
-// This compares the run-time with ControllerLaw() at a point next to the unit circle even
-// when C has poles on it (integrators, RC harmonics), where a steady-state sine would not
-// settle. C(z0) is read from two consecutive samples.
-std::complex<double> MeasuredResponse(Controller& c, std::complex<double> z0, int samples) {
-  c.Reset();
-  std::complex<double> zn = 1.0;
-  double u_prev = 0, u = 0;
-  std::complex<double> zprev = 0;
-  for (int n = 0; n < samples; ++n) {
-    u_prev = u;
-    zprev = zn;
-    zn = n == 0 ? 1.0 : zn * z0;
-    u = c.Step(zn.real(), 0.0);
-  }
-  // u[k] = a Re(z^k) - b Im(z^k), C = a + j b, at k = n-1 and n.
-  const double m11 = zprev.real(), m12 = -zprev.imag(), m21 = zn.real(), m22 = -zn.imag();
-  const double det = m11 * m22 - m12 * m21;
-  const double a = (u_prev * m22 - m12 * u) / det;
-  const double b = (m11 * u - m21 * u_prev) / det;
-  return {a, b};
-}
-
 TEST_CASE("every variant: the run-time realises ControllerLaw (response at z0 = rho e^jw)",
           "[controller]") {
   const std::string variant = GENERATE(from_range(VariantNames()));
@@ -167,7 +144,7 @@ TEST_CASE("every variant: the run-time realises ControllerLaw (response at z0 = 
     const std::complex<double> z0 =
         std::polar(kRho, 2.0 * std::numbers::pi * f_hz * d.sample_period_s);
     const std::complex<double> expected = law.AtZ(z0);
-    const std::complex<double> got = MeasuredResponse(*c, z0, kSamples);
+    const std::complex<double> got = testing::MeasuredResponse(*c, z0, kSamples);
     CAPTURE(expected, got);
     CHECK(std::abs(got - expected) < kRelTol * std::abs(expected));
   }

@@ -142,7 +142,11 @@ ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
   if (n < 4 || n > kMaxPeriodSamples)
     throw std::invalid_argument("fir-inverse-rc: period_samples = " + std::to_string(n) +
                                 ", allowed [4, 1e6]");
-  const double nyquist_hz = ts > 0 ? 0.5 / ts : 0.0;
+  // Before the cutoff's check, whose range it sets (a NaN period read "allowed (0, 0)").
+  if (!(ts > 0.0 && std::isfinite(ts)))
+    throw std::invalid_argument("fir-inverse-rc: ETFE sample_period_s = " + Num(ts) +
+                                ", allowed finite > 0");
+  const double nyquist_hz = 0.5 / ts;
   if (!(spec.h1_cutoff_hz > 0.0 && spec.h1_cutoff_hz < nyquist_hz))
     throw std::invalid_argument("fir-inverse-rc: h1_cutoff_hz = " + Num(spec.h1_cutoff_hz) +
                                 ", allowed (0, " + Num(nyquist_hz) + ")");

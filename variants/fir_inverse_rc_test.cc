@@ -140,6 +140,11 @@ TEST_CASE("FIR inverse: bad ETFE and spec are rejected", "[fir-inverse-rc]") {
   bad = frd;
   bad.bin[3] = 400;
   CHECK_THROWS_AS(DesignFirInverseRc({.period_samples = 250}, bad), std::invalid_argument);
+  // A bad ETFE period is named as such (NaN read "h1_cutoff_hz = ..., allowed (0, 0)").
+  bad = frd;
+  bad.sample_period_s = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(DesignFirInverseRc({.period_samples = 250}, bad),
+                    Catch::Contains("sample_period_s = nan"));
   FrequencyResponseData none = frd;
   none.bin.clear(), none.freq_hz.clear(), none.value.clear(), none.variance.clear();
   CHECK_THROWS_AS(DesignFirInverseRc({.period_samples = 250}, none), std::invalid_argument);

@@ -8,6 +8,7 @@
 #include "core/state_space.h"
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
+#include "testing/controller_probe.h"
 #include "variants/presets.h"
 
 namespace rcbench {
@@ -98,13 +99,25 @@ TEST_CASE("standard-rc tracks a 20 Hz sine: the error falls period by period", "
 TEST_CASE("standard-rc realisation is causal and rejects bad specifications", "[standard_rc]") {
   StandardRcSpec s = PaperNoncausalFirStandardRcSpec();
   s.m1_samples = 300;
-  s.m2_samples = 200;  // m1 + m2 = N: the P2 read would be a lead beyond the buffer
+  s.m2_samples = 200;  // m1 + m2 = N: the P2 read would be at lag 0 (refused, docs/variants.md)
   CHECK_THROWS_WITH(DesignStandardRc(s), Catch::Contains("m1_samples + m2_samples = 500") &&
                                              Catch::Contains("N-1 = 499"));
-  s.m2_samples = 199;  // lag N - m1 - m2 = 0 is allowed: P2 m[n] = q[n]
+  s.m2_samples = 199;  // m1 + m2 = N - 1: the P2 read at lag 1, the shortest allowed
   const ControllerDesign d = DesignStandardRc(s);
   StandardRcController c(d);
-  CHECK(std::isfinite(c.Step(1.0, 0.0)));
+  // At the boundary the buffer reads are still the law's: its response at z0 = rho e^jw.
+  const TransferFunction law = ControllerLaw(d);
+  constexpr double kRho = 1.001;    // transient rho^-25000 ~ 1e-11 relative
+  constexpr double kRelTol = 1e-6;  // round-off relative to |C|, as in controller_test.cc
+  for (double f_hz : {7.3, 311.0}) {
+    CAPTURE(f_hz);
+    const std::complex<double> z0 =
+        std::polar(kRho, 2.0 * std::numbers::pi * f_hz * d.sample_period_s);
+    const std::complex<double> expected = law.AtZ(z0),
+                               got = testing::MeasuredResponse(c, z0, 25000);
+    CAPTURE(expected, got);
+    CHECK(std::abs(got - expected) < kRelTol * std::abs(expected));
+  }
   s = PaperNoncausalFirStandardRcSpec();
   s.q_cutoff_hz = 5000.0;
   CHECK_THROWS_WITH(DesignStandardRc(s), Catch::Contains("q_cutoff_hz = 5000"));

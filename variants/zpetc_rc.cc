@@ -129,6 +129,10 @@ TransferFunction ZpetcInverse(const ZpetcFactors& f, double ts) {
 
 ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& model) {
   const double ts = model.sample_period_s;
+  // First, so that a bad period is not reported as a cutoff outside (0, -5000).
+  if (!(ts > 0.0 && std::isfinite(ts)))
+    throw std::invalid_argument("zpetc-rc: model sample_period_s = " + Num(ts) +
+                                ", allowed finite > 0");
   const double nyquist_hz = 0.5 / ts;
   if (!(spec.h1_cutoff_hz > 0.0 && spec.h1_cutoff_hz < nyquist_hz))
     throw std::invalid_argument("zpetc-rc: h1_cutoff_hz = " + Num(spec.h1_cutoff_hz) +

@@ -146,6 +146,11 @@ TEST_CASE("ZPETC: infeasible specifications throw naming the value", "[zpetc-rc]
                   std::invalid_argument);
   CHECK_THROWS_AS(DesignZpetcRc({.period_samples = 250, .u_min_v = 1.0, .u_max_v = -1.0}, g),
                   std::invalid_argument);
+  // A bad model period is named as such (it read "h1_cutoff_hz = 1000, allowed (0, -5000)").
+  TransferFunction neg = g;
+  neg.sample_period_s = -1e-4;
+  CHECK_THROWS_WITH(DesignZpetcRc({.period_samples = 250}, neg),
+                    Catch::Contains("sample_period_s = -0.0001"));
   // No dead time and no unacceptable zero: H2 = z^0 is an algebraic loop.
   CHECK_THROWS_AS(
       DesignZpetcRc({.period_samples = 10}, TransferFunction{{1.0, 0.5}, {1.0, -0.5}, 0, 1e-4}),
