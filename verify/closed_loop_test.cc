@@ -119,6 +119,26 @@ TEST_CASE("closed-loop matrix of a plain loop has the characteristic-polynomial 
   CHECK(ab.unstable_closed_loop == 1);
 }
 
+TEST_CASE("argument principle refuses a block whose poles cannot be computed") {
+  // A plant state space whose state matrix holds a NaN: its eigenvalues are undefined. A
+  // NaN root compares as inside the contour (NaN > rho is false), so counting it would
+  // lower the open-loop count P and could turn an unstable loop into a stable verdict.
+  ControllerDesign d;
+  d.variant = "gain";
+  d.structure = "feedback";
+  d.sample_period_s = kTs;
+  d.blocks.push_back({"C", TransferFunction::Gain(1.2, kTs)});
+  StateSpace ss;
+  ss.a = Eigen::MatrixXd::Constant(1, 1, std::nan(""));
+  ss.b = Eigen::MatrixXd::Ones(1, 1);
+  ss.c = Eigen::MatrixXd::Ones(1, 1);
+  ss.d = Eigen::MatrixXd::Zero(1, 1);
+  ss.sample_period_s = kTs;
+  const LoopModel loop = BuildLoop(d, {TransferFunction{{1.0}, {1.0, -0.5}, 1, kTs}, ss});
+  CHECK_THROWS_WITH(ArgumentPrincipleTest(loop),
+                    Catch::Contains("block G") && Catch::Contains("ArgumentPrincipleTest"));
+}
+
 TEST_CASE("argument principle agrees with the state-matrix spectrum on random designs") {
   std::mt19937_64 rng(20261212);
   std::uniform_int_distribution<int> n_dist(20, 90);
