@@ -62,7 +62,10 @@ expect_error() {
     echo "SKIP $name: 'rcbench $cmd' has no $missing_flag"
     return
   fi
-  rm -f "$out" "$out".tmp.*
+  # Temporaries: a file's "<out>.tmp.*" beside it, a report's hidden ".<name>.tmp.*" sibling.
+  local hidden_tmp
+  hidden_tmp="$(dirname "$out")/.$(basename "$out").tmp.*"
+  rm -rf "$out" "$out".tmp.* $hidden_tmp
   if [ "$mode" = keep ]; then printf 'previous result\n' >"$out"; fi
   local rc=0 why=""
   timeout 300 "$RCBENCH" "$cmd" "$@" >"$T/stdout" 2>"$T/stderr" || rc=$?
@@ -79,7 +82,9 @@ expect_error() {
       why="$out was created"
     fi
   fi
-  if [ -z "$why" ] && compgen -G "$out.tmp.*" >/dev/null; then why="temporary file left behind"; fi
+  if [ -z "$why" ] && { compgen -G "$out.tmp.*" >/dev/null || compgen -G "$hidden_tmp" >/dev/null; }; then
+    why="temporary file left behind"
+  fi
   if [ -z "$why" ]; then
     pass=$((pass + 1))
     echo "PASS $name: $(head -c 300 "$T/stderr" | tr '\n' ' ')"
@@ -342,6 +347,14 @@ expect_error "gate: malformed results.json" absent "$T/out/none" "results_syntax
   gate --results "$T/results_syntax.json" --gates "$SRC/verify/gates.toml"
 expect_error "gate: malformed gates.toml" absent "$T/out/none" "gates_syntax.toml:3" \
   gate --results "$T/results_syntax.json" --gates "$T/gates_syntax.toml"
+# A variant whose paper's stage is not selected used to be left out of every table, exit 0.
+printf 'presets = ["paper-fir-inversion"]\nvariants = ["pid-notch", "zpetc-rc"]\n' >"$T/config_offstage.toml"
+expect_error "report: variant off its stage" absent "$T/out/report" \
+  "config_offstage.toml:2|variants|pid-notch|paper-noncausal-fir" \
+  report --config "$T/config_offstage.toml" --out "$T/out/report"
+# A negative seed used to wrap to 18446744073709551615.
+expect_error "report: negative --seed" absent "$T/out/report" "--seed" \
+  report --seed -1 --out "$T/out/report"
 expect_error "report: unknown config key" absent "$T/out/report" "config_key.toml:2|no_such_key" \
   report --config "$T/config_key.toml" --out "$T/out/report"
 expect_error "report: config value out of range" absent "$T/out/report" \

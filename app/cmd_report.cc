@@ -18,7 +18,7 @@ void RegisterReport(CLI::App& app) {
   struct Args {
     std::string out = "rcbench-report";
     std::string config;
-    std::optional<std::uint64_t> seed;
+    std::optional<long long> seed;  // signed, so that -1 is refused rather than wrapped
     std::string data;
     int period_samples = 0;
     double sample_rate_hz = 0.0;
@@ -29,7 +29,8 @@ void RegisterReport(CLI::App& app) {
   cmd->add_option("--config", a->config, "TOML scenario file (see reports/example-config.toml)");
   cmd->add_option("--seed", a->seed,
                   "seed of the report's identification experiments (overrides the config; "
-                  "designs, tracking and the verification set use fixed seeds)");
+                  "designs, tracking and the verification set use fixed seeds)")
+      ->check(CLI::Range(0LL, 1LL << 62));
   cmd->add_option("--data", a->data, "measured u,y CSV: run the pipeline on it instead");
   cmd->add_option("--period-samples", a->period_samples, "samples per period of --data");
   cmd->add_option("--sample-rate-hz", a->sample_rate_hz, "sample rate of --data (Hz)");
@@ -38,7 +39,7 @@ void RegisterReport(CLI::App& app) {
     ReportOptions o;
     o.out_dir = a->out;
     if (!a->config.empty()) o.config = LoadReportConfig(a->config);
-    if (a->seed) o.config.seed = *a->seed;
+    if (a->seed) o.config.seed = static_cast<std::uint64_t>(*a->seed);
     if (!a->data.empty()) {
       o.config.data_csv = a->data;
       o.config.data_period_samples = a->period_samples;

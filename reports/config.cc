@@ -11,6 +11,7 @@
 #include "io/input_error.h"
 #include "plant/presets.h"
 #include "variants/controller.h"
+#include "variants/presets.h"
 #include "verify/metrics.h"
 
 namespace rcbench {
@@ -122,6 +123,18 @@ class Reader {
   std::string file_;
 };
 
+// Each variant runs on its own paper's stage; one whose stage is not selected would be left
+// out of every table without a word. The first such variant, or "".
+std::string VariantOffStage(const ReportConfig& c) {
+  for (const std::string& v : c.variants)
+    if (std::find(c.presets.begin(), c.presets.end(), OwnPreset(v)) == c.presets.end()) return v;
+  return "";
+}
+std::string OffStageMessage(const std::string& v) {
+  return "names " + v + ", which runs on its paper's stage " + OwnPreset(v) +
+         ", not in presets; add that stage to presets or remove the variant";
+}
+
 }  // namespace
 
 ReportConfig ParseReportConfig(const std::string& text, const std::string& file, ReportConfig c) {
@@ -143,6 +156,11 @@ ReportConfig ParseReportConfig(const std::string& text, const std::string& file,
   r.Names(root, "presets", kPresets, c.presets);
   r.Names(root, "variants", kVariants, c.variants);
   r.Names(root, "references", kReferences, c.references);
+  if (const std::string v = VariantOffStage(c); !v.empty()) {
+    const toml::node* n = root.get("variants") ? root.get("variants") : root.get("presets");
+    throw InputError(file, n ? static_cast<int>(n->source().begin.line) : 0,
+                     root.get("variants") ? "variants" : "presets", OffStageMessage(v));
+  }
   if (const toml::table* t = r.Sub("identification")) {
     r.CheckKeys(*t, "identification",
                 {"noise_std_um", "periods", "discard_periods", "amplitude_v"});
@@ -196,6 +214,9 @@ void ValidateReportConfig(const ReportConfig& c) {
   if (c.tracking_periods < kMinTrackingPeriods || c.tracking_periods > 10000)
     fail("tracking.periods", "must be in [" + std::to_string(kMinTrackingPeriods) + ", 10000]");
   if (c.sweep_points < 2 || c.sweep_points > 15) fail("sweep.points", "must be in [2, 15]");
+  if (c.seed > (std::uint64_t{1} << 62))
+    fail("seed", "must be in [0, 4611686018427387904], got " + std::to_string(c.seed));
+  if (const std::string v = VariantOffStage(c); !v.empty()) fail("variants", OffStageMessage(v));
   if (!c.data_csv.empty()) {
     if (c.data_period_samples < 4 || c.data_period_samples > 1000000)
       fail("--period-samples",

@@ -11,6 +11,7 @@
 
 #include "plant/presets.h"
 #include "variants/controller.h"
+#include "verify/claims.h"
 
 namespace rcbench {
 
@@ -34,10 +35,12 @@ struct ReportConfig {
   double ident_noise_std_um = 0.005;  // sensor noise during identification, [0, 1]
   int ident_periods = 8;              // averaged periods P, [1, 1000]
   int ident_discard_periods = -1;     // transient periods P0 discarded, [0, 10000]; -1 = auto
-  double ident_amplitude_v = 1.0;     // excitation amplitude, (0, 100]
+  double ident_amplitude_v = 1.0;     // excitation amplitude, [1e-6, 100] V
 
-  // Closed-loop tracking simulation.
-  int tracking_periods = 40;  // simulated reference periods, [kMinTrackingPeriods, 10000]
+  // Closed-loop tracking simulation: the report's own runs and the verification set's. The
+  // default is `rcbench verify --all`'s, which verify/gates.toml was made from: with another
+  // count the verification ids are not those numbers, and the gates may fail.
+  int tracking_periods = DefaultResultsOptions{}.periods;  // [kMinTrackingPeriods, 10000]
 
   // Robustness sweep (resonance frequency x damping grid per variant).
   bool sweep = true;

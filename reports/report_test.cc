@@ -15,6 +15,7 @@
 #include "reports/document.h"
 #include "reports/gnuplot.h"
 #include "reports/test_fixture.h"
+#include "reports/util.h"
 #include "verify/gate.h"
 
 namespace rcbench {
@@ -68,6 +69,35 @@ TEST_CASE("report config: the example file parses and bad keys are named", "[rep
   ReportConfig short_run;
   short_run.tracking_periods = kMinTrackingPeriods - 1;
   CHECK_THROWS_WITH(ValidateReportConfig(short_run), Catch::Contains("tracking.periods"));
+  // A variant whose paper's stage is not selected is refused (it was silently left out).
+  try {
+    ParseReportConfig("presets = [\"paper-fir-inversion\"]\nvariants = [\"standard-rc\"]\n",
+                      "x.toml");
+    FAIL("a variant off its stage must be rejected");
+  } catch (const InputError& e) {
+    CHECK(e.field() == "variants");
+    CHECK(e.line() == 2);
+    CHECK_THAT(e.what(), Catch::Contains("paper-noncausal-fir"));
+  }
+  ReportConfig off_stage;
+  off_stage.presets = {"paper-noncausal-fir"};
+  CHECK_THROWS_WITH(ValidateReportConfig(off_stage), Catch::Contains("zpetc-rc"));
+  ReportConfig big_seed;
+  big_seed.seed = ~std::uint64_t{0};
+  CHECK_THROWS_WITH(ValidateReportConfig(big_seed), Catch::Contains("seed"));
+  // The default counts are verify --all's, so the report's verification ids are its numbers.
+  CHECK(ReportConfig{}.tracking_periods == DefaultResultsOptions{}.periods);
+}
+
+TEST_CASE("report frequency grid: from 10 Hz, or two decades below Nyquist at low rates",
+          "[report]") {
+  const std::vector<double> g = ResponseGridHz(1e-4, 100);
+  CHECK(g.front() == Approx(10.0));
+  CHECK(g.back() == Approx(4999.0));
+  // 20 Hz sampling: the top, 9.998 Hz, is below 10 Hz (LogGridHz threw, after the fit had run).
+  const std::vector<double> low = ResponseGridHz(1.0 / 20.0, 100);
+  CHECK(low.front() == Approx(0.09998));
+  CHECK(low.back() == Approx(9.998));
 }
 
 TEST_CASE("report document: numbers are formatted once for HTML and markdown", "[report]") {

@@ -90,12 +90,14 @@ void StagePrintedNumbers(ReportContext& ctx) {
                       TextCell("only the 10 kHz reading matches the measured 509 Hz")});
     t.rows.push_back({TextCell("plant model (002, eq. 9)"), TextCell("same"),
                       TextCell("damping ratio"),
-                      ctx.Value(jp + "/paper002_model/zeta", m10.zeta, 3), NumberCell(m5.zeta, 3),
+                      ctx.Value(jp + "/paper002_model/zeta", m10.zeta, 3),
+                      ctx.Value(jp + "/paper002_model/zeta_5khz", m5.zeta, 3),
                       TextCell("one mode damped 0.0044 (the ratio does not depend on the rate)")});
-    t.rows.push_back(
-        {TextCell("plant model (002, eq. 9)"), TextCell("same"), TextCell("DC gain (um/V)"),
-         ctx.Value(jp + "/paper002_model/dc_gain", g10.DcGain(), 4), NumberCell(g5.DcGain(), 4),
-         TextCell("consistent with the stage's 1.9 um/V")});
+    t.rows.push_back({TextCell("plant model (002, eq. 9)"), TextCell("same"),
+                      TextCell("DC gain (um/V)"),
+                      ctx.Value(jp + "/paper002_model/dc_gain", g10.DcGain(), 4),
+                      ctx.Value(jp + "/paper002_model/dc_gain_5khz", g5.DcGain(), 4),
+                      TextCell("consistent with the stage's 1.9 um/V")});
   }
   // Paper 002's notch (14).
   {
@@ -123,31 +125,38 @@ void StagePrintedNumbers(ReportContext& ctx) {
          ctx.Value(jp + "/paper002_q/cutoff_hz_5khz", c5, 4),
          TextCell("the stated 200 Hz holds at 5 kHz only")});
   }
-  // Paper 002's integral gains (13), (16), (19): implied Ki = sum(num) / (Ts * den'(1)).
+  // Paper 002's integral gains (13), (16), (19), num (b_z z + b_1)/(z - 1): implied
+  // Ki = (b_z + b_1) / Ts (the numerator at z = 1 over den'(1) = 1).
   {
     struct Integral {
       const char* item;
       const char* printed;
-      double num_sum;
+      double b_z, b_1;  // the printed numerator's z and constant coefficients
       const char* key;
       const char* stated;
     };
     const Integral ints[] = {
-        {"PID(z) (002, eq. 13)", "(0.01 z + 0.07)/(z - 1)", 0.08, "pid", "stated Ki = 500"},
-        {"D(z) (002, eq. 16)", "(0.0025 z + 0.0175)/(z - 1)", 0.02, "d", "no Ki stated"},
-        {"C(z) (002, eq. 19)", "0.0001/(z - 1)", 0.0001, "c", "no Ki stated"}};
+        {"PID(z) (002, eq. 13)", "(0.01 z + 0.07)/(z - 1)", 0.01, 0.07, "pid", "stated Ki = 500"},
+        {"D(z) (002, eq. 16)", "(0.0025 z + 0.0175)/(z - 1)", 0.0025, 0.0175, "d", "no Ki stated"},
+        {"C(z) (002, eq. 19)", "0.0001/(z - 1)", 0.0, 0.0001, "c", "no Ki stated"}};
     for (const auto& in : ints) {
-      const double k10 = in.num_sum / 1e-4, k5 = in.num_sum / 2e-4;
+      const double num_sum = in.b_z + in.b_1;
+      const double k10 = num_sum / 1e-4, k5 = num_sum / 2e-4;
       const std::string p = jp + "/integral_gains/" + in.key;
       t.rows.push_back({TextCell(in.item), TextCell(in.printed),
                         TextCell("implied integral gain Ki (1/s)"),
                         ctx.Value(p + "/ki_10khz", k10, 4), ctx.Value(p + "/ki_5khz", k5, 4),
                         TextCell(in.stated)});
     }
-    // The zero of (13) and (16) at z = -7 (outside the unit circle).
-    t.rows.push_back({TextCell("PID(z), D(z) (002, eqs. 13, 16)"), TextCell("zero at b1/b0"),
-                      TextCell("controller zero (z)"), NumberCell(-7.0, 3), TextCell(""),
-                      TextCell("non-minimum-phase zero; a discretised integrator has none")});
+    // The zero of (13) and (16), z = -b_1 / b_z (outside the unit circle); the same for both,
+    // as (16) is (13) scaled by 1/4.
+    for (const auto& in : ints) {
+      if (in.b_z == 0.0) continue;
+      t.rows.push_back(
+          {TextCell(in.item), TextCell("zero at -b1/b0"), TextCell("controller zero (z)"),
+           ctx.Value(jp + "/integral_gains/" + in.key + "/zero_z", -in.b_1 / in.b_z, 3),
+           TextCell(""), TextCell("non-minimum-phase zero; a discretised integrator has none")});
+    }
   }
   sec.tables.push_back(std::move(t));
 }

@@ -67,7 +67,8 @@ void StageStability(ReportContext& ctx) {
     const ArgumentPrincipleResult a = ArgumentPrincipleTest(BuildLoop(vr.design, pm));
     ap.rows.push_back({TextCell(vr.variant), TextCell(vr.preset),
                        ctx.Value(base + "argument/unstable_closed_loop", a.unstable_closed_loop, 4),
-                       NumberCell(a.unstable_open_loop, 4), NumberCell(a.grid_points, 8),
+                       ctx.Value(base + "argument/unstable_open_loop", a.unstable_open_loop, 4),
+                       ctx.Value(base + "argument/grid_points", a.grid_points, 8),
                        ctx.Value(base + "argument/min_abs_delta", a.min_abs_delta, 3),
                        TextCell(a.grid_ok ? "yes" : "no (phase step limit hit)"),
                        VerdictCell(a.stable)});

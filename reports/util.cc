@@ -1,5 +1,7 @@
 #include "reports/util.h"
 
+#include <algorithm>
+
 #include "core/transfer_function.h"
 
 namespace rcbench {
@@ -14,7 +16,10 @@ std::uint64_t DeriveSeed(std::uint64_t run_seed, const std::string& stream) {
 }
 
 std::vector<double> ResponseGridHz(double sample_period_s, int points) {
-  return LogGridHz(10.0, 0.4999 / sample_period_s, points);
+  // From 10 Hz, or two decades below the top for a rate under 2 kHz (measured data at
+  // 20 Hz had a top below 10 Hz, and the empty grid stopped the report).
+  const double hi_hz = 0.4999 / sample_period_s;
+  return LogGridHz(std::min(10.0, hi_hz / 100.0), hi_hz, points);
 }
 
 }  // namespace rcbench

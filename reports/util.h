@@ -12,7 +12,8 @@ namespace rcbench {
 // hash of the name, so streams are independent and stable when stages are added.
 std::uint64_t DeriveSeed(std::uint64_t run_seed, const std::string& stream);
 
-// Logarithmic frequency grid from 10 Hz to just below Nyquist (points >= 2).
+// Logarithmic frequency grid from 10 Hz (or 1/100 of the top, below 2 kHz sampling) to just
+// below Nyquist (points >= 2).
 std::vector<double> ResponseGridHz(double sample_period_s, int points);
 
 }  // namespace rcbench

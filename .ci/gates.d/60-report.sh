@@ -16,4 +16,20 @@ for f in index.html summary.md results.json bench.json; do
   test -s "$out/report/$f" || { echo "report: $f missing or empty"; exit 1; }
 done
 "$bin" gate --results "$out/report/results.json" --gates verify/gates.toml
+# The report's verification set is `rcbench verify --all`'s: the same ids with the same
+# values (the report ran it at its own tracking.periods, 40 then 60, until 2026-12-17).
+"$bin" verify --all --out "$out/verify-all.json" >"$out/verify-all.log"
+python3 - "$out/report/results.json" "$out/verify-all.json" <<'PY'
+import json, sys
+def ids(path):
+    return {r["id"]: r["value"] for r in json.load(open(path))["results"]}
+report, verify = ids(sys.argv[1]), ids(sys.argv[2])
+missing = sorted(set(verify) - set(report))
+differ = sorted(i for i in verify if i in report and report[i] != verify[i])
+for i in (missing + differ)[:10]:
+    print("report: verify --all id", i, "report", report.get(i), "verify", verify[i])
+if missing or differ:
+    sys.exit(f"report: {len(missing)} verify --all ids missing, {len(differ)} differ")
+print(f"report: the {len(verify)} verify --all ids agree")
+PY
 echo "report: default run $((end - start)) s"
