@@ -165,11 +165,16 @@ std::vector<ClaimCheck> CheckPaperClaims(const ClaimOptions& opt) {
     out.push_back(Make("paper000/fig8/hann/cond4", "Hann window satisfies (4) below 1 kHz",
                        h4.value, 0.0, 1.0 - 1e-12,
                        "worst at " + std::to_string(h4.worst_freq_hz) + " Hz"));
+    // Over the full band: (2) holds; (4) is not the paper's claim there (H1 keeps (2)), so
+    // the reading "(4) everywhere" is checked as < 1 too and is expected not to hold (1.075
+    // at 3.5 kHz), a regression gate on its value. With [0, inf) it could never fail.
     for (const CheckResult& c : SmallGainChecks(hann, g))
       if (c.name == "cond4" || c.name == "cond2")
-        out.push_back(Make("paper000/fig8/hann/" + c.name + "_full_band", "Hann: " + c.message,
-                           c.value, 0.0, c.name == "cond2" ? 1.0 - 1e-12 : INFINITY,
-                           "worst at " + std::to_string(c.worst_freq_hz) + " Hz"));
+        out.push_back(Make("paper000/fig8/hann/" + c.name + "_full_band",
+                           "Hann: " + c.name + " < 1 over the full band" +
+                               (c.name == "cond4" ? " (a reading, not the paper's claim)" : ""),
+                           c.value, 0.0, 1.0 - 1e-12,
+                           "worst at " + std::to_string(c.worst_freq_hz) + " Hz; " + c.message));
     const ArgumentPrincipleResult ar =
         ArgumentPrincipleTest(BuildLoop(rect, PlantModelFromSpec(pp.spec)));
     out.push_back(Make(

@@ -13,6 +13,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // v[0] = plant response, v[1..] = the structure's parts in ExtractParts order.
 using PartFn = std::function<Complex(const std::vector<Complex>& v, double k)>;
@@ -52,8 +53,9 @@ double DenRadius(const TransferFunction& g) { return SpectralRadius(g.den); }
 
 // A pole on the unit circle (an integrating I or C at z = 1) makes a condition inf * 0 = NaN
 // at exactly that frequency, although the condition itself is continuous there (I G S -> 1).
-// Such a point is read at this offset instead, a millionth of the finest grid step (2 pi /
-// 2^22), where the response is finite and within rounding of the limit. A condition that is
+// Such a point is read at this offset instead, a millionth of a 2^22-point grid's step
+// (1/60000 of the finest, 2^26, GridSizeFor's cap), where the response is finite and within
+// rounding of the limit. A condition that is
 // still not a number there is reported as +inf: it cannot pass.
 constexpr double kPoleOffsetRadPerSample = 1.5e-12;
 
@@ -155,11 +157,17 @@ std::vector<CheckResult> SmallGainChecks(const ControllerDesign& d, const Transf
     out.push_back({"closed-loop-stable", rho, 1.0, rho < 1.0, kNaN,
                    "spectral radius of 1 + C G (char. polynomial roots)"});
     const Margins mg = LoopMargins(Series(c, g), opt);
-    out.push_back({"inverse-gain-margin", 1.0 / mg.gain_margin, 1.0, 1.0 / mg.gain_margin < 1.0,
-                   mg.phase_crossover_hz,
-                   "1/GM at the phase crossover; phase margin " +
-                       std::to_string(mg.phase_margin_deg) + " deg at " +
-                       std::to_string(mg.gain_crossover_hz) + " Hz"});
+    // A margin is a distance from instability, so it exists only for a stable loop: the
+    // crossovers seen on the circle miss one at DC (an integrator on a plant of negative DC
+    // gain), where an unstable loop read 1/GM = 0.06 and passed. Unstable: 1/GM = inf.
+    const bool stable = rho < 1.0;
+    const double inv_gm = stable ? 1.0 / mg.gain_margin : kInf;
+    out.push_back({"inverse-gain-margin", inv_gm, 1.0, inv_gm < 1.0, mg.phase_crossover_hz,
+                   stable ? "1/GM at the phase crossover; phase margin " +
+                                std::to_string(mg.phase_margin_deg) + " deg at " +
+                                std::to_string(mg.gain_crossover_hz) + " Hz"
+                          : "no margin: the closed loop is unstable (spectral radius " +
+                                std::to_string(rho) + ")"});
     return out;
   }
   int span = static_cast<int>(std::max(g.num.size() + std::max(g.delay, 0), g.den.size()));

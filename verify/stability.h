@@ -16,8 +16,8 @@
 
 namespace rcbench {
 
-// The outcome of one check: value against bound (pass iff value < bound unless
-// `at_least` is set, then pass iff value >= bound), and where it was worst.
+// The outcome of one check: value against bound (pass iff value < bound, and any side
+// condition the check names in its message), and where it was worst.
 struct CheckResult {
   std::string name;  // e.g. "cond2", "S-stable", "small-gain"
   double value = 0.0;

@@ -195,6 +195,28 @@ TEST_CASE("feedback structure: margins of a known loop") {
   CHECK(mg.gain_margin == Approx(4.0).epsilon(1e-6));  // |L(-1)| = 0.5/2 = 0.25
 }
 
+TEST_CASE("feedback structure: an unstable loop has no gain margin to pass") {
+  // C = 0.1 z^-1 / (1 - z^-1) on G = -z^-1 0.5 / (1 - 0.5 z^-1): the negative DC gain makes
+  // the integrator push the wrong way (a closed-loop pole above 1), and the only phase
+  // crossover on the circle is at w = pi with |L| = 0.05 / 3: 1/GM read 0.017 and passed.
+  ControllerDesign d;
+  d.variant = "hand-i";
+  d.structure = "feedback";
+  d.sample_period_s = kTs;
+  d.blocks.push_back({"PID", {{0.1}, {1.0, -1.0}, 1, kTs}});
+  const TransferFunction g{{-0.5}, {1.0, -0.5}, 1, kTs};
+  const auto r = SmallGainChecks(d, g);
+  REQUIRE(r.size() == 2);
+  CHECK(r[0].value > 1.0);
+  CHECK_FALSE(r[0].pass);
+  CHECK(r[1].name == "inverse-gain-margin");
+  CHECK_FALSE(r[1].pass);
+  CHECK(std::isinf(r[1].value));
+  CHECK_THAT(r[1].message, Catch::Contains("unstable"));
+  const Margins mg = LoopMargins(Series(d.blocks[0].tf, g));
+  CHECK(1.0 / mg.gain_margin == Approx(0.05 / 3.0).epsilon(1e-9));  // what it used to report
+}
+
 TEST_CASE("phase margin is signed: a loop past -180 deg at crossover reads negative") {
   // L = z^-3 / (1 - z^-1): |L| = 1 / (2 sin(w/2)) = 1 at w = pi/3, where arg L = -2.5 w -
   // pi/2 = -240 deg: PM = -60 deg (the closed loop z^3 - z^2 + 1 has poles of radius 1.15).

@@ -36,7 +36,7 @@ TEST_CASE("shards merge to the unsharded sweep, merge rejects duplicates and gap
   CHECK_THROWS_AS(MergeSweepRows({a}, 8), std::invalid_argument);
   CHECK_THROWS_AS(ParseShard("2/2"), std::invalid_argument);
   CHECK_THROWS_AS(ParseShard("1-2"), std::invalid_argument);
-  // The nominal stage with no extra delay is stable; the summary counts it.
+  // Some point is stable (0.8 or 1.2 x the resonance, no extra delay); the summary counts it.
   const std::vector<SweepSummary> sum = SummariseSweep(all);
   REQUIRE(sum.size() == 1);
   CHECK(sum[0].points == 8);
