@@ -30,7 +30,9 @@ for corpus in fuzz/corpus/*/; do
   name=$(basename "$corpus")
   bin=build-ci-fuzz/bin/fuzz_$name
   if [ ! -x "$bin" ]; then
-    echo "fuzz: $name: SKIPPED, target not built ($(grep "fuzz_$name: skipped" build-ci-fuzz/configure.log || echo 'see configure.log'))"
+    # A corpus without its target is a failure: a gate that fuzzes nothing must not pass.
+    echo "fuzz: $name: FAILED, target not built ($(grep "fuzz_$name: skipped" build-ci-fuzz/configure.log || echo 'see configure.log'))"
+    status=1
     continue
   fi
   rm -rf "build-ci-fuzz/new/$name"
