@@ -95,16 +95,25 @@ double TscTicksPerNs() {
   return ticks_per_ns;
 }
 
-std::uint64_t TscOverheadTicks() {
-  static const std::uint64_t overhead = [] {
+double MeanOverheadTicks(const std::vector<std::uint64_t>& readings, std::uint64_t max_ticks) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::uint64_t v : readings)
+    if (v <= max_ticks) sum += double(v), ++n;
+  return n > 0 ? sum / double(n) : 0.0;
+}
+
+double TscOverheadTicks() {
+  static const double overhead = [] {
+    // A pair never takes this long unless the thread was away (the tick costs 10-50 us).
+    constexpr double kMaxPairNs = 500.0;
     std::vector<std::uint64_t> t(10001);
     for (auto& v : t) {
       const std::uint64_t t0 = ReadTsc();
       const std::uint64_t t1 = ReadTsc();
       v = t1 - t0;
     }
-    std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
-    return t[t.size() / 2];
+    return MeanOverheadTicks(t, static_cast<std::uint64_t>(kMaxPairNs * TscTicksPerNs()));
   }();
   return overhead;
 }
@@ -183,20 +192,22 @@ double GridPercentile(const std::vector<std::uint64_t>& sorted, double p, double
 StepStats SummariseTicks(std::vector<std::uint64_t>& ticks, std::size_t allocs) {
   StepStats s;
   if (ticks.empty()) return s;
-  const std::uint64_t oh = TscOverheadTicks();
-  for (auto& t : ticks) t = t > oh ? t - oh : 0;
+  // Percentiles of the raw readings less the overhead (a fraction of a tick, not on the
+  // grid, so it is subtracted from the statistics, which commute with a shift).
+  const double oh = TscOverheadTicks();
   const double k = 1.0 / TscTicksPerNs();
+  auto ns = [&](double ticks_value) { return std::max(0.0, ticks_value - oh) * k; };
   double sum = 0;
   for (auto t : ticks) sum += double(t);
-  s.mean_ns = sum / ticks.size() * k;
+  s.mean_ns = ns(sum / ticks.size());
   std::sort(ticks.begin(), ticks.end());
   const double q = TickStep(ticks);
   s.tick_step = q;
-  s.median_grid_ns = ticks[ticks.size() / 2] * k;
-  s.p999_grid_ns = ticks[std::min(ticks.size() - 1, ticks.size() * 999 / 1000)] * k;
-  s.median_ns = GridPercentile(ticks, 0.5, q) * k;
-  s.p999_ns = GridPercentile(ticks, 0.999, q) * k;
-  s.max_ns = ticks.back() * k;
+  s.median_grid_ns = ns(double(ticks[ticks.size() / 2]));
+  s.p999_grid_ns = ns(double(ticks[std::min(ticks.size() - 1, ticks.size() * 999 / 1000)]));
+  s.median_ns = ns(GridPercentile(ticks, 0.5, q));
+  s.p999_ns = ns(GridPercentile(ticks, 0.999, q));
+  s.max_ns = ns(double(ticks.back()));
   s.allocs_per_step = double(allocs) / ticks.size();
   return s;
 }
@@ -234,8 +245,8 @@ void ReportStep(benchmark::State& state, double ns_per_step, std::size_t total_t
                 const StepStats& stats, double ratio) {
   state.SetItemsProcessed(state.iterations());
   state.counters["taps"] = double(total_taps);
-  if (total_taps > 0)
-    state.counters["ratio_to_limit"] = ratio > 0.0 ? ratio : ns_per_step / AlignedDotNs(total_taps);
+  if (total_taps > 0) state.counters["ratio_to_limit"] = ratio;
+  state.counters["tsc_overhead_ns"] = TscOverheadTicks() / TscTicksPerNs();
   state.counters["ns_per_step"] = ns_per_step;
   state.counters["mean_ns"] = stats.mean_ns;
   state.counters["median_ns"] = stats.median_ns;

@@ -70,8 +70,13 @@ std::uint64_t ReadTsc() noexcept;
 // seen while pinned to vCPU 0 or 1; sched_getcpu() said 0 or 1), so a change means the
 // hypervisor moved the vCPU, with cold caches and TLB.
 std::uint64_t ReadTsc(unsigned& cpu) noexcept;
-// Timer overhead (ticks) of an empty timed region, subtracted from every sample.
-std::uint64_t TscOverheadTicks();
+// Timer overhead (ticks) of an empty timed region, subtracted from every sample: the mean
+// of 10001 back-to-back rdtscp pairs. On a clock that advances in steps of q ticks a pair
+// of d < q reads 0 or q with the stamps' random phase: its mean is d, its median (used
+// until 2026-12-17) 0 or a whole step, up to 5 ns off on every percentile.
+double TscOverheadTicks();
+// The mean of the readings at most max_ticks (longer ones were interrupted).
+double MeanOverheadTicks(const std::vector<std::uint64_t>& readings, std::uint64_t max_ticks);
 
 // The step in which the clock advances, in ticks, from sorted intervals: the TSC of
 // these VMs counts in 10 ns steps, 21 ticks on a 2.1 GHz host and 24.5 on a 2.445 GHz
@@ -187,7 +192,8 @@ class LatencyRecorder {
       if (!migrated && longest <= threshold_) {
         std::copy(chunk_ticks_.begin(), chunk_ticks_.begin() + m, ticks_.begin() + kept_);
         kept_ += m;
-      } else {  // set aside, and re-warm the caches the other tenant took
+        ++kept_chunks_;  // counted: a Record() that ends mid-chunk keeps a partial one
+      } else {           // set aside, and re-warm the caches the other tenant took
         if (migrated) {
           ++migrations_;
         } else {
@@ -215,7 +221,7 @@ class LatencyRecorder {
     s.steps = steps_;
     s.kept_steps = kept_;
     s.away_chunks = away_;
-    s.kept_chunks = (kept_ + chunk_ - 1) / chunk_;
+    s.kept_chunks = kept_chunks_;
     s.migrations = migrations_;
     s.away_threshold_ns = double(threshold_) / TscTicksPerNs();
     s.all_median_ns = all.median_ns;
@@ -233,7 +239,8 @@ class LatencyRecorder {
   std::vector<std::uint64_t> chunk_ticks_;  // the chunk being timed
   std::vector<std::uint64_t> all_ticks_;    // set-aside steps, then every step
   std::vector<std::uint64_t> scratch_;
-  std::size_t kept_ = 0, k_ = 0, attempts_ = 0, away_ = 0, migrations_ = 0, allocs_ = 0;
+  std::size_t kept_ = 0, k_ = 0, attempts_ = 0, away_ = 0, migrations_ = 0, allocs_ = 0,
+              kept_chunks_ = 0;
   std::uint64_t threshold_ = ~std::uint64_t{0};
   unsigned cpu_ = 0;
   std::optional<StepStats> summary_;
@@ -481,12 +488,12 @@ double InterleavedSpeedup(F& step, G& anchor) {
   return r > 0.0 ? 1.0 / r : 0.0;
 }
 
-// Sets the counters of a Step() benchmark: ratio_to_limit (ns per step over the aligned
-// dot of total_taps, same process; `ratio` if given, else against AlignedDotNs()), taps,
-// mean/median/p999/max ns from the histogram, p999_over_median, allocs_per_step; plus
-// items processed (one per iteration).
+// Sets the counters of a Step() benchmark: ratio_to_limit (`ratio`: InterleavedRatioToLimit
+// of the step against the aligned dot of total_taps, same process; none if total_taps is
+// 0), taps, mean/median/p999/max ns from the histogram, p999_over_median, allocs_per_step;
+// plus items processed (one per iteration).
 void ReportStep(benchmark::State& state, double ns_per_step, std::size_t total_taps,
-                const StepStats& stats, double ratio = 0.0);
+                const StepStats& stats, double ratio);
 
 // Number of single steps timed for the latency histogram: at least 20000 (p99.9 then
 // rests on 20 samples), fewer for long filters to bound the run time.

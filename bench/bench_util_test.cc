@@ -188,6 +188,41 @@ TEST_CASE("LatencyRecorder's step index runs on from one run to the next") {
   CHECK(r.Summary().kept_steps == 1000);
 }
 
+TEST_CASE("LatencyRecorder counts the chunks it kept, partial ones included") {
+  // Two runs of 350 steps in chunks of 300: 300 + 50 each, four kept chunks (more if a
+  // chunk was set aside and re-timed). The count from kept steps, ceil(700 / 300) = 3, was
+  // short by one partial chunk per run.
+  LatencyRecorder r([](std::size_t k) { return double(k); }, 700, 300);
+  r.Record(350);
+  r.Record(350);
+  const StepStats s = r.Summary();
+  REQUIRE(s.kept_steps == 700);
+  CHECK(s.kept_chunks >= 4);
+}
+
+TEST_CASE("the rdtscp overhead is the mean reading: unbiased on a 10 ns clock") {
+  // A pair lasting d < one step q reads 0 or q depending on the stamps' phase: its median
+  // is 0 or a whole step (what was subtracted until 2026-12-17), its mean d.
+  constexpr double kQ = 21.0;  // ticks per 10 ns step on the 2.1 GHz host (whole ticks)
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> phase(0.0, kQ);
+  for (double d : {4.0, 10.0, 15.0, 30.0}) {
+    CAPTURE(d);
+    std::vector<std::uint64_t> readings(10001);
+    for (auto& v : readings) {
+      const double t0 = phase(rng), t1 = t0 + d;
+      v = static_cast<std::uint64_t>(std::floor(t1 / kQ) * kQ - std::floor(t0 / kQ) * kQ);
+    }
+    readings[17] = 250'000;  // one pair held up by the timer tick: not part of the overhead
+    constexpr double kMeanTol = 0.6;  // ticks: > 5 sigma of a 10001-reading mean (<= 0.105)
+    CHECK(std::abs(MeanOverheadTicks(readings, 2'000) - d) < kMeanTol);
+    if (d < kQ / 2) {  // the median reads 0 here, a step above kQ / 2: off by d or q - d
+      std::nth_element(readings.begin(), readings.begin() + 5000, readings.end());
+      CHECK(std::abs(double(readings[5000]) - d) >= std::min(d, kQ - d));
+    }
+  }
+}
+
 TEST_CASE("LatencyRecorder's Summary can be asked twice without counting kept steps twice") {
   // 40 steps held up for 200 us in 20000 of 1 us: their 40 set-aside chunks of 50 steps
   // make 0.18 % of the 22000 timed steps slow, so the all-steps p99.9 is a held one. Kept

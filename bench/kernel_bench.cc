@@ -271,7 +271,9 @@ void BM_PartitionedStep(benchmark::State& state) {
       if (!levels.empty()) floors.push_back(StreamFloor(median_ns, levels, steps, chunk));
       return floors;
     });
-    ReportStep(state, ns, n, r.step);
+    // Interleaved with the dot of n taps, as every Step() row (it was the cached dot).
+    auto partitioned_x = [&](double v) { return f.Step(v); };
+    ReportStep(state, ns, n, r.step, InterleavedRatioToLimit(partitioned_x, n));
     state.counters["floor_taps"] = double(r.floors[0].size.taps);
     state.counters["floor_reps"] = double(r.floors[0].size.reps);
     ReportFloor(state, "floor", r.floors[0].stream->Summary());
