@@ -156,6 +156,15 @@ ReportConfig ParseReportConfig(const std::string& text, const std::string& file,
   r.Names(root, "presets", kPresets, c.presets);
   r.Names(root, "variants", kVariants, c.variants);
   r.Names(root, "references", kReferences, c.references);
+  // Without a `variants` key, selecting stages selects their variants; a variant named
+  // explicitly must run on a selected stage.
+  if (!root.get("variants") && root.get("presets"))
+    c.variants.erase(std::remove_if(c.variants.begin(), c.variants.end(),
+                                    [&](const std::string& v) {
+                                      return std::find(c.presets.begin(), c.presets.end(),
+                                                       OwnPreset(v)) == c.presets.end();
+                                    }),
+                     c.variants.end());
   if (const std::string v = VariantOffStage(c); !v.empty()) {
     const toml::node* n = root.get("variants") ? root.get("variants") : root.get("presets");
     throw InputError(file, n ? static_cast<int>(n->source().begin.line) : 0,

@@ -79,6 +79,10 @@ TEST_CASE("report config: the example file parses and bad keys are named", "[rep
     CHECK(e.line() == 2);
     CHECK_THAT(e.what(), Catch::Contains("paper-noncausal-fir"));
   }
+  // Stages without a variants key select their own variants.
+  const ReportConfig one_stage =
+      ParseReportConfig("presets = [\"paper-fir-inversion\"]\n", "x.toml");
+  CHECK(one_stage.variants == std::vector<std::string>{"zpetc-rc", "fir-inverse-rc"});
   ReportConfig off_stage;
   off_stage.presets = {"paper-noncausal-fir"};
   CHECK_THROWS_WITH(ValidateReportConfig(off_stage), Catch::Contains("zpetc-rc"));
