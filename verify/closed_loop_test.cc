@@ -6,6 +6,7 @@
 
 #include "plant/modal_plant.h"
 #include "verify/argument_principle.h"
+#include "verify/hand_designs_test.h"
 #include "verify/loop.h"
 
 namespace rcbench {
@@ -98,11 +99,7 @@ ModalSpec RandomPlant(std::mt19937_64& rng) {
 
 TEST_CASE("closed-loop matrix of a plain loop has the characteristic-polynomial roots") {
   // G = z^-1 / (1 - 0.5 z^-1), C = k: closed-loop pole 0.5 - k.
-  ControllerDesign d;
-  d.variant = "gain";
-  d.structure = "feedback";
-  d.sample_period_s = kTs;
-  d.blocks.push_back({"C", TransferFunction::Gain(1.2, kTs)});
+  ControllerDesign d = testing::HandFeedback("gain", "C", TransferFunction::Gain(1.2, kTs));
   const LoopModel loop = BuildLoop(d, {TransferFunction{{1.0}, {1.0, -0.5}, 1, kTs}, std::nullopt});
   const ClosedLoopSpectrum s = ClosedLoopEigen(loop);
   CHECK(s.states == 1);
@@ -123,11 +120,7 @@ TEST_CASE("argument principle refuses a block whose poles cannot be computed") {
   // A plant state space whose state matrix holds a NaN: its eigenvalues are undefined. A
   // NaN root compares as inside the contour (NaN > rho is false), so counting it would
   // lower the open-loop count P and could turn an unstable loop into a stable verdict.
-  ControllerDesign d;
-  d.variant = "gain";
-  d.structure = "feedback";
-  d.sample_period_s = kTs;
-  d.blocks.push_back({"C", TransferFunction::Gain(1.2, kTs)});
+  ControllerDesign d = testing::HandFeedback("gain", "C", TransferFunction::Gain(1.2, kTs));
   StateSpace ss;
   ss.a = Eigen::MatrixXd::Constant(1, 1, std::nan(""));
   ss.b = Eigen::MatrixXd::Ones(1, 1);

@@ -6,6 +6,7 @@
 
 #include "plant/frequency_response_data.h"
 #include "plant/modal_plant.h"
+#include "verify/hand_designs_test.h"
 #include "verify/loop.h"
 
 namespace rcbench {
@@ -181,11 +182,7 @@ TEST_CASE("checks on raw data agree with the model on the data's own bins") {
 
 TEST_CASE("feedback structure: margins of a known loop") {
   // L = k z^-1 / (1 - z^-1): phase -90 - w/2 ... crosses -180 at w = pi where |L| = k/2.
-  ControllerDesign d;
-  d.variant = "hand-i";
-  d.structure = "feedback";
-  d.sample_period_s = kTs;
-  d.blocks.push_back({"PID", {{0.5}, {1.0, -1.0}, 1, kTs}});
+  const ControllerDesign d = testing::HandFeedback("hand-i", "PID", {{0.5}, {1.0, -1.0}, 1, kTs});
   const auto r = SmallGainChecks(d, TransferFunction::Gain(1.0, kTs));
   REQUIRE(r.size() == 2);
   // Closed loop 1 - z^-1 + 0.5 z^-1: pole 0.5.
@@ -199,11 +196,7 @@ TEST_CASE("feedback structure: an unstable loop has no gain margin to pass") {
   // C = 0.1 z^-1 / (1 - z^-1) on G = -z^-1 0.5 / (1 - 0.5 z^-1): the negative DC gain makes
   // the integrator push the wrong way (a closed-loop pole above 1), and the only phase
   // crossover on the circle is at w = pi with |L| = 0.05 / 3: 1/GM read 0.017 and passed.
-  ControllerDesign d;
-  d.variant = "hand-i";
-  d.structure = "feedback";
-  d.sample_period_s = kTs;
-  d.blocks.push_back({"PID", {{0.1}, {1.0, -1.0}, 1, kTs}});
+  const ControllerDesign d = testing::HandFeedback("hand-i", "PID", {{0.1}, {1.0, -1.0}, 1, kTs});
   const TransferFunction g{{-0.5}, {1.0, -0.5}, 1, kTs};
   const auto r = SmallGainChecks(d, g);
   REQUIRE(r.size() == 2);
