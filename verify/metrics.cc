@@ -15,6 +15,8 @@ TrackingMetrics ComputeMetrics(const std::vector<double>& r, const std::vector<d
   if (n <= 0) throw std::invalid_argument("ComputeMetrics: period_samples must be > 0");
   if (opt.metric_periods < 1) throw std::invalid_argument("metric_periods must be >= 1");
   if (!(opt.converge_factor > 1.0)) throw std::invalid_argument("converge_factor must be > 1");
+  if (opt.converge_window_periods < 1)
+    throw std::invalid_argument("converge_window_periods must be >= 1");
   const long periods = static_cast<long>(r.size()) / n;
   if (periods < opt.metric_periods)
     throw std::invalid_argument(
@@ -48,9 +50,15 @@ TrackingMetrics ComputeMetrics(const std::vector<double>& r, const std::vector<d
   m.e_rms_um = std::sqrt(s2 / len);
   m.e_max_pct = m.range_um > 0 ? 100.0 * emax / m.range_um : inf;
   m.e_rms_pct = m.range_um > 0 ? 100.0 * m.e_rms_um / m.range_um : inf;
+  // Windows of win periods, starting at periods - win down to 0 (a shorter run: one window).
   const double limit = opt.converge_factor * m.e_rms_um;
-  for (long p = periods - 1; p >= 0 && m.period_e_rms_um[p] <= limit; --p)
+  const long win = std::min<long>(opt.converge_window_periods, periods);
+  for (long p = periods - win; p >= 0; --p) {
+    double window_sq = 0;
+    for (long q = p; q < p + win; ++q) window_sq += m.period_e_rms_um[q] * m.period_e_rms_um[q];
+    if (!(std::sqrt(window_sq / win) <= limit)) break;
     m.periods_to_converge = static_cast<int>(p) + 1;
+  }
   // Error at harmonic h of the fundamental: bin h * metric_periods of the window DFT.
   for (int h = 1; h <= opt.harmonics && h < n / 2; ++h) {
     std::complex<double> acc = 0;

@@ -12,10 +12,14 @@ namespace rcbench {
 
 struct MetricOptions {
   int metric_periods = 5;  // last periods the metrics are taken over, >= 1
-  // Convergence criterion "rms-within-10%": the first period from which every period's
-  // rms error stays <= converge_factor * (rms error over the metric window).
-  double converge_factor = 1.1;  // > 1
-  int harmonics = 20;            // harmonics of the error spectrum, >= 1
+  // Convergence criterion "rms-within-10%": the first period p from which the rms error over
+  // every run of converge_window_periods consecutive periods starting at or after p stays
+  // <= converge_factor * (rms error over the metric window). One period's rms under white
+  // sensor noise scatters by about 1/sqrt(2 N) (4.5 % at N = 250), so a one-period window
+  // let a single noisy late period decide; five periods cut that scatter by sqrt(5).
+  double converge_factor = 1.1;     // > 1
+  int converge_window_periods = 5;  // >= 1; 1 = every single period
+  int harmonics = 20;               // harmonics of the error spectrum, >= 1
 };
 
 struct TrackingMetrics {

@@ -8,6 +8,7 @@
 #include "plant/decorators.h"
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
+#include "testing/noise.h"
 #include "variants/standard_rc.h"
 #include "verify/floor.h"
 #include "verify/loop.h"
@@ -72,6 +73,32 @@ TEST_CASE("metrics follow paper 000 Sec. IV-C") {
   // The error is DC only: every harmonic is ~0.
   for (double h : m.harmonic_error_um) CHECK(h < 1e-12);
   CHECK_THROWS_AS(ComputeMetrics(r, y, 300, kTs, opt), std::invalid_argument);  // 3 periods < 5
+}
+
+TEST_CASE("periods to converge: a noisy steady state does not read as a late convergence") {
+  // 60 periods of 250 samples: an error of 1 in the first 3 periods, then white noise of
+  // std 0.01 alone, over 20 seeds. One period's rms scatters by ~1/sqrt(2 * 250) = 4.5 %,
+  // so over 57 noise-only periods some period often lies above 1.1x the window's rms;
+  // five-period windows scatter by ~2 % and stay below it.
+  const int n = 250, periods = 60, seeds = 20;
+  int late_single = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const std::vector<double> noise = testing::GaussianNoise(periods * n, seed);
+    std::vector<double> r(periods * n, 0.0), y(periods * n);
+    for (int i = 0; i < periods * n; ++i) y[i] = (i < 3 * n ? 1.0 : 0.0) + 0.01 * noise[i];
+    MetricOptions single;
+    single.converge_window_periods = 1;
+    const TrackingMetrics m1 = ComputeMetrics(r, y, n, kTs, single);
+    const TrackingMetrics m5 = ComputeMetrics(r, y, n, kTs, {});
+    CAPTURE(seed, m1.periods_to_converge, m5.periods_to_converge);
+    CHECK(m5.periods_to_converge == 4);
+    if (m1.periods_to_converge > 4) ++late_single;
+  }
+  CAPTURE(late_single);
+  CHECK(late_single >= seeds / 4);  // the fragility the window removes
+  MetricOptions bad;
+  bad.converge_window_periods = 0;
+  CHECK_THROWS_AS(ComputeMetrics({0.0}, {0.0}, 1, kTs, bad), std::invalid_argument);
 }
 
 TEST_CASE("simulation of standard-rc agrees with the linear prediction and sits above the floor") {
