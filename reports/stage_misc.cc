@@ -11,6 +11,7 @@
 #include "variants/fir_inverse_rc.h"
 #include "variants/noncausal_fir_rc.h"
 #include "variants/pid_notch.h"
+#include "variants/presets.h"
 #include "variants/standard_rc.h"
 #include "variants/zpetc_rc.h"
 #include "verify/stability.h"
@@ -129,8 +130,8 @@ void StageMeasuredData(ReportContext& ctx) {
     s.notch_freq_hz = f1;
     s.notch_zeta = z1;
     s.q_cutoff_hz = std::min(200.0, 0.2 / ts);
-    s.m1_samples = std::min(4, n / 4);
-    s.m2_samples = std::min(4, n / 4);
+    s.m1_samples = std::min(Paper002LeadSamples(ts), n / 4);
+    s.m2_samples = std::min(Paper002LeadSamples(ts), n / 4);
     designs.push_back(DesignStandardRc(s));
   }
   if (want("noncausal-fir-rc")) {

@@ -1,5 +1,6 @@
 #include "variants/presets.h"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -61,6 +62,18 @@ int PresetPeriodSamples(const std::string& preset) {
                               "' (allowed: paper-fir-inversion, paper-noncausal-fir)");
 }
 
+int Paper002LeadSamples(double sample_period_s) {
+  if (!(sample_period_s > 0.0) || !std::isfinite(sample_period_s))
+    throw std::invalid_argument("Paper002LeadSamples: sample_period_s = " +
+                                std::to_string(sample_period_s) + ", allowed > 0");
+  const double lead = kPaper002LeadS / sample_period_s;
+  if (!(lead < 1e9))
+    throw std::invalid_argument(
+        "Paper002LeadSamples: sample_period_s = " + std::to_string(sample_period_s) +
+        " gives a lead of " + std::to_string(lead) + " samples, allowed < 1e9");
+  return static_cast<int>(std::lround(lead));
+}
+
 PidNotchSpec PidNotchPresetSpec(const std::string& preset) {
   const StageFacts f = FactsOf(preset);
   PidNotchSpec s;
@@ -78,8 +91,8 @@ StandardRcSpec StandardRcPresetSpec(const std::string& preset) {
   StandardRcSpec s;
   s.period_samples = f.period_samples;  // N = 500 at 10 kHz: the 20 Hz period (docs)
   s.q_cutoff_hz = 200.0;                // first-order Butterworth, designed at the stage's rate
-  s.m1_samples = 4;                     // (18)
-  s.m2_samples = 4;
+  s.m1_samples = Paper002LeadSamples(f.sample_period_s);  // (18), 0.8 ms: 8 at 10 kHz
+  s.m2_samples = Paper002LeadSamples(f.sample_period_s);
   s.d_ki_per_s = 200.0 * f.gain_scale;  // the DC residue of (16), (0.0025 + 0.0175)/Ts
   s.notch_freq_hz = f.first_mode_hz;
   s.notch_zeta = f.first_mode_zeta;

@@ -7,6 +7,7 @@
 
 #include "plant/presets.h"
 #include "variants/inverse_presets.h"
+#include "variants/standard_rc.h"
 
 namespace rcbench {
 namespace {
@@ -23,8 +24,8 @@ TEST_CASE("presets: the own-stage specs are paper 002's stated numbers") {
   const StandardRcSpec s = PaperNoncausalFirStandardRcSpec();
   CHECK(s.period_samples == 500);
   CHECK(s.q_cutoff_hz == 200.0);
-  CHECK(s.m1_samples == 4);
-  CHECK(s.m2_samples == 4);
+  CHECK(s.m1_samples == 8);
+  CHECK(s.m2_samples == 8);
   CHECK(s.d_ki_per_s == 200.0);
   CHECK(s.notch_freq_hz == 509.0);
   CHECK(s.notch_zeta == 0.0045);
@@ -39,6 +40,28 @@ TEST_CASE("presets: the own-stage specs are paper 002's stated numbers") {
   const InversePresetIdentification id = InversePresetIdentificationFor("paper-fir-inversion");
   CHECK(id.period_samples == 250);
   CHECK(id.fit_order == 6);
+}
+
+TEST_CASE("presets: the leads of (18) cancel the low-frequency delay of the Q they follow") {
+  // (18)'s z^4 is Q (17)'s rounded DC group delay at 5 kHz, where (17) was designed; at
+  // any rate the lead time of 0.8 ms in samples is the rounded delay of Q redesigned there.
+  constexpr double kPhaseStepRadPerSample = 1e-6;  // finite-difference step of the slope
+  for (const double rate_hz : {5000.0, 10000.0, 20000.0}) {
+    StandardRcSpec s = PaperNoncausalFirStandardRcSpec();
+    s.sample_period_s = 1.0 / rate_hz;
+    s.period_samples = static_cast<int>(rate_hz / 20.0);
+    s.m1_samples = s.m2_samples = Paper002LeadSamples(s.sample_period_s);
+    const ControllerDesign d = DesignStandardRc(s);
+    const TransferFunction& q = d.Block("Q");
+    const double delay_samples =
+        -std::arg(q.AtOmega(kPhaseStepRadPerSample)) / kPhaseStepRadPerSample;
+    CAPTURE(rate_hz, delay_samples, s.m1_samples);
+    CHECK(s.m1_samples == static_cast<int>(std::lround(delay_samples)));
+    CHECK(s.m1_samples == static_cast<int>(std::lround(kPaper002LeadS * rate_hz)));
+  }
+  CHECK(Paper002LeadSamples(1.0 / 5000.0) == 4);  // (18) as printed, at (17)'s rate
+  CHECK_THROWS_AS(Paper002LeadSamples(0.0), std::invalid_argument);
+  CHECK_THROWS_AS(Paper002LeadSamples(1e-300), std::invalid_argument);
 }
 
 TEST_CASE("presets: every variant designs on both stages, own paper's stage first") {

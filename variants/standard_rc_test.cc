@@ -37,12 +37,13 @@ TEST_CASE("standard-rc preset: blocks, internal model and small gain on the stag
           "[standard_rc]") {
   const ControllerDesign d = DesignFromPreset("standard-rc", "paper-noncausal-fir");
   CHECK(d.period_samples == 500);
-  CHECK(d.Block("P1").delay == -4);
-  CHECK(d.Block("P2").delay == -4);
+  CHECK(d.Block("P1").delay == -8);  // (18)'s 0.8 ms lead at 10 kHz
+  CHECK(d.Block("P2").delay == -8);
+  const int m1 = -d.Block("P1").delay;
   const TransferFunction c = ControllerLaw(d);
   // Internal model: |C| peaks at the harmonics of 1/(N Ts) = 20 Hz where Q passes; Q's
-  // phase (only partly cancelled by P1) leaves |1 - W| > 0 there and the peaks fall with k
-  // (paper 002 Sec. IV-E, Fig. 14).
+  // gain and its phase beyond P1's linear lead leave |1 - W| > 0 there and the peaks fall
+  // with k (paper 002 Sec. IV-E, Fig. 14).
   double last = INFINITY;
   for (int k = 1; k <= 3; ++k) {
     const double peak = std::abs(c.AtHz(20.0 * k)), valley = std::abs(c.AtHz(20.0 * k + 10.0));
@@ -61,7 +62,7 @@ TEST_CASE("standard-rc preset: blocks, internal model and small gain on the stag
     const double f = 5000.0 * n / 100000.0;
     const std::complex<double> gi = g.AtHz(f) * i.AtHz(f);
     const std::complex<double> w =
-        d.Block("Q").AtHz(f) * std::polar(1.0, -2 * kPi * f * kTs * (d.period_samples - 4));
+        d.Block("Q").AtHz(f) * std::polar(1.0, -2 * kPi * f * kTs * (d.period_samples - m1));
     const double v = std::abs(w * (1.0 - d.Block("P2").AtHz(f) * gi / (1.0 + gi)));
     if (v > worst) worst = v, worst_f = f;
   }

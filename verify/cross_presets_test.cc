@@ -80,10 +80,10 @@ TEST_CASE("cross-stage specs follow the stated rules", "[verify][presets]") {
   CHECK(pid.ki_per_s * dc == Approx(500.0 * 1.9).epsilon(kRoundoff));
   CHECK(rc.d_ki_per_s * dc == Approx(200.0 * 1.9).epsilon(kRoundoff));
   CHECK(fir.rc_gain * dc == Approx(0.3 * 1.9).epsilon(kRoundoff));
-  // Unchanged: Q and FIR cut-offs in Hz, the leads (18), the window.
+  // Unchanged: Q and FIR cut-offs in Hz, the lead time of (18), the window.
   CHECK(rc.q_cutoff_hz == 200.0);
-  CHECK(rc.m1_samples == 4);
-  CHECK(rc.m2_samples == 4);
+  CHECK(rc.m1_samples == 8);
+  CHECK(rc.m2_samples == 8);
   CHECK(fir.cutoff_hz == 400.0);
   CHECK(fir.fir_taps == 0);  // 2N - 1 = 499 taps at N = 250
   // The own-stage specs are unchanged by the rules (gain scale exactly 1).
