@@ -1,5 +1,6 @@
 #include "variants/noncausal_fir_rc.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -90,9 +91,9 @@ const ControllerDesign& CheckNoncausal(const ControllerDesign& d) {
   return d;
 }
 
-// g[j] = tap of H at lag j + 1: zeros below lag delay, then num / den0.
+// H's taps num / den0 (lags delay .. delay + L - 1; the controller delays x by delay - 1).
 std::vector<double> MemoryTaps(const TransferFunction& h) {
-  std::vector<double> g(static_cast<std::size_t>(h.delay - 1), 0.0);
+  std::vector<double> g;
   for (double c : h.num) g.push_back(c / h.den[0]);
   CheckFiniteTaps(g, "parallel-rc: block H");
   return g;
@@ -104,11 +105,14 @@ NoncausalFirRcController::NoncausalFirRcController(ControllerDesign d, FirPrecis
     : design_(CheckNoncausal(d)),
       k_(design_.gains.at("K")),
       c_(design_.Block("C")),
+      delay_samples_(static_cast<std::size_t>(design_.Block("H").delay - 1)),
+      xdelay_(std::max<std::size_t>(delay_samples_, 1)),
       xfir_(MemoryTaps(design_.Block("H")), precision),
       guard_(ActuatorLimits::FromDesign(design_)) {}
 
 void NoncausalFirRcController::Reset() noexcept {
   c_.Reset();
+  xdelay_.Reset();
   xfir_.Reset();
   guard_.Reset();
 }
@@ -117,17 +121,18 @@ double NoncausalFirRcController::Step(double r, double y) noexcept {
   // The memory: s = sum over x[n-1] .. x[n-hi] pushed so far, then x[n] = e + s (or s on
   // a rejected sample, or while frozen at a limit).
   if (!guard_.Accept(r, y)) {
-    xfir_.FeedbackStep(0.0);
+    MemoryStep(0.0);
     return guard_.held();
   }
   const double e = r - y;
   const bool freeze = guard_.Freeze(e);
-  const double s = xfir_.FeedbackStep(freeze ? 0.0 : e);
+  const double s = MemoryStep(freeze ? 0.0 : e);
   return guard_.Emit(c_.Step(freeze ? 0.0 : e) + k_ * s);
 }
 
 std::size_t NoncausalFirRcController::state_bytes() const noexcept {
-  return c_.state_bytes() + xfir_.state_bytes() + sizeof(StepGuard);
+  return c_.state_bytes() + (delay_samples_ ? xdelay_.state_bytes() : 0) + xfir_.state_bytes() +
+         sizeof(StepGuard);
 }
 
 }  // namespace rcbench

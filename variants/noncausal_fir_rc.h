@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "core/aligned_fir.h"
+#include "core/filters.h"
 #include "core/transfer_function.h"
 #include "variants/block_runtime.h"
 #include "variants/controller.h"
@@ -51,9 +52,20 @@ class NoncausalFirRcController final : public Controller {
   ControllerDesign design_;
   double k_;
   BlockFilter c_;
-  // Memory x: taps g[j] = H's tap at lag j + 1 (zero below H's first lag), so before pushing
-  // x[n], Output() = sum_k h_k x[n-k] = s[n] (core/aligned_fir.h).
-  MemoryFir xfir_;
+  // s = sum_k h_k x[n-k] over H's lags lo .. lo + L - 1. The L taps alone run on
+  // x delayed by lo - 1 samples (xdelay_; none at the default L = 2N - 1, lo = 1), so a
+  // short FIR costs O(L) and keeps its symmetric fold, not O(lo + L) over leading zeros.
+  double MemoryStep(double in) noexcept {
+    if (delay_samples_ == 0) return xfir_.FeedbackStep(in);
+    const double s = xfir_.Output();
+    const double delayed = xdelay_.At(delay_samples_ - 1);
+    xdelay_.Push(in + s);
+    xfir_.Push(delayed);
+    return s;
+  }
+  std::size_t delay_samples_;  // lo - 1
+  MirroredWindow xdelay_;      // At(k) = x[n-1-k], k < lo - 1
+  MemoryFir xfir_;             // H's L taps, lag j + 1 of the delayed x
   StepGuard guard_;
 };
 

@@ -8,6 +8,7 @@
 #include "core/state_space.h"
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
+#include "testing/controller_probe.h"
 #include "variants/presets.h"
 
 namespace rcbench {
@@ -111,6 +112,37 @@ TEST_CASE("parallel-rc is the realisation that satisfies small gain with K = 0.3
   NoncausalFirRcSpec s = PaperNoncausalFirNoncausalFirRcSpec();
   s.fir_taps = 201;
   CHECK(Evaluate(DesignNoncausalFirRc(s), Stage()).parallel < 1.0);
+}
+
+TEST_CASE("noncausal-fir-rc: a short FIR runs on the delayed memory and is the law's",
+          "[noncausal_fir_rc]") {
+  // L < 2N - 1 puts H's first tap at lag lo = N - (L - 1)/2 > 1: the run-time delays x by
+  // lo - 1 samples and runs the L taps alone. Its response at z0 = rho e^jw is the law's,
+  // for the default L (no delay) and for short ones.
+  constexpr double kRho = 1.001;    // transient rho^-25000 ~ 1e-11 relative
+  constexpr double kRelTol = 1e-6;  // round-off relative to |C|, as in controller_test.cc
+  for (const int taps : {0, 201, 51, 1}) {
+    NoncausalFirRcSpec s = PaperNoncausalFirNoncausalFirRcSpec();
+    s.fir_taps = taps;
+    const ControllerDesign d = DesignNoncausalFirRc(s);
+    NoncausalFirRcController c(d);
+    const TransferFunction law = ControllerLaw(d);
+    for (double f_hz : {7.3, 20.0 + 1e-3, 311.0}) {
+      CAPTURE(taps, f_hz);
+      const std::complex<double> z0 = std::polar(kRho, 2.0 * kPi * f_hz * d.sample_period_s);
+      const std::complex<double> expected = law.AtZ(z0),
+                                 got = testing::MeasuredResponse(c, z0, 25000);
+      CAPTURE(expected, got);
+      CHECK(std::abs(got - expected) < kRelTol * std::abs(expected));
+    }
+    // A rejected sample holds the command and keeps NaN out of the delayed memory.
+    c.Reset();
+    for (int n = 0; n < 2000; ++n) {
+      const double y = n == 700 ? std::nan("") : 0.0;
+      CHECK(std::isfinite(c.Step(std::sin(2 * kPi * n / 500.0), y)));
+    }
+    CHECK(c.fault_count() == 1);
+  }
 }
 
 TEST_CASE("noncausal-fir-rc tracks a 20 Hz sine better than standard-rc", "[noncausal_fir_rc]") {
