@@ -253,6 +253,17 @@ fi
 expect_error "design: negative cut-off" absent "$T/out/design.json" "cutoff|-100" \
   design --variant noncausal-fir-rc --preset paper-noncausal-fir --cutoff-hz -100 \
   --out "$T/out/design.json"
+# An explicit 0 is refused, not read as "the preset's value" (it was, silently, until
+# 2026-12-17).
+expect_error "design: zero cut-off" absent "$T/out/design.json" "cutoff|got 0" \
+  design --variant noncausal-fir-rc --preset paper-noncausal-fir --cutoff-hz 0 \
+  --out "$T/out/design.json"
+expect_error "design: zero period" absent "$T/out/design.json" "period-samples|got 0" \
+  design --variant standard-rc --preset paper-noncausal-fir --period-samples 0 \
+  --out "$T/out/design.json"
+expect_error "design: zero FIR length" absent "$T/out/design.json" "fir-taps|got 0" \
+  design --variant noncausal-fir-rc --preset paper-noncausal-fir --fir-taps 0 \
+  --out "$T/out/design.json"
 expect_error "design: infeasible FIR length L > 2N-1" absent "$T/out/design.json" "2001" \
   design --variant noncausal-fir-rc --preset paper-noncausal-fir --fir-taps 2001 \
   --out "$T/out/design.json"

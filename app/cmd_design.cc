@@ -28,6 +28,8 @@ struct DesignOptions {
   std::string variant, preset, model, etfe, out, window;
   int period_samples = 0, fir_taps = 0;
   double cutoff_hz = 0.0;
+  // Whether the flag was on the command line (an explicit 0 is refused, not a default).
+  bool period_given = false, taps_given = false, cutoff_given = false;
 };
 
 FrequencyResponseData ReadEtfeCsv(const std::string& path) {
@@ -69,11 +71,11 @@ void RequireApplicable(const DesignOptions& o) {
   };
   const std::vector<Use> uses = {
       {"--period-samples",
-       o.period_samples != 0,
+       o.period_given,
        {"standard-rc", "noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"}},
-      {"--fir-taps", o.fir_taps != 0, {"noncausal-fir-rc"}},
+      {"--fir-taps", o.taps_given, {"noncausal-fir-rc"}},
       {"--cutoff-hz",
-       o.cutoff_hz != 0.0,
+       o.cutoff_given,
        {"standard-rc", "noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"}},
       {"--window", !o.window.empty(), {"noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"}}};
   for (const Use& u : uses) {
@@ -90,29 +92,32 @@ ControllerDesign Design(const DesignOptions& o) {
   const int given = !o.preset.empty() + !o.model.empty() + !o.etfe.empty();
   if (given != 1) throw std::invalid_argument("give exactly one of --preset, --model, --etfe");
   RequireApplicable(o);
-  if (o.cutoff_hz < 0.0 || !std::isfinite(o.cutoff_hz))
+  if (o.cutoff_given && !(o.cutoff_hz > 0.0 && std::isfinite(o.cutoff_hz)))
     throw std::invalid_argument("--cutoff-hz must be > 0 and below Nyquist, got " +
                                 std::to_string(o.cutoff_hz));
-  if (o.period_samples < 0)
+  if (o.period_given && o.period_samples < 2)
     throw std::invalid_argument("--period-samples must be >= 2, got " +
                                 std::to_string(o.period_samples));
-  if (!o.preset.empty() && o.period_samples == 0 && o.fir_taps == 0 && o.cutoff_hz == 0.0 &&
+  if (o.taps_given && o.fir_taps < 1)
+    throw std::invalid_argument("--fir-taps must be odd in [1, 2N-1], got " +
+                                std::to_string(o.fir_taps));
+  if (!o.preset.empty() && !o.period_given && !o.taps_given && !o.cutoff_given &&
       o.window.empty())
     return DesignFromPreset(o.variant, o.preset);
   // Model- or ETFE-based designs, or presets with overrides: start from the paper spec.
   if (o.variant == "zpetc-rc") {
     if (o.model.empty()) throw std::invalid_argument("zpetc-rc needs --model model.json");
     ZpetcRcSpec s;
-    if (o.period_samples) s.period_samples = o.period_samples;
-    if (o.cutoff_hz > 0) s.h1_cutoff_hz = o.cutoff_hz;
+    if (o.period_given) s.period_samples = o.period_samples;
+    if (o.cutoff_given) s.h1_cutoff_hz = o.cutoff_hz;
     if (!o.window.empty()) s.h1_window = ParseWindow(o.window);
     return DesignZpetcRc(s, ReadModelFile(o.model));
   }
   if (o.variant == "fir-inverse-rc") {
     if (o.etfe.empty()) throw std::invalid_argument("fir-inverse-rc needs --etfe etfe.csv");
     FirInverseRcSpec s;
-    if (o.period_samples) s.period_samples = o.period_samples;
-    if (o.cutoff_hz > 0) s.h1_cutoff_hz = o.cutoff_hz;
+    if (o.period_given) s.period_samples = o.period_samples;
+    if (o.cutoff_given) s.h1_cutoff_hz = o.cutoff_hz;
     if (!o.window.empty()) s.inverse_window = ParseWindow(o.window);
     return DesignFirInverseRc(s, ReadEtfeCsv(o.etfe));
   }
@@ -134,16 +139,17 @@ ControllerDesign Design(const DesignOptions& o) {
   if (o.variant == "standard-rc") {
     StandardRcSpec s = StandardRcPresetSpec(spec_preset);
     s.sample_period_s = ts;
-    if (o.period_samples) s.period_samples = o.period_samples;
-    if (o.cutoff_hz > 0) s.q_cutoff_hz = o.cutoff_hz;
+    s.m1_samples = s.m2_samples = Paper002LeadSamples(ts);  // (18)'s lead time at this rate
+    if (o.period_given) s.period_samples = o.period_samples;
+    if (o.cutoff_given) s.q_cutoff_hz = o.cutoff_hz;
     return DesignStandardRc(s);
   }
   if (o.variant == "noncausal-fir-rc") {
     NoncausalFirRcSpec s = NoncausalFirRcPresetSpec(spec_preset);
     s.sample_period_s = ts;
-    if (o.period_samples) s.period_samples = o.period_samples;
-    if (o.fir_taps) s.fir_taps = o.fir_taps;
-    if (o.cutoff_hz > 0) s.cutoff_hz = o.cutoff_hz;
+    if (o.period_given) s.period_samples = o.period_samples;
+    if (o.taps_given) s.fir_taps = o.fir_taps;
+    if (o.cutoff_given) s.cutoff_hz = o.cutoff_hz;
     if (!o.window.empty()) s.window = ParseWindow(o.window);
     return DesignNoncausalFirRc(s);
   }
@@ -163,12 +169,18 @@ void RegisterDesign(CLI::App& app) {
   cmd->add_option("--preset", o->preset, "paper-noncausal-fir | paper-fir-inversion");
   cmd->add_option("--model", o->model, "model.json (zpetc-rc; sample period for the others)");
   cmd->add_option("--etfe", o->etfe, "etfe.csv: freq_hz,re,im (fir-inverse-rc)");
-  cmd->add_option("--period-samples", o->period_samples, "N, samples per reference period");
-  cmd->add_option("--fir-taps", o->fir_taps, "noncausal-fir-rc: FIR length L (odd, <= 2N-1)");
-  cmd->add_option("--cutoff-hz", o->cutoff_hz, "low-pass cut-off (Q, H or H1)");
+  CLI::Option* period =
+      cmd->add_option("--period-samples", o->period_samples, "N, samples per reference period");
+  CLI::Option* taps =
+      cmd->add_option("--fir-taps", o->fir_taps, "noncausal-fir-rc: FIR length L (odd, <= 2N-1)");
+  CLI::Option* cutoff =
+      cmd->add_option("--cutoff-hz", o->cutoff_hz, "low-pass cut-off (Q, H or H1)");
   cmd->add_option("--window", o->window, "rectangular | hann | hamming | blackman | kaiser");
   cmd->add_option("--out", o->out, "design.json to write")->required();
-  cmd->callback([o] {
+  cmd->callback([o, period, taps, cutoff] {
+    o->period_given = period->count() > 0;
+    o->taps_given = taps->count() > 0;
+    o->cutoff_given = cutoff->count() > 0;
     const ControllerDesign d = Design(*o);
     MakeController(d);  // the design must build
     WriteDesignFile(o->out, d);
