@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -89,6 +90,19 @@ nlohmann::json ModelToJson(const TransferFunction& g) {
       {"sample_period_s", g.sample_period_s}, {"num", g.num}, {"den", g.den}, {"delay", g.delay}};
 }
 
+void CheckCoefficientScale(const TransferFunction& g, const std::string& file,
+                           const std::string& where) {
+  const double a0 = std::abs(g.den[0]);
+  for (const auto& [part, poly] : {std::pair{"num", &g.num}, std::pair{"den", &g.den}})
+    for (std::size_t i = 0; i < poly->size(); ++i)
+      if (!(std::abs((*poly)[i]) <= kMaxCoefficientRatio * a0)) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "= %.9g is %.3g x |den[0]|, allowed at most %.0e x |den[0]|",
+                      (*poly)[i], std::abs((*poly)[i]) / a0, kMaxCoefficientRatio);
+        throw InputError(file, 0, Path(where, part) + "[" + std::to_string(i) + "]", buf);
+      }
+}
+
 TransferFunction ModelFromJson(const nlohmann::json& j, const std::string& file,
                                const std::string& where) {
   if (!j.is_object()) throw InputError(file, 0, where, "must be a JSON object");
@@ -98,6 +112,7 @@ TransferFunction ModelFromJson(const nlohmann::json& j, const std::string& file,
   g.num = CoefficientArray(j, "num", file, where);
   g.den = CoefficientArray(j, "den", file, where);
   if (g.den[0] == 0.0) throw InputError(file, 0, Path(where, "den") + "[0]", "must be non-zero");
+  CheckCoefficientScale(g, file, where);
   if (j.contains("delay")) {
     const auto& d = j.at("delay");
     if (!d.is_number_integer())

@@ -14,8 +14,18 @@ nlohmann::json ModelToJson(const TransferFunction& g);
 // `file` and `where` (a JSON path such as "blocks.H1") are used in error messages.
 // Throws InputError naming the field for a missing or non-numeric field, a non-finite or
 // empty coefficient array, den[0] == 0, or a delay that is not an integer in [-1e6, 1e6].
+// Also refuses a coefficient above kMaxCoefficientRatio times |den[0]| (CheckCoefficientScale).
 TransferFunction ModelFromJson(const nlohmann::json& j, const std::string& file,
                                const std::string& where = "");
+
+// |num[i] / den[0]| and |den[i] / den[0]| at most 1e15: the largest ratio whose products
+// with signals up to 1e12 (the controllers' input limit) and with each other, in the
+// closed-loop polynomials of a few series blocks, stay far from overflow. 1e308 passed as
+// finite, then overflowed the stability checks into NaN (verify hung) and a controller's
+// state into inf. Throws InputError naming `file` and `where`.num[i] / .den[i].
+inline constexpr double kMaxCoefficientRatio = 1e15;
+void CheckCoefficientScale(const TransferFunction& g, const std::string& file,
+                           const std::string& where);
 TransferFunction ReadModelFile(const std::string& path);
 void WriteModelFile(const std::string& path, const TransferFunction& g);
 

@@ -53,6 +53,10 @@ TEST_CASE("model file: each bad field is named", "[io][model]") {
       {R"({"sample_period_s": 1e-4, "num": [1, "x"], "den": [1]})", "num[1]"},
       {R"({"sample_period_s": 1e-4, "num": [1, null], "den": [1]})", "num[1]"},
       {R"({"sample_period_s": 1e-4, "num": [1], "den": [0, 1]})", "den[0]"},
+      // Coefficient ratios above kMaxCoefficientRatio (1e15) to den[0]; 1e15 itself passes.
+      {R"({"sample_period_s": 1e-4, "num": [1, 1e308], "den": [1]})", "num[1]"},
+      {R"({"sample_period_s": 1e-4, "num": [1e-300], "den": [1e-300, 1]})", "den[1]"},
+      {R"({"sample_period_s": 1e-4, "num": [1.0000001e15], "den": [1]})", "num[0]"},
       {R"({"sample_period_s": 1e-4, "num": [1], "den": [1], "delay": 1.5})", "delay"},
       {R"({"sample_period_s": 1e-4, "num": [1], "den": [1], "delay": "2"})", "delay"},
       {R"({"sample_period_s": 1e-4, "num": [1], "den": [1], "delay": 10000000})", "delay"},
@@ -67,6 +71,9 @@ TEST_CASE("model file: each bad field is named", "[io][model]") {
     CHECK(e.field() == c.field);
   }
   CHECK_THAT(ModelError("[1, 2]").what(), Catch::Contains("object"));
+  CHECK(
+      ModelFromJson(ParseJson(R"({"sample_period_s": 1e-4, "num": [1e15], "den": [1]})", "m"), "m")
+          .num[0] == 1e15);
 }
 
 TEST_CASE("model file: JsonNumber states the range in readable form", "[io][model]") {

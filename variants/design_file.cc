@@ -7,6 +7,7 @@
 #include "core/filters.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
+#include "io/model_file.h"
 
 namespace rcbench {
 namespace {
@@ -121,6 +122,7 @@ ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::stri
                          -kMaxPeriodSamples, kMaxPeriodSamples);
     b.tf.sample_period_s = d.sample_period_s;
     if (b.tf.den[0] == 0.0) Fail(file, where + ".den[0]", "must be nonzero");
+    CheckCoefficientScale(b.tf, file, where);
     // A block with a denominator runs as second-order sections (variants/block_runtime.h).
     if (b.tf.den.size() > 1)
       for (const auto& [part, poly] : {std::pair{"num", &b.tf.num}, std::pair{"den", &b.tf.den}}) {

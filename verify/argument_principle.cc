@@ -125,15 +125,23 @@ ArgumentPrincipleResult CountOutside(const LoopModel& loop, double rho,
   for (const LoopBlock& b : loop.blocks) resp.push_back(ResponseOnCircle(b.tf, m, rho));
   std::vector<Complex> delta(bins);
   std::array<Complex, kMaxBlocks> g;
+  // A non-finite return difference (a block's response overflowing) has no phase: the
+  // bisection below would split it to max_depth on every interval, 2^depth evaluations.
+  auto finite = [&](Complex d, double w) {
+    if (!std::isfinite(d.real()) || !std::isfinite(d.imag()))
+      throw std::invalid_argument("ArgumentPrincipleTest: the return difference is not finite at " +
+                                  std::to_string(w) + " rad/sample (a block's response overflows)");
+    return d;
+  };
   for (int i = 0; i < bins; ++i) {
     for (int j = 0; j < k; ++j) g[j] = resp[j][i];
-    delta[i] = ReturnDifference(loop.m, g.data(), k);
+    delta[i] = finite(ReturnDifference(loop.m, g.data(), k), 2.0 * kPi * i / m);
   }
   auto direct = [&](double w) {
     const Complex z = std::polar(rho, w);
     std::array<Complex, kMaxBlocks> gg;
     for (int j = 0; j < k; ++j) gg[j] = loop.blocks[j].tf.AtZ(z);
-    return ReturnDifference(loop.m, gg.data(), k);
+    return finite(ReturnDifference(loop.m, gg.data(), k), w);
   };
   r.grid_ok = true;
   r.min_abs_delta = std::abs(delta[0]);
