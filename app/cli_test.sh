@@ -317,6 +317,34 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
     "model_long_den.json|den|202 coefficients" \
     verify --design "$T/zpetc.json" --plant "$T/model_long_den.json" \
     --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  # A plant without its sample of delay (feedthrough), and one whose delay puts the
+  # closed-loop polynomial beyond the roots verify seeks (2000 samples took 28 s).
+  printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.5], "delay": 0}\n' \
+    >"$T/model_delay0.json"
+  expect_error "verify: plant model without delay" absent "$T/out/verify.json" \
+    "model_delay0.json|delay|at least one sample" \
+    verify --design "$T/zpetc.json" --plant "$T/model_delay0.json" \
+    --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.5], "delay": 2000}\n' \
+    >"$T/model_delay2000.json"
+  expect_error "verify: plant model delay beyond 200" absent "$T/out/verify.json" \
+    "model_delay2000.json|delay|allowed 1 to 200" \
+    verify --design "$T/zpetc.json" --plant "$T/model_delay2000.json" \
+    --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  # References at Nyquist, too long to simulate, too large; a subnormal ADC step.
+  expect_error "verify: reference at Nyquist" absent "$T/out/verify.json" "Nyquist" \
+    verify --design "$T/zpetc.json" --plant paper-fir-inversion \
+    --reference sine:5000Hz:1um --out "$T/out/verify.json"
+  expect_error "verify: reference too long to simulate" absent "$T/out/verify.json" \
+    "simulated samples" \
+    verify --design "$T/zpetc.json" --plant paper-fir-inversion \
+    --reference triangle:0.0001Hz:1um --periods 5 --out "$T/out/verify.json"
+  expect_error "verify: reference amplitude above 1 m" absent "$T/out/verify.json" "amplitude" \
+    verify --design "$T/zpetc.json" --plant paper-fir-inversion \
+    --reference sine:40Hz:1e308um --out "$T/out/verify.json"
+  expect_error "verify: subnormal ADC step" absent "$T/out/verify.json" "adc-lsb-um|1e-09" \
+    verify --design "$T/zpetc.json" --plant paper-fir-inversion \
+    --reference triangle:40Hz:5um --adc-lsb-um 1e-320 --out "$T/out/verify.json"
   # A model at another sample rate than the design: every check would describe another loop.
   printf '{"sample_period_s": 5e-5, "num": [0.1], "den": [1, -0.5], "delay": 1}\n' \
     >"$T/model_20khz.json"

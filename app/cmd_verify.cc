@@ -7,6 +7,7 @@
 // `rcbench gate` checks (docs/verification.md).
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -27,6 +28,7 @@
 #include "verify/closed_loop.h"
 #include "verify/floor.h"
 #include "verify/loop.h"
+#include "verify/simulate.h"
 #include "verify/stability.h"
 
 namespace rcbench::cli {
@@ -37,6 +39,9 @@ namespace {
 // (Release, 2026-12-17, a build running on the other vCPU). A stage of 100 lightly
 // damped modes has degree 200.
 constexpr std::size_t kMaxPlantDenDegree = 200;
+// The numerator's span, delay + deg num, enters the closed-loop polynomial whose roots the
+// closed-loop-stable check seeks the same way: 2000 samples of delay took 28 s (2026-12-17).
+constexpr long kMaxPlantNumSpan = 200;
 
 std::string FormatG(double v) {
   char buf[32];
@@ -113,10 +118,20 @@ void RegisterVerify(CLI::App& app) {
                   "sine:20Hz:1um | triangle:40Hz:5um | csv:r.csv (repeatable)");
   cmd->add_option("--periods", a->periods, "simulated periods (metrics over the last 5)")
       ->check(CLI::Range(5, 100000));
+  // Sensor noise and ADC step up to 1 mm (kMaxSensorUm), a thousand times any stage's
+  // stroke; an ADC step is 0 (none) or at least 1e-9 um (kMinAdcLsbUm): a subnormal step
+  // overflowed y / lsb to inf, and 1e308 gave null metrics.
+  constexpr double kMaxSensorUm = 1e3, kMinAdcLsbUm = 1e-9;
   cmd->add_option("--noise-um", a->noise_um, "sensor noise std (um)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, kMaxSensorUm));
   cmd->add_option("--adc-lsb-um", a->adc_lsb_um, "ADC step at the sensor (um)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, kMaxSensorUm))
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            const double x = std::strtod(v.c_str(), nullptr);  // subnormal: no exception
+            return x == 0.0 || x >= kMinAdcLsbUm ? "" : "must be 0 or at least 1e-09 um";
+          },
+          "0 or [1e-9, 1000]"));
   cmd->add_flag("--eigen", a->eigen, "also the dense closed-loop spectrum (O(n^3))");
   cmd->add_flag("--all", a->all,
                 "compute the built-in results set (results.json for rcbench gate)");
@@ -143,6 +158,20 @@ void RegisterVerify(CLI::App& app) {
                        {"variant", d.variant},
                        {"structure", d.structure},
                        {"plant", a->plant}};
+    // References are checked before any stability work (a typo used to surface after it).
+    std::vector<ReferenceSpec> refs;
+    for (const std::string& r : a->refs) {
+      refs.push_back(ParseReference(r));
+      // A periodic reference must repeat after a whole number of samples; the RC memory
+      // is N samples long. One part in 1e9 allows for the decimal frequency.
+      constexpr double kWholeSampleRelTol = 1e-9;
+      const double p = ReferencePeriodSamples(refs.back(), d.sample_period_s);
+      if (std::abs(p - std::round(p)) > kWholeSampleRelTol * p)
+        throw std::invalid_argument("--reference '" + r + "': period is " + std::to_string(p) +
+                                    " samples at the design's sample rate; it must be a "
+                                    "whole number of samples");
+      CheckSimulationLength(refs.back(), d.sample_period_s, a->periods);
+    }
     std::printf("%s (%s) on %s\n", d.variant.c_str(), d.structure.c_str(), a->plant.c_str());
     if (EndsWith(a->plant, ".csv")) {
       const FrequencyResponseData frd = ReadFrdCsv(a->plant, d.sample_period_s);
@@ -163,6 +192,18 @@ void RegisterVerify(CLI::App& app) {
                                std::to_string(kMaxPlantDenDegree + 1) +
                                " (degree <= " + std::to_string(kMaxPlantDenDegree) +
                                "): its poles are sought by an eigenvalue solve");
+        const long span = pm.tf.delay + static_cast<long>(pm.tf.num.size()) - 1;
+        if (pm.tf.delay < 1)
+          throw InputError(a->plant, 0, "delay",
+                           "is " + std::to_string(pm.tf.delay) +
+                               "; a plant model needs at least one sample (no feedthrough)");
+        if (span > kMaxPlantNumSpan)
+          throw InputError(a->plant, 0, "delay",
+                           "delay " + std::to_string(pm.tf.delay) + " + degree of num " +
+                               std::to_string(pm.tf.num.size() - 1) + " = " + std::to_string(span) +
+                               "; allowed 1 to " + std::to_string(kMaxPlantNumSpan) +
+                               ": the closed-loop polynomial's roots are sought by an "
+                               "eigenvalue solve");
         try {
           RequireSameSamplePeriod(d, pm.tf.sample_period_s);
         } catch (const std::invalid_argument& e) {
@@ -207,18 +248,9 @@ void RegisterVerify(CLI::App& app) {
         plant =
             WithQuantization(std::move(plant), {.output_lsb_um = a->adc_lsb_um, .input_lsb_v = 0});
       const NoiseModel nm{.sensor_std_um = a->noise_um, .adc_lsb_um = a->adc_lsb_um};
-      for (const std::string& r : a->refs) {
-        const ReferenceSpec ref = ParseReference(r);
-        {
-          // A periodic reference must repeat after a whole number of samples; the RC memory
-          // is N samples long. One part in 1e9 allows for the decimal frequency.
-          constexpr double kWholeSampleRelTol = 1e-9;
-          const double p = ReferencePeriodSamples(ref, d.sample_period_s);
-          if (std::abs(p - std::round(p)) > kWholeSampleRelTol * p)
-            throw std::invalid_argument("--reference '" + r + "': period is " + std::to_string(p) +
-                                        " samples at the design's sample rate; it must be a "
-                                        "whole number of samples");
-        }
+      for (std::size_t ri = 0; ri < a->refs.size(); ++ri) {
+        const std::string& r = a->refs[ri];
+        const ReferenceSpec& ref = refs[ri];
         auto c = MakeController(d);
         SimulationOptions so;
         so.periods = a->periods;

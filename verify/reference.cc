@@ -1,6 +1,7 @@
 #include "verify/reference.h"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -8,6 +9,12 @@
 
 namespace rcbench {
 namespace {
+
+std::string Format(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
 
 constexpr const char* kForms = "allowed: sine:<f>Hz:<A>um, triangle:<f>Hz:<A>um, csv:<file>";
 
@@ -50,6 +57,9 @@ ReferenceSpec ParseReference(const std::string& text) {
       throw std::invalid_argument("reference csv '" + rest + "' needs >= 2 rows (one period)");
     double peak = 0;
     for (double x : r.samples_um) peak = std::max(peak, std::abs(x));
+    if (!(peak <= kMaxReferenceAmplitudeUm))
+      throw std::invalid_argument("reference csv '" + rest + "': peak " + Format(peak) +
+                                  " um; allowed at most 1e6 um");
     r.amplitude_um = peak;
     return r;
   }
@@ -59,6 +69,9 @@ ReferenceSpec ParseReference(const std::string& text) {
   if (c2 == std::string::npos) throw std::invalid_argument("reference '" + text + "': " + kForms);
   r.freq_hz = ParseQuantity(rest.substr(0, c2), "frequency", {{"kHz", 1e3}, {"Hz", 1.0}});
   r.amplitude_um = ParseQuantity(rest.substr(c2 + 1), "amplitude", {{"nm", 1e-3}, {"um", 1.0}});
+  if (!(r.amplitude_um <= kMaxReferenceAmplitudeUm))
+    throw std::invalid_argument("reference '" + text + "': amplitude " + Format(r.amplitude_um) +
+                                " um; allowed (0, 1e6] um");
   return r;
 }
 

@@ -21,6 +21,9 @@ struct ReferenceSpec {
   std::string text;                // as parsed
 };
 
+// 1 m: far beyond any nanopositioner's stroke, and six decades below the 1e12 at which
+// the controllers reject a sample (1e308 um gave null metrics and no error).
+inline constexpr double kMaxReferenceAmplitudeUm = 1e6;
 ReferenceSpec ParseReference(const std::string& text);
 // Same as ParseReference with an override of the fundamental (period mismatch studies).
 ReferenceSpec WithFrequency(ReferenceSpec r, double freq_hz);

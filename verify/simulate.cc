@@ -6,15 +6,28 @@
 
 namespace rcbench {
 
+void CheckSimulationLength(const ReferenceSpec& ref, double sample_period_s, int periods) {
+  const double period = ReferencePeriodSamples(ref, sample_period_s);
+  if (!(period > 2.0))
+    throw std::invalid_argument("reference '" + ref.text + "': period " + std::to_string(period) +
+                                " samples; allowed more than 2 (a fundamental below Nyquist, " +
+                                std::to_string(0.5 / sample_period_s) + " Hz)");
+  if (!(period * periods <= kMaxSimulatedSamples))
+    throw std::invalid_argument(
+        "reference '" + ref.text + "': " + std::to_string(periods) + " periods of " +
+        std::to_string(period) + " samples; allowed at most " +
+        std::to_string(static_cast<long>(kMaxSimulatedSamples)) + " simulated samples");
+}
+
 SimulationResult Simulate(Controller& c, Plant& p, const ReferenceSpec& ref,
                           const SimulationOptions& opt) {
   if (opt.periods < opt.metrics.metric_periods)
     throw std::invalid_argument("Simulate: periods (" + std::to_string(opt.periods) +
                                 ") must be >= metric_periods");
   const double ts = p.sample_period_s();
+  CheckSimulationLength(ref, ts, opt.periods);
   const double period = ReferencePeriodSamples(ref, ts);
   const int n = static_cast<int>(std::lround(period));
-  if (n < 2) throw std::invalid_argument("Simulate: reference period below 2 samples");
   const long count = std::lround(opt.periods * period);
   const std::vector<double> r = ReferenceSamples(ref, ts, count);
   std::vector<double> y(count), u(count);

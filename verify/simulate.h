@@ -31,6 +31,14 @@ struct SimulationResult {
   std::vector<double> r, y, u;  // if keep_signals
 };
 
+// The longest run Simulate accepts: 2e7 samples keep its three signal arrays under
+// 500 MB (a 1e-4 Hz reference used to allocate until bad_alloc).
+inline constexpr double kMaxSimulatedSamples = 2e7;
+// Throws std::invalid_argument naming the reference unless its period is more than 2
+// samples (a fundamental below Nyquist: a sine at Nyquist samples to 0) and periods times
+// the period is at most kMaxSimulatedSamples.
+void CheckSimulationLength(const ReferenceSpec& ref, double sample_period_s, int periods);
+
 // Resets both, then runs round(periods * true period) samples. Metrics use the reference's
 // true period (rounded to samples) as the period.
 SimulationResult Simulate(Controller& c, Plant& p, const ReferenceSpec& ref,

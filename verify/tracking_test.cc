@@ -37,8 +37,18 @@ TEST_CASE("reference syntax") {
   CHECK(s.freq_hz == 1500.0);
   CHECK(s.amplitude_um == Approx(0.2));
   for (const char* bad :
-       {"square:20Hz:1um", "sine:20:1um", "sine:-20Hz:1um", "sine:20Hz", "sine:20Hz:xum", "csv:"})
+       {"square:20Hz:1um", "sine:20:1um", "sine:-20Hz:1um", "sine:20Hz", "sine:20Hz:xum",
+        "csv:", "sine:20Hz:1e308um", "triangle:20Hz:1.000001e6um"})
     CHECK_THROWS_AS(ParseReference(bad), std::invalid_argument);
+  CHECK(ParseReference("sine:20Hz:1e6um").amplitude_um == 1e6);  // the bound itself passes
+  // A fundamental at Nyquist (2 samples a period: a sine samples to 0) and a run beyond
+  // kMaxSimulatedSamples are refused before anything is allocated.
+  CHECK_THROWS_WITH(CheckSimulationLength(ParseReference("sine:5kHz:1um"), kTs, 60),
+                    Catch::Contains("Nyquist"));
+  CHECK_NOTHROW(CheckSimulationLength(ParseReference("sine:4kHz:1um"), kTs, 60));
+  CHECK_THROWS_WITH(CheckSimulationLength(ParseReference("sine:0.0001Hz:1um"), kTs, 5),
+                    Catch::Contains("simulated samples"));
+  CHECK_NOTHROW(CheckSimulationLength(ParseReference("sine:1Hz:1um"), kTs, 2000));  // 2e7
   const char* dir = std::getenv("RCBENCH_BUILD_DIR");
   const std::string path =
       (dir ? std::string(dir) : std::filesystem::temp_directory_path().string()) +
