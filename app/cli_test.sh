@@ -173,6 +173,19 @@ expect_error "identify: negative period" absent "$T/out/etfe.csv" "period" \
   identify --data "$T/uy.csv" --period-samples -8 --out "$T/out/etfe.csv"
 expect_error "excite: zero periods" absent "$T/out/u.csv" "period" \
   excite --signal multisine --period-samples 250 --periods 0 --out "$T/out/u.csv"
+expect_error "excite: too many samples" absent "$T/out/u.csv" "allowed at most" \
+  excite --signal multisine --period-samples 100000 --periods 100000 --out "$T/out/u.csv"
+expect_error "excite: amplitude above 1 kV" absent "$T/out/u.csv" "--amplitude-v|1e308" \
+  excite --signal binary --period-samples 250 --periods 2 --amplitude-v 1e308 --out "$T/out/u.csv"
+expect_error "excite: NaN sample rate" absent "$T/out/u.csv" "--sample-rate-hz|nan" \
+  excite --signal binary --period-samples 250 --periods 2 --sample-rate-hz nan --out "$T/out/u.csv"
+gen_uy "$T/uy_huge.csv" 48 6 1e200   # line 8: finite, but its square overflows the ETFE
+expect_error "identify: a sample above 1e12" absent "$T/out/etfe.csv" "uy_huge.csv:8|'y'" \
+  identify --data "$T/uy_huge.csv" --period-samples 8 --out "$T/out/etfe.csv"
+expect_error "identify: zero sample rate" absent "$T/out/etfe.csv" "--sample-rate-hz|got 0" \
+  identify --data "$T/uy.csv" --period-samples 8 --sample-rate-hz 0 --out "$T/out/etfe.csv"
+expect_error "report: empty --out" absent "$T/out/etfe.csv" "--out|directory" \
+  report --out ""
 expect_error "excite: unknown signal" absent "$T/out/u.csv" "--signal|chirp" \
   excite --signal chirp --period-samples 250 --periods 2 --out "$T/out/u.csv"
 

@@ -101,8 +101,7 @@ ControllerDesign Design(const DesignOptions& o) {
   if (o.taps_given && o.fir_taps < 1)
     throw std::invalid_argument("--fir-taps must be odd in [1, 2N-1], got " +
                                 std::to_string(o.fir_taps));
-  if (!o.preset.empty() && !o.period_given && !o.taps_given && !o.cutoff_given &&
-      o.window.empty())
+  if (!o.preset.empty() && !o.period_given && !o.taps_given && !o.cutoff_given && o.window.empty())
     return DesignFromPreset(o.variant, o.preset);
   // Model- or ETFE-based designs, or presets with overrides: start from the paper spec.
   if (o.variant == "zpetc-rc") {
@@ -175,7 +174,14 @@ void RegisterDesign(CLI::App& app) {
       cmd->add_option("--fir-taps", o->fir_taps, "noncausal-fir-rc: FIR length L (odd, <= 2N-1)");
   CLI::Option* cutoff =
       cmd->add_option("--cutoff-hz", o->cutoff_hz, "low-pass cut-off (Q, H or H1)");
-  cmd->add_option("--window", o->window, "rectangular | hann | hamming | blackman | kaiser");
+  cmd->add_option("--window", o->window, "rectangular | hann | hamming | blackman | kaiser")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            return v.empty() ? "must name a window (rectangular | hann | hamming | blackman | "
+                               "kaiser), got ''"
+                             : "";
+          },
+          "WINDOW"));
   cmd->add_option("--out", o->out, "design.json to write")->required();
   cmd->callback([o, period, taps, cutoff] {
     o->period_given = period->count() > 0;

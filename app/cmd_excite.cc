@@ -32,6 +32,13 @@ void Run(const ExciteOptions& o) {
   if (o.periods < 1 || o.periods > 100000)
     throw std::invalid_argument("--periods = " + std::to_string(o.periods) +
                                 " outside [1, 100000]");
+  // 2e7 samples: a 500 MB CSV at most (100000 x 100000 allocated until bad_alloc).
+  constexpr long kMaxExciteSamples = 20000000;
+  if (static_cast<long>(o.period_samples) * o.periods > kMaxExciteSamples)
+    throw std::invalid_argument("--period-samples " + std::to_string(o.period_samples) +
+                                " x --periods " + std::to_string(o.periods) + " = " +
+                                std::to_string(static_cast<long>(o.period_samples) * o.periods) +
+                                " samples; allowed at most " + std::to_string(kMaxExciteSamples));
   if (!(o.amplitude_v > 0.0)) throw std::invalid_argument("--amplitude-v must be > 0");
   if (!(o.sample_rate_hz > 0.0)) throw std::invalid_argument("--sample-rate-hz must be > 0");
   Excitation e;
@@ -74,9 +81,13 @@ void RegisterExcite(CLI::App& app) {
       ->required();
   cmd->add_option("--periods", o->periods, "P periods to write, >= 1")->required();
   cmd->add_option("--out", o->out, "u.csv to write (column u)")->required();
-  cmd->add_option("--amplitude-v", o->amplitude_v, "peak amplitude in V (default 1)");
+  // 1 nV to 1 kV: beyond any piezo amplifier either way (1e308 V gave a NaN in the file's
+  // min_to_mean_magnitude, 1e-300 V a crest factor of 0).
+  cmd->add_option("--amplitude-v", o->amplitude_v, "peak amplitude in V (default 1)")
+      ->check(FiniteRange(1e-9, 1e3));
   cmd->add_option("--sample-rate-hz", o->sample_rate_hz,
-                  "sample rate written as '# sample_rate_hz' metadata (default 10000)");
+                  "sample rate written as '# sample_rate_hz' metadata (default 10000)")
+      ->check(FiniteRange(kMinSampleRateHz, kMaxSampleRateHz));
   cmd->callback([o] { Run(*o); });
 }
 

@@ -69,6 +69,11 @@ FrequencyResponseData ReadEtfe(const std::string& path, double sample_rate_hz) {
 void Run(const FitCliOptions& o) {
   if (o.sample_rate_hz < 0.0) throw std::invalid_argument("--sample-rate-hz must be > 0");
   const FrequencyResponseData g = ReadEtfe(o.etfe, o.sample_rate_hz);
+  if (o.max_freq_hz != 0.0 && !(o.max_freq_hz >= g.freq_hz.front()))
+    throw std::invalid_argument("--max-freq-hz " + std::to_string(o.max_freq_hz) +
+                                " keeps no point of " + o.etfe + " (its first is at " +
+                                std::to_string(g.freq_hz.front()) +
+                                " Hz); allowed 0 (all) or >= " + std::to_string(g.freq_hz.front()));
   RationalFitOptions fo;
   fo.num_order = o.num_order;
   fo.den_order = o.den_order;
@@ -119,8 +124,8 @@ void RegisterFit(CLI::App& app) {
   cmd->add_option("--delay", o->delay, "d samples, or auto (searched over 0..--max-delay)");
   cmd->add_option("--max-delay", o->max_delay, "upper end of the delay search (default 10)");
   cmd->add_option("--max-freq-hz", o->max_freq_hz, "fit only points up to this frequency");
-  cmd->add_option("--sample-rate-hz", o->sample_rate_hz,
-                  "sample rate (else the etfe.csv metadata)");
+  cmd->add_option("--sample-rate-hz", o->sample_rate_hz, "sample rate (else the etfe.csv metadata)")
+      ->check(FiniteRange(kMinSampleRateHz, kMaxSampleRateHz));
   cmd->add_option("--out", o->out, "model.json to write")->required();
   cmd->callback([o] { Run(*o); });
 }

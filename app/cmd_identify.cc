@@ -36,6 +36,7 @@ void Run(const IdentifyOptions& o) {
                                 " outside [2, 10000000]");
   if (o.discard < 0) throw std::invalid_argument("--discard must be >= 0");
   const CsvTable t = ReadCsv(o.data, {"u", "y"});
+  for (const char* c : {"u", "y"}) CheckColumnMagnitude(t, c, kMaxEtfeSampleMagnitude);
   const std::vector<double>& u = t.Column("u");
   const std::vector<double>& y = t.Column("y");
   const std::size_t n = o.period_samples;
@@ -100,7 +101,8 @@ void RegisterIdentify(CLI::App& app) {
   cmd->add_option("--period-samples", o->period_samples, "N samples per period")->required();
   cmd->add_option("--discard", o->discard, "P0 leading transient periods to drop (default 0)");
   cmd->add_option("--sample-rate-hz", o->sample_rate_hz,
-                  "sample rate (else the '# sample_rate_hz = F' line of the data file)");
+                  "sample rate (else the '# sample_rate_hz = F' line of the data file)")
+      ->check(FiniteRange(kMinSampleRateHz, kMaxSampleRateHz));
   cmd->add_option("--out", o->out, "etfe.csv to write (freq_hz, re, im, var, bin)")->required();
   cmd->callback([o] { Run(*o); });
 }

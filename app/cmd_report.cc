@@ -25,7 +25,11 @@ void RegisterReport(CLI::App& app) {
     bool quiet = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("--out", a->out, "report directory (replaced atomically)")->capture_default_str();
+  cmd->add_option("--out", a->out, "report directory (replaced atomically)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string { return v.empty() ? "must name a directory" : ""; },
+          "DIR"));
   cmd->add_option("--config", a->config, "TOML scenario file (see reports/example-config.toml)");
   cmd->add_option("--seed", a->seed,
                   "seed of the report's identification experiments (overrides the config; "
@@ -33,7 +37,8 @@ void RegisterReport(CLI::App& app) {
       ->check(CLI::Range(0LL, 1LL << 62));
   cmd->add_option("--data", a->data, "measured u,y CSV: run the pipeline on it instead");
   cmd->add_option("--period-samples", a->period_samples, "samples per period of --data");
-  cmd->add_option("--sample-rate-hz", a->sample_rate_hz, "sample rate of --data (Hz)");
+  cmd->add_option("--sample-rate-hz", a->sample_rate_hz, "sample rate of --data (Hz)")
+      ->check(FiniteRange(kMinSampleRateHz, kMaxSampleRateHz));
   cmd->add_flag("--quiet", a->quiet, "no progress display");
   cmd->callback([a] {
     ReportOptions o;

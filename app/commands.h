@@ -4,8 +4,29 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <string>
 
 namespace rcbench::cli {
+
+// Sample rates the files accept: a sample period of [1e-12, 1e6] s (io/model_file.h), so a
+// rate given on the command line always gives files that read back.
+inline constexpr double kMinSampleRateHz = 1e-6, kMaxSampleRateHz = 1e12;
+
+// A finite value in [lo, hi]. CLI::Range lets NaN through (both comparisons are false).
+inline CLI::Validator FiniteRange(double lo, double hi) {
+  const std::string range =
+      "[" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](std::string& v) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (end == v.c_str() || *end != '\0' || !(x >= lo && x <= hi))
+          return "must be a finite number in " + range + ", got " + v;
+        return "";
+      },
+      "FLOAT in " + range);
+}
 
 void RegisterPlant(CLI::App& app);
 void RegisterVerify(CLI::App& app);

@@ -226,6 +226,16 @@ std::optional<long> MetadataInteger(const CsvTable& t, const std::string& key, l
   return static_cast<long>(*v);
 }
 
+void CheckColumnMagnitude(const CsvTable& t, const std::string& column, double limit) {
+  const std::vector<double>& v = t.Column(column);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!(std::abs(v[i]) <= limit)) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "|%.9g| is above the allowed %.0e", v[i], limit);
+      throw InputError(t.file, i < t.row_lines.size() ? t.row_lines[i] : 0, column, buf);
+    }
+}
+
 std::string FormatCsv(const std::vector<std::string>& header,
                       const std::vector<std::vector<double>>& columns,
                       const std::map<std::string, std::string>& metadata) {

@@ -40,6 +40,10 @@ std::optional<double> MetadataNumber(const CsvTable& t, const std::string& key, 
 // The same for a count (period_samples): a whole number in [lo, hi]; 250.7 is refused.
 std::optional<long> MetadataInteger(const CsvTable& t, const std::string& key, long lo, long hi);
 
+// Throws InputError (file, the row's line, column) unless every value of the column has
+// |v| <= limit (a sample of 1e200 passed as finite and overflowed the ETFE's variances).
+void CheckColumnMagnitude(const CsvTable& t, const std::string& column, double limit);
+
 // Writes columns with a header (and metadata as "# key = value" lines), 17 significant
 // digits, atomically. Throws std::invalid_argument if the header and columns do not
 // conform. Non-finite values are written as "nan"/"inf" (ParseCsv rejects them).

@@ -15,6 +15,11 @@
 
 namespace rcbench {
 
+// The largest |u| and |y| the ETFE is computed from (in their own units, V and um): squares
+// of 1e12 summed over 1e7 samples stay below 1e32, far from overflow; 1e200 overflowed the
+// variances into NaN. Readers of measured data refuse larger samples (CheckColumnMagnitude).
+inline constexpr double kMaxEtfeSampleMagnitude = 1e12;
+
 struct EtfeOptions {
   int period_samples = 250;       // N, [2, 2^24]
   double sample_period_s = 1e-4;  // Ts, > 0

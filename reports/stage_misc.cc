@@ -28,6 +28,7 @@ void StageMeasuredData(ReportContext& ctx) {
     throw InputError(cfg.data_csv, 0, "rows",
                      "must be a whole number (>= 1) of periods of --period-samples " +
                          std::to_string(n) + ", got " + std::to_string(t.rows()) + " rows");
+  for (const char* c : {"u", "y"}) CheckColumnMagnitude(t, c, kMaxEtfeSampleMagnitude);
   FrequencyResponseData etfe;
   try {
     etfe = Etfe(t.Column("u"), t.Column("y"), {.period_samples = n, .sample_period_s = ts});
