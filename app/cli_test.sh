@@ -413,6 +413,12 @@ if expect_ok "plant --out" "$T/out/model.json" plant --preset paper-fir-inversio
   fi
 fi
 
+echo "== sweep and gate: limits, merge metadata, flag combinations (sweep-gate)"
+# --threads 100000 used to abort (SIGABRT) when thread creation failed mid-pool.
+expect_error "sweep: --threads above the cap" absent "$T/out/sweep_threads.csv" \
+  "--threads|256" \
+  sweep --periods 5 --variant pid-notch --threads 100000 --out "$T/out/sweep_threads.csv"
+
 echo
 echo "cli_test: $pass passed, $fail failed, $skip skipped"
 for s in "${skipped[@]}"; do echo "  skipped: $s"; done

@@ -42,8 +42,9 @@ void RegisterSweep(CLI::App& app) {
   cmd->add_option("--variant", a->variants, "variants (default: all)");
   cmd->add_option("--shard", a->shard, "i/n: run the points with index % n == i")
       ->capture_default_str();
-  cmd->add_option("--threads", a->threads, "worker threads (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", a->threads,
+                  "worker threads, 0.." + std::to_string(kMaxSweepThreads) + " (0 = all cores)")
+      ->check(CLI::Range(0, kMaxSweepThreads));
   cmd->add_option("--periods", a->periods, "simulated periods per point")
       ->check(CLI::Range(5, 10000));
   cmd->add_option("--merge", a->merge, "shard CSVs to merge");

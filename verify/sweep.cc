@@ -106,6 +106,9 @@ Shard ParseShard(const std::string& t) {
 
 std::vector<SweepRow> RunSweep(const SweepSpec& s, Shard shard, int threads) {
   if (s.periods < 5) throw std::invalid_argument("sweep periods must be >= 5");
+  if (threads < 0 || threads > kMaxSweepThreads)
+    throw std::invalid_argument("sweep threads " + std::to_string(threads) + " outside [0, " +
+                                std::to_string(kMaxSweepThreads) + "] (0 = all cores)");
   std::vector<SweepPoint> mine;
   for (const SweepPoint& p : EnumerateSweep(s))
     if (p.index % shard.count == shard.index) mine.push_back(p);
@@ -114,7 +117,10 @@ std::vector<SweepRow> RunSweep(const SweepSpec& s, Shard shard, int threads) {
   for (const SweepPoint& p : mine)
     if (!designs.count(p.variant))
       designs[p.variant] = DesignFromPreset(p.variant, SetupOf(p.variant).preset);
-  if (threads <= 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  if (threads == 0)
+    threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u,
+                                          static_cast<unsigned>(kMaxSweepThreads)));
+  threads = static_cast<int>(std::min<size_t>(threads, std::max<size_t>(mine.size(), 1)));
   std::vector<SweepRow> rows(mine.size());
   std::atomic<size_t> next{0};
   std::mutex err_mu;
@@ -129,8 +135,16 @@ std::vector<SweepRow> RunSweep(const SweepSpec& s, Shard shard, int threads) {
       }
     }
   };
+  // A thread the system refuses (std::system_error, or bad_alloc for its state) must not
+  // unwind past the joinable threads already started (that is std::terminate): stop
+  // starting more and let the started ones, or this thread if none, take every point.
   std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  try {
+    pool.reserve(threads);
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  } catch (const std::exception&) {
+  }
+  if (pool.empty()) worker();
   for (auto& t : pool) t.join();
   if (!err.empty()) throw std::runtime_error(err);
   return rows;

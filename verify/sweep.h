@@ -46,7 +46,14 @@ struct SweepRow {
   double e_rms_pct = 0, e_max_pct = 0;  // +inf if unstable (not simulated)
 };
 
-// threads = 0: std::thread::hardware_concurrency().
+// Upper limit of RunSweep's threads: a point takes milliseconds to seconds, so more workers
+// than any host's cores only add stacks (8 MiB each by default); 256 covers the largest
+// machines a shard runs on while keeping a typo like 100000 from exhausting the process.
+inline constexpr int kMaxSweepThreads = 256;
+
+// threads = 0: std::thread::hardware_concurrency() (at most kMaxSweepThreads); throws
+// std::invalid_argument outside [0, kMaxSweepThreads]. If the system refuses a thread, the
+// sweep runs on the threads it got (on the calling thread if none).
 std::vector<SweepRow> RunSweep(const SweepSpec& s, Shard shard, int threads);
 
 std::string SweepRowsToCsv(const std::vector<SweepRow>& rows);

@@ -43,5 +43,18 @@ TEST_CASE("shards merge to the unsharded sweep, merge rejects duplicates and gap
   CHECK(sum[0].stable_points >= 1);
 }
 
+TEST_CASE("sweep threads: capped at kMaxSweepThreads, more threads than points is fine") {
+  SweepSpec s = Small();
+  s.freq_scales = {1.0};
+  s.gain_scales = {1.0};
+  s.extra_delays = {0};
+  CHECK_THROWS_AS(RunSweep(s, {0, 1}, kMaxSweepThreads + 1), std::invalid_argument);
+  CHECK_THROWS_AS(RunSweep(s, {0, 1}, 100000), std::invalid_argument);
+  CHECK_THROWS_AS(RunSweep(s, {0, 1}, -1), std::invalid_argument);
+  const std::vector<SweepRow> rows = RunSweep(s, {0, 1}, kMaxSweepThreads);
+  REQUIRE(rows.size() == 1);
+  CHECK(rows[0].point.index == 0);
+}
+
 }  // namespace
 }  // namespace rcbench
