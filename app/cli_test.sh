@@ -418,6 +418,60 @@ echo "== sweep and gate: limits, merge metadata, flag combinations (sweep-gate)"
 expect_error "sweep: --threads above the cap" absent "$T/out/sweep_threads.csv" \
   "--threads|256" \
   sweep --periods 5 --variant pid-notch --threads 100000 --out "$T/out/sweep_threads.csv"
+# Shards carry their run on line 1 (periods, shard, points, variants, axes); --merge used
+# to join shards of different runs and to read 3.5 as 3, nan as the diverged -1, and so on.
+sweep_shard() {  # sweep_shard NAME OUT ARGS...
+  local name=$1 out=$2
+  shift 2
+  expect_ok "sweep shard $name" "$out" sweep --periods 5 "$@" --out "$out"
+}
+sweep_shard 0/2 "$T/sw0.csv" --variant pid-notch --shard 0/2
+sweep_shard 1/2 "$T/sw1.csv" --variant pid-notch --shard 1/2
+sweep_shard "standard-rc 1/2" "$T/sw_src1.csv" --variant standard-rc --shard 1/2
+expect_ok "sweep shard 1/2, 6 periods" "$T/sw_p6.csv" sweep --periods 6 --variant pid-notch \
+  --shard 1/2 --out "$T/sw_p6.csv"
+if expect_ok "sweep --merge of 0/2 and 1/2" "$T/out/sw_merged.csv" sweep --merge "$T/sw0.csv" \
+  "$T/sw1.csv" --expect 180 --out "$T/out/sw_merged.csv"; then
+  grep -q "wrote .*(180 points)" "$T/stdout" || {
+    fail=$((fail + 1)); failed+=("sweep --merge: not 180 points"); echo "FAIL merge count"; }
+fi
+expect_error "sweep --merge: other variant" absent "$T/out/sw_m.csv" "sw_src1.csv:1|variants" \
+  sweep --merge "$T/sw0.csv" "$T/sw_src1.csv" --out "$T/out/sw_m.csv"
+expect_error "sweep --merge: other --periods" absent "$T/out/sw_m.csv" "sw_p6.csv:1|periods" \
+  sweep --merge "$T/sw0.csv" "$T/sw_p6.csv" --out "$T/out/sw_m.csv"
+expect_error "sweep --merge: a shard missing" absent "$T/out/sw_m.csv" "shard 1/2 is missing" \
+  sweep --merge "$T/sw0.csv" --out "$T/out/sw_m.csv"
+expect_error "sweep --merge: --expect -1" absent "$T/out/sw_m.csv" "--expect" \
+  sweep --merge "$T/sw0.csv" "$T/sw1.csv" --expect -1 --out "$T/out/sw_m.csv"
+expect_error "sweep --merge: --expect not the recorded total" absent "$T/out/sw_m.csv" \
+  "--expect 900|180" sweep --merge "$T/sw0.csv" "$T/sw1.csv" --expect 900 --out "$T/out/sw_m.csv"
+# sw_bad NAME FIELD VALUE: sw0.csv with FIELD (1-based column) of line 3 (point 0) set.
+sw_bad() { awk -F, -v OFS=, -v c="$2" -v v="$3" 'NR == 3 { $c = v } 1' "$T/sw0.csv" >"$T/$1"; }
+sw_bad sw_frac.csv 1 3.5
+sw_bad sw_neg.csv 1 -4
+sw_bad sw_huge.csv 1 99999999999
+sw_bad sw_stable.csv 8 2
+sw_bad sw_scale.csv 3 inf
+sw_bad sw_nan.csv 10 nan
+sw_bad sw_negerr.csv 10 -0.5
+sw_bad sw_variant.csv 2 no-such-rc
+for c in "sw_frac.csv index 3.5" "sw_neg.csv index -4" "sw_huge.csv index 99999999999" \
+  "sw_stable.csv stable 2" "sw_scale.csv freq_scale inf" "sw_nan.csv e_rms_pct nan" \
+  "sw_negerr.csv e_rms_pct -0.5" "sw_variant.csv variant no-such-rc"; do
+  set -- $c
+  expect_error "sweep --merge: $2 = $3" absent "$T/out/sw_m.csv" "$1:3|'$2'" \
+    sweep --merge "$T/$1" "$T/sw1.csv" --out "$T/out/sw_m.csv"
+done
+sed '2s/,stable,/,stabel,/' "$T/sw0.csv" >"$T/sw_header.csv"
+expect_error "sweep --merge: renamed header column" absent "$T/out/sw_m.csv" "sw_header.csv:2|header" \
+  sweep --merge "$T/sw_header.csv" "$T/sw1.csv" --out "$T/out/sw_m.csv"
+sed '1s/variants=pid-notch/variants=pid-notch;no-such-rc/' "$T/sw0.csv" >"$T/sw_unknown.csv"
+expect_error "sweep --merge: unknown variant in the metadata" absent "$T/out/sw_m.csv" \
+  "sw_unknown.csv:1|no-such-rc" \
+  sweep --merge "$T/sw_unknown.csv" "$T/sw1.csv" --out "$T/out/sw_m.csv"
+tail -n +2 "$T/sw0.csv" >"$T/sw_nometa.csv"
+expect_error "sweep --merge: no metadata line" absent "$T/out/sw_m.csv" "sw_nometa.csv:1|metadata" \
+  sweep --merge "$T/sw_nometa.csv" "$T/sw1.csv" --out "$T/out/sw_m.csv"
 
 echo
 echo "cli_test: $pass passed, $fail failed, $skip skipped"

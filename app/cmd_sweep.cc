@@ -49,7 +49,8 @@ void RegisterSweep(CLI::App& app) {
       ->check(CLI::Range(5, 10000));
   cmd->add_option("--merge", a->merge, "shard CSVs to merge");
   cmd->add_option("--expect", a->expect,
-                  "with --merge: the total number of points (0 = do not check)");
+                  "with --merge: the total number of points, checked against the shards' "
+                  "metadata (0 = do not check)");
   cmd->add_flag("--mismatch", a->mismatch, "reference-period mismatch study instead");
   cmd->add_option("--out", a->out, "CSV to write (atomically)");
   cmd->callback([a] {
@@ -66,19 +67,24 @@ void RegisterSweep(CLI::App& app) {
       return;
     }
     std::vector<SweepRow> rows;
+    SweepMeta meta;
     if (!a->merge.empty()) {
-      std::vector<std::vector<SweepRow>> shards;
+      std::vector<SweepShardFile> shards;
       for (const std::string& f : a->merge) shards.push_back(SweepRowsFromCsv(ReadFile(f), f));
-      rows = MergeSweepRows(shards, a->expect);
+      rows = MergeSweepShards(shards, a->expect);
+      meta = shards.front().meta;
+      meta.shard = {0, 1};  // the merged file is the whole sweep, itself mergeable
     } else {
       SweepSpec s = DefaultSweep();
       if (!a->variants.empty()) s.variants = a->variants;
       s.periods = a->periods;
-      rows = RunSweep(s, ParseShard(a->shard), a->threads);
+      const Shard shard = ParseShard(a->shard);
+      meta = MetaOf(s, shard);
+      rows = RunSweep(s, shard, a->threads);
     }
     PrintSummary(rows);
     if (!a->out.empty()) {
-      WriteFileAtomic(a->out, SweepRowsToCsv(rows));
+      WriteFileAtomic(a->out, SweepRowsToCsv(meta, rows));
       std::printf("wrote %s (%zu points)\n", a->out.c_str(), rows.size());
     }
   });

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -13,6 +14,7 @@
 #include <thread>
 
 #include "io/csv.h"
+#include "io/input_error.h"
 #include "plant/decorators.h"
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
@@ -150,74 +152,321 @@ std::vector<SweepRow> RunSweep(const SweepSpec& s, Shard shard, int threads) {
   return rows;
 }
 
-std::string SweepRowsToCsv(const std::vector<SweepRow>& rows) {
+SweepMeta MetaOf(const SweepSpec& s, Shard shard) {
+  SweepMeta m;
+  m.spec = s;
+  if (m.spec.variants.empty()) m.spec.variants = VariantNames();
+  m.shard = shard;
+  m.points = static_cast<long>(EnumerateSweep(m.spec).size());
+  return m;
+}
+
+namespace {
+
+constexpr const char* kMetaPrefix = "# rcbench-sweep ";
+constexpr const char* kCsvHeader =
+    "index,variant,freq_scale,zeta_scale,gain_scale,extra_delay,noise_std_um,stable,"
+    "unstable_poles,e_rms_pct,e_max_pct";
+// The CSV's marker for an error that is not a number: an unstable point (not simulated) or
+// a simulation that diverged.
+constexpr double kNotSimulatedMarker = -1;
+// unstable_poles is at most the closed loop's order; a preset loop has a few thousand
+// states at most (noncausal-fir-rc at N = 10^4), so anything above this is not a count.
+constexpr long kMaxUnstablePoles = 1000000;
+// extra_delay is samples added to a preset's plant delay; a sweep's are a few; the bound
+// only keeps the integer parse from wrapping int.
+constexpr long kMaxExtraDelay = 1000000;
+
+// A strict decimal integer in [lo, hi]: no sign but '-', no spaces, no fraction.
+long ParseIntField(const std::string& t, long lo, long hi, const std::string& file, int line,
+                   const std::string& field) {
+  long v = 0;
+  const char* end = t.data() + t.size();
+  const auto [ptr, ec] = std::from_chars(t.data(), end, v);
+  if (t.empty() || ec != std::errc() || ptr != end || v < lo || v > hi)
+    throw InputError(file, line, field,
+                     "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                         "], got '" + t + "'");
+  return v;
+}
+
+double ParseFiniteField(const std::string& t, const std::string& file, int line,
+                        const std::string& field) {
+  double v = 0;
+  const char* end = t.data() + t.size();
+  const auto [ptr, ec] = std::from_chars(t.data(), end, v);
+  if (t.empty() || ec != std::errc() || ptr != end || !std::isfinite(v))
+    throw InputError(file, line, field, "must be a finite number, got '" + t + "'");
+  return v;
+}
+
+// An error column: the marker -1, or finite and >= 0.
+double ParseErrorField(const std::string& t, const std::string& file, int line,
+                       const std::string& field) {
+  const double v = ParseFiniteField(t, file, line, field);
+  if (v == kNotSimulatedMarker) return std::numeric_limits<double>::infinity();
+  if (v < 0)
+    throw InputError(file, line, field,
+                     "must be >= 0, or -1 for not simulated / diverged, got '" + t + "'");
+  return v;
+}
+
+std::string Join(const std::vector<std::string>& v, char sep) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? std::string(1, sep) : "") + v[i];
+  return s;
+}
+
+std::vector<std::string> Split(const std::string& s, char sep) {
+  std::vector<std::string> f;
+  size_t b = 0;
+  for (;;) {
+    const size_t e = s.find(sep, b);
+    f.push_back(s.substr(b, e == std::string::npos ? std::string::npos : e - b));
+    if (e == std::string::npos) return f;
+    b = e + 1;
+  }
+}
+
+template <typename T>
+std::string JoinValues(const std::vector<T>& v) {
   std::ostringstream os;
   os.precision(17);
-  os << "index,variant,freq_scale,zeta_scale,gain_scale,extra_delay,noise_std_um,stable,unstable_"
-        "poles,"
-        "e_rms_pct,e_max_pct\n";
+  for (size_t i = 0; i < v.size(); ++i) os << (i ? ";" : "") << v[i];
+  return os.str();
+}
+
+const std::vector<std::string> kMetaKeys{"periods",     "shard",        "points",
+                                         "variants",    "freq_scales",  "zeta_scales",
+                                         "gain_scales", "extra_delays", "noise_std_um"};
+
+SweepMeta ParseMeta(const std::string& line, const std::string& file) {
+  std::string expect = kMetaPrefix;
+  for (const std::string& k : kMetaKeys) expect += k + "=... ";
+  expect += "(written by rcbench sweep; shards of older versions must be re-run)";
+  if (line.rfind(kMetaPrefix, 0) != 0)
+    throw InputError(file, 1, "metadata", "the first line must be '" + expect + "'");
+  const std::vector<std::string> kv = Split(line.substr(std::string(kMetaPrefix).size()), ' ');
+  if (kv.size() != kMetaKeys.size())
+    throw InputError(file, 1, "metadata", "the first line must be '" + expect + "'");
+  SweepMeta m;
+  for (size_t k = 0; k < kMetaKeys.size(); ++k) {
+    const std::string& key = kMetaKeys[k];
+    if (kv[k].rfind(key + "=", 0) != 0)
+      throw InputError(file, 1, key, "expected '" + key + "=' in '" + expect + "'");
+    const std::string v = kv[k].substr(key.size() + 1);
+    auto doubles = [&] {
+      std::vector<double> out;
+      for (const std::string& t : Split(v, ';')) out.push_back(ParseFiniteField(t, file, 1, key));
+      return out;
+    };
+    if (key == "periods") {
+      m.spec.periods =
+          static_cast<int>(ParseIntField(v, kMinSweepPeriods, kMaxSweepPeriods, file, 1, key));
+    } else if (key == "shard") {
+      try {
+        m.shard = ParseShard(v);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(file, 1, key, e.what());
+      }
+    } else if (key == "points") {
+      m.points = ParseIntField(v, 1, std::numeric_limits<long>::max(), file, 1, key);
+    } else if (key == "variants") {
+      const std::vector<std::string> known = VariantNames();
+      m.spec.variants = Split(v, ';');
+      std::set<std::string> seen;
+      for (const std::string& name : m.spec.variants) {
+        if (std::find(known.begin(), known.end(), name) == known.end())
+          throw InputError(file, 1, key,
+                           "unknown variant '" + name + "' (known: " + Join(known, ',') + ")");
+        if (!seen.insert(name).second)
+          throw InputError(file, 1, key, "variant '" + name + "' listed twice");
+      }
+    } else if (key == "freq_scales") {
+      m.spec.freq_scales = doubles();
+    } else if (key == "zeta_scales") {
+      m.spec.zeta_scales = doubles();
+    } else if (key == "gain_scales") {
+      m.spec.gain_scales = doubles();
+    } else if (key == "noise_std_um") {
+      m.spec.noise_std_um = doubles();
+    } else {
+      m.spec.extra_delays.clear();
+      for (const std::string& t : Split(v, ';'))
+        m.spec.extra_delays.push_back(
+            static_cast<int>(ParseIntField(t, -kMaxExtraDelay, kMaxExtraDelay, file, 1, key)));
+    }
+  }
+  return m;
+}
+
+std::string MetaLine(const SweepMeta& m) {
+  std::ostringstream os;
+  os << kMetaPrefix << "periods=" << m.spec.periods << " shard=" << m.shard.index << '/'
+     << m.shard.count << " points=" << m.points << " variants=" << Join(m.spec.variants, ';')
+     << " freq_scales=" << JoinValues(m.spec.freq_scales)
+     << " zeta_scales=" << JoinValues(m.spec.zeta_scales)
+     << " gain_scales=" << JoinValues(m.spec.gain_scales)
+     << " extra_delays=" << JoinValues(m.spec.extra_delays)
+     << " noise_std_um=" << JoinValues(m.spec.noise_std_um);
+  return os.str();
+}
+
+}  // namespace
+
+std::string SweepRowsToCsv(const SweepMeta& meta, const std::vector<SweepRow>& rows) {
+  std::ostringstream os;
+  os.precision(17);
+  os << MetaLine(meta) << '\n' << kCsvHeader << '\n';
   for (const SweepRow& r : rows) {
     const SweepPoint& p = r.point;
     os << p.index << ',' << p.variant << ',' << p.freq_scale << ',' << p.zeta_scale << ','
        << p.gain_scale << ',' << p.extra_delay << ',' << p.noise_std_um << ',' << (r.stable ? 1 : 0)
-       << ',' << r.unstable_poles << ',' << (std::isfinite(r.e_rms_pct) ? r.e_rms_pct : -1) << ','
-       << (std::isfinite(r.e_max_pct) ? r.e_max_pct : -1) << '\n';
+       << ',' << r.unstable_poles << ','
+       << (std::isfinite(r.e_rms_pct) ? r.e_rms_pct : kNotSimulatedMarker) << ','
+       << (std::isfinite(r.e_max_pct) ? r.e_max_pct : kNotSimulatedMarker) << '\n';
   }
   return os.str();
 }
 
-std::vector<SweepRow> SweepRowsFromCsv(const std::string& text, const std::string& file) {
-  std::vector<SweepRow> rows;
+SweepShardFile SweepRowsFromCsv(const std::string& text, const std::string& file) {
+  SweepShardFile out;
+  out.file = file;
   std::istringstream is(text);
   std::string line;
-  int ln = 0;
-  if (!std::getline(is, line) || line.rfind("index,variant", 0) != 0)
-    throw std::invalid_argument(file + ": not a sweep CSV (header index,variant,...)");
-  ++ln;
+  if (!std::getline(is, line)) throw InputError(file, 1, "metadata", "the file is empty");
+  out.meta = ParseMeta(line, file);
+  const std::vector<SweepPoint> pts = EnumerateSweep(out.meta.spec);
+  if (static_cast<long>(pts.size()) != out.meta.points)
+    throw InputError(file, 1, "points",
+                     "is " + std::to_string(out.meta.points) +
+                         ", but the recorded variants and "
+                         "axes make " +
+                         std::to_string(pts.size()) + " points");
+  if (!std::getline(is, line) || line != kCsvHeader)
+    throw InputError(file, 2, "header", std::string("must be exactly '") + kCsvHeader + "'");
+  const Shard sh = out.meta.shard;
+  std::vector<int> seen_at(pts.size(), 0);  // line of each index, 0 = not yet
+  int ln = 2;
   while (std::getline(is, line)) {
     ++ln;
     if (line.empty()) continue;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string tok;
-    while (std::getline(ss, tok, ',')) f.push_back(tok);
+    const std::vector<std::string> f = Split(line, ',');
     if (f.size() != 11)
-      throw std::invalid_argument(file + ":" + std::to_string(ln) + ": expected 11 fields");
-    try {
-      SweepRow r;
-      r.point = {std::stol(f[0]), f[1],           std::stod(f[2]), std::stod(f[3]), std::stod(f[4]),
-                 std::stoi(f[5]), std::stod(f[6])};
-      r.stable = f[7] == "1";
-      r.unstable_poles = std::stoi(f[8]);
-      const double inf = std::numeric_limits<double>::infinity();
-      r.e_rms_pct = std::stod(f[9]) < 0 ? inf : std::stod(f[9]);
-      r.e_max_pct = std::stod(f[10]) < 0 ? inf : std::stod(f[10]);
-      rows.push_back(r);
-    } catch (const std::exception&) {
-      throw std::invalid_argument(file + ":" + std::to_string(ln) + ": malformed number");
-    }
+      throw InputError(file, ln, "", "expected 11 fields, got " + std::to_string(f.size()));
+    SweepRow r;
+    const long last = out.meta.points - 1;
+    r.point.index = ParseIntField(f[0], 0, last, file, ln, "index");
+    const SweepPoint& want = pts[r.point.index];
+    if (r.point.index % sh.count != sh.index)
+      throw InputError(file, ln, "index",
+                       "point " + f[0] + " is not in shard " + std::to_string(sh.index) + "/" +
+                           std::to_string(sh.count) + " (index % n must be i)");
+    if (seen_at[r.point.index])
+      throw InputError(file, ln, "index",
+                       "point " + f[0] + " appears twice (first at line " +
+                           std::to_string(seen_at[r.point.index]) + ")");
+    seen_at[r.point.index] = ln;
+    r.point.variant = f[1];
+    r.point.freq_scale = ParseFiniteField(f[2], file, ln, "freq_scale");
+    r.point.zeta_scale = ParseFiniteField(f[3], file, ln, "zeta_scale");
+    r.point.gain_scale = ParseFiniteField(f[4], file, ln, "gain_scale");
+    r.point.extra_delay = static_cast<int>(
+        ParseIntField(f[5], -kMaxExtraDelay, kMaxExtraDelay, file, ln, "extra_delay"));
+    r.point.noise_std_um = ParseFiniteField(f[6], file, ln, "noise_std_um");
+    auto differs = [&](const std::string& field, const std::string& got, auto expected) {
+      std::ostringstream e;
+      e.precision(17);
+      e << "point " << want.index << " of this sweep has " << field << " = " << expected
+        << ", got '" << got << "'";
+      throw InputError(file, ln, field, e.str());
+    };
+    if (r.point.variant != want.variant) differs("variant", f[1], want.variant);
+    if (r.point.freq_scale != want.freq_scale) differs("freq_scale", f[2], want.freq_scale);
+    if (r.point.zeta_scale != want.zeta_scale) differs("zeta_scale", f[3], want.zeta_scale);
+    if (r.point.gain_scale != want.gain_scale) differs("gain_scale", f[4], want.gain_scale);
+    if (r.point.extra_delay != want.extra_delay) differs("extra_delay", f[5], want.extra_delay);
+    if (r.point.noise_std_um != want.noise_std_um) differs("noise_std_um", f[6], want.noise_std_um);
+    if (f[7] != "0" && f[7] != "1")
+      throw InputError(file, ln, "stable", "must be 0 or 1, got '" + f[7] + "'");
+    r.stable = f[7] == "1";
+    r.unstable_poles =
+        static_cast<int>(ParseIntField(f[8], 0, kMaxUnstablePoles, file, ln, "unstable_poles"));
+    r.e_rms_pct = ParseErrorField(f[9], file, ln, "e_rms_pct");
+    r.e_max_pct = ParseErrorField(f[10], file, ln, "e_max_pct");
+    if (!r.stable && (std::isfinite(r.e_rms_pct) || std::isfinite(r.e_max_pct)))
+      throw InputError(file, ln, std::isfinite(r.e_rms_pct) ? "e_rms_pct" : "e_max_pct",
+                       "an unstable point is not simulated: must be -1");
+    out.rows.push_back(r);
   }
-  return rows;
+  for (long i = sh.index; i < out.meta.points; i += sh.count) {
+    if (!seen_at[i])
+      throw InputError(file, 0, "index",
+                       "point " + std::to_string(i) + " of shard " + std::to_string(sh.index) +
+                           "/" + std::to_string(sh.count) + " is missing");
+  }
+  return out;
 }
 
-std::vector<SweepRow> MergeSweepRows(const std::vector<std::vector<SweepRow>>& shards,
-                                     long expected) {
+std::vector<SweepRow> MergeSweepShards(const std::vector<SweepShardFile>& shards, long expected) {
+  if (expected < 0)
+    throw std::invalid_argument("sweep merge: --expect " + std::to_string(expected) +
+                                " must be >= 0 (0 = do not check the total)");
+  if (shards.empty()) throw std::invalid_argument("sweep merge: no shard files");
+  const SweepShardFile& ref = shards.front();
+  std::vector<const SweepShardFile*> by_index(ref.meta.shard.count, nullptr);
+  for (const SweepShardFile& s : shards) {
+    auto differ = [&](const std::string& field, const std::string& a, const std::string& b) {
+      throw InputError(s.file, 1, field,
+                       "is " + b + ", but " + ref.file + " has " + a +
+                           " (shards of different runs cannot be merged)");
+    };
+    const SweepSpec &a = ref.meta.spec, &b = s.meta.spec;
+    if (a.periods != b.periods)
+      differ("periods", std::to_string(a.periods), std::to_string(b.periods));
+    if (a.variants != b.variants) differ("variants", Join(a.variants, ';'), Join(b.variants, ';'));
+    if (a.freq_scales != b.freq_scales)
+      differ("freq_scales", JoinValues(a.freq_scales), JoinValues(b.freq_scales));
+    if (a.zeta_scales != b.zeta_scales)
+      differ("zeta_scales", JoinValues(a.zeta_scales), JoinValues(b.zeta_scales));
+    if (a.gain_scales != b.gain_scales)
+      differ("gain_scales", JoinValues(a.gain_scales), JoinValues(b.gain_scales));
+    if (a.extra_delays != b.extra_delays)
+      differ("extra_delays", JoinValues(a.extra_delays), JoinValues(b.extra_delays));
+    if (a.noise_std_um != b.noise_std_um)
+      differ("noise_std_um", JoinValues(a.noise_std_um), JoinValues(b.noise_std_um));
+    if (s.meta.points != ref.meta.points)
+      differ("points", std::to_string(ref.meta.points), std::to_string(s.meta.points));
+    if (s.meta.shard.count != ref.meta.shard.count)
+      differ("shard", "n = " + std::to_string(ref.meta.shard.count),
+             "n = " + std::to_string(s.meta.shard.count));
+    const SweepShardFile*& slot = by_index[s.meta.shard.index];
+    if (slot)
+      throw InputError(s.file, 1, "shard",
+                       "shard " + std::to_string(s.meta.shard.index) + "/" +
+                           std::to_string(s.meta.shard.count) + " is also " + slot->file);
+    slot = &s;
+  }
+  for (size_t i = 0; i < by_index.size(); ++i)
+    if (!by_index[i])
+      throw std::invalid_argument("sweep merge: shard " + std::to_string(i) + "/" +
+                                  std::to_string(by_index.size()) + " is missing (" +
+                                  std::to_string(ref.meta.points) + " points in " +
+                                  std::to_string(by_index.size()) + " shards)");
+  if (expected > 0 && expected != ref.meta.points)
+    throw std::invalid_argument("sweep merge: --expect " + std::to_string(expected) +
+                                ", but the shards record " + std::to_string(ref.meta.points) +
+                                " points");
   std::vector<SweepRow> all;
-  for (const auto& s : shards) all.insert(all.end(), s.begin(), s.end());
+  for (const SweepShardFile& s : shards) all.insert(all.end(), s.rows.begin(), s.rows.end());
   std::sort(all.begin(), all.end(),
             [](const SweepRow& a, const SweepRow& b) { return a.point.index < b.point.index; });
-  for (size_t i = 1; i < all.size(); ++i)
-    if (all[i].point.index == all[i - 1].point.index)
-      throw std::invalid_argument("sweep merge: point " + std::to_string(all[i].point.index) +
-                                  " appears twice");
-  if (expected > 0) {
-    if (static_cast<long>(all.size()) != expected)
-      throw std::invalid_argument("sweep merge: " + std::to_string(all.size()) +
-                                  " points, expected " + std::to_string(expected));
-    for (long i = 0; i < expected; ++i)
-      if (all[i].point.index != i)
-        throw std::invalid_argument("sweep merge: point " + std::to_string(i) + " is missing");
-  }
+  // Each shard holds exactly its points (SweepRowsFromCsv) and every shard is here once.
+  for (long i = 0; i < static_cast<long>(all.size()); ++i)
+    if (all[i].point.index != i)
+      throw std::logic_error("sweep merge: point " + std::to_string(i) + " out of place");
+  if (static_cast<long>(all.size()) != ref.meta.points)
+    throw std::logic_error("sweep merge: " + std::to_string(all.size()) + " points");
   return all;
 }
 

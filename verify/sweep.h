@@ -1,8 +1,9 @@
 // Robustness sweeps: each variant's preset design against perturbed stages (resonance
 // frequency, damping, gain, extra delay, sensor noise) - exact stability by the argument
 // principle and the tracking error by simulation. Points are numbered; `--shard i/n`
-// runs the points with index % n == i, and MergeSweepRows joins shard outputs (checking
-// that every point is present exactly once), so any batch scheduler can spread a sweep.
+// runs the points with index % n == i, and MergeSweepShards joins shard outputs (checking
+// that they come from one run and every point is present exactly once), so any batch
+// scheduler can spread a sweep.
 //   SweepSpec s = DefaultSweep();
 //   std::vector<SweepRow> rows = RunSweep(s, {.index = 0, .count = 1}, 0);
 #pragma once
@@ -56,12 +57,45 @@ inline constexpr int kMaxSweepThreads = 256;
 // sweep runs on the threads it got (on the calling thread if none).
 std::vector<SweepRow> RunSweep(const SweepSpec& s, Shard shard, int threads);
 
-std::string SweepRowsToCsv(const std::vector<SweepRow>& rows);
-std::vector<SweepRow> SweepRowsFromCsv(const std::string& text, const std::string& file);
-// Joins shards: sorted by index; throws std::invalid_argument on a duplicate index or, if
-// expected_points > 0, on a missing one.
-std::vector<SweepRow> MergeSweepRows(const std::vector<std::vector<SweepRow>>& shards,
-                                     long expected_points);
+// What a shard CSV records of its run, on its first line, so that --merge can refuse shards
+// of different runs and check every row against the point its index names:
+//   # rcbench-sweep periods=30 shard=0/2 points=900 variants=pid-notch;standard-rc;...
+//     freq_scales=0.8;...;1.2 zeta_scales=... gain_scales=... extra_delays=0;...
+//     noise_std_um=0                                           (one line in the file)
+// points counts the whole sweep (every shard).
+struct SweepMeta {
+  SweepSpec spec;  // variants filled in
+  Shard shard;
+  long points = 0;
+};
+SweepMeta MetaOf(const SweepSpec& s, Shard shard);
+
+struct SweepShardFile {
+  std::string file;
+  SweepMeta meta;
+  std::vector<SweepRow> rows;  // in file order
+};
+
+// Accepted simulated periods per point, [kMinSweepPeriods, kMaxSweepPeriods]: the metrics
+// take the last 5 periods (MetricOptions::metric_periods); 10000 periods of the longest
+// preset reference is about 10^7 samples a point, the most a sweep is meant to spend.
+inline constexpr int kMinSweepPeriods = 5;
+inline constexpr int kMaxSweepPeriods = 10000;
+
+std::string SweepRowsToCsv(const SweepMeta& meta, const std::vector<SweepRow>& rows);
+// Throws InputError naming file, line and field for anything SweepRowsToCsv would not have
+// written: a missing or malformed metadata line, an unknown or repeated variant, an axis
+// value that is not finite, a changed header, a row whose index is not an integer of this shard
+// (index % n == i, below points) or whose variant and axis values are not that point's, a
+// stable flag other than 0/1, an error that is neither -1 (not simulated or diverged) nor
+// finite and >= 0, a repeated index, a shard that lacks some of its points.
+SweepShardFile SweepRowsFromCsv(const std::string& text, const std::string& file);
+// Joins shards into the whole sweep, sorted by index: every shard must come from the same
+// run (the same spec, points and shard count) and each shard 0..n-1 must be present once.
+// expected_points > 0 must equal the total; 0 does not check it; negative is refused.
+// Throws InputError / std::invalid_argument.
+std::vector<SweepRow> MergeSweepShards(const std::vector<SweepShardFile>& shards,
+                                       long expected_points);
 
 struct SweepSummary {
   std::string variant;

@@ -1,6 +1,9 @@
 #include "verify/sweep.h"
 
 #include <catch2/catch.hpp>
+#include <sstream>
+
+#include "io/input_error.h"
 
 namespace rcbench {
 namespace {
@@ -23,8 +26,10 @@ TEST_CASE("shards merge to the unsharded sweep, merge rejects duplicates and gap
   const std::vector<SweepRow> a = RunSweep(s, ParseShard("0/2"), 1),
                               b = RunSweep(s, ParseShard("1/2"), 2);
   CHECK(a.size() == 4);
-  const std::vector<SweepRow> merged = MergeSweepRows(
-      {SweepRowsFromCsv(SweepRowsToCsv(b), "b"), SweepRowsFromCsv(SweepRowsToCsv(a), "a")}, 8);
+  const std::vector<SweepRow> merged =
+      MergeSweepShards({SweepRowsFromCsv(SweepRowsToCsv(MetaOf(s, {1, 2}), b), "b"),
+                        SweepRowsFromCsv(SweepRowsToCsv(MetaOf(s, {0, 2}), a), "a")},
+                       8);
   REQUIRE(merged.size() == all.size());
   for (size_t i = 0; i < all.size(); ++i) {
     CHECK(merged[i].point.index == all[i].point.index);
@@ -32,8 +37,9 @@ TEST_CASE("shards merge to the unsharded sweep, merge rejects duplicates and gap
     if (all[i].stable)
       CHECK(merged[i].e_rms_pct == Approx(all[i].e_rms_pct).epsilon(1e-12));  // CSV keeps 17 digits
   }
-  CHECK_THROWS_AS(MergeSweepRows({a, a}, 0), std::invalid_argument);
-  CHECK_THROWS_AS(MergeSweepRows({a}, 8), std::invalid_argument);
+  const SweepShardFile fa = SweepRowsFromCsv(SweepRowsToCsv(MetaOf(s, {0, 2}), a), "a");
+  CHECK_THROWS_AS(MergeSweepShards({fa, fa}, 0), std::invalid_argument);  // shard 0/2 twice
+  CHECK_THROWS_AS(MergeSweepShards({fa}, 0), std::invalid_argument);      // 1/2 missing
   CHECK_THROWS_AS(ParseShard("2/2"), std::invalid_argument);
   CHECK_THROWS_AS(ParseShard("1-2"), std::invalid_argument);
   // Some point is stable (0.8 or 1.2 x the resonance, no extra delay); the summary counts it.
@@ -41,6 +47,110 @@ TEST_CASE("shards merge to the unsharded sweep, merge rejects duplicates and gap
   REQUIRE(sum.size() == 1);
   CHECK(sum[0].points == 8);
   CHECK(sum[0].stable_points >= 1);
+}
+
+// The InputError a shard text raises (its line and field), or line -1 if it reads.
+struct ReadError {
+  int line = -1;
+  std::string field, what;
+};
+ReadError ReadErrorOf(const std::string& text) {
+  try {
+    SweepRowsFromCsv(text, "s.csv");
+  } catch (const InputError& e) {
+    return {e.line(), e.field(), e.what()};
+  }
+  return {};
+}
+
+// Replaces the first occurrence of from (which must be there) with to.
+std::string Edit(std::string s, const std::string& from, const std::string& to) {
+  const size_t at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  return s.replace(at, from.size(), to);
+}
+
+TEST_CASE("sweep merge refuses shards of other runs and rows it would not have written") {
+  SweepSpec s = Small();
+  s.variants = {"pid-notch", "standard-rc"};
+  s.freq_scales = {1.0};
+  s.gain_scales = {1.0};
+  s.extra_delays = {0, 3};  // 4 points: pid-notch 0, 1; standard-rc 2, 3
+  const std::vector<SweepRow> a = RunSweep(s, {0, 2}, 1), b = RunSweep(s, {1, 2}, 1);
+  const std::string ta = SweepRowsToCsv(MetaOf(s, {0, 2}), a),
+                    tb = SweepRowsToCsv(MetaOf(s, {1, 2}), b);
+  CHECK(ReadErrorOf(ta).line == -1);
+  CHECK(MergeSweepShards({SweepRowsFromCsv(ta, "a"), SweepRowsFromCsv(tb, "b")}, 4).size() == 4);
+  CHECK_THROWS_AS(MergeSweepShards({SweepRowsFromCsv(ta, "a"), SweepRowsFromCsv(tb, "b")}, 5),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(MergeSweepShards({SweepRowsFromCsv(ta, "a"), SweepRowsFromCsv(tb, "b")}, -1),
+                  std::invalid_argument);
+  // Shards of different --periods or variant sets.
+  SweepSpec other = s;
+  other.periods = 6;
+  const std::string t6 = SweepRowsToCsv(MetaOf(other, {1, 2}), RunSweep(other, {1, 2}, 1));
+  CHECK_THROWS_AS(MergeSweepShards({SweepRowsFromCsv(ta, "a"), SweepRowsFromCsv(t6, "b")}, 0),
+                  InputError);
+  other = s;
+  other.variants = {"standard-rc", "pid-notch"};
+  const std::string tv = SweepRowsToCsv(MetaOf(other, {1, 2}), RunSweep(other, {1, 2}, 1));
+  CHECK_THROWS_AS(MergeSweepShards({SweepRowsFromCsv(ta, "a"), SweepRowsFromCsv(tv, "b")}, 0),
+                  InputError);
+  // Row fields, each at its line (1 metadata, 2 header, 3 and 4 rows of shard 0/2).
+  const std::string row0 =
+      ta.substr(ta.find("\n0,") + 1, ta.find('\n', ta.find("\n0,") + 1) - ta.find("\n0,") - 1);
+  const std::string row2 =
+      ta.substr(ta.find("\n2,") + 1, ta.find('\n', ta.find("\n2,") + 1) - ta.find("\n2,") - 1);
+  auto with_row0 = [&](const std::string& r) { return Edit(ta, row0, r); };
+  const std::vector<std::string> f0 = [&] {
+    std::vector<std::string> f;
+    std::stringstream ss(row0);
+    for (std::string t; std::getline(ss, t, ',');) f.push_back(t);
+    return f;
+  }();
+  REQUIRE(f0.size() == 11);
+  auto field = [&](size_t k, const std::string& v) {
+    std::vector<std::string> f = f0;
+    f[k] = v;
+    std::string r;
+    for (size_t i = 0; i < f.size(); ++i) r += (i ? "," : "") + f[i];
+    return with_row0(r);
+  };
+  CHECK(ReadErrorOf(field(0, "-2")).field == "index");
+  CHECK(ReadErrorOf(field(0, "3.5")).field == "index");
+  CHECK(ReadErrorOf(field(0, "99999999999999999999")).field == "index");
+  CHECK(ReadErrorOf(field(0, " 0")).field == "index");
+  CHECK(ReadErrorOf(field(0, "1")).field == "index");  // 1 is shard 1/2's
+  const ReadError twice = ReadErrorOf(Edit(ta, row2, row2 + "\n" + row2));
+  CHECK(twice.line == 5);
+  CHECK(twice.field == "index");
+  CHECK(ReadErrorOf(field(0, "2")).field == "variant");  // point 2 is standard-rc's
+  CHECK(ReadErrorOf(field(1, "standard-rc")).field == "variant");
+  CHECK(ReadErrorOf(field(2, "inf")).field == "freq_scale");
+  CHECK(ReadErrorOf(field(2, "1e300")).field == "freq_scale");
+  CHECK(ReadErrorOf(field(5, "1")).field == "extra_delay");
+  CHECK(ReadErrorOf(field(7, "2")).field == "stable");
+  CHECK(ReadErrorOf(field(7, "yes")).field == "stable");
+  CHECK(ReadErrorOf(field(8, "-1")).field == "unstable_poles");
+  CHECK(ReadErrorOf(field(9, "nan")).field == "e_rms_pct");
+  CHECK(ReadErrorOf(field(9, "-0.5")).field == "e_rms_pct");
+  CHECK(ReadErrorOf(field(10, "-inf")).field == "e_max_pct");
+  CHECK(ReadErrorOf(field(9, "-1")).line == -1);  // the diverged marker
+  CHECK(ReadErrorOf(field(9, "-2")).line == 3);
+  CHECK(ReadErrorOf(Edit(ta, row2 + "\n", "")).field == "index");  // point 2 missing
+  // Metadata and header.
+  CHECK(ReadErrorOf(ta.substr(ta.find('\n') + 1)).line == 1);  // no metadata
+  CHECK(ReadErrorOf(Edit(ta, "periods=5", "periods=4")).field == "periods");
+  CHECK(ReadErrorOf(Edit(ta, "variants=pid-notch;", "variants=pid-nitch;")).field == "variants");
+  CHECK(ReadErrorOf(Edit(ta, "variants=pid-notch;standard-rc", "variants=pid-notch;pid-notch"))
+            .field == "variants");
+  CHECK(ReadErrorOf(Edit(ta, "points=4", "points=5")).field == "points");
+  CHECK(ReadErrorOf(Edit(ta, "shard=0/2", "shard=0/2 ")).line == 1);
+  CHECK(ReadErrorOf(Edit(ta, "freq_scales=1", "freq_scales=nan")).field == "freq_scales");
+  const ReadError h = ReadErrorOf(Edit(ta, ",stable,", ",stabel,"));
+  CHECK(h.line == 2);
+  CHECK(h.field == "header");
+  CHECK(h.what.find("s.csv:2") != std::string::npos);
 }
 
 TEST_CASE("sweep threads: capped at kMaxSweepThreads, more threads than points is fine") {
