@@ -472,6 +472,27 @@ expect_error "sweep --merge: unknown variant in the metadata" absent "$T/out/sw_
 tail -n +2 "$T/sw0.csv" >"$T/sw_nometa.csv"
 expect_error "sweep --merge: no metadata line" absent "$T/out/sw_m.csv" "sw_nometa.csv:1|metadata" \
   sweep --merge "$T/sw_nometa.csv" "$T/sw1.csv" --out "$T/out/sw_m.csv"
+# --mismatch --periods 5 stopped in ComputeMetrics (a half-sample mismatch holds 4 complete
+# periods); options a mode ignored were accepted silently; --variant x twice ran x twice;
+# " 0/2" was accepted but "0/2 " refused.
+expect_error "sweep --mismatch: --periods 5" absent "$T/out/sw_mm.csv" "--periods 5|--mismatch|6" \
+  sweep --mismatch --variant pid-notch --periods 5 --out "$T/out/sw_mm.csv"
+expect_ok "sweep --mismatch: --periods 6" "$T/out/sw_mm6.csv" \
+  sweep --mismatch --variant pid-notch --periods 6 --out "$T/out/sw_mm6.csv"
+expect_error "sweep --mismatch with --shard" absent "$T/out/sw_mm.csv" "--mismatch|--shard" \
+  sweep --mismatch --variant pid-notch --shard 0/2 --out "$T/out/sw_mm.csv"
+expect_error "sweep --merge with --shard" absent "$T/out/sw_m.csv" "--merge|--shard" \
+  sweep --merge "$T/sw0.csv" "$T/sw1.csv" --shard 0/2 --out "$T/out/sw_m.csv"
+expect_error "sweep --merge with --variant" absent "$T/out/sw_m.csv" "--merge|--variant" \
+  sweep --merge "$T/sw0.csv" "$T/sw1.csv" --variant pid-notch --out "$T/out/sw_m.csv"
+expect_error "sweep --expect without --merge" absent "$T/out/sw_m.csv" "--expect|--merge" \
+  sweep --variant pid-notch --periods 5 --expect 180 --out "$T/out/sw_m.csv"
+expect_error "sweep: a variant twice" absent "$T/out/sw_m.csv" "pid-notch|twice" \
+  sweep --periods 5 --variant pid-notch --variant pid-notch --out "$T/out/sw_m.csv"
+for sh in " 0/2" "0/2 " "+0/2" "0/ 2"; do
+  expect_error "sweep: --shard '$sh'" absent "$T/out/sw_m.csv" "shard '$sh'|i/n" \
+    sweep --periods 5 --variant pid-notch --shard "$sh" --out "$T/out/sw_m.csv"
+done
 
 echo
 echo "cli_test: $pass passed, $fail failed, $skip skipped"

@@ -1,9 +1,11 @@
 // rcbench sweep [--variant V ...] [--shard i/n] [--threads T] [--periods P] --out rows.csv
 // rcbench sweep --merge a.csv b.csv ... [--expect N] --out merged.csv
-// rcbench sweep --mismatch [--variant V ...] --out mismatch.csv
+// rcbench sweep --mismatch [--variant V ...] [--periods P] --out mismatch.csv
 // Robustness sweeps over the stage's resonance, damping, gain, extra delay and noise
 // (docs/verification.md); shards run index % n == i, --merge joins and summarises.
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "app/commands.h"
 #include "io/atomic_file.h"
@@ -39,22 +41,41 @@ void RegisterSweep(CLI::App& app) {
     bool mismatch = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("--variant", a->variants, "variants (default: all)");
-  cmd->add_option("--shard", a->shard, "i/n: run the points with index % n == i")
-      ->capture_default_str();
-  cmd->add_option("--threads", a->threads,
-                  "worker threads, 0.." + std::to_string(kMaxSweepThreads) + " (0 = all cores)")
-      ->check(CLI::Range(0, kMaxSweepThreads));
-  cmd->add_option("--periods", a->periods, "simulated periods per point")
-      ->check(CLI::Range(5, 10000));
-  cmd->add_option("--merge", a->merge, "shard CSVs to merge");
-  cmd->add_option("--expect", a->expect,
-                  "with --merge: the total number of points, checked against the shards' "
-                  "metadata (0 = do not check)");
-  cmd->add_flag("--mismatch", a->mismatch, "reference-period mismatch study instead");
+  auto* variant = cmd->add_option("--variant", a->variants, "variants, each once (default: all)");
+  auto* shard = cmd->add_option("--shard", a->shard, "i/n: run the points with index % n == i")
+                    ->capture_default_str();
+  auto* threads =
+      cmd->add_option("--threads", a->threads,
+                      "worker threads, 0.." + std::to_string(kMaxSweepThreads) + " (0 = all cores)")
+          ->check(CLI::Range(0, kMaxSweepThreads));
+  auto* periods =
+      cmd->add_option("--periods", a->periods,
+                      "simulated periods per point, " + std::to_string(kMinSweepPeriods) + ".." +
+                          std::to_string(kMaxSweepPeriods) +
+                          " (--mismatch: " + std::to_string(kMinMismatchPeriods) + ".." +
+                          std::to_string(kMaxSweepPeriods) + ")")
+          ->check(CLI::Range(kMinSweepPeriods, kMaxSweepPeriods));
+  auto* merge = cmd->add_option("--merge", a->merge,
+                                "shard CSVs to merge (the run is read from their metadata)");
+  auto* expect = cmd->add_option("--expect", a->expect,
+                                 "with --merge: the total number of points, checked against the "
+                                 "shards' metadata (0 = do not check)");
+  auto* mismatch =
+      cmd->add_flag("--mismatch", a->mismatch, "reference-period mismatch study instead");
   cmd->add_option("--out", a->out, "CSV to write (atomically)");
+  // Options a mode would ignore are refused: --merge takes its run from the shards,
+  // --mismatch runs every delta of its variants on one thread.
+  merge->excludes(shard)->excludes(variant)->excludes(periods)->excludes(threads);
+  mismatch->excludes(merge)->excludes(shard)->excludes(threads)->excludes(expect);
+  expect->needs(merge);
   cmd->callback([a] {
+    CheckVariantList(a->variants);
     if (a->mismatch) {
+      if (a->periods < kMinMismatchPeriods)
+        throw std::invalid_argument(
+            "--periods " + std::to_string(a->periods) + ": --mismatch needs " +
+            std::to_string(kMinMismatchPeriods) + ".." + std::to_string(kMaxSweepPeriods) +
+            " (a half-sample mismatch leaves one complete period fewer than run)");
       const std::vector<std::string> vs = a->variants.empty() ? VariantNames() : a->variants;
       std::string csv = "variant,delta_samples,e_rms_pct\n";
       for (const MismatchRow& r : RunPeriodMismatch(vs, {-2, -1, -0.5, 0, 0.5, 1, 2}, a->periods)) {

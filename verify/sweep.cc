@@ -90,24 +90,46 @@ std::vector<SweepPoint> EnumerateSweep(const SweepSpec& s) {
 }
 
 Shard ParseShard(const std::string& t) {
+  // Digits, '/', digits and nothing else: std::stoi skipped leading spaces (" 0/2" was
+  // accepted, "0/2 " refused) and a sign.
   const size_t slash = t.find('/');
+  auto digits = [](const std::string& d) {
+    return !d.empty() && d.size() <= 9 &&
+           std::all_of(d.begin(), d.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (slash == std::string::npos || !digits(t.substr(0, slash)) || !digits(t.substr(slash + 1)))
+    throw std::invalid_argument("shard '" + t +
+                                "' must be i/n: two decimal integers (at most 9 digits) and "
+                                "a '/', no spaces or signs");
   Shard s;
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("");
-    size_t a = 0, b = 0;
-    s.index = std::stoi(t.substr(0, slash), &a);
-    s.count = std::stoi(t.substr(slash + 1), &b);
-    if (a != slash || b != t.size() - slash - 1) throw std::invalid_argument("");
-  } catch (const std::exception&) {
-    throw std::invalid_argument("shard '" + t + "' must be i/n with integers");
-  }
+  s.index = std::stoi(t.substr(0, slash));
+  s.count = std::stoi(t.substr(slash + 1));
   if (s.count < 1 || s.index < 0 || s.index >= s.count)
     throw std::invalid_argument("shard '" + t + "' needs 0 <= i < n");
   return s;
 }
 
+void CheckVariantList(const std::vector<std::string>& variants) {
+  std::set<std::string> seen;
+  for (const std::string& v : variants)
+    if (!seen.insert(v).second)
+      throw std::invalid_argument("variant '" + v +
+                                  "' given twice (each variant's points run once)");
+}
+
+int CompletePeriodsAtMismatch(double period_samples, double delta_samples, int periods) {
+  const double period = period_samples + delta_samples;
+  const long n = std::lround(period);
+  const long count = std::lround(periods * period);
+  return n > 0 ? static_cast<int>(count / n) : 0;
+}
+
 std::vector<SweepRow> RunSweep(const SweepSpec& s, Shard shard, int threads) {
-  if (s.periods < 5) throw std::invalid_argument("sweep periods must be >= 5");
+  if (s.periods < kMinSweepPeriods || s.periods > kMaxSweepPeriods)
+    throw std::invalid_argument("sweep periods " + std::to_string(s.periods) + " outside [" +
+                                std::to_string(kMinSweepPeriods) + ", " +
+                                std::to_string(kMaxSweepPeriods) + "]");
+  CheckVariantList(s.variants);
   if (threads < 0 || threads > kMaxSweepThreads)
     throw std::invalid_argument("sweep threads " + std::to_string(threads) + " outside [0, " +
                                 std::to_string(kMaxSweepThreads) + "] (0 = all cores)");
@@ -513,13 +535,25 @@ std::vector<SweepSummary> SummariseSweep(const std::vector<SweepRow>& rows) {
 
 std::vector<MismatchRow> RunPeriodMismatch(const std::vector<std::string>& variants,
                                            const std::vector<double>& deltas, int periods) {
+  CheckVariantList(variants);
+  if (periods < kMinMismatchPeriods || periods > kMaxSweepPeriods)
+    throw std::invalid_argument("mismatch periods " + std::to_string(periods) + " outside [" +
+                                std::to_string(kMinMismatchPeriods) + ", " +
+                                std::to_string(kMaxSweepPeriods) + "]");
   std::vector<MismatchRow> out;
   for (const std::string& v : variants) {
     const VariantSetup su = SetupOf(v);
     const ControllerDesign d = DesignFromPreset(v, su.preset);
     const ReferenceSpec base = ParseReference(su.reference);
     const double n = ReferencePeriodSamples(base, d.sample_period_s);
+    const int need = MetricOptions{}.metric_periods;
     for (double delta : deltas) {
+      const int complete = CompletePeriodsAtMismatch(n, delta, periods);
+      if (complete < need)
+        throw std::invalid_argument(
+            "mismatch: " + std::to_string(periods) + " periods of the " + v + " reference at " +
+            "delta " + std::to_string(delta) + " samples hold " + std::to_string(complete) +
+            " complete periods, the metrics need " + std::to_string(need) + "; run more periods");
       const ReferenceSpec ref = WithFrequency(base, 1.0 / ((n + delta) * d.sample_period_s));
       ModalPlant p(GetPlantPreset(su.preset).spec);
       auto c = MakeController(d);

@@ -37,8 +37,12 @@ struct Shard {
   int index = 0;  // [0, count)
   int count = 1;  // >= 1
 };
-// "i/n" with 0 <= i < n; throws std::invalid_argument.
+// "i/n" with 0 <= i < n, decimal digits only (no spaces or signs); throws
+// std::invalid_argument.
 Shard ParseShard(const std::string& text);
+
+// Throws std::invalid_argument if a variant is listed twice (its points would run twice).
+void CheckVariantList(const std::vector<std::string>& variants);
 
 struct SweepRow {
   SweepPoint point;
@@ -107,12 +111,20 @@ struct SweepSummary {
 };
 std::vector<SweepSummary> SummariseSweep(const std::vector<SweepRow>& rows);
 
-// Reference-period mismatch: the true period is N + delta samples.
+// Reference-period mismatch: the true period is N + delta samples. The metrics take
+// lround(N + delta) samples as the period, so a half-sample delta (N + 0.5 rounds up, and
+// the run is lround(P (N + 0.5)) samples) holds one complete period fewer than P: the
+// mismatch study needs one period more than a sweep point's kMinSweepPeriods.
+inline constexpr int kMinMismatchPeriods = kMinSweepPeriods + 1;
+// Complete metric periods in a run of `periods` true periods of period_samples + delta.
+int CompletePeriodsAtMismatch(double period_samples, double delta_samples, int periods);
 struct MismatchRow {
   std::string variant;
   double delta_samples = 0;
   double e_rms_pct = 0;
 };
+// periods in [kMinMismatchPeriods, kMaxSweepPeriods] and enough complete periods at every
+// delta, distinct variants; else std::invalid_argument.
 std::vector<MismatchRow> RunPeriodMismatch(const std::vector<std::string>& variants,
                                            const std::vector<double>& deltas, int periods);
 

@@ -1,6 +1,7 @@
 #include "verify/sweep.h"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <sstream>
 
 #include "io/input_error.h"
@@ -151,6 +152,32 @@ TEST_CASE("sweep merge refuses shards of other runs and rows it would not have w
   CHECK(h.line == 2);
   CHECK(h.field == "header");
   CHECK(h.what.find("s.csv:2") != std::string::npos);
+}
+
+TEST_CASE("sweep: strict shards, distinct variants, honest mismatch periods") {
+  CHECK(ParseShard("0/2").index == 0);
+  CHECK(ParseShard("12/13").count == 13);
+  // std::stoi skipped leading spaces and signs: " 0/2" was accepted, "0/2 " refused.
+  for (const char* bad : {" 0/2", "0/2 ", "0 /2", "0/ 2", "+0/2", "-0/2", "0/+2", "0/2/3", "/2",
+                          "0/", "0x1/2", "1234567890/1234567891"})
+    CHECK_THROWS_AS(ParseShard(bad), std::invalid_argument);
+  CHECK_NOTHROW(CheckVariantList({"pid-notch", "standard-rc"}));
+  CHECK_THROWS_AS(CheckVariantList({"pid-notch", "pid-notch"}), std::invalid_argument);
+  SweepSpec s = Small();
+  s.variants = {"pid-notch", "pid-notch"};
+  CHECK_THROWS_AS(RunSweep(s, {0, 1}, 1), std::invalid_argument);
+  // A half-sample mismatch holds one complete period fewer than run (5 periods at N + 0.5
+  // used to stop in ComputeMetrics: "4 complete periods run, metric_periods = 5").
+  CHECK(CompletePeriodsAtMismatch(250, 0.5, 5) == 4);
+  CHECK(CompletePeriodsAtMismatch(250, -0.5, 5) == 4);
+  CHECK(CompletePeriodsAtMismatch(250, 0.5, kMinMismatchPeriods) == 5);
+  CHECK(CompletePeriodsAtMismatch(250, 2, 5) == 5);
+  CHECK_THROWS_AS(RunPeriodMismatch({"pid-notch"}, {0.5}, 5), std::invalid_argument);
+  CHECK_THROWS_AS(RunPeriodMismatch({"pid-notch", "pid-notch"}, {0}, 6), std::invalid_argument);
+  const std::vector<MismatchRow> m =
+      RunPeriodMismatch({"pid-notch"}, {-2, -1, -0.5, 0, 0.5, 1, 2}, kMinMismatchPeriods);
+  REQUIRE(m.size() == 7);
+  for (const MismatchRow& r : m) CHECK(std::isfinite(r.e_rms_pct));
 }
 
 TEST_CASE("sweep threads: capped at kMaxSweepThreads, more threads than points is fine") {
