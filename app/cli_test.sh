@@ -493,6 +493,25 @@ for sh in " 0/2" "0/2 " "+0/2" "0/ 2"; do
   expect_error "sweep: --shard '$sh'" absent "$T/out/sw_m.csv" "shard '$sh'|i/n" \
     sweep --periods 5 --variant pid-notch --shard "$sh" --out "$T/out/sw_m.csv"
 done
+# gates.toml bounds: an integer above 2^53 read as 0, inf made a gate that cannot fail, nan
+# gave exit 1 (FAIL) instead of an input error, and a repeated id was accepted.
+printf '{"schema": "rcbench-results/1", "results": [{"id": "x", "value": 1}]}\n' >"$T/gate_results.json"
+gate_file() { printf '[[gate]]\nid = "x"\nreason = "r"\n%s\n' "$2" >"$T/$1"; }
+gate_file gates_big.toml "max = 9007199254740993"
+gate_file gates_inf.toml "max = inf"
+gate_file gates_nan.toml "min = nan"
+gate_file gates_maxnan.toml "max = nan"
+gate_file gates_dup.toml 'max = 2
+[[gate]]
+id = "x"
+min = 0
+reason = "r"'
+for c in "gates_big.toml:4 2^53" "gates_inf.toml:4 finite" "gates_nan.toml:4 finite" \
+  "gates_maxnan.toml:4 finite" "gates_dup.toml:6 duplicate"; do
+  set -- $c
+  expect_error "gate: ${1%%:*} ($2)" absent "$T/out/gate_none" "$1|$2" \
+    gate --results "$T/gate_results.json" --gates "$T/${1%%:*}"
+done
 
 echo
 echo "cli_test: $pass passed, $fail failed, $skip skipped"

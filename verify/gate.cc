@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "io/atomic_file.h"
@@ -84,23 +85,51 @@ std::vector<Gate> ParseGates(const std::string& text, const std::string& file) {
       throw InputError(file, 0, std::string(k.str()), "unknown top-level key (allowed: gate)");
   const toml::array* arr = t["gate"].as_array();
   if (!arr) throw InputError(file, 0, "gate", "must be an array of tables ([[gate]])");
+  std::map<std::string, int> first_line;  // gate id -> line of its first definition
   for (size_t i = 0; i < arr->size(); ++i) {
     const toml::table* g = (*arr)[i].as_table();
     const std::string where = "gate[" + std::to_string(i) + "]";
     const int line = g ? static_cast<int>(g->source().begin.line) : 0;
     if (!g) throw InputError(file, line, where, "must be a table");
     Gate gate;
+    int id_line = line;
     for (auto&& [k, v] : *g) {
       const std::string key(k.str());
-      if (key == "id" && v.is_string())
+      // The key's own line where toml++ records one, else the table's.
+      const int key_line =
+          v.source().begin.line > 0 ? static_cast<int>(v.source().begin.line) : line;
+      if (key == "id" && v.is_string()) {
         gate.id = *v.value<std::string>();
-      else if (key == "reason" && v.is_string())
+        id_line = key_line;
+      } else if (key == "reason" && v.is_string()) {
         gate.reason = *v.value<std::string>();
-      else if ((key == "min" || key == "max") && (v.is_floating_point() || v.is_integer()))
-        (key == "min" ? gate.min : gate.max) = *v.value<double>();
-      else
-        throw InputError(file, line, where + "." + key,
+      } else if ((key == "min" || key == "max") && (v.is_floating_point() || v.is_integer())) {
+        double bound = 0;
+        if (const toml::value<int64_t>* n = v.as_integer()) {
+          const int64_t x = n->get();
+          if (x > kMaxExactGateInteger || x < -kMaxExactGateInteger)
+            throw InputError(file, key_line, where + "." + key,
+                             "integer " + std::to_string(x) +
+                                 " is not exactly representable as a double; allowed "
+                                 "integers are within +-2^53 = +-" +
+                                 std::to_string(kMaxExactGateInteger) +
+                                 " (write a float for a larger bound)");
+          bound = static_cast<double>(x);
+        } else {
+          bound = v.as_floating_point()->get();
+          if (!std::isfinite(bound))
+            throw InputError(file, key_line, where + "." + key,
+                             "must be a finite number, got " +
+                                 std::string(std::isnan(bound) ? "nan"
+                                             : bound < 0       ? "-inf"
+                                                               : "inf") +
+                                 " (omit the key for an open side)");
+        }
+        (key == "min" ? gate.min : gate.max) = bound;
+      } else {
+        throw InputError(file, key_line, where + "." + key,
                          "unknown key or wrong type (id, reason: strings; min, max: numbers)");
+      }
     }
     if (gate.id.empty()) throw InputError(file, line, where + ".id", "is missing");
     if (!gate.min && !gate.max) throw InputError(file, line, where, "needs min or max");
@@ -108,6 +137,10 @@ std::vector<Gate> ParseGates(const std::string& text, const std::string& file) {
       throw InputError(file, line, where, "min > max");
     if (gate.reason.empty())
       throw InputError(file, line, where + ".reason", "every gate needs a reason");
+    if (auto [it, fresh] = first_line.emplace(gate.id, id_line); !fresh)
+      throw InputError(file, id_line, where + ".id",
+                       "duplicate gate id '" + gate.id + "' (first at line " +
+                           std::to_string(it->second) + "); ids must be unique");
     gates.push_back(gate);
   }
   return gates;

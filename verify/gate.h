@@ -10,6 +10,7 @@
 //   GateReport g = EvaluateGates(ReadResults("results.json"), ReadGates("verify/gates.toml"));
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -39,7 +40,12 @@ struct Gate {
   std::optional<double> min, max;  // at least one
   std::string reason;
 };
-// Throws InputError for a malformed gates file (unknown key, no bound, min > max, no reason).
+// Largest integer bound a gate takes: every integer within +-2^53 is exactly a double, a
+// larger one would be rounded silently (toml++ refuses the conversion), so it is refused.
+inline constexpr int64_t kMaxExactGateInteger = int64_t{1} << 53;
+
+// Throws InputError for a malformed gates file (unknown key, no bound, min > max, no
+// reason, a non-finite bound, an integer beyond +-2^53, a duplicate id), at the key's line.
 std::vector<Gate> ParseGates(const std::string& toml_text, const std::string& file);
 std::vector<Gate> ReadGates(const std::string& path);
 

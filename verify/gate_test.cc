@@ -58,6 +58,49 @@ TEST_CASE("gates file errors name the field") {
   CHECK_THROWS_AS(ParseGates("[[gate]\n", "t.toml"), InputError);
 }
 
+// The InputError's line for a gates text, or -1 if it parses.
+int ErrorLine(const std::string& text) {
+  try {
+    ParseGates(text, "t.toml");
+  } catch (const InputError& e) {
+    return e.line();
+  }
+  return -1;
+}
+
+TEST_CASE("gates: bounds must be finite and exact, ids unique, errors at the key's line") {
+  const std::string head = "[[gate]]\nid = \"x\"\nreason = \"r\"\n";
+  // 2^53 + 1 used to read as 0 (toml++ refuses the inexact conversion; the empty optional
+  // was dereferenced).
+  CHECK(ErrorLine(head + "max = 9007199254740993\n") == 4);
+  CHECK(ErrorLine(head + "min = -9007199254740993\n") == 4);
+  const auto exact = ParseGates(head + "max = 9007199254740992\n", "t.toml");
+  REQUIRE(exact.size() == 1);
+  CHECK(*exact[0].max == 9007199254740992.0);
+  CHECK(*ParseGates(head + "max = 1e300\n", "t.toml")[0].max == 1e300);
+  // inf made a gate that cannot fail; nan made one that always fails with exit 1.
+  CHECK(ErrorLine(head + "max = inf\n") == 4);
+  CHECK(ErrorLine(head + "min = -inf\n") == 4);
+  CHECK(ErrorLine(head + "min = nan\n") == 4);
+  CHECK(ErrorLine(head + "max = 1\nmin = nan\n") == 5);
+  try {
+    ParseGates(head + "max = nan\n", "t.toml");
+    FAIL("nan accepted");
+  } catch (const InputError& e) {
+    CHECK(e.field() == "gate[0].max");
+    CHECK(std::string(e.what()).find("finite") != std::string::npos);
+  }
+  // A duplicate id: the second definition's id line, naming the first.
+  const std::string dup = head + "max = 1\n[[gate]]\nid = \"x\"\nmax = 2\nreason = \"r\"\n";
+  CHECK(ErrorLine(dup) == 6);
+  try {
+    ParseGates(dup, "t.toml");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("line 2") != std::string::npos);
+  }
+  CHECK(ErrorLine(head + "max = 1\n[[gate]]\nid = \"y\"\nmax = 2\nreason = \"r\"\n") == -1);
+}
+
 TEST_CASE("results round-trip, with null for non-finite values") {
   ResultSet r;
   r.results = {{"a", 1.5, "note"}, {"b", INFINITY, ""}};
