@@ -112,6 +112,19 @@ TransferFunction TransferFunction::Normalized() const {
   return out;
 }
 
+int CoefficientAboveScale(const TransferFunction& g, bool* in_den) {
+  const double a0 = std::abs(g.den.at(0));
+  for (const bool den : {false, true}) {
+    const Poly& p = den ? g.den : g.num;
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if (!(std::abs(p[k]) <= kMaxCoefficientRatio * a0)) {
+        *in_den = den;
+        return static_cast<int>(k);
+      }
+  }
+  return -1;
+}
+
 TransferFunction Series(const TransferFunction& a, const TransferFunction& b) {
   CheckSameRate(a, b);
   return {PolyMul(a.num, b.num), PolyMul(a.den, b.den), a.delay + b.delay, a.sample_period_s};

@@ -92,15 +92,15 @@ nlohmann::json ModelToJson(const TransferFunction& g) {
 
 void CheckCoefficientScale(const TransferFunction& g, const std::string& file,
                            const std::string& where) {
-  const double a0 = std::abs(g.den[0]);
-  for (const auto& [part, poly] : {std::pair{"num", &g.num}, std::pair{"den", &g.den}})
-    for (std::size_t i = 0; i < poly->size(); ++i)
-      if (!(std::abs((*poly)[i]) <= kMaxCoefficientRatio * a0)) {
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "= %.9g is %.3g x |den[0]|, allowed at most %.0e x |den[0]|",
-                      (*poly)[i], std::abs((*poly)[i]) / a0, kMaxCoefficientRatio);
-        throw InputError(file, 0, Path(where, part) + "[" + std::to_string(i) + "]", buf);
-      }
+  bool in_den = false;
+  const int k = CoefficientAboveScale(g, &in_den);
+  if (k < 0) return;
+  const double v = (in_den ? g.den : g.num)[k];
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "= %.9g is %.3g x |den[0]|, allowed at most %.0e x |den[0]|", v,
+                std::abs(v / g.den[0]), kMaxCoefficientRatio);
+  throw InputError(file, 0, Path(where, in_den ? "den" : "num") + "[" + std::to_string(k) + "]",
+                   buf);
 }
 
 TransferFunction ModelFromJson(const nlohmann::json& j, const std::string& file,

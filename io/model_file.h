@@ -18,12 +18,8 @@ nlohmann::json ModelToJson(const TransferFunction& g);
 TransferFunction ModelFromJson(const nlohmann::json& j, const std::string& file,
                                const std::string& where = "");
 
-// |num[i] / den[0]| and |den[i] / den[0]| at most 1e15: the largest ratio whose products
-// with signals up to 1e12 (the controllers' input limit) and with each other, in the
-// closed-loop polynomials of a few series blocks, stay far from overflow. 1e308 passed as
-// finite, then overflowed the stability checks into NaN (verify hung) and a controller's
-// state into inf. Throws InputError naming `file` and `where`.num[i] / .den[i].
-inline constexpr double kMaxCoefficientRatio = 1e15;
+// Throws InputError naming `file` and `where`.num[i] / .den[i] for a coefficient above
+// kMaxCoefficientRatio x |den[0]| (core/transfer_function.h).
 void CheckCoefficientScale(const TransferFunction& g, const std::string& file,
                            const std::string& where);
 TransferFunction ReadModelFile(const std::string& path);

@@ -1,7 +1,9 @@
 #include "variants/controller.h"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include "variants/fir_inverse_rc.h"
 #include "variants/noncausal_fir_rc.h"
@@ -10,6 +12,22 @@
 #include "variants/zpetc_rc.h"
 
 namespace rcbench {
+
+void CheckBlockScale(const ControllerDesign& d) {
+  for (const NamedBlock& b : d.blocks) {
+    bool in_den = false;
+    const int k = CoefficientAboveScale(b.tf, &in_den);
+    if (k < 0) continue;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.9g x |den[0]|",
+                  std::abs((in_den ? b.tf.den : b.tf.num)[k] / b.tf.den[0]));
+    throw std::invalid_argument(d.variant + ": the design's block " + b.name + " has " +
+                                (in_den ? "den[" : "num[") + std::to_string(k) + "] = " + buf +
+                                ", allowed at most 1e15 x |den[0]| (kMaxCoefficientRatio): "
+                                "the specification's gains are too large");
+  }
+}
+
 namespace {
 
 // a / b, with b's leading numerator zeros moved into the delay (b must not be 0).

@@ -40,6 +40,12 @@ struct NamedBlock {
   TransferFunction tf;  // in z^-1; a lead z^m is delay = -m
 };
 
+struct ControllerDesign;
+// Throws std::invalid_argument naming the variant, block and coefficient if a block holds a
+// coefficient above kMaxCoefficientRatio x |den[0]| (core/transfer_function.h): every design
+// function ends with it, so that an accepted design always reads back from design.json.
+void CheckBlockScale(const ControllerDesign& d);
+
 struct ControllerDesign {
   std::string
       variant;  // "pid-notch" | "standard-rc" | "noncausal-fir-rc" | "zpetc-rc" | "fir-inverse-rc"

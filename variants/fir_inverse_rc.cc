@@ -203,6 +203,7 @@ ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
   d.notes.push_back("H1: " + std::to_string(h1_taps) + " taps (" + WindowName(spec.h1_window) +
                     "-windowed sinc), group delay " + std::to_string(n - shift) +
                     "; H1 H2 delay = N");
+  CheckBlockScale(d);
   return d;
 }
 

@@ -67,6 +67,7 @@ ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& s) {
   d.notes.push_back(
       "C: forward-Euler integrator Ki Ts z^-1/(1 - z^-1) (eq. 19 is Ki = 1/s at "
       "10 kHz); structure parallel-rc: C_total = C + K H/(1 - H).");
+  CheckBlockScale(d);
   return d;
 }
 

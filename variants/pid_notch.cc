@@ -112,6 +112,7 @@ ControllerDesign DesignPidNotch(const PidNotchSpec& s) {
   if (s.notch)
     d.notes.push_back(
         "N: eq. (11) with 2 zeta wz s (the paper drops wz), matched pole-zero, unit DC gain.");
+  CheckBlockScale(d);
   return d;
 }
 

@@ -106,6 +106,14 @@ TEST_CASE("PID: finite gains whose kd/Ts overflows are rejected naming kd_s (fuz
   // Largest kd/Ts that is still finite: accepted, with finite coefficients.
   const TransferFunction edge = DesignPid(0.0, 0.0, 1e300, 1e-7);
   for (double c : edge.num) CHECK(std::isfinite(c));
+  // A finite design must also read back from design.json, which refuses coefficients
+  // above kMaxCoefficientRatio x |den[0]| (fuzz: Kp = 1e300 was accepted, then refused).
+  PidNotchSpec big;
+  big.kp = 1e300;
+  CHECK_THROWS_WITH(DesignPidNotch(big), Catch::Contains("block PID") &&
+                                             Catch::Contains("num[0]") && Catch::Contains("1e15"));
+  big.kp = 1e14;  // within the ratio: accepted
+  CHECK_NOTHROW(DesignPidNotch(big));
 }
 
 TEST_CASE("pid-notch preset: closed loop with the stage is stable, |S| peak", "[pid_notch]") {

@@ -78,6 +78,7 @@ ControllerDesign DesignStandardRc(const StandardRcSpec& s) {
       "Q: first-order Butterworth, bilinear prewarped at the cut-off, at the "
       "design's own sample rate (the printed (17) is the same design at 5 kHz).");
   d.notes.push_back("D: forward-Euler integrator Ki Ts z^-1/(1 - z^-1).");
+  CheckBlockScale(d);
   return d;
 }
 

@@ -216,6 +216,7 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
   d.notes.push_back("H3 = A B_u_reversed / (B_a B_u(1)^2): FIR numerator, 1/B_a as SOS; H1 " +
                     std::to_string(h1_taps) + " taps (" + WindowName(spec.h1_window) +
                     "-windowed sinc), group delay N - d - s = " + std::to_string(n - lead));
+  CheckBlockScale(d);
   return d;
 }
 
