@@ -167,6 +167,9 @@ TEST_CASE("noncausal-fir-rc tracks a 20 Hz sine better than standard-rc", "[nonc
                                                  << "; |E/R(20 Hz)| " << expected);
   CHECK(fir.back() < 0.01 * fir[1]);
   CHECK(fir.back() < std_rc.back());
+  // The settled error is the law's: the peak of a 500-point sine of amplitude |E/R(20 Hz)|.
+  constexpr double kSteadyTol = 0.02;  // as standard-rc's test: sampled peak, residual transient
+  CHECK(fir.back() == Approx(expected).epsilon(kSteadyTol));
 }
 
 TEST_CASE("noncausal-fir-rc rejects infeasible specifications", "[noncausal_fir_rc]") {
@@ -205,8 +208,13 @@ TEST_CASE("noncausal-fir-rc anti-windup: bounded command, recovery after saturat
     if (n >= 59 * 500) last_err = std::max(last_err, std::abs(r - y));
   }
   CHECK(umax <= 0.6);
-  INFO("last-period max |e| after the infeasible phase: " << last_err);
-  CHECK(last_err < 0.05);
+  // 40 periods after the infeasible phase the loop is the unsaturated one again (1 um at
+  // 20 Hz needs ~0.53 V): its last-period error is the law's |E/R(20 Hz)|, not merely small.
+  const ControllerDesign d = DesignNoncausalFirRc(s);
+  const double expected = std::abs(1.0 / (1.0 + ControllerLaw(d).AtHz(20.0) * Stage().AtHz(20.0)));
+  INFO("last-period max |e| after the infeasible phase: " << last_err << ", |E/R| " << expected);
+  constexpr double kSteadyTol = 0.02;  // sampled peak and residual transient, as above
+  CHECK(last_err == Approx(expected).epsilon(kSteadyTol));
 }
 
 }  // namespace

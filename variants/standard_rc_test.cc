@@ -144,8 +144,15 @@ TEST_CASE("standard-rc anti-windup keeps the command inside the limits and recov
     if (n >= 59 * 500) last_err = std::max(last_err, std::abs(r - y));
   }
   CHECK(umax <= 0.6);
-  INFO("after 1 s of an infeasible 2 um reference, last-period max |e| = " << last_err);
-  CHECK(last_err < 0.05);  // the memory did not wind up: tracking of the feasible 1 um recovers
+  // The memory did not wind up: 40 periods later the error is the unsaturated law's.
+  const TransferFunction g =
+      ToTransferFunction(ModalDiscrete(GetPlantPreset("paper-noncausal-fir").spec));
+  const ControllerDesign d = DesignStandardRc(s);
+  const double expected = std::abs(1.0 / (1.0 + ControllerLaw(d).AtHz(20.0) * g.AtHz(20.0)));
+  INFO("after 1 s of an infeasible 2 um reference, last-period max |e| = "
+       << last_err << ", |E/R(20 Hz)| " << expected);
+  constexpr double kSteadyTol = 0.02;  // as the tracking test: sampled peak, residual transient
+  CHECK(last_err == Approx(expected).epsilon(kSteadyTol));
 }
 
 }  // namespace

@@ -1,9 +1,14 @@
 #include "verify/claims.h"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdio>
 
+#include "plant/presets.h"
 #include "variants/presets.h"
+#include "verify/floor.h"
+#include "verify/loop.h"
+#include "verify/reference.h"
 
 namespace rcbench {
 namespace {
@@ -45,6 +50,32 @@ TEST_CASE("the papers' claims on the ideal stage (values in docs/verification.md
   CHECK(Get(cs, "paper000/printed-model/spectral_radius").pass);
 }
 
+TEST_CASE("every variant's simulated steady state is its linear law's prediction") {
+  // Noise-free, each variant on its own stage with each of its paper's references: the
+  // e_rms of the last 5 of 60 simulated periods against PredictTracking's periodic steady
+  // state of the same loop (in um; the % figures divide by different ranges). A wiring
+  // error in the run-time, BuildLoop or the law shows up here as a mismatch.
+  constexpr int kPeriods = 60;
+  // Residual transient after 55 periods of the slowest loop (standard-rc, 0.73 per period:
+  // 3e-8) is negligible; 1 % covers the sampled window against the steady state's mean.
+  constexpr double kSteadyStateRel = 0.01;
+  for (const std::string& v : VariantNames()) {
+    const std::string preset = OwnPreset(v);
+    const ControllerDesign d = DesignFromPreset(v, preset);
+    const LoopModel loop = BuildLoop(d, PlantModelFromSpec(GetPlantPreset(preset).spec));
+    for (const std::string& text : PaperReferences(preset)) {
+      const ReferenceSpec ref = ParseReference(text);
+      const SimulationResult s = RunTracking(d, preset, ref, IdealConditions(), kPeriods, 1);
+      const std::vector<double> r1 = ReferenceSamples(
+          ref, d.sample_period_s, std::lround(ReferencePeriodSamples(ref, d.sample_period_s)));
+      const PredictedTracking p = PredictTracking(loop, r1, {});
+      CAPTURE(v, text, s.metrics.e_rms_um, p.e_rms_um);
+      REQUIRE(s.metrics.finite);
+      CHECK(s.metrics.e_rms_um == Approx(p.e_rms_um).epsilon(kSteadyStateRel));
+    }
+  }
+}
+
 TEST_CASE("RcPoleShiftHz finds the exact pole shift of a pure-delay memory with a gain") {
   // W = q z^-N: roots of 1 - q z^-N are z = q^(1/N) e^{j 2 pi k/N}: no angular shift.
   ControllerDesign d = DesignFromPreset("standard-rc", "paper-noncausal-fir");
@@ -59,7 +90,7 @@ TEST_CASE("RcPoleShiftHz finds the exact pole shift of a pure-delay memory with 
     if (b.name == "P1") b.tf = TransferFunction::Delay(-4, d.sample_period_s);
   const double n = d.period_samples, fs = 1.0 / d.sample_period_s;
   const int kmax = static_cast<int>(200.0 * n / fs);
-  CHECK(RcPoleShiftHz(d, 200.0) == Approx(kmax * fs * (1.0 / (n - 4) - 1.0 / n)).epsilon(0.05));
+  CHECK(RcPoleShiftHz(d, 200.0) == Approx(kmax * fs * (1.0 / (n - 4) - 1.0 / n)).margin(kNewtonHz));
 }
 
 }  // namespace

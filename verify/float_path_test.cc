@@ -43,7 +43,7 @@ TEST_CASE("float path: tracking-error cost against double", "[verify][float]") {
         std::printf("float path %-17s %-20s %-6s e_rms double %.4g um, float %.4g um (%+.3g um)\n",
                     variant.c_str(), preset.c_str(), cond.name.c_str(), ed, ef, ef - ed);
         if (cond.name == "ideal") {
-          CHECK(ef - ed < kMaxFloatFloorUm);
+          CHECK(std::abs(ef - ed) < kMaxFloatFloorUm);  // float neither worse nor (oddly) better
         } else {
           CHECK(std::abs(ef - ed) < kMaxNoisyRelDiff * ed);
         }
