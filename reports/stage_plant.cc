@@ -14,6 +14,7 @@
 #include "plant/welch.h"
 #include "reports/context.h"
 #include "reports/util.h"
+#include "variants/presets.h"
 
 namespace rcbench {
 namespace {
@@ -81,7 +82,7 @@ void StagePlant(ReportContext& ctx) {
     ctx.Progress("plant", name);
     StageRun run;
     run.preset = GetPlantPreset(name);
-    run.period_samples = name == "paper-fir-inversion" ? 250 : 500;
+    run.period_samples = PresetPeriodSamples(name);
     run.true_model = ModalDiscrete(run.preset.spec);
     run.true_tf = ToTransferFunction(run.true_model);
     const double ts = run.preset.spec.sample_period_s;

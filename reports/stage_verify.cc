@@ -9,8 +9,10 @@
 
 #include "plant/decorators.h"
 #include "plant/modal_plant.h"
+#include "plant/presets.h"
 #include "reports/context.h"
 #include "reports/util.h"
+#include "variants/presets.h"
 #include "verify/argument_principle.h"
 #include "verify/claims.h"
 #include "verify/loop.h"
@@ -104,16 +106,15 @@ void StageTracking(ReportContext& ctx) {
 
   // Time plots and convergence, 'sensor' conditions as the verification set runs them.
   const ClaimConditions cond = SensorConditions();
-  std::vector<std::string> refs{"triangle:40Hz:5um"};
-  for (const auto& r : ReferencesOf("paper-noncausal-fir", cfg.references)) refs.push_back(r);
+  std::vector<std::pair<std::string, std::string>> runs;  // (stage, reference)
+  for (const std::string& stage : PlantPresetNames())
+    for (const std::string& r : ReferencesOf(stage, cfg.references)) runs.emplace_back(stage, r);
   Figure conv{"fig-convergence", "RMS error per period (convergence)", {}, 900, 480};
   Plot cp{"", "period", "e_rms of the period (um)", false, true, std::nullopt, std::nullopt,
           {}, {}};
   int lt = 0;
-  for (const std::string& ref_text : refs) {
+  for (const auto& [preset, ref_text] : runs) {
     const ReferenceSpec ref = ParseReference(ref_text);
-    const std::string preset =
-        ref_text == "triangle:40Hz:5um" ? "paper-fir-inversion" : "paper-noncausal-fir";
     Figure f{"fig-tracking-" + ref.kind + "-" + FormatNumber(ref.freq_hz, 3) + "hz",
              "Tracking of " + ref_text + " on the " + preset + " stage (last 2 periods)",
              {},
