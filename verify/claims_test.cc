@@ -56,9 +56,10 @@ TEST_CASE("every variant's simulated steady state is its linear law's prediction
   // state of the same loop (in um; the % figures divide by different ranges). A wiring
   // error in the run-time, BuildLoop or the law shows up here as a mismatch.
   constexpr int kPeriods = 60;
-  // Residual transient after 55 periods of the slowest loop (standard-rc, 0.73 per period:
-  // 3e-8) is negligible; 1 % covers the sampled window against the steady state's mean.
-  constexpr double kSteadyStateRel = 0.01;
+  // The residual transient after 55 periods of the slowest loop, fir-inverse-rc's (its
+  // slowest closed-loop mode 0.999227 per sample, 0.824 per period: 0.824^55 = 2.4e-5),
+  // bounds the difference; measured, every pair agrees to 10 digits.
+  constexpr double kSteadyStateRel = 1e-4;
   for (const std::string& v : VariantNames()) {
     const std::string preset = OwnPreset(v);
     const ControllerDesign d = DesignFromPreset(v, preset);
