@@ -64,8 +64,9 @@ std::vector<Complex> Roots(std::span<const double> p_in) {
   Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(n, n);
   for (int j = 0; j < n; ++j) comp(0, j) = -c[j + 1] / c[0];
   for (int i = 1; i < n; ++i) comp(i, i - 1) = 1.0;
-  // Balancing is done inside EigenSolver's Hessenberg reduction; the companion form is
-  // well enough conditioned for the orders used here (<= 64).
+  // Eigen 3.4's EigenSolver does not balance, so the companion matrix is solved as it is;
+  // tests check the roots where it matters (the stage's lightly damped poles against the
+  // matched notch zeros to 1e-9 in pid_notch_test.cc, the ZPETC factorisation).
   Eigen::EigenSolver<Eigen::MatrixXd> es(comp, /*computeEigenvectors=*/false);
   if (es.info() != Eigen::Success) {  // no roots to report: say so with NaN, not garbage
     const double nan = std::numeric_limits<double>::quiet_NaN();
