@@ -283,9 +283,12 @@ expect_error "design: infeasible FIR length L > 2N-1" absent "$T/out/design.json
 expect_error "design: even FIR length" absent "$T/out/design.json" "fir_taps|odd" \
   design --variant noncausal-fir-rc --preset paper-noncausal-fir --fir-taps 40 \
   --out "$T/out/design.json"
-expect_error "design: infeasible leads m1 + m2 > N - 1" keep "$T/out/design.json" "m1" \
-  design --variant standard-rc --preset paper-noncausal-fir --period-samples 5 \
+# The leads follow Q's delay within m1 + m2 <= N - 1, so a short N designs; N = 1 cannot.
+expect_error "design: standard-rc period of one sample" keep "$T/out/design.json" "period" \
+  design --variant standard-rc --preset paper-noncausal-fir --period-samples 1 \
   --out "$T/out/design.json"
+expect_ok "design: standard-rc on a short period (leads capped)" "$T/out/short.json" design \
+  --variant standard-rc --preset paper-noncausal-fir --period-samples 9 --out "$T/out/short.json"
 expect_error "design: unknown window" absent "$T/out/design.json" "window|trapezoid" \
   design --variant noncausal-fir-rc --preset paper-noncausal-fir --window trapezoid \
   --out "$T/out/design.json"

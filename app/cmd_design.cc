@@ -138,9 +138,11 @@ ControllerDesign Design(const DesignOptions& o) {
   if (o.variant == "standard-rc") {
     StandardRcSpec s = StandardRcPresetSpec(spec_preset);
     s.sample_period_s = ts;
-    s.m1_samples = s.m2_samples = Paper002LeadSamples(ts);  // (18)'s lead time at this rate
     if (o.period_given) s.period_samples = o.period_samples;
     if (o.cutoff_given) s.q_cutoff_hz = o.cutoff_hz;
+    // (18)'s rule at this Q and rate: lead by Q's delay, within m1 + m2 <= N - 1.
+    s.m1_samples = s.m2_samples =
+        std::min(QLeadSamples(s.q_cutoff_hz, ts), (s.period_samples - 1) / 2);
     return DesignStandardRc(s);
   }
   if (o.variant == "noncausal-fir-rc") {

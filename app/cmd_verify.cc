@@ -123,9 +123,9 @@ void RegisterVerify(CLI::App& app) {
   // overflowed y / lsb to inf, and 1e308 gave null metrics.
   constexpr double kMaxSensorUm = 1e3, kMinAdcLsbUm = 1e-9;
   cmd->add_option("--noise-um", a->noise_um, "sensor noise std (um)")
-      ->check(CLI::Range(0.0, kMaxSensorUm));
+      ->check(FiniteRange(0.0, kMaxSensorUm));
   cmd->add_option("--adc-lsb-um", a->adc_lsb_um, "ADC step at the sensor (um)")
-      ->check(CLI::Range(0.0, kMaxSensorUm))
+      ->check(FiniteRange(0.0, kMaxSensorUm))
       ->check(CLI::Validator(
           [](std::string& v) -> std::string {
             const double x = std::strtod(v.c_str(), nullptr);  // subnormal: no exception

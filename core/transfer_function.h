@@ -49,12 +49,13 @@ struct TransferFunction {
 };
 
 // a * b.
-// |num[i] / den[0]| and |den[i] / den[0]| at most 1e15: the largest ratio whose products
-// with signals up to 1e12 (the controllers' input limit) and with each other, in the
-// closed-loop polynomials of a few series blocks, stay far from overflow. Model and design
-// files and the five design functions refuse larger ones (1e308 passed as finite, then
-// overflowed the stability checks into NaN and a controller's state into inf).
-inline constexpr double kMaxCoefficientRatio = 1e15;
+// |num[i] / den[0]| and |den[i] / den[0]| at most 1e100. A den of degree 200 (100 lightly
+// damped modes, the most `verify --plant` takes) grows binomially to ~1e52; products of two
+// such polynomials with signals up to 1e12 (the controllers' input limit) stay below
+// ~1e215, far from overflow. Model and design files and the five design functions refuse
+// larger ones (1e308 passed as finite, then overflowed the stability checks into NaN and a
+// controller's state into inf).
+inline constexpr double kMaxCoefficientRatio = 1e100;
 // Index of the first coefficient above kMaxCoefficientRatio x |den[0]| (num first, then
 // den), or -1; *in_den says which polynomial.
 int CoefficientAboveScale(const TransferFunction& g, bool* in_den);

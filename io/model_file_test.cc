@@ -53,10 +53,10 @@ TEST_CASE("model file: each bad field is named", "[io][model]") {
       {R"({"sample_period_s": 1e-4, "num": [1, "x"], "den": [1]})", "num[1]"},
       {R"({"sample_period_s": 1e-4, "num": [1, null], "den": [1]})", "num[1]"},
       {R"({"sample_period_s": 1e-4, "num": [1], "den": [0, 1]})", "den[0]"},
-      // Coefficient ratios above kMaxCoefficientRatio (1e15) to den[0]; 1e15 itself passes.
+      // Coefficient ratios above kMaxCoefficientRatio (1e100) to den[0]; 1e100 itself passes.
       {R"({"sample_period_s": 1e-4, "num": [1, 1e308], "den": [1]})", "num[1]"},
       {R"({"sample_period_s": 1e-4, "num": [1e-300], "den": [1e-300, 1]})", "den[1]"},
-      {R"({"sample_period_s": 1e-4, "num": [1.0000001e15], "den": [1]})", "num[0]"},
+      {R"({"sample_period_s": 1e-4, "num": [1.0000001e100], "den": [1]})", "num[0]"},
       {R"({"sample_period_s": 1e-4, "num": [1], "den": [1], "delay": 1.5})", "delay"},
       {R"({"sample_period_s": 1e-4, "num": [1], "den": [1], "delay": "2"})", "delay"},
       {R"({"sample_period_s": 1e-4, "num": [1], "den": [1], "delay": 10000000})", "delay"},
@@ -72,8 +72,8 @@ TEST_CASE("model file: each bad field is named", "[io][model]") {
   }
   CHECK_THAT(ModelError("[1, 2]").what(), Catch::Contains("object"));
   CHECK(
-      ModelFromJson(ParseJson(R"({"sample_period_s": 1e-4, "num": [1e15], "den": [1]})", "m"), "m")
-          .num[0] == 1e15);
+      ModelFromJson(ParseJson(R"({"sample_period_s": 1e-4, "num": [1e100], "den": [1]})", "m"), "m")
+          .num[0] == 1e100);
 }
 
 TEST_CASE("model file: JsonNumber states the range in readable form", "[io][model]") {

@@ -131,8 +131,8 @@ void StageMeasuredData(ReportContext& ctx) {
     s.notch_freq_hz = f1;
     s.notch_zeta = z1;
     s.q_cutoff_hz = std::min(200.0, 0.2 / ts);
-    s.m1_samples = std::min(Paper002LeadSamples(ts), n / 4);
-    s.m2_samples = std::min(Paper002LeadSamples(ts), n / 4);
+    s.m1_samples = std::min(QLeadSamples(s.q_cutoff_hz, ts), n / 4);
+    s.m2_samples = s.m1_samples;
     designs.push_back(DesignStandardRc(s));
   }
   if (want("noncausal-fir-rc")) {

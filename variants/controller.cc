@@ -23,7 +23,7 @@ void CheckBlockScale(const ControllerDesign& d) {
                   std::abs((in_den ? b.tf.den : b.tf.num)[k] / b.tf.den[0]));
     throw std::invalid_argument(d.variant + ": the design's block " + b.name + " has " +
                                 (in_den ? "den[" : "num[") + std::to_string(k) + "] = " + buf +
-                                ", allowed at most 1e15 x |den[0]| (kMaxCoefficientRatio): "
+                                ", allowed at most 1e100 x |den[0]| (kMaxCoefficientRatio): "
                                 "the specification's gains are too large");
   }
 }

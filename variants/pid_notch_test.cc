@@ -111,7 +111,8 @@ TEST_CASE("PID: finite gains whose kd/Ts overflows are rejected naming kd_s (fuz
   PidNotchSpec big;
   big.kp = 1e300;
   CHECK_THROWS_WITH(DesignPidNotch(big), Catch::Contains("block PID") &&
-                                             Catch::Contains("num[0]") && Catch::Contains("1e15"));
+                                             Catch::Contains("num[0]") &&
+                                             Catch::Contains("kMaxCoefficientRatio"));
   big.kp = 1e14;  // within the ratio: accepted
   CHECK_NOTHROW(DesignPidNotch(big));
 }

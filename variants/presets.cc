@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <stdexcept>
 
 #include "plant/presets.h"
@@ -62,15 +63,18 @@ int PresetPeriodSamples(const std::string& preset) {
                               "' (allowed: paper-fir-inversion, paper-noncausal-fir)");
 }
 
-int Paper002LeadSamples(double sample_period_s) {
-  if (!(sample_period_s > 0.0) || !std::isfinite(sample_period_s))
-    throw std::invalid_argument("Paper002LeadSamples: sample_period_s = " +
-                                std::to_string(sample_period_s) + ", allowed > 0");
-  const double lead = kPaper002LeadS / sample_period_s;
+int QLeadSamples(double q_cutoff_hz, double sample_period_s) {
+  if (!(sample_period_s > 0.0) || !std::isfinite(sample_period_s) || !(q_cutoff_hz > 0.0) ||
+      !(q_cutoff_hz * sample_period_s < 0.5))
+    throw std::invalid_argument("QLeadSamples: q_cutoff_hz = " + std::to_string(q_cutoff_hz) +
+                                ", sample_period_s = " + std::to_string(sample_period_s) +
+                                "; allowed Ts > 0 and 0 < fc < 1/(2 Ts)");
+  // Q = K/(1+K) (1 + z^-1)/(1 - p z^-1), p = (1-K)/(1+K): DC delay 0.5 + p/(1-p) = 1/(2K).
+  const double lead = 0.5 / std::tan(std::numbers::pi * q_cutoff_hz * sample_period_s);
   if (!(lead < 1e9))
-    throw std::invalid_argument(
-        "Paper002LeadSamples: sample_period_s = " + std::to_string(sample_period_s) +
-        " gives a lead of " + std::to_string(lead) + " samples, allowed < 1e9");
+    throw std::invalid_argument("QLeadSamples: q_cutoff_hz = " + std::to_string(q_cutoff_hz) +
+                                " at sample_period_s = " + std::to_string(sample_period_s) +
+                                " delays " + std::to_string(lead) + " samples, allowed < 1e9");
   return static_cast<int>(std::lround(lead));
 }
 
@@ -91,8 +95,8 @@ StandardRcSpec StandardRcPresetSpec(const std::string& preset) {
   StandardRcSpec s;
   s.period_samples = f.period_samples;  // N = 500 at 10 kHz: the 20 Hz period (docs)
   s.q_cutoff_hz = 200.0;                // first-order Butterworth, designed at the stage's rate
-  s.m1_samples = Paper002LeadSamples(f.sample_period_s);  // (18), 0.8 ms: 8 at 10 kHz
-  s.m2_samples = Paper002LeadSamples(f.sample_period_s);
+  s.m1_samples = QLeadSamples(s.q_cutoff_hz, f.sample_period_s);  // (18): Q's delay, 8
+  s.m2_samples = s.m1_samples;
   s.d_ki_per_s = 200.0 * f.gain_scale;  // the DC residue of (16), (0.0025 + 0.0175)/Ts
   s.notch_freq_hz = f.first_mode_hz;
   s.notch_zeta = f.first_mode_zeta;

@@ -38,18 +38,18 @@ std::string PaperTriangleReference(const std::string& preset);
 // 500: 20 Hz, paper 002, both at 10 kHz). Throws std::invalid_argument for other names.
 int PresetPeriodSamples(const std::string& preset);
 
-// The leads P1 = P2 = z^4 of (18) are samples at the 5 kHz at which the Q of (17) was
-// designed (docs/variants.md): a lead time of 0.8 ms, which cancels that Q's low-frequency
-// group delay (3.96 samples at 5 kHz). The leads of a Q redesigned at another rate are that
-// time in samples, rounded: 8 at 10 kHz. Throws std::invalid_argument unless Ts > 0.
-inline constexpr double kPaper002LeadS = 4.0 / 5000.0;
-int Paper002LeadSamples(double sample_period_s);
+// The leads P1 = P2 = z^4 of (18) cancel the low-frequency group delay of the Q they follow
+// (docs/variants.md): (17), the 200 Hz first-order Butterworth at 5 kHz, delays
+// 1 / (2 tan(pi fc Ts)) = 3.96 samples at DC. For the Q rcbench designs (any cut-off, any
+// rate) the leads are that delay, rounded: 8 samples for 200 Hz at 10 kHz. Throws
+// std::invalid_argument unless 0 < fc < 1/(2 Ts) and the delay is below 1e9 samples.
+int QLeadSamples(double q_cutoff_hz, double sample_period_s);
 
 // The paper-002 specifications on a stage preset (docs/variants.md): N from
 // PresetPeriodSamples, Ts from the stage, the notch at the stage's first mode, physical
 // gains scaled by 1.9 um/V / (stage DC gain) so that the loop gain Ki G(1) (K G(1)) is
-// paper 002's; Q and FIR cut-offs in Hz, designed at the stage's rate; m1, m2 the lead
-// time of (18) at the stage's rate (Paper002LeadSamples).
+// paper 002's; Q and FIR cut-offs in Hz, designed at the stage's rate; m1, m2 the
+// rounded delay of that Q (QLeadSamples), as (18) is of (17).
 PidNotchSpec PidNotchPresetSpec(const std::string& preset);
 StandardRcSpec StandardRcPresetSpec(const std::string& preset);
 NoncausalFirRcSpec NoncausalFirRcPresetSpec(const std::string& preset);

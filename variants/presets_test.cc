@@ -43,25 +43,28 @@ TEST_CASE("presets: the own-stage specs are paper 002's stated numbers") {
 }
 
 TEST_CASE("presets: the leads of (18) cancel the low-frequency delay of the Q they follow") {
-  // (18)'s z^4 is Q (17)'s rounded DC group delay at 5 kHz, where (17) was designed; at
-  // any rate the lead time of 0.8 ms in samples is the rounded delay of Q redesigned there.
+  // (18)'s z^4 is Q (17)'s rounded DC group delay at 5 kHz, where (17) was designed; the
+  // preset's leads are the rounded delay of the Q it designs, at any rate and cut-off.
   constexpr double kPhaseStepRadPerSample = 1e-6;  // finite-difference step of the slope
-  for (const double rate_hz : {5000.0, 10000.0, 20000.0}) {
+  for (const double rate_hz : {5000.0, 10000.0, 20000.0, 200000.0}) {
     StandardRcSpec s = PaperNoncausalFirStandardRcSpec();
     s.sample_period_s = 1.0 / rate_hz;
     s.period_samples = static_cast<int>(rate_hz / 20.0);
-    s.m1_samples = s.m2_samples = Paper002LeadSamples(s.sample_period_s);
+    s.m1_samples = s.m2_samples = QLeadSamples(s.q_cutoff_hz, s.sample_period_s);
     const ControllerDesign d = DesignStandardRc(s);
     const TransferFunction& q = d.Block("Q");
     const double delay_samples =
         -std::arg(q.AtOmega(kPhaseStepRadPerSample)) / kPhaseStepRadPerSample;
     CAPTURE(rate_hz, delay_samples, s.m1_samples);
     CHECK(s.m1_samples == static_cast<int>(std::lround(delay_samples)));
-    CHECK(s.m1_samples == static_cast<int>(std::lround(kPaper002LeadS * rate_hz)));
   }
-  CHECK(Paper002LeadSamples(1.0 / 5000.0) == 4);  // (18) as printed, at (17)'s rate
-  CHECK_THROWS_AS(Paper002LeadSamples(0.0), std::invalid_argument);
-  CHECK_THROWS_AS(Paper002LeadSamples(1e-300), std::invalid_argument);
+  CHECK(QLeadSamples(200.0, 1.0 / 5000.0) == 4);      // (18) as printed, at (17)'s rate
+  CHECK(QLeadSamples(200.0, 1e-4) == 8);              // the presets' Q at 10 kHz
+  CHECK(QLeadSamples(200.0, 1.0 / 200000.0) == 159);  // 159.15: not the 0.8 ms of 160
+  CHECK(QLeadSamples(1000.0, 1e-4) == 2);             // a wider Q needs less lead (1.54)
+  CHECK_THROWS_AS(QLeadSamples(200.0, 0.0), std::invalid_argument);
+  CHECK_THROWS_AS(QLeadSamples(5000.0, 1e-4), std::invalid_argument);  // at Nyquist
+  CHECK_THROWS_AS(QLeadSamples(1e-300, 1e-4), std::invalid_argument);  // delay above 1e9
 }
 
 TEST_CASE("presets: every variant designs on both stages, own paper's stage first") {

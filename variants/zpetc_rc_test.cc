@@ -211,7 +211,7 @@ TEST_CASE("ZPETC: an inverse whose ratio to den[0] overflows is rejected at desi
   // design.json accepts (kMaxCoefficientRatio): refused at design, naming the block.
   const TransferFunction tiny_gain{{1e-300}, {-0.36607776658959601}, 5, 1e-4};
   CHECK_THROWS_WITH(DesignZpetcRc(spec, tiny_gain),
-                    Catch::Contains("block H3") && Catch::Contains("1e15"));
+                    Catch::Contains("block H3") && Catch::Contains("kMaxCoefficientRatio"));
   // A small but invertible gain designs, and its controller builds.
   const TransferFunction small_gain{{1e-10}, {-0.36607776658959601}, 5, 1e-4};
   const ControllerDesign d = DesignZpetcRc(spec, small_gain);

@@ -91,7 +91,8 @@ TEST_CASE("RcPoleShiftHz finds the exact pole shift of a pure-delay memory with 
     if (b.name == "P1") b.tf = TransferFunction::Delay(-4, d.sample_period_s);
   const double n = d.period_samples, fs = 1.0 / d.sample_period_s;
   const int kmax = static_cast<int>(200.0 * n / fs);
-  CHECK(RcPoleShiftHz(d, 200.0) == Approx(kmax * fs * (1.0 / (n - 4) - 1.0 / n)).margin(kNewtonHz));
+  CHECK(RcPoleShiftHz(d, 200.0) ==
+        Approx(kmax * fs * (1.0 / (n - 4) - 1.0 / n)).epsilon(0).margin(kNewtonHz));
 }
 
 }  // namespace

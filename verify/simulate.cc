@@ -9,9 +9,11 @@ namespace rcbench {
 void CheckSimulationLength(const ReferenceSpec& ref, double sample_period_s, int periods) {
   const double period = ReferencePeriodSamples(ref, sample_period_s);
   if (!(period > 2.0))
-    throw std::invalid_argument("reference '" + ref.text + "': period " + std::to_string(period) +
-                                " samples; allowed more than 2 (a fundamental below Nyquist, " +
-                                std::to_string(0.5 / sample_period_s) + " Hz)");
+    throw std::invalid_argument(
+        "reference '" + ref.text + "': period " + std::to_string(period) +
+        " samples; allowed more than 2 (a fundamental below Nyquist, " +
+        std::to_string(0.5 / sample_period_s) + " Hz" +
+        (ref.kind == "csv" ? "; a csv reference needs at least 3 rows" : "") + ")");
   if (!(period * periods <= kMaxSimulatedSamples))
     throw std::invalid_argument(
         "reference '" + ref.text + "': " + std::to_string(periods) + " periods of " +

@@ -436,6 +436,18 @@ std::vector<SweepRow> MergeSweepShards(const std::vector<SweepShardFile>& shards
                                 " must be >= 0 (0 = do not check the total)");
   if (shards.empty()) throw std::invalid_argument("sweep merge: no shard files");
   const SweepShardFile& ref = shards.front();
+  // Fewer files than the run's shards: one is missing. Said before by_index is sized from
+  // the count, which a hand-edited header could set to 999999999 (8 GB).
+  if (static_cast<std::size_t>(ref.meta.shard.count) > shards.size()) {
+    std::set<int> have;
+    for (const SweepShardFile& s : shards) have.insert(s.meta.shard.index);
+    int i = 0;
+    while (have.count(i)) ++i;
+    throw std::invalid_argument("sweep merge: shard " + std::to_string(i) + "/" +
+                                std::to_string(ref.meta.shard.count) + " is missing (" +
+                                std::to_string(ref.meta.points) + " points in " +
+                                std::to_string(ref.meta.shard.count) + " shards)");
+  }
   std::vector<const SweepShardFile*> by_index(ref.meta.shard.count, nullptr);
   for (const SweepShardFile& s : shards) {
     auto differ = [&](const std::string& field, const std::string& a, const std::string& b) {

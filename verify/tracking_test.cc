@@ -108,7 +108,9 @@ TEST_CASE("periods to converge: a noisy steady state does not read as a late con
   CHECK(late_single >= seeds / 4);  // the fragility the window removes
   MetricOptions bad;
   bad.converge_window_periods = 0;
-  CHECK_THROWS_AS(ComputeMetrics({0.0}, {0.0}, 1, kTs, bad), std::invalid_argument);
+  const std::vector<double> r10(10, 0.0);  // ten periods of one sample: valid but for the window
+  CHECK_NOTHROW(ComputeMetrics(r10, r10, 1, kTs, {}));
+  CHECK_THROWS_WITH(ComputeMetrics(r10, r10, 1, kTs, bad), Catch::Contains("converge_window"));
 }
 
 TEST_CASE("simulation of standard-rc agrees with the linear prediction and sits above the floor") {
