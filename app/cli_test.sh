@@ -326,27 +326,27 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
   expect_error "verify: malformed reference" absent "$T/out/verify.json" "reference" \
     verify --design "$T/zpetc.json" --plant paper-fir-inversion \
     --reference wobble:40Hz --out "$T/out/verify.json"
+  # verify_bad_plant NAME MODEL PATTERNS: verify refuses the plant model file MODEL.
+  verify_bad_plant() {
+    expect_error "$1" absent "$T/out/verify.json" "$3" \
+      verify --design "$T/zpetc.json" --plant "$2" --reference triangle:40Hz:5um \
+      --out "$T/out/verify.json"
+  }
   # A plant den above the degree whose poles verify seeks (202 coefficients).
   printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1%s], "delay": 1}\n' \
     "$(printf ', 0%.0s' $(seq 201))" >"$T/model_long_den.json"
-  expect_error "verify: plant model den above degree 200" absent "$T/out/verify.json" \
-    "model_long_den.json|den|202 coefficients" \
-    verify --design "$T/zpetc.json" --plant "$T/model_long_den.json" \
-    --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  verify_bad_plant "verify: plant model den above degree 200" "$T/model_long_den.json" \
+    "model_long_den.json|den|202 coefficients"
   # A plant without its sample of delay (feedthrough), and one whose delay puts the
   # closed-loop polynomial beyond the roots verify seeks (2000 samples took 28 s).
   printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.5], "delay": 0}\n' \
     >"$T/model_delay0.json"
-  expect_error "verify: plant model without delay" absent "$T/out/verify.json" \
-    "model_delay0.json|delay|at least one sample" \
-    verify --design "$T/zpetc.json" --plant "$T/model_delay0.json" \
-    --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  verify_bad_plant "verify: plant model without delay" "$T/model_delay0.json" \
+    "model_delay0.json|delay|at least one sample"
   printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.5], "delay": 2000}\n' \
     >"$T/model_delay2000.json"
-  expect_error "verify: plant model delay beyond 200" absent "$T/out/verify.json" \
-    "model_delay2000.json|delay|allowed 1 to 200" \
-    verify --design "$T/zpetc.json" --plant "$T/model_delay2000.json" \
-    --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  verify_bad_plant "verify: plant model delay beyond 200" "$T/model_delay2000.json" \
+    "model_delay2000.json|delay|allowed 1 to 200"
   # References at Nyquist, too long to simulate, too large; a subnormal ADC step.
   expect_error "verify: reference at Nyquist" absent "$T/out/verify.json" "Nyquist" \
     verify --design "$T/zpetc.json" --plant paper-fir-inversion \
@@ -364,10 +364,8 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
   # A model at another sample rate than the design: every check would describe another loop.
   printf '{"sample_period_s": 5e-5, "num": [0.1], "den": [1, -0.5], "delay": 1}\n' \
     >"$T/model_20khz.json"
-  expect_error "verify: plant model at another sample period" absent "$T/out/verify.json" \
-    "model_20khz.json|sample_period_s|5e-05" \
-    verify --design "$T/zpetc.json" --plant "$T/model_20khz.json" \
-    --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  verify_bad_plant "verify: plant model at another sample period" "$T/model_20khz.json" \
+    "model_20khz.json|sample_period_s|5e-05"
   # ETFE data measured at another rate (metadata), and a descending frequency whose line is
   # counted past the metadata lines (it used to be the row index + 2).
   printf '# sample_rate_hz = 1000\nfreq_hz,re,im\n100,1,0\n200,1,0\n' >"$T/etfe_1khz.csv"
