@@ -97,11 +97,14 @@ void StageTracking(ReportContext& ctx) {
       "Each controller tracks its paper's references in closed-loop simulation (y = p.Output(); "
       "u = c.Step(r, y); p.Step(u)) under two conditions: 'ideal' (the linear stage, no noise) "
       "and 'sensor' (white sensor noise with the standard deviation of the preset "
-      "identification of paper 000's stage, the one its designs come from, seed 7, plus a "
+      "identification of paper 000's stage, the one its designs come from, plus a "
       "16-bit ADC). The metrics are paper 000's (Sec. IV-C): e_max and "
       "e_rms in percent of the output range, over the last 5 of " +
-      std::to_string(cfg.tracking_periods) +
-      " periods. The floor is a lower bound on e_rms that no error-driven LTI controller can "
+      std::to_string(cfg.tracking_periods) + " periods; under 'sensor' each is the mean over " +
+      std::to_string(DefaultResultsOptions{}.sensor_seeds) +
+      " noise seeds from 7 (one realisation's e_rms scatters by about 1 %), and the time "
+      "plots show seed 7 (which the tables also cite when the verification set is off). The "
+      "floor is a lower bound on e_rms that no error-driven LTI controller can "
       "beat under the same noise (verify/floor.h).");
 
   // Time plots and convergence, 'sensor' conditions as the verification set runs them.
@@ -170,10 +173,9 @@ void StageTracking(ReportContext& ctx) {
                                               {"period", "e_rms_um"}, {k, per});
       cp.series.push_back({fc, 1, 2, vr.variant + ", " + ref_text, "linespoints",
                            "lt " + std::to_string(++lt % 7 + 1) + " pt 7 ps 0.4"});
-      // The simulation must reproduce the verification set's numbers (same design, stage,
-      // noise seed and periods): record it so the test can compare.
-      // Also what the tables cite when the verification set is off (verification = false):
-      // without these, their e_max and convergence cells read n/a.
+      // One realisation (seed 7, the verification set's first): what the tables cite when
+      // the verification set is off (verification = false); without these, their e_max and
+      // convergence cells read n/a.
       const std::string own = "report/tracking/" + preset + "/" + vr.variant + "/" + ref_text;
       ctx.Value(own + "/sensor/e_rms_pct", s.metrics.e_rms_pct, 4);
       ctx.Value(own + "/sensor/e_max_pct", s.metrics.e_max_pct, 4);

@@ -1,8 +1,11 @@
 #include "verify/claims.h"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <stdexcept>
+#include <vector>
 
 #include "plant/decorators.h"
 #include "plant/modal_plant.h"
@@ -38,6 +41,42 @@ ClaimCheck Make(std::string id, std::string desc, double v, double lo, double hi
                 std::string msg = "") {
   ClaimCheck c{std::move(id), std::move(desc), v, lo, hi, v >= lo && v <= hi, std::move(msg)};
   if (!std::isfinite(v)) c.pass = false;
+  return c;
+}
+
+// A two-sided interval of about 95 % for a mean over independent noise realisations.
+constexpr double kClaimConfidenceZ = 2.0;
+
+struct SeedStats {
+  double mean = 0.0, sd = 0.0, standard_error = 0.0;
+};
+SeedStats Stats(const std::vector<double>& v) {
+  SeedStats s;
+  for (double x : v) s.mean += x / static_cast<double>(v.size());
+  if (v.size() < 2) return s;
+  double ss = 0.0;
+  for (double x : v) ss += (x - s.mean) * (x - s.mean);
+  s.sd = std::sqrt(ss / static_cast<double>(v.size() - 1));
+  s.standard_error = s.sd / std::sqrt(static_cast<double>(v.size()));
+  return s;
+}
+
+// The claim on the mean of per-realisation values (one value: the deterministic case).
+ClaimCheck MakeOverSeeds(std::string id, std::string desc, const std::vector<double>& v, double lo,
+                         double hi, std::string msg = "") {
+  const SeedStats st = Stats(v);
+  ClaimCheck c = Make(std::move(id), std::move(desc), st.mean, lo, hi, std::move(msg));
+  c.seeds = static_cast<int>(v.size());
+  c.standard_error = st.standard_error;
+  const double half = kClaimConfidenceZ * st.standard_error;
+  c.pass = c.pass && std::isfinite(half) && st.mean - half >= lo && st.mean + half <= hi;
+  if (v.size() > 1) {
+    int holding = 0;
+    for (double x : v) holding += x >= lo && x <= hi;
+    c.message += (c.message.empty() ? "" : "; ") + std::string("mean of ") +
+                 std::to_string(v.size()) + " seeds, sd " + std::to_string(st.sd) +
+                 ", in the bounds for " + std::to_string(holding) + " of them";
+  }
   return c;
 }
 
@@ -117,32 +156,44 @@ std::vector<ClaimCheck> CheckPaperClaims(const ClaimOptions& opt) {
     const ReferenceSpec ref = ParseReference("triangle:40Hz:5um");
     const ControllerDesign fir = DesignFromPreset("fir-inverse-rc", "paper-fir-inversion");
     const ControllerDesign zp = DesignFromPreset("zpetc-rc", "paper-fir-inversion");
-    const TrackingMetrics a =
-        RunTracking(fir, "paper-fir-inversion", ref, opt.conditions, opt.periods, opt.seed).metrics;
-    const TrackingMetrics b =
-        RunTracking(zp, "paper-fir-inversion", ref, opt.conditions, opt.periods, opt.seed).metrics;
+    // Noise-free runs do not depend on the seed: one realisation.
+    const int seeds = opt.conditions.noise.sensor_std_um > 0 ? opt.seeds : 1;
+    if (seeds < 1) throw std::invalid_argument("CheckPaperClaims: seeds must be >= 1");
+    std::vector<double> a_max, a_rms, b_max, b_rms, d_max, d_rms;
+    for (int i = 0; i < seeds; ++i) {
+      const unsigned long long seed = opt.seed + static_cast<unsigned long long>(i);
+      const TrackingMetrics a =
+          RunTracking(fir, "paper-fir-inversion", ref, opt.conditions, opt.periods, seed).metrics;
+      const TrackingMetrics b =
+          RunTracking(zp, "paper-fir-inversion", ref, opt.conditions, opt.periods, seed).metrics;
+      a_max.push_back(a.e_max_pct);
+      a_rms.push_back(a.e_rms_pct);
+      b_max.push_back(b.e_max_pct);
+      b_rms.push_back(b.e_rms_pct);
+      d_max.push_back(Rel(a.e_max_pct, b.e_max_pct));  // paired: the same noise for both
+      d_rms.push_back(Rel(a.e_rms_pct, b.e_rms_pct));
+    }
     auto band = [](double v) {
       return std::pair{v * (1 - kTable1RelTol), v * (1 + kTable1RelTol)};
     };
-    auto add = [&](const std::string& id, const std::string& desc, double v, double paper) {
+    auto add = [&](const std::string& id, const std::string& desc, const std::vector<double>& v,
+                   double paper) {
       const auto [lo, hi] = band(paper);
-      out.push_back(Make("paper000/table1/" + cn + "/" + id, desc, v, lo, hi,
-                         "paper: " + std::to_string(paper) + " %"));
+      out.push_back(MakeOverSeeds("paper000/table1/" + cn + "/" + id, desc, v, lo, hi,
+                                  "paper: " + std::to_string(paper) + " %"));
     };
-    add("fir-inverse-rc/e_max_pct", "FIR inverse e_max within 25 % of 0.857 %", a.e_max_pct,
+    add("fir-inverse-rc/e_max_pct", "FIR inverse e_max within 25 % of 0.857 %", a_max,
         kTable1FirEmaxPct);
-    add("fir-inverse-rc/e_rms_pct", "FIR inverse e_rms within 25 % of 0.103 %", a.e_rms_pct,
+    add("fir-inverse-rc/e_rms_pct", "FIR inverse e_rms within 25 % of 0.103 %", a_rms,
         kTable1FirErmsPct);
-    add("zpetc-rc/e_max_pct", "ZPETC e_max within 25 % of 0.834 %", b.e_max_pct,
-        kTable1ZpetcEmaxPct);
-    add("zpetc-rc/e_rms_pct", "ZPETC e_rms within 25 % of 0.103 %", b.e_rms_pct,
-        kTable1ZpetcErmsPct);
-    out.push_back(Make("paper000/table1/" + cn + "/e_max_difference_rel",
-                       "the inverses' e_max differ by < 10 %", Rel(a.e_max_pct, b.e_max_pct), 0.0,
-                       kInverseDiffRel));
-    out.push_back(Make("paper000/table1/" + cn + "/e_rms_difference_rel",
-                       "the inverses' e_rms differ by < 10 %", Rel(a.e_rms_pct, b.e_rms_pct), 0.0,
-                       kInverseDiffRel));
+    add("zpetc-rc/e_max_pct", "ZPETC e_max within 25 % of 0.834 %", b_max, kTable1ZpetcEmaxPct);
+    add("zpetc-rc/e_rms_pct", "ZPETC e_rms within 25 % of 0.103 %", b_rms, kTable1ZpetcErmsPct);
+    out.push_back(MakeOverSeeds("paper000/table1/" + cn + "/e_max_difference_rel",
+                                "the inverses' e_max differ by < 10 %", d_max, 0.0,
+                                kInverseDiffRel));
+    out.push_back(MakeOverSeeds("paper000/table1/" + cn + "/e_rms_difference_rel",
+                                "the inverses' e_rms differ by < 10 %", d_rms, 0.0,
+                                kInverseDiffRel));
   }
   // Paper 000 Fig. 8: condition (4) with a rectangular and a Hann window (true stage).
   {
@@ -183,22 +234,33 @@ std::vector<ClaimCheck> CheckPaperClaims(const ClaimOptions& opt) {
         INFINITY, ar.stable ? "stable nevertheless (small gain is only sufficient)" : "unstable"));
   }
   // Paper 002: ordering of e_rms, sine and triangle, +-1 um at 20 Hz.
+  const int order_seeds = opt.conditions.noise.sensor_std_um > 0 ? opt.seeds : 1;
   for (const char* r : {"sine:20Hz:1um", "triangle:20Hz:1um"}) {
     const ReferenceSpec ref = ParseReference(r);
-    std::map<std::string, double> e;
+    std::map<std::string, ControllerDesign> d;
     for (const char* v : {"noncausal-fir-rc", "standard-rc", "pid-notch"})
-      e[v] = RunTracking(DesignFromPreset(v, "paper-noncausal-fir"), "paper-noncausal-fir", ref,
-                         opt.conditions, opt.periods, opt.seed)
-                 .metrics.e_rms_pct;
+      d.emplace(v, DesignFromPreset(v, "paper-noncausal-fir"));
+    std::map<std::string, std::vector<double>> e;
+    std::vector<double> new_over_std, std_over_pid;  // paired: the same noise for all three
+    for (int i = 0; i < order_seeds; ++i) {
+      const unsigned long long seed = opt.seed + static_cast<unsigned long long>(i);
+      std::map<std::string, double> ei;
+      for (const auto& [v, dv] : d) {
+        ei[v] = RunTracking(dv, "paper-noncausal-fir", ref, opt.conditions, opt.periods, seed)
+                    .metrics.e_rms_pct;
+        e[v].push_back(ei[v]);
+      }
+      new_over_std.push_back(ei["noncausal-fir-rc"] / ei["standard-rc"]);
+      std_over_pid.push_back(ei["standard-rc"] / ei["pid-notch"]);
+    }
+    auto mean = [&](const char* v) { return std::to_string(Stats(e[v]).mean); };
     const std::string base = std::string("paper002/order/") + cn + "/" + ref.kind;
-    out.push_back(Make(base + "/noncausal_over_standard", "e_rms noncausal-fir-rc < standard-rc",
-                       e["noncausal-fir-rc"] / e["standard-rc"], 0.0, 1.0 - 1e-12,
-                       "e_rms % " + std::to_string(e["noncausal-fir-rc"]) + " vs " +
-                           std::to_string(e["standard-rc"])));
-    out.push_back(Make(
-        base + "/standard_over_pid", "e_rms standard-rc < pid-notch",
-        e["standard-rc"] / e["pid-notch"], 0.0, 1.0 - 1e-12,
-        "e_rms % " + std::to_string(e["standard-rc"]) + " vs " + std::to_string(e["pid-notch"])));
+    out.push_back(MakeOverSeeds(
+        base + "/noncausal_over_standard", "e_rms noncausal-fir-rc < standard-rc", new_over_std,
+        0.0, 1.0 - 1e-12, "e_rms % " + mean("noncausal-fir-rc") + " vs " + mean("standard-rc")));
+    out.push_back(MakeOverSeeds(base + "/standard_over_pid", "e_rms standard-rc < pid-notch",
+                                std_over_pid, 0.0, 1.0 - 1e-12,
+                                "e_rms % " + mean("standard-rc") + " vs " + mean("pid-notch")));
   }
   // Paper 002 Fig. 14.
   {
@@ -221,6 +283,8 @@ std::vector<ClaimCheck> CheckPaperClaims(const ClaimOptions& opt) {
 }
 
 ResultSet ComputeDefaultResults(const DefaultResultsOptions& opt) {
+  if (opt.sensor_seeds < 1)
+    throw std::invalid_argument("ComputeDefaultResults: sensor_seeds must be >= 1");
   ResultSet rs;
   auto put = [&](const std::string& id, double v, const std::string& note = "") {
     rs.results.push_back({id, v, note});
@@ -255,20 +319,36 @@ ResultSet ComputeDefaultResults(const DefaultResultsOptions& opt) {
         const std::vector<double> r1 = ReferenceSamples(
             ref, d.sample_period_s, std::lround(ReferencePeriodSamples(ref, d.sample_period_s)));
         for (const ClaimConditions& cond : conds) {
-          const SimulationResult s = RunTracking(d, plant, ref, cond, opt.periods, 7);
+          const bool noisy = cond.noise.sensor_std_um > 0;
+          const int seeds = noisy ? opt.sensor_seeds : 1;
+          std::vector<double> e_rms, e_max, e_rms_um;
+          int slowest = 0;  // periods_to_converge of the slowest realisation; -1: one never did
+          for (int i = 0; i < seeds; ++i) {
+            const SimulationResult s = RunTracking(d, plant, ref, cond, opt.periods,
+                                                   7 + static_cast<unsigned long long>(i));
+            e_rms.push_back(s.metrics.e_rms_pct);
+            e_max.push_back(s.metrics.e_max_pct);
+            e_rms_um.push_back(s.metrics.e_rms_um);
+            const int p = s.metrics.periods_to_converge;
+            slowest = (p < 0 || slowest < 0) ? -1 : std::max(slowest, p);
+          }
           const std::string rb = base + r + "/" + cond.name + "/";
-          put(rb + "e_rms_pct", s.metrics.e_rms_pct);
-          put(rb + "e_max_pct", s.metrics.e_max_pct);
-          put(rb + "periods_to_converge", s.metrics.periods_to_converge);
+          const std::string over =
+              noisy ? "mean of " + std::to_string(seeds) + " noise seeds from 7" : "";
+          put(rb + "e_rms_pct", Stats(e_rms).mean, over);
+          if (noisy) put(rb + "e_rms_pct_standard_error", Stats(e_rms).standard_error, over);
+          put(rb + "e_max_pct", Stats(e_max).mean, over);
+          put(rb + "periods_to_converge", slowest, noisy ? "the slowest of the seeds" : "");
           const TrackingFloor fl = ComputeTrackingFloor(r1, pm.tf, cond.noise);
           const PredictedTracking pr = PredictTracking(loop, r1, cond.noise);
           put(rb + "floor_pct", fl.floor_pct);
           put(rb + "predicted_e_rms_pct", pr.e_rms_pct);
           // In um (the % forms divide by different ranges: measured y vs reference); only
-          // meaningful with a noise floor (the noise-free floor is ~0).
+          // meaningful with a noise floor (the noise-free floor is ~0). The floor bounds the
+          // expected e_rms, so the ratio is of the mean over seeds.
           constexpr double kMinFloorUm = 1e-9;
           if (fl.floor_um > kMinFloorUm)
-            put(rb + "e_rms_over_floor", s.metrics.e_rms_um / fl.floor_um);
+            put(rb + "e_rms_over_floor", Stats(e_rms_um).mean / fl.floor_um, over);
         }
       }
     }
@@ -278,12 +358,16 @@ ResultSet ComputeDefaultResults(const DefaultResultsOptions& opt) {
       ClaimOptions co;
       co.periods = opt.periods;
       co.conditions = cond;
+      co.seeds = opt.sensor_seeds;
       for (const ClaimCheck& c : CheckPaperClaims(co)) {
         // Condition-independent claims once.
         if (cond.name == "sensor" && c.id.find("/" + cond.name + "/") == std::string::npos)
           continue;
         put("claim/" + c.id, c.value, c.description + (c.message.empty() ? "" : "; " + c.message));
         put("claim/" + c.id + "/holds", c.pass ? 1.0 : 0.0, c.description);
+        if (c.seeds > 1)
+          put("claim/" + c.id + "/standard_error", c.standard_error,
+              "of the mean over " + std::to_string(c.seeds) + " noise seeds");
       }
     }
   }

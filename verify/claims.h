@@ -20,6 +20,11 @@ struct ClaimCheck {
   double lo = 0.0, hi = 0.0;  // the claim holds iff lo <= value <= hi
   bool pass = false;
   std::string message;
+  // Under noise the value is the mean over `seeds` noise realisations, and the claim holds
+  // only if [value - 2 standard_error, value + 2 standard_error] lies in [lo, hi]
+  // (kClaimConfidenceZ in claims.cc); noise-free runs are one deterministic realisation.
+  int seeds = 1;
+  double standard_error = 0.0;
 };
 
 // The noise models the claims are run with. "ideal": the linear stage, no noise. "sensor":
@@ -36,7 +41,8 @@ ClaimConditions SensorConditions();
 struct ClaimOptions {
   int periods = 60;  // simulated periods per run (metrics over the last 5)
   ClaimConditions conditions = IdealConditions();
-  unsigned long long seed = 7;  // sensor-noise seed
+  unsigned long long seed = 7;  // first sensor-noise seed
+  int seeds = 1;                // noise realisations: seeds seed, seed + 1, ... (>= 1)
 };
 
 // A run of one design on a preset stage under the given conditions; `precision` selects
@@ -57,10 +63,15 @@ struct DefaultResultsOptions {
   int periods = 60;
   bool eigen = false;  // also the dense O(n^3) spectral radius (slow at N = 500)
   bool claims = true;
+  // Noise realisations (seeds 7, 8, ...) behind every `sensor` tracking metric and claim:
+  // one realisation's e_rms over 5 periods scatters by about 1 %, as much as some margins.
+  int sensor_seeds = 16;
 };
 // Every variant on its preset and on the other preset: stability (argument principle,
 // small-gain values), tracking metrics on the papers' references under "ideal" and
-// "sensor" conditions, the floor ratio, and the claims (as 1/0 plus their values).
+// "sensor" conditions, the floor ratio, and the claims (as 1/0 plus their values). Under
+// "sensor" each metric is the mean over `sensor_seeds` realisations (periods_to_converge:
+// the slowest), with e_rms_pct's standard error beside it.
 ResultSet ComputeDefaultResults(const DefaultResultsOptions& opt = {});
 
 }  // namespace rcbench

@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <stdexcept>
 
 #include "plant/presets.h"
 #include "variants/presets.h"
@@ -48,6 +50,92 @@ TEST_CASE("the papers' claims on the ideal stage (values in docs/verification.md
   CHECK(Get(cs, "paper002/fig14/noncausal-fir-rc/pole_shift_hz").pass);
   CHECK(Get(cs, "paper002/fig14/standard-rc/pole_shift_hz").pass);
   CHECK(Get(cs, "paper000/printed-model/spectral_radius").pass);
+}
+
+TEST_CASE("every claim's verdict, under both conditions, is the one docs/verification.md states") {
+  // The complete table: a new claim, or a verdict that flips, fails here until the docs and
+  // this table say so. Under "sensor" each claim is the mean over 16 noise seeds, held only
+  // if its 2-standard-error interval lies inside the bounds.
+  const std::map<std::string, bool> expected = {
+      {"paper000/table1/ideal/fir-inverse-rc/e_max_pct", false},  // 0.536 vs 0.857 +-25 %
+      {"paper000/table1/ideal/fir-inverse-rc/e_rms_pct", true},
+      {"paper000/table1/ideal/zpetc-rc/e_max_pct", false},  // 0.477 vs 0.834 +-25 %
+      {"paper000/table1/ideal/zpetc-rc/e_rms_pct", true},
+      {"paper000/table1/ideal/e_max_difference_rel", false},  // 11.7 % vs < 10 %
+      {"paper000/table1/ideal/e_rms_difference_rel", true},
+      {"paper000/table1/sensor/fir-inverse-rc/e_max_pct", false},  // ~1.6 %: the noise
+      {"paper000/table1/sensor/fir-inverse-rc/e_rms_pct", false},  // ~0.43 %: 4x the paper
+      {"paper000/table1/sensor/zpetc-rc/e_max_pct", false},
+      {"paper000/table1/sensor/zpetc-rc/e_rms_pct", false},
+      {"paper000/table1/sensor/e_max_difference_rel", true},
+      {"paper000/table1/sensor/e_rms_difference_rel", true},
+      {"paper000/fig8/rectangular/cond4", true},
+      {"paper000/fig8/hann/cond4", true},
+      {"paper000/fig8/hann/cond2_full_band", true},
+      {"paper000/fig8/hann/cond4_full_band", false},  // 1.075 at 3.5 kHz: a reading, not a claim
+      {"paper000/fig8/rectangular/unstable_poles", true},
+      {"paper002/order/ideal/sine/noncausal_over_standard", true},
+      {"paper002/order/ideal/sine/standard_over_pid", true},
+      {"paper002/order/ideal/triangle/noncausal_over_standard", true},
+      {"paper002/order/ideal/triangle/standard_over_pid", true},
+      // Both at the noise floor; standard-rc's lower noise gain wins by 0.4 % (the linear
+      // prediction agrees). Seed 7 alone read 0.995, "holds".
+      {"paper002/order/sensor/sine/noncausal_over_standard", false},
+      {"paper002/order/sensor/sine/standard_over_pid", true},
+      {"paper002/order/sensor/triangle/noncausal_over_standard", true},
+      {"paper002/order/sensor/triangle/standard_over_pid", true},
+      {"paper002/fig14/noncausal-fir-rc/pole_shift_hz", true},
+      {"paper002/fig14/standard-rc/pole_shift_hz", true},
+      {"paper000/printed-model/spectral_radius", true},
+  };
+  std::map<std::string, bool> got;
+  for (const ClaimConditions& cond : {IdealConditions(), SensorConditions()}) {
+    ClaimOptions o;
+    o.conditions = cond;
+    o.seeds = 16;
+    for (const ClaimCheck& c : CheckPaperClaims(o)) {
+      CAPTURE(c.id, c.value, c.standard_error, c.lo, c.hi, c.message);
+      CHECK(c.seeds ==
+            (cond.name == "sensor" && c.id.find("/sensor/") != std::string::npos ? 16 : 1));
+      CHECK(std::isfinite(c.value));
+      CHECK(c.standard_error >= 0.0);
+      got[c.id] = c.pass;
+    }
+  }
+  for (const auto& [id, holds] : expected) {
+    CAPTURE(id);
+    REQUIRE(got.count(id) == 1);
+    CHECK(got.at(id) == holds);
+  }
+  CHECK(got.size() == expected.size());
+}
+
+TEST_CASE("a claim under noise holds only if its mean's 2-standard-error interval does") {
+  // Paper 002's sensor sine ratio: one seed can land either side of 1, the mean cannot.
+  ClaimOptions o;
+  o.conditions = SensorConditions();
+  int below = 0, above = 0;
+  for (unsigned long long seed = 1; seed <= 8; ++seed) {
+    o.seed = seed;
+    o.seeds = 1;
+    const ClaimCheck c =
+        Get(CheckPaperClaims(o), "paper002/order/sensor/sine/noncausal_over_standard");
+    (c.value < 1.0 ? below : above) += 1;
+    CHECK(c.standard_error == 0.0);
+  }
+  CAPTURE(below, above);
+  CHECK(below >= 1);  // single realisations straddle the bound...
+  CHECK(above >= 1);
+  o.seed = 7;
+  o.seeds = 16;
+  const ClaimCheck m =
+      Get(CheckPaperClaims(o), "paper002/order/sensor/sine/noncausal_over_standard");
+  CAPTURE(m.value, m.standard_error, m.message);
+  CHECK(m.standard_error > 0.0);
+  CHECK(m.value - 2.0 * m.standard_error > 1.0);  // ...the mean of 16 does not
+  CHECK_FALSE(m.pass);
+  o.seeds = 0;
+  CHECK_THROWS_AS(CheckPaperClaims(o), std::invalid_argument);
 }
 
 TEST_CASE("every variant's simulated steady state is its linear law's prediction") {
