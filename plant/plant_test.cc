@@ -58,11 +58,31 @@ TEST_CASE("decorators: noise is seeded, quantisation rounds, saturation clips") 
                     Catch::Contains("output_lsb_um") && Catch::Contains("finite"));
   CHECK_THROWS_WITH(WithQuantization(base->Clone(), {.input_lsb_v = NAN}),
                     Catch::Contains("input_lsb_v"));
-  auto q = WithQuantization(base->Clone(), {.output_lsb_um = 0.1});
-  for (int n = 0; n < 100; ++n) {
-    const double y = q->Step(1.0);
-    CHECK(std::abs(y / 0.1 - std::round(y / 0.1)) < 1e-9);
+  // Output quantisation: each reading is the true output's nearest grid point, so the
+  // error never exceeds half a step and, on a signal sweeping many steps, is uniform with
+  // rms lsb / sqrt(12).
+  constexpr double kLsbUm = 0.01;
+  auto q = WithQuantization(base->Clone(), {.output_lsb_um = kLsbUm});
+  auto truth = base->Clone();
+  double err2 = 0.0;
+  int steps_seen = 0;
+  constexpr int kSamples = 20000;
+  for (int n = 0; n < kSamples; ++n) {
+    const double u = std::sin(2 * std::numbers::pi * n / 500.0);  // +-0.57 um at 20 Hz
+    const double y = q->Step(u), y_true = truth->Step(u);
+    CHECK(y == kLsbUm * std::nearbyint(y_true / kLsbUm));
+    CHECK(std::abs(y - y_true) <= 0.5 * kLsbUm * (1 + 1e-12));
+    err2 += (y - y_true) * (y - y_true);
+    steps_seen += std::abs(y_true) > 10 * kLsbUm;
   }
+  REQUIRE(steps_seen > kSamples / 2);  // the signal spans many steps
+  // 5 % ~ 3 sigma of the rms of 2e4 uniform errors (rel. sd of the mean square 0.9/sqrt(n)).
+  CHECK(std::sqrt(err2 / kSamples) == Approx(kLsbUm / std::sqrt(12.0)).epsilon(0.05));
+  // Input quantisation: the stage sees the command's nearest grid point (1.1 -> 1.0).
+  auto qi = WithQuantization(base->Clone(), {.input_lsb_v = 0.25});
+  auto on_grid = base->Clone();
+  for (int n = 0; n < 200; ++n) CHECK(qi->Step(1.1) == on_grid->Step(1.0));
+  CHECK(on_grid->Output() != 0.0);  // the stage moved
   auto s = std::make_unique<SaturatedPlant>(base->Clone(), SaturationSpec{-1.0, 1.0});
   auto ref = base->Clone();
   for (int n = 0; n < 200; ++n) CHECK(s->Step(5.0) == ref->Step(1.0));

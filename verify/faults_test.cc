@@ -245,6 +245,12 @@ TEST_CASE("faults: saturation episode, anti-windup recovery", "[verify][faults]"
     CHECK(pushed.non_finite_commands == 0);
     CHECK(plant.saturated_samples() == 0);  // the controller clips itself first
     CHECK(pushed.max_abs_u_v <= limit_v);
+    // The push must drive the command into its limit, or this tests no anti-windup.
+    long at_limit = 0;
+    for (long n = push_start; n < push_end + c.period_samples; ++n)
+      at_limit += std::abs(pushed.u_v[n]) == limit_v;
+    CAPTURE(at_limit);
+    CHECK(at_limit > 0);
     CheckRecovery("saturation, limit " + std::to_string(limit_v).substr(0, 5) + " V", c, pushed,
                   nominal, kPushPeriod + 1);
   }

@@ -3,8 +3,12 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include "io/input_error.h"
+#include "plant/presets.h"
+#include "variants/presets.h"
+#include "verify/claims.h"
 
 namespace rcbench {
 namespace {
@@ -118,9 +122,40 @@ TEST_CASE("results round-trip, with null for non-finite values") {
       InputError);
 }
 
-TEST_CASE("the committed gates file parses and every gate has a reason") {
+TEST_CASE("the committed gates file covers every variant, stage, reference and claim") {
   const auto gates = ReadGates(std::string(RCBENCH_SOURCE_DIR) + "/verify/gates.toml");
-  CHECK(gates.size() >= 20);
+  std::set<std::string> ids;
+  for (const Gate& g : gates) {
+    CAPTURE(g.id);
+    CHECK(g.reason.size() > 10);  // a reason, not a placeholder
+    ids.insert(g.id);
+  }
+  auto gated = [&](const std::string& id) {
+    CAPTURE(id);
+    CHECK(ids.count(id) == 1);
+  };
+  for (const std::string& v : VariantNames()) {
+    for (const std::string& stage : PlantPresetNames()) {
+      gated(stage + "/" + v + "/stable");
+      gated(stage + "/" + v + "/unstable_poles");
+    }
+    const std::string own = OwnPreset(v);
+    for (const std::string& r : PaperReferences(own))
+      for (const char* cond : {"ideal", "sensor"})
+        for (const char* m : {"e_rms_pct", "e_max_pct"})
+          gated(own + "/" + v + "/" + r + "/" + cond + "/" + m);
+    for (const std::string& r : PaperReferences(own))
+      gated(own + "/" + v + "/" + r + "/sensor/e_rms_over_floor");
+  }
+  // Every claim is gated: on holding, or, where it does not hold, on its value.
+  for (const ClaimConditions& cond : {IdealConditions(), SensorConditions()}) {
+    ClaimOptions o;
+    o.conditions = cond;
+    for (const ClaimCheck& c : CheckPaperClaims(o)) {
+      CAPTURE(c.id);
+      CHECK(ids.count("claim/" + c.id + "/holds") + ids.count("claim/" + c.id) == 1);
+    }
+  }
 }
 
 }  // namespace
