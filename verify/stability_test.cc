@@ -1,11 +1,15 @@
 #include "verify/stability.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
 
 #include "plant/frequency_response_data.h"
 #include "plant/modal_plant.h"
+#include "plant/presets.h"
+#include "variants/controller.h"
+#include "variants/presets.h"
 #include "verify/hand_designs_test.h"
 #include "verify/loop.h"
 
@@ -218,6 +222,45 @@ TEST_CASE("phase margin is signed: a loop past -180 deg at crossover reads negat
   CHECK(mg.phase_margin_deg == Approx(-60.0).epsilon(1e-9));
   CHECK(mg.gain_crossover_hz == Approx(1.0 / (6 * kTs)).epsilon(1e-9));
   CHECK(FeedbackSpectralRadius(TransferFunction::Gain(1.0, kTs), l) > 1.0);
+}
+
+TEST_CASE("parallel-rc small gain equals 1 - (1 - H)(1 + C G) S from the controller law") {
+  // The check evaluates |H (1 - K G S)|, S = 1/(1 + Cfb G). Independently: with the total
+  // law C = Cfb + K H/(1 - H) (ControllerLaw, variants/), 1 - H (1 - K G S) =
+  // (1 - H)(1 + C G) S, so the condition is |1 - (1 - H)(1 + C G) S|. Off DC (where S = 0
+  // and ControllerLaw has cancelled the shared integrator) both must agree.
+  const ControllerDesign d = DesignFromPreset("noncausal-fir-rc", "paper-noncausal-fir");
+  REQUIRE(d.structure == "parallel-rc");
+  const TransferFunction g = PlantModelFromSpec(GetPlantPreset("paper-noncausal-fir").spec).tf;
+  const TransferFunction c = ControllerLaw(d);
+  TransferFunction h, cfb;
+  int found = 0;
+  for (const NamedBlock& b : d.blocks) {
+    if (b.name == "H") h = b.tf, ++found;
+    if (b.name == "C") cfb = b.tf, ++found;  // Cfb in the check's parts
+  }
+  REQUIRE(found == 2);
+  auto independent = [&](double f_hz) {
+    const Complex gz = g.AtHz(f_hz), s = 1.0 / (1.0 + cfb.AtHz(f_hz) * gz);
+    return std::abs(1.0 - (1.0 - h.AtHz(f_hz)) * (1.0 + c.AtHz(f_hz) * gz) * s);
+  };
+  constexpr double kLoHz = 1.0, kHiHz = 5000.0;
+  const CheckResult r = ConditionInBand(d, g, "small-gain", kLoHz, kHiHz);
+  CAPTURE(r.value, r.worst_freq_hz);
+  // At the check's own worst frequency: the same number, to rounding of a 999-tap sum.
+  constexpr double kSameNumberRel = 1e-9;
+  CHECK(independent(r.worst_freq_hz) == Approx(r.value).epsilon(kSameNumberRel));
+  // Over the band on a 25 mHz grid: never above the check's maximum, and close to it (the
+  // narrowest feature, the 509 Hz mode, is 2 zeta f = 5 Hz wide, 200 grid steps).
+  constexpr int kPoints = 200000;
+  constexpr double kGridRel = 1e-3;
+  double grid_max = 0.0;
+  for (int i = 0; i <= kPoints; ++i)
+    grid_max = std::max(grid_max, independent(kLoHz + (kHiHz - kLoHz) * i / kPoints));
+  CAPTURE(grid_max);
+  CHECK(grid_max <= r.value * (1 + kSameNumberRel));
+  CHECK(grid_max >= r.value * (1 - kGridRel));
+  CHECK(r.value < 0.6);  // docs/variants.md: 0.503 for f >= 1 Hz
 }
 
 }  // namespace
