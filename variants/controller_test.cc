@@ -127,11 +127,13 @@ TEST_CASE("every variant: Reset restores the initial output sequence", "[control
   CHECK(energy > 0.0);
 }
 
-TEST_CASE("every variant: the run-time realises ControllerLaw (response at z0 = rho e^jw)",
+TEST_CASE("every variant and preset: the run-time realises ControllerLaw (at z0 = rho e^jw)",
           "[controller]") {
   const std::string variant = GENERATE(from_range(VariantNames()));
-  CAPTURE(variant);
-  const ControllerDesign d = PresetOf(variant);
+  // Every preset of the variant: its own stage's and the other stage's redesign.
+  const std::string preset = GENERATE_COPY(from_range(ControllerPresetNames(variant)));
+  CAPTURE(variant, preset);
+  const ControllerDesign d = DesignFromPreset(variant, preset);
   const TransferFunction law = ControllerLaw(d);
   auto c = MakeController(d);
   // rho^-n = e^-25 ~ 1e-11 relative transient after 25000 samples; values stay < 1e11.
