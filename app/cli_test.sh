@@ -519,8 +519,19 @@ expect_error "sweep --merge: no metadata line" absent "$T/out/sw_m.csv" "sw_nome
 # " 0/2" was accepted but "0/2 " refused.
 expect_error "sweep --mismatch: --periods 5" absent "$T/out/sw_mm.csv" "--periods 5|--mismatch|6" \
   sweep --mismatch --variant pid-notch --periods 5 --out "$T/out/sw_mm.csv"
-expect_ok "sweep --mismatch: --periods 6" "$T/out/sw_mm6.csv" \
-  sweep --mismatch --variant pid-notch --periods 6 --out "$T/out/sw_mm6.csv"
+if expect_ok "sweep --mismatch: --periods 6" "$T/out/sw_mm6.csv" \
+  sweep --mismatch --variant pid-notch --periods 6 --out "$T/out/sw_mm6.csv"; then
+  # Its CSV kept 6 decimals (std::to_string): noncausal-fir-rc's 6.2e-5 % read 0.000062.
+  # Now every e_rms reads back exactly: at least 12 significant digits in each of 7 rows.
+  short=$(awk -F, 'NR > 1 { d = $3; gsub(/[-.]|e.*$/, "", d); sub(/^0+/, "", d);
+                           if (length(d) < 12) n++ } END { print n + 0, NR - 1 }' "$T/out/sw_mm6.csv")
+  if [ "$short" = "0 7" ]; then
+    pass=$((pass + 1)); echo "PASS sweep --mismatch: CSV values at full precision"
+  else
+    fail=$((fail + 1)); failed+=("sweep --mismatch: short values / rows: $short")
+    echo "FAIL sweep --mismatch: short values / rows: $short"; head -3 "$T/out/sw_mm6.csv"
+  fi
+fi
 expect_error "sweep --mismatch with --shard" absent "$T/out/sw_mm.csv" "--mismatch|--shard" \
   sweep --mismatch --variant pid-notch --shard 0/2 --out "$T/out/sw_mm.csv"
 expect_error "sweep --merge with --shard" absent "$T/out/sw_m.csv" "--merge|--shard" \

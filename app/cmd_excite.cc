@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "core/format.h"
 #include "io/csv.h"
 #include "plant/excitation.h"
 
@@ -19,11 +20,7 @@ struct ExciteOptions {
   double amplitude_v = 1.0, sample_rate_hz = 10000.0;
 };
 
-std::string Num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string Num(double v) { return FormatSignificant(v, kRoundTripDigits); }
 
 void Run(const ExciteOptions& o) {
   if (o.period_samples < 4)

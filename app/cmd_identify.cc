@@ -11,6 +11,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "core/format.h"
 #include "io/csv.h"
 #include "io/input_error.h"
 #include "plant/etfe.h"
@@ -24,11 +25,7 @@ struct IdentifyOptions {
   double sample_rate_hz = 0.0;
 };
 
-std::string Num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string Num(double v) { return FormatSignificant(v, kRoundTripDigits); }
 
 void Run(const IdentifyOptions& o) {
   if (o.period_samples < 2 || o.period_samples > 10000000)

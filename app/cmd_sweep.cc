@@ -8,6 +8,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "core/format.h"
 #include "io/atomic_file.h"
 #include "variants/controller.h"
 #include "verify/sweep.h"
@@ -81,8 +82,8 @@ void RegisterSweep(CLI::App& app) {
       for (const MismatchRow& r : RunPeriodMismatch(vs, {-2, -1, -0.5, 0, 0.5, 1, 2}, a->periods)) {
         std::printf("%-18s delta %+5.1f samples  e_rms %.5g %%\n", r.variant.c_str(),
                     r.delta_samples, r.e_rms_pct);
-        csv += r.variant + "," + std::to_string(r.delta_samples) + "," +
-               std::to_string(r.e_rms_pct) + "\n";
+        csv += r.variant + "," + FormatSignificant(r.delta_samples, kRoundTripDigits) + "," +
+               FormatSignificant(r.e_rms_pct, kRoundTripDigits) + "\n";
       }
       if (!a->out.empty()) WriteFileAtomic(a->out, csv);
       return;

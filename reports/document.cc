@@ -1,17 +1,16 @@
 #include "reports/document.h"
 
 #include <cmath>
-#include <cstdio>
 #include <sstream>
+
+#include "core/format.h"
 
 namespace rcbench {
 
 std::string FormatNumber(double v, int significant_digits) {
   if (std::isnan(v)) return "n/a";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", significant_digits, v);
-  return buf;
+  return FormatSignificant(v, significant_digits);
 }
 
 Cell NumberCell(double v, int significant_digits, std::string result_id) {

@@ -1,22 +1,17 @@
 #include "variants/fir_inverse_rc.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 
 #include "core/fft.h"
+#include "core/format.h"
 
 namespace rcbench {
 
 namespace {
 
-std::string Num(double x) {
-  std::ostringstream os;
-  os.precision(10);
-  os << x;
-  return os.str();
-}
+std::string Num(double x) { return FormatSignificant(x, 10); }
 
 }  // namespace
 

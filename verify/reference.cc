@@ -1,20 +1,16 @@
 #include "verify/reference.h"
 
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
+#include "core/format.h"
 #include "io/csv.h"
 
 namespace rcbench {
 namespace {
 
-std::string Format(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
+std::string Format(double v) { return FormatSignificant(v, 9); }
 
 constexpr const char* kForms = "allowed: sine:<f>Hz:<A>um, triangle:<f>Hz:<A>um, csv:<file>";
 

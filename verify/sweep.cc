@@ -414,6 +414,9 @@ SweepShardFile SweepRowsFromCsv(const std::string& text, const std::string& file
     r.stable = f[7] == "1";
     r.unstable_poles =
         static_cast<int>(ParseIntField(f[8], 0, kMaxUnstablePoles, file, ln, "unstable_poles"));
+    if (r.stable && r.unstable_poles != 0)
+      throw InputError(file, ln, "unstable_poles",
+                       "a stable point has no unstable poles: must be 0, got " + f[8]);
     r.e_rms_pct = ParseErrorField(f[9], file, ln, "e_rms_pct");
     r.e_max_pct = ParseErrorField(f[10], file, ln, "e_max_pct");
     if (!r.stable && (std::isfinite(r.e_rms_pct) || std::isfinite(r.e_max_pct)))

@@ -133,6 +133,8 @@ TEST_CASE("sweep merge refuses shards of other runs and rows it would not have w
   CHECK(ReadErrorOf(field(7, "2")).field == "stable");
   CHECK(ReadErrorOf(field(7, "yes")).field == "stable");
   CHECK(ReadErrorOf(field(8, "-1")).field == "unstable_poles");
+  REQUIRE(f0[7] == "1");  // pid-notch at nominal delay: stable, 0 unstable poles
+  CHECK(ReadErrorOf(field(8, "3")).field == "unstable_poles");  // stable with unstable poles
   CHECK(ReadErrorOf(field(9, "nan")).field == "e_rms_pct");
   CHECK(ReadErrorOf(field(9, "-0.5")).field == "e_rms_pct");
   CHECK(ReadErrorOf(field(10, "-inf")).field == "e_max_pct");

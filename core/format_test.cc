@@ -1,0 +1,30 @@
+#include "core/format.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <string>
+
+namespace rcbench {
+namespace {
+
+TEST_CASE("FormatSignificant: %g digits, exact round trip at kRoundTripDigits") {
+  CHECK(FormatSignificant(0.1, 3) == "0.1");
+  CHECK(FormatSignificant(6.2e-5, 6) == "6.2e-05");  // std::to_string gave "0.000062"
+  CHECK(FormatSignificant(1234.5678, 4) == "1235");
+  CHECK(FormatSignificant(NAN, 5) == "nan");
+  CHECK(FormatSignificant(-INFINITY, 5) == "-inf");
+  CHECK(FormatSignificant(2.0, 0) == "2");         // clamped to 1 digit
+  CHECK(FormatSignificant(0.1, 99).size() <= 25);  // clamped to 17
+  for (double v : {0.1, 1.0 / 3.0, -2.718281828459045, 1e-300, 5e-324,
+                   std::numeric_limits<double>::max(), 123456789012345678.0}) {
+    CAPTURE(v);
+    CHECK(std::strtod(FormatSignificant(v, kRoundTripDigits).c_str(), nullptr) == v);
+  }
+  CHECK(std::strtod(FormatSignificant(0.1 + 0.2, 16).c_str(), nullptr) !=
+        0.1 + 0.2);  // 16 is not enough
+}
+
+}  // namespace
+}  // namespace rcbench
