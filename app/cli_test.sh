@@ -308,6 +308,18 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
   expect_error "export: design file of another variant" absent "$T/out/controller.h" \
     "design_other_variant.json|variant" \
     export --design "$T/design_other_variant.json" --lang c --out "$T/out/controller.h"
+  if expect_ok "export: --precision float" "$T/out/controller_f.h" \
+    export --design "$T/zpetc.json" --lang c --precision float --out "$T/out/controller_f.h"; then
+    if grep -q "typedef float rc_real;" "$T/out/controller_f.h" &&
+      ! grep -q "double" "$T/out/controller_f.h"; then
+      pass=$((pass + 1)); echo "PASS export: --precision float has no double in it"
+    else
+      fail=$((fail + 1)); failed+=("export: --precision float header has double or no typedef")
+      echo "FAIL export: --precision float header has double or no typedef"
+    fi
+  fi
+  expect_error "export: --precision half" absent "$T/out/controller_h.h" "--precision|half" \
+    export --design "$T/zpetc.json" --lang c --precision half --out "$T/out/controller_h.h"
   expect_error "verify: design file of another variant" absent "$T/out/verify.json" \
     "design_other_variant.json|variant" \
     verify --design "$T/design_other_variant.json" --plant paper-fir-inversion \

@@ -1,6 +1,8 @@
 // rcbench export --design design.json --lang c --out controller.h [--prefix rc]
+//                [--precision double|float]
 // Writes a dependency-free C99 header for a real-time target (variants/c_export.h):
-// the coefficients and <prefix>_init(), <prefix>_step(r, y), <prefix>_reset().
+// the coefficients and <prefix>_init(), <prefix>_step(r, y), <prefix>_reset(), all in
+// one scalar type <prefix>_real.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -14,7 +16,7 @@ namespace rcbench::cli {
 namespace {
 
 struct ExportOptions {
-  std::string design, lang = "c", out, prefix = "rc";
+  std::string design, lang = "c", out, prefix = "rc", precision = "double";
 };
 
 }  // namespace
@@ -26,13 +28,18 @@ void RegisterExport(CLI::App& app) {
   cmd->add_option("--lang", o->lang, "target language")->check(CLI::IsMember({"c"}));
   cmd->add_option("--out", o->out, "header to write, e.g. controller.h")->required();
   cmd->add_option("--prefix", o->prefix, "C identifier prefix of the generated functions");
+  cmd->add_option("--precision", o->precision,
+                  "the generated code's scalar: double, or float for a single-precision FPU")
+      ->check(CLI::IsMember({"double", "float"}));
   cmd->callback([o] {
     const ControllerDesign d = ReadDesignFile(o->design);
-    const std::string header = ExportC(d, {.prefix = o->prefix});
+    const std::string header =
+        ExportC(d, {.prefix = o->prefix,
+                    .scalar = o->precision == "float" ? CScalar::kFloat : CScalar::kDouble});
     WriteFileAtomic(o->out, header);
-    std::printf("%s (%s): wrote %s (%zu bytes): %s_init(), %s_step(r, y), %s_reset()\n",
+    std::printf("%s (%s): wrote %s (%zu bytes, %s): %s_init(), %s_step(r, y), %s_reset()\n",
                 d.variant.c_str(), d.structure.c_str(), o->out.c_str(), header.size(),
-                o->prefix.c_str(), o->prefix.c_str(), o->prefix.c_str());
+                o->precision.c_str(), o->prefix.c_str(), o->prefix.c_str(), o->prefix.c_str());
   });
 }
 

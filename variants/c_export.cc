@@ -25,6 +25,23 @@ std::string D17(double x) {
   return s;
 }
 
+// The generated code's scalar: its C type name and its literals (17 significant digits
+// for double, 9 and an f suffix for float: each the round trip of its type).
+struct Scalar {
+  bool f32 = false;
+  std::string type;  // <prefix>_real
+  std::string Lit(double x) const {
+    if (!f32) return D17(x);
+    if (std::isinf(x) || std::abs(x) > 3.4028234663852886e38)
+      return x > 0 ? "HUGE_VALF" : "(-HUGE_VALF)";
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(x)));
+    std::string s = buf;
+    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+    return s + "f";
+  }
+};
+
 // One block as the C++ BlockFilter realises it (variants/block_runtime.cc).
 struct CBlock {
   std::string name;
@@ -66,21 +83,21 @@ CBlock AsBlockFilter(const std::string& name, const TransferFunction& g_in) {
 
 class Emitter {
  public:
-  explicit Emitter(std::string prefix) : p_(std::move(prefix)) {}
+  Emitter(std::string prefix, Scalar scalar) : p_(std::move(prefix)), t_(std::move(scalar)) {}
   std::ostringstream& out() { return out_; }
   const std::string& p() const { return p_; }
 
   void Array(const std::string& name, const std::vector<double>& v, bool is_const) {
-    out_ << "static " << (is_const ? "const " : "") << "double " << p_ << "_" << name << "["
+    out_ << "static " << (is_const ? "const " : "") << t_.type << " " << p_ << "_" << name << "["
          << std::max<std::size_t>(v.size(), 1) << "] = {";
     for (std::size_t i = 0; i < v.size(); ++i)
-      out_ << (i % 4 == 0 ? "\n  " : " ") << D17(v[i]) << ",";
-    if (v.empty()) out_ << "0.0";
+      out_ << (i % 4 == 0 ? "\n  " : " ") << t_.Lit(v[i]) << ",";
+    if (v.empty()) out_ << t_.Lit(0.0);
     out_ << "\n};\n";
   }
   void Buffer(const std::string& name, std::size_t size) {
-    out_ << "static double " << p_ << "_" << name << "[" << std::max<std::size_t>(size, 1)
-         << "];\n";
+    out_ << "static " << t_.type << " " << p_ << "_" << name << "["
+         << std::max<std::size_t>(size, 1) << "];\n";
   }
   // A zero-initialised state buffer, cleared by <prefix>_reset().
   void State(const std::string& name, std::size_t size) {
@@ -120,12 +137,12 @@ class Emitter {
     for (const CBlock& b : blocks_) {
       const std::string v = p_ + "_" + b.name;
       s << "  " << v << ".kind = " << b.kind << "; " << v << ".delay = " << b.delay << ";\n";
-      if (b.kind <= 1) s << "  " << v << ".gain = " << D17(b.gain) << ";\n";
+      if (b.kind <= 1) s << "  " << v << ".gain = " << t_.Lit(b.gain) << ";\n";
       if (b.kind == 2)
         s << "  " << v << ".ntaps = " << b.taps.size() << "; " << v << ".taps_rev = " << v
           << "_taps;\n  " << v << ".fir = &" << v << "_fir;\n";
       if (b.kind == 3)
-        s << "  " << v << ".gain = " << D17(b.sos.gain) << "; " << v
+        s << "  " << v << ".gain = " << t_.Lit(b.sos.gain) << "; " << v
           << ".nsec = " << b.sos.sections.size() << "; " << v << ".sos = " << v << "_sos; " << v
           << ".st = " << v << "_st;\n";
       if (b.delay > 0) s << "  " << v << ".dly = &" << v << "_dly;\n";
@@ -148,6 +165,7 @@ class Emitter {
 
  private:
   std::string p_;
+  Scalar t_;
   std::ostringstream out_;
   std::vector<std::pair<std::string, std::size_t>> windows_;
   std::vector<std::pair<std::string, std::size_t>> states_;
@@ -156,44 +174,48 @@ class Emitter {
 
 const char* kRuntime = R"C(#include <math.h>
 
+typedef PFX_REAL_TYPE PFX_real;
+#define PFX_FABS PFX_FABS_FN
+#define PFX_ZERO PFX_ZERO_LIT
+
 /* Oldest-first mirrored window: buf[pos .. pos+len-1] is x[n-len+1] .. x[n]. */
 typedef struct {
   int len, pos;
-  double* buf;
+  PFX_real* buf;
 } PFX_win;
-static inline void PFX_win_push(PFX_win* w, double x) {
+static inline void PFX_win_push(PFX_win* w, PFX_real x) {
   w->buf[w->pos] = x;
   w->buf[w->pos + w->len] = x;
   w->pos = w->pos + 1 == w->len ? 0 : w->pos + 1;
 }
-static inline const double* PFX_win_data(const PFX_win* w) { return w->buf + w->pos; }
+static inline const PFX_real* PFX_win_data(const PFX_win* w) { return w->buf + w->pos; }
 /* x[n-k] for the last pushed x[n], 0 <= k < len. */
-static inline double PFX_win_lag(const PFX_win* w, int k) {
+static inline PFX_real PFX_win_lag(const PFX_win* w, int k) {
   return w->buf[w->pos + w->len - 1 - k];
 }
-static inline double PFX_dot(const double* a, const double* b, int n) {
-  double s = 0.0;
+static inline PFX_real PFX_dot(const PFX_real* a, const PFX_real* b, int n) {
+  PFX_real s = PFX_ZERO;
   int i;
   for (i = 0; i < n; ++i) s += a[i] * b[i];
   return s;
 }
-static inline void PFX_zero(double* x, int n) {
+static inline void PFX_zero(PFX_real* x, int n) {
   int i;
-  for (i = 0; i < n; ++i) x[i] = 0.0;
+  for (i = 0; i < n; ++i) x[i] = PFX_ZERO;
 }
 
 /* One LTI block: 0 gain, 1 gain * delay, 2 FIR then delay, 3 SOS (TDF-II) then delay. */
 typedef struct {
   int kind, ntaps, nsec, delay;
-  double gain;
-  const double* taps_rev;
-  const double* sos; /* b0 b1 b2 a1 a2 per section */
-  double* st;
+  PFX_real gain;
+  const PFX_real* taps_rev;
+  const PFX_real* sos; /* b0 b1 b2 a1 a2 per section */
+  PFX_real* st;
   PFX_win* fir;
   PFX_win* dly;
 } PFX_block;
-static inline double PFX_block_step(PFX_block* b, double x) {
-  double v = x;
+static inline PFX_real PFX_block_step(PFX_block* b, PFX_real x) {
+  PFX_real v = x;
   int i;
   if (b->kind == 0) return b->gain * x;
   if (b->kind == 1) {
@@ -206,9 +228,9 @@ static inline double PFX_block_step(PFX_block* b, double x) {
   } else {
     v = x * b->gain;
     for (i = 0; i < b->nsec; ++i) {
-      const double* q = b->sos + 5 * i;
-      double* s = b->st + 2 * i;
-      const double y = q[0] * v + s[0];
+      const PFX_real* q = b->sos + 5 * i;
+      PFX_real* s = b->st + 2 * i;
+      const PFX_real y = q[0] * v + s[0];
       s[0] = q[1] * v - q[3] * y + s[1];
       s[1] = q[2] * v - q[4] * y;
       v = y;
@@ -223,22 +245,22 @@ static inline double PFX_block_step(PFX_block* b, double x) {
 
 /* Fault hold, actuator limits, conditional-integration flag (variants/block_runtime.h). */
 typedef struct {
-  double u_min, u_max, last;
+  PFX_real u_min, u_max, last;
   int saturated;
   long faults;
 } PFX_guard_t;
 static PFX_guard_t PFX_guard;
 /* |r|, |y| above this (in um) are sensor faults like NaN (kSignalLimitUm). */
 #define PFX_SIGNAL_LIMIT_UM SIGNAL_LIMIT_VALUE
-static inline int PFX_accept(double r, double y) {
-  if (fabs(r) <= PFX_SIGNAL_LIMIT_UM && fabs(y) <= PFX_SIGNAL_LIMIT_UM) return 1;
+static inline int PFX_accept(PFX_real r, PFX_real y) {
+  if (PFX_FABS(r) <= PFX_SIGNAL_LIMIT_UM && PFX_FABS(y) <= PFX_SIGNAL_LIMIT_UM) return 1;
   ++PFX_guard.faults;
   return 0;
 }
-static inline int PFX_freeze(double e) {
-  return (PFX_guard.saturated > 0 && e > 0.0) || (PFX_guard.saturated < 0 && e < 0.0);
+static inline int PFX_freeze(PFX_real e) {
+  return (PFX_guard.saturated > 0 && e > PFX_ZERO) || (PFX_guard.saturated < 0 && e < PFX_ZERO);
 }
-static inline double PFX_emit(double u) {
+static inline PFX_real PFX_emit(PFX_real u) {
   PFX_guard.saturated = 0;
   if (u > PFX_guard.u_max) u = PFX_guard.u_max, PFX_guard.saturated = 1;
   if (u < PFX_guard.u_min) u = PFX_guard.u_min, PFX_guard.saturated = -1;
@@ -271,13 +293,15 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
   const ActuatorLimits limits = ActuatorLimits::FromDesign(d);
   const double ts = d.sample_period_s;
 
-  Emitter em(p);
+  const Scalar t{options.scalar == CScalar::kFloat, p + "_real"};
+  Emitter em(p, t);
   std::ostringstream& o = em.out();
   std::string guard_macro = p + "_H_";
   std::transform(guard_macro.begin(), guard_macro.end(), guard_macro.begin(),
                  [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
   o << "/* Generated by rcbench export: variant " << d.variant << ", structure " << d.structure
     << ", N = " << d.period_samples << ", Ts = " << D17(ts) << " s.\n"
+    << " * Arithmetic in " << (t.f32 ? "float" : "double") << " (" << p << "_real).\n"
     << " * C99, no dependencies beyond <math.h>. Call " << p << "_init() once, then u = " << p
     << "_step(r, y) every sample; " << p << "_reset() clears the state.\n"
     << " * Non-finite r or y, or |r| or |y| above " << p
@@ -288,7 +312,13 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
                                    : "no error enters the memory (which keeps circulating)")
     << ";\n * " << p << "_fault_count() counts them. */\n"
     << "#ifndef " << guard_macro << "\n#define " << guard_macro << "\n\n"
-    << Replace(Replace(kRuntime, "SIGNAL_LIMIT_VALUE", D17(kSignalLimitUm)), "PFX", p) << "\n";
+    << Replace(
+           Replace(Replace(Replace(Replace(kRuntime, "SIGNAL_LIMIT_VALUE", t.Lit(kSignalLimitUm)),
+                                   "PFX_REAL_TYPE", t.f32 ? "float" : "double"),
+                           "PFX_FABS_FN", t.f32 ? "fabsf" : "fabs"),
+                   "PFX_ZERO_LIT", t.Lit(0.0)),
+           "PFX", p)
+    << "\n";
 
   std::ostringstream step;  // body of <prefix>_step
   const std::string P = p + "_";
@@ -320,17 +350,17 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
       den.sos = SosFromTransferFunction({{1.0}, den3, 0, ts});
       em.Block(den);
     }
-    step << "  double e, w, v, u;\n"
+    step << "  " << t.type << " e, w, v, u;\n"
          << "  /* a rejected sample: e = 0, windows advance, the held command is output */\n"
          << "  int ok = " << P << "accept(r, y);\n"
-         << "  e = ok ? r - y : 0.0;\n"
+         << "  e = ok ? r - y : " << t.Lit(0.0) << ";\n"
          << "  " << P << "win_push(&" << P << "h3_in, e);\n"
          << "  w = " << P << "dot(" << P << "h3_rev, " << P << "win_data(&" << P << "h3_in), "
          << t3.size() << ");\n";
     if (has_den) step << "  w = " << P << "block_step(&" << P << "h3_den, w);\n";
     step << "  /* memory: the saturated command H2 = " << D17(h2_gain) << " z^-" << lag
          << " ago (anti-windup) */\n"
-         << "  v = " << D17(h2_gain) << " * " << P << "win_lag(&" << P << "u_past, " << lag - 1
+         << "  v = " << t.Lit(h2_gain) << " * " << P << "win_lag(&" << P << "u_past, " << lag - 1
          << ") + w;\n"
          << "  " << P << "win_push(&" << P << "h1_in, v);\n"
          << "  u = " << P << "dot(" << P << "h1_rev, " << P << "win_data(&" << P << "h1_in), "
@@ -346,7 +376,7 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
     em.Block(AsBlockFilter("N", d.HasBlock("N") ? d.Block("N") : TransferFunction::Gain(1.0, ts)));
     em.Block(AsBlockFilter("D", d.Block("D")));
     em.Window("qbuf", static_cast<std::size_t>(memory_lag));
-    step << "  double m, e, q, lead, v;\n  int fr;\n"
+    step << "  " << t.type << " m, e, q, lead, v;\n  int fr;\n"
          << "  m = " << P << "win_lag(&" << P << "qbuf, " << memory_lag - 1 << ");\n"
          << "  if (!" << P << "accept(r, y)) {\n"
          << "    " << P << "win_push(&" << P << "qbuf, " << P << "block_step(&" << P
@@ -356,7 +386,8 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
     step << "  lead = " << P << "win_lag(&" << P << "qbuf, " << lead_lag - 1 << ");\n";
     step << "  " << P << "win_push(&" << P << "qbuf, q);\n"
          << "  v = " << P << "block_step(&" << P << "N, e + lead);\n"
-         << "  return " << P << "emit(" << P << "block_step(&" << P << "D, fr ? 0.0 : v));\n";
+         << "  return " << P << "emit(" << P << "block_step(&" << P << "D, fr ? " << t.Lit(0.0)
+         << " : v));\n";
   } else if (d.structure == "parallel-rc") {
     // As NoncausalFirRcController (variants/noncausal_fir_rc.cc).
     const TransferFunction& h = d.Block("H");
@@ -366,26 +397,26 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
     em.Array("h_rev", rev, true);
     em.Window("xbuf", lo + rev.size() - 1);
     em.Block(AsBlockFilter("C", d.Block("C")));
-    step << "  double s, e;\n  int fr;\n"
+    step << "  " << t.type << " s, e;\n  int fr;\n"
          << "  s = " << P << "dot(" << P << "h_rev, " << P << "win_data(&" << P << "xbuf), "
          << rev.size() << ");\n"
          << "  if (!" << P << "accept(r, y)) {\n    " << P << "win_push(&" << P
          << "xbuf, s);\n    return " << P << "guard.last;\n  }\n"
          << "  e = r - y;\n  fr = " << P << "freeze(e);\n"
          << "  " << P << "win_push(&" << P << "xbuf, fr ? s : e + s);\n"
-         << "  return " << P << "emit(" << P << "block_step(&" << P << "C, fr ? 0.0 : e) + "
-         << D17(d.gains.at("K")) << " * s);\n";
+         << "  return " << P << "emit(" << P << "block_step(&" << P << "C, fr ? " << t.Lit(0.0)
+         << " : e) + " << t.Lit(d.gains.at("K")) << " * s);\n";
   } else if (d.structure == "feedback") {
     // As PidNotchController (variants/pid_notch.cc).
     em.Block(AsBlockFilter("N", d.HasBlock("N") ? d.Block("N") : TransferFunction::Gain(1.0, ts)));
     const PidTerms pid = PidTermsOf(d.Block("PID"));
     em.State("pid", 2);  // [0] the integral, [1] the previous notch output
-    step << "  double v, u;\n"
+    step << "  " << t.type << " v, u;\n"
          << "  if (!" << P << "accept(r, y)) return " << P << "guard.last;\n"
          << "  v = " << P << "block_step(&" << P << "N, r - y);\n"
-         << "  u = " << D17(pid.kp) << " * v + " << D17(pid.kd_over_ts) << " * (v - " << P
+         << "  u = " << t.Lit(pid.kp) << " * v + " << t.Lit(pid.kd_over_ts) << " * (v - " << P
          << "pid[1]) + " << P << "pid[0];\n"
-         << "  if (!" << P << "freeze(v)) " << P << "pid[0] += " << D17(pid.ki_ts) << " * v;\n"
+         << "  if (!" << P << "freeze(v)) " << P << "pid[0] += " << t.Lit(pid.ki_ts) << " * v;\n"
          << "  " << P << "pid[1] = v;\n"
          << "  return " << P << "emit(u);\n";
   } else {
@@ -395,14 +426,14 @@ std::string ExportC(const ControllerDesign& d, const CExportOptions& options) {
 
   o << "\n/* Clears the state (delay lines, filter states, held command, fault count). */\n"
     << "static inline void " << P << "reset(void) {\n"
-    << em.ResetCode() << "  " << P << "guard.last = 0.0;\n  " << P << "guard.saturated = 0;\n  "
-    << P << "guard.faults = 0;\n}\n\n"
+    << em.ResetCode() << "  " << P << "guard.last = " << t.Lit(0.0) << ";\n  " << P
+    << "guard.saturated = 0;\n  " << P << "guard.faults = 0;\n}\n\n"
     << "/* Wires the state and resets it; call once before " << P << "step(). */\n"
     << "static inline void " << P << "init(void) {\n"
-    << em.InitCode() << "  " << P << "guard.u_min = " << D17(limits.u_min_v) << ";\n  " << P
-    << "guard.u_max = " << D17(limits.u_max_v) << ";\n  " << P << "reset();\n}\n\n"
+    << em.InitCode() << "  " << P << "guard.u_min = " << t.Lit(limits.u_min_v) << ";\n  " << P
+    << "guard.u_max = " << t.Lit(limits.u_max_v) << ";\n  " << P << "reset();\n}\n\n"
     << "/* u[n] (V) from r[n] and y[n] (um). */\n"
-    << "static inline double " << P << "step(double r, double y) {\n"
+    << "static inline " << t.type << " " << P << "step(" << t.type << " r, " << t.type << " y) {\n"
     << step.str() << "}\n\n#endif /* " << guard_macro << " */\n";
   return o.str();
 }

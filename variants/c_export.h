@@ -1,5 +1,5 @@
-// C99 export of any controller design: a dependency-free header (only <math.h> for
-// isfinite) with the coefficients and <prefix>_init(), <prefix>_step(r, y),
+// C99 export of any controller design, in double or float: a dependency-free header (only
+// <math.h> for isfinite) with the coefficients and <prefix>_init(), <prefix>_step(r, y),
 // <prefix>_reset(), generated from the blocks and the structure, including the NaN hold,
 // the actuator limits and the same realisation as the C++ run-time objects.
 //   std::string h = ExportC(design, {.prefix = "rc"});   // rc_init(); u = rc_step(r, y);
@@ -11,8 +11,14 @@
 
 namespace rcbench {
 
+// The generated code's one scalar type, <prefix>_real: coefficients, state and arithmetic.
+// kFloat is for targets whose FPU has single precision only (e.g. Cortex-M4F); its cost in
+// tracking error is measured in variants/c_export_test.cc (docs/variants.md).
+enum class CScalar { kDouble, kFloat };
+
 struct CExportOptions {
   std::string prefix = "rc";  // C identifier prefix: [A-Za-z_][A-Za-z0-9_]*
+  CScalar scalar = CScalar::kDouble;
 };
 
 // Throws std::invalid_argument for a bad prefix, an unknown structure or a design that

@@ -27,6 +27,17 @@ constexpr int kSamples = 100000;  // the issue's 1e5 samples
 // sums, accumulated by marginally stable memory loops for 400 periods.
 constexpr double kMatchTol = 1e-12;  // relative to max |u| (the signal scale)
 constexpr int kResetSamples = 2000;
+// The float export in closed loop with the stage (simulated in double by the driver)
+// against the C++ double loop: the steady-state e_rms may differ by this fraction of the
+// reference's rms. Float's unit round-off 6e-8 on r, y and each of up to 999 products of
+// a memory sum gives ~2e-6 (sqrt(999) 6e-8); the bound is 50x that and 200x below the
+// sensor-noise floor of the presets (0.39-1.9 % of the range).
+constexpr double kFloatTrackingRel = 1e-4;
+// With limits that clip every period, the float loop's e_rms may differ from double's by
+// this fraction of it: the saturated loop's steady state is path dependent. In double
+// alone noncausal-fir-rc's moves by 0.2-2.4 % when r is scaled by 1 + 1e-9 ... 1 + 1e-7
+// (measured; standard-rc's not at all), so float's 6e-8 round-off may move it as far.
+constexpr double kSaturatedFloatRel = 0.05;
 
 std::filesystem::path WorkDir(const std::string& name) {
   const char* env = std::getenv("RCBENCH_BUILD_DIR");
@@ -87,34 +98,35 @@ int main(int argc, char** argv) {
   if (!in || !out) return 3;
   rc_init();
   while (fscanf(in, "%lf %lf", &r, &y) == 2) {
-    fprintf(out, "%.17g\n", rc_step(r, y));
+    fprintf(out, "%.17g\n", (double)rc_step((rc_real)r, (rc_real)y));
     ++n;
   }
   fprintf(out, "%ld\n", rc_fault_count());
   rc_reset();
   rewind(in);
   for (n = 0; n < RESET && fscanf(in, "%lf %lf", &r, &y) == 2; ++n)
-    fprintf(out, "%.17g\n", rc_step(r, y));
+    fprintf(out, "%.17g\n", (double)rc_step((rc_real)r, (rc_real)y));
   fclose(in);
   fclose(out);
   return 0;
 }
 )C";
 
-void CheckExport(const std::string& name, const ControllerDesign& d, const ModalSpec& stage) {
-  CAPTURE(name);
+// Compiles the export of d with the driver, replays the C++ closed loop's r, y through it
+// and returns max |u_c - u_cpp| / max |u_cpp|; checks the fault count and the reset.
+double ReplayExport(const std::string& name, const ControllerDesign& d, const Run& run,
+                    CScalar scalar) {
   const std::filesystem::path dir = WorkDir(name);
-  const Run run = ClosedLoop(d, stage);
-  std::ofstream(dir / "controller.h") << ExportC(d, {.prefix = "rc"});
+  std::ofstream(dir / "controller.h") << ExportC(d, {.prefix = "rc", .scalar = scalar});
   std::ofstream(dir / "driver.c") << kDriver;
   {
     std::ofstream in(dir / "input.txt");
     for (int n = 0; n < kSamples; ++n) in << D17(run.r[n]) << " " << D17(run.y[n]) << "\n";
   }
   const std::string cmd =
-      "cc -std=c99 -Wall -Wextra -Werror -O2 -DRESET=" + std::to_string(kResetSamples) + " -I" +
-      dir.string() + " " + (dir / "driver.c").string() + " -o " + (dir / "driver").string() +
-      " -lm 2> " + (dir / "cc.log").string();
+      "cc -std=c99 -Wall -Wextra -Werror -Wdouble-promotion -Wfloat-conversion -O2 -DRESET=" +
+      std::to_string(kResetSamples) + " -I" + dir.string() + " " + (dir / "driver.c").string() +
+      " -o " + (dir / "driver").string() + " -lm 2> " + (dir / "cc.log").string();
   INFO(cmd);
   REQUIRE(std::system(cmd.c_str()) == 0);
   const std::string run_cmd = (dir / "driver").string() + " " + (dir / "input.txt").string() + " " +
@@ -133,11 +145,6 @@ void CheckExport(const std::string& name, const ControllerDesign& d, const Modal
   }
   CAPTURE(scale, worst);
   REQUIRE(scale > 0.0);
-  CHECK(worst <= kMatchTol * scale);
-  if (d.gains.count("u_max_v")) {  // the limits were exercised
-    const double top = d.gains.at("u_max_v");
-    CHECK(std::count(run.u.begin(), run.u.end(), top) > 0);
-  }
   if (const char* env = std::getenv("RCBENCH_BUILD_DIR"))
     std::ofstream(std::string(env) + "/variantsB_measurements.txt", std::ios::app)
         << "c export " << name << ": max |u_c - u_cpp| / max |u| = " << worst / scale << " over "
@@ -150,6 +157,132 @@ void CheckExport(const std::string& name, const ControllerDesign& d, const Modal
     reset_worst = std::max(reset_worst, std::abs(v - uc[n]));
   }
   CHECK(reset_worst == 0.0);
+  return worst / scale;
+}
+
+const char* kClosedLoopDriver = R"C(#include <stdio.h>
+#include <stdlib.h>
+#include "controller.h"
+/* Closed loop with a discrete plant x+ = A x + B u, y = C x, simulated in double.
+   plant.txt: n, then A (row-major), B, C; ref.txt: r per line. Writes "y u" per sample. */
+int main(int argc, char** argv) {
+  FILE *pf, *rf, *out;
+  int n, i, j;
+  double *a, *b, *c, *x, *x2, *t;
+  double r, y = 0.0, u;
+  if (argc != 4) return 2;
+  pf = fopen(argv[1], "r");
+  rf = fopen(argv[2], "r");
+  out = fopen(argv[3], "w");
+  if (!pf || !rf || !out || fscanf(pf, "%d", &n) != 1 || n < 1) return 3;
+  a = malloc(sizeof(double) * (size_t)(n * n));
+  b = malloc(sizeof(double) * (size_t)n);
+  c = malloc(sizeof(double) * (size_t)n);
+  x = calloc((size_t)n, sizeof(double));
+  x2 = calloc((size_t)n, sizeof(double));
+  if (!a || !b || !c || !x || !x2) return 4;
+  for (i = 0; i < n * n; ++i)
+    if (fscanf(pf, "%lf", &a[i]) != 1) return 5;
+  for (i = 0; i < n; ++i)
+    if (fscanf(pf, "%lf", &b[i]) != 1) return 5;
+  for (i = 0; i < n; ++i)
+    if (fscanf(pf, "%lf", &c[i]) != 1) return 5;
+  rc_init();
+  while (fscanf(rf, "%lf", &r) == 1) {
+    u = (double)rc_step((rc_real)r, (rc_real)y);
+    fprintf(out, "%.17g %.17g\n", y, u);
+    for (i = 0; i < n; ++i) {
+      x2[i] = b[i] * u;
+      for (j = 0; j < n; ++j) x2[i] += a[i * n + j] * x[j];
+    }
+    t = x, x = x2, x2 = t;
+    y = 0.0;
+    for (i = 0; i < n; ++i) y += c[i] * x[i];
+  }
+  fclose(out);
+  return 0;
+}
+)C";
+
+// RMS of r - y over the last two periods.
+double SteadyErrorRms(const std::vector<double>& r, const std::vector<double>& y, int period) {
+  double s = 0.0;
+  const std::size_t from = r.size() - 2 * static_cast<std::size_t>(period);
+  for (std::size_t n = from; n < r.size(); ++n) s += (r[n] - y[n]) * (r[n] - y[n]);
+  return std::sqrt(s / static_cast<double>(r.size() - from));
+}
+
+// The float export in closed loop with the stage against the C++ double controller in
+// the same loop (no sensor faults), on the steady-state tracking error.
+void CheckFloatExport(const std::string& name, const ControllerDesign& d, const ModalSpec& stage) {
+  const std::filesystem::path dir = WorkDir(name + "-float");
+  std::ofstream(dir / "controller.h") << ExportC(d, {.prefix = "rc", .scalar = CScalar::kFloat});
+  std::ofstream(dir / "driver.c") << kClosedLoopDriver;
+  const int period = d.period_samples > 0 ? d.period_samples : 500;
+  ModalPlant plant(stage);
+  const StateSpace& m = plant.model();
+  REQUIRE(m.d.norm() == 0.0);  // LtiPlant's y = C x
+  {
+    std::ofstream pf(dir / "plant.txt");
+    pf << m.order() << "\n";
+    for (int i = 0; i < m.order(); ++i)
+      for (int j = 0; j < m.order(); ++j) pf << D17(m.a(i, j)) << "\n";
+    for (int i = 0; i < m.order(); ++i) pf << D17(m.b(i, 0)) << "\n";
+    for (int i = 0; i < m.order(); ++i) pf << D17(m.c(0, i)) << "\n";
+  }
+  std::unique_ptr<Controller> c = MakeController(d);
+  std::vector<double> r(kSamples), y(kSamples);
+  {
+    std::ofstream rf(dir / "ref.txt");
+    for (int n = 0; n < kSamples; ++n) {
+      const double ph = 2 * M_PI * n / period;
+      r[n] = std::sin(ph) + 0.3 * std::sin(3 * ph + 0.4);
+      rf << D17(r[n]) << "\n";
+      y[n] = plant.Output();
+      plant.Step(c->Step(r[n], y[n]));
+    }
+  }
+  const std::string cmd =
+      "cc -std=c99 -Wall -Wextra -Werror -Wdouble-promotion "
+      "-Wfloat-conversion -O2 -I" +
+      dir.string() + " " + (dir / "driver.c").string() + " -o " + (dir / "driver").string() +
+      " -lm 2> " + (dir / "cc.log").string();
+  INFO(cmd);
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string run_cmd = (dir / "driver").string() + " " + (dir / "plant.txt").string() + " " +
+                              (dir / "ref.txt").string() + " " + (dir / "output.txt").string();
+  REQUIRE(std::system(run_cmd.c_str()) == 0);
+  std::ifstream out(dir / "output.txt");
+  std::vector<double> yf(kSamples), uf(kSamples);
+  for (int n = 0; n < kSamples; ++n) REQUIRE(out >> yf[n] >> uf[n]);
+  double r_rms = 0.0;
+  for (double v : r) r_rms += v * v / kSamples;
+  r_rms = std::sqrt(r_rms);
+  const double e_double = SteadyErrorRms(r, y, period), e_float = SteadyErrorRms(r, yf, period);
+  bool differs = false;  // it really ran in float
+  for (int n = 0; n < kSamples && !differs; ++n) differs = yf[n] != y[n];
+  std::printf("c export %-28s float: steady e_rms / r_rms %.3g (double %.3g), difference %.3g\n",
+              name.c_str(), e_float / r_rms, e_double / r_rms, (e_float - e_double) / r_rms);
+  if (const char* env = std::getenv("RCBENCH_BUILD_DIR"))
+    std::ofstream(std::string(env) + "/variantsB_measurements.txt", std::ios::app)
+        << "c export " << name << " float: steady e_rms / r_rms " << e_float / r_rms << " (double "
+        << e_double / r_rms << ")\n";
+  CHECK(differs);
+  if (d.gains.count("u_max_v"))
+    CHECK(std::abs(e_float - e_double) <= kSaturatedFloatRel * e_double);
+  else
+    CHECK(std::abs(e_float - e_double) <= kFloatTrackingRel * r_rms);
+}
+
+void CheckExport(const std::string& name, const ControllerDesign& d, const ModalSpec& stage) {
+  CAPTURE(name);
+  const Run run = ClosedLoop(d, stage);
+  CHECK(ReplayExport(name, d, run, CScalar::kDouble) <= kMatchTol);
+  if (d.gains.count("u_max_v")) {  // the limits were exercised
+    const double top = d.gains.at("u_max_v");
+    CHECK(std::count(run.u.begin(), run.u.end(), top) > 0);
+  }
+  CheckFloatExport(name, d, stage);
 }
 
 ControllerDesign Limited(ControllerDesign d, const ModalSpec& stage) {
@@ -194,7 +327,13 @@ TEST_CASE("C99 export rejects bad prefixes and unknown structures", "[c-export]"
   CHECK_THROWS_AS(ExportC(d), std::invalid_argument);
   const std::string h =
       ExportC(DesignFromPreset("pid-notch", "paper-noncausal-fir"), {.prefix = "stage_x"});
-  CHECK(h.find("static inline double stage_x_step(double r, double y)") != std::string::npos);
+  CHECK(h.find("typedef double stage_x_real;") != std::string::npos);
+  CHECK(h.find("static inline stage_x_real stage_x_step(stage_x_real r, stage_x_real y)") !=
+        std::string::npos);
+  const std::string f = ExportC(DesignFromPreset("standard-rc", "paper-noncausal-fir"),
+                                {.prefix = "rc", .scalar = CScalar::kFloat});
+  CHECK(f.find("typedef float rc_real;") != std::string::npos);
+  CHECK(f.find("double") == std::string::npos);  // no double anywhere, not even a literal
   CHECK(h.find("#ifndef STAGE_X_H_") != std::string::npos);
 }
 
