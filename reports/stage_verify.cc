@@ -250,16 +250,23 @@ void StageTracking(ReportContext& ctx) {
   {
     Table t{"tab-claims",
             "The papers' claims as named checks (verify/claims.h).",
-            {"claim", "value", "holds"},
+            {"claim", "value", "standard error", "holds"},
             {},
-            ""};
+            "Under 'sensor' a value is the mean over 16 noise seeds, and the claim holds only "
+            "if the mean +- 2 standard errors lies inside its bounds; noise-free values are "
+            "exact."};
+    auto ends_with = [](const std::string& id, const std::string& tail) {
+      return id.size() > tail.size() && id.compare(id.size() - tail.size(), tail.size(), tail) == 0;
+    };
     for (const ResultValue& v : ctx.results().results) {
       if (v.id.rfind("claim/", 0) != 0 || v.id.size() < 6) continue;
-      if (v.id.size() > 6 && v.id.compare(v.id.size() - 6, 6, "/holds") == 0) continue;
+      if (ends_with(v.id, "/holds") || ends_with(v.id, "/standard_error")) continue;
       const ResultValue* holds = ctx.Find(v.id + "/holds");
+      const bool has_se = ctx.Find(v.id + "/standard_error") != nullptr;
       std::string desc = v.note.substr(0, v.note.find(';'));
       t.rows.push_back({TextCell(v.id.substr(6) + (desc.empty() ? "" : " (" + desc + ")")),
                         ctx.Cite(v.id, 4),
+                        has_se ? ctx.Cite(v.id + "/standard_error", 2) : TextCell("exact"),
                         holds ? VerdictCell(holds->value > 0.5) : TextCell("n/a")});
       if (holds && holds->value <= 0.5) ctx.failed_checks().push_back(v.id);
     }
