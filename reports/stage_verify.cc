@@ -102,7 +102,7 @@ void StageTracking(ReportContext& ctx) {
       "e_rms in percent of the output range, over the last 5 of " +
       std::to_string(cfg.tracking_periods) + " periods; under 'sensor' each is the mean over " +
       std::to_string(DefaultResultsOptions{}.sensor_seeds) +
-      " noise seeds from 7 (one realisation's e_rms scatters by about 1 %), and the time "
+      " noise seeds from 7 (one realisation's e_rms scatters by 1.2-2.5 %), and the time "
       "plots show seed 7 (which the tables also cite when the verification set is off). The "
       "floor is a lower bound on e_rms that no error-driven LTI controller can "
       "beat under the same noise (verify/floor.h).");

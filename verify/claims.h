@@ -64,7 +64,7 @@ struct DefaultResultsOptions {
   bool eigen = false;  // also the dense O(n^3) spectral radius (slow at N = 500)
   bool claims = true;
   // Noise realisations (seeds 7, 8, ...) behind every `sensor` tracking metric and claim:
-  // one realisation's e_rms over 5 periods scatters by about 1 %, as much as some margins.
+  // one realisation's e_rms over 5 periods scatters by 1.2-2.5 %, more than some margins.
   int sensor_seeds = 16;
 };
 // Every variant on its preset and on the other preset: stability (argument principle,
