@@ -97,27 +97,46 @@ SosDesign SosFromTransferFunction(const TransferFunction& g_in) {
   const size_t nsec = (std::max(zr.size(), pr.size()) + 1) / 2;
   auto pg = GroupRoots(pr);
   auto zg = GroupRoots(zr);
-  // Pair each pole group with the nearest zero group (by the first root).
+  // The pole group nearest the unit circle picks first, its nearest unused zero group
+  // (scipy's zpk2sos rule): a lightly damped pair keeps the notch or anti-resonance zeros
+  // beside it instead of losing them to a far pole pair picked earlier in the solver's
+  // order, which would leave that section's internal gain at its resonance peak.
+  auto radius = [](const std::vector<Complex>& g) {
+    double r = 0.0;
+    for (const Complex& x : g) r = std::max(r, std::abs(x));
+    return r;
+  };
+  std::stable_sort(pg.begin(), pg.end(),
+                   [&](const auto& a, const auto& b) { return radius(a) > radius(b); });
   std::vector<bool> zused(zg.size(), false);
+  struct Section {
+    std::vector<Complex> z, p;
+  };
+  std::vector<Section> sections;
   for (size_t s = 0; s < nsec; ++s) {
-    std::vector<Complex> p = s < pg.size() ? pg[s] : std::vector<Complex>{};
-    std::vector<Complex> z;
+    Section sec;
+    sec.p = s < pg.size() ? pg[s] : std::vector<Complex>{};
     size_t best = zg.size();
     double bd = INFINITY;
     for (size_t j = 0; j < zg.size(); ++j) {
       if (zused[j]) continue;
-      const double d = p.empty() ? 0.0 : std::abs(zg[j][0] - p[0]);
+      const double d = sec.p.empty() ? 0.0 : std::abs(zg[j][0] - sec.p[0]);
       if (d < bd) bd = d, best = j;
     }
     if (best < zg.size()) {
       zused[best] = true;
-      z = zg[best];
+      sec.z = zg[best];
     }
-    sos.sections.push_back(Quadratic(z, p));
+    sections.push_back(std::move(sec));
   }
-  // Zero groups left over (more zeros than pole sections): append FIR sections.
+  // Zero groups left over (more zeros than pole sections): FIR sections.
   for (size_t j = 0; j < zg.size(); ++j)
-    if (!zused[j]) sos.sections.push_back(Quadratic(zg[j], {}));
+    if (!zused[j]) sections.push_back({zg[j], {}});
+  // Run order: the poles nearest the unit circle last (FIR sections first), so that the
+  // sharpest resonance sees a signal the earlier sections have already shaped.
+  std::stable_sort(sections.begin(), sections.end(),
+                   [&](const Section& a, const Section& b) { return radius(a.p) < radius(b.p); });
+  for (const Section& sec : sections) sos.sections.push_back(Quadratic(sec.z, sec.p));
   return sos;
 }
 

@@ -68,6 +68,47 @@ TEST_CASE("SOS Step equals the difference equation of the original transfer func
   for (double f : {10.0, 509.0, 2000.0}) CHECK(std::abs(back.AtHz(f) - g.AtHz(f)) < 1e-12);
 }
 
+TEST_CASE("SOS pairing: a lightly damped pole pair keeps the notch zeros beside it") {
+  // Zeros: a notch at 509 Hz (r = 0.9995) and (1 + z^-1)^2; poles: 509 Hz at r = 0.98 and
+  // 1500 Hz at r = 0.9. Paired in the solver's root order, the 1500 Hz poles could take the
+  // notch zeros and leave the 509 Hz poles over (1 + z^-1)^2: an internal gain of 313.
+  constexpr double kTs = 1e-4, kPi = 3.14159265358979323846;
+  auto pair = [&](double f_hz, double r) {
+    const double w = 2 * kPi * f_hz * kTs;
+    return Poly{1.0, -2 * r * std::cos(w), r * r};
+  };
+  const TransferFunction g{PolyMul(pair(509.0, 0.9995), Poly{1.0, 2.0, 1.0}),
+                           PolyMul(pair(509.0, 0.98), pair(1500.0, 0.9)), 0, kTs};
+  const SosDesign sos = SosFromTransferFunction(g);
+  REQUIRE(sos.sections.size() == 2);
+  // Internal gain: the peak over frequency of the cascade up to each section's output.
+  double overall = 0.0, internal = 0.0, section = 0.0;
+  for (int k = 0; k <= 4000; ++k) {
+    const Complex z1 = std::polar(1.0, -kPi * k / 4000.0);  // z^-1 on the upper half circle
+    Complex h = sos.gain;
+    for (const Biquad& q : sos.sections) {
+      const Complex hq = (q.b0 + z1 * (q.b1 + z1 * q.b2)) / (1.0 + z1 * (q.a1 + z1 * q.a2));
+      section = std::max(section, std::abs(hq));
+      h *= hq;
+      internal = std::max(internal, std::abs(h));
+    }
+    overall = std::max(overall, std::abs(h));
+  }
+  CAPTURE(overall, internal, section, sos.sections[0].a2, sos.sections[1].a2);
+  // The sharper pole pair (r = 0.98, a2 = r^2) runs last, with the notch zeros.
+  CHECK(sos.sections[1].a2 == Approx(0.98 * 0.98).epsilon(1e-9));
+  CHECK(sos.sections[1].b2 == Approx(0.9995 * 0.9995).epsilon(1e-9));
+  // No section's output peaks above the whole filter's (plus the 1500 Hz pair's own
+  // modest gain over (1 + z^-1)^2).
+  constexpr double kHeadroom = 2.0;
+  CHECK(internal <= kHeadroom * std::max(overall, 1.0));
+  CHECK(section <= kHeadroom * std::max(overall, 1.0));  // each section on its own too
+  for (double f : {10.0, 509.0, 2000.0}) {
+    const auto back = ToTransferFunction(sos, kTs);
+    CHECK(std::abs(back.AtHz(f) - g.AtHz(f)) < 1e-12 * std::max(1.0, std::abs(g.AtHz(f))));
+  }
+}
+
 TEST_CASE("SosFromTransferFunction factors up to kMaxSosOrder and refuses more") {
   // A cascade of kMaxSosOrder / 2 identical stable biquads (degree kMaxSosOrder) factors
   // and runs; one more degree in num or den is refused before any root is sought.
