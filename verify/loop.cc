@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace rcbench {
 namespace {
@@ -64,6 +65,38 @@ PlantModel PlantModelFromSpec(const ModalSpec& spec) {
   PlantModel p;
   p.ss = ModalDiscrete(spec);
   p.tf = ToTransferFunction(*p.ss);
+  // The checks evaluate p.tf: its response must be the exact state space's. Probed across
+  // each mode's half-power band and a log grid to Nyquist; relative to |G|, floored at
+  // 1e-3 of the peak so that a deep anti-resonance does not count its own zero.
+  const double fs = 1.0 / spec.sample_period_s;
+  std::vector<double> probe_hz;
+  for (const Mode& m : spec.modes)
+    for (int k = -3; k <= 3; ++k) probe_hz.push_back(m.freq_hz * (1.0 + k * m.zeta));
+  constexpr int kLogPoints = 200;
+  for (int i = 0; i <= kLogPoints; ++i)
+    probe_hz.push_back(0.5 * fs * std::pow(1e-5, 1.0 - static_cast<double>(i) / kLogPoints));
+  double peak = 0.0;
+  for (double f : probe_hz)
+    if (f < 0.5 * fs) peak = std::max(peak, std::abs(p.ss->AtHz(f)));
+  double worst = 0.0, worst_hz = 0.0;
+  for (double f : probe_hz) {
+    if (!(f < 0.5 * fs)) continue;
+    const Complex exact = p.ss->AtHz(f);
+    const double e = std::abs(p.tf.AtHz(f) - exact) / std::max(std::abs(exact), 1e-3 * peak);
+    if (!(e <= worst)) worst = e, worst_hz = f;
+  }
+  if (!(worst <= kPlantCoefficientRelTol)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%.3g at %.6g Hz", worst, worst_hz);
+    throw std::invalid_argument(
+        "stage model at Ts = " + FormatPeriod(spec.sample_period_s) +
+        ": its z^-1 polynomial form (what the checks evaluate) differs from the exact state "
+        "space by " +
+        buf +
+        ", above kPlantCoefficientRelTol = 1e-6; lightly damped poles this "
+        "close to z = 1 need more digits than the coefficient basis keeps (use a lower sample "
+        "rate; docs/verification.md)");
+  }
   return p;
 }
 

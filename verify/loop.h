@@ -26,6 +26,12 @@ struct PlantModel {
   TransferFunction tf;
   std::optional<StateSpace> ss;
 };
+// The checks evaluate a stage through tf, its z^-1 polynomial form, which must match the
+// exact state space within this relative error (presets: 5.3e-8 at 10 kHz; paper 000's
+// eight-pole stage reads 2.1e-5 at 100 kHz, where its poles crowd z = 1). 1e-6 keeps the
+// checks' reported 4-6 significant digits.
+inline constexpr double kPlantCoefficientRelTol = 1e-6;
+// Throws std::invalid_argument when tf misses the state space by more than that.
 PlantModel PlantModelFromSpec(const ModalSpec& spec);
 
 // Relative tolerance on the design's and the plant's sample periods: any two printings of

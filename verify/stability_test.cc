@@ -263,5 +263,18 @@ TEST_CASE("parallel-rc small gain equals 1 - (1 - H)(1 + C G) S from the control
   CHECK(r.value < 0.6);  // docs/variants.md: 0.503 for f >= 1 Hz
 }
 
+TEST_CASE("PlantModelFromSpec refuses a coefficient form that has lost the modes") {
+  ModalSpec s = GetPlantPreset("paper-fir-inversion").spec;
+  CHECK_NOTHROW(PlantModelFromSpec(s));  // 10 kHz: 5.3e-8
+  s.sample_period_s = 2e-5;              // 50 kHz: 4.3e-8
+  CHECK_NOTHROW(PlantModelFromSpec(s));
+  s.sample_period_s = 1e-5;  // 100 kHz: 2.1e-5 at the 509 Hz mode
+  CHECK_THROWS_WITH(PlantModelFromSpec(s),
+                    Catch::Contains("kPlantCoefficientRelTol") && Catch::Contains("Ts = 1e-05 s"));
+  ModalSpec one = GetPlantPreset("paper-noncausal-fir").spec;  // one mode: 1e-11 at 100 kHz
+  one.sample_period_s = 1e-5;
+  CHECK_NOTHROW(PlantModelFromSpec(one));
+}
+
 }  // namespace
 }  // namespace rcbench
