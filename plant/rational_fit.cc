@@ -125,7 +125,9 @@ LinearFit LevySk(const Points& pts, int m, int n, int d, int sk_iterations) {
     for (int j = 0; j <= m; ++j) f.b[j] = x(j);
     for (int j = 1; j <= n; ++j) f.a[j] = x(m + j);
     f.ok = true;
-    if (it > 0 && (x - prev).norm() <= 1e-15 * x.norm()) break;
+    // Converged once an iteration moves the solution by a few ulps of its norm.
+    constexpr double kSkConvergenceRel = 1e-15;
+    if (it > 0 && (x - prev).norm() <= kSkConvergenceRel * x.norm()) break;
     prev = x;
   }
   return f;
@@ -152,8 +154,12 @@ std::vector<double> ThetaFromPoles(std::vector<C> poles, int n) {
   }
   std::vector<C> cplx;
   std::vector<double> real;
+  // A root with a relative imaginary part below this is real (the root finder's rounding).
+  // Only the initial sections depend on it; filters.cc's kRealTol (1e-10) makes the same
+  // call for SOS realisation, where a looser bound is harmless.
+  constexpr double kRealRootRel = 1e-12;
   for (const C& r : poles) {
-    if (std::abs(r.imag()) > 1e-12 * std::max(1.0, std::abs(r))) {
+    if (std::abs(r.imag()) > kRealRootRel * std::max(1.0, std::abs(r))) {
       if (r.imag() > 0.0) cplx.push_back(r);
     } else {
       real.push_back(r.real());
@@ -360,9 +366,14 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
     so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = o.max_lm_iterations;
-    so.function_tolerance = 1e-16;
-    so.gradient_tolerance = 1e-20;
-    so.parameter_tolerance = 1e-16;
+    // Run to double precision: stop when the cost or the parameters change by less than
+    // half an ulp (1e-16 relative); the gradient test is effectively off (1e-20), since a
+    // lightly damped pole's gradient is tiny long before its position has converged.
+    // max_lm_iterations bounds the run.
+    constexpr double kLmFunctionTol = 1e-16, kLmGradientTol = 1e-20, kLmParameterTol = 1e-16;
+    so.function_tolerance = kLmFunctionTol;
+    so.gradient_tolerance = kLmGradientTol;
+    so.parameter_tolerance = kLmParameterTol;
     so.logging_type = ceres::SILENT;
     so.minimizer_progress_to_stdout = false;
     so.num_threads = 1;
@@ -407,7 +418,10 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
   if (!r.success) msg << " (NOT a finite stable model)";
   // A pole pressed against the reflection bound usually follows noise or unmodelled
   // dynamics outside the data's information (e.g. bins with SNR_k < 0 dB): say so.
-  if (r.success && radius > 1.0 - 1e-6) msg << " (a pole is at the stability bound)";
+  // Within 1e-6 of the circle: a time constant above 1e6 samples (100 s at 10 kHz), no
+  // stage mode. (The reflection bound itself is 1 - 2e-9, kMaxTheta.)
+  constexpr double kAtBoundRadius = 1.0 - 1e-6;
+  if (r.success && radius > kAtBoundRadius) msg << " (a pole is at the stability bound)";
   r.message = msg.str();
   c.ssr = 2.0 * r.final_cost;
   return c;

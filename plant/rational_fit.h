@@ -1,5 +1,6 @@
 // Rational fit G(z) = z^-d B(z^-1) / A(z^-1) to frequency-response data: linear initial
-// values (Levy, then Sanathanan-Koerner iterations, QR-orthogonalised Fourier basis), then
+// values (Levy, then Sanathanan-Koerner iterations in the z^-k basis, column-scaled and
+// solved by pivoted QR), then
 // Ceres Levenberg-Marquardt on Re/Im residuals weighted by 1/sigma with A kept stable
 // (second-order sections in reflection coefficients k = tanh(theta), |k| < 1).
 //   RationalFitResult r = FitRational(etfe, {.num_order = 6, .den_order = 6});

@@ -11,6 +11,23 @@
 
 namespace rcbench {
 
+double WelchEffectiveAverages(std::span<const double> w, int step, int segments) {
+  if (w.empty() || step < 1 || segments < 1)
+    throw std::invalid_argument("WelchEffectiveAverages: need a window, step >= 1, segments >= 1");
+  double energy = 0.0;
+  for (double x : w) energy += x * x;
+  if (!(energy > 0.0)) throw std::invalid_argument("WelchEffectiveAverages: zero window");
+  const long l = static_cast<long>(w.size());
+  double ratio = 1.0;
+  for (long j = 1; j < segments && j * step < l; ++j) {
+    double rho = 0.0;
+    for (long n = 0; n + j * step < l; ++n) rho += w[n] * w[n + j * step];
+    rho /= energy;
+    ratio += 2.0 * (1.0 - static_cast<double>(j) / segments) * rho * rho;
+  }
+  return segments / ratio;
+}
+
 FrequencyResponseData WelchH1(std::span<const double> u, std::span<const double> y,
                               const WelchOptions& o) {
   const int l = o.segment_samples;
@@ -49,12 +66,9 @@ FrequencyResponseData WelchH1(std::span<const double> u, std::span<const double>
   FrequencyResponseData g;
   g.sample_period_s = o.sample_period_s;
   g.period_samples = l;
-  // Effective number of independent averages with 50 % Hann overlap is ~ segments / 1.1
-  // (Welch 1967); used only for the approximate variance.
-  const double n_eff =
-      o.overlap_fraction > 0.0
-          ? segments / (1.0 + 2.0 * std::pow(std::max(0.0, o.overlap_fraction - 0.25), 2))
-          : segments;
+  // Used only for the approximate variance. (Until 2026-12-18 an ad-hoc
+  // 1 + 2 (overlap - 1/4)^2 divided the segments: 1.125 at 50 % instead of Welch's 1.056.)
+  const double n_eff = WelchEffectiveAverages(w, step, segments);
   for (int k = o.include_dc ? 0 : 1; k < nb; ++k) {
     if (suu[k] <= 0.0) continue;
     const Complex h = syu[k] / suu[k];

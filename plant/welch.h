@@ -23,4 +23,10 @@ struct WelchOptions {
 FrequencyResponseData WelchH1(std::span<const double> u, std::span<const double> y,
                               const WelchOptions& options);
 
+// n_eff: the number of independent averages that `segments` windowed segments `step`
+// samples apart are worth for white data, Welch (1967): K / (1 + 2 sum_{j=1}^{K-1}
+// (1 - j/K) rho(j)^2), rho(j) = sum_n w[n] w[n + j step] / sum_n w[n]^2. 50 % Hann:
+// rho(1) = 1/6, so K = 100 segments are worth 94.8.
+double WelchEffectiveAverages(std::span<const double> window, int step, int segments);
+
 }  // namespace rcbench

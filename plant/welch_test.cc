@@ -145,3 +145,19 @@ TEST_CASE(
     Record(buf);
   }
 }
+
+TEST_CASE("WelchEffectiveAverages is Welch's formula for the window and step") {
+  constexpr double kPi = 3.14159265358979323846;
+  const int l = 256;
+  std::vector<double> hann(l), rect(l, 1.0);
+  for (int i = 0; i < l; ++i) hann[i] = 0.5 - 0.5 * std::cos(2.0 * kPi * i / l);
+  CHECK(WelchEffectiveAverages(hann, l, 10) == 10.0);  // no overlap: independent
+  CHECK(WelchEffectiveAverages(hann, l / 2, 1) == 1.0);
+  // 50 % periodic Hann: rho(1) = 1/6 exactly, rho(2) = 0 (a hop of l).
+  const double k = 100;
+  CHECK(WelchEffectiveAverages(hann, l / 2, 100) ==
+        Approx(k / (1.0 + 2.0 * (1.0 - 1.0 / k) / 36.0)).epsilon(1e-12));
+  // Rectangular at 50 %: rho(1) = 1/2.
+  CHECK(WelchEffectiveAverages(rect, l / 2, 2) == Approx(2.0 / (1.0 + 2.0 * 0.5 * 0.25)));
+  CHECK_THROWS_AS(WelchEffectiveAverages(hann, 0, 3), std::invalid_argument);
+}
