@@ -145,6 +145,11 @@ printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.5], "delay": 18446
 printf '{"sample_period_s": 1e-4, "num": [0.1, 0.25], "den": [1, -0.9], "delay": 3}\n' >"$T/model_d3s1.json"
 # Unstable model: a pole at z = 1.2.
 printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -1.2], "delay": 1}\n' >"$T/model_unstable.json"
+printf '{"sample_period_s": 1e-4,\n "num": [0.1, 0.25], "den": [1, -0.9],\n "delay": 1,\n "delay": 5}\n' \
+  >"$T/model_dup.json"
+printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.9], "delay": 1, "dealy": 3}\n' \
+  >"$T/model_typo.json"
+printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.9]}\n' >"$T/model_nodelay.json"
 printf 'freq_hz,re,im,var\n' >"$T/etfe_empty.csv"
 printf 'freq_hz,re,im,var\n100,1,0,0\n200,nan,0,0\n' >"$T/etfe_nan.csv"
 printf 'seed = 1\nno_such_key = 3\n' >"$T/config_key.toml"
@@ -228,6 +233,20 @@ expect_error "design: delay out of range (2^64-1)" absent "$T/out/design.json" \
 expect_error "design: ZPETC with N <= d + s" keep "$T/out/design.json" "N|d|s" \
   design --variant zpetc-rc --model "$T/model_d3s1.json" --period-samples 4 \
   --out "$T/out/design.json"
+# model.json: a key twice (nlohmann kept the last one: this model read as delay 5), a
+# misspelt key (ignored), no delay (read as 0, no dead time).
+expect_error "design: model key twice" absent "$T/out/design.json" \
+  "model_dup.json:4|'delay'|twice|first at line 3" \
+  design --variant zpetc-rc --model "$T/model_dup.json" --out "$T/out/design.json"
+expect_error "design: unknown model key" absent "$T/out/design.json" \
+  "model_typo.json|'dealy'|unknown key" \
+  design --variant zpetc-rc --model "$T/model_typo.json" --out "$T/out/design.json"
+expect_error "design: model without its delay key" absent "$T/out/design.json" \
+  "model_nodelay.json|'delay'|is missing" \
+  design --variant zpetc-rc --model "$T/model_nodelay.json" --out "$T/out/design.json"
+expect_error "design: model without delay, for the sample period only" absent \
+  "$T/out/design.json" "model_nodelay.json|'delay'|is missing" \
+  design --variant standard-rc --model "$T/model_nodelay.json" --out "$T/out/design.json"
 
 echo "== design specifications (design)"
 expect_error "design: unknown variant" absent "$T/out/design.json" "--variant|no-such-rc" \
@@ -349,6 +368,10 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
     "$(printf ', 0%.0s' $(seq 201))" >"$T/model_long_den.json"
   verify_bad_plant "verify: plant model den above degree 200" "$T/model_long_den.json" \
     "model_long_den.json|den|202 coefficients"
+  verify_bad_plant "verify: plant model without its delay key" "$T/model_nodelay.json" \
+    "model_nodelay.json|'delay'|is missing"
+  verify_bad_plant "verify: plant model key twice" "$T/model_dup.json" \
+    "model_dup.json:4|'delay'|twice"
   # A plant without its sample of delay (feedthrough), and one whose delay puts the
   # closed-loop polynomial beyond the roots verify seeks (2000 samples took 28 s).
   printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.5], "delay": 0}\n' \

@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -59,11 +62,115 @@ Poly CoefficientArray(const nlohmann::json& j, const std::string& key, const std
   return p;
 }
 
-}  // namespace
+// Byte offset of the `ordinal`-th (0-based) object key in `text`, a JSON text that is valid
+// at least up to that key: a key is a string token followed by ':' (a string value is
+// followed by ',', ']' or '}'). npos if there are fewer keys.
+std::size_t KeyOffset(const std::string& text, long ordinal) {
+  long seen = -1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '"') continue;
+    const std::size_t start = i;
+    for (++i; i < text.size() && text[i] != '"'; ++i)
+      if (text[i] == '\\') ++i;  // an escaped character, '"' included
+    std::size_t j = i + 1;
+    while (j < text.size() &&
+           (text[j] == ' ' || text[j] == '\t' || text[j] == '\n' || text[j] == '\r'))
+      ++j;
+    if (j < text.size() && text[j] == ':' && ++seen == ordinal) return start;
+  }
+  return std::string::npos;
+}
 
-nlohmann::json ParseJson(const std::string& text, const std::string& file) {
+// A SAX pass that builds nothing and throws InputError at the first key repeated within
+// one object, naming its JSON path and both lines. nlohmann keeps the last of two equal
+// keys without a word (RFC 8259 leaves the meaning open), so the file is ambiguous. Syntax
+// errors end the pass quietly: the parse that follows reports them with their position.
+class DuplicateKeyFinder final : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  DuplicateKeyFinder(const std::string& text, const std::string& file) : text_(text), file_(file) {}
+
+  bool null() override { return Element(); }
+  bool boolean(bool) override { return Element(); }
+  bool number_integer(number_integer_t) override { return Element(); }
+  bool number_unsigned(number_unsigned_t) override { return Element(); }
+  bool number_float(number_float_t, const string_t&) override { return Element(); }
+  bool string(string_t&) override { return Element(); }
+  bool binary(binary_t&) override { return Element(); }
+  bool start_object(std::size_t) override {
+    stack_.push_back({});
+    return true;
+  }
+  bool key(string_t& k) override {
+    Frame& f = stack_.back();
+    const long ordinal = keys_++;
+    const auto [it, fresh] = f.keys.emplace(k, ordinal);
+    if (!fresh) {
+      const std::string where = PathOf(stack_.size() - 1);
+      const int first = Line(it->second), again = Line(ordinal);
+      throw InputError(file_, again, where.empty() ? k : where + "." + k,
+                       "appears twice in one object (first at line " + std::to_string(first) +
+                           "); a JSON reader keeps only one of the two values, so the file "
+                           "is ambiguous: remove one");
+    }
+    f.key = k;
+    return true;
+  }
+  bool end_object() override { return End(); }
+  bool start_array(std::size_t) override {
+    stack_.emplace_back();
+    stack_.back().array = true;
+    return true;
+  }
+  bool end_array() override { return End(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+
+ private:
+  struct Frame {
+    bool array = false;
+    long index = 0;                    // array: the element being read
+    std::string key;                   // object: the key being read
+    std::map<std::string, long> keys;  // object: keys so far, with their ordinal in the text
+  };
+  bool Element() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
+    return true;
+  }
+  bool End() {
+    stack_.pop_back();
+    return Element();
+  }
+  // The JSON path of the value being read in frame `depth` ("blocks.Q", "results[3]").
+  std::string PathOf(std::size_t depth) const {
+    std::string p;
+    for (std::size_t i = 0; i < depth; ++i) {
+      if (stack_[i].array) {
+        p.append("[").append(std::to_string(stack_[i].index)).append("]");
+      } else {
+        if (!p.empty()) p.append(".");
+        p.append(stack_[i].key);
+      }
+    }
+    return p;
+  }
+  int Line(long ordinal) const {
+    const std::size_t at = KeyOffset(text_, ordinal);
+    return at == std::string::npos ? 0 : LineColumn(text_, at).first;
+  }
+
+  const std::string& text_;
+  const std::string& file_;
+  std::vector<Frame> stack_;
+  long keys_ = 0;
+};
+
+template <class Json>
+Json ParseStrict(const std::string& text, const std::string& file) {
+  DuplicateKeyFinder finder(text, file);
+  nlohmann::json::sax_parse(text, &finder);
   try {
-    return nlohmann::json::parse(text);
+    return Json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is 1-based and points just past the offending character.
     const auto [line, col] = LineColumn(text, e.byte > 0 ? e.byte - 1 : 0);
@@ -73,6 +180,16 @@ nlohmann::json ParseJson(const std::string& text, const std::string& file) {
     // e.g. out_of_range 406 for a number such as 1e999 that overflows a double.
     throw InputError(file, 0, "", std::string("unreadable JSON: ") + e.what());
   }
+}
+
+}  // namespace
+
+nlohmann::json ParseJson(const std::string& text, const std::string& file) {
+  return ParseStrict<nlohmann::json>(text, file);
+}
+
+nlohmann::ordered_json ParseOrderedJson(const std::string& text, const std::string& file) {
+  return ParseStrict<nlohmann::ordered_json>(text, file);
 }
 
 double JsonNumber(const nlohmann::json& j, const std::string& key, const std::string& file,
@@ -106,6 +223,13 @@ void CheckCoefficientScale(const TransferFunction& g, const std::string& file,
 TransferFunction ModelFromJson(const nlohmann::json& j, const std::string& file,
                                const std::string& where) {
   if (!j.is_object()) throw InputError(file, 0, where, "must be a JSON object");
+  // Exactly the keys ModelToJson writes: a misspelt key ("dealy") is an error, not a
+  // default.
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it.key() != "sample_period_s" && it.key() != "num" && it.key() != "den" &&
+        it.key() != "delay")
+      throw InputError(file, 0, Path(where, it.key()),
+                       "unknown key (allowed: sample_period_s, num, den, delay)");
   TransferFunction g;
   if (j.contains("sample_period_s") || where.empty())
     g.sample_period_s = JsonNumber(j, "sample_period_s", file, where, 1e-12, 1e6);
@@ -113,19 +237,25 @@ TransferFunction ModelFromJson(const nlohmann::json& j, const std::string& file,
   g.den = CoefficientArray(j, "den", file, where);
   if (g.den[0] == 0.0) throw InputError(file, 0, Path(where, "den") + "[0]", "must be non-zero");
   CheckCoefficientScale(g, file, where);
-  if (j.contains("delay")) {
-    const auto& d = j.at("delay");
-    if (!d.is_number_integer())
-      throw InputError(file, 0, Path(where, "delay"), "must be an integer number of samples");
-    constexpr long long kMaxDelay = 1000000;
-    const bool in_range = d.is_number_unsigned() ? d.get<unsigned long long>() <= kMaxDelay
-                                                 : (d.get<long long>() >= -kMaxDelay &&
-                                                    d.get<long long>() <= kMaxDelay);
-    if (!in_range)
-      throw InputError(file, 0, Path(where, "delay"),
-                       "must be in [-1000000, 1000000], got " + d.dump());
-    g.delay = static_cast<int>(d.get<long long>());
-  }
+  // Required: a model without it used to be read as delay 0 (no dead time), which verify
+  // then refused as "is 0" and zpetc-rc designed for.
+  if (!j.contains("delay"))
+    throw InputError(file, 0, Path(where, "delay"),
+                     "is missing: the model's dead time in samples, an integer in [-1000000, "
+                     "1000000] (0 for none)");
+  const auto& d = j.at("delay");
+  if (!d.is_number_integer())
+    throw InputError(file, 0, Path(where, "delay"),
+                     "must be an integer number of samples in [-1000000, 1000000], got " +
+                         (d.is_number() ? d.dump() : std::string("a ") + d.type_name()));
+  constexpr long long kMaxDelay = 1000000;
+  const bool in_range = d.is_number_unsigned()
+                            ? d.get<unsigned long long>() <= kMaxDelay
+                            : (d.get<long long>() >= -kMaxDelay && d.get<long long>() <= kMaxDelay);
+  if (!in_range)
+    throw InputError(file, 0, Path(where, "delay"),
+                     "must be in [-1000000, 1000000], got " + d.dump());
+  g.delay = static_cast<int>(d.get<long long>());
   return g;
 }
 

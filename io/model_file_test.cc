@@ -71,9 +71,72 @@ TEST_CASE("model file: each bad field is named", "[io][model]") {
     CHECK(e.field() == c.field);
   }
   CHECK_THAT(ModelError("[1, 2]").what(), Catch::Contains("object"));
-  CHECK(
-      ModelFromJson(ParseJson(R"({"sample_period_s": 1e-4, "num": [1e100], "den": [1]})", "m"), "m")
-          .num[0] == 1e100);
+  CHECK(ModelFromJson(
+            ParseJson(R"({"sample_period_s": 1e-4, "num": [1e100], "den": [1], "delay": 0})", "m"),
+            "m")
+            .num[0] == 1e100);
+}
+
+TEST_CASE("model file: delay is required, and a missing one is named as missing", "[io][model]") {
+  // It used to be read as 0: verify then said "is 0", and zpetc-rc designed for no dead time.
+  const InputError e = ModelError(R"({"sample_period_s": 1e-4, "num": [1], "den": [1, -0.5]})");
+  CHECK(e.field() == "delay");
+  CHECK_THAT(e.what(), Catch::Contains("is missing") && !Catch::Contains("integer number"));
+  CHECK_THAT(
+      ModelError(R"({"sample_period_s": 1e-4, "num": [1], "den": [1], "delay": null})").what(),
+      Catch::Contains("must be an integer") && Catch::Contains("got a null"));
+}
+
+TEST_CASE("model file: unknown keys are refused, naming the key", "[io][model]") {
+  const InputError e =
+      ModelError(R"({"sample_period_s": 1e-4, "num": [1], "den": [1], "dealy": 3, "delay": 1})");
+  CHECK(e.field() == "dealy");
+  CHECK_THAT(e.what(),
+             Catch::Contains("unknown key") && Catch::Contains("sample_period_s, num, den, delay"));
+  // Every key the writer emits reads back (the round-trip case above), nested ones too.
+  const nlohmann::json j =
+      ParseJson(R"({"H1": {"num": [1], "den": [1], "delay": 0, "Ts": 1}})", "d.json");
+  try {
+    ModelFromJson(j.at("H1"), "d.json", "H1");
+    FAIL("unknown nested key accepted");
+  } catch (const InputError& e2) {
+    CHECK(e2.field() == "H1.Ts");
+  }
+}
+
+TEST_CASE("JSON: a key repeated within one object is refused with its path and lines",
+          "[io][model]") {
+  // nlohmann keeps the last of two equal keys: this model read as delay 5, without a word.
+  const InputError e = ModelError(
+      "{\n  \"sample_period_s\": 1e-4,\n  \"num\": [1],\n  \"den\": [1],\n  \"delay\": 1,\n"
+      "  \"delay\": 5\n}\n");
+  CHECK(e.file() == "m.json");
+  CHECK(e.field() == "delay");
+  CHECK(e.line() == 6);
+  CHECK_THAT(e.what(), Catch::Contains("twice") && Catch::Contains("first at line 5"));
+  // The path runs through nested objects and arrays; equal keys in sibling objects are fine,
+  // and so are keys that only look like keys inside strings.
+  try {
+    ParseJson(R"({"a": [{"x": 1}, {"y": ":", "x": 1},
+ {"z": {"x": 2, "x\"": 3, "\"x\":": 5,
+ "x": 4}}]})",
+              "f.json");
+    FAIL("repeated nested key accepted");
+  } catch (const InputError& e2) {
+    CHECK(e2.field() == "a[2].z.x");
+    CHECK(e2.line() == 3);
+    CHECK_THAT(e2.what(), Catch::Contains("first at line 2"));
+  }
+  CHECK_NOTHROW(ParseJson(R"({"a": {"x": 1}, "b": {"x": 1}, "c": [{"x": 1}, {"x": 2}]})", "f"));
+  try {
+    ParseOrderedJson("{\"blocks\": {\"Q\": {}},\n \"blocks\": {}}", "d.json");
+    FAIL("repeated key accepted by the ordered parse");
+  } catch (const InputError& e3) {
+    CHECK(e3.field() == "blocks");
+    CHECK(e3.line() == 2);
+  }
+  // A syntax error still gives its line and column, before or after a repeated key.
+  CHECK_THAT(ModelError("{\"num\": [1,],\n\"num\": [2]}").what(), Catch::Contains("malformed"));
 }
 
 TEST_CASE("model file: JsonNumber states the range in readable form", "[io][model]") {
