@@ -350,6 +350,16 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
   expect_error "verify: truncated design file" keep "$T/out/verify.json" "design_truncated.json" \
     verify --design "$T/design_truncated.json" --plant paper-fir-inversion \
     --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  # design.json: a key twice, a period that disagrees with the blocks' memory (H1 H2 = 250).
+  awk '!done && /"period_samples"/ { print; done = 1 } 1' "$T/zpetc.json" >"$T/design_dupkey.json"
+  expect_error "export: design key twice" absent "$T/out/controller.h" \
+    "design_dupkey.json:6|'period_samples'|twice|first at line 5" \
+    export --design "$T/design_dupkey.json" --lang c --out "$T/out/controller.h"
+  sed 's/"period_samples": *250/"period_samples": 300/' "$T/zpetc.json" >"$T/design_n300.json"
+  expect_error "verify: design period disagrees with its blocks" absent "$T/out/verify.json" \
+    "design_n300.json|'period_samples'|= 300|memory H1 H2 of 250" \
+    verify --design "$T/design_n300.json" --plant paper-fir-inversion \
+    --reference triangle:40Hz:5um --out "$T/out/verify.json"
   expect_error "verify: reference period not whole samples" absent "$T/out/verify.json" \
     "33Hz" \
     verify --design "$T/zpetc.json" --plant paper-fir-inversion \
@@ -427,6 +437,20 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
   fi
 else
   skip=$((skip + 8)); skipped+=("design-file cases (no 'rcbench design' to make one)")
+fi
+# standard-rc: a gain that disagrees with its block, a misspelt actuator limit (it was
+# ignored: the controller ran unlimited).
+if expect_ok "design: preset standard-rc" "$T/standard.json" \
+  design --variant standard-rc --preset paper-noncausal-fir --out "$T/standard.json"; then
+  awk '!done && /"Ki":/ { sub(/"Ki": *[-+0-9.eE]*/, "\"Ki\": 12345.0"); done = 1 } 1' \
+    "$T/standard.json" >"$T/design_ki.json"
+  expect_error "export: design gain disagrees with its block" absent "$T/out/controller.h" \
+    "design_ki.json|'gains.Ki'|= 12345|block D" \
+    export --design "$T/design_ki.json" --lang c --out "$T/out/controller.h"
+  sed 's/"gains": {/"gains": {"u_max": 5.0,/' "$T/standard.json" >"$T/design_limit_typo.json"
+  expect_error "export: misspelt actuator limit in a design" absent "$T/out/controller.h" \
+    "design_limit_typo.json|'gains.u_max'|unknown key|u_max_v" \
+    export --design "$T/design_limit_typo.json" --lang c --out "$T/out/controller.h"
 fi
 
 echo "== gates and report"

@@ -1,6 +1,6 @@
-// Fuzzes the design-file reader: any input either throws InputError (file and field), or
-// yields a design whose controller builds, rejects a NaN measurement by holding its last
-// command, and whose file round trip is exact.
+// Fuzzes the design-file reader (ParseDesignJson, as ReadDesignFile runs it): any input
+// either throws InputError (file and field), or yields a design whose controller builds,
+// rejects a NaN measurement by holding its last command, and whose file round trip is exact.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -25,13 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   rcbench::ControllerDesign d;
   try {
-    nlohmann::ordered_json j;
-    try {
-      j = nlohmann::ordered_json::parse(text);
-    } catch (const nlohmann::json::exception&) {
-      return 0;  // syntax errors are the model fuzzer's (same parser, ParseJson)
-    }
-    d = rcbench::DesignFromJson(j, "fuzz.json");
+    // The reader ReadDesignFile uses: syntax errors and repeated keys are InputErrors too.
+    d = rcbench::ParseDesignJson(text, "fuzz.json");
   } catch (const rcbench::InputError& e) {
     Check(e.file() == "fuzz.json", "error names the file");
     return 0;

@@ -242,14 +242,26 @@ TEST_CASE("every design and design.json share the period limit kMaxPeriodSamples
   FrequencyResponseData etfe;
   etfe.sample_period_s = 1e-4;
   CHECK_THROWS_WITH(DesignFirInverseRc({.period_samples = kOver}, etfe), names_period);
-  // design.json, for every variant (pid-notch included: N is read for all of them).
+  // design.json, for every variant (pid-notch included: N is read for all of them). At the
+  // limit the blocks must agree with N (design_file.h): the memory block's delay moves with
+  // it, and the spec, which restates the old N, is left out.
   const std::string variant = GENERATE(from_range(VariantNames()));
   CAPTURE(variant);
   nlohmann::ordered_json j = DesignToJson(PresetOf(variant));
+  const int n = j["period_samples"].get<int>();
   j["period_samples"] = kOver;
   CHECK_THROWS_WITH(DesignFromJson(j, "design.json"), names_period);
   j["period_samples"] = kMaxPeriodSamples;
-  CHECK_NOTHROW(DesignFromJson(j, "design.json"));
+  j.erase("spec");
+  for (const char* memory : {"H", "H2"})
+    if (j["blocks"].contains(memory))
+      j["blocks"][memory]["delay"] =
+          j["blocks"][memory]["delay"].get<int>() + (kMaxPeriodSamples - n);
+  if (variant == "pid-notch") {
+    CHECK_THROWS_WITH(DesignFromJson(j, "design.json"), names_period);  // no period memory
+  } else {
+    CHECK_NOTHROW(DesignFromJson(j, "design.json"));
+  }
 }
 
 TEST_CASE("every variant: an FIR tap beyond float's range is refused in float, built in double",

@@ -1,13 +1,19 @@
 #include "variants/design_file.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <tuple>
 #include <utility>
+#include <vector>
 
 #include "core/filters.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
+#include "variants/pid_notch.h"
 
 namespace rcbench {
 namespace {
@@ -70,6 +76,302 @@ std::map<std::string, double> NumberMap(const Json& v, const std::string& file,
   return m;
 }
 
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+bool Has(const std::vector<std::string>& v, const std::string& x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+// Rejects a key of object `j` (at `where`) that is not in `allowed`: a misspelt key is an
+// error, not a silently ignored value.
+void CheckKeys(const Json& j, const std::string& file, const std::string& where,
+               const std::vector<std::string>& allowed) {
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (!Has(allowed, it.key()))
+      Fail(file, where.empty() ? it.key() : where + "." + it.key(),
+           "unknown key (allowed: " + Join(allowed) + ")");
+}
+
+// What each variant's design function (variants/*.h) writes: its blocks (required, then
+// optional), the gains it records and the keys of its spec (snr_db: the inverse presets').
+struct VariantSchema {
+  std::string variant;
+  std::vector<std::string> blocks, optional_blocks, gains, spec;
+};
+
+const VariantSchema& SchemaOf(const std::string& variant) {
+  static const std::vector<VariantSchema> kSchemas = {
+      {"pid-notch",
+       {"PID"},
+       {"N"},
+       {"Kp", "Ki", "Kd", "u_min_v", "u_max_v"},
+       {"kp", "ki_per_s", "kd_s", "notch", "notch_freq_hz", "notch_zeta"}},
+      {"standard-rc",
+       {"Q", "P1", "P2", "D"},
+       {"N"},
+       {"m1", "m2", "Ki", "u_min_v", "u_max_v"},
+       {"period_samples", "q_cutoff_hz", "m1_samples", "m2_samples", "d_ki_per_s", "notch",
+        "notch_freq_hz", "notch_zeta"}},
+      {"noncausal-fir-rc",
+       {"H", "C"},
+       {},
+       {"K", "L", "Ki", "u_min_v", "u_max_v"},
+       {"period_samples", "fir_taps", "cutoff_hz", "window", "kaiser_beta", "rc_gain",
+        "c_ki_per_s"}},
+      {"zpetc-rc",
+       {"H1", "H2", "H3"},
+       {},
+       {"u_min_v", "u_max_v"},
+       {"period_samples", "h1_cutoff_hz", "unacceptable_radius", "d", "s", "h1_taps", "b_u_dc",
+        "snr_db"}},
+      {"fir-inverse-rc",
+       {"H1", "H2", "H3"},
+       {},
+       {"u_min_v", "u_max_v"},
+       {"period_samples", "h1_cutoff_hz", "inverse_max_hz", "inverse_shift_samples", "h1_taps",
+        "filled_bins", "zeroed_bins", "snr_db"}},
+  };
+  for (const VariantSchema& s : kSchemas)
+    if (s.variant == variant) return s;
+  throw std::logic_error("design_file: no schema for variant '" + variant + "'");
+}
+
+// Gains and spec values that restate a block's coefficient (Ki against block D's integral
+// term) must agree with it to within this fraction of the block's coefficient scale
+// (sum |num| / |den[0]|). The design functions compute each coefficient from the gain in a
+// few roundings and the reader recovers the term by a sum of at most three, so files the
+// project writes (doubles round-trip exact) agree to ~1e-15; 1e-9 also accepts numbers
+// written by hand or by another tool to 10 significant digits, and refuses a gain that
+// moves the block's coefficients by more than a part in a billion (for Ki alone in D or C
+// that is Ki itself to 1e-9). The absolute slack covers coefficients in the subnormal
+// range, where a product rounds to a multiple of 4.9e-324 rather than to a relative eps.
+constexpr double kGainRelTol = 1e-9;
+constexpr double kSubnormalSlack = 8 * std::numeric_limits<double>::denorm_min();
+
+std::string Num(double x) {
+  std::ostringstream os;
+  os.precision(10);
+  os << x;
+  return os.str();
+}
+
+// Reads a design's restated values: gains.<key> or spec.<key>, if present.
+class Restated {
+ public:
+  Restated(const ControllerDesign& d, const std::string& file) : d_(d), file_(file) {}
+
+  // `section`.`key` (gains or spec), if the file has it, must equal the integer `expected`
+  // exactly; `why` says where the expected value comes from.
+  void Exact(const std::string& section, const std::string& key, long long expected,
+             const std::string& why) const {
+    const double* v = Find(section, key);
+    if (v && !(*v == static_cast<double>(expected)))
+      Fail(file_, section + "." + key,
+           "= " + Num(*v) + ", but " + why + ": it must be " + std::to_string(expected) +
+               " (the controller runs the blocks; gains and spec restate them)");
+  }
+
+  // `section`.`key` = v states block `block`'s term `term`, whose coefficient is
+  // to_coefficient(v); the block holds `coefficient` (from PidTermsOf), scale sum|num/den0|.
+  template <class ToCoefficient, class FromCoefficient>
+  void Term(const std::string& section, const std::string& key, const std::string& block,
+            const std::string& term, double coefficient, double scale, ToCoefficient to,
+            FromCoefficient from) const {
+    const double* v = Find(section, key);
+    if (!v) return;
+    if (std::abs(to(*v) - coefficient) <= kGainRelTol * scale + kSubnormalSlack) return;
+    Fail(file_, section + "." + key,
+         "= " + Num(*v) + ", but block " + block + "'s " + term + " is " + Num(from(coefficient)) +
+             " (the controller runs the block; allowed difference " + Num(kGainRelTol) +
+             " of its coefficient scale " + Num(scale) + ")");
+  }
+
+  // spec.<key> restates gains.<gain> (both written from one value).
+  void Copy(const std::string& key, const std::string& gain) const {
+    const double *s = Find("spec", key), *g = Find("gains", gain);
+    if (!s || !g) return;
+    if (std::abs(*s - *g) <= kGainRelTol * std::max(std::abs(*s), std::abs(*g))) return;
+    Fail(file_, "spec." + key,
+         "= " + Num(*s) + ", but gains." + gain + " = " + Num(*g) +
+             ": the spec restates the gain the controller runs (allowed difference " +
+             Num(kGainRelTol) + " relative)");
+  }
+
+ private:
+  const double* Find(const std::string& section, const std::string& key) const {
+    const std::map<std::string, double>& m = section == "gains" ? d_.gains : d_.spec;
+    const auto it = m.find(key);
+    return it == m.end() ? nullptr : &it->second;
+  }
+  const ControllerDesign& d_;
+  const std::string& file_;
+};
+
+// The PID terms of a block of DesignPid's form and its coefficient scale; false (not
+// checkable here: the controller refuses such a block itself, or does not need the form)
+// otherwise.
+bool PidTermsIfForm(const TransferFunction& b, PidTerms* t, double* scale) {
+  try {
+    *t = PidTermsOf(b);
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+  *scale = 0.0;
+  for (double c : b.num) *scale += std::abs(c / b.den[0]);
+  return std::isfinite(*scale);
+}
+
+// Checks `gains` / `spec` keys `ki_gain`, `ki_spec` (and for pid-notch kp, kd) against
+// block `name`, a DesignPid block.
+void CheckPidGains(const ControllerDesign& d, const Restated& r, const std::string& name,
+                   const std::string& kp_gain, const std::string& kp_spec,
+                   const std::string& ki_gain, const std::string& ki_spec,
+                   const std::string& kd_gain, const std::string& kd_spec) {
+  PidTerms t;
+  double scale = 0.0;
+  if (!PidTermsIfForm(d.Block(name), &t, &scale)) return;
+  const double ts = d.sample_period_s;
+  const auto same = [](double x) { return x; };
+  const auto times_ts = [ts](double x) { return x * ts; };
+  const auto over_ts = [ts](double x) { return x / ts; };
+  for (const auto& [section, key] : {std::pair{"gains", ki_gain}, std::pair{"spec", ki_spec}})
+    if (!key.empty())
+      r.Term(section, key, name, "integral gain Ki (num(1)/den[0]/Ts)", t.ki_ts, scale, times_ts,
+             over_ts);
+  for (const auto& [section, key] : {std::pair{"gains", kp_gain}, std::pair{"spec", kp_spec}})
+    if (!key.empty()) r.Term(section, key, name, "proportional gain Kp", t.kp, scale, same, same);
+  for (const auto& [section, key] : {std::pair{"gains", kd_gain}, std::pair{"spec", kd_spec}})
+    if (!key.empty())
+      r.Term(section, key, name, "derivative gain Kd", t.kd_over_ts, scale, over_ts, times_ts);
+}
+
+// Index of the first nonzero coefficient, or -1.
+long FirstNonzero(const Poly& p) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p[i] != 0.0) return static_cast<long>(i);
+  return -1;
+}
+
+// The checks of a design against its variant that need no design computation: the key
+// sets, and every gain, spec value and the period that restates a block exactly (a lag, a
+// tap count) or through a PID term (kGainRelTol). Shapes (cut-offs, windows, notch
+// frequencies, ZPETC factors, the ETFE behind an FIR inverse) are not re-derived: they
+// depend on the design code's version and on data that is not in the file.
+void CheckAgainstVariant(const ControllerDesign& d, const std::string& file) {
+  const VariantSchema& schema = SchemaOf(d.variant);
+  std::vector<std::string> all_blocks = schema.blocks;
+  all_blocks.insert(all_blocks.end(), schema.optional_blocks.begin(), schema.optional_blocks.end());
+  const std::string block_list =
+      Join(schema.blocks) +
+      (schema.optional_blocks.empty() ? "" : " and optionally " + Join(schema.optional_blocks));
+  for (const NamedBlock& b : d.blocks)
+    if (!Has(all_blocks, b.name))
+      Fail(file, "blocks." + b.name,
+           "is not a block of a " + d.variant + " design (variant '" + d.variant + "' has blocks " +
+               block_list + ")");
+  for (const std::string& b : schema.blocks)
+    if (!d.HasBlock(b))
+      Fail(file, "blocks." + b,
+           "is missing (a " + d.variant + " design has blocks " + block_list + ")");
+  for (const auto& [section, map, allowed] :
+       {std::tuple{"gains", &d.gains, &schema.gains}, std::tuple{"spec", &d.spec, &schema.spec}})
+    for (const auto& [k, v] : *map)
+      if (!Has(*allowed, k))
+        Fail(file, std::string(section) + "." + k,
+             std::string("unknown key for variant '") + d.variant +
+                 "' (allowed: " + Join(*allowed) + ")");
+  const auto lo = d.gains.find("u_min_v"), hi = d.gains.find("u_max_v");
+  if (lo != d.gains.end() && hi != d.gains.end() && !(lo->second < hi->second))
+    Fail(file, "gains.u_max_v",
+         "= " + Num(hi->second) + ", allowed above gains.u_min_v = " + Num(lo->second));
+
+  const Restated r(d, file);
+  const int n = d.period_samples;
+  if (d.variant == "pid-notch") {
+    if (n != 0)
+      Fail(file, "period_samples",
+           "= " + std::to_string(n) +
+               ", but a pid-notch design has no period memory: allowed 0 (what it is designed "
+               "with)");
+    r.Exact("spec", "notch", d.HasBlock("N") ? 1 : 0,
+            d.HasBlock("N") ? "the design has block N" : "the design has no block N");
+    CheckPidGains(d, r, "PID", "Kp", "kp", "Ki", "ki_per_s", "Kd", "kd_s");
+  } else if (d.variant == "standard-rc") {
+    // The memory is read at lag N - m1: period_samples is itself the block parameter.
+    r.Exact("spec", "period_samples", n, "period_samples = " + std::to_string(n));
+    for (const auto& [block, gain, spec] :
+         {std::tuple{"P1", "m1", "m1_samples"}, std::tuple{"P2", "m2", "m2_samples"}}) {
+      const int lead = -d.Block(block).delay;
+      const std::string why = std::string("block ") + block + " is z^" + std::to_string(lead) +
+                              " (delay " + std::to_string(-lead) + ")";
+      r.Exact("gains", gain, lead, why);
+      r.Exact("spec", spec, lead, why);
+    }
+    r.Exact("spec", "notch", d.HasBlock("N") ? 1 : 0,
+            d.HasBlock("N") ? "the design has block N" : "the design has no block N");
+    CheckPidGains(d, r, "D", "", "", "Ki", "d_ki_per_s", "", "");
+  } else if (d.variant == "noncausal-fir-rc") {
+    // H = z^-N F, F zero-phase over L taps: H's taps are centred on lag N.
+    const TransferFunction& h = d.Block("H");
+    const long taps = static_cast<long>(h.num.size());
+    const long twice_centre = 2L * h.delay + taps - 1;
+    // An H with a denominator is no FIR: the controller refuses it, naming it.
+    if (PolyTrim(h.den).size() == 1 && twice_centre != 2L * n) {
+      std::string centre = std::to_string(twice_centre / 2) + (twice_centre % 2 ? ".5" : "");
+      Fail(file, "period_samples",
+           "= " + std::to_string(n) + ", but block H's " + std::to_string(taps) + " taps at lags " +
+               std::to_string(h.delay) + ".." + std::to_string(h.delay + taps - 1) +
+               " are centred on lag " + centre +
+               ": H = z^-N F with F zero-phase, so N is H's centre lag");
+    }
+    r.Exact("spec", "period_samples", n, "period_samples = " + std::to_string(n));
+    const std::string why = "block H has " + std::to_string(taps) + " taps";
+    r.Exact("gains", "L", taps, why);
+    r.Exact("spec", "fir_taps", taps, why);
+    if (d.gains.find("K") == d.gains.end())
+      Fail(file, "gains.K", "is missing (the RC gain K the controller runs, in (0, 2))");
+    r.Copy("rc_gain", "K");
+    CheckPidGains(d, r, "C", "", "", "Ki", "c_ki_per_s", "", "");
+  } else {  // zpetc-rc, fir-inverse-rc: "fig2-rc", memory H1 H2 = N samples of delay
+    const TransferFunction &h1 = d.Block("H1"), &h2 = d.Block("H2");
+    const long h2_lead = FirstNonzero(h2.num);
+    const long taps = static_cast<long>(h1.num.size());
+    // H2 = c z^-D (its leading zeros count); a zero H2, or an H1 or H2 with a denominator,
+    // is the controller's to refuse (it names the block).
+    if (h2_lead >= 0 && PolyTrim(h1.den).size() == 1 && PolyTrim(h2.den).size() == 1) {
+      const long h2_delay = h2.delay + h2_lead;
+      const long twice_memory = 2L * h1.delay + taps - 1 + 2L * h2_delay;
+      if (twice_memory != 2L * n) {
+        const std::string memory =
+            std::to_string(twice_memory / 2) + (twice_memory % 2 ? ".5" : "");
+        Fail(file, "period_samples",
+             "= " + std::to_string(n) + ", but blocks H1 (" + std::to_string(taps) +
+                 " taps from lag " + std::to_string(h1.delay) + ", linear phase) and H2 (delay " +
+                 std::to_string(h2_delay) + ") make a memory H1 H2 of " + memory +
+                 " samples: N is H1's centre lag plus H2's delay");
+      }
+      if (d.variant == "zpetc-rc") {
+        const auto dd = d.spec.find("d"), ss = d.spec.find("s");
+        if (dd != d.spec.end() && ss != d.spec.end() &&
+            !(dd->second + ss->second == static_cast<double>(h2_delay)))
+          Fail(file, "spec.d",
+               "= " + Num(dd->second) + " with spec.s = " + Num(ss->second) +
+                   ", but block H2 = z^-(d + s) has delay " + std::to_string(h2_delay) +
+                   ": d + s must be " + std::to_string(h2_delay));
+      } else {
+        r.Exact("spec", "inverse_shift_samples", h2_delay,
+                "block H2 has delay " + std::to_string(h2_delay));
+      }
+    }
+    r.Exact("spec", "period_samples", n, "period_samples = " + std::to_string(n));
+    r.Exact("spec", "h1_taps", taps, "block H1 has " + std::to_string(taps) + " taps");
+  }
+}
+
 }  // namespace
 
 nlohmann::ordered_json DesignToJson(const ControllerDesign& d) {
@@ -91,6 +393,10 @@ nlohmann::ordered_json DesignToJson(const ControllerDesign& d) {
 
 ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::string& file) {
   ControllerDesign d;
+  if (!j.is_object()) Fail(file, "(top level)", "must be a JSON object");
+  CheckKeys(j, file, "",
+            {"variant", "structure", "sample_period_s", "period_samples", "gains", "spec", "blocks",
+             "notes"});
   const Json& variant = Field(j, "variant", file, "");
   if (!variant.is_string()) Fail(file, "variant", "must be a string");
   d.variant = variant.get<std::string>();
@@ -116,6 +422,8 @@ ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::stri
     const std::string where = "blocks." + it.key();
     NamedBlock b;
     b.name = it.key();
+    if (!it.value().is_object()) Fail(file, where, "must be an object {num, den, delay}");
+    CheckKeys(it.value(), file, where, {"num", "den", "delay"});
     b.tf.num = Coefficients(Field(it.value(), "num", file, where), file, where + ".num");
     b.tf.den = Coefficients(Field(it.value(), "den", file, where), file, where + ".den");
     b.tf.delay = Integer(Field(it.value(), "delay", file, where), file, where + ".delay",
@@ -144,18 +452,16 @@ ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::stri
       d.notes.push_back(n.get<std::string>());
     }
   }
+  CheckAgainstVariant(d, file);
   return d;
 }
 
+ControllerDesign ParseDesignJson(const std::string& text, const std::string& file) {
+  return DesignFromJson(ParseOrderedJson(text, file), file);
+}
+
 ControllerDesign ReadDesignFile(const std::string& path, const std::string& expected_variant) {
-  const std::string text = ReadFile(path);
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    Fail(path, "(json)", std::string("is not valid JSON: ") + e.what());
-  }
-  ControllerDesign d = DesignFromJson(j, path);
+  ControllerDesign d = ParseDesignJson(ReadFile(path), path);
   if (!expected_variant.empty() && d.variant != expected_variant)
     Fail(path, "variant", "expected '" + expected_variant + "', got '" + d.variant + "'");
   try {

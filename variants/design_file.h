@@ -15,8 +15,18 @@
 namespace rcbench {
 
 nlohmann::ordered_json DesignToJson(const ControllerDesign& d);
-// Throws InputError naming `file` and the field (e.g. "blocks.Q.den").
+// Throws InputError naming `file` and the field (e.g. "blocks.Q.den") for a bad field, a
+// key the format does not have (top level, block, gain or spec key, block name: each
+// variant's own sets), a missing block, and a gain, spec value or period that disagrees
+// with the blocks it restates: period_samples against the memory's lags (H's centre lag;
+// H1's centre lag + H2's delay; 0 for pid-notch), m1/m2 and L/fir_taps/h1_taps/d + s/
+// inverse_shift_samples exactly, PID gains (Kp, Ki, Kd and their spec copies) against
+// their block's terms to 1e-9 of its coefficient scale (kGainRelTol, design_file.cc).
+// Filter shapes (cut-offs, windows, notch, ZPETC factors) are not re-derived.
 ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::string& file);
+// ParseOrderedJson (syntax errors with line and column, repeated keys with their path and
+// line) and DesignFromJson.
+ControllerDesign ParseDesignJson(const std::string& text, const std::string& file);
 
 // expected_variant non-empty: a design of another variant is rejected (InputError, field
 // "variant"). The variant's blocks and structure are checked by building its controller.

@@ -4,11 +4,16 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <sstream>
 #include <vector>
 
 #include "core/filters.h"
 #include "io/input_error.h"
+#include "variants/noncausal_fir_rc.h"
+#include "variants/pid_notch.h"
 #include "variants/presets.h"
+#include "variants/standard_rc.h"
 
 namespace rcbench {
 namespace {
@@ -125,6 +130,184 @@ TEST_CASE("design files: wrong variant and bad fields are rejected with file and
   std::ofstream(path) << "{not json";
   CHECK_THROWS_AS(ReadDesignFile(path), InputError);
   CHECK_THROWS_AS(ReadDesignFile(TempPath("missing.json")), InputError);
+}
+
+using Json = nlohmann::ordered_json;
+
+// The field of the InputError DesignFromJson throws for `j`, or "(accepted)".
+std::string RefusedField(const Json& j) {
+  try {
+    DesignFromJson(j, "d.json");
+  } catch (const InputError& e) {
+    CHECK(e.file() == "d.json");
+    return e.field();
+  }
+  return "(accepted)";
+}
+
+TEST_CASE("design files: every design the project writes reads back", "[design_file]") {
+  // Both presets of every variant (what `rcbench design --preset` and fuzz/make_design_seeds
+  // write), and the keys only some specifications write: actuator limits, no notch, Ki = 0,
+  // a short FIR.
+  std::vector<ControllerDesign> designs;
+  for (const std::string& v : VariantNames())
+    for (const std::string& p : ControllerPresetNames(v)) designs.push_back(DesignFromPreset(v, p));
+  PidNotchSpec pid = PidNotchPresetSpec("paper-noncausal-fir");
+  pid.notch = false;
+  pid.kp = 0.05;
+  pid.kd_s = 2e-6;
+  pid.u_min_v = -3.0;
+  pid.u_max_v = 3.0;
+  designs.push_back(DesignPidNotch(pid));
+  pid.ki_per_s = 0.0;
+  designs.push_back(DesignPidNotch(pid));
+  StandardRcSpec src = StandardRcPresetSpec("paper-fir-inversion");
+  src.notch = false;
+  src.u_max_v = 10.0;
+  designs.push_back(DesignStandardRc(src));
+  NoncausalFirRcSpec nc = NoncausalFirRcPresetSpec("paper-noncausal-fir");
+  nc.c_ki_per_s = 0.0;
+  nc.fir_taps = 41;
+  nc.window = Window::kHann;
+  nc.u_min_v = -5.0;
+  designs.push_back(DesignNoncausalFirRc(nc));
+  for (const ControllerDesign& d : designs) {
+    CAPTURE(d.variant);
+    const ControllerDesign e = ParseDesignJson(DesignToJson(d).dump(2), "rt.json");
+    CHECK(e.gains == d.gains);
+    CHECK(e.spec == d.spec);
+    CHECK(e.period_samples == d.period_samples);
+  }
+}
+
+TEST_CASE("design files: keys the format does not have are refused, naming the key",
+          "[design_file]") {
+  const Json good = DesignToJson(DesignFromPreset("standard-rc", "paper-noncausal-fir"));
+  REQUIRE(RefusedField(good) == "(accepted)");
+  struct Case {
+    std::string what, field;
+    std::function<void(Json&)> edit;
+  };
+  const std::vector<Case> cases{
+      {"top-level key", "gain", [](Json& j) { j["gain"] = 1.0; }},
+      {"block key", "blocks.Q.dly", [](Json& j) { j["blocks"]["Q"]["dly"] = 0; }},
+      {"block of another variant", "blocks.H",
+       [](Json& j) { j["blocks"]["H"] = j["blocks"]["Q"]; }},
+      {"missing block", "blocks.D", [](Json& j) { j["blocks"].erase("D"); }},
+      // A misspelt limit used to be kept and ignored: the controller ran unlimited.
+      {"gain", "gains.u_max", [](Json& j) { j["gains"]["u_max"] = 5.0; }},
+      {"spec key", "spec.cutoff_hz", [](Json& j) { j["spec"]["cutoff_hz"] = 100.0; }},
+      {"limits the wrong way round", "gains.u_max_v",
+       [](Json& j) {
+         j["gains"]["u_min_v"] = 1.0;
+         j["gains"]["u_max_v"] = -1.0;
+       }},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.what);
+    Json j = good;
+    c.edit(j);
+    CHECK(RefusedField(j) == c.field);
+  }
+  // A key twice in one object (nlohmann kept the last one): field and line of the second.
+  std::string text = good.dump(2);
+  const std::size_t at = text.find("  \"period_samples\"");
+  REQUIRE(at != std::string::npos);
+  text.insert(at, "  \"period_samples\": 400,\n");
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+  try {
+    ParseDesignJson(text, "d.json");
+    FAIL("repeated period_samples accepted");
+  } catch (const InputError& e) {
+    CHECK(e.field() == "period_samples");
+    CHECK(e.line() == line + 1);
+    CHECK_THAT(e.what(), Catch::Contains("first at line " + std::to_string(line)));
+  }
+}
+
+TEST_CASE("design files: gains, spec and period that disagree with the blocks are refused",
+          "[design_file]") {
+  struct Case {
+    std::string variant, what, field;
+    std::function<void(Json&)> edit;
+  };
+  const auto scale = [](Json& v, double f) { v = v.get<double>() * f; };
+  const auto add = [](Json& v, int k) { v = v.get<long>() + k; };
+  const std::vector<Case> cases{
+      // pid-notch: no period memory; Kp, Ki, Kd against the PID block's terms.
+      {"pid-notch", "a period", "period_samples", [](Json& j) { j["period_samples"] = 500; }},
+      {"pid-notch", "Ki", "gains.Ki", [&](Json& j) { scale(j["gains"]["Ki"], 1.001); }},
+      {"pid-notch", "Kp", "gains.Kp", [](Json& j) { j["gains"]["Kp"] = 0.01; }},
+      {"pid-notch", "Kd", "gains.Kd", [](Json& j) { j["gains"]["Kd"] = 1e-6; }},
+      {"pid-notch", "spec ki", "spec.ki_per_s", [&](Json& j) { scale(j["spec"]["ki_per_s"], 2); }},
+      {"pid-notch", "spec notch", "spec.notch", [](Json& j) { j["spec"]["notch"] = 0.0; }},
+      {"pid-notch", "Ki to 1e-12", "(accepted)",
+       [&](Json& j) { scale(j["gains"]["Ki"], 1 + 1e-12); }},
+      {"pid-notch", "notch removed with its spec", "(accepted)",
+       [](Json& j) {
+         j["blocks"].erase("N");
+         j["spec"]["notch"] = 0.0;
+       }},
+      // standard-rc: N is the memory's own parameter; m1, m2 are the leads' lags.
+      {"standard-rc", "N", "spec.period_samples", [&](Json& j) { add(j["period_samples"], -1); }},
+      {"standard-rc", "m1", "gains.m1", [&](Json& j) { add(j["blocks"]["P1"]["delay"], 1); }},
+      {"standard-rc", "spec m2", "spec.m2_samples", [](Json& j) { j["spec"]["m2_samples"] = 3; }},
+      {"standard-rc", "Ki", "gains.Ki", [&](Json& j) { scale(j["gains"]["Ki"], 1.25); }},
+      {"standard-rc", "spec Ki", "spec.d_ki_per_s",
+       [&](Json& j) { scale(j["spec"]["d_ki_per_s"], 0.5); }},
+      {"standard-rc", "spec notch", "spec.notch", [](Json& j) { j["blocks"].erase("N"); }},
+      {"standard-rc", "no spec, no gains", "(accepted)",
+       [](Json& j) {
+         j.erase("spec");
+         j["gains"] = Json::object();
+       }},
+      // noncausal-fir-rc: H = z^-N F is centred on lag N.
+      {"noncausal-fir-rc", "N", "period_samples", [&](Json& j) { add(j["period_samples"], 1); }},
+      {"noncausal-fir-rc", "H's lags", "period_samples",
+       [&](Json& j) { add(j["blocks"]["H"]["delay"], 1); }},
+      {"noncausal-fir-rc", "L", "gains.L", [&](Json& j) { add(j["gains"]["L"], -2); }},
+      {"noncausal-fir-rc", "spec L", "spec.fir_taps",
+       [&](Json& j) { add(j["spec"]["fir_taps"], 2); }},
+      {"noncausal-fir-rc", "no K", "gains.K", [](Json& j) { j["gains"].erase("K"); }},
+      {"noncausal-fir-rc", "spec K", "spec.rc_gain",
+       [&](Json& j) { scale(j["spec"]["rc_gain"], 1.1); }},
+      {"noncausal-fir-rc", "Ki", "gains.Ki", [&](Json& j) { scale(j["gains"]["Ki"], 3); }},
+      {"noncausal-fir-rc", "spec N", "spec.period_samples",
+       [&](Json& j) { add(j["spec"]["period_samples"], 1); }},
+      // zpetc-rc, fir-inverse-rc: H1's centre lag + H2's delay is N.
+      {"zpetc-rc", "N", "period_samples", [&](Json& j) { add(j["period_samples"], 1); }},
+      {"zpetc-rc", "H2", "period_samples", [&](Json& j) { add(j["blocks"]["H2"]["delay"], 1); }},
+      {"zpetc-rc", "d + s", "spec.d", [&](Json& j) { add(j["spec"]["d"], 1); }},
+      {"zpetc-rc", "h1_taps", "spec.h1_taps", [&](Json& j) { add(j["spec"]["h1_taps"], 2); }},
+      {"zpetc-rc", "H2's leading zero counts", "(accepted)",
+       [&](Json& j) {
+         add(j["blocks"]["H2"]["delay"], -1);
+         j["blocks"]["H2"]["num"] = {0.0, 1.0};
+       }},
+      {"fir-inverse-rc", "N", "period_samples", [&](Json& j) { add(j["period_samples"], -2); }},
+      {"fir-inverse-rc", "shift", "spec.inverse_shift_samples",
+       [&](Json& j) { add(j["spec"]["inverse_shift_samples"], 1); }},
+      {"fir-inverse-rc", "H1 even", "period_samples",
+       [](Json& j) { j["blocks"]["H1"]["num"].push_back(0.0); }},
+  };
+  std::map<std::string, Json> good;
+  for (const std::string& v : VariantNames())
+    good[v] = DesignToJson(DesignFromPreset(v, OwnPreset(v)));
+  for (const Case& c : cases) {
+    CAPTURE(c.variant, c.what);
+    Json j = good.at(c.variant);
+    c.edit(j);
+    CHECK(RefusedField(j) == c.field);
+  }
+  // The message gives the value, what the blocks say and why.
+  Json j = good.at("zpetc-rc");
+  j["period_samples"] = 300;
+  try {
+    DesignFromJson(j, "d.json");
+    FAIL("zpetc-rc N = 300 accepted");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("= 300") && Catch::Contains("memory H1 H2 of 250"));
+  }
 }
 
 }  // namespace
