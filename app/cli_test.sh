@@ -230,9 +230,20 @@ expect_error "design: delay out of range (2^64-1)" absent "$T/out/design.json" \
   "model_delay.json|delay" \
   design --variant zpetc-rc --model "$T/model_delay.json" --period-samples 250 \
   --out "$T/out/design.json"
-expect_error "design: ZPETC with N <= d + s" keep "$T/out/design.json" "N|d|s" \
+# A design error that comes from the model names the model file (it named neither).
+expect_error "design: ZPETC with N <= d + s" keep "$T/out/design.json" \
+  "model_d3s1.json|N = 4 must exceed d + s = 3 + 1" \
   design --variant zpetc-rc --model "$T/model_d3s1.json" --period-samples 4 \
   --out "$T/out/design.json"
+expect_error "design: ZPETC cut-off above the model's Nyquist" absent "$T/out/design.json" \
+  "model_d3s1.json|h1_cutoff_hz = 6000" \
+  design --variant zpetc-rc --model "$T/model_d3s1.json" --cutoff-hz 6000 \
+  --out "$T/out/design.json"
+printf '# sample_period_s = 0.0001\n# period_samples = 8\nfreq_hz,re,im\n1250,1,0\n' \
+  >"$T/etfe_grid8.csv"
+expect_error "design: ETFE on another grid than N" absent "$T/out/design.json" \
+  "etfe_grid8.csv|cannot design" \
+  design --variant fir-inverse-rc --etfe "$T/etfe_grid8.csv" --out "$T/out/design.json"
 # model.json: a key twice (nlohmann kept the last one: this model read as delay 5), a
 # misspelt key (ignored), no delay (read as 0, no dead time).
 expect_error "design: model key twice" absent "$T/out/design.json" \

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,20 @@ FrequencyResponseData ReadEtfeCsv(const std::string& path) {
   return g;
 }
 
+// Runs a design from the data in `file` (a model or an ETFE, already read): a design error
+// (N <= d + s, a cut-off above the file's Nyquist, an inverse that overflows, ...) depends
+// on that file, so it is reported as an InputError naming it.
+template <class DesignFn>
+ControllerDesign NamingInput(const std::string& file, DesignFn design) {
+  try {
+    return design();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file, 0, "", std::string("cannot design from this file: ") + e.what());
+  }
+}
+
 // An option the variant's design does not use is an error, not silently dropped.
 void RequireApplicable(const DesignOptions& o) {
   struct Use {
@@ -110,7 +125,8 @@ ControllerDesign Design(const DesignOptions& o) {
     if (o.period_given) s.period_samples = o.period_samples;
     if (o.cutoff_given) s.h1_cutoff_hz = o.cutoff_hz;
     if (!o.window.empty()) s.h1_window = ParseWindow(o.window);
-    return DesignZpetcRc(s, ReadModelFile(o.model));
+    const TransferFunction model = ReadModelFile(o.model);
+    return NamingInput(o.model, [&] { return DesignZpetcRc(s, model); });
   }
   if (o.variant == "fir-inverse-rc") {
     if (o.etfe.empty()) throw std::invalid_argument("fir-inverse-rc needs --etfe etfe.csv");
@@ -118,7 +134,8 @@ ControllerDesign Design(const DesignOptions& o) {
     if (o.period_given) s.period_samples = o.period_samples;
     if (o.cutoff_given) s.h1_cutoff_hz = o.cutoff_hz;
     if (!o.window.empty()) s.inverse_window = ParseWindow(o.window);
-    return DesignFirInverseRc(s, ReadEtfeCsv(o.etfe));
+    const FrequencyResponseData etfe = ReadEtfeCsv(o.etfe);
+    return NamingInput(o.etfe, [&] { return DesignFirInverseRc(s, etfe); });
   }
   if (!o.etfe.empty())
     throw std::invalid_argument("variant '" + o.variant +
