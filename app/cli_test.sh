@@ -475,6 +475,11 @@ printf 'presets = ["paper-fir-inversion"]\nvariants = ["pid-notch", "zpetc-rc"]\
 expect_error "report: variant off its stage" absent "$T/out/report" \
   "config_offstage.toml:2|variants|pid-notch|paper-noncausal-fir" \
   report --config "$T/config_offstage.toml" --out "$T/out/report"
+# A name given twice used to be dropped silently.
+printf 'variants = ["pid-notch", "standard-rc",\n  "pid-notch"]\n' >"$T/config_dupname.toml"
+expect_error "report: a variant named twice" absent "$T/out/report" \
+  "config_dupname.toml:2|variants|'pid-notch' twice|first at line 1" \
+  report --config "$T/config_dupname.toml" --out "$T/out/report"
 # A negative seed used to wrap to 18446744073709551615.
 expect_error "report: negative --seed" absent "$T/out/report" "--seed" \
   report --seed -1 --out "$T/out/report"

@@ -100,13 +100,21 @@ class Reader {
       throw InputError(file_, Line(n), key,
                        "must be a non-empty array of names (allowed: " + Join(allowed) + ")");
     std::vector<std::string> v;
+    std::vector<int> lines;
     for (const auto& e : *a) {
       std::optional<std::string> s = e.value<std::string>();
       if (!s || std::find(allowed.begin(), allowed.end(), *s) == allowed.end())
         throw InputError(file_, Line(&e), key,
                          "unknown name" + (s ? " '" + *s + "'" : std::string()) +
                              " (allowed: " + Join(allowed) + ")");
-      if (std::find(v.begin(), v.end(), *s) == v.end()) v.push_back(*s);
+      // A repeated name used to be dropped silently; it is more likely a typo for another.
+      if (const auto it = std::find(v.begin(), v.end(), *s); it != v.end())
+        throw InputError(file_, Line(&e), key,
+                         "names '" + *s + "' twice (first at line " +
+                             std::to_string(lines[static_cast<std::size_t>(it - v.begin())]) +
+                             "); each may appear once (allowed: " + Join(allowed) + ")");
+      v.push_back(*s);
+      lines.push_back(Line(&e));
     }
     out = v;
   }

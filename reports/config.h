@@ -65,9 +65,10 @@ struct ReportConfig {
   bool progress = false;  // progress lines on stderr (set when stderr is a terminal)
 };
 
-// Parses TOML text; `file` names the source in errors. Unknown keys, wrong types and
-// out-of-range values throw InputError (file, line, key, allowed range). Keys absent
-// from the file keep `base`'s values.
+// Parses TOML text; `file` names the source in errors. Unknown keys, wrong types,
+// out-of-range values and a name repeated in presets, variants or references throw
+// InputError (file, line, key, allowed range or the repeated name). Keys absent from the
+// file keep `base`'s values.
 ReportConfig ParseReportConfig(const std::string& text, const std::string& file,
                                ReportConfig base = {});
 ReportConfig LoadReportConfig(const std::string& path, ReportConfig base = {});

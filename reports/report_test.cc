@@ -93,6 +93,36 @@ TEST_CASE("report config: the example file parses and bad keys are named", "[rep
   CHECK(ReportConfig{}.tracking_periods == DefaultResultsOptions{}.periods);
 }
 
+TEST_CASE("report config: a name given twice in a list is refused, naming it", "[report]") {
+  // Each list used to drop a repeated name silently (more likely a typo for another one).
+  struct Case {
+    std::string toml, key, name;
+    int line, first;
+  };
+  const std::vector<Case> cases{
+      {"presets = [\"paper-noncausal-fir\",\n  \"paper-noncausal-fir\"]\n", "presets",
+       "paper-noncausal-fir", 2, 1},
+      {"variants = [\"pid-notch\", \"standard-rc\", \"pid-notch\"]\n", "variants", "pid-notch", 1,
+       1},
+      {"seed = 2\nreferences = [\"sine\",\n\"triangle\",\n\"sine\"]\n", "references", "sine", 4, 2},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.toml);
+    try {
+      ParseReportConfig(c.toml, "x.toml");
+      FAIL("a repeated name was accepted");
+    } catch (const InputError& e) {
+      CHECK(e.file() == "x.toml");
+      CHECK(e.field() == c.key);
+      CHECK(e.line() == c.line);
+      CHECK_THAT(e.what(), Catch::Contains("'" + c.name + "' twice") &&
+                               Catch::Contains("first at line " + std::to_string(c.first)));
+    }
+  }
+  CHECK(ParseReportConfig("references = [\"triangle\", \"sine\"]\n", "x.toml").references ==
+        std::vector<std::string>{"triangle", "sine"});
+}
+
 TEST_CASE("report frequency grid: from 10 Hz, or two decades below Nyquist at low rates",
           "[report]") {
   const std::vector<double> g = ResponseGridHz(1e-4, 100);
