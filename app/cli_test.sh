@@ -145,6 +145,11 @@ printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.5], "delay": 18446
 printf '{"sample_period_s": 1e-4, "num": [0.1, 0.25], "den": [1, -0.9], "delay": 3}\n' >"$T/model_d3s1.json"
 # Unstable model: a pole at z = 1.2.
 printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -1.2], "delay": 1}\n' >"$T/model_unstable.json"
+printf '{"sample_period_s": 1e-4,\n "num": [0.1, 0.25], "den": [1, -0.9],\n "delay": 1,\n "delay": 5}\n' \
+  >"$T/model_dup.json"
+printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.9], "delay": 1, "dealy": 3}\n' \
+  >"$T/model_typo.json"
+printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.9]}\n' >"$T/model_nodelay.json"
 printf 'freq_hz,re,im,var\n' >"$T/etfe_empty.csv"
 printf 'freq_hz,re,im,var\n100,1,0,0\n200,nan,0,0\n' >"$T/etfe_nan.csv"
 printf 'seed = 1\nno_such_key = 3\n' >"$T/config_key.toml"
@@ -225,9 +230,34 @@ expect_error "design: delay out of range (2^64-1)" absent "$T/out/design.json" \
   "model_delay.json|delay" \
   design --variant zpetc-rc --model "$T/model_delay.json" --period-samples 250 \
   --out "$T/out/design.json"
-expect_error "design: ZPETC with N <= d + s" keep "$T/out/design.json" "N|d|s" \
+# A design error that comes from the model names the model file (it named neither).
+expect_error "design: ZPETC with N <= d + s" keep "$T/out/design.json" \
+  "model_d3s1.json|N = 4 must exceed d + s = 3 + 1" \
   design --variant zpetc-rc --model "$T/model_d3s1.json" --period-samples 4 \
   --out "$T/out/design.json"
+expect_error "design: ZPETC cut-off above the model's Nyquist" absent "$T/out/design.json" \
+  "model_d3s1.json|h1_cutoff_hz = 6000" \
+  design --variant zpetc-rc --model "$T/model_d3s1.json" --cutoff-hz 6000 \
+  --out "$T/out/design.json"
+printf '# sample_period_s = 0.0001\n# period_samples = 8\nfreq_hz,re,im\n1250,1,0\n' \
+  >"$T/etfe_grid8.csv"
+expect_error "design: ETFE on another grid than N" absent "$T/out/design.json" \
+  "etfe_grid8.csv|cannot design" \
+  design --variant fir-inverse-rc --etfe "$T/etfe_grid8.csv" --out "$T/out/design.json"
+# model.json: a key twice (nlohmann kept the last one: this model read as delay 5), a
+# misspelt key (ignored), no delay (read as 0, no dead time).
+expect_error "design: model key twice" absent "$T/out/design.json" \
+  "model_dup.json:4|'delay'|twice|first at line 3" \
+  design --variant zpetc-rc --model "$T/model_dup.json" --out "$T/out/design.json"
+expect_error "design: unknown model key" absent "$T/out/design.json" \
+  "model_typo.json|'dealy'|unknown key" \
+  design --variant zpetc-rc --model "$T/model_typo.json" --out "$T/out/design.json"
+expect_error "design: model without its delay key" absent "$T/out/design.json" \
+  "model_nodelay.json|'delay'|is missing" \
+  design --variant zpetc-rc --model "$T/model_nodelay.json" --out "$T/out/design.json"
+expect_error "design: model without delay, for the sample period only" absent \
+  "$T/out/design.json" "model_nodelay.json|'delay'|is missing" \
+  design --variant standard-rc --model "$T/model_nodelay.json" --out "$T/out/design.json"
 
 echo "== design specifications (design)"
 expect_error "design: unknown variant" absent "$T/out/design.json" "--variant|no-such-rc" \
@@ -331,6 +361,16 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
   expect_error "verify: truncated design file" keep "$T/out/verify.json" "design_truncated.json" \
     verify --design "$T/design_truncated.json" --plant paper-fir-inversion \
     --reference triangle:40Hz:5um --out "$T/out/verify.json"
+  # design.json: a key twice, a period that disagrees with the blocks' memory (H1 H2 = 250).
+  awk '!done && /"period_samples"/ { print; done = 1 } 1' "$T/zpetc.json" >"$T/design_dupkey.json"
+  expect_error "export: design key twice" absent "$T/out/controller.h" \
+    "design_dupkey.json:6|'period_samples'|twice|first at line 5" \
+    export --design "$T/design_dupkey.json" --lang c --out "$T/out/controller.h"
+  sed 's/"period_samples": *250/"period_samples": 300/' "$T/zpetc.json" >"$T/design_n300.json"
+  expect_error "verify: design period disagrees with its blocks" absent "$T/out/verify.json" \
+    "design_n300.json|'period_samples'|= 300|memory H1 H2 of 250" \
+    verify --design "$T/design_n300.json" --plant paper-fir-inversion \
+    --reference triangle:40Hz:5um --out "$T/out/verify.json"
   expect_error "verify: reference period not whole samples" absent "$T/out/verify.json" \
     "33Hz" \
     verify --design "$T/zpetc.json" --plant paper-fir-inversion \
@@ -349,6 +389,10 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
     "$(printf ', 0%.0s' $(seq 201))" >"$T/model_long_den.json"
   verify_bad_plant "verify: plant model den above degree 200" "$T/model_long_den.json" \
     "model_long_den.json|den|202 coefficients"
+  verify_bad_plant "verify: plant model without its delay key" "$T/model_nodelay.json" \
+    "model_nodelay.json|'delay'|is missing"
+  verify_bad_plant "verify: plant model key twice" "$T/model_dup.json" \
+    "model_dup.json:4|'delay'|twice"
   # A plant without its sample of delay (feedthrough), and one whose delay puts the
   # closed-loop polynomial beyond the roots verify seeks (2000 samples took 28 s).
   printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.5], "delay": 0}\n' \
@@ -405,6 +449,20 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
 else
   skip=$((skip + 8)); skipped+=("design-file cases (no 'rcbench design' to make one)")
 fi
+# standard-rc: a gain that disagrees with its block, a misspelt actuator limit (it was
+# ignored: the controller ran unlimited).
+if expect_ok "design: preset standard-rc" "$T/standard.json" \
+  design --variant standard-rc --preset paper-noncausal-fir --out "$T/standard.json"; then
+  awk '!done && /"Ki":/ { sub(/"Ki": *[-+0-9.eE]*/, "\"Ki\": 12345.0"); done = 1 } 1' \
+    "$T/standard.json" >"$T/design_ki.json"
+  expect_error "export: design gain disagrees with its block" absent "$T/out/controller.h" \
+    "design_ki.json|'gains.Ki'|= 12345|block D" \
+    export --design "$T/design_ki.json" --lang c --out "$T/out/controller.h"
+  sed 's/"gains": {/"gains": {"u_max": 5.0,/' "$T/standard.json" >"$T/design_limit_typo.json"
+  expect_error "export: misspelt actuator limit in a design" absent "$T/out/controller.h" \
+    "design_limit_typo.json|'gains.u_max'|unknown key|u_max_v" \
+    export --design "$T/design_limit_typo.json" --lang c --out "$T/out/controller.h"
+fi
 
 echo "== gates and report"
 printf '[[gate]]\nname = "x"\nbound = \n' >"$T/gates_syntax.toml"
@@ -417,6 +475,11 @@ printf 'presets = ["paper-fir-inversion"]\nvariants = ["pid-notch", "zpetc-rc"]\
 expect_error "report: variant off its stage" absent "$T/out/report" \
   "config_offstage.toml:2|variants|pid-notch|paper-noncausal-fir" \
   report --config "$T/config_offstage.toml" --out "$T/out/report"
+# A name given twice used to be dropped silently.
+printf 'variants = ["pid-notch", "standard-rc",\n  "pid-notch"]\n' >"$T/config_dupname.toml"
+expect_error "report: a variant named twice" absent "$T/out/report" \
+  "config_dupname.toml:2|variants|'pid-notch' twice|first at line 1" \
+  report --config "$T/config_dupname.toml" --out "$T/out/report"
 # A negative seed used to wrap to 18446744073709551615.
 expect_error "report: negative --seed" absent "$T/out/report" "--seed" \
   report --seed -1 --out "$T/out/report"
