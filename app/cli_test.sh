@@ -236,8 +236,18 @@ expect_error "design: ZPETC with N <= d + s" keep "$T/out/design.json" \
   design --variant zpetc-rc --model "$T/model_d3s1.json" --period-samples 4 \
   --out "$T/out/design.json"
 expect_error "design: ZPETC cut-off above the model's Nyquist" absent "$T/out/design.json" \
-  "model_d3s1.json|h1_cutoff_hz = 6000" \
+  "model_d3s1.json|with --cutoff-hz 6000|h1_cutoff_hz = 6000" \
   design --variant zpetc-rc --model "$T/model_d3s1.json" --cutoff-hz 6000 \
+  --out "$T/out/design.json"
+# A preset of an inverse variant with options: it said "needs --model", and with --model,
+# "give exactly one of --preset, --model, --etfe".
+expect_error "design: zpetc-rc --preset with an option" absent "$T/out/design.json" \
+  "--preset paper-noncausal-fir takes no design options|--period-samples 400|--model" \
+  design --variant zpetc-rc --preset paper-noncausal-fir --period-samples 400 \
+  --out "$T/out/design.json"
+expect_error "design: fir-inverse-rc --preset with an option" absent "$T/out/design.json" \
+  "takes no design options|--cutoff-hz 300|--etfe" \
+  design --variant fir-inverse-rc --preset paper-fir-inversion --cutoff-hz 300 \
   --out "$T/out/design.json"
 printf '# sample_period_s = 0.0001\n# period_samples = 8\nfreq_hz,re,im\n1250,1,0\n' \
   >"$T/etfe_grid8.csv"

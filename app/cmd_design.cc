@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "core/format.h"
 #include "io/csv.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
@@ -66,14 +67,27 @@ FrequencyResponseData ReadEtfeCsv(const std::string& path) {
 // Runs a design from the data in `file` (a model or an ETFE, already read): a design error
 // (N <= d + s, a cut-off above the file's Nyquist, an inverse that overflows, ...) depends
 // on that file, so it is reported as an InputError naming it.
+// The design options given on the command line, as typed: " with --cutoff-hz 1e9", or "".
+std::string GivenOptions(const DesignOptions& o) {
+  std::string s;
+  if (o.period_given) s += " --period-samples " + std::to_string(o.period_samples);
+  if (o.taps_given) s += " --fir-taps " + std::to_string(o.fir_taps);
+  if (o.cutoff_given) s += " --cutoff-hz " + FormatSignificant(o.cutoff_hz, 9);
+  if (!o.window.empty()) s += " --window " + o.window;
+  return s.empty() ? s : " with" + s;
+}
+
 template <class DesignFn>
-ControllerDesign NamingInput(const std::string& file, DesignFn design) {
+ControllerDesign NamingInput(const std::string& file, const DesignOptions& o, DesignFn design) {
   try {
     return design();
   } catch (const InputError&) {
     throw;
   } catch (const std::invalid_argument& e) {
-    throw InputError(file, 0, "", std::string("cannot design from this file: ") + e.what());
+    // The file and the options together: a cut-off above the file's Nyquist, or N <= d + s,
+    // is as much the option's as the file's.
+    throw InputError(file, 0, "",
+                     "cannot design from this file" + GivenOptions(o) + ": " + e.what());
   }
 }
 
@@ -109,7 +123,7 @@ ControllerDesign Design(const DesignOptions& o) {
   RequireApplicable(o);
   if (o.cutoff_given && !(o.cutoff_hz > 0.0 && std::isfinite(o.cutoff_hz)))
     throw std::invalid_argument("--cutoff-hz must be > 0 and below Nyquist, got " +
-                                std::to_string(o.cutoff_hz));
+                                FormatSignificant(o.cutoff_hz, 9));
   if (o.period_given && o.period_samples < 2)
     throw std::invalid_argument("--period-samples must be >= 2, got " +
                                 std::to_string(o.period_samples));
@@ -118,6 +132,16 @@ ControllerDesign Design(const DesignOptions& o) {
                                 std::to_string(o.fir_taps));
   if (!o.preset.empty() && !o.period_given && !o.taps_given && !o.cutoff_given && o.window.empty())
     return DesignFromPreset(o.variant, o.preset);
+  // zpetc-rc's and fir-inverse-rc's presets are designed from the preset stage's own
+  // identification experiment; options change the design only with a model or an ETFE.
+  if (!o.preset.empty() && (o.variant == "zpetc-rc" || o.variant == "fir-inverse-rc"))
+    throw std::invalid_argument(o.variant + " --preset " + o.preset +
+                                " takes no design options (got" + GivenOptions(o).substr(5) +
+                                "): its preset is designed from the stage's own "
+                                "identification; to design with options, give " +
+                                (o.variant == "zpetc-rc" ? "--model model.json (e.g. rcbench fit)"
+                                                         : "--etfe etfe.csv (rcbench identify)") +
+                                " instead of --preset");
   // Model- or ETFE-based designs, or presets with overrides: start from the paper spec.
   if (o.variant == "zpetc-rc") {
     if (o.model.empty()) throw std::invalid_argument("zpetc-rc needs --model model.json");
@@ -126,7 +150,7 @@ ControllerDesign Design(const DesignOptions& o) {
     if (o.cutoff_given) s.h1_cutoff_hz = o.cutoff_hz;
     if (!o.window.empty()) s.h1_window = ParseWindow(o.window);
     const TransferFunction model = ReadModelFile(o.model);
-    return NamingInput(o.model, [&] { return DesignZpetcRc(s, model); });
+    return NamingInput(o.model, o, [&] { return DesignZpetcRc(s, model); });
   }
   if (o.variant == "fir-inverse-rc") {
     if (o.etfe.empty()) throw std::invalid_argument("fir-inverse-rc needs --etfe etfe.csv");
@@ -135,7 +159,7 @@ ControllerDesign Design(const DesignOptions& o) {
     if (o.cutoff_given) s.h1_cutoff_hz = o.cutoff_hz;
     if (!o.window.empty()) s.inverse_window = ParseWindow(o.window);
     const FrequencyResponseData etfe = ReadEtfeCsv(o.etfe);
-    return NamingInput(o.etfe, [&] { return DesignFirInverseRc(s, etfe); });
+    return NamingInput(o.etfe, o, [&] { return DesignFirInverseRc(s, etfe); });
   }
   if (!o.etfe.empty())
     throw std::invalid_argument("variant '" + o.variant +

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -31,9 +32,13 @@ struct Scalar {
   bool f32 = false;
   std::string type;  // <prefix>_real
   std::string Lit(double x) const {
+    if (std::isnan(x)) throw std::invalid_argument("ExportC: a NaN coefficient has no literal");
     if (!f32) return D17(x);
-    if (std::isinf(x) || std::abs(x) > 3.4028234663852886e38)
-      return x > 0 ? "HUGE_VALF" : "(-HUGE_VALF)";
+    if (std::isinf(x)) return x > 0 ? "HUGE_VALF" : "(-HUGE_VALF)";
+    if (std::abs(x) > static_cast<double>(std::numeric_limits<float>::max()))
+      throw std::invalid_argument("ExportC: " + D17(x) +
+                                  " is beyond float's range (|x| <= 3.40282347e+38); export "
+                                  "this design with --precision double");
     char buf[40];
     std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(x)));
     std::string s = buf;

@@ -333,6 +333,14 @@ TEST_CASE("C99 export rejects bad prefixes and unknown structures", "[c-export]"
   const std::string f = ExportC(DesignFromPreset("standard-rc", "paper-noncausal-fir"),
                                 {.prefix = "rc", .scalar = CScalar::kFloat});
   CHECK(f.find("typedef float rc_real;") != std::string::npos);
+  // A coefficient beyond float's range is refused in float (it was HUGE_VALF), kept in double.
+  ControllerDesign big = DesignFromPreset("pid-notch", "paper-noncausal-fir");
+  for (NamedBlock& b : big.blocks)
+    if (b.name == "PID")
+      for (double& c : b.tf.num) c *= 1e40;
+  CHECK_THROWS_WITH(ExportC(big, {.prefix = "rc", .scalar = CScalar::kFloat}),
+                    Catch::Contains("beyond float's range") && Catch::Contains("double"));
+  CHECK_NOTHROW(ExportC(big));
   CHECK(f.find("double") == std::string::npos);  // no double anywhere, not even a literal
   CHECK(h.find("#ifndef STAGE_X_H_") != std::string::npos);
 }

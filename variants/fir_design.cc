@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/format.h"
+
 namespace rcbench {
 namespace {
 
@@ -91,7 +93,7 @@ std::vector<double> DesignLowPassFir(const LowPassFirSpec& s) {
     Bad("sample_period_s", s.sample_period_s, "(0, inf)");
   const double nyquist_hz = 0.5 / s.sample_period_s;
   if (!(s.cutoff_hz > 0.0 && s.cutoff_hz < nyquist_hz))
-    Bad("cutoff_hz", s.cutoff_hz, "(0, " + std::to_string(nyquist_hz) + ") Hz");
+    Bad("cutoff_hz", s.cutoff_hz, "(0, " + FormatSignificant(nyquist_hz, 9) + ") Hz");
   const std::vector<double> w = WindowCoefficients(s.window, s.taps, s.kaiser_beta);
   const double wc = 2.0 * s.cutoff_hz * s.sample_period_s;  // cut-off / Nyquist
   const double centre = 0.5 * (s.taps - 1);

@@ -83,7 +83,11 @@ PlantModel PlantModelFromSpec(const ModalSpec& spec) {
     if (!(f < 0.5 * fs)) continue;
     const Complex exact = p.ss->AtHz(f);
     const double e = std::abs(p.tf.AtHz(f) - exact) / std::max(std::abs(exact), 1e-3 * peak);
-    if (!(e <= worst)) worst = e, worst_hz = f;
+    if (std::isnan(e)) {  // a NaN must not be overwritten by a later finite error
+      worst = e, worst_hz = f;
+      break;
+    }
+    if (e > worst) worst = e, worst_hz = f;
   }
   if (!(worst <= kPlantCoefficientRelTol)) {
     char buf[160];

@@ -4,15 +4,17 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/format.h"
+
 namespace rcbench {
 
 void CheckSimulationLength(const ReferenceSpec& ref, double sample_period_s, int periods) {
   const double period = ReferencePeriodSamples(ref, sample_period_s);
   if (!(period > 2.0))
     throw std::invalid_argument(
-        "reference '" + ref.text + "': period " + std::to_string(period) +
+        "reference '" + ref.text + "': period " + FormatSignificant(period, 9) +
         " samples; allowed more than 2 (a fundamental below Nyquist, " +
-        std::to_string(0.5 / sample_period_s) + " Hz" +
+        FormatSignificant(0.5 / sample_period_s, 9) + " Hz" +
         (ref.kind == "csv" ? "; a csv reference needs at least 3 rows" : "") + ")");
   if (!(period * periods <= kMaxSimulatedSamples))
     throw std::invalid_argument(
