@@ -74,8 +74,8 @@ inline constexpr std::size_t kMaxSosOrder = 64;
 
 // Factors num and den by their roots and pairs each pole pair with its nearest zero pair,
 // the pairs nearest the unit circle choosing first (factored form keeps lightly damped poles
-// accurate); sections run in order of rising pole radius, zero-only sections first. Throws std::invalid_argument for a
-// negative delay or a num or den of degree above kMaxSosOrder.
+// accurate); sections run in order of rising pole radius, zero-only sections first. Throws
+// std::invalid_argument for a negative delay or a num or den of degree above kMaxSosOrder.
 SosDesign SosFromTransferFunction(const TransferFunction& g);
 TransferFunction ToTransferFunction(const SosDesign& sos, double sample_period_s);
 

@@ -112,12 +112,11 @@ int main(int argc, char** argv) {
 }
 )C";
 
-// Compiles the export of d with the driver, replays the C++ closed loop's r, y through it
-// and returns max |u_c - u_cpp| / max |u_cpp|; checks the fault count and the reset.
-double ReplayExport(const std::string& name, const ControllerDesign& d, const Run& run,
-                    CScalar scalar) {
+// Compiles the (double) export of d with the driver, replays the C++ closed loop's r, y
+// through it and returns max |u_c - u_cpp| / max |u_cpp|; checks the fault count and reset.
+double ReplayExport(const std::string& name, const ControllerDesign& d, const Run& run) {
   const std::filesystem::path dir = WorkDir(name);
-  std::ofstream(dir / "controller.h") << ExportC(d, {.prefix = "rc", .scalar = scalar});
+  std::ofstream(dir / "controller.h") << ExportC(d, {.prefix = "rc"});
   std::ofstream(dir / "driver.c") << kDriver;
   {
     std::ofstream in(dir / "input.txt");
@@ -277,7 +276,7 @@ void CheckFloatExport(const std::string& name, const ControllerDesign& d, const 
 void CheckExport(const std::string& name, const ControllerDesign& d, const ModalSpec& stage) {
   CAPTURE(name);
   const Run run = ClosedLoop(d, stage);
-  CHECK(ReplayExport(name, d, run, CScalar::kDouble) <= kMatchTol);
+  CHECK(ReplayExport(name, d, run) <= kMatchTol);
   if (d.gains.count("u_max_v")) {  // the limits were exercised
     const double top = d.gains.at("u_max_v");
     CHECK(std::count(run.u.begin(), run.u.end(), top) > 0);

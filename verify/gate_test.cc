@@ -127,7 +127,7 @@ TEST_CASE("the committed gates file covers every variant, stage, reference and c
   std::set<std::string> ids;
   for (const Gate& g : gates) {
     CAPTURE(g.id);
-    CHECK(g.reason.size() > 10);  // a reason, not a placeholder
+    CHECK(g.reason.size() > 10);  // a sentence, not a word
     ids.insert(g.id);
   }
   auto gated = [&](const std::string& id) {
