@@ -268,6 +268,16 @@ expect_error "design: model without its delay key" absent "$T/out/design.json" \
 expect_error "design: model without delay, for the sample period only" absent \
   "$T/out/design.json" "model_nodelay.json|'delay'|is missing" \
   design --variant standard-rc --model "$T/model_nodelay.json" --out "$T/out/design.json"
+# A spec that fails at the model's rate names the model (the notch of 509 Hz is above a
+# 1 kHz model's Nyquist); it said only "DesignInverseNotch: ...".
+printf '{"sample_period_s": 0.001, "num": [0, 1], "den": [1, -0.5], "delay": 1}\n' \
+  >"$T/model_1khz.json"
+expect_error "design: pid-notch spec above a model's Nyquist" absent "$T/out/design.json" \
+  "model_1khz.json|cannot design from this file|notch_freq_hz = 509" \
+  design --variant pid-notch --model "$T/model_1khz.json" --out "$T/out/design.json"
+expect_error "design: standard-rc spec above a model's Nyquist" keep "$T/out/design.json" \
+  "model_1khz.json|cannot design from this file|notch_freq_hz = 509" \
+  design --variant standard-rc --model "$T/model_1khz.json" --out "$T/out/design.json"
 
 echo "== design specifications (design)"
 expect_error "design: unknown variant" absent "$T/out/design.json" "--variant|no-such-rc" \

@@ -171,20 +171,27 @@ ControllerDesign Design(const DesignOptions& o) {
   const std::string spec_preset = o.preset.empty() ? "paper-noncausal-fir" : o.preset;
   double ts = 1e-4;
   if (!o.model.empty()) ts = ReadModelFile(o.model).sample_period_s;
+  // A spec that does not hold at the model's rate (a notch above its Nyquist, ...) is that
+  // file's error as much as the spec's: named like the inverse designs' errors.
+  auto at_rate = [&](auto design) -> ControllerDesign {
+    return o.model.empty() ? design() : NamingInput(o.model, o, design);
+  };
   if (o.variant == "pid-notch") {
     PidNotchSpec s = PidNotchPresetSpec(spec_preset);
     s.sample_period_s = ts;
-    return DesignPidNotch(s);
+    return at_rate([&] { return DesignPidNotch(s); });
   }
   if (o.variant == "standard-rc") {
     StandardRcSpec s = StandardRcPresetSpec(spec_preset);
     s.sample_period_s = ts;
     if (o.period_given) s.period_samples = o.period_samples;
     if (o.cutoff_given) s.q_cutoff_hz = o.cutoff_hz;
-    // (18)'s rule at this Q and rate: lead by Q's delay, within m1 + m2 <= N - 1.
-    s.m1_samples = s.m2_samples =
-        std::min(QLeadSamples(s.q_cutoff_hz, ts), (s.period_samples - 1) / 2);
-    return DesignStandardRc(s);
+    return at_rate([&] {
+      // (18)'s rule at this Q and rate: lead by Q's delay, within m1 + m2 <= N - 1.
+      s.m1_samples = s.m2_samples =
+          std::min(QLeadSamples(s.q_cutoff_hz, ts), (s.period_samples - 1) / 2);
+      return DesignStandardRc(s);
+    });
   }
   if (o.variant == "noncausal-fir-rc") {
     NoncausalFirRcSpec s = NoncausalFirRcPresetSpec(spec_preset);
@@ -193,7 +200,7 @@ ControllerDesign Design(const DesignOptions& o) {
     if (o.taps_given) s.fir_taps = o.fir_taps;
     if (o.cutoff_given) s.cutoff_hz = o.cutoff_hz;
     if (!o.window.empty()) s.window = ParseWindow(o.window);
-    return DesignNoncausalFirRc(s);
+    return at_rate([&] { return DesignNoncausalFirRc(s); });
   }
   return DesignFromPreset(o.variant, o.preset);  // throws the unknown-variant message
 }
