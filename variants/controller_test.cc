@@ -1,6 +1,7 @@
 // The common checks, run on every variant's paper preset.
 #include "variants/controller.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <complex>
@@ -16,7 +17,9 @@
 #include "variants/block_runtime.h"
 #include "variants/design_file.h"
 #include "variants/fir_inverse_rc.h"
+#include "variants/inverse_presets.h"
 #include "variants/noncausal_fir_rc.h"
+#include "variants/pid_notch.h"
 #include "variants/presets.h"
 #include "variants/standard_rc.h"
 #include "variants/zpetc_rc.h"
@@ -127,13 +130,8 @@ TEST_CASE("every variant: Reset restores the initial output sequence", "[control
   CHECK(energy > 0.0);
 }
 
-TEST_CASE("every variant and preset: the run-time realises ControllerLaw (at z0 = rho e^jw)",
-          "[controller]") {
-  const std::string variant = GENERATE(from_range(VariantNames()));
-  // Every preset of the variant: its own stage's and the other stage's redesign.
-  const std::string preset = GENERATE_COPY(from_range(ControllerPresetNames(variant)));
-  CAPTURE(variant, preset);
-  const ControllerDesign d = DesignFromPreset(variant, preset);
+// The run-time's response to z0^n, z0 = rho e^jw, against ControllerLaw(d) at z0.
+void CheckRealisesLaw(const ControllerDesign& d) {
   const TransferFunction law = ControllerLaw(d);
   auto c = MakeController(d);
   // rho^-n = e^-25 ~ 1e-11 relative transient after 25000 samples; values stay < 1e11.
@@ -150,6 +148,62 @@ TEST_CASE("every variant and preset: the run-time realises ControllerLaw (at z0 
     CAPTURE(expected, got);
     CHECK(std::abs(got - expected) < kRelTol * std::abs(expected));
   }
+}
+
+TEST_CASE("every variant and preset: the run-time realises ControllerLaw (at z0 = rho e^jw)",
+          "[controller]") {
+  const std::string variant = GENERATE(from_range(VariantNames()));
+  // Every preset of the variant: its own stage's and the other stage's redesign.
+  const std::string preset = GENERATE_COPY(from_range(ControllerPresetNames(variant)));
+  CAPTURE(variant, preset);
+  CheckRealisesLaw(DesignFromPreset(variant, preset));
+}
+
+// Away from the presets: other periods, leads, tap counts, windows, gains and cut-offs, a
+// PID with derivative and no notch, so that no block shape is exercised by the presets only.
+TEST_CASE("every variant with non-preset options: the run-time realises ControllerLaw",
+          "[controller]") {
+  const InversePresetData id = IdentifyPaperFirInversionStage();
+  std::vector<std::pair<std::string, ControllerDesign>> designs;
+  {
+    PidNotchSpec s;
+    s.kp = 0.01, s.kd_s = 2e-6, s.notch = false;
+    designs.emplace_back("pid-notch, PID no notch", DesignPidNotch(s));
+    s.kp = 0.0, s.kd_s = 0.0, s.ki_per_s = 900.0, s.notch = true;
+    s.notch_freq_hz = 733.0, s.notch_zeta = 0.02;
+    designs.emplace_back("pid-notch, 733 Hz notch", DesignPidNotch(s));
+  }
+  {
+    StandardRcSpec s;
+    s.period_samples = 401, s.q_cutoff_hz = 350.0, s.m1_samples = 3, s.m2_samples = 6;
+    s.d_ki_per_s = 50.0, s.notch = false;
+    designs.emplace_back("standard-rc, N 401, no notch", DesignStandardRc(s));
+  }
+  {
+    NoncausalFirRcSpec s;
+    s.period_samples = 300, s.fir_taps = 201, s.cutoff_hz = 800.0;
+    s.window = Window::kKaiser, s.kaiser_beta = 5.0, s.rc_gain = 0.6, s.c_ki_per_s = 20.0;
+    designs.emplace_back("noncausal-fir-rc, N 300, 201 Kaiser taps", DesignNoncausalFirRc(s));
+  }
+  {
+    ZpetcRcSpec s;
+    s.period_samples = 333, s.h1_cutoff_hz = 1500.0, s.h1_window = Window::kBlackman;
+    designs.emplace_back("zpetc-rc, N 333, Blackman H1", DesignZpetcRc(s, id.fitted_model));
+  }
+  {
+    FirInverseRcSpec s;  // N = 250: the ETFE's grid
+    s.h1_cutoff_hz = 700.0, s.h1_window = Window::kHann, s.inverse_window = Window::kBlackman;
+    designs.emplace_back("fir-inverse-rc, 700 Hz, Blackman inverse",
+                         DesignFirInverseRc(s, id.etfe));
+  }
+  std::vector<std::string> covered;
+  for (const auto& [what, d] : designs) {
+    CAPTURE(what);
+    CheckRealisesLaw(d);
+    covered.push_back(d.variant);
+  }
+  for (const std::string& v : VariantNames())
+    CHECK(std::find(covered.begin(), covered.end(), v) != covered.end());
 }
 
 // Float FIR memories against double on the same open-loop inputs (noise r, y over three
