@@ -349,6 +349,28 @@ expect_error "design: an option the variant does not use" absent "$T/out/design.
 expect_error "design: --window for standard-rc" absent "$T/out/design.json" "--window|standard-rc" \
   design --variant standard-rc --preset paper-noncausal-fir --window hann --out "$T/out/design.json"
 
+# --kaiser-beta: the beta of --window kaiser only, [0, 100], recorded in the design.
+expect_error "design: --kaiser-beta without --window kaiser" absent "$T/out/design.json" \
+  "--kaiser-beta|--window kaiser|got --window hann" \
+  design --variant noncausal-fir-rc --preset paper-noncausal-fir --window hann --kaiser-beta 3 \
+  --out "$T/out/design.json"
+expect_error "design: --kaiser-beta for standard-rc" absent "$T/out/design.json" \
+  "--kaiser-beta does not apply to standard-rc" \
+  design --variant standard-rc --preset paper-noncausal-fir --kaiser-beta 3 --out "$T/out/design.json"
+expect_error "design: --kaiser-beta out of range" keep "$T/out/design.json" \
+  "kaiser_beta = 300|[0, 100]" \
+  design --variant noncausal-fir-rc --preset paper-noncausal-fir --window kaiser --kaiser-beta 300 \
+  --out "$T/out/design.json"
+if expect_ok "design: noncausal-fir-rc --window kaiser --kaiser-beta 4" "$T/nc_kaiser4.json" \
+  design --variant noncausal-fir-rc --preset paper-noncausal-fir --window kaiser --kaiser-beta 4 \
+  --out "$T/nc_kaiser4.json"; then
+  if grep -q '"kaiser_beta": *4' "$T/nc_kaiser4.json"; then
+    pass=$((pass + 1)); echo "PASS design: --kaiser-beta recorded in the spec"
+  else
+    fail=$((fail + 1)); failed+=("design: --kaiser-beta not recorded"); echo "FAIL design: --kaiser-beta not recorded"
+  fi
+fi
+
 echo "== design files (export, verify)"
 if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
   design --variant zpetc-rc --preset paper-fir-inversion --out "$T/zpetc.json"; then

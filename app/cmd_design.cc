@@ -1,5 +1,5 @@
 // rcbench design --variant V (--preset P | --model model.json | --etfe etfe.csv)
-//                [--period-samples N] [--fir-taps L] [--cutoff-hz F] [--window W]
+//                [--period-samples N] [--fir-taps L] [--cutoff-hz F] [--window W [--kaiser-beta B]]
 //                --out design.json
 // Designs one controller and writes its design file (variants/design_file.h).
 // etfe.csv: columns freq_hz, re, im (an optional bin column); metadata
@@ -29,9 +29,9 @@ namespace {
 struct DesignOptions {
   std::string variant, preset, model, etfe, out, window;
   int period_samples = 0, fir_taps = 0;
-  double cutoff_hz = 0.0;
+  double cutoff_hz = 0.0, kaiser_beta = 0.0;
   // Whether the flag was on the command line (an explicit 0 is refused, not a default).
-  bool period_given = false, taps_given = false, cutoff_given = false;
+  bool period_given = false, taps_given = false, cutoff_given = false, beta_given = false;
 };
 
 FrequencyResponseData ReadEtfeCsv(const std::string& path) {
@@ -74,6 +74,7 @@ std::string GivenOptions(const DesignOptions& o) {
   if (o.taps_given) s += " --fir-taps " + std::to_string(o.fir_taps);
   if (o.cutoff_given) s += " --cutoff-hz " + FormatSignificant(o.cutoff_hz, 9);
   if (!o.window.empty()) s += " --window " + o.window;
+  if (o.beta_given) s += " --kaiser-beta " + FormatSignificant(o.kaiser_beta, 9);
   return s.empty() ? s : " with" + s;
 }
 
@@ -106,7 +107,8 @@ void RequireApplicable(const DesignOptions& o) {
       {"--cutoff-hz",
        o.cutoff_given,
        {"standard-rc", "noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"}},
-      {"--window", !o.window.empty(), {"noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"}}};
+      {"--window", !o.window.empty(), {"noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"}},
+      {"--kaiser-beta", o.beta_given, {"noncausal-fir-rc", "zpetc-rc", "fir-inverse-rc"}}};
   for (const Use& u : uses) {
     if (!u.given) continue;
     if (std::find(u.variants.begin(), u.variants.end(), o.variant) != u.variants.end()) continue;
@@ -115,6 +117,12 @@ void RequireApplicable(const DesignOptions& o) {
     throw std::invalid_argument(std::string(u.flag) + " does not apply to " + o.variant +
                                 " (it applies to " + list + ")");
   }
+  // The beta of the window --window sets; any other window has none.
+  if (o.beta_given && o.window != "kaiser")
+    throw std::invalid_argument(
+        "--kaiser-beta is the Kaiser window's beta: it needs --window "
+        "kaiser (got " +
+        (o.window.empty() ? std::string("no --window") : "--window " + o.window) + ")");
 }
 
 ControllerDesign Design(const DesignOptions& o) {
@@ -130,7 +138,8 @@ ControllerDesign Design(const DesignOptions& o) {
   if (o.taps_given && o.fir_taps < 1)
     throw std::invalid_argument("--fir-taps must be odd in [1, 2N-1], got " +
                                 std::to_string(o.fir_taps));
-  if (!o.preset.empty() && !o.period_given && !o.taps_given && !o.cutoff_given && o.window.empty())
+  if (!o.preset.empty() && !o.period_given && !o.taps_given && !o.cutoff_given &&
+      o.window.empty() && !o.beta_given)
     return DesignFromPreset(o.variant, o.preset);
   // zpetc-rc's and fir-inverse-rc's presets are designed from the preset stage's own
   // identification experiment; options change the design only with a model or an ETFE.
@@ -149,6 +158,7 @@ ControllerDesign Design(const DesignOptions& o) {
     if (o.period_given) s.period_samples = o.period_samples;
     if (o.cutoff_given) s.h1_cutoff_hz = o.cutoff_hz;
     if (!o.window.empty()) s.h1_window = ParseWindow(o.window);
+    if (o.beta_given) s.h1_kaiser_beta = o.kaiser_beta;
     const TransferFunction model = ReadModelFile(o.model);
     return NamingInput(o.model, o, [&] { return DesignZpetcRc(s, model); });
   }
@@ -158,6 +168,7 @@ ControllerDesign Design(const DesignOptions& o) {
     if (o.period_given) s.period_samples = o.period_samples;
     if (o.cutoff_given) s.h1_cutoff_hz = o.cutoff_hz;
     if (!o.window.empty()) s.inverse_window = ParseWindow(o.window);
+    if (o.beta_given) s.inverse_kaiser_beta = o.kaiser_beta;
     const FrequencyResponseData etfe = ReadEtfeCsv(o.etfe);
     return NamingInput(o.etfe, o, [&] { return DesignFirInverseRc(s, etfe); });
   }
@@ -200,6 +211,7 @@ ControllerDesign Design(const DesignOptions& o) {
     if (o.taps_given) s.fir_taps = o.fir_taps;
     if (o.cutoff_given) s.cutoff_hz = o.cutoff_hz;
     if (!o.window.empty()) s.window = ParseWindow(o.window);
+    if (o.beta_given) s.kaiser_beta = o.kaiser_beta;
     return at_rate([&] { return DesignNoncausalFirRc(s); });
   }
   return DesignFromPreset(o.variant, o.preset);  // throws the unknown-variant message
@@ -232,11 +244,16 @@ void RegisterDesign(CLI::App& app) {
                              : "";
           },
           "WINDOW"));
+  CLI::Option* beta = cmd->add_option(
+      "--kaiser-beta", o->kaiser_beta,
+      "beta of --window kaiser, [0, 100] (default 8): noncausal-fir-rc's F, zpetc-rc's H1, "
+      "fir-inverse-rc's inverse window");
   cmd->add_option("--out", o->out, "design.json to write")->required();
-  cmd->callback([o, period, taps, cutoff] {
+  cmd->callback([o, period, taps, cutoff, beta] {
     o->period_given = period->count() > 0;
     o->taps_given = taps->count() > 0;
     o->cutoff_given = cutoff->count() > 0;
+    o->beta_given = beta->count() > 0;
     const ControllerDesign d = Design(*o);
     MakeController(d);  // the design must build
     WriteDesignFile(o->out, d);

@@ -126,14 +126,15 @@ const VariantSchema& SchemaOf(const std::string& variant) {
        {"H1", "H2", "H3"},
        {},
        {"u_min_v", "u_max_v"},
-       {"period_samples", "h1_cutoff_hz", "unacceptable_radius", "d", "s", "h1_taps", "b_u_dc",
-        "snr_db"}},
+       {"period_samples", "h1_cutoff_hz", "h1_window", "h1_kaiser_beta", "unacceptable_radius", "d",
+        "s", "h1_taps", "b_u_dc", "snr_db"}},
       {"fir-inverse-rc",
        {"H1", "H2", "H3"},
        {},
        {"u_min_v", "u_max_v"},
-       {"period_samples", "h1_cutoff_hz", "inverse_max_hz", "inverse_shift_samples", "h1_taps",
-        "filled_bins", "zeroed_bins", "snr_db"}},
+       {"period_samples", "h1_cutoff_hz", "h1_window", "h1_kaiser_beta", "inverse_window",
+        "inverse_kaiser_beta", "inverse_max_hz", "inverse_shift_samples", "h1_taps", "filled_bins",
+        "zeroed_bins", "snr_db"}},
   };
   for (const VariantSchema& s : kSchemas)
     if (s.variant == variant) return s;

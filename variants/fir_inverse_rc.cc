@@ -101,19 +101,20 @@ InverseSpectrum InverseOnGrid(const FrequencyResponseData& g, int m, double max_
   return inv;
 }
 
-std::vector<double> InverseWindow(Window w, int m) {
+std::vector<double> InverseWindow(Window w, int m, double kaiser_beta) {
   std::vector<double> out(static_cast<size_t>(m));
   if (m % 2 == 0) {
-    const std::vector<double> sym = WindowCoefficients(w, m + 1);
+    const std::vector<double> sym = WindowCoefficients(w, m + 1, kaiser_beta);
     for (int n = 0; n < m; ++n) out[static_cast<size_t>(n)] = sym[static_cast<size_t>(n)];
   } else {
-    const std::vector<double> sym = WindowCoefficients(w, m + 2);
+    const std::vector<double> sym = WindowCoefficients(w, m + 2, kaiser_beta);
     for (int n = 0; n < m; ++n) out[static_cast<size_t>(n)] = sym[static_cast<size_t>(n) + 1];
   }
   return out;
 }
 
-std::vector<double> FirInverseTaps(const InverseSpectrum& inv, int m, Window w) {
+std::vector<double> FirInverseTaps(const InverseSpectrum& inv, int m, Window w,
+                                   double kaiser_beta) {
   if (static_cast<int>(inv.value.size()) != m / 2 + 1)
     throw std::invalid_argument("FirInverseTaps: spectrum has " + std::to_string(inv.value.size()) +
                                 " bins, allowed M/2 + 1 = " + std::to_string(m / 2 + 1));
@@ -121,7 +122,7 @@ std::vector<double> FirInverseTaps(const InverseSpectrum& inv, int m, Window w) 
   std::vector<double> gi(static_cast<size_t>(m));
   fft.Inverse(inv.value, gi);  // g_i(n) = (1/M) sum_k 1/G(k) e^{j 2 pi k n / M}
   const int shift = InverseShift(m);
-  const std::vector<double> win = InverseWindow(w, m);
+  const std::vector<double> win = InverseWindow(w, m, kaiser_beta);
   std::vector<double> h(static_cast<size_t>(m));
   for (int n = 0; n < m; ++n)
     h[static_cast<size_t>(n)] =
@@ -152,8 +153,15 @@ ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
   if (!(spec.u_min_v < spec.u_max_v))
     throw std::invalid_argument("fir-inverse-rc: actuator limits u_min_v = " + Num(spec.u_min_v) +
                                 ", u_max_v = " + Num(spec.u_max_v) + ", allowed u_min_v < u_max_v");
+  // Checked even for other windows: the values are stored in the design.
+  for (const auto& [field, beta] : {std::pair{"h1_kaiser_beta", spec.h1_kaiser_beta},
+                                    std::pair{"inverse_kaiser_beta", spec.inverse_kaiser_beta}})
+    if (!(beta >= 0.0 && beta <= kMaxKaiserBeta))
+      throw std::invalid_argument(std::string("fir-inverse-rc: ") + field + " = " + Num(beta) +
+                                  ", allowed [0, 100] (kMaxKaiserBeta)");
   const InverseSpectrum inv = InverseOnGrid(etfe, n, spec.inverse_max_hz);
-  const std::vector<double> h3 = FirInverseTaps(inv, n, spec.inverse_window);
+  const std::vector<double> h3 =
+      FirInverseTaps(inv, n, spec.inverse_window, spec.inverse_kaiser_beta);
   // A finite 1/G near DBL_MAX still overflows the IDFT sum (fuzz: |G| = 1.3e-308).
   for (double c : h3)
     if (!std::isfinite(c)) {
@@ -177,6 +185,10 @@ ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
   if (std::isfinite(spec.u_max_v)) d.gains["u_max_v"] = spec.u_max_v;
   d.spec = {{"period_samples", n},
             {"h1_cutoff_hz", spec.h1_cutoff_hz},
+            {"h1_window", static_cast<double>(static_cast<int>(spec.h1_window))},
+            {"h1_kaiser_beta", spec.h1_kaiser_beta},
+            {"inverse_window", static_cast<double>(static_cast<int>(spec.inverse_window))},
+            {"inverse_kaiser_beta", spec.inverse_kaiser_beta},
             {"inverse_max_hz", spec.inverse_max_hz},
             {"inverse_shift_samples", shift},
             {"h1_taps", h1_taps},
@@ -186,6 +198,7 @@ ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
                                                    .cutoff_hz = spec.h1_cutoff_hz,
                                                    .sample_period_s = ts,
                                                    .window = spec.h1_window,
+                                                   .kaiser_beta = spec.h1_kaiser_beta,
                                                    .unit_dc_gain = true});
   d.blocks.push_back({"H1", TransferFunction::Fir(h1, 0, ts)});
   d.blocks.push_back({"H2", TransferFunction::Delay(shift, ts)});

@@ -22,6 +22,8 @@ struct FirInverseRcSpec {
   double h1_cutoff_hz = 1000.0;           // H1 low-pass cut-off, (0, fs/2)
   Window h1_window = Window::kHamming;    // window of H1's windowed-sinc design
   Window inverse_window = Window::kHann;  // window on the shifted inverse impulse response
+  double h1_kaiser_beta = 8.0;            // [0, kMaxKaiserBeta], Window::kKaiser only
+  double inverse_kaiser_beta = 8.0;       // [0, kMaxKaiserBeta], Window::kKaiser only
   // 1/G(k) is set to 0 above this frequency (0 = keep every bin up to the last measured one).
   double inverse_max_hz = 0.0;                                // Hz, finite >= 0
   double u_min_v = -std::numeric_limits<double>::infinity();  // actuator limits, min < max
@@ -47,9 +49,10 @@ int InverseShift(int period_samples);
 // Window weights for the shifted response, symmetric about InverseShift(M): even M uses
 // the first M points of the symmetric (M+1)-point window (periodic window), odd M the
 // inner M points of the (M+2)-point window.
-std::vector<double> InverseWindow(Window w, int period_samples);
+std::vector<double> InverseWindow(Window w, int period_samples, double kaiser_beta = 8.0);
 // H3 taps (lag 0 first, M taps): w(n) * g_i((n - M/2) mod M).
-std::vector<double> FirInverseTaps(const InverseSpectrum& inv, int period_samples, Window w);
+std::vector<double> FirInverseTaps(const InverseSpectrum& inv, int period_samples, Window w,
+                                   double kaiser_beta = 8.0);
 
 // The model-less design: only the ETFE, never a model. Throws std::invalid_argument for
 // bad spec fields or an FRD that is not on the N-bin grid.

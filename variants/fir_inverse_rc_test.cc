@@ -150,6 +150,34 @@ TEST_CASE("FIR inverse: bad ETFE and spec are rejected", "[fir-inverse-rc]") {
   CHECK_THROWS_AS(DesignFirInverseRc({.period_samples = 250}, none), std::invalid_argument);
 }
 
+TEST_CASE("FIR inverse: the Kaiser windows' betas shape H1 and H3, are recorded, and are checked",
+          "[fir-inverse-rc]") {
+  const FrequencyResponseData frd = SampleOnGrid(TrueStage(), 250);
+  const FirInverseRcSpec kaiser{.h1_window = Window::kKaiser, .inverse_window = Window::kKaiser};
+  FirInverseRcSpec other = kaiser;
+  other.h1_kaiser_beta = 3.0, other.inverse_kaiser_beta = 12.0;
+  const ControllerDesign a = DesignFirInverseRc(kaiser, frd), b = DesignFirInverseRc(other, frd);
+  // Each block is the window's: beta 3 is flatter, so H3's end taps weigh more.
+  CHECK(b.Block("H1").num != a.Block("H1").num);
+  CHECK(b.Block("H3").num != a.Block("H3").num);
+  CHECK(b.Block("H3").num ==
+        FirInverseTaps(InverseOnGrid(frd, 250, 0.0), 250, Window::kKaiser, 12.0));
+  CHECK(b.spec.at("h1_kaiser_beta") == 3.0);
+  CHECK(b.spec.at("inverse_kaiser_beta") == 12.0);
+  CHECK(b.spec.at("inverse_window") == static_cast<double>(static_cast<int>(Window::kKaiser)));
+  // Another window ignores its beta, but a beta out of range is refused whatever the window.
+  const FirInverseRcSpec hann_b3{.h1_kaiser_beta = 3.0, .inverse_kaiser_beta = 3.0};
+  CHECK(DesignFirInverseRc(hann_b3, frd).Block("H3").num ==
+        DesignFirInverseRc({}, frd).Block("H3").num);
+  for (double beta : {-1.0, 101.0, std::numeric_limits<double>::quiet_NaN()}) {
+    CAPTURE(beta);
+    CHECK_THROWS_WITH(DesignFirInverseRc({.h1_kaiser_beta = beta}, frd),
+                      Catch::Contains("h1_kaiser_beta") && Catch::Contains("[0, 100]"));
+    CHECK_THROWS_WITH(DesignFirInverseRc({.inverse_kaiser_beta = beta}, frd),
+                      Catch::Contains("inverse_kaiser_beta") && Catch::Contains("[0, 100]"));
+  }
+}
+
 bool AllTapsFinite(const ControllerDesign& d) {
   for (const NamedBlock& b : d.blocks)
     for (double c : b.tf.num)

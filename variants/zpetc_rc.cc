@@ -137,6 +137,10 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
   if (!(spec.h1_cutoff_hz > 0.0 && spec.h1_cutoff_hz < nyquist_hz))
     throw std::invalid_argument("zpetc-rc: h1_cutoff_hz = " + Num(spec.h1_cutoff_hz) +
                                 ", allowed (0, " + Num(nyquist_hz) + ")");
+  // Checked even for other windows: the value is stored in the design.
+  if (!(spec.h1_kaiser_beta >= 0.0 && spec.h1_kaiser_beta <= kMaxKaiserBeta))
+    throw std::invalid_argument("zpetc-rc: h1_kaiser_beta = " + Num(spec.h1_kaiser_beta) +
+                                ", allowed [0, 100] (kMaxKaiserBeta)");
   if (!(spec.u_min_v < spec.u_max_v))
     throw std::invalid_argument("zpetc-rc: actuator limits u_min_v = " + Num(spec.u_min_v) +
                                 ", u_max_v = " + Num(spec.u_max_v) + ", allowed u_min_v < u_max_v");
@@ -193,6 +197,8 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
   const int h1_taps = 2 * (n - lead) + 1;
   d.spec = {{"period_samples", n},
             {"h1_cutoff_hz", spec.h1_cutoff_hz},
+            {"h1_window", static_cast<double>(static_cast<int>(spec.h1_window))},
+            {"h1_kaiser_beta", spec.h1_kaiser_beta},
             {"unacceptable_radius", spec.unacceptable_radius},
             {"d", f.d},
             {"s", f.s},
@@ -202,6 +208,7 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
                                                    .cutoff_hz = spec.h1_cutoff_hz,
                                                    .sample_period_s = ts,
                                                    .window = spec.h1_window,
+                                                   .kaiser_beta = spec.h1_kaiser_beta,
                                                    .unit_dc_gain = true});
   d.blocks.push_back({"H1", TransferFunction::Fir(h1, 0, ts)});
   d.blocks.push_back({"H2", TransferFunction::Delay(lead, ts)});

@@ -157,6 +157,22 @@ TEST_CASE("ZPETC: infeasible specifications throw naming the value", "[zpetc-rc]
       std::invalid_argument);
 }
 
+TEST_CASE("ZPETC: H1's Kaiser beta shapes H1, is recorded, and is checked", "[zpetc-rc]") {
+  const TransferFunction g = TrueStage();
+  const ControllerDesign a = DesignZpetcRc({.h1_window = Window::kKaiser}, g);
+  const ControllerDesign b =
+      DesignZpetcRc({.h1_window = Window::kKaiser, .h1_kaiser_beta = 3.0}, g);
+  CHECK(b.Block("H1").num != a.Block("H1").num);
+  CHECK(b.Block("H3").num == a.Block("H3").num);
+  CHECK(b.spec.at("h1_kaiser_beta") == 3.0);
+  CHECK(b.spec.at("h1_window") == static_cast<double>(static_cast<int>(Window::kKaiser)));
+  for (double beta : {-1.0, 101.0, std::numeric_limits<double>::quiet_NaN()}) {
+    CAPTURE(beta);
+    CHECK_THROWS_WITH(DesignZpetcRc({.h1_kaiser_beta = beta}, g),
+                      Catch::Contains("h1_kaiser_beta") && Catch::Contains("[0, 100]"));
+  }
+}
+
 // Every block of a design must be finite; Validate() is what the fuzz target checks.
 bool AllBlocksValid(const ControllerDesign& d) {
   for (const NamedBlock& b : d.blocks) {
