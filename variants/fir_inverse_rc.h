@@ -1,6 +1,7 @@
 // Paper 000 Sec. III-B: repetitive control of Fig. 2 with the model-less FIR inverse,
-// H3 = window * (IDFT of 1/G_hat(k) on the N-bin ETFE grid, circularly shifted by N/2),
-// H2 = z^-N/2, H1 a linear-phase low-pass with N + 1 taps (docs/inverse-rc.md).
+// H3 = window * (IDFT of 1/G_hat(k) on the N-bin ETFE grid, circularly shifted by
+// D = floor(N/2)), H2 = z^-D, H1 a linear-phase low-pass with 2(N - D) + 1 taps: N + 1 for
+// even N, N + 2 for odd N (docs/inverse-rc.md).
 //   FrequencyResponseData g = Etfe(u, y, {.period_samples = 250});
 //   ControllerDesign d = DesignFirInverseRc({.period_samples = 250}, g);
 //   FirInverseRc c(d);   double u = c.Step(r, y);
