@@ -154,8 +154,9 @@ void StageMeasuredData(ReportContext& ctx) {
            ctx.Value("report/data/" + d.variant + "/" + c.name, c.value, 4, c.message),
            NumberCell(c.bound, 4),
            TextCell(std::isfinite(c.worst_freq_hz) ? FormatNumber(c.worst_freq_hz, 5) : ""),
-           VerdictCell(c.pass)});
-      if (!c.pass) ctx.failed_checks().push_back(d.variant + " " + c.name + " on the ETFE");
+           c.informational ? TextCell("info") : VerdictCell(c.pass)});
+      if (!c.pass && !c.informational)
+        ctx.failed_checks().push_back(d.variant + " " + c.name + " on the ETFE");
     }
   }
   sec.tables.push_back(std::move(ct));

@@ -81,7 +81,7 @@ void StageStability(ReportContext& ctx) {
         data.rows.push_back({TextCell(vr.variant), TextCell(c.name),
                              ctx.Value(base + "etfe/" + c.name + "/value", c.value, 4, c.message),
                              NumberCell(c.bound, 4), TextCell(Pretty(c.worst_freq_hz)),
-                             VerdictCell(c.pass)});
+                             c.informational ? TextCell("info") : VerdictCell(c.pass)});
       }
     }
   }

@@ -208,14 +208,20 @@ std::vector<CheckResult> SmallGainChecksOnData(const ControllerDesign& d,
   const StructureParts p = ExtractParts(d);
   std::vector<CheckResult> out;
   std::vector<Condition> conds = ConditionsOf(d.structure);
-  if (d.structure == "feedback")
-    conds = {{"loop-on-data", [](const auto& v, double) { return v[1] * v[0]; },
-              "|C G| on the data bins (information; stability needs a model)"}};
+  const bool feedback = d.structure == "feedback";
+  if (feedback)
+    conds = {
+        {"loop-on-data", [](const auto& v, double) { return v[1] * v[0]; },
+         "|C G| (information; stability needs a model)"},
+        {"sensitivity-on-data", [](const auto& v, double) { return 1.0 / (1.0 + v[1] * v[0]); },
+         "|1/(1 + C G)|, against the 6 dB guideline (information; stability needs a model)"}};
   for (const Condition& c : conds) {
     CheckResult r{
         c.name, 0.0,
         1.0,    false,
         kNaN,   c.what + " on " + std::to_string(data.size()) + " data bins (no interpolation)"};
+    r.informational = feedback;
+    if (c.name == "sensitivity-on-data") r.bound = kSensitivityPeakGuideline;
     std::vector<Complex> v(p.tfs.size() + 1);
     for (size_t k = 0; k < data.size(); ++k) {
       v[0] = data.value[k];
@@ -332,7 +338,8 @@ Margins LoopMargins(const TransferFunction& l, const GridOptions& opt) {
 }
 
 bool AllPass(const std::vector<CheckResult>& r) {
-  return std::all_of(r.begin(), r.end(), [](const CheckResult& c) { return c.pass; });
+  return std::all_of(r.begin(), r.end(),
+                     [](const CheckResult& c) { return c.pass || c.informational; });
 }
 
 }  // namespace rcbench

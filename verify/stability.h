@@ -25,6 +25,9 @@ struct CheckResult {
   bool pass = false;
   double worst_freq_hz = 0.0;  // NaN when not a frequency-domain check
   std::string message;
+  // Reported for information: pass compares with a guideline bound, not a stability
+  // condition, and AllPass and the report's verdicts skip it.
+  bool informational = false;
 };
 
 struct GridOptions {
@@ -49,7 +52,11 @@ std::vector<CheckResult> SmallGainChecks(const ControllerDesign& d, const Transf
                                          const GridOptions& opt = {});
 // The same frequency-domain conditions on raw data: evaluated on the data's own bins only
 // (no interpolation); conditions that need a model (pole locations) are reported as
-// model-only checks of the controller parts alone.
+// model-only checks of the controller parts alone. A feedback design has no small-gain
+// condition (its integrator makes |C G| > 1): it gets two informational values instead,
+// the loop gain |C G| and the sensitivity peak |1/(1 + C G)| on the bins (guideline
+// kSensitivityPeakGuideline), since its stability needs the Nyquist criterion on a model.
+inline constexpr double kSensitivityPeakGuideline = 2.0;  // 6 dB: a modulus margin of 0.5
 std::vector<CheckResult> SmallGainChecksOnData(const ControllerDesign& d,
                                                const FrequencyResponseData& plant);
 

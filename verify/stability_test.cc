@@ -184,6 +184,30 @@ TEST_CASE("checks on raw data agree with the model on the data's own bins") {
   }
 }
 
+TEST_CASE("feedback structure on data: loop gain and sensitivity peak, for information only") {
+  // L = 0.5 z^-1 / (1 - z^-1) on G = 1: 1 + L = (1 - 0.5 z^-1)/(1 - z^-1), so
+  // |S| = |1 - z^-1| / |1 - 0.5 z^-1|, largest at Nyquist: 2 / 1.5. The loop is stable
+  // (pole 0.5), yet |C G| is above 1 near DC: no small-gain verdict exists on data.
+  const ControllerDesign d = testing::HandFeedback("hand-i", "PID", {{0.5}, {1.0, -1.0}, 1, kTs});
+  const FrequencyResponseData data = SampleOnGrid(TransferFunction::Gain(1.0, kTs), 100);
+  const auto r = SmallGainChecksOnData(d, data);
+  REQUIRE(r.size() == 2);
+  CHECK(r[0].name == "loop-on-data");
+  CHECK(r[1].name == "sensitivity-on-data");
+  CHECK(r[0].informational);
+  CHECK(r[1].informational);
+  CHECK_FALSE(r[0].pass);  // |C G| -> inf at DC
+  CHECK(r[1].value == Approx(2.0 / 1.5).epsilon(1e-12));
+  CHECK(r[1].worst_freq_hz == Approx(0.5 / kTs));
+  CHECK(r[1].bound == kSensitivityPeakGuideline);
+  CHECK(r[1].pass);
+  // Informational values never fail AllPass; a real condition still does.
+  CHECK(AllPass(r));
+  std::vector<CheckResult> with_real = r;
+  with_real.push_back({"cond", 2.0, 1.0, false, 0.0, "a real condition"});
+  CHECK_FALSE(AllPass(with_real));
+}
+
 TEST_CASE("feedback structure: margins of a known loop") {
   // L = k z^-1 / (1 - z^-1): phase -90 - w/2 ... crosses -180 at w = pi where |L| = k/2.
   const ControllerDesign d = testing::HandFeedback("hand-i", "PID", {{0.5}, {1.0, -1.0}, 1, kTs});
