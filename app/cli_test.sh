@@ -683,6 +683,275 @@ for c in "gates_big.toml:4 2^53" "gates_inf.toml:4 finite" "gates_nan.toml:4 fin
     gate --results "$T/gate_results.json" --gates "$T/${1%%:*}"
 done
 
+echo "== outputs: --out against the inputs, unwritable targets, empty --out (fix-cli-outputs)"
+note_pass() { pass=$((pass + 1)); echo "PASS $1"; }
+note_fail() {
+  fail=$((fail + 1)); failed+=("$1"); echo "FAIL $1"
+  sed 's/^/  stderr: /' "$T/stderr" | head -5
+}
+# stderr_has "PATTERN|PATTERN...": every fixed string is in stderr.
+stderr_has() {
+  local IFS='|' p
+  for p in $1; do grep -qF -- "$p" "$T/stderr" || return 1; done
+  return 0
+}
+# expect_input_kept NAME SRC FILE "PATTERNS" CMD ARGS...: FILE, a copy of SRC, is an input
+# and the --out (or inside it) of one run; exit 2 with PATTERNS, FILE byte-identical to SRC.
+expect_input_kept() {
+  local name=$1 src=$2 file=$3 patterns=$4
+  shift 4
+  rm -f "$file".tmp.*
+  cp "$src" "$file"
+  local rc=0
+  timeout 300 "$RCBENCH" "$@" >"$T/stdout" 2>"$T/stderr" || rc=$?
+  if [ $rc -ne 2 ]; then
+    note_fail "$name: exit code $rc, expected 2"
+  elif ! stderr_has "$patterns"; then
+    note_fail "$name: stderr lacks '$patterns'"
+  elif ! cmp -s "$src" "$file"; then
+    note_fail "$name: the input $file was modified"
+  elif compgen -G "$file.tmp.*" >/dev/null; then
+    note_fail "$name: temporary file left behind"
+  else
+    note_pass "$name: $(head -c 200 "$T/stderr" | tr '\n' ' ')"
+  fi
+}
+# no_work NAME: the last run printed nothing on stdout (it stopped before any computation).
+no_work() {
+  if [ -s "$T/stdout" ]; then
+    fail=$((fail + 1)); failed+=("$1: output checked only after the work"); echo "FAIL $1: stdout:"
+    head -3 "$T/stdout" | sed 's/^/  /'
+  else
+    note_pass "$1: refused before any work"
+  fi
+}
+S="$T/same"
+mkdir -p "$S"
+expect_ok "identify: an ETFE to fit" "$T/etfe_good.csv" \
+  identify --data "$T/uy.csv" --period-samples 8 --out "$T/etfe_good.csv"
+expect_ok "plant: a model file" "$T/model_good.json" \
+  plant --preset paper-fir-inversion --out "$T/model_good.json"
+printf 'r_um\n0\n1\n0\n-1\n' >"$T/ref4.csv"
+expect_input_kept "identify: --out is --data" "$T/uy.csv" "$S/uy.csv" \
+  "--out $S/uy.csv names the same file as --data ($S/uy.csv)" \
+  identify --data "$S/uy.csv" --period-samples 8 --out "$S/uy.csv"
+# The same file by another name: compared by identity, not by string.
+expect_input_kept "identify: --out is --data as ./" "$T/uy.csv" "$S/uy.csv" \
+  "names the same file as --data ($S/uy.csv)" \
+  identify --data "$S/uy.csv" --period-samples 8 --out "$S/./uy.csv"
+ln -sf uy.csv "$S/uy_link.csv"
+expect_input_kept "identify: --out is a link to --data" "$T/uy.csv" "$S/uy.csv" \
+  "names the same file as --data" \
+  identify --data "$S/uy.csv" --period-samples 8 --out "$S/uy_link.csv"
+expect_input_kept "fit: --out is --etfe" "$T/etfe_good.csv" "$S/e.csv" \
+  "names the same file as --etfe ($S/e.csv)" fit --etfe "$S/e.csv" --out "$S/e.csv"
+expect_input_kept "design: --out is --model" "$T/model_good.json" "$S/m.json" \
+  "names the same file as --model ($S/m.json)" \
+  design --variant zpetc-rc --model "$S/m.json" --out "$S/m.json"
+expect_input_kept "design: --out is --etfe" "$T/etfe_good.csv" "$S/e.csv" \
+  "names the same file as --etfe ($S/e.csv)" \
+  design --variant fir-inverse-rc --etfe "$S/e.csv" --out "$S/e.csv"
+expect_input_kept "export: --out is --design" "$T/zpetc.json" "$S/d.json" \
+  "names the same file as --design ($S/d.json)" \
+  export --design "$S/d.json" --out "$S/d.json"
+expect_input_kept "verify: --out is --design" "$T/zpetc.json" "$S/d.json" \
+  "names the same file as --design ($S/d.json)" \
+  verify --design "$S/d.json" --plant paper-fir-inversion --out "$S/d.json"
+expect_input_kept "verify: --out is --plant" "$T/model_good.json" "$S/m.json" \
+  "names the same file as --plant ($S/m.json)" \
+  verify --design "$T/zpetc.json" --plant "$S/m.json" --out "$S/m.json"
+expect_input_kept "verify: --out is a csv reference" "$T/ref4.csv" "$S/r.csv" \
+  "names the same file as --reference ($S/r.csv)" \
+  verify --design "$T/zpetc.json" --plant paper-fir-inversion --reference "csv:$S/r.csv" \
+  --out "$S/r.csv"
+expect_input_kept "sweep --merge: --out is a shard" "$T/sw1.csv" "$S/sw1.csv" \
+  "names the same file as --merge ($S/sw1.csv)" \
+  sweep --merge "$T/sw0.csv" "$S/sw1.csv" --out "$S/sw1.csv"
+# A report replaces its --out directory as a whole: an input inside it would be removed.
+if [ -e "$T/out/report_pid/.rcbench-report" ]; then
+  expect_input_kept "report: --config inside --out" "$T/config_pid_only.toml" \
+    "$T/out/report_pid/config.toml" "--out $T/out/report_pid contains --config" \
+    report --config "$T/out/report_pid/config.toml" --out "$T/out/report_pid" --quiet
+  expect_input_kept "report: --data inside --out" "$T/uy.csv" "$T/out/report_pid/uy.csv" \
+    "contains --data ($T/out/report_pid/uy.csv)" \
+    report --data "$T/out/report_pid/uy.csv" --period-samples 8 --sample-rate-hz 10000 \
+    --out "$T/out/report_pid"
+  rm -f "$T/out/report_pid/config.toml" "$T/out/report_pid/uy.csv"
+else
+  note_fail "report: no previous report directory for the --out/input cases"
+fi
+
+# An unwritable target is a usage error naming it (it exited 1, naming the temporary).
+expect_error "plant: --out in a directory that refuses files" absent "/sys/m.json" \
+  "cannot write --out /sys/m.json: directory /sys is not writable" \
+  plant --preset paper-fir-inversion --out /sys/m.json
+expect_error "plant: --out below a regular file" absent "$T/uy.csv/m.json" \
+  "cannot write --out $T/uy.csv/m.json: $T/uy.csv is not a directory" \
+  plant --preset paper-fir-inversion --out "$T/uy.csv/m.json"
+# An empty --out was taken, and nothing written, by plant, verify and sweep.
+for c in "plant --preset paper-fir-inversion" \
+  "verify --design $T/zpetc.json --plant paper-fir-inversion" \
+  "verify --all --no-claims" "sweep --variant pid-notch --periods 5 --shard 0/90" \
+  "sweep --merge $T/sw0.csv $T/sw1.csv" "excite --signal binary --period-samples 8 --periods 1"; do
+  set -- $c
+  expect_error "$1: empty --out ($*)" absent "$T/out/none_empty" "--out|must name a file" \
+    "$@" --out ""
+done
+# The target is checked before any work (verify, verify --all and sweep wrote it last).
+expect_error "verify: --out into a missing directory" absent "$T/missing/v.json" \
+  "cannot write --out $T/missing/v.json" \
+  verify --design "$T/zpetc.json" --plant paper-fir-inversion --reference triangle:40Hz:5um \
+  --out "$T/missing/v.json"
+no_work "verify: --out into a missing directory"
+expect_error "verify --all: --out into a missing directory" absent "$T/missing/r.json" \
+  "cannot write --out $T/missing/r.json" verify --all --out "$T/missing/r.json"
+no_work "verify --all: --out into a missing directory"
+expect_error "sweep: --out into a missing directory" absent "$T/missing/s.csv" \
+  "cannot write --out $T/missing/s.csv" \
+  sweep --variant pid-notch --periods 5 --out "$T/missing/s.csv"
+no_work "sweep: --out into a missing directory"
+expect_error "sweep --mismatch: --out into a missing directory" absent "$T/missing/s.csv" \
+  "cannot write --out $T/missing/s.csv" \
+  sweep --mismatch --variant pid-notch --periods 6 --out "$T/missing/s.csv"
+no_work "sweep --mismatch: --out into a missing directory"
+
+# A file-size limit (ulimit -f) killed the process with SIGXFSZ and left keep.json.tmp.*;
+# now the write fails with EFBIG, the temporary is removed and the error names the file.
+printf 'previous result\n' >"$T/out/keep.json"
+rm -f "$T/out/keep.json".tmp.*
+rc=0
+(ulimit -f 8 && exec "$RCBENCH" design --variant zpetc-rc --preset paper-noncausal-fir \
+  --out "$T/out/keep.json") >"$T/stdout" 2>"$T/stderr" || rc=$?
+if [ $rc -eq 0 ] || [ $rc -ge 128 ]; then
+  note_fail "design: past ulimit -f: exit $rc (128 + 25 = killed by SIGXFSZ)"
+elif ! stderr_has "$T/out/keep.json|write failed|File too large"; then
+  note_fail "design: past ulimit -f: stderr does not name the file and the failure"
+elif [ "$(cat "$T/out/keep.json")" != "previous result" ]; then
+  note_fail "design: past ulimit -f: keep.json was modified"
+elif compgen -G "$T/out/keep.json.tmp.*" >/dev/null; then
+  note_fail "design: past ulimit -f: temporary file left behind"
+else
+  note_pass "design: past ulimit -f: exit $rc, $(head -c 200 "$T/stderr")"
+fi
+
+echo "== numbers are decimal (CLI11 read 0500 as octal 320 and 0x100 as 256)"
+expect_error "design: --period-samples 0500" absent "$T/out/x.json" "--period-samples|0500" \
+  design --variant standard-rc --preset paper-noncausal-fir --period-samples 0500 \
+  --out "$T/out/x.json"
+expect_error "design: --period-samples 0x100" absent "$T/out/x.json" "--period-samples|0x100" \
+  design --variant standard-rc --preset paper-noncausal-fir --period-samples 0x100 \
+  --out "$T/out/x.json"
+expect_error "design: --cutoff-hz 0x64" absent "$T/out/x.json" "--cutoff-hz|0x64" \
+  design --variant standard-rc --preset paper-noncausal-fir --cutoff-hz 0x64 --out "$T/out/x.json"
+expect_error "excite: --period-samples 0250" absent "$T/out/u.csv" "--period-samples|0250" \
+  excite --signal binary --period-samples 0250 --periods 2 --out "$T/out/u.csv"
+expect_error "verify: a hex reference frequency" absent "$T/out/v.json" "0x14Hz|decimal" \
+  verify --design "$T/zpetc.json" --plant paper-fir-inversion --reference sine:0x14Hz:1um \
+  --out "$T/out/v.json"
+# Every INT / UINT / FLOAT option of every subcommand, found from its --help.
+numeric=0
+for cmd in $("$RCBENCH" --help | awk '/^Subcommands:/ { s = 1; next } s && /^  [a-z]/ { print $1 }'); do
+  for flag in $("$RCBENCH" "$cmd" --help | awk '$1 ~ /^--/ && $2 ~ /^(U?INT|FLOAT)/ { print $1 }'); do
+    for v in 0x10 010; do
+      [ "$v" = 010 ] && ! "$RCBENCH" "$cmd" --help | grep -qE -- "^ *$flag +U?INT" && continue
+      rc=0
+      "$RCBENCH" "$cmd" "$flag" "$v" >"$T/stdout" 2>"$T/stderr" || rc=$?
+      if [ $rc -eq 2 ] && stderr_has "$flag|decimal|$v"; then
+        numeric=$((numeric + 1))
+      else
+        note_fail "$cmd $flag $v: exit $rc, not refused as not decimal"
+      fi
+    done
+  done
+done
+if [ $numeric -ge 30 ]; then
+  note_pass "every numeric option refuses 0x10 (and integers 010): $numeric cases"
+else
+  note_fail "only $numeric numeric option cases found in the --help texts"
+fi
+
+echo "== verify: options it would ignore, reference periods"
+for c in "--reference triangle:40Hz:5um" "--eigen" "--noise-um 0.1" "--adc-lsb-um 0.01" \
+  "--periods 10"; do
+  expect_error "verify: ETFE plant with $c" absent "$T/out/v.json" \
+    "${c%% *} does not apply to an ETFE plant" \
+    verify --design "$T/zpetc.json" --plant "$T/etfe_good.csv" $c --out "$T/out/v.json"
+done
+expect_error "verify: ETFE plant, --reference" absent "$T/out/v.json" \
+  "--reference does not apply to an ETFE plant: there is no plant to simulate" \
+  verify --design "$T/zpetc.json" --plant "$T/etfe_good.csv" --reference sine:40Hz:1um \
+  --out "$T/out/v.json"
+expect_error "verify: --no-claims without --all" absent "$T/out/v.json" \
+  "--no-claims does not apply without --all" \
+  verify --design "$T/zpetc.json" --plant paper-fir-inversion --no-claims --out "$T/out/v.json"
+for c in "--design $T/zpetc.json" "--plant paper-fir-inversion" "--reference triangle:40Hz:5um" \
+  "--noise-um 0.1" "--adc-lsb-um 0.01"; do
+  expect_error "verify --all with ${c%% *}" absent "$T/out/r.json" \
+    "${c%% *} does not apply to --all" verify --all $c --out "$T/out/r.json"
+done
+for c in "--noise-um 0.1" "--adc-lsb-um 0.01" "--periods 10"; do
+  expect_error "verify: $c without --reference" absent "$T/out/v.json" \
+    "${c%% *} does not apply without --reference" \
+    verify --design "$T/zpetc.json" --plant paper-fir-inversion $c --out "$T/out/v.json"
+done
+# A period that does not divide N is a robustness study: a warning, not a refusal.
+rc=0
+"$RCBENCH" verify --design "$T/standard.json" --plant paper-noncausal-fir \
+  --reference sine:25Hz:1um --reference triangle:20Hz:1um --out "$T/out/v_mis.json" \
+  >"$T/stdout" 2>"$T/stderr" || rc=$?
+warn="reference period 400 samples does not divide N = 500: the RC memory cannot learn it"
+if [ $rc -eq 0 ] && stderr_has "warning|sine:25Hz:1um|$warn" &&
+  grep -qF "\"warning\": \"$warn\"" "$T/out/v_mis.json" &&
+  [ "$(grep -c '"warning"' "$T/out/v_mis.json")" = 1 ]; then
+  note_pass "verify: a period that does not divide N warns on stderr and in the JSON"
+else
+  note_fail "verify: period mismatch not warned (exit $rc)"
+fi
+# A 4-sample csv reference ran 60 x 4 = 240 samples, under one memory of N = 500; the run
+# now covers --periods memories; a reference of period N keeps --periods periods.
+rc=0
+"$RCBENCH" verify --design "$T/standard.json" --plant paper-noncausal-fir \
+  --reference "csv:$T/ref4.csv" --reference triangle:20Hz:1um --out "$T/out/v_short.json" \
+  >"$T/stdout" 2>"$T/stderr" || rc=$?
+sims=$(grep -o '"simulated_periods": [0-9]*' "$T/out/v_short.json" 2>/dev/null | awk '{ print $2 }' | tr '\n' ' ')
+if [ $rc -eq 0 ] && [ "$sims" = "7500 60 " ] && ! grep -q warning "$T/stderr"; then
+  note_pass "verify: a short reference runs --periods RC memories (7500 x 4 = 60 x 500)"
+else
+  note_fail "verify: simulated periods '$sims' (exit $rc), expected '7500 60 '"
+fi
+
+echo "== help and messages"
+rc=0
+"$RCBENCH" design --variant standard-rc --preset paper-noncausal-fir --out "$T/out/lead.json" \
+  >"$T/stdout" 2>"$T/stderr" || rc=$?
+if [ $rc -eq 0 ] && grep -q "P1 *z^+8 \* \[1\]" "$T/stdout" && ! grep -q "z^--" "$T/stdout"; then
+  note_pass "design: a lead prints as z^+8"
+else
+  note_fail "design: a lead printed as $(grep -o 'z^-*[0-9+-]*' "$T/stdout" | head -2 | tr '\n' ' ')"
+fi
+expect_error "report: --sample-rate-hz above 1e9" absent "$T/out/report" \
+  "--sample-rate-hz|1e+09|2e9" \
+  report --data "$T/uy.csv" --period-samples 8 --sample-rate-hz 2e9 --out "$T/out/report"
+if grep -q "report config" "$T/stderr"; then note_fail "report: a flag named as 'report config'"; fi
+expect_error "report: --data without --sample-rate-hz" absent "$T/out/report" \
+  "--data|--sample-rate-hz" report --data "$T/uy.csv" --period-samples 8 --out "$T/out/report"
+if grep -q "report config" "$T/stderr"; then note_fail "report: a flag named as 'report config'"; fi
+help_has() {  # help_has CMD FLAG TEXT: the --help line of FLAG shows TEXT
+  # The description is on the flag's line or, after a long type, on the next one.
+  if "$RCBENCH" "$1" --help | grep -A1 -E -- "^ *$2 " | tr -s ' \n' ' ' | grep -qF -- "$3"; then
+    note_pass "$1 --help: $2 says '$3'"
+  else
+    note_fail "$1 --help: $2 does not say '$3'"
+  fi
+}
+help_has report --sample-rate-hz "[1e-06, 1e+09]"
+help_has report --period-samples "[4 - 1000000]"
+help_has excite --periods "1..100000"
+help_has excite --period-samples ">= 4"
+help_has identify --period-samples "2..10000000"
+help_has design --period-samples "2..1000000"
+help_has verify --periods "the longer of the reference period and the RC"
+
 echo
 echo "cli_test: $pass passed, $fail failed, $skip skipped"
 for s in "${skipped[@]}"; do echo "  skipped: $s"; done

@@ -14,6 +14,7 @@
 
 #include "app/commands.h"
 #include "core/format.h"
+#include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
@@ -231,11 +232,12 @@ void RegisterDesign(CLI::App& app) {
   cmd->add_option("--model", o->model, "model.json (zpetc-rc; sample period for the others)");
   cmd->add_option("--etfe", o->etfe, "etfe.csv: freq_hz,re,im (fir-inverse-rc)");
   CLI::Option* period =
-      cmd->add_option("--period-samples", o->period_samples, "N, samples per reference period");
+      cmd->add_option("--period-samples", o->period_samples,
+                      "N, samples per reference period, 2..1000000 (fir-inverse-rc: >= 4)");
   CLI::Option* taps =
       cmd->add_option("--fir-taps", o->fir_taps, "noncausal-fir-rc: FIR length L (odd, <= 2N-1)");
-  CLI::Option* cutoff =
-      cmd->add_option("--cutoff-hz", o->cutoff_hz, "low-pass cut-off (Q, H or H1)");
+  CLI::Option* cutoff = cmd->add_option("--cutoff-hz", o->cutoff_hz,
+                                        "low-pass cut-off (Q, H or H1), > 0 and below Nyquist");
   cmd->add_option("--window", o->window, "rectangular | hann | hamming | blackman | kaiser")
       ->check(CLI::Validator(
           [](std::string& v) -> std::string {
@@ -248,8 +250,9 @@ void RegisterDesign(CLI::App& app) {
       "--kaiser-beta", o->kaiser_beta,
       "beta of --window kaiser, [0, 100] (default 8): noncausal-fir-rc's F, zpetc-rc's H1, "
       "fir-inverse-rc's inverse window");
-  cmd->add_option("--out", o->out, "design.json to write")->required();
+  AddOutOption(cmd, o->out, "design.json to write")->required();
   cmd->callback([o, period, taps, cutoff, beta] {
+    CheckOutputFile("--out", o->out, {{"--model", o->model}, {"--etfe", o->etfe}});
     o->period_given = period->count() > 0;
     o->taps_given = taps->count() > 0;
     o->cutoff_given = cutoff->count() > 0;

@@ -8,6 +8,7 @@
 
 #include "app/commands.h"
 #include "core/format.h"
+#include "io/atomic_file.h"
 #include "io/csv.h"
 #include "plant/excitation.h"
 
@@ -23,6 +24,7 @@ struct ExciteOptions {
 std::string Num(double v) { return FormatSignificant(v, kRoundTripDigits); }
 
 void Run(const ExciteOptions& o) {
+  CheckOutputFile("--out", o.out);
   if (o.period_samples < 4)
     throw std::invalid_argument("--period-samples = " + std::to_string(o.period_samples) +
                                 " must be >= 4");
@@ -74,10 +76,12 @@ void RegisterExcite(CLI::App& app) {
   auto o = std::make_shared<ExciteOptions>();
   auto* cmd = app.add_subcommand("excite", "Write a periodic identification excitation u.csv");
   cmd->add_option("--signal", o->signal, "mls | multisine | binary")->required();
-  cmd->add_option("--period-samples", o->period_samples, "N samples per period (mls: 2^n - 1)")
+  cmd->add_option("--period-samples", o->period_samples,
+                  "N samples per period, >= 4 (mls: 2^n - 1, n = 3..20); N x P <= 2e7")
       ->required();
-  cmd->add_option("--periods", o->periods, "P periods to write, >= 1")->required();
-  cmd->add_option("--out", o->out, "u.csv to write (column u)")->required();
+  cmd->add_option("--periods", o->periods, "P periods to write, 1..100000; N x P <= 2e7 samples")
+      ->required();
+  AddOutOption(cmd, o->out, "u.csv to write (column u)")->required();
   // 1 nV to 1 kV: beyond any piezo amplifier either way (1e308 V gave a NaN in the file's
   // min_to_mean_magnitude, 1e-300 V a crest factor of 0).
   cmd->add_option("--amplitude-v", o->amplitude_v, "peak amplitude in V (default 1)")

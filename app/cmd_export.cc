@@ -26,12 +26,13 @@ void RegisterExport(CLI::App& app) {
   auto o = std::make_shared<ExportOptions>();
   cmd->add_option("--design", o->design, "design.json (rcbench design)")->required();
   cmd->add_option("--lang", o->lang, "target language")->check(CLI::IsMember({"c"}));
-  cmd->add_option("--out", o->out, "header to write, e.g. controller.h")->required();
+  AddOutOption(cmd, o->out, "header to write, e.g. controller.h")->required();
   cmd->add_option("--prefix", o->prefix, "C identifier prefix of the generated functions");
   cmd->add_option("--precision", o->precision,
                   "the generated code's scalar: double, or float for a single-precision FPU")
       ->check(CLI::IsMember({"double", "float"}));
   cmd->callback([o] {
+    CheckOutputFile("--out", o->out, {{"--design", o->design}});
     const ControllerDesign d = ReadDesignFile(o->design);
     const std::string header =
         ExportC(d, {.prefix = o->prefix,

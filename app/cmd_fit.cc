@@ -12,6 +12,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
@@ -67,6 +68,7 @@ FrequencyResponseData ReadEtfe(const std::string& path, double sample_rate_hz) {
 }
 
 void Run(const FitCliOptions& o) {
+  CheckOutputFile("--out", o.out, {{"--etfe", o.etfe}});
   if (o.sample_rate_hz < 0.0) throw std::invalid_argument("--sample-rate-hz must be > 0");
   const FrequencyResponseData g = ReadEtfe(o.etfe, o.sample_rate_hz);
   if (o.max_freq_hz != 0.0 && !(o.max_freq_hz >= g.freq_hz.front()))
@@ -126,7 +128,7 @@ void RegisterFit(CLI::App& app) {
   cmd->add_option("--max-freq-hz", o->max_freq_hz, "fit only points up to this frequency");
   cmd->add_option("--sample-rate-hz", o->sample_rate_hz, "sample rate (else the etfe.csv metadata)")
       ->check(FiniteRange(kMinSampleRateHz, kMaxSampleRateHz));
-  cmd->add_option("--out", o->out, "model.json to write")->required();
+  AddOutOption(cmd, o->out, "model.json to write")->required();
   cmd->callback([o] { Run(*o); });
 }
 

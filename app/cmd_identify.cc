@@ -12,6 +12,7 @@
 
 #include "app/commands.h"
 #include "core/format.h"
+#include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/input_error.h"
 #include "plant/etfe.h"
@@ -28,6 +29,7 @@ struct IdentifyOptions {
 std::string Num(double v) { return FormatSignificant(v, kRoundTripDigits); }
 
 void Run(const IdentifyOptions& o) {
+  CheckOutputFile("--out", o.out, {{"--data", o.data}});
   if (o.period_samples < 2 || o.period_samples > 10000000)
     throw std::invalid_argument("--period-samples = " + std::to_string(o.period_samples) +
                                 " outside [2, 10000000]");
@@ -95,12 +97,14 @@ void RegisterIdentify(CLI::App& app) {
   auto o = std::make_shared<IdentifyOptions>();
   auto* cmd = app.add_subcommand("identify", "Periodic ETFE from u,y data (time-domain averaging)");
   cmd->add_option("--data", o->data, "uy.csv with columns u, y (whole periods)")->required();
-  cmd->add_option("--period-samples", o->period_samples, "N samples per period")->required();
-  cmd->add_option("--discard", o->discard, "P0 leading transient periods to drop (default 0)");
+  cmd->add_option("--period-samples", o->period_samples, "N samples per period, 2..10000000")
+      ->required();
+  cmd->add_option("--discard", o->discard,
+                  "P0 leading transient periods to drop, >= 0, leaving >= 1 (default 0)");
   cmd->add_option("--sample-rate-hz", o->sample_rate_hz,
                   "sample rate (else the '# sample_rate_hz = F' line of the data file)")
       ->check(FiniteRange(kMinSampleRateHz, kMaxSampleRateHz));
-  cmd->add_option("--out", o->out, "etfe.csv to write (freq_hz, re, im, var, bin)")->required();
+  AddOutOption(cmd, o->out, "etfe.csv to write (freq_hz, re, im, var, bin)")->required();
   cmd->callback([o] { Run(*o); });
 }
 

@@ -5,6 +5,7 @@
 
 #include "app/commands.h"
 #include "core/state_space.h"
+#include "io/atomic_file.h"
 #include "io/model_file.h"
 #include "plant/presets.h"
 
@@ -45,8 +46,9 @@ void RegisterPlant(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   cmd->add_option("--preset", *preset, "paper-fir-inversion | paper-noncausal-fir")
       ->check(CLI::IsMember(PlantPresetNames()));
-  cmd->add_option("--out", *out, "model.json to write (num/den in z^-1, delay, sample_period_s)");
+  AddOutOption(cmd, *out, "model.json to write (num/den in z^-1, delay, sample_period_s)");
   cmd->callback([preset, out] {
+    if (!out->empty()) CheckOutputFile("--out", *out);
     const PlantPreset p = GetPlantPreset(*preset);
     const TransferFunction g = ToTransferFunction(ModalDiscrete(p.spec));
     PrintCharacteristics(p.name + ": " + p.description, g);

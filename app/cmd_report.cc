@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "app/commands.h"
+#include "io/atomic_file.h"
 #include "reports/report.h"
 
 namespace rcbench::cli {
@@ -30,17 +31,32 @@ void RegisterReport(CLI::App& app) {
       ->check(CLI::Validator(
           [](std::string& v) -> std::string { return v.empty() ? "must name a directory" : ""; },
           "DIR"));
-  cmd->add_option("--config", a->config, "TOML scenario file (see reports/example-config.toml)");
+  const CLI::Validator named_file(
+      [](std::string& v) -> std::string { return v.empty() ? "must name a file, got ''" : ""; },
+      "");
+  cmd->add_option("--config", a->config, "TOML scenario file (see reports/example-config.toml)")
+      ->check(named_file);
   cmd->add_option("--seed", a->seed,
                   "seed of the report's identification experiments (overrides the config; "
                   "designs, tracking and the verification set use fixed seeds)")
       ->check(CLI::Range(0LL, 1LL << 62));
-  cmd->add_option("--data", a->data, "measured u,y CSV: run the pipeline on it instead");
-  cmd->add_option("--period-samples", a->period_samples, "samples per period of --data");
-  cmd->add_option("--sample-rate-hz", a->sample_rate_hz, "sample rate of --data (Hz)")
-      ->check(FiniteRange(kMinSampleRateHz, kMaxSampleRateHz));
+  // The ranges ValidateReportConfig enforces for --data, checked here as flags (its
+  // message said "report config:", and the help said [1e-06, 1e+12]).
+  constexpr double kMaxDataRateHz = 1e9;
+  auto* data =
+      cmd->add_option("--data", a->data, "measured u,y CSV: run the pipeline on it instead")
+          ->check(named_file);
+  auto* period =
+      cmd->add_option("--period-samples", a->period_samples, "samples per period of --data")
+          ->check(CLI::Range(4, 1000000));
+  auto* rate = cmd->add_option("--sample-rate-hz", a->sample_rate_hz, "sample rate of --data (Hz)")
+                   ->check(FiniteRange(kMinSampleRateHz, kMaxDataRateHz));
+  data->needs(period)->needs(rate);
+  period->needs(data);
+  rate->needs(data);
   cmd->add_flag("--quiet", a->quiet, "no progress display");
   cmd->callback([a] {
+    CheckOutputDirectory("--out", a->out, {{"--config", a->config}, {"--data", a->data}});
     ReportOptions o;
     o.out_dir = a->out;
     if (!a->config.empty()) o.config = LoadReportConfig(a->config);
@@ -49,8 +65,6 @@ void RegisterReport(CLI::App& app) {
       o.config.data_csv = a->data;
       o.config.data_period_samples = a->period_samples;
       o.config.data_sample_rate_hz = a->sample_rate_hz;
-    } else if (a->period_samples != 0 || a->sample_rate_hz != 0.0) {
-      throw std::invalid_argument("--period-samples and --sample-rate-hz need --data");
     }
     o.config.progress = !a->quiet && ::isatty(2);
     const ReportOutcome r = RunReport(o);

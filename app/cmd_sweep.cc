@@ -63,13 +63,18 @@ void RegisterSweep(CLI::App& app) {
                                  "shards' metadata (0 = do not check)");
   auto* mismatch =
       cmd->add_flag("--mismatch", a->mismatch, "reference-period mismatch study instead");
-  cmd->add_option("--out", a->out, "CSV to write (atomically)");
+  AddOutOption(cmd, a->out, "CSV to write (atomically)");
   // Options a mode would ignore are refused: --merge takes its run from the shards,
   // --mismatch runs every delta of its variants on one thread.
   merge->excludes(shard)->excludes(variant)->excludes(periods)->excludes(threads);
   mismatch->excludes(merge)->excludes(shard)->excludes(threads)->excludes(expect);
   expect->needs(merge);
   cmd->callback([a] {
+    if (!a->out.empty()) {
+      std::vector<NamedInput> inputs;
+      for (const std::string& f : a->merge) inputs.push_back({"--merge", f});
+      CheckOutputFile("--out", a->out, inputs);
+    }
     CheckVariantList(a->variants);
     if (a->mismatch) {
       if (a->periods < kMinMismatchPeriods)

@@ -5,9 +5,11 @@
 // Stability checks (small gain, argument principle, optionally the dense spectrum) and the
 // tracking metrics of one design; --all computes the built-in results set that
 // `rcbench gate` checks (docs/verification.md).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -98,6 +100,64 @@ void PrintChecks(const std::vector<CheckResult>& cs) {
                     : "");
 }
 
+// The options given on the command line, for the checks of what applies.
+struct Given {
+  bool design, plant, reference, periods, noise, adc, eigen, no_claims;
+};
+
+// An option the mode would ignore is refused, naming it and why.
+void RequireApplicable(bool all, bool etfe_plant, const Given& g) {
+  auto refuse = [](const std::string& flag, const std::string& why) {
+    throw std::invalid_argument(flag + " does not apply " + why);
+  };
+  if (all) {
+    const std::string why =
+        "to --all: the built-in results set runs its own designs, plants, references and noise";
+    if (g.design) refuse("--design", why);
+    if (g.plant) refuse("--plant", why);
+    if (g.reference) refuse("--reference", why);
+    if (g.noise) refuse("--noise-um", why);
+    if (g.adc) refuse("--adc-lsb-um", why);
+    return;
+  }
+  if (g.no_claims)
+    refuse("--no-claims", "without --all: it skips the paper-claim runs of the results set");
+  if (etfe_plant) {
+    const std::string why = "to an ETFE plant: there is no plant to simulate";
+    if (g.reference) refuse("--reference", why);
+    if (g.periods) refuse("--periods", why);
+    if (g.noise) refuse("--noise-um", why);
+    if (g.adc) refuse("--adc-lsb-um", why);
+    if (g.eigen)
+      refuse("--eigen",
+             "to an ETFE plant: measured data has no state-space model to take the "
+             "closed-loop spectrum of");
+    return;
+  }
+  if (!g.reference) {
+    const std::string why =
+        "without --reference: it sets up the simulated runs, and there are none";
+    if (g.periods) refuse("--periods", why);
+    if (g.noise) refuse("--noise-um", why);
+    if (g.adc) refuse("--adc-lsb-um", why);
+  }
+}
+
+// Reference periods to simulate: --periods periods of the longer of the reference period
+// and the RC memory N (a 4-sample csv reference ran 240 samples, under one memory of 500).
+int SimulatedPeriods(int periods, long ref_period, int n) {
+  if (n <= ref_period) return periods;
+  const long p = (static_cast<long>(periods) * n + ref_period - 1) / ref_period;
+  return static_cast<int>(std::min<long>(p, std::numeric_limits<int>::max()));  // refused later
+}
+
+// "" if the RC memory of N samples can learn a reference of this period (it divides N).
+std::string PeriodWarning(long ref_period, int n) {
+  if (n <= 0 || n % ref_period == 0) return "";
+  return "reference period " + std::to_string(ref_period) +
+         " samples does not divide N = " + std::to_string(n) + ": the RC memory cannot learn it";
+}
+
 }  // namespace
 
 void RegisterVerify(CLI::App& app) {
@@ -111,33 +171,54 @@ void RegisterVerify(CLI::App& app) {
     bool eigen = false, all = false, no_claims = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("--design", a->design, "design.json (rcbench design --out)");
-  cmd->add_option("--plant", a->plant, "plant preset name | model.json | etfe.csv (freq_hz,re,im)")
-      ->capture_default_str();
-  cmd->add_option("--reference", a->refs,
-                  "sine:20Hz:1um | triangle:40Hz:5um | csv:r.csv (repeatable)");
-  cmd->add_option("--periods", a->periods, "simulated periods (metrics over the last 5)")
-      ->check(CLI::Range(5, 100000));
+  auto* design = cmd->add_option("--design", a->design, "design.json (rcbench design --out)");
+  auto* plant = cmd->add_option("--plant", a->plant,
+                                "plant preset name | model.json | etfe.csv (freq_hz,re,im)")
+                    ->capture_default_str();
+  auto* reference = cmd->add_option("--reference", a->refs,
+                                    "sine:20Hz:1um | triangle:40Hz:5um | csv:r.csv (repeatable)");
+  auto* periods =
+      cmd->add_option("--periods", a->periods,
+                      "simulated periods, each the longer of the reference period and the RC "
+                      "memory N (metrics over the last 5 reference periods)")
+          ->check(CLI::Range(5, 100000));
   // Sensor noise and ADC step up to 1 mm (kMaxSensorUm), a thousand times any stage's
   // stroke; an ADC step is 0 (none) or at least 1e-9 um (kMinAdcLsbUm): a subnormal step
   // overflowed y / lsb to inf, and 1e308 gave null metrics.
   constexpr double kMaxSensorUm = 1e3, kMinAdcLsbUm = 1e-9;
-  cmd->add_option("--noise-um", a->noise_um, "sensor noise std (um)")
-      ->check(FiniteRange(0.0, kMaxSensorUm));
-  cmd->add_option("--adc-lsb-um", a->adc_lsb_um, "ADC step at the sensor (um)")
-      ->check(FiniteRange(0.0, kMaxSensorUm))
-      ->check(CLI::Validator(
-          [](std::string& v) -> std::string {
-            const double x = std::strtod(v.c_str(), nullptr);  // subnormal: no exception
-            return x == 0.0 || x >= kMinAdcLsbUm ? "" : "must be 0 or at least 1e-09 um";
-          },
-          "0 or [1e-9, 1000]"));
-  cmd->add_flag("--eigen", a->eigen, "also the dense closed-loop spectrum (O(n^3))");
+  auto* noise = cmd->add_option("--noise-um", a->noise_um, "sensor noise std (um)")
+                    ->check(FiniteRange(0.0, kMaxSensorUm));
+  auto* adc =
+      cmd->add_option("--adc-lsb-um", a->adc_lsb_um, "ADC step at the sensor (um)")
+          ->check(FiniteRange(0.0, kMaxSensorUm))
+          ->check(CLI::Validator(
+              [](std::string& v) -> std::string {
+                const double x = std::strtod(v.c_str(), nullptr);  // subnormal: no exception
+                return x == 0.0 || x >= kMinAdcLsbUm ? "" : "must be 0 or at least 1e-09 um";
+              },
+              "0 or [1e-9, 1000]"));
+  auto* eigen = cmd->add_flag("--eigen", a->eigen, "also the dense closed-loop spectrum (O(n^3))");
   cmd->add_flag("--all", a->all,
                 "compute the built-in results set (results.json for rcbench gate)");
-  cmd->add_flag("--no-claims", a->no_claims, "with --all: skip the paper-claim runs");
-  cmd->add_option("--out", a->out, "verify.json / results.json to write (atomically)");
-  cmd->callback([a] {
+  auto* no_claims =
+      cmd->add_flag("--no-claims", a->no_claims, "with --all: skip the paper-claim runs");
+  AddOutOption(cmd, a->out, "verify.json / results.json to write (atomically)");
+  cmd->callback([a, design, plant, reference, periods, noise, adc, eigen, no_claims] {
+    const Given g{design->count() > 0,  plant->count() > 0,    reference->count() > 0,
+                  periods->count() > 0, noise->count() > 0,    adc->count() > 0,
+                  eigen->count() > 0,   no_claims->count() > 0};
+    const bool etfe_plant = EndsWith(a->plant, ".csv");
+    RequireApplicable(a->all, etfe_plant, g);
+    if (!a->out.empty()) {
+      std::vector<NamedInput> inputs;
+      if (!a->all) {
+        inputs.push_back({"--design", a->design});
+        if (etfe_plant || EndsWith(a->plant, ".json")) inputs.push_back({"--plant", a->plant});
+        for (const std::string& r : a->refs)
+          if (r.rfind("csv:", 0) == 0) inputs.push_back({"--reference", r.substr(4)});
+      }
+      CheckOutputFile("--out", a->out, inputs);
+    }
     if (a->all) {
       DefaultResultsOptions o;
       o.periods = a->periods;
@@ -160,6 +241,8 @@ void RegisterVerify(CLI::App& app) {
                        {"plant", a->plant}};
     // References are checked before any stability work (a typo used to surface after it).
     std::vector<ReferenceSpec> refs;
+    std::vector<int> sim_periods;
+    std::vector<std::string> warnings;
     for (const std::string& r : a->refs) {
       refs.push_back(ParseReference(r));
       // A periodic reference must repeat after a whole number of samples; the RC memory
@@ -170,7 +253,21 @@ void RegisterVerify(CLI::App& app) {
         throw std::invalid_argument("--reference '" + r + "': period is " + std::to_string(p) +
                                     " samples at the design's sample rate; it must be a "
                                     "whole number of samples");
-      CheckSimulationLength(refs.back(), d.sample_period_s, a->periods);
+      const long rp = std::lround(p);
+      sim_periods.push_back(SimulatedPeriods(a->periods, rp, d.period_samples));
+      try {
+        CheckSimulationLength(refs.back(), d.sample_period_s, sim_periods.back());
+      } catch (const std::invalid_argument& e) {
+        if (sim_periods.back() == a->periods) throw;
+        throw std::invalid_argument(
+            std::string(e.what()) + " (--periods " + std::to_string(a->periods) +
+            " of the RC memory N = " + std::to_string(d.period_samples) + " samples)");
+      }
+      // A period mismatch is a legitimate robustness study: warned, not refused.
+      warnings.push_back(PeriodWarning(rp, d.period_samples));
+      if (!warnings.back().empty())
+        std::fprintf(stderr, "rcbench: warning: --reference '%s': %s\n", r.c_str(),
+                     warnings.back().c_str());
     }
     std::printf("%s (%s) on %s\n", d.variant.c_str(), d.structure.c_str(), a->plant.c_str());
     if (EndsWith(a->plant, ".csv")) {
@@ -253,16 +350,19 @@ void RegisterVerify(CLI::App& app) {
         const ReferenceSpec& ref = refs[ri];
         auto c = MakeController(d);
         SimulationOptions so;
-        so.periods = a->periods;
+        so.periods = sim_periods[ri];
         const SimulationResult s = Simulate(*c, *plant, ref, so);
         const std::vector<double> r1 = ReferenceSamples(
             ref, d.sample_period_s, std::lround(ReferencePeriodSamples(ref, d.sample_period_s)));
         const TrackingFloor fl = ComputeTrackingFloor(r1, pm.tf, nm);
         std::printf(
-            "  %-20s e_max %.4f %%  e_rms %.4f %%  converged after %d periods  floor %.4g %%%s\n",
+            "  %-20s e_max %.4f %%  e_rms %.4f %%  converged after %d of %d periods  floor "
+            "%.4g %%%s%s\n",
             r.c_str(), s.metrics.e_max_pct, s.metrics.e_rms_pct, s.metrics.periods_to_converge,
-            fl.floor_pct, s.diverged ? "  DIVERGED" : "");
+            so.periods, fl.floor_pct, s.diverged ? "  DIVERGED" : "",
+            warnings[ri].empty() ? "" : "  (warning: period does not divide N)");
         out["tracking"].push_back({{"reference", r},
+                                   {"simulated_periods", so.periods},
                                    {"e_max_pct", s.metrics.e_max_pct},
                                    {"e_rms_pct", s.metrics.e_rms_pct},
                                    {"periods_to_converge", s.metrics.periods_to_converge},
@@ -271,6 +371,7 @@ void RegisterVerify(CLI::App& app) {
                                    {"harmonic_error_um", s.metrics.harmonic_error_um},
                                    {"floor_pct", fl.floor_pct},
                                    {"diverged", s.diverged}});
+        if (!warnings[ri].empty()) out["tracking"].back()["warning"] = warnings[ri];
       }
     }
     if (!a->out.empty()) {

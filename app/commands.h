@@ -28,6 +28,13 @@ inline CLI::Validator FiniteRange(double lo, double hi) {
       "FLOAT in " + range);
 }
 
+// --out FILE of every subcommand: an empty name is refused when parsing (it was taken, and
+// nothing written). Before any work a command calls CheckOutputFile (io/atomic_file.h).
+CLI::Option* AddOutOption(CLI::App* cmd, std::string& out, const std::string& help);
+// Called on the whole app after registration: every integer and floating-point option
+// takes decimal text only (CLI11 read 0500 as octal 320, 0x100 as 256).
+void RequireDecimalNumbers(CLI::App& app);
+
 void RegisterPlant(CLI::App& app);
 void RegisterVerify(CLI::App& app);
 void RegisterGate(CLI::App& app);

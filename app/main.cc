@@ -1,4 +1,6 @@
 // rcbench: repetitive-control benchmark and verification suite (see README.md).
+#include <signal.h>
+
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -19,6 +21,10 @@ int main(int argc, char** argv) {
   rcbench::cli::RegisterReport(app);
   rcbench::cli::RegisterDesign(app);
   rcbench::cli::RegisterExport(app);
+  rcbench::cli::RequireDecimalNumbers(app);
+  // Past a file-size limit (ulimit -f) a write fails with EFBIG instead of killing the
+  // process, so the atomic writer removes its temporary and reports the failure.
+  ::signal(SIGXFSZ, SIG_IGN);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -192,7 +192,11 @@ std::vector<Complex> UniformResponse(const TransferFunction& g, int fft_size) {
 std::string Describe(const TransferFunction& g) {
   std::ostringstream os;
   os.precision(10);
-  os << "z^-" << g.delay << " * [";
+  // A negative delay is a lead: z^+8, not z^--8.
+  if (g.delay < 0)
+    os << "z^+" << -static_cast<long long>(g.delay) << " * [";
+  else
+    os << "z^-" << g.delay << " * [";
   for (size_t i = 0; i < g.num.size(); ++i) os << (i ? ", " : "") << g.num[i];
   os << "] / [";
   for (size_t i = 0; i < g.den.size(); ++i) os << (i ? ", " : "") << g.den[i];

@@ -122,3 +122,12 @@ TEST_CASE("invalid coefficients are rejected with the field named") {
   TransferFunction k{{1.0}, {1.0}, 0, 0.0};
   CHECK_THROWS_WITH(k.Validate(), Catch::Contains("sample_period_s"));
 }
+
+TEST_CASE("Describe prints a lead as z^+d and a delay as z^-d") {
+  // A lead printed "z^--8" (rcbench design's P1 of standard-rc).
+  const TransferFunction lead{{1.0}, {1.0}, -8, 1e-4};
+  CHECK(Describe(lead).rfind("z^+8 * [1] / [1]", 0) == 0);
+  const TransferFunction delay{{0.5, 0.25}, {1.0, -0.5}, 3, 1e-4};
+  CHECK(Describe(delay).rfind("z^-3 * [0.5, 0.25] / [1, -0.5]", 0) == 0);
+  CHECK(Describe(TransferFunction{{1.0}, {1.0}, 0, 1e-4}).rfind("z^-0 * [1]", 0) == 0);
+}

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include "io/input_error.h"
@@ -28,6 +29,35 @@ std::string DirectoryOf(const std::string& path) {
   const auto slash = path.find_last_of('/');
   if (slash == std::string::npos) return ".";
   return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+// "" if `dir` is an existing directory, else why not: "u.csv is not a directory" (the first
+// existing component that is a file), or "directory a/b does not exist".
+std::string DirectoryProblem(const std::string& dir) {
+  struct stat st;
+  if (::stat(dir.c_str(), &st) == 0) return S_ISDIR(st.st_mode) ? "" : dir + " is not a directory";
+  for (std::string d = dir, up = DirectoryOf(d); up != d; d = up, up = DirectoryOf(d)) {
+    if (::stat(up.c_str(), &st) != 0) continue;
+    if (!S_ISDIR(st.st_mode)) return up + " is not a directory";
+    break;
+  }
+  return "directory " + dir + " does not exist";
+}
+
+// "" if a file can be created in `dir` (tried with the name WriteFileAtomic would use for
+// `path`: as root, access() says yes to /sys, where open() says EACCES).
+std::string Unwritable(const std::string& path, const std::string& dir) {
+  const std::string probe = TempName(path);
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd >= 0) {
+    ::close(fd);
+    ::unlink(probe.c_str());
+    return "";
+  }
+  const int err = errno;
+  if (err == EACCES || err == EPERM || err == EROFS)
+    return "directory " + dir + " is not writable (" + ErrnoText(err) + ")";
+  return "cannot create a file in directory " + dir + " (" + ErrnoText(err) + ")";
 }
 
 bool WriteAll(int fd, const std::string& contents) {
@@ -73,12 +103,19 @@ void WriteFileAtomic(const std::string& given_path, const std::string& contents)
                      "to regular files only");
   const mode_t old_mode = st.st_mode & 07777;
   const std::string dir = DirectoryOf(path);
-  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-    throw InputError(path, 0, "", "output directory '" + dir + "' does not exist");
+  if (const std::string problem = DirectoryProblem(dir); !problem.empty())
+    throw InputError(path, 0, "", "cannot write: " + problem);
   const std::string tmp = TempName(path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0)
-    throw std::runtime_error(path + ": cannot open for writing (" + tmp + "): " + ErrnoText(errno));
+  if (fd < 0) {
+    const int err = errno;
+    if (err == EACCES || err == EPERM || err == EROFS)
+      throw InputError(
+          path, 0, "",
+          "cannot write: directory " + dir + " is not writable (" + ErrnoText(err) + ")");
+    throw std::runtime_error(path + ": cannot create a file in directory " + dir + ": " +
+                             ErrnoText(err));
+  }
   int err = 0;
   // The replaced file's permission bits are kept (a new file gets 0666 less the umask).
   if (exists && ::fchmod(fd, old_mode) != 0) err = errno;
@@ -99,6 +136,70 @@ void WriteFileAtomic(const std::string& given_path, const std::string& contents)
   if (dir_fd >= 0) {
     (void)::fsync(dir_fd);
     ::close(dir_fd);
+  }
+}
+
+void CheckOutputFile(const std::string& flag, const std::string& given,
+                     const std::vector<NamedInput>& inputs) {
+  if (given.empty()) throw std::invalid_argument(flag + " is empty: give the file to write");
+  const std::string head = "cannot write " + flag + " " + given + ": ";
+  std::string path = given;
+  struct stat st;
+  if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
+    char* real = ::realpath(path.c_str(), nullptr);
+    if (!real)
+      throw std::invalid_argument(head + "a symbolic link whose target cannot be resolved (" +
+                                  ErrnoText(errno) + ")");
+    path = real;
+    std::free(real);
+  }
+  const bool exists = ::stat(path.c_str(), &st) == 0;
+  if (exists) {
+    for (const NamedInput& in : inputs) {
+      std::error_code ec;
+      if (!in.path.empty() && std::filesystem::equivalent(path, in.path, ec) && !ec)
+        throw std::invalid_argument(flag + " " + given + " names the same file as " + in.flag +
+                                    " (" + in.path + "): the input would be overwritten");
+    }
+    if (S_ISDIR(st.st_mode)) throw std::invalid_argument(head + "it is a directory");
+    if (!S_ISREG(st.st_mode))
+      throw std::invalid_argument(head +
+                                  "not a regular file (a device, FIFO or socket); outputs are "
+                                  "written to regular files only");
+  }
+  const std::string dir = DirectoryOf(path);
+  if (const std::string problem = DirectoryProblem(dir); !problem.empty())
+    throw std::invalid_argument(head + problem);
+  if (const std::string problem = Unwritable(path, dir); !problem.empty())
+    throw std::invalid_argument(head + problem);
+}
+
+void CheckOutputDirectory(const std::string& flag, const std::string& given,
+                          const std::vector<NamedInput>& inputs) {
+  namespace fs = std::filesystem;
+  if (given.empty()) throw std::invalid_argument(flag + " is empty: give the directory to write");
+  const std::string head = "cannot write " + flag + " " + given + ": ";
+  fs::path out = fs::absolute(given).lexically_normal();
+  if (out.filename().empty()) out = out.parent_path();  // "dir/" names dir
+  const std::string parent = out.parent_path().string();
+  if (const std::string problem = DirectoryProblem(parent); !problem.empty())
+    throw std::invalid_argument(head + problem);
+  if (const std::string problem = Unwritable(out.string(), parent); !problem.empty())
+    throw std::invalid_argument(head + problem);
+  std::error_code ec;
+  const fs::path dir = fs::canonical(out, ec);
+  if (ec) return;  // a new directory holds no input
+  for (const NamedInput& in : inputs) {
+    if (in.path.empty()) continue;
+    const fs::path file = fs::canonical(in.path, ec);
+    if (ec) continue;
+    const fs::path rel = file.lexically_relative(dir);
+    if (rel.empty() || *rel.begin() == "..") continue;
+    throw std::invalid_argument(flag + " " + given +
+                                (rel == "." ? " names the same file as " : " contains ") + in.flag +
+                                " (" + in.path +
+                                "): the directory is replaced as a whole, which would remove "
+                                "the input");
   }
 }
 

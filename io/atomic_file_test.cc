@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cstdlib>
@@ -106,6 +107,75 @@ TEST_CASE("atomic file: a symlink's target is replaced, a FIFO is refused, modes
   CHECK(fs::status(target).permissions() == (fs::perms::owner_read | fs::perms::owner_write));
   CHECK(ReadFile(link.string()) == "newer");
   CHECK(EntriesIn(dir) == 4);  // real, link, dangling, pipe: no temporary left
+}
+
+TEST_CASE("output check: the same file as an input, by identity not by name", "[io][atomic]") {
+  const fs::path dir = ScratchDir("check-same");
+  const std::string in = (dir / "uy.csv").string();
+  WriteFileAtomic(in, "u,y\n");
+  fs::create_symlink("uy.csv", dir / "link.csv");
+  fs::create_hard_link(dir / "uy.csv", dir / "hard.csv");
+  for (const fs::path& out :
+       {dir / "uy.csv", dir / "." / "uy.csv", dir / "link.csv", dir / "hard.csv"})
+    CHECK_THROWS_WITH(
+        CheckOutputFile("--out", out.string(), {{"--model", ""}, {"--data", in}}),
+        Catch::Contains("--out " + out.string() + " names the same file as --data (" + in + ")"));
+  WriteFileAtomic((dir / "other.csv").string(), "x");
+  CHECK_NOTHROW(CheckOutputFile("--out", (dir / "other.csv").string(), {{"--data", in}}));
+  CHECK_NOTHROW(CheckOutputFile("--out", (dir / "new.csv").string(), {{"--data", in}}));
+  CHECK(EntriesIn(dir) == 4);  // the probe file is removed
+}
+
+TEST_CASE("output check: names the flag and why the target cannot be written", "[io][atomic]") {
+  const fs::path dir = ScratchDir("check-target");
+  CHECK_THROWS_WITH(CheckOutputFile("--out", ""), Catch::Contains("--out is empty"));
+  const std::string file = (dir / "u.csv").string();
+  WriteFileAtomic(file, "u\n");
+  for (const std::string& out : {file + "/m.json", file + "/sub/m.json"})
+    CHECK_THROWS_WITH(
+        CheckOutputFile("--out", out),
+        Catch::Contains("cannot write --out " + out + ": " + file + " is not a directory"));
+  CHECK_THROWS_WITH(WriteFileAtomic(file + "/m.json", "x"),
+                    Catch::Contains(file + " is not a directory"));
+  const std::string missing = (dir / "missing").string();
+  CHECK_THROWS_WITH(CheckOutputFile("--out", missing + "/m.json"),
+                    Catch::Contains("directory " + missing + " does not exist"));
+  CHECK_THROWS_WITH(CheckOutputFile("--out", dir.string()), Catch::Contains("it is a directory"));
+  REQUIRE(::mkfifo((dir / "pipe").c_str(), 0600) == 0);
+  CHECK_THROWS_WITH(CheckOutputFile("--out", (dir / "pipe").string()),
+                    Catch::Contains("not a regular file"));
+  // Not writable: as root only a directory such as /sys refuses a new file (access() says yes).
+  std::string ro = "/sys";
+  if (::geteuid() != 0) {
+    ro = (dir / "ro").string();
+    fs::create_directory(ro);
+    fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
+  }
+  if (fs::is_directory(ro)) {
+    CHECK_THROWS_WITH(CheckOutputFile("--out", ro + "/m.json"),
+                      Catch::Contains("cannot write --out " + ro + "/m.json: directory " + ro +
+                                      " is not writable"));
+    CHECK_THROWS_WITH(WriteFileAtomic(ro + "/m.json", "x"),
+                      Catch::Contains(ro + "/m.json") && Catch::Contains("is not writable"));
+    CHECK_THROWS_AS(WriteFileAtomic(ro + "/m.json", "x"), InputError);
+  }
+}
+
+TEST_CASE("output check: a replaced directory must not hold an input", "[io][atomic]") {
+  const fs::path dir = ScratchDir("check-dir");
+  fs::create_directory(dir / "report");
+  const std::string data = (dir / "report" / "uy.csv").string();
+  WriteFileAtomic(data, "u,y\n");
+  const std::string out = (dir / "report").string();
+  CHECK_THROWS_WITH(CheckOutputDirectory("--out", out, {{"--config", ""}, {"--data", data}}),
+                    Catch::Contains("--out " + out + " contains --data (" + data + ")"));
+  CHECK_THROWS_WITH(CheckOutputDirectory("--out", out + "/", {{"--data", out}}),
+                    Catch::Contains("names the same file as --data"));
+  CHECK_NOTHROW(CheckOutputDirectory("--out", (dir / "new").string(), {{"--data", data}}));
+  CHECK_THROWS_WITH(CheckOutputDirectory("--out", data + "/r"),
+                    Catch::Contains(data + " is not a directory"));
+  CHECK_THROWS_WITH(CheckOutputDirectory("--out", ""), Catch::Contains("--out is empty"));
+  CHECK(EntriesIn(dir) == 1);
 }
 
 TEST_CASE("atomic file: ReadFile names the path of what it cannot read", "[io][atomic]") {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <regex>
 #include <stdexcept>
 
 #include "core/format.h"
@@ -20,16 +21,18 @@ double ParseQuantity(const std::string& tok, const std::string& what,
     const std::string s = suffix;
     if (tok.size() > s.size() && tok.compare(tok.size() - s.size(), s.size(), s) == 0) {
       const std::string num = tok.substr(0, tok.size() - s.size());
+      // Decimal text only: std::stod read "0x14Hz" as 20 Hz.
+      static const std::regex decimal("([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][+-]?[0-9]+)?");
       size_t used = 0;
       double v = 0;
       try {
-        v = std::stod(num, &used);
+        if (std::regex_match(num, decimal)) v = std::stod(num, &used);
       } catch (const std::exception&) {
         used = 0;
       }
       if (used != num.size() || !std::isfinite(v) || !(v > 0))
         throw std::invalid_argument("reference " + what + " '" + tok +
-                                    "' must be a positive number");
+                                    "' must be a positive decimal number");
       return v * scale;
     }
   }

@@ -40,6 +40,12 @@ TEST_CASE("reference syntax") {
        {"square:20Hz:1um", "sine:20:1um", "sine:-20Hz:1um", "sine:20Hz", "sine:20Hz:xum",
         "csv:", "sine:20Hz:1e308um", "triangle:20Hz:1.000001e6um"})
     CHECK_THROWS_AS(ParseReference(bad), std::invalid_argument);
+  // Decimal text only: std::stod read 0x14 as 20 and took leading spaces.
+  for (const char* bad :
+       {"sine:0x14Hz:1um", "sine:20Hz:0x1p0um", "sine: 20Hz:1um", "sine:infHz:1um"})
+    CHECK_THROWS_WITH(ParseReference(bad), Catch::Contains("decimal"));
+  CHECK(ParseReference("sine:020Hz:.5um").freq_hz == 20.0);
+  CHECK(ParseReference("sine:020Hz:.5um").amplitude_um == 0.5);
   CHECK(ParseReference("sine:20Hz:1e6um").amplitude_um == 1e6);  // the bound itself passes
   // A fundamental at Nyquist (2 samples a period: a sine samples to 0) and a run beyond
   // kMaxSimulatedSamples are refused before anything is allocated.
