@@ -871,6 +871,18 @@ else
 fi
 
 echo "== verify: options it would ignore, reference periods"
+# A feedback design on data: its two values are information, not a failed check.
+if expect_ok "design: pid-notch preset" "$T/pid.json" \
+  design --variant pid-notch --preset paper-noncausal-fir --out "$T/pid.json" &&
+  expect_ok "verify: pid-notch on an ETFE" "$T/out/v_pid.json" \
+    verify --design "$T/pid.json" --plant "$T/etfe_good.csv" --out "$T/out/v_pid.json"; then
+  if grep -qE "loop-on-data .* info" "$T/stdout" && grep -qE "sensitivity-on-data .* info" "$T/stdout" &&
+    ! grep -q FAIL "$T/stdout" && grep -q '"informational": true' "$T/out/v_pid.json"; then
+    note_pass "verify: a feedback design on data reports loop gain and sensitivity as info"
+  else
+    note_fail "verify: feedback design on data not reported as info"
+  fi
+fi
 for c in "--reference triangle:40Hz:5um" "--eigen" "--noise-um 0.1" "--adc-lsb-um 0.01" \
   "--periods 10"; do
   expect_error "verify: ETFE plant with $c" absent "$T/out/v.json" \

@@ -86,6 +86,7 @@ nlohmann::json CheckJson(const CheckResult& c) {
           {"value", c.value},
           {"bound", c.bound},
           {"pass", c.pass},
+          {"informational", c.informational},
           {"worst_freq_hz", std::isfinite(c.worst_freq_hz) ? nlohmann::json(c.worst_freq_hz)
                                                            : nlohmann::json(nullptr)},
           {"message", c.message}};
@@ -94,7 +95,9 @@ nlohmann::json CheckJson(const CheckResult& c) {
 void PrintChecks(const std::vector<CheckResult>& cs) {
   for (const CheckResult& c : cs)
     std::printf("  %-22s %12.6g < %-6g %-4s %s\n", c.name.c_str(), c.value, c.bound,
-                c.pass ? "pass" : "FAIL",
+                c.informational ? "info"
+                : c.pass        ? "pass"
+                                : "FAIL",
                 std::isfinite(c.worst_freq_hz)
                     ? ("at " + std::to_string(c.worst_freq_hz) + " Hz").c_str()
                     : "");
