@@ -13,6 +13,7 @@
 #include "io/atomic_file.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
+#include "variants/fir_design.h"
 #include "variants/pid_notch.h"
 
 namespace rcbench {
@@ -139,6 +140,105 @@ const VariantSchema& SchemaOf(const std::string& variant) {
   for (const VariantSchema& s : kSchemas)
     if (s.variant == variant) return s;
   throw std::logic_error("design_file: no schema for variant '" + variant + "'");
+}
+
+// The range each design function allows for a spec value (the spec structs' comments in
+// variants/*.h): a value outside it is one no design could have written. `nyquist`: the
+// upper end is 1/(2 Ts) of the design's sample_period_s. Keys checked exactly against the
+// blocks (period_samples, m1/m2, taps, shift, notch) and unbounded ones (kp, kd_s, snr_db)
+// are not listed.
+struct SpecRange {
+  const char* key;
+  double lo, hi;
+  bool lo_open, hi_open, nyquist, whole;
+  const char* unit;
+  const char* by;  // the design function
+};
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kLastWindow = static_cast<double>(static_cast<int>(Window::kKaiser));
+
+const std::vector<SpecRange>& SpecRangesOf(const std::string& variant) {
+  // notch_freq_hz, notch_zeta: DesignInverseNotch; windows: the Window numbers 0..4.
+  static const std::vector<SpecRange> kPid = {
+      {"ki_per_s", 0, 1e6, false, false, false, false, " V/(um s)", "DesignPid"},
+      {"notch_freq_hz", 0, 0, true, true, true, false, " Hz", "DesignInverseNotch"},
+      {"notch_zeta", 0, 1, false, true, false, false, "", "DesignInverseNotch"}};
+  static const std::vector<SpecRange> kStandard = {
+      {"q_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignButterworth1"},
+      {"d_ki_per_s", 0, 1e6, true, false, false, false, " V/(um s)", "DesignStandardRc"},
+      {"notch_freq_hz", 0, 0, true, true, true, false, " Hz", "DesignInverseNotch"},
+      {"notch_zeta", 0, 1, false, true, false, false, "", "DesignInverseNotch"}};
+  static const std::vector<SpecRange> kNoncausal = {
+      {"cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignLowPassFir"},
+      {"window", 0, kLastWindow, false, false, false, true, "", "DesignNoncausalFirRc"},
+      {"kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false, "", "DesignNoncausalFirRc"},
+      {"rc_gain", 0, 2, true, true, false, false, "", "DesignNoncausalFirRc"},
+      {"c_ki_per_s", 0, 1e6, false, false, false, false, " V/(um s)", "DesignNoncausalFirRc"}};
+  static const std::vector<SpecRange> kZpetc = {
+      {"h1_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignZpetcRc"},
+      {"h1_window", 0, kLastWindow, false, false, false, true, "", "DesignZpetcRc"},
+      {"h1_kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false, "", "DesignZpetcRc"},
+      {"unacceptable_radius", 0, 1, true, false, false, false, "", "FactorForZpetc"},
+      {"d", 0, kMaxPeriodSamples, false, false, false, true, " samples", "FactorForZpetc"},
+      {"s", 0, static_cast<double>(kMaxSosOrder), false, false, false, true, " zeros",
+       "FactorForZpetc"}};
+  static const std::vector<SpecRange> kFirInverse = {
+      {"h1_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignFirInverseRc"},
+      {"h1_window", 0, kLastWindow, false, false, false, true, "", "DesignFirInverseRc"},
+      {"inverse_window", 0, kLastWindow, false, false, false, true, "", "DesignFirInverseRc"},
+      {"h1_kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false, "", "DesignFirInverseRc"},
+      {"inverse_kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false, "",
+       "DesignFirInverseRc"},
+      {"inverse_max_hz", 0, kInf, false, true, false, false, " Hz", "DesignFirInverseRc"}};
+  if (variant == "pid-notch") return kPid;
+  if (variant == "standard-rc") return kStandard;
+  if (variant == "noncausal-fir-rc") return kNoncausal;
+  if (variant == "zpetc-rc") return kZpetc;
+  return kFirInverse;
+}
+
+void CheckSpecRanges(const ControllerDesign& d, const std::string& file) {
+  const double nyquist = 0.5 / d.sample_period_s;
+  auto bound = [](double x) {
+    std::ostringstream os;
+    os.precision(10);
+    os << x;
+    return os.str();
+  };
+  for (const SpecRange& r : SpecRangesOf(d.variant)) {
+    const auto it = d.spec.find(r.key);
+    if (it == d.spec.end()) continue;
+    const double v = it->second, hi = r.nyquist ? nyquist : r.hi;
+    const bool ok = (r.lo_open ? v > r.lo : v >= r.lo) && (r.hi_open ? v < hi : v <= hi) &&
+                    (!r.whole || v == std::floor(v));
+    if (ok) continue;
+    const std::string range =
+        std::string(r.whole ? "a whole number in " : "") + (r.lo_open ? "(" : "[") + bound(r.lo) +
+        ", " + (hi == kInf ? std::string("inf") : bound(hi)) + (r.hi_open ? ")" : "]") + r.unit;
+    Fail(file, std::string("spec.") + r.key,
+         "= " + bound(v) + ", allowed " + range +
+             (r.nyquist ? " (below Nyquist at sample_period_s = " + bound(d.sample_period_s) + " s)"
+                        : std::string()) +
+             ", the range of " + r.by + ": no design has another value");
+  }
+  // B_u(1), the DC gain of the unacceptable zeros: FactorForZpetc refuses |B_u(1)| < 1e-9.
+  if (d.variant == "zpetc-rc")
+    if (const auto it = d.spec.find("b_u_dc");
+        it != d.spec.end() && !(std::abs(it->second) >= 1e-9))
+      Fail(file, "spec.b_u_dc",
+           "= " + bound(it->second) +
+               ", allowed |b_u_dc| >= 1e-09: FactorForZpetc refuses a zero at z = 1");
+  // fir-inverse-rc's filled and zeroed bins are counts among its N/2 + 1 bins.
+  if (d.variant == "fir-inverse-rc")
+    for (const char* key : {"filled_bins", "zeroed_bins"})
+      if (const auto it = d.spec.find(key); it != d.spec.end()) {
+        const double v = it->second, bins = d.period_samples / 2 + 1;
+        if (!(v >= 0.0 && v <= bins && v == std::floor(v)))
+          Fail(file, std::string("spec.") + key,
+               "= " + bound(v) + ", allowed a whole number in [0, " + bound(bins) +
+                   "] (the N/2 + 1 bins of N = " + std::to_string(d.period_samples) + ")");
+      }
 }
 
 // Gains and spec values that restate a block's coefficient (Ki against block D's integral
@@ -285,6 +385,7 @@ void CheckAgainstVariant(const ControllerDesign& d, const std::string& file) {
         Fail(file, std::string(section) + "." + k,
              std::string("unknown key for variant '") + d.variant +
                  "' (allowed: " + Join(*allowed) + ")");
+  CheckSpecRanges(d, file);
   const auto lo = d.gains.find("u_min_v"), hi = d.gains.find("u_max_v");
   if (lo != d.gains.end() && hi != d.gains.end() && !(lo->second < hi->second))
     Fail(file, "gains.u_max_v",

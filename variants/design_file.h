@@ -22,7 +22,9 @@ nlohmann::ordered_json DesignToJson(const ControllerDesign& d);
 // H1's centre lag + H2's delay; 0 for pid-notch), m1/m2 and L/fir_taps/h1_taps/d + s/
 // inverse_shift_samples exactly, PID gains (Kp, Ki, Kd and their spec copies) against
 // their block's terms to 1e-9 of its coefficient scale (kGainRelTol, design_file.cc).
-// Filter shapes (cut-offs, windows, notch, ZPETC factors) are not re-derived.
+// Filter shapes (cut-offs, windows, notch, ZPETC factors) are not re-derived, but a spec
+// value outside its design function's range (a cut-off or notch not in (0, Nyquist), ...)
+// is refused: no design could have written it.
 ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::string& file);
 // ParseOrderedJson (syntax errors with line and column, repeated keys with their path and
 // line) and DesignFromJson.

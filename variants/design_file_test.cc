@@ -310,5 +310,60 @@ TEST_CASE("design files: gains, spec and period that disagree with the blocks ar
   }
 }
 
+TEST_CASE("design files: spec values outside their design function's range are refused",
+          "[design_file]") {
+  struct Case {
+    std::string variant, key;
+    double value;
+    std::string expect;  // the refused field, or "(accepted)"
+  };
+  // The presets run at 10 kHz: Nyquist 5 kHz.
+  const std::vector<Case> cases{
+      {"pid-notch", "notch_freq_hz", 9000.0, "spec.notch_freq_hz"},
+      {"pid-notch", "notch_freq_hz", 5000.0, "spec.notch_freq_hz"},
+      {"pid-notch", "notch_freq_hz", 4999.0, "(accepted)"},
+      {"pid-notch", "notch_zeta", -1.0, "spec.notch_zeta"},
+      {"pid-notch", "notch_zeta", 1.0, "spec.notch_zeta"},
+      {"standard-rc", "q_cutoff_hz", -5.0, "spec.q_cutoff_hz"},
+      {"standard-rc", "q_cutoff_hz", 0.0, "spec.q_cutoff_hz"},
+      {"standard-rc", "notch_freq_hz", 9000.0, "spec.notch_freq_hz"},
+      {"standard-rc", "notch_zeta", -1.0, "spec.notch_zeta"},
+      {"noncausal-fir-rc", "cutoff_hz", 6000.0, "spec.cutoff_hz"},
+      {"noncausal-fir-rc", "window", 5.0, "spec.window"},
+      {"noncausal-fir-rc", "window", 1.5, "spec.window"},
+      {"noncausal-fir-rc", "kaiser_beta", 101.0, "spec.kaiser_beta"},
+      {"zpetc-rc", "h1_cutoff_hz", -1.0, "spec.h1_cutoff_hz"},
+      {"zpetc-rc", "h1_window", -1.0, "spec.h1_window"},
+      {"zpetc-rc", "unacceptable_radius", 1.5, "spec.unacceptable_radius"},
+      {"zpetc-rc", "s", 0.5, "spec.s"},
+      {"zpetc-rc", "b_u_dc", 0.0, "spec.b_u_dc"},
+      {"fir-inverse-rc", "inverse_window", 7.0, "spec.inverse_window"},
+      {"fir-inverse-rc", "inverse_kaiser_beta", -2.0, "spec.inverse_kaiser_beta"},
+      {"fir-inverse-rc", "inverse_max_hz", -1.0, "spec.inverse_max_hz"},
+      {"fir-inverse-rc", "filled_bins", 500.0, "spec.filled_bins"},
+      {"fir-inverse-rc", "zeroed_bins", 126.0, "(accepted)"},  // N/2 + 1 of N = 250
+  };
+  std::map<std::string, Json> good;
+  for (const std::string& v : VariantNames())
+    good[v] = DesignToJson(DesignFromPreset(v, OwnPreset(v)));
+  for (const Case& c : cases) {
+    CAPTURE(c.variant, c.key, c.value);
+    Json j = good.at(c.variant);
+    REQUIRE(j["spec"].contains(c.key));
+    j["spec"][c.key] = c.value;
+    CHECK(RefusedField(j) == c.expect);
+  }
+  // The message names the value, the range and the function whose range it is.
+  Json j = good.at("standard-rc");
+  j["spec"]["q_cutoff_hz"] = -5.0;
+  try {
+    DesignFromJson(j, "d.json");
+    FAIL("q_cutoff_hz = -5 accepted");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("= -5") && Catch::Contains("(0, 5000) Hz") &&
+                             Catch::Contains("DesignButterworth1"));
+  }
+}
+
 }  // namespace
 }  // namespace rcbench
