@@ -38,6 +38,10 @@ nlohmann::json ResultsToJson(const ResultSet& r) {
 ResultSet ResultsFromJson(const nlohmann::json& j, const std::string& file) {
   if (!j.is_object() || !j.contains("results") || !j["results"].is_array())
     throw InputError(file, 0, "results", "must be an array under the top-level object");
+  // Exactly the keys ResultsToJson writes: a misspelt key is an error, not ignored.
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it.key() != "schema" && it.key() != "results")
+      throw InputError(file, 0, it.key(), "unknown top-level key (allowed: schema, results)");
   if (j.contains("schema") && j["schema"] != "rcbench-results/1")
     throw InputError(file, 0, "schema", "must be \"rcbench-results/1\"");
   ResultSet r;
@@ -46,6 +50,11 @@ ResultSet ResultsFromJson(const nlohmann::json& j, const std::string& file) {
     const std::string where = "results[" + std::to_string(i) + "]";
     if (!e.is_object() || !e.contains("id") || !e["id"].is_string())
       throw InputError(file, 0, where + ".id", "must be a string");
+    for (auto it = e.begin(); it != e.end(); ++it)
+      if (it.key() != "id" && it.key() != "value" && it.key() != "note")
+        throw InputError(file, 0, where + "." + it.key(),
+                         "unknown key (allowed: id, value, note) in the entry of id '" +
+                             e["id"].get<std::string>() + "'");
     ResultValue v;
     v.id = e["id"].get<std::string>();
     if (!e.contains("value")) throw InputError(file, 0, where + ".value", "is missing");
@@ -57,7 +66,10 @@ ResultSet ResultsFromJson(const nlohmann::json& j, const std::string& file) {
       v.value = e["value"].get<bool>() ? 1.0 : 0.0;
     else
       throw InputError(file, 0, where + ".value", "must be a number, boolean or null");
-    if (e.contains("note") && e["note"].is_string()) v.note = e["note"].get<std::string>();
+    if (e.contains("note")) {
+      if (!e["note"].is_string()) throw InputError(file, 0, where + ".note", "must be a string");
+      v.note = e["note"].get<std::string>();
+    }
     if (r.Find(v.id)) throw InputError(file, 0, where + ".id", "duplicate id '" + v.id + "'");
     r.results.push_back(v);
   }

@@ -30,7 +30,9 @@ struct ResultSet {
 };
 
 nlohmann::json ResultsToJson(const ResultSet& r);
-// Throws InputError naming the file and field for a malformed file.
+// Throws InputError naming the file and field for a malformed file, a key other than those
+// ResultsToJson writes (top level: schema, results; entry: id, value, note) or a note that
+// is not a string.
 ResultSet ResultsFromJson(const nlohmann::json& j, const std::string& file);
 ResultSet ReadResults(const std::string& path);
 void WriteResults(const std::string& path, const ResultSet& r);

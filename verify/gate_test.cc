@@ -122,6 +122,34 @@ TEST_CASE("results round-trip, with null for non-finite values") {
       InputError);
 }
 
+// The field an InputError names for a results.json text, or "(accepted)".
+std::string RefusedResultsField(const std::string& text) {
+  try {
+    ResultsFromJson(nlohmann::json::parse(text), "r.json");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("r.json"));
+    return e.field();
+  }
+  return "(accepted)";
+}
+
+TEST_CASE("results: keys the writer does not write are refused, naming file and key") {
+  // An extra key in an entry or at the top level used to be ignored.
+  CHECK(RefusedResultsField(R"({"results": [{"id": "a", "value": 1, "extra": 3}]})") ==
+        "results[0].extra");
+  CHECK(RefusedResultsField(R"({"results": [{"id": "a", "value": 1}], "junk": 1})") == "junk");
+  CHECK(RefusedResultsField(R"({"results": [{"id": "a", "value": 1, "note": 2}]})") ==
+        "results[0].note");
+  CHECK(
+      RefusedResultsField(
+          R"({"schema": "rcbench-results/1", "results": [{"id": "a", "value": 1, "note": "n"}]})") ==
+      "(accepted)");
+  // Everything ResultsToJson writes (verify --all --out, the report's results.json) reads back.
+  ResultSet r;
+  r.results = {{"a", 1.5, "why"}, {"b", NAN, ""}, {"c", -2.0, ""}};
+  CHECK(RefusedResultsField(ResultsToJson(r).dump(1)) == "(accepted)");
+}
+
 TEST_CASE("the committed gates file covers every variant, stage, reference and claim") {
   const auto gates = ReadGates(std::string(RCBENCH_SOURCE_DIR) + "/verify/gates.toml");
   std::set<std::string> ids;
