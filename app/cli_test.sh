@@ -683,6 +683,118 @@ for c in "gates_big.toml:4 2^53" "gates_inf.toml:4 finite" "gates_nan.toml:4 fin
     gate --results "$T/gate_results.json" --gates "$T/${1%%:*}"
 done
 
+echo "== input data: one ETFE reader, metadata against flags, strict results and spec"
+# uy250.csv: a seeded random binary period of 250 samples, 6 periods, through
+# y[n] = 1.2 y[n-1] - 0.5 y[n-2] + 0.3 u[n-2] (dead time 2); rate and period as metadata.
+awk 'BEGIN { srand(1); for (i = 0; i < 250; i++) p[i] = rand() < 0.5 ? -1 : 1;
+  print "# sample_rate_hz = 10000"; print "# period_samples = 250"; print "u,y";
+  y1 = 0; y2 = 0; u1 = 0; u2 = 0;
+  for (n = 0; n < 1500; n++) { u = p[n % 250]; y = 1.2 * y1 - 0.5 * y2 + 0.3 * u2;
+    printf "%d,%.17g\n", u, y; y2 = y1; y1 = y; u2 = u1; u1 = u } }' >"$T/uy250.csv"
+# identify checked --period-samples against the data's '# period_samples = 250' only by
+# the row count, and let --sample-rate-hz override the data's rate.
+expect_error "identify: --period-samples against the data's period_samples" absent \
+  "$T/out/etfe.csv" "uy250.csv:2|period_samples|250|--period-samples is 125" \
+  identify --data "$T/uy250.csv" --period-samples 125 --out "$T/out/etfe.csv"
+expect_error "identify: --sample-rate-hz against the data's sample_rate_hz" absent \
+  "$T/out/etfe.csv" "uy250.csv:1|sample_rate_hz|10000 Hz|--sample-rate-hz is 20000" \
+  identify --data "$T/uy250.csv" --period-samples 250 --sample-rate-hz 20000 --out "$T/out/etfe.csv"
+if expect_ok "identify: the 250-sample ETFE" "$T/etfe250.csv" \
+  identify --data "$T/uy250.csv" --period-samples 250 --discard 2 --out "$T/etfe250.csv"; then
+  # fit: a flag against the file's rate; the delay search wrapped around the 250-bin grid
+  # (z^-249 = z^+1: "delay 249, CONVERGENCE" for a plant with delay 2); option errors
+  # named the file and FitRational's fields ("etfe.csv: FitRational: need 0 <= min_delay").
+  fit_bad() {  # fit_bad NAME PATTERNS ARGS...
+    local name=$1 patterns=$2
+    shift 2
+    expect_error "fit: $name" absent "$T/out/fit.json" "$patterns" \
+      fit --etfe "$T/etfe250.csv" "$@" --out "$T/out/fit.json"
+  }
+  fit_bad "--sample-rate-hz against the ETFE's rate" \
+    "etfe250.csv|sample_period_s|(10000 Hz)|--sample-rate-hz 20000" --sample-rate-hz 20000
+  fit_bad "--max-delay beyond the ETFE's period" \
+    "--max-delay must be in [0, 124]|M = 250|got 300" \
+    --num-order 6 --den-order 6 --max-freq-hz 2000 --max-delay 300
+  fit_bad "--max-delay beyond half the period" "--max-delay must be in [0, 124]|got 125" \
+    --max-delay 125
+  fit_bad "negative --max-delay" "--max-delay must be in [0, 124]|got -4" --max-delay -4
+  fit_bad "--delay at the period" "--delay must be auto or in [0, 249]|M = 250|got 250" \
+    --delay 250
+  fit_bad "--max-freq-hz inf" "--max-freq-hz must be 0|got inf" --max-freq-hz inf
+  fit_bad "--max-freq-hz above Nyquist" "--max-freq-hz must be 0|5000] Hz|got 6000" \
+    --max-freq-hz 6000
+  fit_bad "negative --den-order" "--den-order must be in [0, 20], got -5" --den-order -5
+  fit_bad "--num-order above 20" "--num-order must be in [0, 20], got 25" --num-order 25
+  fit_bad "--max-delay with a given --delay" "--max-delay|--delay 2" --delay 2 --max-delay 5
+  fit_bad "orders with too few points in the band" \
+    "orders 6/6 need at least 7 points|etfe250.csv has 5 up to --max-freq-hz 200" \
+    --num-order 6 --den-order 6 --max-freq-hz 200
+fi
+# ETFEs the readers took with different rigour: verify gave a verdict on points beyond
+# Nyquist and below 0 Hz, and on data at another sample period; design --etfe took a bin
+# twice with other values, unsorted rows and a frequency that disagrees with its bin.
+printf '# sample_rate_hz = 10000\nfreq_hz,re,im\n100,1,0\n15000,1,0\n' >"$T/etfe_15k.csv"
+printf '# sample_rate_hz = 10000\nfreq_hz,re,im\n-10,1,0\n100,1,0\n' >"$T/etfe_neg.csv"
+printf '# sample_period_s = 0.0002\nfreq_hz,re,im\n100,1,0\n200,1,0\n' >"$T/etfe_2e4.csv"
+grid='# sample_period_s = 0.0001\n# period_samples = 250\nfreq_hz,re,im,bin\n'
+printf "${grid}40,1,0,1\n40,2,0.5,1\n80,1,0,2\n" >"$T/etfe_dupbin.csv"
+printf "${grid}80,1,0,2\n40,1,0,1\n" >"$T/etfe_unsorted.csv"
+printf "${grid}40,1,0,1\n90,1,0,2\n" >"$T/etfe_binfreq.csv"
+for c in "etfe_dupbin.csv:5|'bin'|twice|first at line 4" "etfe_unsorted.csv:5|freq_hz|ascending" \
+  "etfe_binfreq.csv:5|freq_hz|bin 2"; do
+  expect_error "design --etfe: ${c%%:*}" absent "$T/out/design.json" "$c" \
+    design --variant fir-inverse-rc --etfe "$T/${c%%:*}" --out "$T/out/design.json"
+done
+if expect_ok "design: preset zpetc-rc (input data)" "$T/in_zpetc.json" \
+  design --variant zpetc-rc --preset paper-fir-inversion --out "$T/in_zpetc.json"; then
+  for c in "etfe_15k.csv:4|freq_hz|[0, 5000]" "etfe_neg.csv:3|freq_hz|= -10 Hz" \
+    "etfe_2e4.csv:1|sample_period_s|0.0002 s|in_zpetc.json) is 0.0001 s"; do
+    expect_error "verify --plant ${c%%:*}" absent "$T/out/verify.json" "$c" \
+      verify --design "$T/in_zpetc.json" --plant "$T/${c%%:*}" --out "$T/out/verify.json"
+  done
+  # A csv reference's '# sample_rate_hz = 5000' was ignored for a 10 kHz design.
+  awk 'BEGIN { print "# sample_rate_hz = 5000"; print "r_um";
+    for (i = 0; i < 250; i++) printf "%.17g\n", sin(2 * 3.141592653589793 * i / 250) }' >"$T/r5k.csv"
+  expect_error "verify: csv reference at another sample rate" absent "$T/out/verify.json" \
+    "r5k.csv:1|sample_rate_hz|5000 Hz|in_zpetc.json) is 10000 Hz" \
+    verify --design "$T/in_zpetc.json" --plant paper-fir-inversion --reference "csv:$T/r5k.csv" \
+    --out "$T/out/verify.json"
+  # --plant chose the kind by a lower-case extension: "unknown plant preset 'm000.JSON'".
+  if expect_ok "plant: a model for --plant" "$T/m000.json" plant --preset paper-fir-inversion \
+    --out "$T/m000.json"; then
+    cp "$T/m000.json" "$T/M000.JSON"
+    cp "$T/m000.json" "$T/m000_model"
+    expect_ok "verify --plant M000.JSON (extension in upper case)" "$T/out/verify_upper.json" \
+      verify --design "$T/in_zpetc.json" --plant "$T/M000.JSON" --out "$T/out/verify_upper.json"
+    expect_ok "verify --plant a model file without extension" "$T/out/verify_noext.json" \
+      verify --design "$T/in_zpetc.json" --plant "$T/m000_model" --out "$T/out/verify_noext.json"
+  fi
+  expect_error "verify --plant: neither a preset nor a file" absent "$T/out/verify.json" \
+    "unknown plant preset 'no-such-stage'|presets: paper-fir-inversion|model .json / ETFE .csv file" \
+    verify --design "$T/in_zpetc.json" --plant no-such-stage --out "$T/out/verify.json"
+fi
+# results.json: keys the writer does not write were ignored.
+printf '{"results": [{"id": "x", "value": 1, "extra": 3}]}\n' >"$T/results_extra.json"
+printf '{"schema": "rcbench-results/1", "results": [{"id": "x", "value": 1}], "junk": 1}\n' \
+  >"$T/results_junk.json"
+expect_error "gate: unknown key in a results entry" absent "$T/out/gate_none" \
+  "results_extra.json|'results[0].extra'|unknown key" \
+  gate --results "$T/results_extra.json" --gates "$SRC/verify/gates.toml"
+expect_error "gate: unknown top-level results key" absent "$T/out/gate_none" \
+  "results_junk.json|'junk'|unknown top-level key" \
+  gate --results "$T/results_junk.json" --gates "$SRC/verify/gates.toml"
+# design.json spec values no design function could have written (export exited 0).
+if expect_ok "design: preset standard-rc (input data)" "$T/in_standard.json" \
+  design --variant standard-rc --preset paper-noncausal-fir --out "$T/in_standard.json"; then
+  for c in "q_cutoff_hz -5 (0, 5000) Hz" "notch_freq_hz 9000 (0, 5000) Hz" "notch_zeta -1 [0, 1)"; do
+    set -- $c
+    sed "s/\"$1\": *[-+0-9.eE]*/\"$1\": $2/" "$T/in_standard.json" >"$T/spec_$1.json"
+    expect_error "export: spec.$1 = $2" absent "$T/out/controller.h" \
+      "spec_$1.json|'spec.$1'|= $2|allowed $3 $4" \
+      export --design "$T/spec_$1.json" --lang c --out "$T/out/controller.h"
+  done
+fi
+
 echo
 echo "cli_test: $pass passed, $fail failed, $skip skipped"
 for s in "${skipped[@]}"; do echo "  skipped: $s"; done

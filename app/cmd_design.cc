@@ -2,8 +2,8 @@
 //                [--period-samples N] [--fir-taps L] [--cutoff-hz F] [--window W [--kaiser-beta B]]
 //                --out design.json
 // Designs one controller and writes its design file (variants/design_file.h).
-// etfe.csv: columns freq_hz, re, im (an optional bin column); metadata
-// "# sample_period_s = Ts" and "# period_samples = M" (the ETFE's DFT grid).
+// etfe.csv (plant/etfe_file.h): columns freq_hz, re, im (optional var, bin); metadata
+// "# sample_period_s = Ts" (or sample_rate_hz) and "# period_samples = M" (the DFT grid).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,9 +14,9 @@
 
 #include "app/commands.h"
 #include "core/format.h"
-#include "io/csv.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
+#include "plant/etfe_file.h"
 #include "plant/frequency_response_data.h"
 #include "variants/design_file.h"
 #include "variants/fir_inverse_rc.h"
@@ -33,36 +33,6 @@ struct DesignOptions {
   // Whether the flag was on the command line (an explicit 0 is refused, not a default).
   bool period_given = false, taps_given = false, cutoff_given = false, beta_given = false;
 };
-
-FrequencyResponseData ReadEtfeCsv(const std::string& path) {
-  const CsvTable t = ReadCsv(path, {"freq_hz", "re", "im"});
-  FrequencyResponseData g;
-  const auto ts = MetadataNumber(t, "sample_period_s", 1e-9, 1.0);
-  if (!ts)
-    throw InputError(path, 1, "sample_period_s", "metadata '# sample_period_s = Ts' missing");
-  g.sample_period_s = *ts;
-  const auto m = MetadataInteger(t, "period_samples", 2, 10000000);
-  if (!m) throw InputError(path, 1, "period_samples", "metadata '# period_samples = M' missing");
-  g.period_samples = static_cast<int>(*m);
-  g.freq_hz = t.Column("freq_hz");
-  const auto& re = t.Column("re");
-  const auto& im = t.Column("im");
-  bool has_bin = false;
-  for (const auto& h : t.header) has_bin = has_bin || h == "bin";
-  for (std::size_t i = 0; i < t.rows(); ++i) {
-    g.value.emplace_back(re[i], im[i]);
-    g.variance.push_back(0.0);
-    const double k =
-        has_bin ? t.Column("bin")[i] : g.freq_hz[i] * g.period_samples * g.sample_period_s;
-    const double kr = std::round(k);
-    if (std::abs(k - kr) > 1e-6 || kr < 0)
-      throw InputError(
-          path, t.row_lines[i], "freq_hz",
-          "is not on the grid k / (M Ts) of period_samples = " + std::to_string(g.period_samples));
-    g.bin.push_back(static_cast<int>(kr));
-  }
-  return g;
-}
 
 // Runs a design from the data in `file` (a model or an ETFE, already read): a design error
 // (N <= d + s, a cut-off above the file's Nyquist, an inverse that overflows, ...) depends
@@ -169,7 +139,7 @@ ControllerDesign Design(const DesignOptions& o) {
     if (o.cutoff_given) s.h1_cutoff_hz = o.cutoff_hz;
     if (!o.window.empty()) s.inverse_window = ParseWindow(o.window);
     if (o.beta_given) s.inverse_kaiser_beta = o.kaiser_beta;
-    const FrequencyResponseData etfe = ReadEtfeCsv(o.etfe);
+    const FrequencyResponseData etfe = ReadEtfeFile(o.etfe, {.require_period_samples = true});
     return NamingInput(o.etfe, o, [&] { return DesignFirInverseRc(s, etfe); });
   }
   if (!o.etfe.empty())

@@ -1,20 +1,25 @@
 // rcbench fit --etfe etfe.csv [--num-order m --den-order n --delay d|auto]
 //             [--max-freq-hz F] [--sample-rate-hz F] --out model.json
-// Rational fit z^-d B/A (plant/rational_fit.h) of an ETFE file (columns freq_hz, re, im,
-// var; sample rate from the flag, else "# sample_rate_hz" or "# sample_period_s" metadata).
-// Orders not given are chosen by BIC; the delay is searched unless given. Writes
-// model.json (io/model_file.h) if the fit is finite and stable, else exits 1.
+// Rational fit z^-d B/A (plant/rational_fit.h) of an ETFE file (plant/etfe_file.h; the
+// sample rate from its metadata or --sample-rate-hz, which must agree if both are given).
+// Orders not given are chosen by BIC; the delay is searched unless given (on the ETFE's
+// M-bin grid: --delay < M, --max-delay <= (M-1)/2). Writes model.json (io/model_file.h)
+// if the fit is finite and stable, else exits 1.
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "app/commands.h"
-#include "io/csv.h"
+#include "core/format.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
+#include "plant/etfe_file.h"
 #include "plant/rational_fit.h"
 
 namespace rcbench::cli {
@@ -24,75 +29,97 @@ struct FitCliOptions {
   std::string etfe, out, delay = "auto";
   int num_order = -1, den_order = -1, max_delay = 10;
   double max_freq_hz = 0.0, sample_rate_hz = 0.0;
+  bool num_given = false, den_given = false, max_delay_given = false;
 };
 
-FrequencyResponseData ReadEtfe(const std::string& path, double sample_rate_hz) {
-  const CsvTable t = ReadCsv(path, {"freq_hz", "re", "im", "var"});
-  double ts = 0.0;
-  if (sample_rate_hz > 0.0) {
-    ts = 1.0 / sample_rate_hz;
-  } else if (const auto fs = MetadataNumber(t, "sample_rate_hz", 1e-6, 1e12)) {
-    ts = 1.0 / *fs;
-  } else if (const auto tsm = MetadataNumber(t, "sample_period_s", 1e-12, 1e6)) {
-    ts = *tsm;
-  } else {
-    throw InputError(path, 1, "sample_rate_hz",
-                     "sample rate unknown: give --sample-rate-hz F or a "
-                     "'# sample_rate_hz = F' line before the header");
-  }
-  FrequencyResponseData g;
-  g.sample_period_s = ts;
-  if (const auto m = MetadataInteger(t, "period_samples", 2, 10000000))
-    g.period_samples = static_cast<int>(*m);
-  const auto& f = t.Column("freq_hz");
-  const auto& re = t.Column("re");
-  const auto& im = t.Column("im");
-  const auto& var = t.Column("var");
-  const double nyquist = 0.5 / ts;
-  for (std::size_t i = 0; i < t.rows(); ++i) {
-    const int line = t.row_lines[i];  // past comments and blank lines between rows
-    if (!(f[i] >= 0.0 && f[i] <= nyquist * (1.0 + 1e-12)))
-      throw InputError(path, line, "freq_hz",
-                       "must be in [0, " + std::to_string(nyquist) + "] Hz (Nyquist)");
-    if (i > 0 && !(f[i] > f[i - 1]))
-      throw InputError(path, line, "freq_hz", "must be strictly ascending");
-    if (!(var[i] >= 0.0)) throw InputError(path, line, "var", "must be >= 0");
-    g.freq_hz.push_back(f[i]);
-    g.value.emplace_back(re[i], im[i]);
-    g.variance.push_back(var[i]);
-    if (g.period_samples > 0)
-      g.bin.push_back(static_cast<int>(std::lround(f[i] * g.period_samples * ts)));
-  }
-  return g;
-}
+constexpr int kMaxOrder = 20;            // RationalFitOptions' orders
+constexpr int kMaxGridlessDelay = 1000;  // RationalFitOptions' delays without a grid
 
+std::string G(double v) { return FormatSignificant(v, 10); }
+
+// The option checks that need no file, then the file, then those that need its grid.
 void Run(const FitCliOptions& o) {
-  if (o.sample_rate_hz < 0.0) throw std::invalid_argument("--sample-rate-hz must be > 0");
-  const FrequencyResponseData g = ReadEtfe(o.etfe, o.sample_rate_hz);
-  if (o.max_freq_hz != 0.0 && !(o.max_freq_hz >= g.freq_hz.front()))
-    throw std::invalid_argument("--max-freq-hz " + std::to_string(o.max_freq_hz) +
-                                " keeps no point of " + o.etfe + " (its first is at " +
-                                std::to_string(g.freq_hz.front()) +
-                                " Hz); allowed 0 (all) or >= " + std::to_string(g.freq_hz.front()));
+  for (const auto& [flag, given, v] : {std::tuple{"--num-order", o.num_given, o.num_order},
+                                       std::tuple{"--den-order", o.den_given, o.den_order}})
+    if (given && (v < 0 || v > kMaxOrder))
+      throw std::invalid_argument(std::string(flag) + " must be in [0, " +
+                                  std::to_string(kMaxOrder) + "], got " + std::to_string(v));
+  if (!(o.max_freq_hz >= 0.0 && std::isfinite(o.max_freq_hz)))
+    throw std::invalid_argument(
+        "--max-freq-hz must be 0 (every point) or a finite frequency > 0, "
+        "got " +
+        G(o.max_freq_hz));
+  std::optional<long> delay;
+  if (o.delay != "auto") {
+    std::size_t used = 0;
+    long d = -1;
+    try {
+      d = std::stol(o.delay, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (o.delay.empty() || !(std::isdigit(o.delay[0]) || o.delay[0] == '-') ||
+        used != o.delay.size())
+      throw std::invalid_argument("--delay must be auto or a whole number of samples, got '" +
+                                  o.delay + "'");
+    delay = d;
+    if (o.max_delay_given)
+      throw std::invalid_argument(
+          "--max-delay bounds the delay search (--delay auto); with --delay " + o.delay +
+          " there is none");
+  }
+  EtfeReadOptions ro;
+  if (o.sample_rate_hz > 0.0) {
+    ro.sample_period_s = 1.0 / o.sample_rate_hz;
+    ro.sample_period_origin = "--sample-rate-hz " + G(o.sample_rate_hz);
+  } else {
+    ro.sample_period_origin = "--sample-rate-hz F";
+  }
+  const FrequencyResponseData g = ReadEtfeFile(o.etfe, ro);
+  // On the ETFE's M-bin grid z^-M = 1: a delay is defined modulo M, and one beyond M/2 is
+  // the lead M - d (docs/identification.md).
+  const int m = g.period_samples;
+  const std::string grid =
+      m > 0 ? " (below the ETFE's period M = " + std::to_string(m) + ": z^-M = 1 on its grid)" : "";
+  const long delay_hi = m > 0 ? m - 1 : kMaxGridlessDelay;
+  if (delay && (*delay < 0 || *delay > delay_hi))
+    throw std::invalid_argument("--delay must be auto or in [0, " + std::to_string(delay_hi) + "]" +
+                                grid + ", got " + o.delay);
+  const int search_hi = m > 0 ? MaxSearchDelay(m) : kMaxGridlessDelay;
+  if (o.max_delay_given && (o.max_delay < 0 || o.max_delay > search_hi))
+    throw std::invalid_argument("--max-delay must be in [0, " + std::to_string(search_hi) + "]" +
+                                (m > 0
+                                     ? " (below half the ETFE's period M = " + std::to_string(m) +
+                                           ": on its grid z^-M = 1, so a delay d is the lead M - d)"
+                                     : std::string()) +
+                                ", got " + std::to_string(o.max_delay));
+  const double nyquist = 0.5 / g.sample_period_s;
+  if (o.max_freq_hz != 0.0 && !(o.max_freq_hz >= g.freq_hz.front() && o.max_freq_hz <= nyquist))
+    throw std::invalid_argument(
+        "--max-freq-hz must be 0 (every point) or in [" + G(g.freq_hz.front()) + ", " + G(nyquist) +
+        "] Hz (" + o.etfe + "'s first point to its Nyquist frequency), got " + G(o.max_freq_hz));
   RationalFitOptions fo;
   fo.num_order = o.num_order;
   fo.den_order = o.den_order;
   fo.max_freq_hz = o.max_freq_hz;
-  fo.max_delay = o.max_delay;
-  if (o.delay != "auto") {
-    std::size_t used = 0;
-    int d = -1;
-    try {
-      d = std::stoi(o.delay, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != o.delay.size() || d < 0 || d > 1000)
-      throw std::invalid_argument("--delay '" + o.delay + "' (allowed: auto or 0..1000)");
-    fo.delay = d;
-  }
+  fo.max_delay = o.max_delay_given ? o.max_delay : std::min(o.max_delay, search_hi);
+  if (delay) fo.delay = static_cast<int>(*delay);
   if (o.den_order < 0 && o.num_order >= 0)
-    fo.max_order = std::max(1, std::min(20, o.num_order + 2));
+    fo.max_order = std::max(1, std::min(kMaxOrder, o.num_order + 2));
+  if (o.den_order >= 0) {
+    // Re and Im of each point: 2K residuals for m + 1 + n parameters.
+    const int mm = o.num_order >= 0 ? o.num_order : o.den_order;
+    std::size_t k = 0;
+    for (double f : g.freq_hz) k += o.max_freq_hz == 0.0 || f <= o.max_freq_hz;
+    if (2 * static_cast<long>(k) < mm + 1 + o.den_order + 1)
+      throw std::invalid_argument(
+          "orders " + std::to_string(mm) + "/" + std::to_string(o.den_order) + " need at least " +
+          std::to_string((mm + o.den_order + 3) / 2) + " points, " + o.etfe + " has " +
+          std::to_string(k) +
+          (o.max_freq_hz > 0.0 ? " up to --max-freq-hz " + G(o.max_freq_hz) : std::string()) +
+          " (lower --num-order/--den-order" +
+          (o.max_freq_hz > 0.0 ? " or raise --max-freq-hz" : "") + ")");
+  }
   RationalFitResult r;
   try {
     r = FitRational(g, fo);
@@ -119,15 +146,23 @@ void RegisterFit(CLI::App& app) {
   auto o = std::make_shared<FitCliOptions>();
   auto* cmd = app.add_subcommand("fit", "Fit z^-d B/A to an ETFE (Levy/SK + Ceres LM)");
   cmd->add_option("--etfe", o->etfe, "etfe.csv (freq_hz, re, im, var)")->required();
-  cmd->add_option("--num-order", o->num_order, "m, numerator order (default: = den order)");
-  cmd->add_option("--den-order", o->den_order, "n, denominator order (default: chosen by BIC)");
+  CLI::Option* num =
+      cmd->add_option("--num-order", o->num_order, "m, numerator order (default: = den order)");
+  CLI::Option* den =
+      cmd->add_option("--den-order", o->den_order, "n, denominator order (default: chosen by BIC)");
   cmd->add_option("--delay", o->delay, "d samples, or auto (searched over 0..--max-delay)");
-  cmd->add_option("--max-delay", o->max_delay, "upper end of the delay search (default 10)");
+  CLI::Option* max_delay = cmd->add_option(
+      "--max-delay", o->max_delay, "upper end of the delay search (default 10, at most (M-1)/2)");
   cmd->add_option("--max-freq-hz", o->max_freq_hz, "fit only points up to this frequency");
   cmd->add_option("--sample-rate-hz", o->sample_rate_hz, "sample rate (else the etfe.csv metadata)")
       ->check(FiniteRange(kMinSampleRateHz, kMaxSampleRateHz));
   cmd->add_option("--out", o->out, "model.json to write")->required();
-  cmd->callback([o] { Run(*o); });
+  cmd->callback([o, num, den, max_delay] {
+    o->num_given = num->count() > 0;
+    o->den_given = den->count() > 0;
+    o->max_delay_given = max_delay->count() > 0;
+    Run(*o);
+  });
 }
 
 }  // namespace rcbench::cli

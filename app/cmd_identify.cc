@@ -1,9 +1,10 @@
 // rcbench identify --data uy.csv --period-samples N [--discard P0] [--sample-rate-hz F]
 //                  --out etfe.csv
-// Periodic ETFE (plant/etfe.h) from columns u, y. The sample rate is --sample-rate-hz if
-// given, else the "# sample_rate_hz = F" metadata line of uy.csv (the flag wins).
-// etfe.csv: columns freq_hz, re, im, var, bin; metadata sample_rate_hz, sample_period_s,
-// period_samples, periods, discard_periods.
+// Periodic ETFE (plant/etfe.h) from columns u, y. The sample rate is --sample-rate-hz or
+// the "# sample_rate_hz = F" metadata line of uy.csv; a "# period_samples" line must match
+// --period-samples, and a stated rate the flag's.
+// etfe.csv (plant/etfe_file.h): columns freq_hz, re, im, var, bin; metadata sample_rate_hz,
+// sample_period_s, period_samples, periods, discard_periods.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "io/csv.h"
 #include "io/input_error.h"
 #include "plant/etfe.h"
+#include "plant/etfe_file.h"
 
 namespace rcbench::cli {
 namespace {
@@ -25,14 +27,19 @@ struct IdentifyOptions {
   double sample_rate_hz = 0.0;
 };
 
-std::string Num(double v) { return FormatSignificant(v, kRoundTripDigits); }
-
 void Run(const IdentifyOptions& o) {
   if (o.period_samples < 2 || o.period_samples > 10000000)
     throw std::invalid_argument("--period-samples = " + std::to_string(o.period_samples) +
                                 " outside [2, 10000000]");
   if (o.discard < 0) throw std::invalid_argument("--discard must be >= 0");
   const CsvTable t = ReadCsv(o.data, {"u", "y"});
+  // Metadata the data states (rcbench excite writes both) must agree with the flags.
+  if (const std::optional<long> m = MetadataInteger(t, "period_samples", 2, 10000000);
+      m && *m != o.period_samples)
+    throw InputError(o.data, t.metadata_lines.at("period_samples"), "period_samples",
+                     "is " + std::to_string(*m) + ", but --period-samples is " +
+                         std::to_string(o.period_samples) +
+                         ": the data's period and the ETFE's must be the same");
   for (const char* c : {"u", "y"}) CheckColumnMagnitude(t, c, kMaxEtfeSampleMagnitude);
   const std::vector<double>& u = t.Column("u");
   const std::vector<double>& y = t.Column("y");
@@ -57,8 +64,8 @@ void Run(const IdentifyOptions& o) {
     throw InputError(o.data, 0, "u", std::string("no excited bin: ") + e.what());
   }
   double fs = o.sample_rate_hz;
+  const std::optional<double> meta = MetadataNumber(t, "sample_rate_hz", 1e-6, 1e12);
   if (fs == 0.0) {
-    const std::optional<double> meta = MetadataNumber(t, "sample_rate_hz", 1e-6, 1e12);
     if (!meta)
       throw InputError(o.data, 1, "sample_rate_hz",
                        "sample rate unknown: give --sample-rate-hz F or a "
@@ -66,22 +73,18 @@ void Run(const IdentifyOptions& o) {
     fs = *meta;
   } else if (!(fs > 0.0) || !std::isfinite(fs)) {
     throw std::invalid_argument("--sample-rate-hz must be finite and > 0");
+  } else if (meta && !(std::abs(*meta / fs - 1.0) <= kEtfeSamplePeriodRelTol)) {
+    throw InputError(
+        o.data, t.metadata_lines.at("sample_rate_hz"), "sample_rate_hz",
+        "is " + FormatSignificant(*meta, 10) + " Hz, but --sample-rate-hz is " +
+            FormatSignificant(fs, 10) +
+            " Hz: a flag that states the rate must agree with the data's (or leave it out)");
   }
-  const double ts = 1.0 / fs;
-  std::vector<double> f, re, im, var, bin;
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    f.push_back(g.bin[i] / (n * ts));
-    re.push_back(g.value[i].real());
-    im.push_back(g.value[i].imag());
-    var.push_back(g.variance[i]);
-    bin.push_back(g.bin[i]);
-  }
-  WriteCsv(o.out, {"freq_hz", "re", "im", "var", "bin"}, {f, re, im, var, bin},
-           {{"sample_rate_hz", Num(fs)},
-            {"sample_period_s", Num(ts)},
-            {"period_samples", std::to_string(n)},
-            {"periods", std::to_string(periods - o.discard)},
-            {"discard_periods", std::to_string(o.discard)}});
+  g.sample_period_s = 1.0 / fs;
+  for (std::size_t i = 0; i < g.size(); ++i) g.freq_hz[i] = g.bin[i] / (n * g.sample_period_s);
+  WriteEtfeFile(o.out, g,
+                {{"periods", std::to_string(periods - o.discard)},
+                 {"discard_periods", std::to_string(o.discard)}});
   std::printf(
       "ETFE: %zu excited bins of N = %zu, P = %d periods averaged (%d discarded), "
       "fs = %g Hz%s; wrote %s\n",

@@ -5,20 +5,25 @@
 // Stability checks (small gain, argument principle, optionally the dense spectrum) and the
 // tracking metrics of one design; --all computes the built-in results set that
 // `rcbench gate` checks (docs/verification.md).
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include "app/commands.h"
 #include "io/atomic_file.h"
-#include "io/csv.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
 #include "plant/decorators.h"
+#include "plant/etfe_file.h"
 #include "plant/lti_plant.h"
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
@@ -43,40 +48,35 @@ constexpr std::size_t kMaxPlantDenDegree = 200;
 // closed-loop-stable check seeks the same way: 2000 samples of delay took 28 s (2026-12-17).
 constexpr long kMaxPlantNumSpan = 200;
 
-std::string FormatG(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
 bool EndsWith(const std::string& s, const std::string& suf) {
   return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
 }
 
-// ETFE CSV: columns freq_hz, re, im (optional variance); "# sample_rate_hz = F" optional.
-// When the metadata names the rate, it must be the design's (`ts`): the data were measured
-// on a loop sampled at that rate.
-FrequencyResponseData ReadFrdCsv(const std::string& path, double ts) {
-  const CsvTable t = ReadCsv(path, {"freq_hz", "re", "im"});
-  FrequencyResponseData d;
-  d.sample_period_s = ts;
-  if (const std::optional<double> fs = MetadataNumber(t, "sample_rate_hz", 1e-6, 1e12)) {
-    if (!(std::abs(*fs * ts - 1.0) <= kSamplePeriodRelTol))
-      throw InputError(path, t.metadata_lines.at("sample_rate_hz"), "sample_rate_hz",
-                       "is " + FormatG(*fs) + " Hz, but the design runs at " + FormatG(1.0 / ts) +
-                           " Hz: a design is checked on data of its own sample rate");
+// What --plant names: a preset, a model .json or an ETFE .csv. A preset name wins; else an
+// extension (any case) decides, else an existing file's content ('{' starts a model).
+enum class PlantKind { kPreset, kModel, kEtfe };
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+PlantKind PlantKindOf(const std::string& arg) {
+  const std::vector<std::string> presets = PlantPresetNames();
+  if (std::find(presets.begin(), presets.end(), arg) != presets.end()) return PlantKind::kPreset;
+  const std::string lower = Lower(arg);
+  if (EndsWith(lower, ".json")) return PlantKind::kModel;
+  if (EndsWith(lower, ".csv")) return PlantKind::kEtfe;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(arg, ec)) {
+    const std::string text = ReadFile(arg);
+    const std::size_t at = text.find_first_not_of(" \t\r\n\xef\xbb\xbf");
+    return at != std::string::npos && text[at] == '{' ? PlantKind::kModel : PlantKind::kEtfe;
   }
-  const auto& f = t.Column("freq_hz");
-  const auto& re = t.Column("re");
-  const auto& im = t.Column("im");
-  for (size_t i = 0; i < t.rows(); ++i) {
-    if (i > 0 && !(f[i] > f[i - 1]))
-      throw InputError(path, t.row_lines[i], "freq_hz", "must ascend");
-    d.freq_hz.push_back(f[i]);
-    d.value.emplace_back(re[i], im[i]);
-    d.variance.push_back(0.0);
-  }
-  return d;
+  std::string list;
+  for (const std::string& p : presets) list += (list.empty() ? "" : ", ") + p;
+  throw std::invalid_argument("--plant: unknown plant preset '" + arg + "' (presets: " + list +
+                              "; or a model .json / ETFE .csv file)");
 }
 
 nlohmann::json CheckJson(const CheckResult& c) {
@@ -162,6 +162,8 @@ void RegisterVerify(CLI::App& app) {
     std::vector<ReferenceSpec> refs;
     for (const std::string& r : a->refs) {
       refs.push_back(ParseReference(r));
+      RequireReferenceSamplePeriod(refs.back(), d.sample_period_s,
+                                   "the design's (" + a->design + ")");
       // A periodic reference must repeat after a whole number of samples; the RC memory
       // is N samples long. One part in 1e9 allows for the decimal frequency.
       constexpr double kWholeSampleRelTol = 1e-9;
@@ -173,8 +175,14 @@ void RegisterVerify(CLI::App& app) {
       CheckSimulationLength(refs.back(), d.sample_period_s, a->periods);
     }
     std::printf("%s (%s) on %s\n", d.variant.c_str(), d.structure.c_str(), a->plant.c_str());
-    if (EndsWith(a->plant, ".csv")) {
-      const FrequencyResponseData frd = ReadFrdCsv(a->plant, d.sample_period_s);
+    const PlantKind kind = PlantKindOf(a->plant);
+    if (kind == PlantKind::kEtfe) {
+      // The ETFE must be on the design's sample period (kSamplePeriodRelTol); without
+      // metadata it is taken to be.
+      static_assert(kEtfeSamplePeriodRelTol == kSamplePeriodRelTol);
+      const FrequencyResponseData frd =
+          ReadEtfeFile(a->plant, {.sample_period_s = d.sample_period_s,
+                                  .sample_period_origin = "the design's (" + a->design + ")"});
       const auto cs = SmallGainChecksOnData(d, frd);
       PrintChecks(cs);
       for (const auto& c : cs) out["checks"].push_back(CheckJson(c));
@@ -183,7 +191,7 @@ void RegisterVerify(CLI::App& app) {
     } else {
       std::unique_ptr<Plant> plant;
       PlantModel pm;
-      if (EndsWith(a->plant, ".json")) {
+      if (kind == PlantKind::kModel) {
         pm.tf = ReadModelFile(a->plant);
         if (pm.tf.den.size() > kMaxPlantDenDegree + 1)
           throw InputError(a->plant, 0, "den",

@@ -446,12 +446,26 @@ void CheckOptions(const RationalFitOptions& o) {
 
 }  // namespace
 
+int MaxSearchDelay(int period_samples) { return (period_samples - 1) / 2; }
+
 RationalFitResult FitRational(const FrequencyResponseData& data, const RationalFitOptions& o) {
   CheckOptions(o);
   if (!(data.sample_period_s > 0.0))
     throw std::invalid_argument("FitRational: data.sample_period_s must be > 0");
   if (data.value.size() != data.freq_hz.size())
     throw std::invalid_argument("FitRational: freq_hz and value sizes differ");
+  if (const int m = data.period_samples; m > 0) {
+    // On the M-bin grid z^-M = 1: delay d is d + M, and d > M/2 is the lead M - d.
+    if (o.delay >= m)
+      throw std::invalid_argument("FitRational: delay = " + std::to_string(o.delay) +
+                                  " must be below the data's period_samples M = " +
+                                  std::to_string(m) + " (z^-M = 1 on its grid)");
+    if (o.delay < 0 && o.max_delay > MaxSearchDelay(m))
+      throw std::invalid_argument("FitRational: max_delay = " + std::to_string(o.max_delay) +
+                                  " must be at most " + std::to_string(MaxSearchDelay(m)) +
+                                  " for the data's period_samples M = " + std::to_string(m) +
+                                  " (on its grid a delay d is the lead M - d)");
+  }
   const Points pts = SelectPoints(data, o);
   const int nr = 2 * static_cast<int>(pts.size());
   auto check_count = [&](int m, int n) {

@@ -27,9 +27,9 @@ enum class OrderCriterion { kAic, kBic };
 struct RationalFitOptions {
   int num_order = -1;  // m (B has m+1 coefficients), 0..20; -1 = chosen with den_order
   int den_order = -1;  // n, 0..20; -1 = chosen by `criterion` over 1..max_order
-  int delay = -1;      // d >= 0; -1 = searched over min_delay..max_delay
+  int delay = -1;      // d in [0, 1000] (< M on a grid); -1 = searched over min_delay..max_delay
   int min_delay = 0;   // >= 0
-  int max_delay = 10;  // >= min_delay
+  int max_delay = 10;  // [min_delay, 1000], on a grid at most MaxSearchDelay(M)
   int max_order = 8;   // upper n for the criterion, 1..20 (m = n when searched)
   OrderCriterion criterion = OrderCriterion::kBic;
   double max_freq_hz = 0.0;  // use points with freq_hz <= this; 0 = all
@@ -58,9 +58,15 @@ struct RationalFitResult {
   double criterion_value = 0.0;  // AIC/BIC of the chosen model (when orders were searched)
 };
 
+// The largest delay a search may reach on an M-bin grid, (M - 1) / 2: there z^-M = 1, so a
+// delay d is the lead M - d, and beyond M/2 the lead is the shorter reading
+// (docs/identification.md).
+int MaxSearchDelay(int period_samples);
+
 // Never throws on non-convergence (see success/termination/message). Throws
 // std::invalid_argument for bad options or data (fewer points than parameters,
-// non-finite values, negative variances).
+// non-finite values, negative variances, a delay >= M or a search beyond MaxSearchDelay(M)
+// on data with period_samples M).
 RationalFitResult FitRational(const FrequencyResponseData& data, const RationalFitOptions& options);
 
 // Response of the fit error on the data points: max_k |G_fit - G_data| / |G_data|.

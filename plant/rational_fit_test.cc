@@ -271,6 +271,33 @@ TEST_CASE("fit never throws on hard data, bad options throw") {
   CHECK_THROWS_AS(FitRational(data, {.den_order = 2}), std::invalid_argument);
 }
 
+TEST_CASE("on an M-bin grid the delay stays below M and the search below M/2") {
+  // On the 250-bin grid z^-249 = z^+1: a search up to 300 found "delay 249" for a plant with
+  // delay 2 (a lead of one sample with three extra numerator taps).
+  std::mt19937_64 rng(7);
+  std::vector<Complex> poles;
+  const TransferFunction g = RandomPlant(4, 2, rng, &poles);
+  const FrequencyResponseData data = SampleOnGrid(g, 250);
+  REQUIRE(MaxSearchDelay(250) == 124);
+  REQUIRE(MaxSearchDelay(251) == 125);
+  CHECK_THROWS_WITH(FitRational(data, {.num_order = 4, .den_order = 4, .max_delay = 300}),
+                    Catch::Contains("max_delay = 300") && Catch::Contains("124"));
+  CHECK_THROWS_AS(FitRational(data, {.num_order = 4, .den_order = 4, .max_delay = 125}),
+                  std::invalid_argument);
+  CHECK_THROWS_WITH(FitRational(data, {.num_order = 4, .den_order = 4, .delay = 250}),
+                    Catch::Contains("M = 250"));
+  const RationalFitResult r = FitRational(data, {.num_order = 4, .den_order = 4, .max_delay = 124});
+  CAPTURE(r.message);
+  CHECK(r.delay == 2);
+  // A given delay up to M - 1 is the caller's choice; data without a grid keeps 0..1000.
+  CHECK_NOTHROW(FitRational(data, {.num_order = 4, .den_order = 4, .delay = 249}));
+  FrequencyResponseData no_grid = data;
+  no_grid.period_samples = 0;
+  no_grid.bin.clear();
+  CHECK_NOTHROW(FitRational(
+      no_grid, {.num_order = 4, .den_order = 4, .max_delay = 130, .max_lm_iterations = 0}));
+}
+
 TEST_CASE("reported parameter standard deviations match the Monte Carlo spread") {
   // The paper-002 stage is exactly order 1/2 with delay 1 (ZOH of one mode), so the
   // estimator is (asymptotically) efficient and its Jacobian covariance should hold.

@@ -5,6 +5,7 @@
 #include "io/csv.h"
 #include "io/input_error.h"
 #include "plant/etfe.h"
+#include "plant/etfe_file.h"
 #include "plant/rational_fit.h"
 #include "reports/context.h"
 #include "reports/util.h"
@@ -24,6 +25,17 @@ void StageMeasuredData(ReportContext& ctx) {
   const CsvTable t = ReadCsv(cfg.data_csv, {"u", "y"});
   const int n = cfg.data_period_samples;
   const double ts = 1.0 / cfg.data_sample_rate_hz;
+  // What the data states (rcbench excite writes both) must be what the flags say.
+  if (const auto m = MetadataInteger(t, "period_samples", 2, 10000000); m && *m != n)
+    throw InputError(cfg.data_csv, t.metadata_lines.at("period_samples"), "period_samples",
+                     "is " + std::to_string(*m) + ", but --period-samples is " + std::to_string(n) +
+                         ": the data's period and the ETFE's must be the same");
+  if (const auto fs = MetadataNumber(t, "sample_rate_hz", 1e-6, 1e12);
+      fs && !(std::abs(*fs * ts - 1.0) <= kEtfeSamplePeriodRelTol))
+    throw InputError(cfg.data_csv, t.metadata_lines.at("sample_rate_hz"), "sample_rate_hz",
+                     "is " + FormatNumber(*fs, 10) + " Hz, but --sample-rate-hz is " +
+                         FormatNumber(cfg.data_sample_rate_hz, 10) +
+                         " Hz: the flag must agree with the data's rate");
   if (t.rows() % static_cast<std::size_t>(n) != 0 || t.rows() < static_cast<std::size_t>(n))
     throw InputError(cfg.data_csv, 0, "rows",
                      "must be a whole number (>= 1) of periods of --period-samples " +
@@ -49,6 +61,7 @@ void StageMeasuredData(ReportContext& ctx) {
   fo.num_order = 6;
   fo.den_order = 6;
   fo.max_freq_hz = 0.4 / ts;
+  fo.max_delay = std::min(fo.max_delay, MaxSearchDelay(n));  // delays alias to leads past N/2
   RationalFitResult fit;
   try {
     fit = FitRational(etfe, fo);

@@ -2,10 +2,13 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "core/format.h"
 #include "io/csv.h"
+#include "io/input_error.h"
+#include "verify/loop.h"
 
 namespace rcbench {
 namespace {
@@ -48,6 +51,19 @@ ReferenceSpec ParseReference(const std::string& text) {
   if (r.kind == "csv") {
     if (rest.empty()) throw std::invalid_argument("reference '" + text + "': csv needs a file");
     const CsvTable t = ReadCsv(rest, {"r_um"});
+    r.file = rest;
+    const std::optional<double> fs = MetadataNumber(t, "sample_rate_hz", 1e-6, 1e12);
+    const std::optional<double> ts = MetadataNumber(t, "sample_period_s", 1e-12, 1e6);
+    if (fs && ts && !(std::abs(*fs * *ts - 1.0) <= kSamplePeriodRelTol))
+      throw InputError(rest, t.metadata_lines.at("sample_period_s"), "sample_period_s",
+                       "= " + Format(*ts) + " s, but sample_rate_hz = " + Format(*fs) +
+                           " Hz: the two must agree (to " + Format(kSamplePeriodRelTol) +
+                           " relative)");
+    if (fs || ts) {
+      r.file_rate_key = ts ? "sample_period_s" : "sample_rate_hz";
+      r.file_sample_period_s = ts ? *ts : 1.0 / *fs;
+      r.file_rate_line = t.metadata_lines.at(r.file_rate_key);
+    }
     r.samples_um = t.Column("r_um");
     if (r.samples_um.size() < 2)
       throw std::invalid_argument("reference csv '" + rest + "' needs >= 2 rows (one period)");
@@ -69,6 +85,16 @@ ReferenceSpec ParseReference(const std::string& text) {
     throw std::invalid_argument("reference '" + text + "': amplitude " + Format(r.amplitude_um) +
                                 " um; allowed (0, 1e6] um");
   return r;
+}
+
+void RequireReferenceSamplePeriod(const ReferenceSpec& r, double ts, const std::string& origin) {
+  if (r.kind != "csv" || r.file_sample_period_s == 0.0) return;
+  const double f = r.file_sample_period_s;
+  if (std::abs(f / ts - 1.0) <= kSamplePeriodRelTol) return;
+  throw InputError(r.file, r.file_rate_line, r.file_rate_key,
+                   "is " + Format(1.0 / f) + " Hz (Ts = " + Format(f) + " s), but " + origin +
+                       " is " + Format(1.0 / ts) + " Hz (Ts = " + Format(ts) +
+                       " s): a csv reference is one period of samples at the simulation rate");
 }
 
 ReferenceSpec WithFrequency(ReferenceSpec r, double freq_hz) {

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "io/input_error.h"
 #include "plant/decorators.h"
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
@@ -60,6 +61,40 @@ TEST_CASE("reference syntax") {
   const ReferenceSpec c = ParseReference("csv:" + path);
   CHECK(c.samples_um.size() == 4);
   CHECK(ReferenceSamples(c, kTs, 6)[5] == 1.0);
+}
+
+TEST_CASE("a csv reference's stated sample rate must be the design's") {
+  const char* dir = std::getenv("RCBENCH_BUILD_DIR");
+  const std::string base =
+      (dir ? std::string(dir) : std::filesystem::temp_directory_path().string()) + "/verify_ref_";
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(base + name) << text;
+    return ParseReference("csv:" + base + name);
+  };
+  // Its '# sample_rate_hz = 5000' was ignored for a 10 kHz design.
+  const ReferenceSpec r5k = write("5k.csv", "# sample_rate_hz = 5000\nr_um\n0\n1\n0\n-1\n");
+  try {
+    RequireReferenceSamplePeriod(r5k, kTs, "the design's (d.json)");
+    FAIL("a 5 kHz reference accepted for a 10 kHz design");
+  } catch (const InputError& e) {
+    CHECK(e.file() == base + "5k.csv");
+    CHECK(e.line() == 1);
+    CHECK(e.field() == "sample_rate_hz");
+    CHECK_THAT(e.what(), Catch::Contains("5000 Hz") && Catch::Contains("the design's (d.json) is "
+                                                                       "10000 Hz"));
+  }
+  CHECK_NOTHROW(RequireReferenceSamplePeriod(r5k, 2e-4, "the design's"));
+  // No rate stated: taken to be the simulation's (docs/verification.md).
+  CHECK_NOTHROW(RequireReferenceSamplePeriod(write("none.csv", "r_um\n0\n1\n"), kTs, "x"));
+  CHECK_THROWS_AS(RequireReferenceSamplePeriod(
+                      write("ts.csv", "# sample_period_s = 5e-05\nr_um\n0\n1\n"), kTs, "x"),
+                  InputError);
+  CHECK_NOTHROW(RequireReferenceSamplePeriod(
+      write("both.csv", "# sample_rate_hz = 10000\n# sample_period_s = 0.0001\nr_um\n0\n1\n"), kTs,
+      "x"));
+  CHECK_THROWS_AS(
+      write("disagree.csv", "# sample_rate_hz = 10000\n# sample_period_s = 0.001\nr_um\n0\n1\n"),
+      InputError);
 }
 
 TEST_CASE("metrics follow paper 000 Sec. IV-C") {

@@ -1,0 +1,174 @@
+#include "plant/etfe_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "core/format.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
+#include "io/input_error.h"
+
+namespace rcbench {
+namespace {
+
+std::string G(double v) { return FormatSignificant(v, 10); }
+
+// The shortest text that reads back as v ("10000", not "10000.000000000000").
+std::string Shortest(double v) {
+  for (int d = 1; d < kRoundTripDigits; ++d) {
+    const std::string s = FormatSignificant(v, d);
+    if (std::strtod(s.c_str(), nullptr) == v) return s;
+  }
+  return FormatSignificant(v, kRoundTripDigits);
+}
+
+bool Agree(double a, double b) { return std::abs(a / b - 1.0) <= kEtfeSamplePeriodRelTol; }
+
+int LineOf(const CsvTable& t, const std::string& key) {
+  const auto it = t.metadata_lines.find(key);
+  return it == t.metadata_lines.end() ? 0 : it->second;
+}
+
+std::string Period(double ts) { return G(ts) + " s (" + G(1.0 / ts) + " Hz)"; }
+
+}  // namespace
+
+FrequencyResponseData ParseEtfeCsv(const std::string& text, const std::string& file,
+                                   const EtfeReadOptions& o) {
+  const CsvTable t = ParseCsv(text, file, {"freq_hz", "re", "im"});
+  bool has_var = false, has_bin = false;
+  for (const std::string& h : t.header) {
+    has_var = has_var || h == "var";
+    has_bin = has_bin || h == "bin";
+    if (h != "freq_hz" && h != "re" && h != "im" && h != "var" && h != "bin")
+      throw InputError(file, t.header_line, h,
+                       "unknown column (allowed: freq_hz, re, im, var, bin)");
+  }
+
+  // The sample period: sample_period_s, sample_rate_hz (equal if both), else the caller's.
+  const std::optional<double> fs = MetadataNumber(t, "sample_rate_hz", 1e-6, 1e12);
+  const std::optional<double> tsm = MetadataNumber(t, "sample_period_s", 1e-12, 1e6);
+  if (fs && tsm && !Agree(*tsm, 1.0 / *fs))
+    throw InputError(file, LineOf(t, "sample_period_s"), "sample_period_s",
+                     "= " + G(*tsm) + " s, but sample_rate_hz = " + G(*fs) + " Hz (line " +
+                         std::to_string(LineOf(t, "sample_rate_hz")) + ") is " + Period(1.0 / *fs) +
+                         "; the two must agree to " + G(kEtfeSamplePeriodRelTol) + " relative");
+  double ts = 0.0;
+  if (tsm || fs) {
+    ts = tsm ? *tsm : 1.0 / *fs;
+    const std::string key = tsm ? "sample_period_s" : "sample_rate_hz";
+    if (o.sample_period_s > 0.0 && !Agree(ts, o.sample_period_s))
+      throw InputError(file, LineOf(t, key), key,
+                       "is " + Period(ts) + ", but " + o.sample_period_origin + " is " +
+                           Period(o.sample_period_s) + "; they must agree to " +
+                           G(kEtfeSamplePeriodRelTol) + " relative");
+  } else if (o.sample_period_s > 0.0) {
+    ts = o.sample_period_s;
+  } else {
+    throw InputError(
+        file, 1, "sample_rate_hz",
+        "sample rate unknown: the file needs a '# sample_rate_hz = F' or "
+        "'# sample_period_s = Ts' line before the header" +
+            (o.sample_period_origin.empty() ? std::string()
+                                            : " (or give " + o.sample_period_origin + ")"));
+  }
+  const std::optional<long> m = MetadataInteger(t, "period_samples", 2, 10000000);
+  if (!m && o.require_period_samples)
+    throw InputError(file, 1, "period_samples",
+                     "metadata '# period_samples = M' missing (the ETFE's DFT grid: bin k is at "
+                     "k / (M Ts))");
+  if (!m && has_bin)
+    throw InputError(file, t.header_line, "bin",
+                     "needs the metadata '# period_samples = M' (bin k is at k / (M Ts))");
+
+  FrequencyResponseData g;
+  g.sample_period_s = ts;
+  g.period_samples = m ? static_cast<int>(*m) : 0;
+  const std::vector<double>& f = t.Column("freq_hz");
+  const std::vector<double>& re = t.Column("re");
+  const std::vector<double>& im = t.Column("im");
+  const std::vector<double>* var = has_var ? &t.Column("var") : nullptr;
+  const std::vector<double>* bin = has_bin ? &t.Column("bin") : nullptr;
+  const double nyquist = 0.5 / ts;
+  const long half = m ? *m / 2 : 0;
+  std::vector<int> bin_line(m ? static_cast<std::size_t>(half) + 1 : 0, 0);
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const int line = t.row_lines[i];
+    if (!(f[i] >= 0.0 && f[i] <= nyquist * (1.0 + kEtfeSamplePeriodRelTol)))
+      throw InputError(file, line, "freq_hz",
+                       "= " + G(f[i]) + " Hz, allowed [0, " + G(nyquist) +
+                           "] Hz (0 to Nyquist at the sample rate " + G(1.0 / ts) + " Hz)");
+    if (var && !((*var)[i] >= 0.0))
+      throw InputError(file, line, "var", "= " + G((*var)[i]) + ", allowed >= 0");
+    if (m) {
+      const double k_of_f = f[i] * static_cast<double>(*m) * ts;
+      double k = std::round(k_of_f);
+      if (bin) k = (*bin)[i];
+      if (!(k == std::floor(k) && k >= 0.0 && k <= static_cast<double>(half)))
+        throw InputError(file, line, bin ? "bin" : "freq_hz",
+                         (bin ? "= " + G(k) : "= " + G(f[i]) + " Hz is bin " + G(k)) +
+                             ", allowed a whole number in [0, " + std::to_string(half) +
+                             "] (period_samples M = " + std::to_string(*m) + ")");
+      if (!(std::abs(k_of_f - k) <= kEtfeGridRelTol * std::max(k, 1.0)))
+        throw InputError(
+            file, line, "freq_hz",
+            "= " + G(f[i]) + " Hz is not " +
+                (bin ? "bin " + G(k) + "'s frequency " : std::string("on the grid ")) +
+                "k / (M Ts) = " +
+                (bin ? G(k / (*m * ts)) + " Hz" : "k x " + G(1.0 / (*m * ts)) + " Hz") +
+                " (period_samples M = " + std::to_string(*m) + ", Ts = " + G(ts) +
+                " s; allowed relative difference " + G(kEtfeGridRelTol) + ")");
+      int& first = bin_line[static_cast<std::size_t>(k)];
+      if (first != 0)
+        throw InputError(file, line, bin ? "bin" : "freq_hz",
+                         "bin " + G(k) + " appears twice (first at line " + std::to_string(first) +
+                             "); each bin has one value");
+      first = line;
+      g.bin.push_back(static_cast<int>(k));
+    }
+    if (i > 0 && !(f[i] > f[i - 1]))
+      throw InputError(file, line, "freq_hz",
+                       "= " + G(f[i]) + " Hz after " + G(f[i - 1]) + " Hz (line " +
+                           std::to_string(t.row_lines[i - 1]) + "): must be strictly ascending");
+    g.freq_hz.push_back(f[i]);
+    g.value.emplace_back(re[i], im[i]);
+    g.variance.push_back(var ? (*var)[i] : 0.0);
+  }
+  return g;
+}
+
+FrequencyResponseData ReadEtfeFile(const std::string& path, const EtfeReadOptions& options) {
+  return ParseEtfeCsv(ReadFile(path), path, options);
+}
+
+std::string FormatEtfeCsv(const FrequencyResponseData& g,
+                          const std::map<std::string, std::string>& extra) {
+  const std::size_t n = g.size();
+  const bool grid = g.period_samples > 0;
+  if (g.value.size() != n || g.variance.size() != n || (grid && g.bin.size() != n))
+    throw std::invalid_argument("FormatEtfeCsv: freq_hz, value, variance (and bin) sizes differ");
+  if (!(g.sample_period_s > 0.0 && std::isfinite(g.sample_period_s)))
+    throw std::invalid_argument("FormatEtfeCsv: sample_period_s must be finite and > 0");
+  std::vector<double> re(n), im(n), bin;
+  for (std::size_t i = 0; i < n; ++i) re[i] = g.value[i].real(), im[i] = g.value[i].imag();
+  std::map<std::string, std::string> meta = extra;
+  meta["sample_rate_hz"] = Shortest(1.0 / g.sample_period_s);
+  meta["sample_period_s"] = Shortest(g.sample_period_s);
+  if (!grid)
+    return FormatCsv({"freq_hz", "re", "im", "var"}, {g.freq_hz, re, im, g.variance}, meta);
+  meta["period_samples"] = std::to_string(g.period_samples);
+  bin.assign(g.bin.begin(), g.bin.end());
+  return FormatCsv({"freq_hz", "re", "im", "var", "bin"}, {g.freq_hz, re, im, g.variance, bin},
+                   meta);
+}
+
+void WriteEtfeFile(const std::string& path, const FrequencyResponseData& g,
+                   const std::map<std::string, std::string>& extra) {
+  WriteFileAtomic(path, FormatEtfeCsv(g, extra));
+}
+
+}  // namespace rcbench
