@@ -7,18 +7,14 @@
 #include <limits>
 #include <string>
 
+#include "fuzz/fuzz_check.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
 #include "variants/controller.h"
 #include "variants/design_file.h"
 
 namespace {
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "design fuzz invariant violated: %s\n", what);
-    std::abort();
-  }
-}
+void Check(bool ok, const char* what) { rcbench::FuzzCheck("design", ok, what); }
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/state_space.h"
+#include "fuzz/fuzz_check.h"
 #include "plant/etfe.h"
 #include "plant/frequency_response_data.h"
 #include "plant/modal_plant.h"
@@ -28,12 +29,7 @@
 namespace rcbench {
 namespace {
 
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "design-spec fuzz invariant violated: %s\n", what);
-    std::abort();
-  }
-}
+void Check(bool ok, const char* what) { rcbench::FuzzCheck("design-spec", ok, what); }
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Periods are kept short so that one input runs in milliseconds (the design code paths

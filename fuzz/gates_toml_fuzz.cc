@@ -7,16 +7,12 @@
 #include <set>
 #include <string>
 
+#include "fuzz/fuzz_check.h"
 #include "io/input_error.h"
 #include "verify/gate.h"
 
 namespace {
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "gates fuzz invariant violated: %s\n", what);
-    std::abort();
-  }
-}
+void Check(bool ok, const char* what) { rcbench::FuzzCheck("gates", ok, what); }
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

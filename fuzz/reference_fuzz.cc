@@ -9,15 +9,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "fuzz/fuzz_check.h"
 #include "verify/reference.h"
 
 namespace {
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "reference fuzz invariant violated: %s\n", what);
-    std::abort();
-  }
-}
+void Check(bool ok, const char* what) { rcbench::FuzzCheck("reference", ok, what); }
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

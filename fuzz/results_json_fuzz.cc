@@ -6,18 +6,13 @@
 #include <cstdlib>
 #include <string>
 
+#include "fuzz/fuzz_check.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
 #include "verify/gate.h"
 
 namespace {
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "results fuzz invariant violated: %s\n", what);
-    std::abort();
-  }
-}
-bool Same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+void Check(bool ok, const char* what) { rcbench::FuzzCheck("results", ok, what); }
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -39,7 +34,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Check(again.results.size() == r.results.size(), "round trip keeps the entries");
   for (size_t i = 0; i < r.results.size(); ++i) {
     Check(again.results[i].id == r.results[i].id, "round trip keeps each id");
-    Check(Same(again.results[i].value, r.results[i].value), "round trip keeps each value");
+    Check(rcbench::SameDouble(again.results[i].value, r.results[i].value),
+          "round trip keeps each value");
     Check(again.results[i].note == r.results[i].note, "round trip keeps each note");
   }
   return 0;

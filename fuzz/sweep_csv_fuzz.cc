@@ -6,17 +6,12 @@
 #include <cstdlib>
 #include <string>
 
+#include "fuzz/fuzz_check.h"
 #include "io/input_error.h"
 #include "verify/sweep.h"
 
 namespace {
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "sweep csv fuzz invariant violated: %s\n", what);
-    std::abort();
-  }
-}
-bool Same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+void Check(bool ok, const char* what) { rcbench::FuzzCheck("sweep csv", ok, what); }
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -42,7 +37,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           "round trip keeps each point");
     Check(a.stable == b.stable && a.unstable_poles == b.unstable_poles,
           "round trip keeps stability");
-    Check(Same(a.e_rms_pct, b.e_rms_pct) && Same(a.e_max_pct, b.e_max_pct),
+    Check(rcbench::SameDouble(a.e_rms_pct, b.e_rms_pct) &&
+              rcbench::SameDouble(a.e_max_pct, b.e_max_pct),
           "round trip keeps the errors exactly");
   }
   return 0;
