@@ -381,6 +381,22 @@ expect_error "design: an option the variant does not use" absent "$T/out/design.
 expect_error "design: --window for standard-rc" absent "$T/out/design.json" "--window|standard-rc" \
   design --variant standard-rc --preset paper-noncausal-fir --window hann --out "$T/out/design.json"
 
+# --memory-order: high-order-rc's m, 2 or 3, recorded as spec.order; no other variant takes it.
+expect_error "design: --memory-order for standard-rc" absent "$T/out/design.json" \
+  "--memory-order does not apply to standard-rc|high-order-rc" \
+  design --variant standard-rc --preset paper-noncausal-fir --memory-order 3 --out "$T/out/design.json"
+expect_error "design: --memory-order 4" absent "$T/out/design.json" "--memory-order" \
+  design --variant high-order-rc --preset paper-noncausal-fir --memory-order 4 --out "$T/out/design.json"
+if expect_ok "design: high-order-rc --memory-order 3" "$T/horc3.json" \
+  design --variant high-order-rc --preset paper-noncausal-fir --memory-order 3 --out "$T/horc3.json"; then
+  if grep -q '"order": *3' "$T/horc3.json" && "$RCBENCH" verify --design "$T/horc3.json" \
+    --plant paper-noncausal-fir >/dev/null 2>&1; then
+    pass=$((pass + 1)); echo "PASS design: --memory-order 3 recorded and stable on its stage"
+  else
+    fail=$((fail + 1)); echo "FAIL design: --memory-order 3 not recorded or not proven stable"
+  fi
+fi
+
 # --kaiser-beta: the beta of --window kaiser only, [0, 100], recorded in the design.
 expect_error "design: --kaiser-beta without --window kaiser" absent "$T/out/design.json" \
   "--kaiser-beta|--window kaiser|got --window hann" \

@@ -30,10 +30,11 @@ namespace {
 
 struct DesignOptions {
   std::string variant, preset, model, etfe, out, window;
-  int period_samples = 0, fir_taps = 0;
+  int period_samples = 0, fir_taps = 0, memory_order = 0;
   double cutoff_hz = 0.0, kaiser_beta = 0.0;
   // Whether the flag was on the command line (an explicit 0 is refused, not a default).
-  bool period_given = false, taps_given = false, cutoff_given = false, beta_given = false;
+  bool period_given = false, taps_given = false, cutoff_given = false, beta_given = false,
+       order_given = false;
 };
 
 // Runs a design from the data in `file` (a model or an ETFE, already read): a design error
@@ -47,6 +48,7 @@ std::string GivenOptions(const DesignOptions& o) {
   if (o.cutoff_given) s += " --cutoff-hz " + FormatSignificant(o.cutoff_hz, 9);
   if (!o.window.empty()) s += " --window " + o.window;
   if (o.beta_given) s += " --kaiser-beta " + FormatSignificant(o.kaiser_beta, 9);
+  if (o.order_given) s += " --memory-order " + std::to_string(o.memory_order);
   return s.empty() ? s : " with" + s;
 }
 
@@ -75,7 +77,8 @@ void RequireApplicable(const DesignOptions& o, const VariantDescriptor& variant)
                                  {"--fir-taps", o.taps_given, kOptionFirTaps},
                                  {"--cutoff-hz", o.cutoff_given, kOptionCutoff},
                                  {"--window", !o.window.empty(), kOptionWindow},
-                                 {"--kaiser-beta", o.beta_given, kOptionKaiserBeta}};
+                                 {"--kaiser-beta", o.beta_given, kOptionKaiserBeta},
+                                 {"--memory-order", o.order_given, kOptionMemoryOrder}};
   for (const Use& u : uses) {
     if (!u.given || variant.Takes(u.option)) continue;
     std::string list;
@@ -103,12 +106,13 @@ ControllerDesign Design(const DesignOptions& o) {
   if (o.period_given && o.period_samples < 2)
     throw std::invalid_argument("--period-samples must be >= 2, got " +
                                 std::to_string(o.period_samples));
+  if (o.order_given && o.memory_order != 2 && o.memory_order != 3)
+    throw std::invalid_argument("--memory-order must be 2 or 3, got " +
+                                std::to_string(o.memory_order));
   if (o.taps_given && o.fir_taps < 1)
     throw std::invalid_argument("--fir-taps must be odd in [1, 2N-1], got " +
                                 std::to_string(o.fir_taps));
-  if (!o.preset.empty() && !o.period_given && !o.taps_given && !o.cutoff_given &&
-      o.window.empty() && !o.beta_given)
-    return DesignFromPreset(o.variant, o.preset);
+  if (!o.preset.empty() && GivenOptions(o).empty()) return DesignFromPreset(o.variant, o.preset);
   // A data-based variant's presets are designed from the preset stage's own identification
   // experiment; options change the design only with a model or an ETFE.
   if (!o.preset.empty() && v.needs != DesignInput::kNone)
@@ -137,6 +141,7 @@ ControllerDesign Design(const DesignOptions& o) {
   if (o.cutoff_given) r.cutoff_hz = o.cutoff_hz;
   if (!o.window.empty()) r.window = ParseWindow(o.window);
   if (o.beta_given) r.kaiser_beta = o.kaiser_beta;
+  if (o.order_given) r.memory_order = o.memory_order;
   if (!o.etfe.empty()) {
     const FrequencyResponseData etfe = ReadEtfeFile(o.etfe, {.require_period_samples = true});
     r.etfe = &etfe;
@@ -185,13 +190,18 @@ void RegisterDesign(CLI::App& app) {
       "--kaiser-beta", o->kaiser_beta,
       "beta of --window kaiser, [0, 100] (default 8): noncausal-fir-rc's F, zpetc-rc's H1, "
       "fir-inverse-rc's inverse window");
+  CLI::Option* order =
+      cmd->add_option("--memory-order", o->memory_order,
+                      "high-order-rc: memory order m, 2 (w = [2, -1], default) or 3 "
+                      "(w = [3, -3, 1])");
   AddOutOption(cmd, o->out, "design.json to write")->required();
-  cmd->callback([o, period, taps, cutoff, beta] {
+  cmd->callback([o, period, taps, cutoff, beta, order] {
     CheckOutputFile("--out", o->out, {{"--model", o->model}, {"--etfe", o->etfe}});
     o->period_given = period->count() > 0;
     o->taps_given = taps->count() > 0;
     o->cutoff_given = cutoff->count() > 0;
     o->beta_given = beta->count() > 0;
+    o->order_given = order->count() > 0;
     const ControllerDesign d = Design(*o);
     MakeController(d);  // the design must build
     WriteDesignFile(o->out, d);

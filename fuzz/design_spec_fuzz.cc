@@ -123,6 +123,7 @@ ControllerDesign DesignFromRegistry(FuzzedDataProvider& in, double ts) {
   if (v.Takes(kOptionCutoff) && in.ConsumeBool()) r.cutoff_hz = Wild(in, -10.0, 1.2 / (2 * ts));
   if (v.Takes(kOptionWindow) && in.ConsumeBool()) r.window = AnyWindow(in);
   if (v.Takes(kOptionKaiserBeta) && in.ConsumeBool()) r.kaiser_beta = Wild(in, -1.0, 20.0);
+  if (v.Takes(kOptionMemoryOrder) && in.ConsumeBool()) r.memory_order = WildInt(in, 0, 5);
   TransferFunction model;
   FrequencyResponseData etfe;
   if (v.needs == DesignInput::kModel || in.ConsumeBool()) {

@@ -28,16 +28,36 @@ PlantPreset::ActuatorRange Ds1104DacRange() {
           "voltage, since the 1.9 um/V DC gain is per DAC volt (docs/plant-presets.md)"};
 }
 
+// The SR570 pre-amplifiers' two real poles (paper 000), in the stage model and in front of
+// the ADC.
+constexpr double kSr570PoleHz = 4000.0;
+
+// The measurement chain of both papers' stage (docs/plant-presets.md "Sensor model"):
+// Microsense 6810 gauge at 2.5 um/V, the SR570 anti-aliasing poles, the DS1104's 16-bit
+// +-10 V ADC.
+SensorChainSpec PaperStageSensorChain() {
+  return {.sensor_noise_density_um_per_rthz = 5e-6,  // 5 pm/sqrt(Hz), assumed
+          .sensor_bandwidth_hz = 5000.0,             // assumed
+          .anti_alias_poles_hz = {kSr570PoleHz, kSr570PoleHz},
+          .amplifier_noise_density_v_per_rthz = 0.0,
+          .sensitivity_um_per_v = 2.5,
+          .adc_bits = 16,
+          .adc_span_v = 20.0};
+}
+constexpr const char* kPaperSensorSource =
+    "Microsense 6810 at 2.5 um/V (both papers), SR570 poles, DS1104 16-bit ADC; the noise "
+    "density and bandwidth assumed (docs/plant-presets.md, Sensor model)";
+
 PlantPreset PaperFirInversionStage() {
   PlantPreset p;
-  p.name = "paper-fir-inversion";
+  p.name = kPaperFirInversionStage;
   p.description =
       "Paper 000 stage at 10 kHz: first mode 509 Hz (zeta 0.0045), a weak second mode at "
       "1.65 kHz, a third mode at 4.3 kHz, a two-pole 4 kHz anti-alias/sensor filter and one "
       "sample of computation delay; DC gain 1.90 um/V.";
   p.spec.sample_period_s = 1e-4;
   p.spec.modes = {{509.0, 0.0045, 1.90}, {1650.0, 0.012, -0.015}, {4300.0, 0.03, 0.015}};
-  p.spec.filter_poles_hz = {4000.0, 4000.0};
+  p.spec.filter_poles_hz = {kSr570PoleHz, kSr570PoleHz};
   p.spec.delay_samples = 1;
   p.printed_model = PrintedFirInversionModel();
   p.printed_model_sample_period_s = 1e-4;
@@ -49,12 +69,14 @@ PlantPreset PaperFirInversionStage() {
   p.fit = {6, 6, 2000.0, "order 6 over 0-2 kHz, as paper 000 Sec. IV-A"};
   p.inverse_identification = {6, 2000.0};  // paper 000: "order 6 ... best fit from 0 to 2 kHz"
   p.actuator = Ds1104DacRange();
+  p.sensor = PaperStageSensorChain();
+  p.sensor_source = kPaperSensorSource;
   return p;
 }
 
 PlantPreset PaperNoncausalFirStage() {
   PlantPreset p;
-  p.name = "paper-noncausal-fir";
+  p.name = kPaperNoncausalFirStage;
   p.description =
       "Paper 002 stage: one mode at 509 Hz (zeta 0.0045), DC gain 1.9 um/V, zero-order hold "
       "at 10 kHz (the rate at which the paper's model (9) is consistent).";
@@ -71,6 +93,8 @@ PlantPreset PaperNoncausalFirStage() {
   p.fit = {2, 2, 1500.0, "order 2 over 0-1.5 kHz, as paper 002 eq. (9)"};
   p.inverse_identification = {2, 2000.0};  // paper 000's pipeline at model (9)'s order
   p.actuator = Ds1104DacRange();
+  p.sensor = PaperStageSensorChain();
+  p.sensor_source = kPaperSensorSource;
   return p;
 }
 
@@ -107,6 +131,20 @@ PlantPreset HddPztStage() {
                 "assumed: the benchmark states no PZT input range and its simulation clips "
                 "nothing; +-10 units (10x the references' amplitude of 1), the papers' "
                 "converter range in the stage's normalised units (docs/plant-presets.md)"};
+  // Position error signal read through a 16-bit +-10 V converter at 0.25 units/V (+-2.5
+  // units, 2.5x the runout amplitude) with white noise up to the 50 kHz first-order
+  // bandwidth: sigma = 3.5e-6 units/sqrt(Hz) x sqrt(pi/2 x 50 kHz) = 0.98e-3 units.
+  p.sensor = {.sensor_noise_density_um_per_rthz = 3.5e-6,
+              .sensor_bandwidth_hz = 50000.0,
+              .anti_alias_poles_hz = {},
+              .amplifier_noise_density_v_per_rthz = 0.0,
+              .sensitivity_um_per_v = 0.25,
+              .adc_bits = 16,
+              .adc_span_v = 20.0};
+  p.sensor_source =
+      "assumed: the benchmark's measurement noise is not among the suite's references; "
+      "white noise of about 1e-3 units (0.1 % of the runout amplitude) over a 50 kHz "
+      "bandwidth and a 16-bit converter over +-2.5 units (docs/plant-presets.md)";
   return p;
 }
 

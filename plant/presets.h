@@ -13,6 +13,7 @@
 
 #include "core/transfer_function.h"
 #include "plant/modal_plant.h"
+#include "plant/sensor.h"
 
 namespace rcbench {
 
@@ -47,7 +48,16 @@ struct PlantPreset {
     double u_max_v = std::numeric_limits<double>::quiet_NaN();
     std::string source;
   } actuator;
+  // The stage's position-measurement chain (plant/sensor.h): what the 'sensor' tracking
+  // condition adds to each sample (verify/claims.h SensorConditions), and where it comes from.
+  SensorChainSpec sensor;
+  std::string sensor_source;
 };
+
+// The papers' stages by name, for the variants designed on them (their descriptors are in
+// plant/presets.cc).
+inline constexpr const char* kPaperFirInversionStage = "paper-fir-inversion";  // paper 000
+inline constexpr const char* kPaperNoncausalFirStage = "paper-noncausal-fir";  // paper 002
 
 // The stage registry (plant/presets.cc `Stages()`). Throws std::invalid_argument listing
 // the valid names.

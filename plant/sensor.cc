@@ -6,7 +6,6 @@
 #include <string>
 
 #include "core/format.h"
-#include "plant/presets.h"
 
 namespace rcbench {
 namespace {
@@ -64,18 +63,6 @@ SensorNoise SensorNoiseOf(const SensorChainSpec& c) {
   n.adc_lsb_um = c.adc_span_v * c.sensitivity_um_per_v / std::ldexp(1.0, c.adc_bits);
   n.total_rms_um = std::sqrt(n.sigma_um * n.sigma_um + n.adc_lsb_um * n.adc_lsb_um / 12.0);
   return n;
-}
-
-SensorChainSpec PaperStageSensorChain() {
-  // Values and sources: docs/plant-presets.md "Sensor model".
-  return {.sensor_noise_density_um_per_rthz = 5e-6,  // 5 pm/sqrt(Hz)
-          .sensor_bandwidth_hz = 5000.0,
-          // The SR570s' poles, as the paper-fir-inversion preset models them.
-          .anti_alias_poles_hz = GetPlantPreset("paper-fir-inversion").spec.filter_poles_hz,
-          .amplifier_noise_density_v_per_rthz = 0.0,
-          .sensitivity_um_per_v = 2.5,
-          .adc_bits = 16,
-          .adc_span_v = 20.0};
 }
 
 }  // namespace rcbench

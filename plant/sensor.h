@@ -2,7 +2,7 @@
 // sensor (white displacement-noise density over a first-order bandwidth), the analog
 // anti-aliasing poles in front of the converter, an amplifier noise density where one is
 // documented, and the ADC's step.
-//   const SensorNoise n = SensorNoiseOf(PaperStageSensorChain());
+//   const SensorNoise n = SensorNoiseOf(GetPlantPreset(stage).sensor);  // plant/presets.h
 //   plant = WithNoise(std::move(plant), {.std_um = n.sigma_um, .seed = 7});
 //   plant = WithQuantization(std::move(plant), {.output_lsb_um = n.adc_lsb_um});
 #pragma once
@@ -43,10 +43,5 @@ SensorNoise SensorNoiseOf(const SensorChainSpec& spec);
 // [0, inf) onto [0, 1) (f = b t / (1 - t)); exact to kNoiseBandwidthRelTol.
 inline constexpr double kNoiseBandwidthRelTol = 1e-9;
 double NoiseBandwidthHz(double bandwidth_hz, const std::vector<double>& poles_hz);
-
-// The measurement chain of both papers' stage (docs/plant-presets.md "Sensor model"):
-// Microsense 6810 gauge at 2.5 um/V, the SR570 anti-aliasing poles of the
-// paper-fir-inversion preset, the DS1104's 16-bit +-10 V ADC.
-SensorChainSpec PaperStageSensorChain();
 
 }  // namespace rcbench

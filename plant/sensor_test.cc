@@ -5,6 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "plant/presets.h"
+
 namespace rcbench {
 namespace {
 
@@ -22,7 +24,7 @@ TEST_CASE("noise bandwidth: closed forms of one and two first-order sections", "
 }
 
 TEST_CASE("sensor chain: sigma from density and bandwidth, the DS1104 step", "[sensor]") {
-  const SensorChainSpec c = PaperStageSensorChain();
+  const SensorChainSpec c = GetPlantPreset("paper-fir-inversion").sensor;
   const SensorNoise n = SensorNoiseOf(c);
   // 16 bits over +-10 V at 2.5 um/V: 50 um / 65536 = 0.763 nm.
   CHECK(n.adc_lsb_um == 50.0 / 65536.0);
@@ -50,6 +52,27 @@ TEST_CASE("sensor chain: sigma from density and bandwidth, the DS1104 step", "[s
   bad = c;
   bad.sensitivity_um_per_v = -2.5;
   CHECK_THROWS_WITH(SensorNoiseOf(bad), Catch::Contains("sensitivity_um_per_v"));
+}
+
+TEST_CASE("sensor chain: every stage has one, both papers' stages the same", "[sensor]") {
+  for (const std::string& stage : PlantPresetNames()) {
+    CAPTURE(stage);
+    const PlantPreset p = GetPlantPreset(stage);
+    const SensorNoise n = SensorNoiseOf(p.sensor);  // throws for an unset chain
+    CHECK(n.sigma_um > 0.0);
+    CHECK(n.adc_lsb_um > 0.0);
+    CHECK_FALSE(p.sensor_source.empty());
+  }
+  // One lab, one chain: the anti-aliasing poles are the stage model's own.
+  const PlantPreset a = GetPlantPreset("paper-fir-inversion");
+  const PlantPreset b = GetPlantPreset("paper-noncausal-fir");
+  CHECK(a.sensor.anti_alias_poles_hz == a.spec.filter_poles_hz);
+  CHECK(SensorNoiseOf(a.sensor).sigma_um == SensorNoiseOf(b.sensor).sigma_um);
+  CHECK(SensorNoiseOf(a.sensor).adc_lsb_um == SensorNoiseOf(b.sensor).adc_lsb_um);
+  // hdd-pzt: about 1e-3 units over a 50 kHz first-order bandwidth, 5 / 2^16 units a step.
+  const SensorNoise h = SensorNoiseOf(GetPlantPreset("hdd-pzt").sensor);
+  CHECK(h.sigma_um == Approx(3.5e-6 * std::sqrt(std::numbers::pi / 2 * 50000.0)).epsilon(1e-9));
+  CHECK(h.adc_lsb_um == 5.0 / 65536.0);
 }
 
 }  // namespace

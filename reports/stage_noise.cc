@@ -26,11 +26,12 @@ void StageNoise(ReportContext& ctx) {
   }
   sec.paragraphs.push_back(
       "e_rms of every controller on its own stage and paper references against the sensor's "
-      "white noise sigma (log-spaced, the DS1104's 0.763 nm ADC step kept), each point the "
-      "mean over " +
+      "white noise sigma (log-spaced, the stage's ADC step of " +
+      FormatNumber(SensorConditions(Paper002().stage).noise.adc_lsb_um * 1e3, 3) +
+      " nm kept), each point the mean over " +
       std::to_string(DefaultResultsOptions{}.sensor_seeds) +
       " noise seeds; the physical sensor model of the 'sensor' condition is sigma = " +
-      FormatNumber(SensorConditions().noise.sensor_std_um * 1e3, 3) +
+      FormatNumber(SensorConditions(Paper002().stage).noise.sensor_std_um * 1e3, 3) +
       " nm (docs/plant-presets.md). The ratios are paper 002's ordering (below 1: it holds).");
   struct Col {
     std::string id_base, title;

@@ -138,16 +138,20 @@ void StageStability(ReportContext& ctx) {
 void StageTracking(ReportContext& ctx) {
   const ReportConfig& cfg = ctx.config();
   Section& sec = ctx.doc().AddSection("tracking", "Tracking");
-  const NoiseModel cond_noise = SensorConditions().noise;
+  std::string chains;  // each stage's 'sensor' condition, in registry order
+  for (const std::string& stage : PlantPresetNames()) {
+    const NoiseModel n = SensorConditions(stage).noise;
+    chains += (chains.empty() ? "" : "; ") + stage + ": sigma " +
+              FormatNumber(n.sensor_std_um * 1e3, 3) + " nm, ADC step " +
+              FormatNumber(n.adc_lsb_um * 1e3, 3) + " nm";
+  }
   sec.paragraphs.push_back(
       "Each controller tracks its paper's references in closed-loop simulation (y = p.Output(); "
       "u = c.Step(r, y); p.Step(u)) under two conditions: 'ideal' (the linear stage, no noise) "
-      "and 'sensor' (the stage's measurement chain, plant/sensor.h: white noise of sigma " +
-      FormatNumber(cond_noise.sensor_std_um * 1e3, 3) +
-      " nm from the capacitive sensor's noise density over the chain's noise bandwidth, and "
-      "the DS1104's 16-bit ADC, a step of " +
-      FormatNumber(cond_noise.adc_lsb_um * 1e3, 3) +
-      " nm; docs/plant-presets.md). The metrics are paper 000's (Sec. IV-C): e_max and "
+      "and 'sensor' (the stage's measurement chain, plant/sensor.h: white noise from the "
+      "sensor's noise density over the chain's noise bandwidth, and the ADC's step; " +
+      chains +
+      "; docs/plant-presets.md). The metrics are paper 000's (Sec. IV-C): e_max and "
       "e_rms in percent of the output range, over the last 5 of " +
       std::to_string(cfg.tracking_periods) + " periods; under 'sensor' each is the mean over " +
       std::to_string(DefaultResultsOptions{}.sensor_seeds) +
@@ -157,7 +161,6 @@ void StageTracking(ReportContext& ctx) {
       "beat under the same noise (verify/floor.h).");
 
   // Time plots and convergence, 'sensor' conditions as the verification set runs them.
-  const ClaimConditions cond = SensorConditions();
   std::vector<std::pair<std::string, std::string>> runs;  // (stage, reference)
   for (const std::string& stage : PlantPresetNames())
     for (const std::string& r : ReferencesOf(stage, cfg.references)) runs.emplace_back(stage, r);
@@ -166,6 +169,7 @@ void StageTracking(ReportContext& ctx) {
           {}, {}};
   for (const auto& [preset, ref_text] : runs) {
     const ReferenceSpec ref = ParseReference(ref_text);
+    const ClaimConditions cond = SensorConditions(preset);
     Figure f{"fig-tracking-" + ref.kind + "-" + FormatNumber(ref.freq_hz, 3) + "hz",
              "Tracking of " + ref_text + " on the " + preset + " stage (last 2 periods)",
              {},

@@ -12,6 +12,7 @@
 #include "plant/presets.h"
 #include "variants/inverse_presets.h"
 #include "variants/registry.h"
+#include "variants/structure.h"
 
 namespace rcbench {
 
@@ -182,7 +183,7 @@ ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
 
   ControllerDesign d;
   d.variant = kFirInverseRcName;
-  d.structure = "fig2-rc";
+  d.structure = kFig2RcStructure;
   d.sample_period_s = ts;
   d.period_samples = n;
   if (std::isfinite(spec.u_min_v)) d.gains["u_min_v"] = spec.u_min_v;
@@ -267,7 +268,7 @@ ControllerDesign FirInverseRcFromStage(const std::string& stage) {
                                            .u_min_v = actuator.u_min_v,
                                            .u_max_v = actuator.u_max_v},
                                           data.etfe);
-  AddIdentificationNotes(stage, id, data, stage == kPaper000Stage, d);
+  AddIdentificationNotes(stage, id, data, stage == kPaperFirInversionStage, d);
   return d;
 }
 
@@ -284,8 +285,8 @@ ControllerDesign FirInverseRcAtPeriod(const std::string& stage, int period_sampl
 VariantDescriptor FirInverseRcVariant() {
   VariantDescriptor v;
   v.name = kFirInverseRcName;
-  v.structure = "fig2-rc";
-  v.own_stage = kPaper000Stage;
+  v.structure = kFig2RcStructure;
+  v.own_stage = kPaperFirInversionStage;
   v.paper = "paper 000 Sec. III-B, eq. (1)";
   v.needs = DesignInput::kEtfe;
   v.options = kOptionPeriod | kOptionCutoff | kOptionWindow | kOptionKaiserBeta;

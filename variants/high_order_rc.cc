@@ -437,11 +437,13 @@ ControllerDesign OnStage(const std::string& stage) {
 }
 
 ControllerDesign FromRequest(const DesignRequest& r) {
+  const HighOrderWeights w =
+      r.memory_order ? HighOrderWeightsFromOrder(*r.memory_order) : kDefaultHighOrderWeights;
   const ControllerDesign s = StandardRcVariant().design_from_request(r);
-  if (r.model) return FitHighOrder(s, kDefaultHighOrderWeights, r.model);
+  if (r.model) return FitHighOrder(s, w, r.model);
   const std::string stage = r.stage.empty() ? StandardRcVariant().own_stage : r.stage;
   const TransferFunction g = ToTransferFunction(ModalDiscrete(GetPlantPreset(stage).spec));
-  return FitHighOrder(s, kDefaultHighOrderWeights, &g);
+  return FitHighOrder(s, w, &g);
 }
 
 ControllerDesign FromData(const MeasuredPlant& m) {
@@ -465,7 +467,7 @@ VariantDescriptor HighOrderRcVariant() {
   v.paper =
       "Steinbuch, Repetitive control for systems with uncertain period-time, Automatica "
       "38(12), 2002 (memory); Q, leads and I as standard-rc";
-  v.options = base.options;
+  v.options = base.options | kOptionMemoryOrder;
   v.design_from_stage = &OnStage;
   v.design_from_request = &FromRequest;
   v.design_from_data = &FromData;

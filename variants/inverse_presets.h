@@ -45,8 +45,6 @@ InversePresetData IdentifyStage(const std::string& preset, const InversePresetId
 // paper 002's model (9)).
 InversePresetIdentification InversePresetIdentificationFor(const std::string& preset);
 
-// Paper 000's stage, the own stage of both inverse RCs.
-inline constexpr const char* kPaper000Stage = "paper-fir-inversion";
 // H1's cut-off of both inverse RCs (paper 000 Sec. IV-B).
 inline constexpr double kPaper000H1CutoffHz = 1000.0;
 // H1's cut-off for measured data at sample period ts: paper 000's, at most a fifth of the

@@ -8,13 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "plant/presets.h"
 #include "variants/controller.h"
-#include "variants/inverse_presets.h"
 
 namespace rcbench {
 
 // The stage the study designs on: paper 000's, at 10 kHz.
-inline constexpr const char* kLongMemoryStage = kPaper000Stage;
+inline constexpr const char* kLongMemoryStage = kPaperFirInversionStage;
 
 // The registered variants with a design_at_period (variants/registry.h): noncausal-fir-rc
 // (H: 2N - 1 taps), zpetc-rc (H1: 2(N - d - s) + 1 taps), fir-inverse-rc (H1: N + 1 or

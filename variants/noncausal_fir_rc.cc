@@ -6,9 +6,11 @@
 #include <stdexcept>
 
 #include "core/dot.h"
+#include "plant/presets.h"
 #include "variants/pid_notch.h"
 #include "variants/presets.h"
 #include "variants/registry.h"
+#include "variants/structure.h"
 
 namespace rcbench {
 namespace {
@@ -51,7 +53,7 @@ ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& s) {
   const int lo_lag = n - (taps - 1) / 2;
   ControllerDesign d;
   d.variant = kNoncausalFirRcName;
-  d.structure = "parallel-rc";
+  d.structure = kParallelRcStructure;
   d.sample_period_s = ts;
   d.period_samples = n;
   d.blocks.push_back({"H", TransferFunction::Fir(f, lo_lag, ts)});
@@ -77,7 +79,7 @@ ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& s) {
 namespace {
 
 const ControllerDesign& CheckNoncausal(const ControllerDesign& d) {
-  if (d.variant != kNoncausalFirRcName || d.structure != "parallel-rc")
+  if (d.variant != kNoncausalFirRcName || d.structure != kParallelRcStructure)
     throw std::invalid_argument("NoncausalFirRcController: design is variant '" + d.variant +
                                 "', structure '" + d.structure +
                                 "' (expected noncausal-fir-rc, parallel-rc)");
@@ -184,8 +186,8 @@ ControllerDesign NoncausalFirRcAtPeriod(const std::string& stage, int period_sam
 VariantDescriptor NoncausalFirRcVariant() {
   VariantDescriptor v;
   v.name = kNoncausalFirRcName;
-  v.structure = "parallel-rc";
-  v.own_stage = "paper-noncausal-fir";
+  v.structure = kParallelRcStructure;
+  v.own_stage = kPaperNoncausalFirStage;
   v.paper = "paper 002 Sec. III and IV-D, eqs. (5)-(8), (19)";
   v.options = kOptionPeriod | kOptionFirTaps | kOptionCutoff | kOptionWindow | kOptionKaiserBeta;
   v.design_at_period = &NoncausalFirRcAtPeriod;

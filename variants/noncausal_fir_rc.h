@@ -1,7 +1,7 @@
 // noncausal-fir-rc (paper 002 Sec. III, IV-D): a symmetric zero-phase low-pass FIR merged
 // with the N-sample delay into one causal filter H(z) = z^-N F(z) (eq. 7), gain K,
 // feedback C(z) = Ki Ts z^-1/(1 - z^-1) (eq. 19 is Ki = 1/s at 10 kHz).
-// Structure "parallel-rc": C_total = C + K H/(1 - H) (why parallel: docs/variants.md).
+// Structure parallel-rc: C_total = C + K H/(1 - H) (why parallel: docs/variants.md).
 // H has taps only at lags N-(L-1)/2 .. N+(L-1)/2 with L odd <= 2N-1: no lag-0 tap.
 //   ControllerDesign d = DesignNoncausalFirRc({.period_samples = 500});
 //   NoncausalFirRcController c(d);

@@ -5,7 +5,7 @@
 // whose memory poles (Q = 1) z^{N/2} = -1 are the odd harmonics (2k + 1)/(N Ts) only. It is
 // standard-rc's plug-in realisation on the memory -Q P1 z^{-N/2}: half the memory (N/2
 // samples), and an error is corrected half a period later instead of a whole one.
-//   ControllerDesign d = DesignOddHarmonicRc(OddHarmonicRcPresetSpec("paper-noncausal-fir"));
+//   ControllerDesign d = DesignOddHarmonicRc(OddHarmonicRcPresetSpec(kPaperNoncausalFirStage));
 //   OddHarmonicRcController c(d);
 #pragma once
 

@@ -7,8 +7,10 @@
 #include <vector>
 
 #include "core/format.h"
+#include "plant/presets.h"
 #include "variants/presets.h"
 #include "variants/registry.h"
+#include "variants/structure.h"
 
 namespace rcbench {
 namespace {
@@ -89,7 +91,7 @@ ControllerDesign DesignPidNotch(const PidNotchSpec& s) {
   CheckTs("DesignPidNotch", s.sample_period_s);
   ControllerDesign d;
   d.variant = kPidNotchName;
-  d.structure = "feedback";
+  d.structure = kFeedbackStructure;
   d.sample_period_s = s.sample_period_s;
   d.period_samples = 0;
   d.blocks.push_back({"PID", DesignPid(s.kp, s.ki_per_s, s.kd_s, s.sample_period_s)});
@@ -117,7 +119,7 @@ ControllerDesign DesignPidNotch(const PidNotchSpec& s) {
 namespace {
 
 const ControllerDesign& CheckPidNotch(const ControllerDesign& d) {
-  if (d.variant != kPidNotchName || d.structure != "feedback")
+  if (d.variant != kPidNotchName || d.structure != kFeedbackStructure)
     throw std::invalid_argument("PidNotchController: design is variant '" + d.variant +
                                 "', structure '" + d.structure +
                                 "' (expected pid-notch, feedback)");
@@ -218,8 +220,8 @@ ControllerDesign PidNotchFromData(const MeasuredPlant& m) {
 VariantDescriptor PidNotchVariant() {
   VariantDescriptor v;
   v.name = kPidNotchName;
-  v.structure = "feedback";
-  v.own_stage = "paper-noncausal-fir";
+  v.structure = kFeedbackStructure;
+  v.own_stage = kPaperNoncausalFirStage;
   v.paper = "paper 002 Sec. IV-B, eqs. (10)-(14)";
   v.design_from_stage = &PidNotchOnStage;
   v.design_from_request = &PidNotchFromRequest;

@@ -1,4 +1,4 @@
-// pid-notch (paper 002 Sec. IV-B): u = PID(z) N(z) e, structure "feedback".
+// pid-notch (paper 002 Sec. IV-B): u = PID(z) N(z) e, structure feedback.
 // PID from physical gains, forward-Euler integrator (the form of the paper's (13), (19));
 // inverse notch N(s) = (s^2 + 2 zeta wz s + wz^2)/(s + wz)^2 of eq. (11), discretised by
 // matched pole-zero so its zeros sit exactly on the ZOH plant's poles e^{s Ts}.

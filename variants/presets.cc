@@ -17,7 +17,6 @@ namespace {
 // Paper 002's stage, the one its physical gains were chosen on (model (9): DC 1.902,
 // docs/plant-presets.md): the reference for the loop-gain rule.
 constexpr double kPaper002DcGainUmPerV = 1.9;
-constexpr const char* kPaper002Preset = "paper-noncausal-fir";
 
 // What the paper-002 specs take from a stage: Ts, N, the first mode and the gain scale.
 struct StageFacts {
@@ -46,7 +45,7 @@ StageFacts FactsOf(const std::string& preset) {
 }  // namespace
 
 void AddCrossStageNote(ControllerDesign& d, const std::string& preset) {
-  if (preset == kPaper002Preset) return;
+  if (preset == kPaperNoncausalFirStage) return;
   const StageFacts f = FactsOf(preset);
   d.notes.push_back(
       "cross-stage preset: paper 002's specification carried over to '" + preset +
@@ -118,10 +117,12 @@ NoncausalFirRcSpec NoncausalFirRcPresetSpec(const std::string& preset) {
   return s;
 }
 
-PidNotchSpec PaperNoncausalFirPidNotchSpec() { return PidNotchPresetSpec(kPaper002Preset); }
-StandardRcSpec PaperNoncausalFirStandardRcSpec() { return StandardRcPresetSpec(kPaper002Preset); }
+PidNotchSpec PaperNoncausalFirPidNotchSpec() { return PidNotchPresetSpec(kPaperNoncausalFirStage); }
+StandardRcSpec PaperNoncausalFirStandardRcSpec() {
+  return StandardRcPresetSpec(kPaperNoncausalFirStage);
+}
 NoncausalFirRcSpec PaperNoncausalFirNoncausalFirRcSpec() {
-  return NoncausalFirRcPresetSpec(kPaper002Preset);
+  return NoncausalFirRcPresetSpec(kPaperNoncausalFirStage);
 }
 
 std::vector<std::string> ControllerPresetNames(const std::string& variant) {

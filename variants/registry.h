@@ -29,11 +29,12 @@ enum class DesignInput {
 
 // Design options a variant takes (bit set in VariantDescriptor::options).
 enum DesignOption : unsigned {
-  kOptionPeriod = 1u << 0,      // --period-samples
-  kOptionFirTaps = 1u << 1,     // --fir-taps
-  kOptionCutoff = 1u << 2,      // --cutoff-hz (Q, H or H1)
-  kOptionWindow = 1u << 3,      // --window
-  kOptionKaiserBeta = 1u << 4,  // --kaiser-beta
+  kOptionPeriod = 1u << 0,       // --period-samples
+  kOptionFirTaps = 1u << 1,      // --fir-taps
+  kOptionCutoff = 1u << 2,       // --cutoff-hz (Q, H or H1)
+  kOptionWindow = 1u << 3,       // --window
+  kOptionKaiserBeta = 1u << 4,   // --kaiser-beta
+  kOptionMemoryOrder = 1u << 5,  // --memory-order (high-order-rc's m)
 };
 
 // A design from options: the specification of `stage` (the variant's own stage when empty)
@@ -42,7 +43,7 @@ struct DesignRequest {
   std::string stage;
   const TransferFunction* model = nullptr;
   const FrequencyResponseData* etfe = nullptr;
-  std::optional<int> period_samples, fir_taps;
+  std::optional<int> period_samples, fir_taps, memory_order;
   std::optional<double> cutoff_hz, kaiser_beta;
   std::optional<Window> window;
 };

@@ -7,9 +7,11 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "plant/presets.h"
 #include "variants/pid_notch.h"
 #include "variants/presets.h"
 #include "variants/registry.h"
+#include "variants/structure.h"
 
 namespace rcbench {
 namespace {
@@ -63,7 +65,7 @@ ControllerDesign DesignStandardRc(const StandardRcSpec& s) {
   const double ts = s.sample_period_s;
   ControllerDesign d;
   d.variant = kStandardRcName;
-  d.structure = "plug-in-rc";
+  d.structure = kPlugInRcStructure;
   d.sample_period_s = ts;
   d.period_samples = s.period_samples;
   d.blocks.push_back({"Q", DesignButterworth1(s.q_cutoff_hz, ts)});
@@ -90,7 +92,7 @@ ControllerDesign DesignStandardRc(const StandardRcSpec& s) {
 namespace {
 
 const ControllerDesign& CheckStandardRc(const ControllerDesign& d) {
-  if (d.variant != kStandardRcName || d.structure != "plug-in-rc")
+  if (d.variant != kStandardRcName || d.structure != kPlugInRcStructure)
     throw std::invalid_argument("StandardRcController: design is variant '" + d.variant +
                                 "', structure '" + d.structure +
                                 "' (expected standard-rc, plug-in-rc)");
@@ -194,8 +196,8 @@ ControllerDesign StandardRcFromData(const MeasuredPlant& m) {
 VariantDescriptor StandardRcVariant() {
   VariantDescriptor v;
   v.name = kStandardRcName;
-  v.structure = "plug-in-rc";
-  v.own_stage = "paper-noncausal-fir";
+  v.structure = kPlugInRcStructure;
+  v.own_stage = kPaperNoncausalFirStage;
   v.paper = "paper 002 Sec. II and IV-C, eqs. (3), (4), (15)-(18)";
   v.options = kOptionPeriod | kOptionCutoff;
   v.design_from_stage = &StandardRcOnStage;

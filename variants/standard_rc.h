@@ -1,6 +1,6 @@
 // standard-rc (paper 002 Sec. II, IV-C): plug-in RC with W = Q z^{-N+m1}, leads
 // P1 = z^{m1}, P2 = z^{m2}, Q a first-order Butterworth low-pass, I = D N;
-// structure "plug-in-rc": C = I (1 - W + P2 W)/(1 - W). Realised causally: a buffer of
+// structure plug-in-rc: C = I (1 - W + P2 W)/(1 - W). Realised causally: a buffer of
 // q = Q (e + m) read at lag N-m1 (the memory m) and at lag N-m1-m2 (the P2 lead).
 //   ControllerDesign d = DesignStandardRc({.period_samples = 500});
 //   StandardRcController c(d);

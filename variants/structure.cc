@@ -26,9 +26,11 @@ TransferFunction Divide(const TransferFunction& a, const TransferFunction& b) {
 
 TransferFunction One(double ts) { return TransferFunction::Gain(1.0, ts); }
 
-// p(1) ~ 0 relative to the size of p.
+// p(1) ~ 0 relative to the size of p: a sum of coefficients below kRelTol of their
+// absolute sum is a root at z = 1.
 bool VanishesAtOne(const Poly& p) {
-  // Round-off of summing ~1000 coefficients of size <= 1.
+  // Round-off of summing ~1000 coefficients of size <= 1: the designs' unit DC gains are
+  // exact to a few ulps of ~1e3 summed taps.
   constexpr double kRelTol = 1e-12;
   double sum = 0.0, size = 0.0;
   for (double c : p) sum += c, size += std::abs(c);
@@ -122,7 +124,7 @@ void EmitFeedbackC(const ControllerDesign& d, CStep& c) {
 
 StructureDescriptor Feedback() {
   StructureDescriptor s;
-  s.name = "feedback";
+  s.name = kFeedbackStructure;
   s.equation = "C = PID N";
   s.law = [](const ControllerDesign& d) {
     TransferFunction c = d.Block("PID");
@@ -186,7 +188,7 @@ void EmitPlugInRcC(const ControllerDesign& d, CStep& c) {
 
 StructureDescriptor PlugInRc() {
   StructureDescriptor s;
-  s.name = "plug-in-rc";
+  s.name = kPlugInRcStructure;
   s.equation = "W = Q P1 z^-N, C = I (1 - W + P2 W)/(1 - W), I = D N";
   s.law = [](const ControllerDesign& d) {
     const double ts = d.sample_period_s;
@@ -279,7 +281,7 @@ void EmitParallelRcC(const ControllerDesign& d, CStep& c) {
 
 StructureDescriptor ParallelRc() {
   StructureDescriptor s;
-  s.name = "parallel-rc";
+  s.name = kParallelRcStructure;
   s.equation = "C = Cfb + K H/(1 - H), H causal with the N-sample delay merged in";
   s.law = [](const ControllerDesign& d) {
     const double ts = d.sample_period_s;
@@ -413,7 +415,7 @@ void EmitFig2RcC(const ControllerDesign& d, CStep& c) {
 
 StructureDescriptor Fig2Rc() {
   StructureDescriptor s;
-  s.name = "fig2-rc";
+  s.name = kFig2RcStructure;
   s.equation = "u = H1 (H2 u + H3 e), C = H1 H3/(1 - H1 H2)";
   s.law = [](const ControllerDesign& d) {
     const TransferFunction& h1 = d.Block("H1");
@@ -471,22 +473,9 @@ int LoopWiring::Add(const std::string& name, const TransferFunction& tf) {
 }
 
 int MultiplicityAtOne(const Poly& p_in) {
-  // A sum of coefficients below kAtOneRelTol of their absolute sum is a root at z = 1:
-  // the designs' unit DC gains are exact to a few ulps of ~1e3 summed taps.
-  constexpr double kAtOneRelTol = 1e-12;
   Poly p = p_in;
   int m = 0;
-  while (p.size() > 1) {
-    double sum = 0.0, abs_sum = 0.0;
-    for (double c : p) sum += c, abs_sum += std::abs(c);
-    if (!(std::abs(sum) <= kAtOneRelTol * abs_sum)) break;
-    // Deflate by (1 - z^-1): q_k = sum_{i<=k} p_i.
-    Poly q(p.size() - 1);
-    double acc = 0.0;
-    for (size_t k = 0; k + 1 < p.size(); ++k) q[k] = (acc += p[k]);
-    p = std::move(q);
-    ++m;
-  }
+  for (; VanishesAtOne(p); ++m) p = DeflateAtOne(p);
   return m;
 }
 

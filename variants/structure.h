@@ -78,6 +78,12 @@ struct SideCondition {
 // P2 stable.
 std::vector<SideCondition> PlugInSideConditions(const std::string& w_poles_what);
 
+// The base interconnections' names (their descriptors in variants/structure.cc).
+inline constexpr const char* kFeedbackStructure = "feedback";
+inline constexpr const char* kPlugInRcStructure = "plug-in-rc";
+inline constexpr const char* kParallelRcStructure = "parallel-rc";
+inline constexpr const char* kFig2RcStructure = "fig2-rc";
+
 struct StructureDescriptor {
   std::string name;
   std::string equation;  // C(z), as text

@@ -14,6 +14,7 @@
 #include "plant/presets.h"
 #include "variants/inverse_presets.h"
 #include "variants/registry.h"
+#include "variants/structure.h"
 
 namespace rcbench {
 
@@ -191,7 +192,7 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
 
   ControllerDesign d;
   d.variant = kZpetcRcName;
-  d.structure = "fig2-rc";
+  d.structure = kFig2RcStructure;
   d.sample_period_s = ts;
   d.period_samples = n;
   if (std::isfinite(spec.u_min_v)) d.gains["u_min_v"] = spec.u_min_v;
@@ -272,7 +273,7 @@ Fig2RcController::Fig2RcController(ControllerDesign design, FirPrecision precisi
       h3_num_(H3NumeratorTaps(design_), precision,
               SharedPhaseCopies(design_, H3NumeratorTaps(design_).size())),
       u_past_(1) {
-  if (design_.structure != "fig2-rc")
+  if (design_.structure != kFig2RcStructure)
     throw std::invalid_argument("Fig2RcController: structure '" + design_.structure +
                                 "', allowed 'fig2-rc'");
   if (h3_has_den_) {
@@ -361,7 +362,7 @@ ControllerDesign ZpetcRcFromData(const MeasuredPlant& m) {
 ControllerDesign ZpetcRcFromStage(const std::string& stage) {
   const InversePresetIdentification id = InversePresetIdentificationFor(stage);
   const InversePresetData data = IdentifyStage(stage, id);
-  const bool own_stage = stage == kPaper000Stage;
+  const bool own_stage = stage == kPaperFirInversionStage;
   const PlantPreset::ActuatorRange& actuator = GetPlantPreset(stage).actuator;
   ControllerDesign d = DesignZpetcRc({.period_samples = id.period_samples,
                                       .h1_cutoff_hz = kPaper000H1CutoffHz,
@@ -393,8 +394,8 @@ ControllerDesign ZpetcRcAtPeriod(const std::string& stage, int period_samples) {
 VariantDescriptor ZpetcRcVariant() {
   VariantDescriptor v;
   v.name = kZpetcRcName;
-  v.structure = "fig2-rc";
-  v.own_stage = kPaper000Stage;
+  v.structure = kFig2RcStructure;
+  v.own_stage = kPaperFirInversionStage;
   v.paper = "paper 000 Sec. III-A, eq. (1); ZPETC: Tomizuka 1987";
   v.needs = DesignInput::kModel;
   v.options = kOptionPeriod | kOptionCutoff | kOptionWindow | kOptionKaiserBeta;

@@ -1,5 +1,5 @@
 // Paper 000 Sec. III-A: repetitive control of Fig. 2 with the ZPETC inverse of a fitted
-// model G = z^-d B/A, and the shared run-time of the "fig2-rc" structure
+// model G = z^-d B/A, and the shared run-time of the fig2-rc structure
 // u = H1 (H2 u + H3 e) used by zpetc-rc and fir-inverse-rc (docs/inverse-rc.md).
 //   ControllerDesign d = DesignZpetcRc({.period_samples = 250}, fitted_model);
 //   ZpetcRc c(d);   double u = c.Step(r, y);
@@ -55,7 +55,7 @@ TransferFunction ZpetcInverse(const ZpetcFactors& f, double sample_period_s);
 // Throws std::invalid_argument naming N, d and s if N <= d + s, and for bad spec fields.
 ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& model);
 
-// Run-time of "fig2-rc": u = H1 v, v = H2 u_sat + H3 e. H1 is an FIR, H2 = c z^-D (D >= 1,
+// Run-time of fig2-rc: u = H1 v, v = H2 u_sat + H3 e. H1 is an FIR, H2 = c z^-D (D >= 1,
 // so the memory loop is strictly causal), H3 = FIR numerator then 1/den as SOS. The
 // saturated command enters H2 (anti-windup). Limits come from gains "u_min_v"/"u_max_v".
 class Fig2RcController : public Controller {

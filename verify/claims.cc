@@ -94,8 +94,8 @@ std::function<Complex(Complex)> MemoryDenominator(const ControllerDesign& d) {
 }  // namespace
 
 ClaimConditions IdealConditions() { return {"ideal", {}}; }
-ClaimConditions SensorConditions() {
-  const SensorNoise n = SensorNoiseOf(PaperStageSensorChain());
+ClaimConditions SensorConditions(const std::string& stage) {
+  const SensorNoise n = SensorNoiseOf(GetPlantPreset(stage).sensor);
   return {"sensor", {.sensor_std_um = n.sigma_um, .adc_lsb_um = n.adc_lsb_um}};
 }
 
@@ -290,7 +290,6 @@ ResultSet ComputeDefaultResults(const DefaultResultsOptions& opt) {
   std::vector<Case> cases;  // every variant's own paper design, on every stage
   for (const std::string& v : VariantNames())
     cases.push_back({v, OwnPreset(v), PaperReferences(OwnPreset(v))});
-  const std::vector<ClaimConditions> conds = {IdealConditions(), SensorConditions()};
   for (const Case& c : cases) {
     const ControllerDesign own = DesignFromPreset(c.variant, c.preset);
     for (const std::string& plant : PlantPresetNames()) {
@@ -314,12 +313,14 @@ ResultSet ComputeDefaultResults(const DefaultResultsOptions& opt) {
           "uncontrollable modes at z = 1 (parallel integrators); they do not grow");
       for (const CheckResult& k : SmallGainChecks(d, pm.tf)) put(base + k.name, k.value, k.message);
       if (opt.eigen) put(base + "spectral_radius", ClosedLoopEigen(loop).spectral_radius);
-      if (plant != c.preset) continue;
-      for (const std::string& r : c.refs) {
+      // Tracking of the design made for this stage: the own design on its own stage, the
+      // cross-stage design on a stage of another rate (with that stage's references).
+      if (plant != c.preset && same_rate) continue;
+      for (const std::string& r : plant == c.preset ? c.refs : PaperReferences(plant)) {
         const ReferenceSpec ref = ParseReference(r);
         const std::vector<double> r1 = ReferenceSamples(
             ref, d.sample_period_s, std::lround(ReferencePeriodSamples(ref, d.sample_period_s)));
-        for (const ClaimConditions& cond : conds) {
+        for (const ClaimConditions& cond : {IdealConditions(), SensorConditions(plant)}) {
           const bool noisy = cond.noise.sensor_std_um > 0;
           const int seeds = noisy ? opt.sensor_seeds : 1;
           std::vector<double> e_rms, e_max, e_rms_um;
@@ -355,7 +356,8 @@ ResultSet ComputeDefaultResults(const DefaultResultsOptions& opt) {
     }
   }
   if (opt.claims) {
-    for (const ClaimConditions& cond : conds) {
+    // Both papers' claims run on their common measurement chain (plant/presets.h).
+    for (const ClaimConditions& cond : {IdealConditions(), SensorConditions(Paper000().stage)}) {
       ClaimOptions co;
       co.periods = opt.periods;
       co.conditions = cond;

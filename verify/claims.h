@@ -28,16 +28,16 @@ struct ClaimCheck {
 };
 
 // The noise models the claims are run with. "ideal": the linear stage, no noise. "sensor":
-// the stage's measurement chain (plant/sensor.h PaperStageSensorChain): white sensor noise
-// of the capacitive gauge's density over the chain's noise bandwidth, plus the DS1104's
-// 16-bit ADC over the sensor's +-10 V at 2.5 um/V (LSB 50 um / 2^16 = 0.763 nm). The
-// identification experiment's noise is a separate setting (variants/inverse_presets.h).
+// the stage's measurement chain (plant/presets.h PlantPreset::sensor, plant/sensor.h):
+// white sensor noise of the sensor's density over the chain's noise bandwidth, plus the
+// ADC's step (the papers' stage: DS1104, 16 bits over +-10 V at 2.5 um/V, LSB 0.763 nm).
+// The identification experiment's noise is a separate setting (variants/inverse_presets.h).
 struct ClaimConditions {
   std::string name;  // "ideal" | "sensor"
   NoiseModel noise;
 };
 ClaimConditions IdealConditions();
-ClaimConditions SensorConditions();
+ClaimConditions SensorConditions(const std::string& stage);
 
 struct ClaimOptions {
   int periods = 60;  // simulated periods per run (metrics over the last 5)

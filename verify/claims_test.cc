@@ -10,6 +10,7 @@
 #include "variants/presets.h"
 #include "verify/floor.h"
 #include "verify/loop.h"
+#include "verify/papers.h"
 #include "verify/reference.h"
 
 namespace rcbench {
@@ -90,7 +91,7 @@ TEST_CASE("every claim's verdict, under both conditions, is the one docs/verific
       {"paper000/printed-model/spectral_radius", true},
   };
   std::map<std::string, bool> got;
-  for (const ClaimConditions& cond : {IdealConditions(), SensorConditions()}) {
+  for (const ClaimConditions& cond : {IdealConditions(), SensorConditions(Paper000().stage)}) {
     ClaimOptions o;
     o.conditions = cond;
     o.seeds = 16;
@@ -116,8 +117,9 @@ TEST_CASE("a claim under noise holds only if its mean's 2-standard-error interva
   // 40 dB), where both controllers sit at the noise floor: one seed can land either side of
   // 1, the mean cannot.
   ClaimOptions o;
-  o.conditions = {"sensor",
-                  {.sensor_std_um = 0.0389, .adc_lsb_um = SensorConditions().noise.adc_lsb_um}};
+  o.conditions = {
+      "sensor",
+      {.sensor_std_um = 0.0389, .adc_lsb_um = SensorConditions(Paper002().stage).noise.adc_lsb_um}};
   int below = 0, above = 0;
   for (unsigned long long seed = 1; seed <= 8; ++seed) {
     o.seed = seed;

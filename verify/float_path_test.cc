@@ -32,7 +32,7 @@ TEST_CASE("float path: tracking-error cost against double", "[verify][float]") {
     for (const std::string& preset : ControllerPresetNames(variant)) {
       const ControllerDesign d = DesignFromPreset(variant, preset);
       const ReferenceSpec ref = ParseReference(PaperReference(preset));
-      for (const ClaimConditions& cond : {IdealConditions(), SensorConditions()}) {
+      for (const ClaimConditions& cond : {IdealConditions(), SensorConditions(preset)}) {
         CAPTURE(variant, preset, cond.name);
         const SimulationResult sd = RunTracking(d, preset, ref, cond, kPeriods, 7);
         const SimulationResult sf =

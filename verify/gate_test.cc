@@ -9,6 +9,7 @@
 #include "plant/presets.h"
 #include "variants/presets.h"
 #include "verify/claims.h"
+#include "verify/papers.h"
 
 namespace rcbench {
 namespace {
@@ -216,7 +217,7 @@ TEST_CASE("the committed gates file covers every variant, stage, reference and c
       gated(own + "/" + v + "/" + r + "/sensor/e_rms_over_floor");
   }
   // Every claim is gated: on holding, or, where it does not hold, on its value.
-  for (const ClaimConditions& cond : {IdealConditions(), SensorConditions()}) {
+  for (const ClaimConditions& cond : {IdealConditions(), SensorConditions(Paper000().stage)}) {
     ClaimOptions o;
     o.conditions = cond;
     for (const ClaimCheck& c : CheckPaperClaims(o)) {

@@ -41,12 +41,12 @@ NoiseStudy RunNoiseStudy(const NoiseStudyOptions& o) {
   for (int i = 0; i < o.points; ++i)
     s.sigma_um.push_back(o.sigma_min_um *
                          std::pow(o.sigma_max_um / o.sigma_min_um, double(i) / (o.points - 1)));
-  const ClaimConditions base = SensorConditions();
   // Per-seed e_rms for the paired ratios: key "variant|reference", [sigma][seed].
   std::map<std::string, std::vector<std::vector<double>>> per_seed;
   for (const std::string& v : VariantNames()) {
     const std::string stage = OwnPreset(v);
     const ControllerDesign d = DesignFromPreset(v, stage);
+    const ClaimConditions base = SensorConditions(stage);  // its ADC step kept
     for (const std::string& r : PaperReferences(stage)) {
       const ReferenceSpec ref = ParseReference(r);
       NoiseCurve c{stage, v, r, {}, {}};

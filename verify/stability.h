@@ -61,7 +61,7 @@ Peak RefinedPeak(const std::vector<double>& grid_abs, int fft_size,
 
 // The conditions of the design's structure (paper 000 eqs. (2)-(4); paper 002 eq. (4)
 // and its side conditions; the derived parallel-rc condition; closed-loop stability and
-// margins for "feedback"), against a plant model.
+// margins for feedback), against a plant model.
 std::vector<CheckResult> SmallGainChecks(const ControllerDesign& d, const TransferFunction& plant,
                                          const GridOptions& opt = {});
 // The same frequency-domain conditions on raw data: evaluated on the data's own bins only
