@@ -1,8 +1,14 @@
 // rcbench sweep [--variant V ...] [--shard i/n] [--threads T] [--periods P] --out rows.csv
 // rcbench sweep --merge a.csv b.csv ... [--expect N] --out merged.csv
 // rcbench sweep --mismatch [--variant V ...] [--periods P] --out mismatch.csv
+// rcbench sweep --design d.json [--design e.json ...] --plant model.json|<preset>
+//               [--reference R] [--shard i/n] [--threads T] [--periods P] --out rows.csv
 // Robustness sweeps over the stage's resonance, damping, gain, extra delay and noise
 // (docs/verification.md); shards run index % n == i, --merge joins and summarises.
+// --design sweeps the given designs around the plant model's first resonance (PerturbModel,
+// verify/sweep.h).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -10,7 +16,12 @@
 #include "app/commands.h"
 #include "core/format.h"
 #include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "io/model_file.h"
+#include "plant/presets.h"
 #include "variants/controller.h"
+#include "variants/design_file.h"
+#include "verify/loop.h"
 #include "verify/sweep.h"
 
 namespace rcbench::cli {
@@ -29,14 +40,55 @@ void PrintSummary(const std::vector<SweepRow>& rows) {
   }
 }
 
+// The line of a file's first "key" (1-based), 0 if absent: the field an error names.
+int LineOf(const std::string& text, const std::string& key) {
+  const size_t at = text.find("\"" + key + "\"");
+  if (at == std::string::npos) return 0;
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+}
+
+// --plant: a stage preset's exact linear model, or a model.json.
+TransferFunction ReadPlant(const std::string& plant) {
+  for (const std::string& name : PlantPresetNames())
+    if (plant == name) return PlantModelFromSpec(GetPlantPreset(name).spec).tf;
+  return ReadModelFile(plant);
+}
+
+// The designs and the plant of a --design sweep, each design at the plant's rate and every
+// variant once (errors name the files).
+ModelSweep ReadModelSweep(const std::vector<std::string>& design_files, const std::string& plant) {
+  ModelSweep m;
+  m.plant = ReadPlant(plant);
+  const double ts = m.plant.sample_period_s;
+  std::vector<std::string> from;
+  for (const std::string& f : design_files) {
+    const std::string text = ReadFile(f);
+    ControllerDesign d = ParseDesignJson(text, f);
+    if (!(std::abs(d.sample_period_s - ts) <=
+          kSamplePeriodRelTol * std::max(d.sample_period_s, ts)))
+      throw InputError(f, LineOf(text, "sample_period_s"), "sample_period_s",
+                       "is " + FormatForMessage(d.sample_period_s) + " s, but the plant " + plant +
+                           " runs at sample_period_s = " + FormatForMessage(ts) +
+                           " s: a design is swept on a plant of its own rate");
+    for (size_t i = 0; i < m.designs.size(); ++i)
+      if (m.designs[i].variant == d.variant)
+        throw InputError(f, LineOf(text, "variant"), "variant",
+                         d.variant + " is also the design in " + from[i] +
+                             " (each variant's points run once: one design per variant)");
+    from.push_back(f);
+    m.designs.push_back(std::move(d));
+  }
+  return m;
+}
+
 }  // namespace
 
 void RegisterSweep(CLI::App& app) {
   auto* cmd =
       app.add_subcommand("sweep", "Robustness sweeps (sharded, mergeable) and period mismatch");
   struct Args {
-    std::vector<std::string> variants, merge;
-    std::string shard = "0/1", out;
+    std::vector<std::string> variants, merge, designs;
+    std::string shard = "0/1", out, plant, reference;
     int threads = 0, periods = 30;
     long expect = 0;
     bool mismatch = false;
@@ -63,7 +115,17 @@ void RegisterSweep(CLI::App& app) {
                                  "shards' metadata (0 = do not check)");
   auto* mismatch =
       cmd->add_flag("--mismatch", a->mismatch, "reference-period mismatch study instead");
+  auto* design = cmd->add_option(
+      "--design", a->designs, "design.json to sweep around --plant (repeatable, one per variant)");
+  auto* plant = cmd->add_option("--plant", a->plant,
+                                "with --design: model.json (e.g. rcbench fit) or a stage preset");
+  auto* reference =
+      cmd->add_option("--reference", a->reference,
+                      "with --design: tracked reference (default: 1 um triangle at 1/(N Ts))");
   AddOutOption(cmd, a->out, "CSV to write (atomically)");
+  design->needs(plant)->excludes(variant)->excludes(merge)->excludes(mismatch);
+  plant->needs(design);
+  reference->needs(design);
   // Options a mode would ignore are refused: --merge takes its run from the shards,
   // --mismatch runs every delta of its variants on one thread.
   merge->excludes(shard)->excludes(variant)->excludes(periods)->excludes(threads);
@@ -73,6 +135,8 @@ void RegisterSweep(CLI::App& app) {
     if (!a->out.empty()) {
       std::vector<NamedInput> inputs;
       for (const std::string& f : a->merge) inputs.push_back({"--merge", f});
+      for (const std::string& f : a->designs) inputs.push_back({"--design", f});
+      if (!a->plant.empty()) inputs.push_back({"--plant", a->plant});
       CheckOutputFile("--out", a->out, inputs);
     }
     CheckVariantList(a->variants);
@@ -101,6 +165,14 @@ void RegisterSweep(CLI::App& app) {
       rows = MergeSweepShards(shards, a->expect);
       meta = shards.front().meta;
       meta.shard = {0, 1};  // the merged file is the whole sweep, itself mergeable
+    } else if (!a->designs.empty()) {
+      ModelSweep m = ReadModelSweep(a->designs, a->plant);
+      m.axes = DefaultSweep();
+      m.axes.periods = a->periods;
+      m.reference = a->reference;
+      const Shard shard = ParseShard(a->shard);
+      meta = MetaOf(ModelSweepAxes(m), shard);
+      rows = RunModelSweep(m, shard, a->threads);
     } else {
       SweepSpec s = DefaultSweep();
       if (!a->variants.empty()) s.variants = a->variants;

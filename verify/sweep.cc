@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -13,9 +14,11 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/format.h"
 #include "io/csv.h"
 #include "io/input_error.h"
 #include "plant/decorators.h"
+#include "plant/lti_plant.h"
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
 #include "variants/presets.h"
@@ -42,12 +45,14 @@ ModalSpec Perturb(ModalSpec s, const SweepPoint& p) {
   return s;
 }
 
-SweepRow RunPoint(const ControllerDesign& d, const SweepPoint& p, int periods) {
-  const VariantSetup su = SetupOf(p.variant);
-  const ModalSpec spec = Perturb(GetPlantPreset(su.preset).spec, p);
+// One point: the exact test on `model` (perturbed), then, if stable, the tracking of `ref`
+// on `plant` (the same perturbed system as a simulated plant).
+SweepRow EvaluatePoint(const ControllerDesign& d, const PlantModel& model,
+                       std::unique_ptr<Plant> plant, const ReferenceSpec& ref, const SweepPoint& p,
+                       int periods) {
   SweepRow row;
   row.point = p;
-  const ArgumentPrincipleResult a = ArgumentPrincipleTest(BuildLoop(d, PlantModelFromSpec(spec)));
+  const ArgumentPrincipleResult a = ArgumentPrincipleTest(BuildLoop(d, model));
   // "stable" as the exact test says: no closed-loop pole outside the unit circle and none on
   // it but the structure's hidden marginal modes (parallel-rc's at z = 1 does not grow and
   // does not disqualify a point; any other pole on the circle does).
@@ -55,17 +60,75 @@ SweepRow RunPoint(const ControllerDesign& d, const SweepPoint& p, int periods) {
   row.unstable_poles = a.unstable_closed_loop;
   row.e_rms_pct = row.e_max_pct = std::numeric_limits<double>::infinity();
   if (!row.stable) return row;
-  std::unique_ptr<Plant> plant = std::make_unique<ModalPlant>(spec);
   if (p.noise_std_um > 0)
     plant = WithNoise(std::move(plant),
                       {.std_um = p.noise_std_um, .seed = static_cast<std::uint64_t>(p.index + 1)});
   auto c = MakeController(d);
   SimulationOptions so;
   so.periods = periods;
-  const SimulationResult s = Simulate(*c, *plant, ParseReference(su.reference), so);
+  const SimulationResult s = Simulate(*c, *plant, ref, so);
   row.e_rms_pct = s.metrics.e_rms_pct;
   row.e_max_pct = s.metrics.e_max_pct;
   return row;
+}
+
+SweepRow RunPoint(const ControllerDesign& d, const SweepPoint& p, int periods) {
+  const VariantSetup su = SetupOf(p.variant);
+  const ModalSpec spec = Perturb(GetPlantPreset(su.preset).spec, p);
+  return EvaluatePoint(d, PlantModelFromSpec(spec), std::make_unique<ModalPlant>(spec),
+                       ParseReference(su.reference), p, periods);
+}
+
+// The points of `shard`, after checking the spec and the thread count.
+std::vector<SweepPoint> ShardPoints(const SweepSpec& s, Shard shard, int threads) {
+  if (s.periods < kMinSweepPeriods || s.periods > kMaxSweepPeriods)
+    throw std::invalid_argument("sweep periods " + std::to_string(s.periods) + " outside [" +
+                                std::to_string(kMinSweepPeriods) + ", " +
+                                std::to_string(kMaxSweepPeriods) + "]");
+  CheckVariantList(s.variants);
+  if (threads < 0 || threads > kMaxSweepThreads)
+    throw std::invalid_argument("sweep threads " + std::to_string(threads) + " outside [0, " +
+                                std::to_string(kMaxSweepThreads) + "] (0 = all cores)");
+  std::vector<SweepPoint> mine;
+  for (const SweepPoint& p : EnumerateSweep(s))
+    if (p.index % shard.count == shard.index) mine.push_back(p);
+  return mine;
+}
+
+// run(point) for every point on `threads` workers (0 = all cores), rows in point order.
+std::vector<SweepRow> RunParallel(const std::vector<SweepPoint>& mine, int threads,
+                                  const std::function<SweepRow(const SweepPoint&)>& run) {
+  if (threads == 0)
+    threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u,
+                                          static_cast<unsigned>(kMaxSweepThreads)));
+  threads = static_cast<int>(std::min<size_t>(threads, std::max<size_t>(mine.size(), 1)));
+  std::vector<SweepRow> rows(mine.size());
+  std::atomic<size_t> next{0};
+  std::mutex err_mu;
+  std::string err;
+  auto worker = [&] {
+    for (size_t i = next++; i < mine.size(); i = next++) {
+      try {
+        rows[i] = run(mine[i]);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> l(err_mu);
+        err = "sweep point " + std::to_string(mine[i].index) + ": " + e.what();
+      }
+    }
+  };
+  // A thread the system refuses (std::system_error, or bad_alloc for its state) must not
+  // unwind past the joinable threads already started (that is std::terminate): stop
+  // starting more and let the started ones, or this thread if none, take every point.
+  std::vector<std::thread> pool;
+  try {
+    pool.reserve(threads);
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  } catch (const std::exception&) {
+  }
+  if (pool.empty()) worker();
+  for (auto& t : pool) t.join();
+  if (!err.empty()) throw std::runtime_error(err);
+  return rows;
 }
 
 }  // namespace
@@ -125,53 +188,179 @@ int CompletePeriodsAtMismatch(double period_samples, double delta_samples, int p
 }
 
 std::vector<SweepRow> RunSweep(const SweepSpec& s, Shard shard, int threads) {
-  if (s.periods < kMinSweepPeriods || s.periods > kMaxSweepPeriods)
-    throw std::invalid_argument("sweep periods " + std::to_string(s.periods) + " outside [" +
-                                std::to_string(kMinSweepPeriods) + ", " +
-                                std::to_string(kMaxSweepPeriods) + "]");
-  CheckVariantList(s.variants);
-  if (threads < 0 || threads > kMaxSweepThreads)
-    throw std::invalid_argument("sweep threads " + std::to_string(threads) + " outside [0, " +
-                                std::to_string(kMaxSweepThreads) + "] (0 = all cores)");
-  std::vector<SweepPoint> mine;
-  for (const SweepPoint& p : EnumerateSweep(s))
-    if (p.index % shard.count == shard.index) mine.push_back(p);
+  const std::vector<SweepPoint> mine = ShardPoints(s, shard, threads);
   // Designs once per variant (the inverse presets run an identification).
   std::map<std::string, ControllerDesign> designs;
   for (const SweepPoint& p : mine)
     if (!designs.count(p.variant))
       designs[p.variant] = DesignFromPreset(p.variant, SetupOf(p.variant).preset);
-  if (threads == 0)
-    threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u,
-                                          static_cast<unsigned>(kMaxSweepThreads)));
-  threads = static_cast<int>(std::min<size_t>(threads, std::max<size_t>(mine.size(), 1)));
-  std::vector<SweepRow> rows(mine.size());
-  std::atomic<size_t> next{0};
-  std::mutex err_mu;
-  std::string err;
-  auto worker = [&] {
-    for (size_t i = next++; i < mine.size(); i = next++) {
-      try {
-        rows[i] = RunPoint(designs.at(mine[i].variant), mine[i], s.periods);
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> l(err_mu);
-        err = "sweep point " + std::to_string(mine[i].index) + ": " + e.what();
-      }
+  return RunParallel(mine, threads, [&](const SweepPoint& p) {
+    return RunPoint(designs.at(p.variant), p, s.periods);
+  });
+}
+
+namespace {
+
+// A pole pair has a resonant peak when zeta < 1/sqrt(2).
+constexpr double kMaxResonantZeta = 0.70710678118654752;
+// Imaginary parts below this (relative to |p|) are a real pole the root finder split.
+constexpr double kRealPoleImagRelTol = 1e-12;
+
+Poly PairPoly(Complex p) { return {1.0, -2.0 * p.real(), std::norm(p)}; }
+
+// Quotient of x by the pair polynomial d2 (d2[0] = 1), by the forward recurrence: it runs
+// 1 / d2(z^-1) as a filter over x, stable for a pair inside the unit circle. The remainder
+// (x - quotient d2) is left in the top two coefficients and dropped.
+Poly DivideByPair(const Poly& x, const Poly& d2) {
+  if (x.size() < 3) return {0.0};
+  Poly q(x.size() - 2, 0.0);
+  for (size_t i = 0; i < q.size(); ++i)
+    q[i] = x[i] - d2[1] * (i >= 1 ? q[i - 1] : 0.0) - d2[2] * (i >= 2 ? q[i - 2] : 0.0);
+  return q;
+}
+
+// Numerator (in z^-1, no constant term) of c/(z - p) + conj(c)/(z - conj(p)) over
+// (1 - p z^-1)(1 - conj(p) z^-1).
+Poly PairTermNum(Complex c, Complex p) {
+  return {0.0, 2.0 * c.real(), -2.0 * (c * std::conj(p)).real()};
+}
+
+}  // namespace
+
+ModelResonance FirstResonance(const TransferFunction& g) {
+  g.Validate();
+  ModelResonance best;
+  double best_w = std::numeric_limits<double>::infinity();
+  for (const Complex& p : g.Poles()) {
+    if (!(p.imag() > kRealPoleImagRelTol * std::abs(p))) continue;
+    const Complex l = std::log(p) / g.sample_period_s;
+    const double w = std::abs(l), zeta = -l.real() / w;
+    if (zeta < kMaxResonantZeta && w < best_w) {
+      best_w = w;
+      best = {p, w / (2.0 * M_PI), zeta};
     }
-  };
-  // A thread the system refuses (std::system_error, or bad_alloc for its state) must not
-  // unwind past the joinable threads already started (that is std::terminate): stop
-  // starting more and let the started ones, or this thread if none, take every point.
-  std::vector<std::thread> pool;
-  try {
-    pool.reserve(threads);
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  } catch (const std::exception&) {
   }
-  if (pool.empty()) worker();
-  for (auto& t : pool) t.join();
-  if (!err.empty()) throw std::runtime_error(err);
-  return rows;
+  if (!std::isfinite(best_w))
+    throw std::invalid_argument(
+        "the plant model has no resonance to perturb: no complex pole pair with zeta < "
+        "1/sqrt(2) among its " +
+        std::to_string(g.Poles().size()) + " poles");
+  return best;
+}
+
+TransferFunction PerturbModel(const TransferFunction& g, double freq_scale, double zeta_scale,
+                              double gain_scale, int extra_delay) {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0 && std::isfinite(v)))
+      throw std::invalid_argument(std::string(name) + " must be finite and > 0, got " +
+                                  FormatForMessage(v));
+  };
+  positive(freq_scale, "freq_scale");
+  positive(zeta_scale, "zeta_scale");
+  if (!(std::isfinite(gain_scale) && gain_scale != 0.0))
+    throw std::invalid_argument("gain_scale must be finite and nonzero, got " +
+                                FormatForMessage(gain_scale));
+  if (g.delay + static_cast<long>(extra_delay) < 0)
+    throw std::invalid_argument("extra_delay " + std::to_string(extra_delay) +
+                                " makes the model's delay " + std::to_string(g.delay) +
+                                " negative");
+  TransferFunction out = g;
+  if (freq_scale != 1.0 || zeta_scale != 1.0) {
+    const double ts = g.sample_period_s;
+    const ModelResonance r = FirstResonance(g);
+    const Complex p = r.pole;
+    // G = z^-k K, K = z^-e num / den with e = 1 when G has a delay (the ZOH's own sample).
+    const int e = g.delay >= 1 ? 1 : 0, k = g.delay - e;
+    const Poly knum = PolyShift(g.num, e);
+    const Poly p2 = PairPoly(p);
+    const Poly rest = DivideByPair(g.den, p2);
+    // Residue of K at p: (z - p) K = z K_num / ((1 - conj(p) z^-1) rest) at z = p.
+    const Complex q = 1.0 / p;
+    const Complex cd =
+        p * PolyEvalZinv(knum, q) / ((1.0 - std::conj(p) * q) * PolyEvalZinv(rest, q));
+    // The continuous term (b1 s + b0)/(s^2 + 2 zeta w s + w^2) whose ZOH it is.
+    const Complex l = std::log(p) / ts;
+    const Complex cs = cd * l / (p - 1.0);
+    const double b1 = 2.0 * cs.real(), b0 = -2.0 * (cs * std::conj(l)).real();
+    const double w = std::abs(l), zeta = -l.real() / w;
+    const double w2 = w * freq_scale, zeta2 = zeta * zeta_scale;
+    if (!(zeta2 < 1.0))
+      throw std::invalid_argument(
+          "zeta_scale " + FormatForMessage(zeta_scale) + " makes the first resonance's damping " +
+          FormatForMessage(zeta2) + " (" + FormatForMessage(zeta) + " x the scale), not below 1");
+    const Complex l2 = w2 * Complex(-zeta2, std::sqrt(1.0 - zeta2 * zeta2));
+    if (!(l2.imag() * ts < M_PI))
+      throw std::invalid_argument("freq_scale " + FormatForMessage(freq_scale) +
+                                  " moves the first resonance (" + FormatForMessage(r.freq_hz) +
+                                  " Hz) to or above Nyquist (" + FormatForMessage(0.5 / ts) +
+                                  " Hz)");
+    const double ratio = w2 / w;
+    const double b0n = b0 * ratio * ratio, b1n = b1 * ratio;
+    // c' with 2 Re c' = b1', -2 Re(c' conj(l')) = b0'.
+    const double x = 0.5 * b1n, y = -(0.5 * b0n + x * l2.real()) / l2.imag();
+    const Complex cs2(x, y), p2z = std::exp(l2 * ts);
+    const Complex cd2 = cs2 * (p2z - 1.0) / l2;
+    // K = tn / p2 + R / rest with R = (K_num - tn rest) / p2; K' = tn' / p2' + R / rest.
+    const Poly tn = PairTermNum(cd, p), tn2 = PairTermNum(cd2, p2z), p2n = PairPoly(p2z);
+    const Poly r_num = DivideByPair(PolyAdd(knum, PolyScale(PolyMul(tn, rest), -1.0)), p2);
+    const Poly num2 = PolyAdd(PolyMul(tn2, rest), PolyMul(r_num, p2n));
+    size_t lead = 0;
+    while (lead + 1 < num2.size() && num2[lead] == 0.0) ++lead;
+    out.num = PolyTrim(Poly(num2.begin() + static_cast<long>(lead), num2.end()));
+    out.den = PolyTrim(PolyMul(p2n, rest));
+    out.delay = k + static_cast<int>(lead);
+  }
+  out.num = PolyScale(out.num, gain_scale);
+  out.delay += extra_delay;
+  return out;
+}
+
+SweepSpec ModelSweepAxes(const ModelSweep& m) {
+  SweepSpec s = m.axes;
+  s.variants.clear();
+  for (const ControllerDesign& d : m.designs) s.variants.push_back(d.variant);
+  return s;
+}
+
+std::vector<SweepRow> RunModelSweep(const ModelSweep& m, Shard shard, int threads) {
+  if (m.designs.empty()) throw std::invalid_argument("model sweep: no design");
+  const SweepSpec s = ModelSweepAxes(m);
+  m.plant.Validate();
+  for (const ControllerDesign& d : m.designs) RequireSameSamplePeriod(d, m.plant.sample_period_s);
+  FirstResonance(m.plant);
+  if (m.plant.RelativeDelay() < 1)
+    throw std::invalid_argument(
+        "the plant model has feedthrough (num[0] != 0 with delay 0): a sampled plant's "
+        "output cannot depend on the same sample's input");
+  // Every resonance scale is checked before any point runs (a zeta that reaches 1, a
+  // frequency past Nyquist): a bad axis is the caller's input, not a failed point.
+  for (double f : s.freq_scales)
+    for (double z : s.zeta_scales) PerturbModel(m.plant, f, z, 1.0, 0);
+  const std::vector<SweepPoint> mine = ShardPoints(s, shard, threads);
+  std::map<std::string, const ControllerDesign*> designs;
+  std::map<std::string, ReferenceSpec> refs;
+  // A design without period memory (pid-notch, N = 0) tracks the others' longest period.
+  int longest_n = 0;
+  for (const ControllerDesign& d : m.designs) longest_n = std::max(longest_n, d.period_samples);
+  for (const ControllerDesign& d : m.designs) {
+    designs[d.variant] = &d;
+    const int n = d.period_samples > 0 ? d.period_samples : longest_n;
+    if (m.reference.empty() && n < 2)
+      throw std::invalid_argument("model sweep: " + d.variant +
+                                  " has no period (N = 0) and no other design gives one: "
+                                  "give a reference");
+    ReferenceSpec ref = m.reference.empty() ? WithFrequency(ParseReference("triangle:1Hz:1um"),
+                                                            1.0 / (n * d.sample_period_s))
+                                            : ParseReference(m.reference);
+    CheckSimulationLength(ref, d.sample_period_s, s.periods);
+    refs[d.variant] = std::move(ref);
+  }
+  return RunParallel(mine, threads, [&](const SweepPoint& p) {
+    const TransferFunction g =
+        PerturbModel(m.plant, p.freq_scale, p.zeta_scale, p.gain_scale, p.extra_delay);
+    return EvaluatePoint(*designs.at(p.variant), PlantModel{.tf = g, .ss = std::nullopt},
+                         std::make_unique<LtiPlant>(g), refs.at(p.variant), p, s.periods);
+  });
 }
 
 SweepMeta MetaOf(const SweepSpec& s, Shard shard) {

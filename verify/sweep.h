@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/transfer_function.h"
 #include "variants/controller.h"
 
 namespace rcbench {
@@ -62,6 +63,51 @@ inline constexpr int kMaxSweepThreads = 256;
 // std::invalid_argument outside [0, kMaxSweepThreads]. If the system refuses a thread, the
 // sweep runs on the threads it got (on the calling thread if none).
 std::vector<SweepRow> RunSweep(const SweepSpec& s, Shard shard, int threads);
+
+// Sweeps of given designs around a given plant model (a fit, a preset's linear model):
+// the axes of SweepSpec applied to the model's first resonance, its gain and its delay.
+//
+// How a rational model G(z) = z^-d num(z^-1) / den(z^-1) is perturbed (PerturbModel):
+//  - The first resonance is the complex pole pair p, conj(p) of lowest natural frequency
+//    among those with a resonant peak (zeta < 1/sqrt(2)), read through s = ln(p) / Ts.
+//  - G is split as z^-k K(z), k = max(d - 1, 0), and K's partial-fraction term of that pair,
+//    c/(z - p) + conj, is read as the zero-order hold of a continuous term
+//    (b1 s + b0) / (s^2 + 2 zeta w s + w^2) (ZOH maps c_s/(s - l) to c_s (p - 1)/l /(z - p)).
+//  - w and zeta are scaled; the term keeps its normalised shape: b0 / w^2 (its static gain)
+//    and b1 / w stay. The new term replaces the old one; every other pole, and the rest of
+//    the partial fractions, stay as they are.
+//  - The gain scales the whole model and the extra delay adds to d.
+// For a modal stage without a sensor filter (ModalSpec::filter_poles_hz empty) this is
+// exactly the preset perturbation of RunSweep (modes[0]'s frequency and damping, every
+// mode's gain, the delay). With a filter in series the preset's perturbation also moves the
+// filter poles' residues, which a rational model cannot tell from the rest.
+struct ModelResonance {
+  Complex pole;  // Im > 0
+  double freq_hz = 0, zeta = 0;
+};
+// Throws std::invalid_argument if the model has no complex pole pair with zeta < 1/sqrt(2).
+ModelResonance FirstResonance(const TransferFunction& g);
+// freq_scale and zeta_scale > 0, the scaled resonance below Nyquist and zeta < 1, gain_scale
+// finite and nonzero, d + extra_delay >= 0; else std::invalid_argument naming the value.
+// Scales of exactly 1 return the model's own num and den.
+TransferFunction PerturbModel(const TransferFunction& g, double freq_scale, double zeta_scale,
+                              double gain_scale, int extra_delay);
+
+struct ModelSweep {
+  SweepSpec axes;  // axes.variants: the designs' variants, in order (ModelSweepAxes)
+  std::vector<ControllerDesign> designs;  // distinct variants, each at the plant's rate
+  TransferFunction plant;  // strictly proper (relative delay >= 1): it is also simulated
+  // Tracked reference (ParseReference); "" = a 1 um triangle of period N Ts of each design
+  // (a design with N = 0, pid-notch, takes the longest N among the designs).
+  std::string reference;
+};
+// axes with variants set to the designs' variants (what MetaOf and the shard CSV record).
+SweepSpec ModelSweepAxes(const ModelSweep& m);
+// Each point: the exact test of the design on PerturbModel(plant, point) and, if stable, the
+// tracking error of a simulation on that model. Throws std::invalid_argument for a design
+// whose sample period is not the plant's (naming both), repeated variants, a plant with no
+// first resonance or with feedthrough; threads and shards as RunSweep.
+std::vector<SweepRow> RunModelSweep(const ModelSweep& m, Shard shard, int threads);
 
 // What a shard CSV records of its run, on its first line, so that --merge can refuse shards
 // of different runs and check every row against the point its index names:

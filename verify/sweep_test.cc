@@ -5,6 +5,10 @@
 #include <sstream>
 
 #include "io/input_error.h"
+#include "plant/modal_plant.h"
+#include "plant/presets.h"
+#include "variants/presets.h"
+#include "verify/loop.h"
 
 namespace rcbench {
 namespace {
@@ -211,6 +215,155 @@ TEST_CASE("sweep threads: capped at kMaxSweepThreads, more threads than points i
   const std::vector<SweepRow> rows = RunSweep(s, {0, 1}, kMaxSweepThreads);
   REQUIRE(rows.size() == 1);
   CHECK(rows[0].point.index == 0);
+}
+
+// A model perturbed through PerturbModel against the modal stage perturbed directly: the
+// model's response relative to the exact state space's, floored at 1e-3 of the peak (as
+// PlantModelFromSpec, so that a deep anti-resonance does not count its own zero). The stage's
+// polynomial form already meets kPlantCoefficientRelTol; the pair's root and its partial
+// fraction, and the pair's deflation out of a degree-16 denominator, add a few digits' error:
+// 10x that tolerance keeps the checks' 4-6 significant digits.
+constexpr double kPerturbAgreementRelTol = 10 * kPlantCoefficientRelTol;
+
+double WorstRelativeMiss(const TransferFunction& g, const ModalSpec& spec) {
+  const StateSpace ss = ModalDiscrete(spec);
+  const double fs = 1.0 / spec.sample_period_s;
+  std::vector<double> probe_hz;
+  for (const Mode& m : spec.modes)
+    for (int k = -3; k <= 3; ++k) probe_hz.push_back(m.freq_hz * (1.0 + k * m.zeta));
+  for (int i = 0; i <= 200; ++i) probe_hz.push_back(0.5 * fs * std::pow(1e-5, 1.0 - i / 200.0));
+  double peak = 0.0, worst = 0.0;
+  for (double f : probe_hz)
+    if (f < 0.5 * fs) peak = std::max(peak, std::abs(ss.AtHz(f)));
+  for (double f : probe_hz) {
+    if (!(f < 0.5 * fs)) continue;
+    const Complex exact = ss.AtHz(f);
+    worst = std::max(worst, std::abs(g.AtHz(f) - exact) / std::max(std::abs(exact), 1e-3 * peak));
+  }
+  return worst;
+}
+
+ModalSpec PerturbedDirectly(ModalSpec s, double f, double z, double g, int d) {
+  s.modes[0].freq_hz *= f;
+  s.modes[0].zeta *= z;
+  for (Mode& m : s.modes) m.dc_gain *= g;
+  s.delay_samples += d;
+  return s;
+}
+
+TEST_CASE(
+    "a modal stage perturbed through its rational model matches the stage perturbed "
+    "directly") {
+  ModalSpec three;  // three modes and a delay, no sensor filter, at 10 kHz
+  three.sample_period_s = 1e-4;
+  three.modes = {{509.0, 0.0045, 1.9}, {1650.0, 0.012, -0.015}, {4300.0, 0.03, 0.015}};
+  three.delay_samples = 2;
+  const std::vector<std::pair<std::string, ModalSpec>> stages = {
+      {"paper-noncausal-fir", GetPlantPreset("paper-noncausal-fir").spec},
+      {"hdd-pzt", GetPlantPreset("hdd-pzt").spec},
+      {"three modes, delay 2", three}};
+  struct Scales {
+    double f, z, g;
+    int d;
+  };
+  const std::vector<Scales> scales = {{0.8, 0.5, 0.7, 0},
+                                      {1.2, 2.0, 1.3, 3},
+                                      {0.9, 1.0, 1.0, 1},
+                                      {1.0, 2.0, 1.0, 0},
+                                      {1.1, 0.5, 1.0, 2}};
+  for (const auto& [name, spec] : stages) {
+    const TransferFunction g = PlantModelFromSpec(spec).tf;
+    const ModelResonance r = FirstResonance(g);
+    CAPTURE(name);
+    CHECK(r.freq_hz == Approx(spec.modes[0].freq_hz).epsilon(1e-6));
+    CHECK(r.zeta == Approx(spec.modes[0].zeta).epsilon(1e-5));
+    for (const Scales& s : scales) {
+      CAPTURE(s.f, s.z, s.g, s.d);
+      const TransferFunction p = PerturbModel(g, s.f, s.z, s.g, s.d);
+      const ModalSpec direct = PerturbedDirectly(spec, s.f, s.z, s.g, s.d);
+      CHECK(p.den.size() == g.den.size());  // one pair moved, no pole added
+      CHECK(WorstRelativeMiss(p, direct) < kPerturbAgreementRelTol);
+      // The first resonance is where the direct perturbation put it.
+      CHECK(FirstResonance(p).freq_hz == Approx(direct.modes[0].freq_hz).epsilon(1e-6));
+    }
+  }
+}
+
+TEST_CASE(
+    "a model perturbation: nominal scales keep the model, a filter in series is where "
+    "the two paths part, bad scales are refused") {
+  const ModalSpec spec = GetPlantPreset("paper-fir-inversion").spec;  // 4 kHz filter poles
+  const TransferFunction g = PlantModelFromSpec(spec).tf;
+  const TransferFunction same = PerturbModel(g, 1.0, 1.0, 1.0, 0);
+  CHECK(same.num == g.num);
+  CHECK(same.den == g.den);
+  CHECK(same.delay == g.delay);
+  const TransferFunction gain = PerturbModel(g, 1.0, 1.0, 1.3, 2);
+  CHECK(gain.delay == g.delay + 2);
+  CHECK(WorstRelativeMiss(gain, PerturbedDirectly(spec, 1, 1, 1.3, 2)) < kPerturbAgreementRelTol);
+  // The preset's perturbation of modes[0] also changes the filter poles' residues; the
+  // model's keeps them, so the two differ by far more than the agreement tolerance.
+  CHECK(WorstRelativeMiss(PerturbModel(g, 1.2, 1.0, 1.0, 0),
+                          PerturbedDirectly(spec, 1.2, 1, 1, 0)) > 100 * kPerturbAgreementRelTol);
+  CHECK_THROWS_AS(PerturbModel(g, 1.0, 300.0, 1.0, 0), std::invalid_argument);  // zeta >= 1
+  CHECK_THROWS_AS(PerturbModel(g, 10.0, 1.0, 1.0, 0), std::invalid_argument);   // past Nyquist
+  CHECK_THROWS_AS(PerturbModel(g, 0.0, 1.0, 1.0, 0), std::invalid_argument);
+  CHECK_THROWS_AS(PerturbModel(g, 1.0, 1.0, 0.0, 0), std::invalid_argument);
+  CHECK_THROWS_AS(PerturbModel(g, 1.0, 1.0, 1.0, -g.delay - 1), std::invalid_argument);
+  const TransferFunction real_poles{{0.0, 0.1}, {1.0, -0.9}, 0, 1e-4};
+  CHECK_THROWS_AS(FirstResonance(real_poles), std::invalid_argument);
+}
+
+TEST_CASE(
+    "a model sweep of a preset design on the preset's own model agrees with the preset "
+    "sweep") {
+  // noncausal-fir-rc's own stage has no sensor filter: the two perturbation paths agree, so
+  // the exact test gives the same verdicts and the tracking the same error (the simulated
+  // plant is the polynomial form's realisation instead of the modal state space: 1e-6).
+  constexpr double kRealisationRelTol = 1e-6;
+  const std::string v = "noncausal-fir-rc";
+  REQUIRE(OwnPreset(v) == "paper-noncausal-fir");
+  SweepSpec s;
+  s.variants = {v};
+  s.freq_scales = {0.8, 1.2};
+  s.zeta_scales = {0.5};
+  s.gain_scales = {1.0, 1.6};
+  s.extra_delays = {0, 2};
+  s.periods = 5;
+  ModelSweep m;
+  m.axes = s;
+  m.designs = {DesignFromPreset(v, OwnPreset(v))};
+  m.plant = PlantModelFromSpec(GetPlantPreset(OwnPreset(v)).spec).tf;
+  m.reference = PaperTriangleReference(OwnPreset(v));
+  const std::vector<SweepRow> preset = RunSweep(s, {0, 1}, 2), model = RunModelSweep(m, {0, 1}, 2);
+  REQUIRE(model.size() == preset.size());
+  int stable = 0;
+  for (size_t i = 0; i < preset.size(); ++i) {
+    CAPTURE(i);
+    CHECK(model[i].point.index == preset[i].point.index);
+    CHECK(model[i].stable == preset[i].stable);
+    if (preset[i].stable) {
+      ++stable;
+      CHECK(model[i].e_rms_pct == Approx(preset[i].e_rms_pct).epsilon(kRealisationRelTol));
+    }
+  }
+  CHECK(stable >= 1);
+  CHECK(stable < static_cast<int>(preset.size()));  // the axes reach an unstable point
+  // Shards of the model sweep join to the whole.
+  const std::vector<SweepRow> a = RunModelSweep(m, {0, 2}, 1), b = RunModelSweep(m, {1, 2}, 1);
+  CHECK(a.size() + b.size() == model.size());
+  CHECK(b[0].point.index == 1);
+  // A design at another rate is refused before any point runs, naming both periods.
+  ModelSweep other = m;
+  other.plant.sample_period_s = 2e-4;
+  CHECK_THROWS_WITH(RunModelSweep(other, {0, 1}, 1),
+                    Catch::Contains("0.0001") && Catch::Contains("0.0002"));
+  ModelSweep twice = m;
+  twice.designs.push_back(m.designs[0]);
+  CHECK_THROWS_AS(RunModelSweep(twice, {0, 1}, 1), std::invalid_argument);
+  ModelSweep bad_axis = m;
+  bad_axis.axes.zeta_scales = {1000.0};
+  CHECK_THROWS_AS(RunModelSweep(bad_axis, {0, 1}, 1), std::invalid_argument);
 }
 
 }  // namespace
