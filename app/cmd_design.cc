@@ -4,10 +4,12 @@
 // Designs one controller and writes its design file (variants/design_file.h).
 // etfe.csv (plant/etfe_file.h): columns freq_hz, re, im (optional var, bin); metadata
 // "# sample_period_s = Ts" (or sample_rate_hz) and "# period_samples = M" (the DFT grid).
+// --etfe gives every variant its sample rate, and N = M to a variant with period memory.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -64,6 +66,18 @@ ControllerDesign NamingInput(const std::string& file, const DesignOptions& o, De
   }
 }
 
+// The 1-based line of the metadata comment "# key = ..." in `path`, 0 if absent.
+int MetadataLine(const std::string& path, const std::string& key) {
+  std::istringstream is(ReadFile(path));
+  std::string line;
+  for (int n = 1; std::getline(is, line); ++n) {
+    const size_t k = line.find(key);
+    if (line.rfind('#', 0) == 0 && k != std::string::npos && line.find_first_not_of("# ") == k)
+      return n;
+  }
+  return 0;
+}
+
 // An option the variant's design does not use is an error, not silently dropped.
 void RequireApplicable(const DesignOptions& o, const VariantDescriptor& variant) {
   struct Use {
@@ -81,7 +95,14 @@ void RequireApplicable(const DesignOptions& o, const VariantDescriptor& variant)
     std::string list;
     for (const VariantDescriptor& v : Variants())
       if (v.Takes(u.option)) list += (list.empty() ? "" : ", ") + v.name;
-    throw std::invalid_argument(std::string(u.flag) + " does not apply to " + o.variant +
+    // A variant without period memory (pid-notch) stores no N to check a period against,
+    // so an accepted --period-samples would be dropped silently: it is refused, with why.
+    const std::string why = u.option == kOptionPeriod
+                                ? ": " + o.variant +
+                                      " has no period memory (its design has N = 0 and tracks "
+                                      "a reference of any period)"
+                                : "";
+    throw std::invalid_argument(std::string(u.flag) + " does not apply to " + o.variant + why +
                                 " (it applies to " + list + ")");
   }
   // The beta of the window --window sets; any other window has none.
@@ -124,12 +145,9 @@ ControllerDesign Design(const DesignOptions& o) {
     throw std::invalid_argument(o.variant + " needs --model model.json");
   if (v.needs == DesignInput::kEtfe && o.etfe.empty())
     throw std::invalid_argument(o.variant + " needs --etfe etfe.csv");
-  if (v.needs != DesignInput::kEtfe && !o.etfe.empty())
-    throw std::invalid_argument("variant '" + o.variant + "' is designed from " +
-                                (v.needs == DesignInput::kModel
-                                     ? std::string("a model; use --model model.json")
-                                     : std::string("physical specifications; use --preset or "
-                                                   "--model (for the sample period)")));
+  if (v.needs == DesignInput::kModel && !o.etfe.empty())
+    throw std::invalid_argument("variant '" + o.variant +
+                                "' is designed from a model; use --model model.json");
   DesignRequest r;
   r.stage = o.preset;
   if (o.period_given) r.period_samples = o.period_samples;
@@ -138,8 +156,27 @@ ControllerDesign Design(const DesignOptions& o) {
   if (!o.window.empty()) r.window = ParseWindow(o.window);
   if (o.beta_given) r.kaiser_beta = o.kaiser_beta;
   if (!o.etfe.empty()) {
-    const FrequencyResponseData etfe = ReadEtfeFile(o.etfe, {.require_period_samples = true});
+    // The ETFE states the rate (every variant takes it) and its grid M, which is N for a
+    // variant with period memory: a --period-samples that says otherwise is refused.
+    const FrequencyResponseData etfe =
+        ReadEtfeFile(o.etfe, {.require_period_samples = v.needs == DesignInput::kEtfe});
     r.etfe = &etfe;
+    r.sample_period_s = etfe.sample_period_s;
+    if (v.Takes(kOptionPeriod)) {
+      if (etfe.period_samples == 0 && !o.period_given)
+        throw InputError(o.etfe, 0, "period_samples",
+                         "the ETFE states no '# period_samples = M' (its DFT grid), and " +
+                             o.variant +
+                             " needs N: give --period-samples or an ETFE from "
+                             "rcbench identify");
+      if (etfe.period_samples > 0 && o.period_given && o.period_samples != etfe.period_samples)
+        throw InputError(o.etfe, MetadataLine(o.etfe, "period_samples"), "period_samples",
+                         "is " + std::to_string(etfe.period_samples) + ", but --period-samples " +
+                             std::to_string(o.period_samples) + ": " + o.variant +
+                             "'s N is the ETFE's period (drop the flag, or identify at N = " +
+                             std::to_string(o.period_samples) + ")");
+      if (etfe.period_samples > 0) r.period_samples = etfe.period_samples;
+    }
     return NamingInput(o.etfe, o, [&] { return v.design_from_request(r); });
   }
   if (!o.model.empty()) {

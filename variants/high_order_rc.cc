@@ -437,6 +437,10 @@ ControllerDesign OnStage(const std::string& stage) {
 }
 
 ControllerDesign FromRequest(const DesignRequest& r) {
+  if (r.sample_period_s)  // a rate from measured data: the stage preset's model is not that plant
+    throw std::invalid_argument(
+        "high-order-rc fits its weights on a plant model: give --model model.json (rcbench fit) "
+        "for a plant known from measured data");
   const ControllerDesign s = StandardRcVariant().design_from_request(r);
   if (r.model) return FitHighOrder(s, kDefaultHighOrderWeights, r.model);
   const std::string stage = r.stage.empty() ? StandardRcVariant().own_stage : r.stage;

@@ -155,6 +155,7 @@ ControllerDesign NoncausalFirRcFromRequest(const DesignRequest& r) {
       NoncausalFirRcPresetSpec(r.stage.empty() ? OwnPreset(kNoncausalFirRcName) : r.stage);
   if (r.stage.empty()) DropActuatorRange(s);
   if (r.model) s.sample_period_s = r.model->sample_period_s;
+  if (r.sample_period_s) s.sample_period_s = *r.sample_period_s;
   if (r.period_samples) s.period_samples = *r.period_samples;
   if (r.fir_taps) s.fir_taps = *r.fir_taps;
   if (r.cutoff_hz) s.cutoff_hz = *r.cutoff_hz;

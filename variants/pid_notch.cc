@@ -202,6 +202,7 @@ ControllerDesign PidNotchFromRequest(const DesignRequest& r) {
   PidNotchSpec s = PidNotchPresetSpec(r.stage.empty() ? OwnPreset(kPidNotchName) : r.stage);
   if (r.stage.empty()) DropActuatorRange(s);
   if (r.model) s.sample_period_s = r.model->sample_period_s;
+  if (r.sample_period_s) s.sample_period_s = *r.sample_period_s;
   return DesignPidNotch(s);
 }
 

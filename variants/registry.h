@@ -45,6 +45,8 @@ struct DesignRequest {
   std::optional<int> period_samples, fir_taps;
   std::optional<double> cutoff_hz, kaiser_beta;
   std::optional<Window> window;
+  // The plant's sample period when no model states it (design --etfe: the ETFE's metadata).
+  std::optional<double> sample_period_s;
 };
 
 // A plant known from measurements (rcbench report --data): the ETFE on the N-bin grid, a

@@ -169,6 +169,7 @@ ControllerDesign StandardRcFromRequest(const DesignRequest& r) {
   StandardRcSpec s = StandardRcPresetSpec(r.stage.empty() ? OwnPreset(kStandardRcName) : r.stage);
   if (r.stage.empty()) DropActuatorRange(s);
   if (r.model) s.sample_period_s = r.model->sample_period_s;
+  if (r.sample_period_s) s.sample_period_s = *r.sample_period_s;
   if (r.period_samples) s.period_samples = *r.period_samples;
   if (r.cutoff_hz) s.q_cutoff_hz = *r.cutoff_hz;
   // (18)'s rule at this Q and rate: lead by Q's delay, within m1 + m2 <= N - 1.
