@@ -42,9 +42,9 @@ TEST_CASE("uy.csv: whole periods, at least two left after the discarded ones") {
 
 TEST_CASE("uy.csv: a non-finite row and a rate against the metadata name file, line, field") {
   std::string text = Uy(8);
-  text.replace(text.find("\n2,2\n") + 1, 3, "2,nan");  // row 3 (line 6)
+  text.replace(text.find("\n2,2\n") + 1, 3, "2,nan");  // row 2 (line 5)
   CHECK_THAT(ErrorOf(text, {.period_samples = 4}),
-             Catch::Contains("uy.csv:6") && Catch::Contains("'y'"));
+             Catch::Contains("uy.csv:5") && Catch::Contains("'y'"));
   CHECK_THAT(ErrorOf(Uy(8), {.period_samples = 4, .sample_rate_hz = 20000}),
              Catch::Contains("uy.csv:1") && Catch::Contains("sample_rate_hz") &&
                  Catch::Contains("10000 Hz") && Catch::Contains("--sample-rate-hz is 20000"));

@@ -123,5 +123,10 @@ void StagePeriodMismatch(ReportContext& ctx);  // reports/stage_period_mismatch.
 void StageCost(ReportContext& ctx);
 void StageMeasuredData(ReportContext& ctx);
 void StageReproducibility(ReportContext& ctx);
+// Robustness of `designs` (each at the model's rate, distinct variants) around `model`, named
+// model_name in the text (reports/stage_model_robustness.cc): ids
+// report/data/<variant>/robust/{resonance,gain_delay}/...
+void StageModelRobustness(ReportContext& ctx, const std::vector<ControllerDesign>& designs,
+                          const TransferFunction& model, const std::string& model_name);
 
 }  // namespace rcbench
