@@ -1150,6 +1150,61 @@ tr '\n' '\r' <"$T/uy.csv" >"$T/uy_cr.csv"
 expect_error "identify: CR-only line ends" absent "$T/out/etfe.csv" "uy_cr.csv:1|CR-only line ends" \
   identify --data "$T/uy_cr.csv" --period-samples 8 --out "$T/out/etfe.csv"
 
+echo "== a user's plant: rate and N from the inputs, sweeps of a design around a model (usersweep)"
+gen_uy "$T/uy_one.csv" 8   # one period of 8: its last row is line 10
+expect_error "identify: one whole period" absent "$T/out/etfe.csv" \
+  "uy_one.csv:10|rows|1 whole periods|fewer than 2" \
+  identify --data "$T/uy_one.csv" --period-samples 8 --out "$T/out/etfe.csv"
+expect_error "identify: one period left after --discard 5" absent "$T/out/etfe.csv" \
+  "uy.csv:50|rows|5 discarded|fewer than 2" \
+  identify --data "$T/uy.csv" --period-samples 8 --discard 5 --out "$T/out/etfe.csv"
+if expect_ok "excite at 100.8 kHz" "$T/u_hdd.csv" excite --signal binary --period-samples 840 \
+  --periods 4 --amplitude-v 0.5 --sample-rate-hz 100800 --out "$T/u_hdd.csv" &&
+  expect_ok "plant hdd-pzt --experiment" "$T/uy_hdd.csv" plant --preset hdd-pzt \
+    --experiment "$T/u_hdd.csv" --uy "$T/uy_hdd.csv" --noise-std-um 1e-3 &&
+  expect_ok "identify at 100.8 kHz" "$T/etfe_hdd.csv" identify --data "$T/uy_hdd.csv" \
+    --period-samples 840 --out "$T/etfe_hdd.csv"; then
+  # Every variant takes the rate from the ETFE, and a period memory N = M from its grid.
+  for v in standard-rc fir-inverse-rc pid-notch; do
+    if expect_ok "design --etfe $v: rate and N from the ETFE" "$T/hdd_$v.json" design \
+      --variant "$v" --etfe "$T/etfe_hdd.csv" --out "$T/hdd_$v.json"; then
+      want_n=840; [ "$v" = pid-notch ] && want_n=0
+      grep -qE '"sample_period_s": 9\.920634920634' "$T/hdd_$v.json" &&
+        grep -q "\"period_samples\": $want_n" "$T/hdd_$v.json" || {
+        fail=$((fail + 1)); failed+=("design --etfe $v: not 100.8 kHz, N = $want_n")
+        echo "FAIL design --etfe $v: rate or N"; grep -E 'sample_period_s|period_samples' "$T/hdd_$v.json" | head -3; }
+    fi
+  done
+  expect_error "design --etfe: --period-samples against the ETFE's grid" absent "$T/out/d.json" \
+    "etfe_hdd.csv:|period_samples|is 840|--period-samples 500" \
+    design --variant fir-inverse-rc --etfe "$T/etfe_hdd.csv" --period-samples 500 --out "$T/out/d.json"
+  expect_error "design: pid-notch has no period memory" absent "$T/out/d.json" \
+    "--period-samples|pid-notch|no period memory" \
+    design --variant pid-notch --etfe "$T/etfe_hdd.csv" --period-samples 840 --out "$T/out/d.json"
+  expect_error "design --etfe: high-order-rc needs a model" absent "$T/out/d.json" \
+    "etfe_hdd.csv|high-order-rc|--model" \
+    design --variant high-order-rc --etfe "$T/etfe_hdd.csv" --out "$T/out/d.json"
+fi
+if expect_ok "design standard-rc for a model sweep" "$T/sw_std.json" design --variant standard-rc \
+  --preset paper-noncausal-fir --out "$T/sw_std.json"; then
+  if expect_ok "sweep --design --plant preset, one shard" "$T/sw_model.csv" sweep --design \
+    "$T/sw_std.json" --plant paper-noncausal-fir --periods 5 --shard 0/20 --out "$T/sw_model.csv"; then
+    [ "$(grep -c '^[0-9]' "$T/sw_model.csv")" -eq 9 ] && grep -q "^standard-rc .*stable" "$T/stdout" || {
+      fail=$((fail + 1)); failed+=("sweep --design: not 9 rows of standard-rc"); echo "FAIL sweep --design rows"; }
+  fi
+  expect_error "sweep --design: a design at another rate than the plant" absent "$T/out/sw.csv" \
+    "sw_std.json:|sample_period_s|0.0001|hdd-pzt|9.92" \
+    sweep --design "$T/sw_std.json" --plant hdd-pzt --out "$T/out/sw.csv"
+  expect_error "sweep --design: one variant twice" absent "$T/out/sw.csv" \
+    "sw_std.json:|variant|also the design in" \
+    sweep --design "$T/sw_std.json" --design "$T/sw_std.json" --plant paper-noncausal-fir \
+    --out "$T/out/sw.csv"
+  expect_error "sweep --design without --plant" absent "$T/out/sw.csv" "--plant" \
+    sweep --design "$T/sw_std.json" --out "$T/out/sw.csv"
+  expect_error "sweep --plant: a missing model file" absent "$T/out/sw.csv" "no_model.json" \
+    sweep --design "$T/sw_std.json" --plant "$T/no_model.json" --out "$T/out/sw.csv"
+fi
+
 echo
 echo "cli_test: $pass passed, $fail failed, $skip skipped"
 for s in "${skipped[@]}"; do echo "  skipped: $s"; done

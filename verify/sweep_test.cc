@@ -219,11 +219,10 @@ TEST_CASE("sweep threads: capped at kMaxSweepThreads, more threads than points i
 
 // A model perturbed through PerturbModel against the modal stage perturbed directly: the
 // model's response relative to the exact state space's, floored at 1e-3 of the peak (as
-// PlantModelFromSpec, so that a deep anti-resonance does not count its own zero). The stage's
-// polynomial form already meets kPlantCoefficientRelTol; the pair's root and its partial
-// fraction, and the pair's deflation out of a degree-16 denominator, add a few digits' error:
-// 10x that tolerance keeps the checks' 4-6 significant digits.
-constexpr double kPerturbAgreementRelTol = 10 * kPlantCoefficientRelTol;
+// PlantModelFromSpec, so that a deep anti-resonance does not count its own zero). The same
+// tolerance as the stage's own polynomial form (kPlantCoefficientRelTol): moving the pair
+// through its root and partial fraction must not cost more than the polynomial form does.
+constexpr double kPerturbAgreementRelTol = kPlantCoefficientRelTol;
 
 double WorstRelativeMiss(const TransferFunction& g, const ModalSpec& spec) {
   const StateSpace ss = ModalDiscrete(spec);
