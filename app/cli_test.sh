@@ -136,7 +136,8 @@ gen_uy "$T/uy_partial.csv" 44       # 5.5 periods of 8
 printf '# sample_rate_hz = 10000\nu,y\n' >"$T/uy_header_only.csv"
 : >"$T/uy_empty.csv"
 { printf 'u,y\n'; for i in 1 2 3; do printf '%d,%d\n' $i $i; done; printf '4\n'; } >"$T/uy_cols.csv"
-{ printf 'u,y\n'; for i in $(seq 48); do printf '0,%d\n' $((i % 5)); done; } >"$T/uy_silent.csv"
+# (with a rate: the reader checks the rate before identify looks for excited bins)
+{ printf '# sample_rate_hz = 10000\nu,y\n'; for i in $(seq 48); do printf '0,%d\n' $((i % 5)); done; } >"$T/uy_silent.csv"
 { printf 'u,x\n'; for i in $(seq 16); do printf '%d,0\n' $i; done; } >"$T/uy_wrongname.csv"
 printf '{\n  "sample_period_s": 1e-4,\n  "num": [0.1, 0.2,\n  "den": [1, -0.5]\n}\n' >"$T/model_syntax.json"
 printf '{"sample_period_s": 1e-4, "num": [0.1, "x"], "den": [1, -0.5], "delay": 1}\n' >"$T/model_field.json"
@@ -279,9 +280,11 @@ expect_error "design: fir-inverse-rc --preset with an option" absent "$T/out/des
   --out "$T/out/design.json"
 printf '# sample_period_s = 0.0001\n# period_samples = 8\nfreq_hz,re,im\n1250,1,0\n' \
   >"$T/etfe_grid8.csv"
-expect_error "design: ETFE on another grid than N" absent "$T/out/design.json" \
-  "etfe_grid8.csv|cannot design" \
-  design --variant fir-inverse-rc --etfe "$T/etfe_grid8.csv" --out "$T/out/design.json"
+# N is the ETFE's grid M: a --period-samples on another grid is refused naming both.
+expect_error "design: ETFE on another grid than --period-samples" absent "$T/out/design.json" \
+  "etfe_grid8.csv:2|period_samples|is 8|--period-samples 250" \
+  design --variant fir-inverse-rc --etfe "$T/etfe_grid8.csv" --period-samples 250 \
+  --out "$T/out/design.json"
 # model.json: a key twice (nlohmann kept the last one: this model read as delay 5), a
 # misspelt key (ignored), no delay (read as 0, no dead time).
 expect_error "design: model key twice" absent "$T/out/design.json" \
