@@ -55,6 +55,8 @@ void StageModelRobustness(ReportContext& ctx, const std::vector<ControllerDesign
   const int n = std::max(cfg.sweep_points, 2);
   const int periods = std::clamp(cfg.tracking_periods, kMinSweepPeriods, kMaxSweepPeriods);
   Grid resonance{"resonance", "first resonance's frequency scale", "damping scale", {}};
+  resonance.axes.freq_scales.clear();  // SweepSpec's defaults are rcbench sweep's axes
+  resonance.axes.zeta_scales.clear();
   for (int i = 0; i < n; ++i) {
     const double x = static_cast<double>(i) / (n - 1);
     resonance.axes.freq_scales.push_back(1.0 - kFreqSpan + 2.0 * kFreqSpan * x);
