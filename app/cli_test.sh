@@ -1206,6 +1206,16 @@ if expect_ok "design standard-rc for a model sweep" "$T/sw_std.json" design --va
     sweep --design "$T/sw_std.json" --out "$T/out/sw.csv"
   expect_error "sweep --plant: a missing model file" absent "$T/out/sw.csv" "no_model.json" \
     sweep --design "$T/sw_std.json" --plant "$T/no_model.json" --out "$T/out/sw.csv"
+  printf '{"sample_period_s": 1e-4, "num": [0.1, 0.05], "den": [1, -1.8, 0.95], "delay": 0}\n' \
+    >"$T/model_feedthrough.json"
+  expect_error "sweep --plant: a model with feedthrough" absent "$T/out/sw.csv" \
+    "model_feedthrough.json|delay|feedthrough" \
+    sweep --design "$T/sw_std.json" --plant "$T/model_feedthrough.json" --out "$T/out/sw.csv"
+  printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.9], "delay": 1}\n' \
+    >"$T/model_no_resonance.json"
+  expect_error "sweep --plant: a model without a resonance" absent "$T/out/sw.csv" \
+    "model_no_resonance.json|den|no resonance" \
+    sweep --design "$T/sw_std.json" --plant "$T/model_no_resonance.json" --out "$T/out/sw.csv"
 fi
 
 echo

@@ -60,6 +60,19 @@ ModelSweep ReadModelSweep(const std::vector<std::string>& design_files, const st
   ModelSweep m;
   m.plant = ReadPlant(plant);
   const double ts = m.plant.sample_period_s;
+  // The model is simulated as a sampled plant, whose output cannot depend on the same
+  // sample's input, and perturbed at its first resonance.
+  if (m.plant.RelativeDelay() < 1)
+    throw InputError(plant, 0, "delay",
+                     "the model has feedthrough (delay 0 and num[0] != 0): a sampled plant "
+                     "responds one sample late at the earliest (fit with --delay 1 or more)");
+  try {
+    const ModelResonance r = FirstResonance(m.plant);
+    std::printf("plant %s: first resonance %.6g Hz, zeta %.4g (perturbed by the sweep)\n",
+                plant.c_str(), r.freq_hz, r.zeta);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(plant, 0, "den", e.what());
+  }
   std::vector<std::string> from;
   for (const std::string& f : design_files) {
     const std::string text = ReadFile(f);
