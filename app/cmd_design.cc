@@ -201,7 +201,9 @@ void RegisterDesign(CLI::App& app) {
   for (const std::string& p : PlantPresetNames()) stages += (stages.empty() ? "" : " | ") + p;
   cmd->add_option("--preset", o->preset, stages);
   cmd->add_option("--model", o->model, "model.json (zpetc-rc; sample period for the others)");
-  cmd->add_option("--etfe", o->etfe, "etfe.csv: freq_hz,re,im (fir-inverse-rc)");
+  cmd->add_option(
+      "--etfe", o->etfe,
+      "etfe.csv: freq_hz,re,im (fir-inverse-rc; the sample rate and N = M for the others)");
   CLI::Option* period =
       cmd->add_option("--period-samples", o->period_samples,
                       "N, samples per reference period, 2.." + std::to_string(kMaxPeriodSamples) +
