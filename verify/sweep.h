@@ -1,6 +1,7 @@
 // Robustness sweeps: each variant's preset design against perturbed stages (resonance
-// frequency, damping, gain, extra delay, sensor noise) - exact stability by the argument
-// principle and the tracking error by simulation. Points are numbered; `--shard i/n`
+// frequency, damping, gain, extra delay, sensor noise), or given designs around a given plant
+// model (RunModelSweep) - exact stability by the argument principle and the tracking error
+// by simulation. Points are numbered; `--shard i/n`
 // runs the points with index % n == i, and MergeSweepShards joins shard outputs (checking
 // that they come from one run and every point is present exactly once), so any batch
 // scheduler can spread a sweep.
