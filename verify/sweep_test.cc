@@ -365,5 +365,32 @@ TEST_CASE(
   CHECK_THROWS_AS(RunModelSweep(bad_axis, {0, 1}, 1), std::invalid_argument);
 }
 
+TEST_CASE("a model sweep's default reference: each design's period, pid-notch the longest") {
+  const std::string stage = "paper-noncausal-fir";
+  ModelSweep m;
+  m.axes.freq_scales = {1.0};
+  m.axes.zeta_scales = {1.0};
+  m.axes.gain_scales = {1.0};
+  m.axes.extra_delays = {0};
+  m.axes.periods = 5;
+  m.plant = PlantModelFromSpec(GetPlantPreset(stage).spec).tf;
+  m.designs = {DesignFromPreset("pid-notch", stage)};  // N = 0 and no other design
+  CHECK_THROWS_WITH(RunModelSweep(m, {0, 1}, 1), Catch::Contains("give a reference"));
+  m.designs.push_back(DesignFromPreset("noncausal-fir-rc", stage));
+  const std::vector<SweepRow> rows = RunModelSweep(m, {0, 1}, 1);
+  REQUIRE(rows.size() == 2);
+  // Both track the triangle of period N Ts = 500 samples: paper 002's 20 Hz triangle, whose
+  // preset sweep point at nominal scales gives the same errors.
+  m.reference = PaperTriangleReference(stage);
+  const std::vector<SweepRow> paper = RunModelSweep(m, {0, 1}, 1);
+  REQUIRE(paper.size() == 2);
+  // 1 / (500 x 1e-4 s) may differ from 20 Hz in its last bit, and so the samples.
+  constexpr double kLastBitRelTol = 1e-9;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    REQUIRE(rows[i].stable);
+    CHECK(rows[i].e_rms_pct == Approx(paper[i].e_rms_pct).epsilon(kLastBitRelTol));
+  }
+}
+
 }  // namespace
 }  // namespace rcbench
