@@ -48,15 +48,16 @@ TEST_CASE("uy.csv: a non-finite row and a rate against the metadata name file, l
   CHECK_THAT(ErrorOf(Uy(8), {.period_samples = 4, .sample_rate_hz = 20000}),
              Catch::Contains("uy.csv:1") && Catch::Contains("sample_rate_hz") &&
                  Catch::Contains("10000 Hz") && Catch::Contains("--sample-rate-hz is 20000"));
-  CHECK(ParseUyCsv(Uy(8), "uy.csv", {.period_samples = 4, .sample_rate_hz = 10000})
-            .sample_rate_hz == 10000);
+  CHECK(
+      ParseUyCsv(Uy(8), "uy.csv", {.period_samples = 4, .sample_rate_hz = 10000}).sample_rate_hz ==
+      10000);
   CHECK_THAT(ErrorOf(Uy(8, ""), {.period_samples = 4}),
              Catch::Contains("sample_rate_hz") && Catch::Contains("unknown"));
   CHECK(ParseUyCsv(Uy(8, ""), "uy.csv", {.period_samples = 4, .sample_rate_hz = 25000})
             .sample_rate_hz == 25000);
-  CHECK_THAT(ErrorOf(Uy(8, "# sample_rate_hz = 10000\n# period_samples = 8\n"),
-                     {.period_samples = 4}),
-             Catch::Contains("uy.csv:2") && Catch::Contains("period_samples"));
+  CHECK_THAT(
+      ErrorOf(Uy(8, "# sample_rate_hz = 10000\n# period_samples = 8\n"), {.period_samples = 4}),
+      Catch::Contains("uy.csv:2") && Catch::Contains("period_samples"));
 }
 
 }  // namespace
