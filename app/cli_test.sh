@@ -136,7 +136,8 @@ gen_uy "$T/uy_partial.csv" 44       # 5.5 periods of 8
 printf '# sample_rate_hz = 10000\nu,y\n' >"$T/uy_header_only.csv"
 : >"$T/uy_empty.csv"
 { printf 'u,y\n'; for i in 1 2 3; do printf '%d,%d\n' $i $i; done; printf '4\n'; } >"$T/uy_cols.csv"
-{ printf 'u,y\n'; for i in $(seq 48); do printf '0,%d\n' $((i % 5)); done; } >"$T/uy_silent.csv"
+# (with a rate: the reader checks the rate before identify looks for excited bins)
+{ printf '# sample_rate_hz = 10000\nu,y\n'; for i in $(seq 48); do printf '0,%d\n' $((i % 5)); done; } >"$T/uy_silent.csv"
 { printf 'u,x\n'; for i in $(seq 16); do printf '%d,0\n' $i; done; } >"$T/uy_wrongname.csv"
 printf '{\n  "sample_period_s": 1e-4,\n  "num": [0.1, 0.2,\n  "den": [1, -0.5]\n}\n' >"$T/model_syntax.json"
 printf '{"sample_period_s": 1e-4, "num": [0.1, "x"], "den": [1, -0.5], "delay": 1}\n' >"$T/model_field.json"
@@ -279,9 +280,11 @@ expect_error "design: fir-inverse-rc --preset with an option" absent "$T/out/des
   --out "$T/out/design.json"
 printf '# sample_period_s = 0.0001\n# period_samples = 8\nfreq_hz,re,im\n1250,1,0\n' \
   >"$T/etfe_grid8.csv"
-expect_error "design: ETFE on another grid than N" absent "$T/out/design.json" \
-  "etfe_grid8.csv|cannot design" \
-  design --variant fir-inverse-rc --etfe "$T/etfe_grid8.csv" --out "$T/out/design.json"
+# N is the ETFE's grid M: a --period-samples on another grid is refused naming both.
+expect_error "design: ETFE on another grid than --period-samples" absent "$T/out/design.json" \
+  "etfe_grid8.csv:2|period_samples|is 8|--period-samples 250" \
+  design --variant fir-inverse-rc --etfe "$T/etfe_grid8.csv" --period-samples 250 \
+  --out "$T/out/design.json"
 # model.json: a key twice (nlohmann kept the last one: this model read as delay 5), a
 # misspelt key (ignored), no delay (read as 0, no dead time).
 expect_error "design: model key twice" absent "$T/out/design.json" \
@@ -1165,6 +1168,71 @@ fi
 tr '\n' '\r' <"$T/uy.csv" >"$T/uy_cr.csv"
 expect_error "identify: CR-only line ends" absent "$T/out/etfe.csv" "uy_cr.csv:1|CR-only line ends" \
   identify --data "$T/uy_cr.csv" --period-samples 8 --out "$T/out/etfe.csv"
+
+echo "== a user's plant: rate and N from the inputs, sweeps of a design around a model (usersweep)"
+gen_uy "$T/uy_one.csv" 8   # one period of 8: its last row is line 10
+expect_error "identify: one whole period" absent "$T/out/etfe.csv" \
+  "uy_one.csv:10|rows|1 whole periods|fewer than 2" \
+  identify --data "$T/uy_one.csv" --period-samples 8 --out "$T/out/etfe.csv"
+expect_error "identify: one period left after --discard 5" absent "$T/out/etfe.csv" \
+  "uy.csv:50|rows|5 discarded|fewer than 2" \
+  identify --data "$T/uy.csv" --period-samples 8 --discard 5 --out "$T/out/etfe.csv"
+if expect_ok "excite at 100.8 kHz" "$T/u_hdd.csv" excite --signal binary --period-samples 840 \
+  --periods 4 --amplitude-v 0.5 --sample-rate-hz 100800 --out "$T/u_hdd.csv" &&
+  expect_ok "plant hdd-pzt --experiment" "$T/uy_hdd.csv" plant --preset hdd-pzt \
+    --experiment "$T/u_hdd.csv" --uy "$T/uy_hdd.csv" --noise-std-um 1e-3 &&
+  expect_ok "identify at 100.8 kHz" "$T/etfe_hdd.csv" identify --data "$T/uy_hdd.csv" \
+    --period-samples 840 --out "$T/etfe_hdd.csv"; then
+  # Every variant takes the rate from the ETFE, and a period memory N = M from its grid.
+  for v in standard-rc fir-inverse-rc pid-notch; do
+    if expect_ok "design --etfe $v: rate and N from the ETFE" "$T/hdd_$v.json" design \
+      --variant "$v" --etfe "$T/etfe_hdd.csv" --out "$T/hdd_$v.json"; then
+      want_n=840; [ "$v" = pid-notch ] && want_n=0
+      grep -qE '"sample_period_s": 9\.920634920634' "$T/hdd_$v.json" &&
+        grep -q "\"period_samples\": $want_n" "$T/hdd_$v.json" || {
+        fail=$((fail + 1)); failed+=("design --etfe $v: not 100.8 kHz, N = $want_n")
+        echo "FAIL design --etfe $v: rate or N"; grep -E 'sample_period_s|period_samples' "$T/hdd_$v.json" | head -3; }
+    fi
+  done
+  expect_error "design --etfe: --period-samples against the ETFE's grid" absent "$T/out/d.json" \
+    "etfe_hdd.csv:|period_samples|is 840|--period-samples 500" \
+    design --variant fir-inverse-rc --etfe "$T/etfe_hdd.csv" --period-samples 500 --out "$T/out/d.json"
+  expect_error "design: pid-notch has no period memory" absent "$T/out/d.json" \
+    "--period-samples|pid-notch|no period memory" \
+    design --variant pid-notch --etfe "$T/etfe_hdd.csv" --period-samples 840 --out "$T/out/d.json"
+  expect_error "design --etfe: high-order-rc needs a model" absent "$T/out/d.json" \
+    "etfe_hdd.csv|high-order-rc|--model" \
+    design --variant high-order-rc --etfe "$T/etfe_hdd.csv" --out "$T/out/d.json"
+fi
+if expect_ok "design standard-rc for a model sweep" "$T/sw_std.json" design --variant standard-rc \
+  --preset paper-noncausal-fir --out "$T/sw_std.json"; then
+  if expect_ok "sweep --design --plant preset, one shard" "$T/sw_model.csv" sweep --design \
+    "$T/sw_std.json" --plant paper-noncausal-fir --periods 5 --shard 0/20 --out "$T/sw_model.csv"; then
+    [ "$(grep -c '^[0-9]' "$T/sw_model.csv")" -eq 9 ] && grep -q "^standard-rc .*stable" "$T/stdout" || {
+      fail=$((fail + 1)); failed+=("sweep --design: not 9 rows of standard-rc"); echo "FAIL sweep --design rows"; }
+  fi
+  expect_error "sweep --design: a design at another rate than the plant" absent "$T/out/sw.csv" \
+    "sw_std.json:|sample_period_s|0.0001|hdd-pzt|9.92" \
+    sweep --design "$T/sw_std.json" --plant hdd-pzt --out "$T/out/sw.csv"
+  expect_error "sweep --design: one variant twice" absent "$T/out/sw.csv" \
+    "sw_std.json:|variant|also the design in" \
+    sweep --design "$T/sw_std.json" --design "$T/sw_std.json" --plant paper-noncausal-fir \
+    --out "$T/out/sw.csv"
+  expect_error "sweep --design without --plant" absent "$T/out/sw.csv" "--plant" \
+    sweep --design "$T/sw_std.json" --out "$T/out/sw.csv"
+  expect_error "sweep --plant: a missing model file" absent "$T/out/sw.csv" "no_model.json" \
+    sweep --design "$T/sw_std.json" --plant "$T/no_model.json" --out "$T/out/sw.csv"
+  printf '{"sample_period_s": 1e-4, "num": [0.1, 0.05], "den": [1, -1.8, 0.95], "delay": 0}\n' \
+    >"$T/model_feedthrough.json"
+  expect_error "sweep --plant: a model with feedthrough" absent "$T/out/sw.csv" \
+    "model_feedthrough.json|delay|feedthrough" \
+    sweep --design "$T/sw_std.json" --plant "$T/model_feedthrough.json" --out "$T/out/sw.csv"
+  printf '{"sample_period_s": 1e-4, "num": [0.1], "den": [1, -0.9], "delay": 1}\n' \
+    >"$T/model_no_resonance.json"
+  expect_error "sweep --plant: a model without a resonance" absent "$T/out/sw.csv" \
+    "model_no_resonance.json|den|no resonance" \
+    sweep --design "$T/sw_std.json" --plant "$T/model_no_resonance.json" --out "$T/out/sw.csv"
+fi
 
 echo
 echo "cli_test: $pass passed, $fail failed, $skip skipped"
