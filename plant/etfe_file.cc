@@ -28,18 +28,8 @@ std::string Period(double ts) {
 
 }  // namespace
 
-FrequencyResponseData ParseEtfeCsv(const std::string& text, const std::string& file,
-                                   const EtfeReadOptions& o) {
-  const CsvTable t = ParseCsv(text, file, {"freq_hz", "re", "im"});
-  bool has_var = false, has_bin = false;
-  for (const std::string& h : t.header) {
-    has_var = has_var || h == "var";
-    has_bin = has_bin || h == "bin";
-    if (h != "freq_hz" && h != "re" && h != "im" && h != "var" && h != "bin")
-      throw InputError(file, t.header_line, h,
-                       "unknown column (allowed: freq_hz, re, im, var, bin)");
-  }
-
+double SamplePeriodOfCsv(const CsvTable& t, double caller_period_s, const std::string& origin) {
+  const std::string& file = t.file;
   // The sample period: sample_period_s, sample_rate_hz (equal if both), else the caller's.
   const std::optional<double> fs = MetadataNumber(t, "sample_rate_hz", 1e-6, 1e12);
   const std::optional<double> tsm = MetadataNumber(t, "sample_period_s", 1e-12, 1e6);
@@ -54,21 +44,35 @@ FrequencyResponseData ParseEtfeCsv(const std::string& text, const std::string& f
   if (tsm || fs) {
     ts = tsm ? *tsm : 1.0 / *fs;
     const std::string key = tsm ? "sample_period_s" : "sample_rate_hz";
-    if (o.sample_period_s > 0.0 && !Agree(ts, o.sample_period_s))
+    if (caller_period_s > 0.0 && !Agree(ts, caller_period_s))
       throw InputError(file, LineOf(t, key), key,
-                       "is " + Period(ts) + ", but " + o.sample_period_origin + " is " +
-                           Period(o.sample_period_s) + "; they must agree to " +
-                           FormatForMessage(kEtfeSamplePeriodRelTol) + " relative");
-  } else if (o.sample_period_s > 0.0) {
-    ts = o.sample_period_s;
+                       "is " + Period(ts) + ", but " + origin + " is " + Period(caller_period_s) +
+                           "; they must agree to " + FormatForMessage(kEtfeSamplePeriodRelTol) +
+                           " relative");
+  } else if (caller_period_s > 0.0) {
+    ts = caller_period_s;
   } else {
-    throw InputError(
-        file, 1, "sample_rate_hz",
-        "sample rate unknown: the file needs a '# sample_rate_hz = F' or "
-        "'# sample_period_s = Ts' line before the header" +
-            (o.sample_period_origin.empty() ? std::string()
-                                            : " (or give " + o.sample_period_origin + ")"));
+    throw InputError(file, 1, "sample_rate_hz",
+                     "sample rate unknown: the file needs a '# sample_rate_hz = F' or "
+                     "'# sample_period_s = Ts' line before the header" +
+                         (origin.empty() ? std::string() : " (or give " + origin + ")"));
   }
+  return ts;
+}
+
+FrequencyResponseData ParseEtfeCsv(const std::string& text, const std::string& file,
+                                   const EtfeReadOptions& o) {
+  const CsvTable t = ParseCsv(text, file, {"freq_hz", "re", "im"});
+  bool has_var = false, has_bin = false;
+  for (const std::string& h : t.header) {
+    has_var = has_var || h == "var";
+    has_bin = has_bin || h == "bin";
+    if (h != "freq_hz" && h != "re" && h != "im" && h != "var" && h != "bin")
+      throw InputError(file, t.header_line, h,
+                       "unknown column (allowed: freq_hz, re, im, var, bin)");
+  }
+
+  const double ts = SamplePeriodOfCsv(t, o.sample_period_s, o.sample_period_origin);
   const std::optional<long> m = MetadataInteger(t, "period_samples", 2, 10000000);
   if (!m && o.require_period_samples)
     throw InputError(file, 1, "period_samples",

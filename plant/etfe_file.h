@@ -9,6 +9,7 @@
 #include <map>
 #include <string>
 
+#include "io/csv.h"
 #include "plant/frequency_response_data.h"
 
 namespace rcbench {
@@ -28,6 +29,12 @@ struct EtfeReadOptions {
   std::string sample_period_origin = {};  // names it in messages: "--sample-rate-hz 20000"
   bool require_period_samples = false;    // "# period_samples = M" must be there
 };
+
+// The sample period of a table with "# sample_rate_hz = F" and/or "# sample_period_s = Ts"
+// metadata, else the caller's (0 = none; `origin` names it in messages). Throws InputError
+// (t.file, the metadata line, the key) when none is known, or the two keys or the file and the
+// caller disagree by more than kEtfeSamplePeriodRelTol. Shared by etfe.csv and frf.csv.
+double SamplePeriodOfCsv(const CsvTable& t, double caller_period_s, const std::string& origin);
 
 // Throws InputError (file, line, field) unless: the columns are freq_hz, re, im [, var]
 // [, bin]; values are finite, var >= 0; a sample period is known (metadata or caller) and
