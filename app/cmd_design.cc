@@ -1,9 +1,11 @@
-// rcbench design --variant V (--preset P | --model model.json | --etfe etfe.csv)
+// rcbench design --variant V (--preset P | --model model.json | --etfe etfe.csv | --frf frf.csv)
 //                [--period-samples N] [--fir-taps L] [--cutoff-hz F] [--window W [--kaiser-beta B]]
 //                --out design.json
 // Designs one controller and writes its design file (variants/design_file.h).
 // etfe.csv (plant/etfe_file.h): columns freq_hz, re, im (optional var, bin); metadata
 // "# sample_period_s = Ts" (or sample_rate_hz) and "# period_samples = M" (the DFT grid).
+// frf.csv (plant/frf_file.h): a measured response at any spacing, interpolated onto the
+// --period-samples N grid for fir-inverse-rc (the design's notes say so).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli_frf.h"
 #include "app/commands.h"
 #include "core/format.h"
 #include "io/atomic_file.h"
@@ -19,6 +22,7 @@
 #include "io/model_file.h"
 #include "plant/etfe_file.h"
 #include "plant/frequency_response_data.h"
+#include "plant/frf_file.h"
 #include "plant/presets.h"
 #include "variants/design_file.h"
 #include "variants/fir_design.h"
@@ -92,9 +96,11 @@ void RequireApplicable(const DesignOptions& o, const VariantDescriptor& variant)
         (o.window.empty() ? std::string("no --window") : "--window " + o.window) + ")");
 }
 
-ControllerDesign Design(const DesignOptions& o) {
-  const int given = !o.preset.empty() + !o.model.empty() + !o.etfe.empty();
-  if (given != 1) throw std::invalid_argument("give exactly one of --preset, --model, --etfe");
+ControllerDesign Design(const DesignOptions& o, const FrfCliOptions& frf) {
+  const FrfReadOptions frf_read = FrfReadOptionsOf(frf);
+  const int given = !o.preset.empty() + !o.model.empty() + !o.etfe.empty() + frf.Given();
+  if (given != 1)
+    throw std::invalid_argument("give exactly one of --preset, --model, --etfe, --frf");
   const VariantDescriptor& v = FindVariant(o.variant);
   RequireApplicable(o, v);
   if (o.cutoff_given && !(o.cutoff_hz > 0.0 && std::isfinite(o.cutoff_hz)))
@@ -122,9 +128,9 @@ ControllerDesign Design(const DesignOptions& o) {
                                 " instead of --preset");
   if (v.needs == DesignInput::kModel && o.model.empty())
     throw std::invalid_argument(o.variant + " needs --model model.json");
-  if (v.needs == DesignInput::kEtfe && o.etfe.empty())
-    throw std::invalid_argument(o.variant + " needs --etfe etfe.csv");
-  if (v.needs != DesignInput::kEtfe && !o.etfe.empty())
+  if (v.needs == DesignInput::kEtfe && o.etfe.empty() && !frf.Given())
+    throw std::invalid_argument(o.variant + " needs --etfe etfe.csv or --frf frf.csv");
+  if (v.needs != DesignInput::kEtfe && (!o.etfe.empty() || frf.Given()))
     throw std::invalid_argument("variant '" + o.variant + "' is designed from " +
                                 (v.needs == DesignInput::kModel
                                      ? std::string("a model; use --model model.json")
@@ -141,6 +147,21 @@ ControllerDesign Design(const DesignOptions& o) {
     const FrequencyResponseData etfe = ReadEtfeFile(o.etfe, {.require_period_samples = true});
     r.etfe = &etfe;
     return NamingInput(o.etfe, o, [&] { return v.design_from_request(r); });
+  }
+  if (frf.Given()) {
+    // The response at any spacing, interpolated onto the N-bin grid the inverse needs.
+    if (!o.period_given)
+      throw std::invalid_argument(o.variant +
+                                  " --frf needs --period-samples N: the response is "
+                                  "interpolated onto the N-bin grid k / (N Ts)");
+    const FrequencyResponseData data = ReadFrfFile(frf.path, frf_read);
+    return NamingInput(frf.path, o, [&] {
+      const GridInterpolation grid = InterpolateOntoGrid(data, o.period_samples);
+      r.etfe = &grid.grid;
+      ControllerDesign d = v.design_from_request(r);
+      d.notes.push_back("from " + frf.path + ": " + grid.note);
+      return d;
+    });
   }
   if (!o.model.empty()) {
     // A spec that does not hold at the model's rate (a notch above its Nyquist, ...) is that
@@ -165,6 +186,7 @@ void RegisterDesign(CLI::App& app) {
   cmd->add_option("--preset", o->preset, stages);
   cmd->add_option("--model", o->model, "model.json (zpetc-rc; sample period for the others)");
   cmd->add_option("--etfe", o->etfe, "etfe.csv: freq_hz,re,im (fir-inverse-rc)");
+  const std::shared_ptr<FrfCliOptions> frf = AddFrfOptions(cmd);
   CLI::Option* period =
       cmd->add_option("--period-samples", o->period_samples,
                       "N, samples per reference period, 2.." + std::to_string(kMaxPeriodSamples) +
@@ -186,13 +208,14 @@ void RegisterDesign(CLI::App& app) {
       "beta of --window kaiser, [0, 100] (default 8): noncausal-fir-rc's F, zpetc-rc's H1, "
       "fir-inverse-rc's inverse window");
   AddOutOption(cmd, o->out, "design.json to write")->required();
-  cmd->callback([o, period, taps, cutoff, beta] {
-    CheckOutputFile("--out", o->out, {{"--model", o->model}, {"--etfe", o->etfe}});
+  cmd->callback([o, frf, period, taps, cutoff, beta] {
+    CheckOutputFile("--out", o->out,
+                    {{"--model", o->model}, {"--etfe", o->etfe}, {kFrfFlag, frf->path}});
     o->period_given = period->count() > 0;
     o->taps_given = taps->count() > 0;
     o->cutoff_given = cutoff->count() > 0;
     o->beta_given = beta->count() > 0;
-    const ControllerDesign d = Design(*o);
+    const ControllerDesign d = Design(*o, *frf);
     MakeController(d);  // the design must build
     WriteDesignFile(o->out, d);
     std::printf("%s (%s): N = %d, Ts = %g s, %zu blocks\n", d.variant.c_str(), d.structure.c_str(),

@@ -1,7 +1,9 @@
-// rcbench fit --etfe etfe.csv [--num-order m --den-order n --delay d|auto]
+// rcbench fit (--etfe etfe.csv | --frf frf.csv [--frf-* options]) [--num-order m --den-order n
+// --delay d|auto]
 //             [--max-freq-hz F] [--sample-rate-hz F] --out model.json
-// Rational fit z^-d B/A (plant/rational_fit.h) of an ETFE file (plant/etfe_file.h; the
-// sample rate from its metadata or --sample-rate-hz, which must agree if both are given).
+// Rational fit z^-d B/A (plant/rational_fit.h) of an ETFE file (plant/etfe_file.h) or a
+// measured frequency response (plant/frf_file.h, any spacing); the sample rate from its
+// metadata or --sample-rate-hz, which must agree if both are given.
 // Orders not given are chosen by BIC; the delay is searched unless given (on the ETFE's
 // M-bin grid: --delay < M, --max-delay <= (M-1)/2). Writes model.json (io/model_file.h)
 // if the fit is finite and stable, else exits 1.
@@ -15,12 +17,14 @@
 #include <string>
 #include <tuple>
 
+#include "app/cli_frf.h"
 #include "app/commands.h"
 #include "core/format.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
 #include "plant/etfe_file.h"
+#include "plant/frf_file.h"
 #include "plant/rational_fit.h"
 
 namespace rcbench::cli {
@@ -37,8 +41,13 @@ constexpr int kMaxOrder = 20;            // RationalFitOptions' orders
 constexpr int kMaxGridlessDelay = 1000;  // RationalFitOptions' delays without a grid
 
 // The option checks that need no file, then the file, then those that need its grid.
-void Run(const FitCliOptions& o) {
-  CheckOutputFile("--out", o.out, {{"--etfe", o.etfe}});
+void Run(const FitCliOptions& o, const FrfCliOptions& frf) {
+  const FrfReadOptions frf_read = FrfReadOptionsOf(frf);
+  if (o.etfe.empty() == !frf.Given())
+    throw std::invalid_argument("give exactly one of --etfe etfe.csv, --frf frf.csv");
+  // The input file, named in messages.
+  const std::string& input = frf.Given() ? frf.path : o.etfe;
+  CheckOutputFile("--out", o.out, {{"--etfe", o.etfe}, {kFrfFlag, frf.path}});
   for (const auto& [flag, given, v] : {std::tuple{"--num-order", o.num_given, o.num_order},
                                        std::tuple{"--den-order", o.den_given, o.den_order}})
     if (given && (v < 0 || v > kMaxOrder))
@@ -75,7 +84,8 @@ void Run(const FitCliOptions& o) {
   } else {
     ro.sample_period_origin = "--sample-rate-hz F";
   }
-  const FrequencyResponseData g = ReadEtfeFile(o.etfe, ro);
+  const FrequencyResponseData g =
+      frf.Given() ? ReadFrfFile(frf.path, frf_read) : ReadEtfeFile(o.etfe, ro);
   // On the ETFE's M-bin grid z^-M = 1: a delay is defined modulo M, and one beyond M/2 is
   // the lead M - d (docs/identification.md).
   const int m = g.period_samples;
@@ -97,7 +107,7 @@ void Run(const FitCliOptions& o) {
   if (o.max_freq_hz != 0.0 && !(o.max_freq_hz >= g.freq_hz.front() && o.max_freq_hz <= nyquist))
     throw std::invalid_argument(
         "--max-freq-hz must be 0 (every point) or in [" + FormatForMessage(g.freq_hz.front()) +
-        ", " + FormatForMessage(nyquist) + "] Hz (" + o.etfe +
+        ", " + FormatForMessage(nyquist) + "] Hz (" + input +
         "'s first point to its Nyquist frequency), got " + FormatForMessage(o.max_freq_hz));
   RationalFitOptions fo;
   fo.num_order = o.num_order;
@@ -115,7 +125,7 @@ void Run(const FitCliOptions& o) {
     if (2 * static_cast<long>(k) < mm + 1 + o.den_order + 1)
       throw std::invalid_argument(
           "orders " + std::to_string(mm) + "/" + std::to_string(o.den_order) + " need at least " +
-          std::to_string((mm + o.den_order + 3) / 2) + " points, " + o.etfe + " has " +
+          std::to_string((mm + o.den_order + 3) / 2) + " points, " + input + " has " +
           std::to_string(k) +
           (o.max_freq_hz > 0.0 ? " up to --max-freq-hz " + FormatForMessage(o.max_freq_hz)
                                : std::string()) +
@@ -126,7 +136,7 @@ void Run(const FitCliOptions& o) {
   try {
     r = FitRational(g, fo);
   } catch (const std::invalid_argument& e) {
-    throw InputError(o.etfe, 0, "", e.what());
+    throw InputError(input, 0, "", e.what());
   }
   std::printf(
       "fit: orders %d/%d, delay %d, %s, cost %.6g -> %.6g (%d LM iterations), fit %.4f %%\n",
@@ -147,7 +157,7 @@ void Run(const FitCliOptions& o) {
 void RegisterFit(CLI::App& app) {
   auto o = std::make_shared<FitCliOptions>();
   auto* cmd = app.add_subcommand("fit", "Fit z^-d B/A to an ETFE (Levy/SK + Ceres LM)");
-  cmd->add_option("--etfe", o->etfe, "etfe.csv (freq_hz, re, im, var)")->required();
+  cmd->add_option("--etfe", o->etfe, "etfe.csv (freq_hz, re, im, var); or --frf");
   CLI::Option* num =
       cmd->add_option("--num-order", o->num_order, "m, numerator order (default: = den order)");
   CLI::Option* den =
@@ -159,11 +169,12 @@ void RegisterFit(CLI::App& app) {
   cmd->add_option("--sample-rate-hz", o->sample_rate_hz, "sample rate (else the etfe.csv metadata)")
       ->check(FiniteRange(kMinSampleRateHz, kMaxSampleRateHz));
   AddOutOption(cmd, o->out, "model.json to write")->required();
-  cmd->callback([o, num, den, max_delay] {
+  const std::shared_ptr<FrfCliOptions> frf = AddFrfOptions(cmd);
+  cmd->callback([o, frf, num, den, max_delay] {
     o->num_given = num->count() > 0;
     o->den_given = den->count() > 0;
     o->max_delay_given = max_delay->count() > 0;
-    Run(*o);
+    Run(*o, *frf);
   });
 }
 
