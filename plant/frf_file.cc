@@ -1,6 +1,7 @@
 #include "plant/frf_file.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <initializer_list>
 #include <optional>
@@ -29,6 +30,9 @@ struct Role {
   const char* column_flag;  // the option naming the column
   const char* unit_flag;    // the option giving its unit ("" if it has none)
   const char* units;        // the unit option's values, for messages
+  // Unit words a header may carry in brackets, "Frequency (Hz)", "Phase [deg]" (lower case);
+  // empty: any bracketed text is a physical unit and ignored ("Re (um/V)").
+  std::vector<Name> unit_words = {};
 };
 
 const Role kFreq = {"frequency",
@@ -43,7 +47,8 @@ const Role kFreq = {"frequency",
                      {"f", 0}},
                     kFrfFreqColumnFlag,
                     kFrfFreqUnitFlag,
-                    "hz | rad_s"};
+                    "hz | rad_s",
+                    {{"hz", 1}, {"rad/s", 2}, {"rad_s", 2}, {"rad/sec", 2}}};
 const Role kRe = {"real part", {{"re", 1}, {"real", 1}}, kFrfReColumnFlag, "", ""};
 const Role kIm = {"imaginary part", {{"im", 1}, {"imag", 1}}, kFrfImColumnFlag, "", ""};
 const Role kMag = {"magnitude",
@@ -56,12 +61,14 @@ const Role kMag = {"magnitude",
                     {"gain", 0}},
                    kFrfMagColumnFlag,
                    kFrfMagUnitFlag,
-                   "linear | db"};
+                   "linear | db",
+                   {{"lin", 1}, {"linear", 1}, {"abs", 1}, {"db", 2}}};
 const Role kPhase = {"phase",
                      {{"phase_deg", 1}, {"phase_rad", 2}, {"phase", 0}},
                      kFrfPhaseColumnFlag,
                      kFrfPhaseUnitFlag,
-                     "deg | rad"};
+                     "deg | rad",
+                     {{"deg", 1}, {"degrees", 1}, {"\u00b0", 1}, {"rad", 2}, {"radians", 2}}};
 const Role kCoherence = {
     "coherence", {{"coherence", 1}, {"coh", 1}, {"gamma2", 1}}, kFrfCoherenceColumnFlag, "", ""};
 
@@ -83,6 +90,57 @@ std::string Names(const Role& r) {
   return s;
 }
 
+// A header cell as a name and a bracketed unit, both in lower case and trimmed:
+// "Phase [deg]" -> {"phase", "deg"}; "freq_hz" -> {"freq_hz", ""}.
+struct HeaderName {
+  std::string base, unit;
+};
+
+std::string LowerTrimmed(std::string s) {
+  for (char& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
+HeaderName ParseHeaderName(const std::string& cell) {
+  const std::string s = LowerTrimmed(cell);
+  const char close = s.empty() ? '\0' : s.back();
+  const std::size_t open = close == ')' ? s.rfind('(') : close == ']' ? s.rfind('[') : s.npos;
+  if (open == s.npos || open == 0) return {s, ""};
+  return {LowerTrimmed(s.substr(0, open)), LowerTrimmed(s.substr(open + 1, s.size() - open - 2))};
+}
+
+// The entry of role.names that `cell` is (by its base name), or null.
+const Name* NameOf(const Role& role, const std::string& cell) {
+  const std::string base = ParseHeaderName(cell).base;
+  for (const Name& n : role.names)
+    if (base == n.name) return &n;
+  return nullptr;
+}
+
+// The unit a header cell states: its name's, or its bracketed unit word's (0 if neither).
+int HeaderUnit(const CsvTable& t, const Role& role, const std::string& cell) {
+  const Name* n = NameOf(role, cell);
+  const int named = n ? n->unit : 0;
+  const std::string word = ParseHeaderName(cell).unit;
+  if (word.empty() || role.unit_words.empty()) return named;
+  int worded = 0;
+  std::string allowed;
+  for (const Name& w : role.unit_words) {
+    if (word == w.name) worded = w.unit;
+    allowed += (allowed.empty() ? "" : ", ") + std::string(w.name);
+  }
+  if (worded == 0)
+    throw InputError(t.file, t.header_line, cell,
+                     "the " + std::string(role.what) + " unit '" + word +
+                         "' is not recognised (allowed in brackets: " + allowed + ")");
+  if (named != 0 && named != worded)
+    throw InputError(
+        t.file, t.header_line, cell,
+        "the name and the bracketed unit state different " + std::string(role.what) + " units");
+  return worded;
+}
+
 // The column of `role`: the one named by the option, else the one header of its table; none
 // (nullopt) if neither. `option_unit` is the unit option (0 = not given).
 std::optional<Column> Find(const CsvTable& t, const Role& role, const std::string& option_column,
@@ -98,21 +156,18 @@ std::optional<Column> Find(const CsvTable& t, const Role& role, const std::strin
     c.name = option_column;
   } else {
     for (std::size_t j = 0; j < t.header.size(); ++j)
-      for (const Name& n : role.names)
-        if (t.header[j] == n.name) {
-          if (c.index >= 0)
-            throw InputError(t.file, t.header_line, t.header[j],
-                             std::string("a second ") + role.what + " column (the first is " +
-                                 c.name + "); keep one, or choose one with " + role.column_flag);
-          c.index = static_cast<int>(j);
-          c.name = t.header[j];
-        }
+      if (NameOf(role, t.header[j]) != nullptr) {
+        if (c.index >= 0)
+          throw InputError(t.file, t.header_line, t.header[j],
+                           std::string("a second ") + role.what + " column (the first is " +
+                               c.name + "); keep one, or choose one with " + role.column_flag);
+        c.index = static_cast<int>(j);
+        c.name = t.header[j];
+      }
     if (c.index < 0) return std::nullopt;
   }
-  int header_unit = 0;
-  for (const Name& n : role.names)
-    if (c.name == n.name) header_unit = n.unit;
   if (*role.unit_flag == '\0' || !resolve_unit) return c;
+  const int header_unit = HeaderUnit(t, role, c.name);
   if (header_unit != 0 && option_unit != 0 && header_unit != option_unit)
     throw InputError(t.file, t.header_line, c.name,
                      "its name states one unit and " + std::string(role.unit_flag) +

@@ -43,8 +43,12 @@ inline constexpr int kFrfMaxAverages = 1000000;
 //              mag | mag_lin | magnitude_lin (linear), mag_db | magnitude_db (dB, 20 log10) with
 //              phase_deg | phase_rad; magnitude | gain and phase take their unit from the options
 //   coherence: coherence | coh | gamma2 (magnitude-squared coherence, (0, 1]); optional
+// Names match without regard to case, and a unit in brackets after a name states its unit:
+// "Frequency (Hz)", "freq [rad/s]", "Magnitude (dB)", "Gain [lin]", "Phase (deg)", "phase [rad]"
+// (recognised words: hz, rad/s, rad_s, rad/sec; lin, linear, abs, db; deg, degrees, the degree
+// sign, rad, radians); a bracket after re, im or coherence is a physical unit and is ignored.
 // A column named here (freq_column, ...) is used instead of the header lookup; its unit is then
-// the option's, or the header table's when its name is one of the names above.
+// the option's, or the header's when the header states one (a conflict is an error).
 struct FrfReadOptions {
   // The caller's sample period (--sample-rate-hz); 0 = none. Required unless the file states
   // "# sample_rate_hz = F" or "# sample_period_s = Ts"; both given must agree.

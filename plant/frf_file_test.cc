@@ -201,6 +201,26 @@ TEST_CASE("frf file: columns named by options, units from options or headers") {
   CHECK(std::abs(r.value[0] - Complex(-2.0, 0.0)) <= kConversionRelTol);
 }
 
+TEST_CASE("frf file: an analyzer's headers state their units in brackets") {
+  const FrequencyResponseData g = ParseFrfCsv(
+      "# sample_rate_hz = 1000\nFrequency (rad/s),Magnitude (dB),PHASE [deg],Coherence ()\n"
+      "6.283185307179586,-20,-90,1\n",
+      "f.csv", {});
+  CHECK(std::abs(g.freq_hz[0] - 1.0) <= kConversionRelTol);
+  CHECK(std::abs(g.value[0] - Complex(0.0, -0.1)) <= kConversionRelTol);
+  const FrequencyResponseData r =
+      ParseFrfCsv("Freq [Hz],Re (um/V),Im (um/V)\n10,1,2\n", "f.csv", {.sample_period_s = 1e-3});
+  CHECK(r.freq_hz[0] == 10.0);
+  CHECK(r.value[0] == Complex(1.0, 2.0));
+  const Refusal bad = Refused("# sample_rate_hz = 1000\nfreq (Hz),mag,phase (grad)\n10,1,0\n");
+  CHECK(bad.field == "phase (grad)");
+  CHECK(bad.line == 2);
+  CHECK_THAT(bad.what, Catch::Contains("'grad' is not recognised"));
+  const Refusal both = Refused("# sample_rate_hz = 1000\nfreq_hz (rad/s),re,im\n10,1,0\n");
+  CHECK(both.field == "freq_hz (rad/s)");
+  CHECK_THAT(both.what, Catch::Contains("different frequency units"));
+}
+
 TEST_CASE("frf file: bad input names the file, the line and the field") {
   const std::string rate = "# sample_rate_hz = 1000\n";
   struct Case {
