@@ -1150,6 +1150,88 @@ tr '\n' '\r' <"$T/uy.csv" >"$T/uy_cr.csv"
 expect_error "identify: CR-only line ends" absent "$T/out/etfe.csv" "uy_cr.csv:1|CR-only line ends" \
   identify --data "$T/uy_cr.csv" --period-samples 8 --out "$T/out/etfe.csv"
 
+echo "== issue 26: frequency-response import (--frf)"
+if [ -f "$T/etfe_exp.csv" ]; then
+  # The simulated ETFE (N = 250, 10 kHz) as an analyzer's export in two conventions: re/im in
+  # Hz without a rate, and rad/s, dB and degrees stated in bracketed header units; one
+  # coherence throughout (weights 1/|G|, the coherence's variance being |G|^2 x a constant).
+  awk -F, '/^#/ || /^freq_hz/ { next } { print $1 "," $2 "," $3 ",0.95" }' "$T/etfe_exp.csv" |
+    { printf 'freq_hz,re,im,coherence\n'; cat; } >"$T/frf_reim.csv"
+  awk -F, '/^#/ || /^freq_hz/ { next } {
+      m = sqrt($2 * $2 + $3 * $3); printf "%.17g,%.17g,%.17g,0.95\n", 2 * 3.141592653589793 * $1,
+      20 * log(m) / log(10), atan2($3, $2) * 180 / 3.141592653589793 }' "$T/etfe_exp.csv" |
+    { printf '# sample_rate_hz = 10000\nFrequency (rad/s),Magnitude (dB),Phase (deg),Coherence\n'; cat; } \
+      >"$T/frf_db.csv"
+  if expect_ok "fit --frf re/im in Hz" "$T/frf_m1.json" fit --frf "$T/frf_reim.csv" \
+      --sample-rate-hz 10000 --num-order 8 --den-order 8 --out "$T/frf_m1.json" &&
+    fit1=$(sed -n 's/^fit: \(orders [^,]*, delay [0-9]*\).*\(fit [0-9.]* %\)$/\1 \2/p' "$T/stdout") &&
+    expect_ok "fit --frf dB, degrees, rad/s" "$T/frf_m2.json" fit --frf "$T/frf_db.csv" \
+      --num-order 8 --den-order 8 --out "$T/frf_m2.json"; then
+    fit2=$(sed -n 's/^fit: \(orders [^,]*, delay [0-9]*\).*\(fit [0-9.]* %\)$/\1 \2/p' "$T/stdout")
+    # The same response and coherence: the same fit.
+    if [ -n "$fit1" ] && [ "$fit1" = "$fit2" ]; then
+      pass=$((pass + 1)); echo "PASS fit --frf: two conventions, the same fit ($fit1)"
+    else
+      fail=$((fail + 1)); failed+=("fit --frf: '$fit1' against '$fit2'"); echo "FAIL fit --frf conventions"
+    fi
+  fi
+  if expect_ok "design --etfe fir-inverse-rc" "$T/frf_d_etfe.json" design --variant fir-inverse-rc \
+      --etfe "$T/etfe_exp.csv" --period-samples 250 --out "$T/frf_d_etfe.json" &&
+    expect_ok "design --frf fir-inverse-rc" "$T/frf_d_frf.json" design --variant fir-inverse-rc \
+      --frf "$T/frf_reim.csv" --sample-rate-hz 10000 --period-samples 250 \
+      --out "$T/frf_d_frf.json"; then
+    # The FRF's points are the ETFE's bins and values, digit for digit: the same taps; only the
+    # notes differ.
+    if diff <(sed '/"notes"/,/\]/d' "$T/frf_d_etfe.json") <(sed '/"notes"/,/\]/d' "$T/frf_d_frf.json") \
+        >/dev/null && grep -q 'interpolated 0 of 125 bins' "$T/frf_d_frf.json"; then
+      pass=$((pass + 1)); echo "PASS design --frf: the --etfe design's blocks, with the note"
+    else
+      fail=$((fail + 1)); failed+=("design --frf: blocks differ from --etfe's or no note")
+      echo "FAIL design --frf against --etfe"
+    fi
+  fi
+  # Bad input: exit 2, the file, line and field named, nothing written.
+  expect_error "fit --frf: no sample rate" absent "$T/out/model.json" \
+    "frf_reim.csv:1|'sample_rate_hz'|sample rate unknown|--sample-rate-hz" \
+    fit --frf "$T/frf_reim.csv" --out "$T/out/model.json"
+  expect_error "fit --frf: rate against the metadata" keep "$T/out/model.json" \
+    "frf_db.csv:1|'sample_rate_hz'|--sample-rate-hz 20000" \
+    fit --frf "$T/frf_db.csv" --sample-rate-hz 20000 --out "$T/out/model.json"
+  sed '2s/Frequency (rad\/s)/Frequency/' "$T/frf_db.csv" >"$T/frf_nounit.csv"
+  expect_error "fit --frf: a frequency column without a unit" absent "$T/out/model.json" \
+    "frf_nounit.csv:2|'Frequency'|--frf-freq-unit" \
+    fit --frf "$T/frf_nounit.csv" --out "$T/out/model.json"
+  sed '2s/Phase (deg)/Phase (grad)/' "$T/frf_db.csv" >"$T/frf_grad.csv"
+  expect_error "fit --frf: an unknown unit word" absent "$T/out/model.json" \
+    "frf_grad.csv:2|'Phase (grad)'|'grad' is not recognised" \
+    fit --frf "$T/frf_grad.csv" --out "$T/out/model.json"
+  awk 'NR == 7 { $0 = "1000,nan,0,0.95" } { print }' "$T/frf_reim.csv" >"$T/frf_nan.csv"
+  expect_error "fit --frf: a non-finite row" absent "$T/out/model.json" "frf_nan.csv:7|'re'|finite" \
+    fit --frf "$T/frf_nan.csv" --sample-rate-hz 10000 --out "$T/out/model.json"
+  awk 'NR == 5 { $0 = "40,1,0,0.95" } { print }' "$T/frf_reim.csv" >"$T/frf_order.csv"
+  expect_error "fit --frf: frequencies not ascending" absent "$T/out/model.json" \
+    "frf_order.csv:5|'freq_hz'|strictly ascending" \
+    fit --frf "$T/frf_order.csv" --sample-rate-hz 10000 --out "$T/out/model.json"
+  expect_error "fit --frf: a point above Nyquist" absent "$T/out/model.json" \
+    "frf_reim.csv:102|'freq_hz'|= 4040 Hz|Nyquist" \
+    fit --frf "$T/frf_reim.csv" --sample-rate-hz 8000 --out "$T/out/model.json"
+  awk -F, 'NR == 9 { $4 = "1.5" } { print }' OFS=, "$T/frf_db.csv" >"$T/frf_coh.csv"
+  expect_error "fit --frf: coherence above 1" absent "$T/out/model.json" \
+    "frf_coh.csv:9|'Coherence'|(0, 1]" fit --frf "$T/frf_coh.csv" --out "$T/out/model.json"
+  expect_error "fit: --frf-mag-unit without --frf" absent "$T/out/model.json" \
+    "--frf-mag-unit|needs --frf" \
+    fit --etfe "$T/etfe_exp.csv" --frf-mag-unit db --out "$T/out/model.json"
+  expect_error "fit: --etfe and --frf" absent "$T/out/model.json" "exactly one of --etfe" \
+    fit --etfe "$T/etfe_exp.csv" --frf "$T/frf_db.csv" --out "$T/out/model.json"
+  expect_error "design --frf: a grid the response does not cover" absent "$T/out/design.json" \
+    "frf_db.csv|the 300-bin grid needs bins 1..150|not extrapolated" \
+    design --variant fir-inverse-rc --frf "$T/frf_db.csv" --period-samples 300 \
+    --out "$T/out/design.json"
+  expect_error "design --frf: without --period-samples" absent "$T/out/design.json" \
+    "--frf needs --period-samples" \
+    design --variant fir-inverse-rc --frf "$T/frf_db.csv" --out "$T/out/design.json"
+fi
+
 echo
 echo "cli_test: $pass passed, $fail failed, $skip skipped"
 for s in "${skipped[@]}"; do echo "  skipped: $s"; done
