@@ -36,10 +36,13 @@ std::shared_ptr<FrfCliOptions> AddFrfOptions(CLI::App* cmd) {
                                   std::to_string(kFrfDefaultAverages) + ")")
                   ->check(CLI::Range(1, kFrfMaxAverages)));
   o->rate = cmd->get_option_no_throw("--sample-rate-hz");
-  if (o->rate == nullptr)
+  if (o->rate == nullptr) {
+    // Only --frf uses it: given without --frf it is refused like the --frf-* options.
     o->rate = cmd->add_option("--sample-rate-hz", o->own_rate_hz,
                               "sample rate of --frf (else its metadata)")
                   ->check(FiniteRange(kMinSampleRateHz, kMaxSampleRateHz));
+    s.push_back(o->rate);
+  }
   return o;
 }
 

@@ -19,7 +19,7 @@ struct FrfCliOptions {
   std::string freq_unit, mag_unit, phase_unit;  // as typed ("" = from the header)
   CLI::Option* rate = nullptr;                  // the subcommand's --sample-rate-hz
   double own_rate_hz = 0.0;                     // its value if added by AddFrfOptions
-  std::vector<CLI::Option*> sub_options;        // every --frf-* option
+  std::vector<CLI::Option*> sub_options;        // the options that need --frf
   bool Given() const { return !path.empty(); }
 };
 
@@ -29,8 +29,8 @@ struct FrfCliOptions {
 std::shared_ptr<FrfCliOptions> AddFrfOptions(CLI::App* cmd);
 
 // The reader's options from the parsed command line: units as enums, the sample period from
-// --sample-rate-hz if given. Throws std::invalid_argument if a --frf-* option is given
-// without --frf.
+// --sample-rate-hz if given. Throws std::invalid_argument if a --frf-* option (or the
+// --sample-rate-hz AddFrfOptions added) is given without --frf.
 FrfReadOptions FrfReadOptionsOf(const FrfCliOptions& o);
 
 }  // namespace rcbench::cli

@@ -1221,6 +1221,10 @@ if [ -f "$T/etfe_exp.csv" ]; then
   expect_error "fit: --frf-mag-unit without --frf" absent "$T/out/model.json" \
     "--frf-mag-unit|needs --frf" \
     fit --etfe "$T/etfe_exp.csv" --frf-mag-unit db --out "$T/out/model.json"
+  expect_error "design: --sample-rate-hz without --frf" absent "$T/out/design.json" \
+    "--sample-rate-hz|needs --frf" \
+    design --variant standard-rc --preset paper-fir-inversion --sample-rate-hz 10000 \
+    --out "$T/out/design.json"
   expect_error "fit: --etfe and --frf" absent "$T/out/model.json" "exactly one of --etfe" \
     fit --etfe "$T/etfe_exp.csv" --frf "$T/frf_db.csv" --out "$T/out/model.json"
   expect_error "design --frf: a grid the response does not cover" absent "$T/out/design.json" \
