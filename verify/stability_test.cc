@@ -5,7 +5,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/format.h"
 #include "plant/frequency_response_data.h"
+#include "plant/frf_file.h"
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
 #include "variants/controller.h"
@@ -336,6 +338,46 @@ TEST_CASE("verify's grids at the longest accepted N stay at 2^22 points, and N =
   CHECK_THROWS_WITH(DesignNoncausalFirRc(nc),
                     Catch::Contains("period_samples") &&
                         Catch::Contains("[2, " + std::to_string(kMaxPeriodSamples) + "]"));
+}
+
+}  // namespace
+}  // namespace rcbench
+
+namespace rcbench {
+namespace {
+
+TEST_CASE("checks on raw data take a measured response at any spacing (frf.csv)") {
+  const TransferFunction g = ToTransferFunction(ModalDiscrete({.modes = {{509.0, 0.0045, 1.9}},
+                                                               .filter_poles_hz = {},
+                                                               .delay_samples = 0,
+                                                               .sample_period_s = kTs}));
+  const ControllerDesign d = ExactInverseFig2(250, 3, 0.9);
+  // An analyzer's log-spaced points, through the frf.csv reader (no grid).
+  std::string text = "# sample_rate_hz = 10000\nfreq_hz,re,im\n";
+  for (double f : LogGridHz(10.0, 4900.0, 157)) {
+    const Complex v = g.AtHz(f);
+    text += FormatSignificant(f, kRoundTripDigits) + "," +
+            FormatSignificant(v.real(), kRoundTripDigits) + "," +
+            FormatSignificant(v.imag(), kRoundTripDigits) + "\n";
+  }
+  const FrequencyResponseData data = ParseFrfCsv(text, "frf.csv", {});
+  REQUIRE(data.period_samples == 0);
+  const auto on_data = SmallGainChecksOnData(d, data);
+  const auto on_model = SmallGainChecks(d, g);
+  REQUIRE(on_data.size() + 1 == on_model.size());
+  // 17 digits of the frequency and the value: a condition's value agrees to ~1e-15; a band of
+  // 1e-9 relative around a point moves a 509 Hz, zeta 0.0045 resonance's response by ~1e-7.
+  constexpr double kAtPointRelTol = 1e-6;
+  for (size_t i = 0; i < 3; ++i) {
+    CAPTURE(on_data[i].name);
+    CHECK(on_model[i].value >= on_data[i].value * (1 - 1e-12));
+    // The worst point is one of the response's own frequencies, not a grid bin ...
+    const double f = on_data[i].worst_freq_hz;
+    CHECK(std::find(data.freq_hz.begin(), data.freq_hz.end(), f) != data.freq_hz.end());
+    // ... and the value is the model's condition there.
+    const CheckResult at = ConditionInBand(d, g, on_data[i].name, f * (1 - 1e-9), f * (1 + 1e-9));
+    CHECK(std::abs(at.value / on_data[i].value - 1.0) <= kAtPointRelTol);
+  }
 }
 
 }  // namespace
