@@ -281,11 +281,13 @@ FrequencyResponseData ParseFrfCsv(const std::string& text, const std::string& fi
                            FormatForMessage(rad_s ? 2.0 * M_PI * nyquist : nyquist) + "]" + funit +
                            " (0 to Nyquist at the sample rate " + FormatForMessage(1.0 / ts) +
                            " Hz)");
-    if (i > 0 && !(fcol[i] > fcol[i - 1]))
+    // Also after the conversion: two rad/s values an ulp apart can be one frequency in Hz.
+    if (i > 0 && !(fcol[i] > fcol[i - 1] && fi > g.freq_hz.back()))
       throw InputError(file, line, freq.name,
-                       "= " + FormatForMessage(fcol[i]) + funit + " after " +
-                           FormatForMessage(fcol[i - 1]) + funit + " (line " +
-                           std::to_string(t.row_lines[i - 1]) + "): must be strictly ascending");
+                       "= " + FormatSignificant(fcol[i], kRoundTripDigits) + funit + " after " +
+                           FormatSignificant(fcol[i - 1], kRoundTripDigits) + funit + " (line " +
+                           std::to_string(t.row_lines[i - 1]) +
+                           "): must be strictly ascending (also in Hz)");
     Complex v;
     if (rect) {
       v = Complex((*a)[i], (*b)[i]);

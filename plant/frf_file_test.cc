@@ -253,6 +253,12 @@ TEST_CASE("frf file: bad input names the file, the line and the field") {
       {rate + "freq_hz,re,im\n10,1,0\n20,nan,0\n", {}, "re", 4, "finite"},
       {rate + "freq_hz,re,im\n10,1,0\n10,1,0\n", {}, "freq_hz", 4, "strictly ascending"},
       {rate + "freq_hz,re,im\n10,1,0\n501,1,0\n", {}, "freq_hz", 4, "Nyquist"},
+      // Ascending in rad/s by one ulp, one frequency in Hz.
+      {rate + "freq_rad_s,re,im\n1000,1,0\n1000.0000000000001,1,0\n",
+       {},
+       "freq_rad_s",
+       4,
+       "also in Hz"},
       {rate + "freq_rad_s,re,im\n10,1,0\n3200,1,0\n", {}, "freq_rad_s", 4, "rad/s"},
       {rate + "freq_hz,re,im\n-1,1,0\n", {}, "freq_hz", 3, "allowed [0"},
       // Magnitudes: negative linear, dB that overflows; coherence out of (0, 1].
