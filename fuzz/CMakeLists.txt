@@ -1,5 +1,5 @@
 # libFuzzer targets, one per parser (CSV, model.json, design.json, report config, gates
-# TOML, results.json, sweep shard CSV, reference text, ETFE CSV) plus design from random specifications (clang only):
+# TOML, results.json, sweep shard CSV, reference text, ETFE CSV, FRF CSV) plus design from random specifications (clang only):
 #   cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
 #         -DRCBENCH_BUILD_FUZZERS=ON -DRCBENCH_BUILD_TESTS=OFF -DRCBENCH_BUILD_BENCH=OFF
 #   cmake --build build-fuzz --target rcbench_fuzzers
@@ -50,6 +50,7 @@ rcbench_fuzzer(sweep_csv DEPS rcbench_verify)
 rcbench_fuzzer(reference DEPS rcbench_verify)
 rcbench_fuzzer(results_json DEPS rcbench_verify)
 rcbench_fuzzer(etfe_csv DEPS rcbench_plant)
+rcbench_fuzzer(frf_csv DEPS rcbench_plant)
 
 # Seed generator for fuzz/corpus/design_json (not a fuzzer; run by hand, see its header).
 if(TARGET rcbench_variants)
