@@ -342,3 +342,32 @@ TEST_CASE("frf file: interpolation onto the N-bin grid") {
   CHECK_THROWS_WITH(InterpolateOntoGrid(zero, 100), Catch::Contains("|G| > 0"));
   CHECK_THROWS_AS(InterpolateOntoGrid(d, 3), std::invalid_argument);
 }
+
+TEST_CASE("frf file: log-magnitude/phase interpolation beats re/im across a resonance") {
+  // The paper-000 stage (509 Hz, zeta 0.0045) at 1000 log-spaced points (a 0.5 % spacing,
+  // about half the resonance's half-power bandwidth), onto the 250-bin grid: the bins between
+  // points near the resonance are where the two differ (measured: 0.020 against 0.028 max
+  // relative error; 0.086 against 0.094 at 400 points).
+  const TransferFunction truth =
+      ToTransferFunction(ModalPlant(GetPlantPreset("paper-fir-inversion").spec).model());
+  FrequencyResponseData d;
+  d.sample_period_s = truth.sample_period_s;
+  for (double f : LogGridHz(30.0, 0.5 / truth.sample_period_s, 1000)) {
+    d.freq_hz.push_back(f);
+    d.value.push_back(truth.AtHz(f));
+    d.variance.push_back(0.0);
+  }
+  const GridInterpolation gi = InterpolateOntoGrid(d, 250);
+  double polar = 0.0, rect = 0.0;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < gi.grid.size(); ++i) {
+    const double f = gi.grid.freq_hz[i];
+    while (j + 2 < d.size() && d.freq_hz[j + 1] <= f) ++j;
+    const double t = (f - d.freq_hz[j]) / (d.freq_hz[j + 1] - d.freq_hz[j]);
+    const Complex lin = (1 - t) * d.value[j] + t * d.value[j + 1];
+    const Complex g = truth.AtHz(f);
+    polar = std::max(polar, RelDiff(gi.grid.value[i], g));
+    rect = std::max(rect, RelDiff(lin, g));
+  }
+  CHECK(polar < rect);
+}
