@@ -186,7 +186,6 @@ void RegisterDesign(CLI::App& app) {
   cmd->add_option("--preset", o->preset, stages);
   cmd->add_option("--model", o->model, "model.json (zpetc-rc; sample period for the others)");
   cmd->add_option("--etfe", o->etfe, "etfe.csv: freq_hz,re,im (fir-inverse-rc)");
-  const std::shared_ptr<FrfCliOptions> frf = AddFrfOptions(cmd);
   CLI::Option* period =
       cmd->add_option("--period-samples", o->period_samples,
                       "N, samples per reference period, 2.." + std::to_string(kMaxPeriodSamples) +
@@ -207,6 +206,8 @@ void RegisterDesign(CLI::App& app) {
       "--kaiser-beta", o->kaiser_beta,
       "beta of --window kaiser, [0, 100] (default 8): noncausal-fir-rc's F, zpetc-rc's H1, "
       "fir-inverse-rc's inverse window");
+  // Last: it takes the subcommand's --sample-rate-hz if one is added above.
+  const std::shared_ptr<FrfCliOptions> frf = AddFrfOptions(cmd);
   AddOutOption(cmd, o->out, "design.json to write")->required();
   cmd->callback([o, frf, period, taps, cutoff, beta] {
     CheckOutputFile("--out", o->out,
