@@ -1,5 +1,5 @@
-// rcbench fit (--etfe etfe.csv | --frf frf.csv [--frf-* options]) [--num-order m --den-order n
-// --delay d|auto]
+// rcbench fit (--etfe etfe.csv | --frf frf.csv [--frf-* options])
+//             [--num-order m --den-order n --delay d|auto]
 //             [--max-freq-hz F] [--sample-rate-hz F] --out model.json
 // Rational fit z^-d B/A (plant/rational_fit.h) of an ETFE file (plant/etfe_file.h) or a
 // measured frequency response (plant/frf_file.h, any spacing); the sample rate from its
