@@ -1,10 +1,12 @@
-// rcbench design --variant V (--preset P | --model model.json | --etfe etfe.csv)
+// rcbench design --variant V (--preset P | --model model.json | --etfe etfe.csv | --frf frf.csv)
 //                [--period-samples N] [--fir-taps L] [--cutoff-hz F] [--window W [--kaiser-beta B]]
 //                --out design.json
 // Designs one controller and writes its design file (variants/design_file.h).
 // etfe.csv (plant/etfe_file.h): columns freq_hz, re, im (optional var, bin); metadata
 // "# sample_period_s = Ts" (or sample_rate_hz) and "# period_samples = M" (the DFT grid).
 // --etfe gives every variant its sample rate, and N = M to a variant with period memory.
+// frf.csv (plant/frf_file.h): a measured response at any spacing, interpolated onto the
+// --period-samples N grid for fir-inverse-rc (the design's notes say so).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli_frf.h"
 #include "app/commands.h"
 #include "core/format.h"
 #include "io/atomic_file.h"
@@ -21,6 +24,7 @@
 #include "io/model_file.h"
 #include "plant/etfe_file.h"
 #include "plant/frequency_response_data.h"
+#include "plant/frf_file.h"
 #include "plant/presets.h"
 #include "variants/design_file.h"
 #include "variants/fir_design.h"
@@ -116,9 +120,11 @@ void RequireApplicable(const DesignOptions& o, const VariantDescriptor& variant)
         (o.window.empty() ? std::string("no --window") : "--window " + o.window) + ")");
 }
 
-ControllerDesign Design(const DesignOptions& o) {
-  const int given = !o.preset.empty() + !o.model.empty() + !o.etfe.empty();
-  if (given != 1) throw std::invalid_argument("give exactly one of --preset, --model, --etfe");
+ControllerDesign Design(const DesignOptions& o, const FrfCliOptions& frf) {
+  const FrfReadOptions frf_read = FrfReadOptionsOf(frf);
+  const int given = !o.preset.empty() + !o.model.empty() + !o.etfe.empty() + frf.Given();
+  if (given != 1)
+    throw std::invalid_argument("give exactly one of --preset, --model, --etfe, --frf");
   const VariantDescriptor& v = FindVariant(o.variant);
   RequireApplicable(o, v);
   if (o.cutoff_given && !(o.cutoff_hz > 0.0 && std::isfinite(o.cutoff_hz)))
@@ -147,9 +153,9 @@ ControllerDesign Design(const DesignOptions& o) {
                                 " instead of --preset");
   if (v.needs == DesignInput::kModel && o.model.empty())
     throw std::invalid_argument(o.variant + " needs --model model.json");
-  if (v.needs == DesignInput::kEtfe && o.etfe.empty())
-    throw std::invalid_argument(o.variant + " needs --etfe etfe.csv");
-  if (v.needs == DesignInput::kModel && !o.etfe.empty())
+  if (v.needs == DesignInput::kEtfe && o.etfe.empty() && !frf.Given())
+    throw std::invalid_argument(o.variant + " needs --etfe etfe.csv or --frf frf.csv");
+  if (v.needs == DesignInput::kModel && (!o.etfe.empty() || frf.Given()))
     throw std::invalid_argument("variant '" + o.variant +
                                 "' is designed from a model; use --model model.json");
   DesignRequest r;
@@ -183,6 +189,26 @@ ControllerDesign Design(const DesignOptions& o) {
       if (etfe.period_samples > 0) r.period_samples = etfe.period_samples;
     }
     return NamingInput(o.etfe, o, [&] { return v.design_from_request(r); });
+  }
+  if (frf.Given() && v.needs != DesignInput::kEtfe) {
+    // The response states the rate; these variants are designed from specifications.
+    r.sample_period_s = ReadFrfFile(frf.path, frf_read).sample_period_s;
+    return NamingInput(frf.path, o, [&] { return v.design_from_request(r); });
+  }
+  if (frf.Given()) {
+    // The response at any spacing, interpolated onto the N-bin grid the inverse needs.
+    if (!o.period_given)
+      throw std::invalid_argument(o.variant +
+                                  " --frf needs --period-samples N: the response is "
+                                  "interpolated onto the N-bin grid k / (N Ts)");
+    const FrequencyResponseData data = ReadFrfFile(frf.path, frf_read);
+    return NamingInput(frf.path, o, [&] {
+      const GridInterpolation grid = InterpolateOntoGrid(data, o.period_samples);
+      r.etfe = &grid.grid;
+      ControllerDesign d = v.design_from_request(r);
+      d.notes.push_back("from " + frf.path + ": " + grid.note);
+      return d;
+    });
   }
   if (!o.model.empty()) {
     // A spec that does not hold at the model's rate (a notch above its Nyquist, ...) is that
@@ -233,15 +259,18 @@ void RegisterDesign(CLI::App& app) {
       cmd->add_option("--memory-order", o->memory_order,
                       "high-order-rc: memory order m, 2 (w = [2, -1], default) or 3 "
                       "(w = [3, -3, 1])");
+  // Last: it takes the subcommand's --sample-rate-hz if one is added above.
+  const std::shared_ptr<FrfCliOptions> frf = AddFrfOptions(cmd);
   AddOutOption(cmd, o->out, "design.json to write")->required();
-  cmd->callback([o, period, taps, cutoff, beta, order] {
-    CheckOutputFile("--out", o->out, {{"--model", o->model}, {"--etfe", o->etfe}});
+  cmd->callback([o, frf, period, taps, cutoff, beta, order] {
+    CheckOutputFile("--out", o->out,
+                    {{"--model", o->model}, {"--etfe", o->etfe}, {kFrfFlag, frf->path}});
     o->period_given = period->count() > 0;
     o->taps_given = taps->count() > 0;
     o->cutoff_given = cutoff->count() > 0;
     o->beta_given = beta->count() > 0;
     o->order_given = order->count() > 0;
-    const ControllerDesign d = Design(*o);
+    const ControllerDesign d = Design(*o, *frf);
     MakeController(d);  // the design must build
     WriteDesignFile(o->out, d);
     std::printf("%s (%s): N = %d, Ts = %g s, %zu blocks\n", d.variant.c_str(), d.structure.c_str(),
