@@ -1,5 +1,6 @@
 // rcbench report [--out DIR] [--config FILE] [--seed S]
-//                [--data uy.csv --period-samples N --sample-rate-hz F]
+//                [--data uy.csv | --etfe etfe.csv] [--model model.json]
+//                [--period-samples N] [--sample-rate-hz F] [--reference TEXT]...
 // The main job: the whole comparison on the built-in defaults (docs/report.md).
 #include <unistd.h>
 
@@ -21,7 +22,8 @@ void RegisterReport(CLI::App& app) {
     std::string out = "rcbench-report";
     std::string config;
     std::optional<long long> seed;  // signed, so that -1 is refused rather than wrapped
-    std::string data;
+    std::string data, etfe, model;
+    std::vector<std::string> references;
     int period_samples = 0;
     double sample_rate_hz = 0.0;
     bool quiet = false;
@@ -44,28 +46,52 @@ void RegisterReport(CLI::App& app) {
   // The ranges ValidateReportConfig enforces for --data, checked here as flags (its
   // message said "report config:", and the help said [1e-06, 1e+12]).
   constexpr double kMaxDataRateHz = 1e9;
-  auto* data =
-      cmd->add_option("--data", a->data, "measured u,y CSV: run the pipeline on it instead")
+  auto* data = cmd->add_option("--data", a->data,
+                               "the user's plant: measured u,y CSV (whole periods); runs the "
+                               "comparison on it (docs/measured.md)")
+                   ->check(named_file);
+  auto* etfe =
+      cmd->add_option("--etfe", a->etfe, "the user's plant: an ETFE file (rcbench identify)")
           ->check(named_file);
-  auto* period =
-      cmd->add_option("--period-samples", a->period_samples, "samples per period of --data")
-          ->check(CLI::Range(4, kMaxPeriodSamples));
-  auto* rate = cmd->add_option("--sample-rate-hz", a->sample_rate_hz, "sample rate of --data (Hz)")
+  cmd->add_option("--model", a->model,
+                  "the user's plant: a model.json (alone, or replacing the fit of "
+                  "--data or --etfe)")
+      ->check(named_file);
+  data->excludes(etfe);
+  auto* period = cmd->add_option("--period-samples", a->period_samples,
+                                 "samples per period N (default: the inputs' metadata, which "
+                                 "it must then agree with)")
+                     ->check(CLI::Range(4, kMaxPeriodSamples));
+  auto* rate = cmd->add_option("--sample-rate-hz", a->sample_rate_hz,
+                               "sample rate (Hz; default: the inputs' metadata, which it must "
+                               "then agree with)")
                    ->check(FiniteRange(kMinSampleRateHz, kMaxDataRateHz));
-  data->needs(period)->needs(rate);
-  period->needs(data);
-  rate->needs(data);
+  auto* refs = cmd->add_option("--reference", a->references,
+                               "reference of the predicted tracking, repeatable (e.g. "
+                               "sine:120Hz:1um; default a sine and a triangle of 1 um at fs/N)");
   cmd->add_flag("--quiet", a->quiet, "no progress display");
-  cmd->callback([a] {
-    CheckOutputDirectory("--out", a->out, {{"--config", a->config}, {"--data", a->data}});
+  cmd->callback([a, period, rate, refs] {
+    CheckOutputDirectory(
+        "--out", a->out,
+        {{"--config", a->config}, {"--data", a->data}, {"--etfe", a->etfe}, {"--model", a->model}});
     ReportOptions o;
     o.out_dir = a->out;
     if (!a->config.empty()) o.config = LoadReportConfig(a->config);
     if (a->seed) o.config.seed = static_cast<std::uint64_t>(*a->seed);
-    if (!a->data.empty()) {
+    const bool plant = !a->data.empty() || !a->etfe.empty() || !a->model.empty();
+    for (const auto& [given, name] : {std::pair{period->count() > 0, "--period-samples"},
+                                      {rate->count() > 0, "--sample-rate-hz"},
+                                      {refs->count() > 0, "--reference"}})
+      if (given && !plant)
+        throw std::invalid_argument(std::string(name) +
+                                    " describes the user's plant: give --data, --etfe or --model");
+    if (plant) {
       o.config.data_csv = a->data;
+      o.config.data_etfe = a->etfe;
+      o.config.data_model = a->model;
       o.config.data_period_samples = a->period_samples;
       o.config.data_sample_rate_hz = a->sample_rate_hz;
+      o.config.data_references = a->references;
     }
     o.config.progress = !a->quiet && ::isatty(2);
     const ReportOutcome r = RunReport(o);

@@ -234,12 +234,17 @@ void ValidateReportConfig(const ReportConfig& c) {
   if (c.seed > (std::uint64_t{1} << 62))
     fail("seed", "must be in [0, 4611686018427387904], got " + std::to_string(c.seed));
   if (const std::string v = VariantOffStage(c); !v.empty()) fail("variants", OffStageMessage(v));
-  if (!c.data_csv.empty()) {
-    if (c.data_period_samples < 4 || c.data_period_samples > kMaxPeriodSamples)
+  if (c.has_measured()) {
+    if (!c.data_csv.empty() && !c.data_etfe.empty())
+      fail("--data", "and --etfe are two identifications of one plant: give one of them");
+    if (c.data_period_samples != 0 &&
+        (c.data_period_samples < 4 || c.data_period_samples > kMaxPeriodSamples))
       fail("--period-samples", "must be in [4, " + std::to_string(kMaxPeriodSamples) +
-                                   "] with --data, got " + std::to_string(c.data_period_samples));
-    if (!(c.data_sample_rate_hz > 0 && c.data_sample_rate_hz <= 1e9))
-      fail("--sample-rate-hz", "must be in (0, 1e9] with --data");
+                                   "] (or 0: from the inputs), got " +
+                                   std::to_string(c.data_period_samples));
+    if (!(c.data_sample_rate_hz == 0 ||
+          (c.data_sample_rate_hz > 0 && c.data_sample_rate_hz <= 1e9)))
+      fail("--sample-rate-hz", "must be in (0, 1e9] (or 0: from the inputs)");
   }
 }
 

@@ -57,10 +57,19 @@ struct ReportConfig {
   // on the report. Off: the tables show the report's own simulations only (faster).
   bool verification = true;
 
-  // Measured data (--data): columns u, y; whole periods of period_samples at sample_rate_hz.
-  std::string data_csv;
+  // The user's plant (reports/stage_measured*.cc): u,y data (--data: columns u, y, whole
+  // periods), an ETFE (--etfe, plant/etfe_file.h) or a model (--model, io/model_file.h; with
+  // --data or --etfe it replaces the fit). Rate and N come from the inputs' metadata when
+  // they state them; a value set here must then agree; 0 = from the inputs.
+  std::string data_csv, data_etfe, data_model;
   int data_period_samples = 0;
   double data_sample_rate_hz = 0.0;
+  // References of the predicted tracking (verify/reference.h text); empty = a sine and a
+  // triangle of 1 um at fs/N.
+  std::vector<std::string> data_references;
+  bool has_measured() const {
+    return !data_csv.empty() || !data_etfe.empty() || !data_model.empty();
+  }
 
   bool progress = false;  // progress lines on stderr (set when stderr is a terminal)
 };

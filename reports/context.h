@@ -9,6 +9,7 @@
 #include <complex>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,17 @@ std::string PresetOfVariant(const std::string& variant);
 std::vector<std::string> ReferencesOf(const std::string& preset,
                                       const std::vector<std::string>& shapes);
 
+// The user's plant of the measured-data pipeline (reports/stage_measured.cc): the model its
+// designs, checks and predictions use. Its designs are variants() with preset "measured".
+// A robustness stage sweeps around `model`.
+struct MeasuredRun {
+  TransferFunction model;
+  FrequencyResponseData response;  // on the N-bin grid, with its variance
+  double noise_std = 0.0;          // output noise level; 0 if the inputs do not give it
+  std::vector<std::string> references;
+  std::string source;  // the input file
+};
+
 class ReportContext {
  public:
   ReportContext(ReportConfig config, std::string dir);
@@ -75,6 +87,7 @@ class ReportContext {
   std::vector<StageRun>& runs() { return runs_; }
   std::vector<VariantRun>& variants() { return variants_; }
   const StageRun* Run(const std::string& preset) const;
+  std::optional<MeasuredRun>& measured() { return measured_; }
 
   // Writes a CSV into the report directory; returns its file name.
   std::string WriteCsvFile(const std::string& name, const std::vector<std::string>& header,
@@ -100,6 +113,7 @@ class ReportContext {
   std::vector<Figure> figures_;
   std::vector<StageRun> runs_;
   std::vector<VariantRun> variants_;
+  std::optional<MeasuredRun> measured_;
   std::vector<std::string> unavailable_, failed_checks_, inconclusive_checks_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
