@@ -574,11 +574,15 @@ expect_error "report --data: length not whole periods" absent "$T/out/report" "u
 expect_error "report --data: no excited bins" absent "$T/out/report" "uy_silent.csv|excited" \
   report --data "$T/uy_silent.csv" --period-samples 8 --sample-rate-hz 10000 \
   --out "$T/out/report"
-# N = 8 has 3 bins below 40 % of the rate, too few for the order-6 fit (refused
-# naming the file and the flag, not stopped in FitRational).
+# N = 4 leaves one bin below 40 % of the rate: no stable fit (refused naming the file).
 expect_error "report --data: period too short for the fit" absent "$T/out/report" \
-  "uy.csv|--period-samples|too few" \
-  report --data "$T/uy.csv" --period-samples 8 --sample-rate-hz 10000 --out "$T/out/report"
+  "uy.csv|rational fit" \
+  report --data "$T/uy.csv" --period-samples 4 --sample-rate-hz 10000 --out "$T/out/report"
+expect_error "report --data: a rate that disagrees with the data's" absent "$T/out/report" \
+  "uy.csv:1|sample_rate_hz|20000" \
+  report --data "$T/uy.csv" --period-samples 8 --sample-rate-hz 20000 --out "$T/out/report"
+expect_error "report: --period-samples without a plant" absent "$T/out/report" \
+  "--period-samples|--data" report --period-samples 8 --out "$T/out/report"
 expect_error "report --data: sample rate 0" absent "$T/out/report" "sample" \
   report --data "$T/uy.csv" --period-samples 8 --sample-rate-hz 0 --out "$T/out/report"
 
@@ -987,8 +991,10 @@ expect_error "report: --sample-rate-hz above 1e9" absent "$T/out/report" \
   "--sample-rate-hz|1e+09|2e9" \
   report --data "$T/uy.csv" --period-samples 8 --sample-rate-hz 2e9 --out "$T/out/report"
 if grep -q "report config" "$T/stderr"; then note_fail "report: a flag named as 'report config'"; fi
-expect_error "report: --data without --sample-rate-hz" absent "$T/out/report" \
-  "--data|--sample-rate-hz" report --data "$T/uy.csv" --period-samples 8 --out "$T/out/report"
+sed '/^# sample_rate_hz/d' "$T/uy.csv" >"$T/uy_norate.csv"
+expect_error "report: --data stating no rate, without --sample-rate-hz" absent "$T/out/report" \
+  "uy_norate.csv|sample_rate_hz|--sample-rate-hz" \
+  report --data "$T/uy_norate.csv" --period-samples 8 --out "$T/out/report"
 if grep -q "report config" "$T/stderr"; then note_fail "report: a flag named as 'report config'"; fi
 help_has() {  # help_has CMD FLAG TEXT: the --help line of FLAG shows TEXT
   # The description is on the flag's line or, after a long type, on the next one.

@@ -161,6 +161,33 @@ TEST_CASE("report --data: rate and N that disagree with the data's metadata, exi
   CHECK_FALSE(fs::exists(o.out_dir));
 }
 
+TEST_CASE("design rules from data: cut-offs from the first resonance, the notch on the dominant",
+          "[report][measured]") {
+  // hdd-pzt-like: first mode 14.76 kHz, the largest peak at 40.19 kHz, fs = 100.8 kHz.
+  MeasuredPlant m{.sample_period_s = 1.0 / 100800.0,
+                  .period_samples = 840,
+                  .first_mode_hz = 14760.0,
+                  .first_mode_zeta = 0.03,
+                  .dominant_mode_hz = 40190.0,
+                  .dominant_mode_zeta = 0.009};
+  const ControllerDesign s = FindVariant("standard-rc").design_from_data(m);
+  CHECK(s.spec.at("q_cutoff_hz") == Approx(kDataQCutoffOfFirstMode * 14760.0));
+  CHECK(s.spec.at("notch_freq_hz") == 40190.0);
+  CHECK(FindVariant("pid-notch").design_from_data(m).spec.at("notch_freq_hz") == 40190.0);
+  CHECK(FindVariant("noncausal-fir-rc").design_from_data(m).spec.at("cutoff_hz") ==
+        Approx(kDataHCutoffOfFirstMode * 14760.0));
+  // H1 at 2 f1 = 29.5 kHz is above fs/5 = 20.16 kHz: capped there.
+  CHECK(DataCutoffHz(m, kDataH1CutoffOfFirstMode) == Approx(0.2 * 100800.0));
+  // The papers' 509 Hz stage at 10 kHz: Q 204 Hz, H 407 Hz, H1 1018 Hz (their 200, 400,
+  // 1000 Hz); no dominant mode given: the notch on the first.
+  MeasuredPlant p{.sample_period_s = 1e-4,
+                  .period_samples = 250,
+                  .first_mode_hz = 509.0,
+                  .first_mode_zeta = 0.0045};
+  CHECK(FindVariant("standard-rc").design_from_data(p).spec.at("notch_freq_hz") == 509.0);
+  CHECK(DataCutoffHz(p, kDataH1CutoffOfFirstMode) == Approx(1018.0));
+}
+
 TEST_CASE("MeasuredNoiseStd: the spread of the periods about their mean", "[report][measured]") {
   // Two periods of N = 2, (0, 2) and (6, 8): residuals +-3 about the means 3 and 5, sum
   // r^2 = 36 over N (P - 1) = 2.

@@ -202,6 +202,11 @@ void Designs(ReportContext& ctx, Pipeline& p) {
   m.first_mode_hz = mc.resonances.empty() ? 0.2 / p.ts : mc.resonances.front().freq_hz;
   m.first_mode_zeta =
       mc.resonances.empty() ? 0.01 : std::clamp(mc.resonances.front().zeta, 1e-4, 0.5);
+  if (!mc.resonances.empty()) {
+    const ModelCharacteristics::Resonance d = Dominant(p.model, mc);
+    m.dominant_mode_hz = d.freq_hz;
+    m.dominant_mode_zeta = std::clamp(d.zeta, 1e-4, 0.5);
+  }
   sec.paragraphs.push_back(
       "Each variant designed for this plant by its rule (docs/measured.md): the notch on the "
       "model's resonance, the Q, H and H1 cut-offs set from the first resonance (" +
@@ -323,6 +328,12 @@ void Stability(ReportContext& ctx, Pipeline& p) {
   sec.tables.push_back(std::move(et));
   sec.tables.push_back(std::move(ct));
   if (idx.empty()) return;
+  // A condition with no finite value (an unstable part) is drawn at the top of the plot.
+  double top = 1.2;
+  for (double w : worst_model)
+    if (std::isfinite(w)) top = std::max(top, 1.1 * w);
+  for (double& w : worst_model)
+    if (!std::isfinite(w)) w = top;
   const std::string file =
       ctx.WriteCsvFile("fig-data-margins.csv", {"index", "worst_condition"}, {idx, worst_model});
   Figure f{"fig-data-margins", "Small-gain conditions on the model", {}, 900, 420};
@@ -332,8 +343,7 @@ void Stability(ReportContext& ctx, Pipeline& p) {
           false,
           false,
           std::pair{0.3, idx.size() + 0.7},
-          std::pair{0.0,
-                    std::max(1.2, 1.1 * *std::max_element(worst_model.begin(), worst_model.end()))},
+          std::pair{0.0, top},
           {{file, 1, 2, "", "boxes", "fs solid 0.6 lc rgb '#1f77b4'"}},
           {"set xtics (" + xtics + ")", "set boxwidth 0.6", "set key off",
            "set arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2"}};
@@ -341,7 +351,8 @@ void Stability(ReportContext& ctx, Pipeline& p) {
   sec.figures.push_back(ctx.AddFigure(
       f,
       "The largest small-gain condition of each design on the model, as a fraction of its "
-      "bound (below the dashed line: the sufficient condition holds)."));
+      "bound (below the dashed line: the sufficient condition holds; one with no finite "
+      "value is drawn at the top)."));
 }
 
 void Tracking(ReportContext& ctx, Pipeline& p) {
@@ -479,8 +490,8 @@ void MeasuredFindings(ReportContext& ctx, const Pipeline& p) {
   for (size_t i = 0; i < rank.size(); ++i)
     line += (i ? ", " : "") + rank[i].second + " " + FormatNumber(rank[i].first, 3) + " %" +
             (i ? " (" + FormatNumber(rank[i].first / rank[0].first, 3) + "x)" : "");
-  line += rank.empty() ? "no stable design" : "";
-  line += ". Every ranked design is proven stable on the model (exact test)";
+  line += rank.empty() ? "none: no design is stable on the model"
+                       : ". Every ranked design is proven stable on the model (exact test)";
   if (!unstable.empty()) line += "; not stable on the model, so not ranked: " + unstable;
   ctx.doc().key_findings.push_back(line + ".");
   if (!rank.empty())

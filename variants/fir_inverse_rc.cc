@@ -251,7 +251,7 @@ ControllerDesign FirInverseRcFromRequest(const DesignRequest& r) {
 ControllerDesign FirInverseRcFromData(const MeasuredPlant& m) {
   FirInverseRcSpec s;
   s.period_samples = m.period_samples;
-  s.h1_cutoff_hz = InverseH1CutoffHz(m.sample_period_s);
+  s.h1_cutoff_hz = DataCutoffHz(m, kDataH1CutoffOfFirstMode);
   return DesignFirInverseRc(s, *m.etfe);
 }
 

@@ -167,7 +167,7 @@ ControllerDesign NoncausalFirRcFromData(const MeasuredPlant& m) {
   NoncausalFirRcSpec s;
   s.period_samples = m.period_samples;
   s.sample_period_s = m.sample_period_s;
-  s.cutoff_hz = std::min(400.0, 0.2 / m.sample_period_s);
+  s.cutoff_hz = DataCutoffHz(m, kDataHCutoffOfFirstMode);
   return DesignNoncausalFirRc(s);
 }
 

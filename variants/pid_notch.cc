@@ -208,8 +208,8 @@ ControllerDesign PidNotchFromRequest(const DesignRequest& r) {
 ControllerDesign PidNotchFromData(const MeasuredPlant& m) {
   PidNotchSpec s;
   s.sample_period_s = m.sample_period_s;
-  s.notch_freq_hz = m.first_mode_hz;
-  s.notch_zeta = m.first_mode_zeta;
+  s.notch_freq_hz = DataNotchHz(m);
+  s.notch_zeta = DataNotchZeta(m);
   return DesignPidNotch(s);
 }
 

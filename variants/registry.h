@@ -7,6 +7,7 @@
 //   }
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -55,7 +56,29 @@ struct MeasuredPlant {
   double sample_period_s = 0.0;
   int period_samples = 0;
   double first_mode_hz = 0.0, first_mode_zeta = 0.0;
+  // The resonance with the largest |G| (the notch's); 0 = the first mode.
+  double dominant_mode_hz = 0.0, dominant_mode_zeta = 0.0;
 };
+
+// The design rules from data (docs/measured.md): a filter's cut-off is a fraction of the
+// first resonance, capped at kDataCutoffMaxFractionOfRate of the sample rate (fs/5: the
+// filters' phase stays usable there). The fractions reproduce the papers' cut-offs on their
+// 509 Hz stage: Q 200 Hz (0.4 f1), H 400 Hz (0.8 f1), H1 1 kHz (2 f1).
+inline constexpr double kDataCutoffMaxFractionOfRate = 0.2;
+inline constexpr double kDataQCutoffOfFirstMode = 0.4;
+inline constexpr double kDataHCutoffOfFirstMode = 0.8;
+inline constexpr double kDataH1CutoffOfFirstMode = 2.0;
+inline double DataCutoffHz(const MeasuredPlant& m, double fraction_of_first_mode) {
+  const double cap = kDataCutoffMaxFractionOfRate / m.sample_period_s;
+  return m.first_mode_hz > 0 ? std::min(fraction_of_first_mode * m.first_mode_hz, cap) : cap;
+}
+// The notch's resonance: the dominant one, else the first.
+inline double DataNotchHz(const MeasuredPlant& m) {
+  return m.dominant_mode_hz > 0 ? m.dominant_mode_hz : m.first_mode_hz;
+}
+inline double DataNotchZeta(const MeasuredPlant& m) {
+  return m.dominant_mode_hz > 0 ? m.dominant_mode_zeta : m.first_mode_zeta;
+}
 
 struct VariantDescriptor {
   std::string name;

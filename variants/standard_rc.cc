@@ -181,9 +181,9 @@ ControllerDesign StandardRcFromData(const MeasuredPlant& m) {
   StandardRcSpec s;
   s.period_samples = m.period_samples;
   s.sample_period_s = m.sample_period_s;
-  s.notch_freq_hz = m.first_mode_hz;
-  s.notch_zeta = m.first_mode_zeta;
-  s.q_cutoff_hz = std::min(200.0, 0.2 / m.sample_period_s);
+  s.notch_freq_hz = DataNotchHz(m);
+  s.notch_zeta = DataNotchZeta(m);
+  s.q_cutoff_hz = DataCutoffHz(m, kDataQCutoffOfFirstMode);
   s.m1_samples = std::min(QLeadSamples(s.q_cutoff_hz, m.sample_period_s), m.period_samples / 4);
   s.m2_samples = s.m1_samples;
   return DesignStandardRc(s);

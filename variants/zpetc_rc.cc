@@ -352,7 +352,7 @@ ControllerDesign ZpetcRcFromRequest(const DesignRequest& r) {
 ControllerDesign ZpetcRcFromData(const MeasuredPlant& m) {
   ZpetcRcSpec s;
   s.period_samples = m.period_samples;
-  s.h1_cutoff_hz = InverseH1CutoffHz(m.sample_period_s);
+  s.h1_cutoff_hz = DataCutoffHz(m, kDataH1CutoffOfFirstMode);
   return DesignZpetcRc(s, *m.fitted_model);
 }
 
