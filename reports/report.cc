@@ -219,7 +219,8 @@ void KeyFindings(ReportContext& ctx) {
 // Title and introduction from what runs: the user's plant, or the registry's stages.
 void SetTitle(ReportContext& ctx) {
   const ReportConfig& c = ctx.config();
-  const std::string count = std::to_string(c.variants.size()) + " controllers compared";
+  const std::string count = std::to_string(c.variants.size()) +
+                            (c.variants.size() == 1 ? " controller" : " controllers") + " compared";
   const std::string seed = " Seed " + std::to_string(c.seed) + ".";
   if (c.has_measured()) {
     const std::string what = !c.data_csv.empty()    ? "the u,y data " + c.data_csv
@@ -241,7 +242,7 @@ void SetTitle(ReportContext& ctx) {
     const PlantPreset p = GetPlantPreset(c.presets[i]);
     stages += std::string(i == 0                      ? ""
                           : i + 1 == c.presets.size() ? " and "
-                                                      : "; ") +
+                                                      : ", ") +
               p.name + " (" + FormatNumber(1.0 / p.spec.sample_period_s, 6) + " Hz, " +
               std::to_string(p.spec.modes.size()) +
               (p.spec.modes.size() == 1 ? " mode" : " modes") + ")";
