@@ -13,6 +13,8 @@
 #include "io/csv.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
+#include "plant/etfe.h"
+#include "plant/etfe_file.h"
 #include "plant/excitation.h"
 #include "plant/experiment.h"
 #include "plant/modal_plant.h"
@@ -186,6 +188,52 @@ TEST_CASE("design rules from data: cut-offs from the first resonance, the notch 
                   .first_mode_zeta = 0.0045};
   CHECK(FindVariant("standard-rc").design_from_data(p).spec.at("notch_freq_hz") == 509.0);
   CHECK(DataCutoffHz(p, kDataH1CutoffOfFirstMode) == Approx(1018.0));
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST_CASE("report --etfe of the same data gives the same designs; --model alone designs too",
+          "[report][measured]") {
+  const Case c = PiezoAt25k();
+  const std::string dir =
+      testing::TestOutputRoot() + "/measured-etfe-" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  const std::string uy = WriteExperiment(c, dir);
+  const CsvTable t = ReadCsv(uy, {"u", "y"});
+  WriteEtfeFile(dir + "/etfe.csv", Etfe(t.Column("u"), t.Column("y"),
+                                        {.period_samples = c.period_samples,
+                                         .sample_period_s = c.spec.sample_period_s}));
+  ReportOptions o;
+  o.config = testing::ReducedConfig();
+  o.config.bench = false;
+  o.config.data_csv = uy;
+  o.out_dir = dir + "/from-data";
+  const std::string a = RunReport(o).out_dir;
+  o.config.data_csv.clear();
+  o.config.data_etfe = dir + "/etfe.csv";  // rate and N from its metadata
+  o.out_dir = dir + "/from-etfe";
+  const std::string b = RunReport(o).out_dir;
+  for (const VariantDescriptor& v : Variants()) {
+    CAPTURE(v.name);
+    const std::string f = "/designs/" + v.name + ".json";
+    REQUIRE(fs::exists(a + f));
+    CHECK(Slurp(a + f) == Slurp(b + f));
+  }
+  // A model alone: its sample period is the rate, N from the flag; a design per variant.
+  WriteModelFile(dir + "/model.json", PlantModelFromSpec(c.spec).tf);
+  o.config.data_etfe.clear();
+  o.config.data_model = dir + "/model.json";
+  o.out_dir = dir + "/from-model";
+  CHECK_THROWS_WITH(RunReport(o),
+                    Catch::Contains("model.json") && Catch::Contains("period_samples"));
+  o.config.data_period_samples = c.period_samples;
+  const std::string m = RunReport(o).out_dir;
+  for (const VariantDescriptor& v : Variants())
+    CHECK(fs::exists(m + "/designs/" + v.name + ".json"));
+  CHECK(ResultOf(m + "/results.json", "report/data/fit_max_rel_error") < 1e-9);
 }
 
 TEST_CASE("MeasuredNoiseStd: the spread of the periods about their mean", "[report][measured]") {
