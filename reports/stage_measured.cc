@@ -37,6 +37,9 @@ namespace {
 // The fit's band: 40 % of the sample rate, where an anti-alias chain and the ZOH leave the
 // response well above the noise; the same band as `rcbench fit --max-freq-hz 0.4 fs`.
 constexpr double kFitBandFractionOfRate = 0.4;
+// A design whose error with the measured noise exceeds its noise-free error by this factor
+// is limited by the noise, not by its own learning (for the ranking's reason).
+constexpr double kNoiseLimitedRatio = 2.0;
 // Seed stream of the noise in the predicted tracking (reports/util.h DeriveSeed).
 constexpr const char* kNoiseSeedStream = "measured/noise";
 
@@ -494,6 +497,26 @@ void MeasuredFindings(ReportContext& ctx, const Pipeline& p) {
                        : ". Every ranked design is proven stable on the model (exact test)";
   if (!unstable.empty()) line += "; not stable on the model, so not ranked: " + unstable;
   ctx.doc().key_findings.push_back(line + ".");
+  // Why each ranks where it does: the noise, or the controller's own error (its learning
+  // band's cut-off beside it).
+  if (noisy && !rank.empty()) {
+    std::string why = "What limits each on " + ref + ": ";
+    for (size_t i = 0; i < rank.size(); ++i) {
+      const std::string& v = rank[i].second;
+      const ResultValue* clean = ctx.Find("report/data/" + v + "/" + ref + "/e_rms_pct");
+      const double e0 = clean ? clean->value : NAN;
+      std::string band;
+      for (const MeasuredDesign& md : p.designs)
+        if (md.design.variant == v)
+          for (const char* k : {"q_cutoff_hz", "cutoff_hz", "h1_cutoff_hz"})
+            if (md.design.spec.count(k))
+              band = ", learning band " + FormatNumber(md.design.spec.at(k), 4) + " Hz";
+      why += (i ? "; " : "") + v + ": " +
+             (rank[i].first > kNoiseLimitedRatio * e0 ? "the measured noise" : "the controller") +
+             " (" + FormatNumber(e0, 3) + " % without noise" + band + ")";
+    }
+    ctx.doc().key_findings.push_back(why + ".");
+  }
   if (!rank.empty())
     ctx.doc().key_findings.push_back(
         rank[0].second + " suits this plant best: the lowest predicted error at fs/N = " +
