@@ -60,6 +60,9 @@ struct MeasuredRun {
   double noise_std = 0.0;          // output noise level; 0 if the inputs do not give it
   std::vector<std::string> references;
   std::string source;  // the input file
+  double sample_rate_hz = 0.0;
+  int period_samples = 0;
+  std::string model_text, noise_method;  // where the model and the noise level come from
 };
 
 class ReportContext {

@@ -72,6 +72,11 @@ double ResultOf(const std::string& results_json, const std::string& id) {
   return v ? v->value : NAN;
 }
 
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 void RunCase(const Case& c) {
   const std::string dir =
       testing::TestOutputRoot() + "/measured-" + c.name + "-" + std::to_string(::getpid());
@@ -88,6 +93,11 @@ void RunCase(const Case& c) {
               << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
               << " s");
   CHECK(out.figures >= kMinFigures);
+  // Title and configuration describe the user's data and what ran, not the presets.
+  const std::string md = Slurp(out.out_dir + "/summary.md");
+  CHECK_THAT(md, Catch::StartsWith("# Repetitive control of the user's plant") &&
+                     Catch::Contains("| period_samples | " + std::to_string(c.period_samples)) &&
+                     !Catch::Contains("identification.noise_std_um") && !Catch::Contains("Teo"));
   CHECK(out.unavailable.empty());
   const PlantModel truth = PlantModelFromSpec(c.spec);
   const double fs_hz = 1.0 / c.spec.sample_period_s;
@@ -188,11 +198,6 @@ TEST_CASE("design rules from data: cut-offs from the first resonance, the notch 
                   .first_mode_zeta = 0.0045};
   CHECK(FindVariant("standard-rc").design_from_data(p).spec.at("notch_freq_hz") == 509.0);
   CHECK(DataCutoffHz(p, kDataH1CutoffOfFirstMode) == Approx(1018.0));
-}
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 TEST_CASE("report --etfe of the same data gives the same designs; --model alone designs too",

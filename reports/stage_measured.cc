@@ -543,7 +543,15 @@ void StageMeasuredData(ReportContext& ctx) {
   Stability(ctx, p);
   Tracking(ctx, p);
   MeasuredFindings(ctx, p);
-  ctx.measured() = MeasuredRun{p.model, p.in.response, p.in.noise_std, p.references, p.in.source};
+  ctx.measured() = MeasuredRun{.model = p.model,
+                               .response = p.in.response,
+                               .noise_std = p.in.noise_std,
+                               .references = p.references,
+                               .source = p.in.source,
+                               .sample_rate_hz = p.in.sample_rate_hz,
+                               .period_samples = p.n,
+                               .model_text = p.model_text,
+                               .noise_method = p.in.noise_method};
   for (MeasuredDesign& md : p.designs)
     ctx.variants().push_back({md.design.variant, "measured", std::move(md.design)});
 }

@@ -35,6 +35,30 @@ void StageReproducibility(ReportContext& ctx) {
     t.rows.push_back({TextCell(k), NumberCell(v, 10)});
   };
   row("seed", std::to_string(c.seed));  // exact: a double prints 12345678901 as 1.23456789e+10
+  if (const auto& m = ctx.measured()) {
+    // The user's plant: what ran, not the preset settings it did not use.
+    row("variants", join(c.variants));
+    for (const auto& [key, file] :
+         {std::pair{"data", c.data_csv}, {"etfe", c.data_etfe}, {"model", c.data_model}})
+      if (!file.empty()) row(key, file);
+    num("sample_rate_hz", m->sample_rate_hz);
+    num("period_samples", m->period_samples);
+    row("model used", m->model_text);
+    row("noise level", m->noise_std > 0
+                           ? FormatNumber(m->noise_std, 4) + " (" + m->noise_method + ")"
+                           : m->noise_method);
+    row("references", join(m->references));
+    num("tracking.periods", c.tracking_periods);
+    row("bench", c.bench ? "enabled, " + FormatNumber(c.bench_budget_ms, 4) + " ms" : "disabled");
+    s.tables.push_back(std::move(t));
+    s.paragraphs.push_back(
+        "Every number in the tables is in results.json under the id shown in the page's "
+        "data-result-id attributes (report/data/... for the user's plant); the same inputs and "
+        "seed give a byte-identical results.json. The designs are in designs/. Each figure's "
+        "gnuplot script (.gp) and CSV data are beside it: run `gnuplot NAME.gp` in the report "
+        "directory to re-render.");
+    return;
+  }
   row("presets", join(c.presets));
   row("variants", join(c.variants));
   row("references", join(c.references));
@@ -48,9 +72,6 @@ void StageReproducibility(ReportContext& ctx) {
   row("sweep",
       c.sweep ? "enabled, " + std::to_string(c.sweep_points) + " points per axis" : "disabled");
   row("bench", c.bench ? "enabled, " + FormatNumber(c.bench_budget_ms, 4) + " ms" : "disabled");
-  if (!c.data_csv.empty())
-    row("data", c.data_csv + ", N = " + std::to_string(c.data_period_samples) + ", " +
-                    FormatNumber(c.data_sample_rate_hz, 6) + " Hz");
   s.tables.push_back(std::move(t));
   s.paragraphs.push_back(
       "Every number in the tables is in results.json under the id shown in the page's "
