@@ -581,6 +581,8 @@ expect_error "report --data: period too short for the fit" absent "$T/out/report
 expect_error "report --data: a rate that disagrees with the data's" absent "$T/out/report" \
   "uy.csv:1|sample_rate_hz|20000" \
   report --data "$T/uy.csv" --period-samples 8 --sample-rate-hz 20000 --out "$T/out/report"
+expect_error "report --data: a bad --reference" absent "$T/out/report" "--reference|sine:1Hz:1xm" \
+  report --data "$T/uy.csv" --period-samples 8 --reference sine:1Hz:1xm --out "$T/out/report"
 expect_error "report: --period-samples without a plant" absent "$T/out/report" \
   "--period-samples|--data" report --period-samples 8 --out "$T/out/report"
 expect_error "report --data: sample rate 0" absent "$T/out/report" "sample" \

@@ -535,8 +535,15 @@ void StageMeasuredData(ReportContext& ctx) {
                      ? DefaultMeasuredReferences(p.in.sample_rate_hz, p.n)
                      : ctx.config().data_references;
   for (const std::string& r : p.references) {  // bad text: exit 2 before any work
-    const ReferenceSpec spec = ParseReference(r);
-    CheckSimulationLength(spec, p.ts, ctx.config().tracking_periods);
+    try {
+      const ReferenceSpec spec = ParseReference(r);
+      RequireReferenceSamplePeriod(spec, p.ts, "the plant's (" + p.in.source + ")");
+      CheckSimulationLength(spec, p.ts, ctx.config().tracking_periods);
+    } catch (const InputError&) {
+      throw;  // names its file and line
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--reference '" + r + "': " + e.what());
+    }
   }
   Identification(ctx, p);
   Designs(ctx, p);
