@@ -386,7 +386,7 @@ void Tracking(ReportContext& ctx, Pipeline& p) {
     std::vector<std::string> period_header{"period"};
     Plot te{"Tracking error over the last period",
             "time (s)",
-            "e = r - y",
+            "e = r - y (um)",
             false,
             false,
             std::nullopt,
@@ -395,7 +395,7 @@ void Tracking(ReportContext& ctx, Pipeline& p) {
             {}};
     Plot pe{"Error per period",
             "period",
-            "e_rms per period",
+            "e_rms per period (um)",
             false,
             true,
             std::nullopt,
