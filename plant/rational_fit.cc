@@ -85,6 +85,7 @@ double Cost(const Poly& b, const Poly& a, int d, const Points& pts) {
 struct LinearFit {
   Poly b, a;
   bool ok = false;
+  double condition = 0.0;  // of the last iteration's column-scaled matrix (pivoted QR estimate)
 };
 
 LinearFit LevySk(const Points& pts, int m, int n, int d, int sk_iterations) {
@@ -120,8 +121,14 @@ LinearFit LevySk(const Points& pts, int m, int n, int d, int sk_iterations) {
     Eigen::VectorXd scale = mat.colwise().norm().transpose();
     for (int j = 0; j < np; ++j) scale(j) = scale(j) > 0.0 ? 1.0 / scale(j) : 1.0;
     const Eigen::MatrixXd ms = mat * scale.asDiagonal();
-    const Eigen::VectorXd x = scale.asDiagonal() * ms.colPivHouseholderQr().solve(rhs);
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(ms);
+    const Eigen::VectorXd x = scale.asDiagonal() * qr.solve(rhs);
     if (!x.allFinite()) return f;
+    // |R_00| / |R_pp| of the pivoted QR: within a small factor of the 2-norm condition
+    // number, which it bounds from below.
+    const double r_min = std::abs(qr.matrixR()(np - 1, np - 1));
+    f.condition = r_min > 0.0 ? std::abs(qr.matrixR()(0, 0)) / r_min
+                              : std::numeric_limits<double>::infinity();
     for (int j = 0; j <= m; ++j) f.b[j] = x(j);
     for (int j = 1; j <= n; ++j) f.a[j] = x(m + j);
     f.ok = true;
@@ -261,6 +268,7 @@ const char* TerminationName(ceres::TerminationType t) { return ceres::Terminatio
 struct Candidate {
   RationalFitResult r;
   double ssr = 0.0;
+  std::vector<double> theta;  // A's reflection parameters (SosLayout), for a warm start
 };
 
 // Standard deviations of [b; a_1..a_n] from the analytic Jacobian at the optimum.
@@ -296,7 +304,11 @@ std::vector<double> ParameterStd(const Poly& b, const Poly& a, int d, const Poin
   return sd;
 }
 
-Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const RationalFitOptions& o) {
+// Orders m/n from the linear fit, or from `warm` (the search's previous order, m - 1 or m
+// over n - 1) extended by a pole and a zero at the origin when that starts LM at a lower
+// cost: the extension is the same model, so the search's cost never rises with the order.
+Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const RationalFitOptions& o,
+                         const Candidate* warm = nullptr) {
   Candidate c;
   RationalFitResult& r = c.r;
   r.num_order = m, r.den_order = n;
@@ -329,7 +341,22 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
     if (!x.allFinite()) continue;
     const Poly bb(x.data(), x.data() + m + 1);
     const double cost = Cost(bb, a, d, pts);
-    if (cost < best) best = cost, best_d = d, theta = th, b = bb;
+    if (cost < best) best = cost, best_d = d, theta = th, b = bb, r.linear_condition = lf.condition;
+  }
+  std::ostringstream msg;
+  if (warm && warm->r.success && warm->r.den_order == n - 1 && warm->r.num_order <= m &&
+      (o.delay < 0 || warm->r.delay == o.delay)) {
+    // theta + {0}: a first-order section c = 0 after an even n - 1, or the odd order's
+    // first-order section c as the pair (c1 = c, c2 = 0); both are A_prev (1 + 0 z^-1).
+    std::vector<double> th = warm->theta;
+    th.push_back(0.0);
+    Poly bb = warm->r.model.num;
+    bb.resize(m + 1, 0.0);
+    const double cost = Cost(bb, DenFromTheta(th, n, nullptr), warm->r.delay, pts);
+    if (cost < best) {
+      best = cost, best_d = warm->r.delay, theta = th, b = bb;
+      msg << "warm start from " << warm->r.num_order << "/" << warm->r.den_order << "; ";
+    }
   }
   if (!std::isfinite(best)) {
     r.termination = "FAILURE";
@@ -341,7 +368,6 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
   r.initial_cost = best;
   r.final_cost = best;
   r.termination = "LINEAR_ONLY";
-  std::ostringstream msg;
   if (o.max_lm_iterations > 0) {
     ceres::Problem problem;
     for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -424,21 +450,23 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
   if (r.success && radius > kAtBoundRadius) msg << " (a pole is at the stability bound)";
   r.message = msg.str();
   c.ssr = 2.0 * r.final_cost;
+  c.theta = theta;
   return c;
 }
 
 void CheckOptions(const RationalFitOptions& o) {
   auto bad = [](const std::string& s) { throw std::invalid_argument("FitRational: " + s); };
-  if (o.num_order < -1 || o.num_order > 20)
-    bad("num_order = " + std::to_string(o.num_order) + " outside [-1, 20]");
-  if (o.den_order < -1 || o.den_order > 20)
-    bad("den_order = " + std::to_string(o.den_order) + " outside [-1, 20]");
+  const std::string hi = std::to_string(kMaxFitOrder);
+  if (o.num_order < -1 || o.num_order > kMaxFitOrder)
+    bad("num_order = " + std::to_string(o.num_order) + " outside [-1, " + hi + "]");
+  if (o.den_order < -1 || o.den_order > kMaxFitOrder)
+    bad("den_order = " + std::to_string(o.den_order) + " outside [-1, " + hi + "]");
   if (o.delay < -1 || o.delay > 1000)
     bad("delay = " + std::to_string(o.delay) + " outside [-1 (search), 1000]");
   if (o.min_delay < 0 || o.max_delay < o.min_delay || o.max_delay > 1000)
     bad("need 0 <= min_delay <= max_delay <= 1000");
-  if (o.max_order < 1 || o.max_order > 20)
-    bad("max_order = " + std::to_string(o.max_order) + " outside [1, 20]");
+  if (o.max_order < 1 || o.max_order > kMaxFitOrder)
+    bad("max_order = " + std::to_string(o.max_order) + " outside [1, " + hi + "]");
   if (o.sk_iterations < 0) bad("sk_iterations must be >= 0");
   if (o.max_lm_iterations < 0) bad("max_lm_iterations must be >= 0");
   if (o.max_freq_hz < 0.0 || !std::isfinite(o.max_freq_hz)) bad("max_freq_hz must be >= 0");
@@ -487,16 +515,32 @@ RationalFitResult FitRational(const FrequencyResponseData& data, const RationalF
     c.r.criterion_value = criterion(c);
     return c.r;
   }
-  Candidate best;
+  const char* name = o.criterion == OrderCriterion::kAic ? "AIC" : "BIC";
+  Candidate best, prev;
   double best_ic = std::numeric_limits<double>::infinity();
+  std::vector<OrderTrial> trials;
   std::ostringstream log;
+  int since_best = 0, last_n = 0;
+  bool stopped = false, out_of_points = false;
   for (int n = 1; n <= o.max_order; ++n) {
     const int m = o.num_order >= 0 ? o.num_order : n;
-    if (nr < m + 1 + n + 1) break;
-    Candidate c = FitFixedOrders(pts, data.sample_period_s, m, n, o);
+    if (nr < m + 1 + n + 1) {
+      out_of_points = true;
+      break;
+    }
+    Candidate c = FitFixedOrders(pts, data.sample_period_s, m, n, o, n > 1 ? &prev : nullptr);
     const double ic = criterion(c);
+    c.r.criterion_value = ic;
+    trials.push_back({m, n, c.r.delay, ic, c.r.fit_percent, c.r.linear_condition, c.r.success});
     log << " " << m << "/" << n << ":" << ic;
-    if (c.r.success && ic < best_ic) best_ic = ic, best = c;
+    last_n = n;
+    if (c.r.success && ic < best_ic) {
+      best_ic = ic, best = c, since_best = 0;
+    } else if (++since_best >= kOrderSearchPatience) {
+      stopped = true;
+    }
+    prev = std::move(c);
+    if (stopped) break;
   }
   if (!std::isfinite(best_ic)) {
     best.r.success = false;
@@ -504,18 +548,44 @@ RationalFitResult FitRational(const FrequencyResponseData& data, const RationalF
     best.r.message = "no stable candidate;";
   }
   best.r.criterion_value = best_ic;
-  best.r.message += std::string("; ") + (o.criterion == OrderCriterion::kAic ? "AIC" : "BIC") +
-                    " over m/n:" + log.str();
+  best.r.order_trials = std::move(trials);
+  best.r.message += std::string("; ") + name + " over m/n:" + log.str();
+  if (std::isfinite(best_ic)) {
+    if (stopped) {
+      best.r.message += "; stopped after " + std::to_string(kOrderSearchPatience) +
+                        " orders without improvement";
+    } else {
+      best.r.order_cap_reached = true;
+      std::ostringstream w;
+      w << name << " was still improving when the order search ended at n = " << last_n
+        << " (best " << best.r.num_order << "/" << best.r.den_order << "): "
+        << (out_of_points ? "the " + std::to_string(pts.size()) + " points allow no higher order"
+                          : "max_order = " + std::to_string(o.max_order) + " reached (at most " +
+                                std::to_string(kMaxFitOrder) + ")")
+        << "; the data may need a higher order than the search tried";
+      best.r.order_cap_warning = w.str();
+      best.r.message += "; " + best.r.order_cap_warning;
+    }
+  }
   return best.r;
+}
+
+std::vector<FitResidualPoint> FitResiduals(const TransferFunction& g,
+                                           const FrequencyResponseData& data, double max_freq_hz) {
+  std::vector<FitResidualPoint> out;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (max_freq_hz > 0.0 && data.freq_hz[i] > max_freq_hz) continue;
+    const Complex e = g.AtHz(data.freq_hz[i]) - data.value[i];
+    out.push_back({data.freq_hz[i], e, std::abs(e) / std::abs(data.value[i])});
+  }
+  return out;
 }
 
 double MaxRelativeError(const TransferFunction& g, const FrequencyResponseData& data,
                         double max_freq_hz) {
   double e = 0.0;
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    if (max_freq_hz > 0.0 && data.freq_hz[i] > max_freq_hz) continue;
-    e = std::max(e, std::abs(g.AtHz(data.freq_hz[i]) - data.value[i]) / std::abs(data.value[i]));
-  }
+  for (const FitResidualPoint& p : FitResiduals(g, data, max_freq_hz))
+    e = std::max(e, p.relative_error);
   return e;
 }
 
