@@ -214,53 +214,79 @@ Poly DenFromTheta(const std::vector<double>& t, int n, std::vector<C>* poles) {
   return a;
 }
 
-// One frequency point: two real residuals w (Re, Im)(z^-d B / A - G).
-struct PointResidual {
-  PointResidual(double omega, C g, double w, int m, int n, int d) : g_(g), w_(w), m_(m), n_(n) {
-    for (int k = 0; k <= m; ++k) {
-      cb_.push_back(std::cos((k + d) * omega));
-      sb_.push_back(-std::sin((k + d) * omega));
+// Every point's two real residuals w (Re, Im)(z^-d B / A - G) in one block, with the
+// analytic Jacobian: dG/db_k = z^-(d+k) / A, and for a section S of A, dG/dt = -G S'(t) / S
+// with S = 1 + q1 z^-1 + q2 z^-2, q2 = tanh(t2), q1 = tanh(t1) (1 + q2):
+// dS/dt1 = sech^2(t1) (1 + q2) z^-1, dS/dt2 = sech^2(t2) (tanh(t1) z^-1 + z^-2); a
+// first-order section 1 + tanh(t) z^-1 has dS/dt = sech^2(t) z^-1.
+class FitCost final : public ceres::CostFunction {
+ public:
+  FitCost(const Points& pts, int m, int n, int d) : pts_(pts), m_(m), n_(n) {
+    const std::size_t k = pts.size();
+    zb_.resize(k * (m + 1));
+    z1_.resize(k);
+    for (std::size_t i = 0; i < k; ++i) {
+      z1_[i] = std::polar(1.0, -pts.omega[i]);
+      for (int q = 0; q <= m; ++q) zb_[i * (m + 1) + q] = std::polar(1.0, -(q + d) * pts.omega[i]);
     }
-    c1_ = std::cos(omega), s1_ = -std::sin(omega);
-    c2_ = std::cos(2 * omega), s2_ = -std::sin(2 * omega);
+    set_num_residuals(static_cast<int>(2 * k));
+    mutable_parameter_block_sizes()->push_back(m + 1);
+    if (n > 0) mutable_parameter_block_sizes()->push_back(n);
   }
 
-  template <typename T>
-  bool operator()(T const* const* p, T* r) const {
-    const T* b = p[0];
-    T br(0.0), bi(0.0);
-    for (int k = 0; k <= m_; ++k) br += b[k] * cb_[k], bi += b[k] * sb_[k];
-    T ar(1.0), ai(0.0);
-    if (n_ > 0) {
-      const T* t = p[1];
-      const SosLayout lay{n_};
-      for (int s = 0; s < lay.sections2(); ++s) {
-        const T q2 = tanh(t[2 * s + 1]);
-        const T q1 = tanh(t[2 * s]) * (T(1.0) + q2);
-        const T sr = T(1.0) + q1 * c1_ + q2 * c2_, si = q1 * s1_ + q2 * s2_;
-        const T nr = ar * sr - ai * si, ni = ar * si + ai * sr;
-        ar = nr, ai = ni;
+  bool Evaluate(double const* const* p, double* res, double** jac) const override {
+    const double* b = p[0];
+    const double* t = n_ > 0 ? p[1] : nullptr;
+    const SosLayout lay{n_};
+    const int ns = lay.sections2() + (lay.has_first() ? 1 : 0);
+    std::vector<C> sec(ns);
+    std::vector<double> q1(ns), q2(ns), th1(ns);
+    for (int s = 0; s < lay.sections2(); ++s) {
+      q2[s] = std::tanh(t[2 * s + 1]);
+      th1[s] = std::tanh(t[2 * s]);
+      q1[s] = th1[s] * (1.0 + q2[s]);
+    }
+    if (lay.has_first()) q1[ns - 1] = std::tanh(t[n_ - 1]), q2[ns - 1] = 0.0;
+    const int mb = m_ + 1;
+    for (std::size_t i = 0; i < pts_.size(); ++i) {
+      const C z1 = z1_[i], z2 = z1 * z1;
+      C bz(0.0, 0.0), a(1.0, 0.0);
+      for (int q = 0; q < mb; ++q) bz += b[q] * zb_[i * mb + q];
+      for (int s = 0; s < ns; ++s) a *= sec[s] = 1.0 + q1[s] * z1 + q2[s] * z2;
+      const C g = bz / a, e = pts_.w[i] * (g - pts_.g[i]);
+      res[2 * i] = e.real(), res[2 * i + 1] = e.imag();
+      if (!jac) continue;
+      if (jac[0]) {
+        const C wa = pts_.w[i] / a;
+        for (int q = 0; q < mb; ++q) {
+          const C v = wa * zb_[i * mb + q];
+          jac[0][2 * i * mb + q] = v.real(), jac[0][(2 * i + 1) * mb + q] = v.imag();
+        }
       }
-      if (lay.has_first()) {
-        const T q = tanh(t[n_ - 1]);
-        const T sr = T(1.0) + q * c1_, si = q * s1_;
-        const T nr = ar * sr - ai * si, ni = ar * si + ai * sr;
-        ar = nr, ai = ni;
+      if (n_ > 0 && jac[1]) {
+        double* j_re = jac[1] + 2 * i * n_;
+        double* j_im = j_re + n_;
+        const C mg = -pts_.w[i] * g;
+        for (int s = 0; s < lay.sections2(); ++s) {
+          const C f = mg / sec[s];
+          const C d1 = f * ((1.0 - th1[s] * th1[s]) * (1.0 + q2[s]) * z1);
+          const C d2 = f * ((1.0 - q2[s] * q2[s]) * (th1[s] * z1 + z2));
+          j_re[2 * s] = d1.real(), j_im[2 * s] = d1.imag();
+          j_re[2 * s + 1] = d2.real(), j_im[2 * s + 1] = d2.imag();
+        }
+        if (lay.has_first()) {
+          const C d1 = mg / sec[ns - 1] * ((1.0 - q1[ns - 1] * q1[ns - 1]) * z1);
+          j_re[n_ - 1] = d1.real(), j_im[n_ - 1] = d1.imag();
+        }
       }
     }
-    const T den = ar * ar + ai * ai;
-    const T gr = (br * ar + bi * ai) / den, gi = (bi * ar - br * ai) / den;
-    r[0] = w_ * (gr - g_.real());
-    r[1] = w_ * (gi - g_.imag());
     return true;
   }
 
  private:
-  C g_;
-  double w_;
+  const Points& pts_;
   int m_, n_;
-  std::vector<double> cb_, sb_;
-  double c1_, s1_, c2_, s2_;
+  std::vector<C> zb_, z1_;  // z^-(d+q) per point and q; z^-1 per point
 };
 
 const char* TerminationName(ceres::TerminationType t) { return ceres::TerminationTypeToString(t); }
@@ -370,17 +396,11 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
   r.termination = "LINEAR_ONLY";
   if (o.max_lm_iterations > 0) {
     ceres::Problem problem;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      auto* cf = new ceres::DynamicAutoDiffCostFunction<PointResidual, 8>(
-          new PointResidual(pts.omega[i], pts.g[i], pts.w[i], m, n, best_d));
-      cf->AddParameterBlock(m + 1);
-      if (n > 0) cf->AddParameterBlock(n);
-      cf->SetNumResiduals(2);
-      if (n > 0)
-        problem.AddResidualBlock(cf, nullptr, b.data(), theta.data());
-      else
-        problem.AddResidualBlock(cf, nullptr, b.data());
-    }
+    auto* cf = new FitCost(pts, m, n, best_d);
+    if (n > 0)
+      problem.AddResidualBlock(cf, nullptr, b.data(), theta.data());
+    else
+      problem.AddResidualBlock(cf, nullptr, b.data());
     // Bounded reflection parameters: |k| <= kMaxRadius keeps every section strictly stable in
     // floating point (tanh saturates to 1 beyond |theta| ~ 19).
     for (int q = 0; q < n; ++q) {
@@ -531,7 +551,8 @@ RationalFitResult FitRational(const FrequencyResponseData& data, const RationalF
     Candidate c = FitFixedOrders(pts, data.sample_period_s, m, n, o, n > 1 ? &prev : nullptr);
     const double ic = criterion(c);
     c.r.criterion_value = ic;
-    trials.push_back({m, n, c.r.delay, ic, c.r.fit_percent, c.r.linear_condition, c.r.success});
+    trials.push_back(
+        {m, n, c.r.delay, ic, c.r.final_cost, c.r.fit_percent, c.r.linear_condition, c.r.success});
     log << " " << m << "/" << n << ":" << ic;
     last_n = n;
     if (c.r.success && ic < best_ic) {

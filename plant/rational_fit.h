@@ -54,6 +54,7 @@ struct RationalFitOptions {
 struct OrderTrial {
   int num_order = 0, den_order = 0, delay = 0;
   double criterion = 0.0;         // AIC/BIC of the fit at these orders
+  double cost = 0.0;              // as RationalFitResult::final_cost
   double fit_percent = 0.0;       // as RationalFitResult::fit_percent
   double linear_condition = 0.0;  // as RationalFitResult::linear_condition
   bool success = false;           // finite and stable (only these can be chosen)

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "core/fft.h"
@@ -81,6 +82,34 @@ TransferFunction RandomPlant(int n, int d, std::mt19937_64& rng, std::vector<Com
 }
 
 ModalPlant PaperStage() { return ModalPlant(GetPlantPreset("paper-fir-inversion").spec); }
+
+// Issue 26's "8-mode data": the hdd-pzt stage at 100.8 kHz, a flat binary +-0.5 V
+// excitation of N = 840 repeated 20 times (after the automatic settling periods, as
+// `rcbench plant` runs it), output noise sigma = 1e-3, the first 4 periods dropped.
+FrequencyResponseData EightModeEtfe() {
+  const PlantPreset p = GetPlantPreset("hdd-pzt");
+  auto plant = WithNoise(std::make_unique<ModalPlant>(p.spec), {.std_um = 1e-3, .seed = 1});
+  const Excitation e = FlatBinary({.period_samples = 840, .amplitude_v = 0.5});
+  const ExperimentData d = RunPeriodicExperiment(*plant, e.period, {.periods = 20});
+  return Etfe(d.u, d.y,
+              {.period_samples = 840, .sample_period_s = p.spec.sample_period_s,
+               .discard_periods = 4});
+}
+
+// Random plant of order n with white error of 1e-6 relative on N = 250 bins, the variance
+// stated (so that overfitting is penalised).
+FrequencyResponseData NoisyRandomPlantData(int n, int d, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<Complex> poles;
+  const TransferFunction g = RandomPlant(n, d, rng, &poles);
+  FrequencyResponseData data = SampleOnGrid(g, 250);
+  std::normal_distribution<double> noise(0.0, 1e-6);
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    data.value[i] += Complex(noise(rng), noise(rng));
+    data.variance[i] = 2e-12;
+  }
+  return data;
+}
 }  // namespace
 
 TEST_CASE("noise-free fits of orders 2..8 recover the poles and the delay exactly") {
@@ -265,7 +294,8 @@ TEST_CASE("fit never throws on hard data, bad options throw") {
   CHECK(!r.termination.empty());
   CHECK(!r.message.empty());
   CHECK(r.model.IsStable());
-  CHECK_THROWS_AS(FitRational(data, {.den_order = 21}), std::invalid_argument);
+  CHECK_THROWS_AS(FitRational(data, {.den_order = kMaxFitOrder + 1}), std::invalid_argument);
+  CHECK_THROWS_AS(FitRational(data, {.max_order = kMaxFitOrder + 1}), std::invalid_argument);
   CHECK_THROWS_AS(FitRational(data, {.num_order = 40, .den_order = 40}), std::invalid_argument);
   data.variance[3] = -1.0;
   CHECK_THROWS_AS(FitRational(data, {.den_order = 2}), std::invalid_argument);
@@ -336,4 +366,93 @@ TEST_CASE("reported parameter standard deviations match the Monte Carlo spread")
     Record("fit parameter std, paper-002 stage 30 dB P=8, parameter " + std::to_string(q) +
            " (b0, b1, a1, a2): reported / Monte Carlo = " + std::to_string(ratio));
   }
+}
+
+
+TEST_CASE("order search on the 8-mode hdd-pzt data: BIC chooses >= 14 within 1 % of the ETFE") {
+  // Issue 26: at least order 14 (eight modes), max relative error below 1 % against the ETFE.
+  constexpr int kEightModeMinOrder = 14;
+  constexpr double kEightModeMaxRel = 0.01;
+  const FrequencyResponseData g = EightModeEtfe();
+  const RationalFitResult r = FitRational(g, {});
+  CAPTURE(r.message);
+  REQUIRE(r.success);
+  CHECK(r.den_order >= kEightModeMinOrder);
+  CHECK(r.num_order == r.den_order);
+  const double rel = MaxRelativeError(r.model, g);
+  CHECK(rel < kEightModeMaxRel);
+  // The stopping rule ended the search, not the cap: kOrderSearchPatience orders after the
+  // best, every one tried in turn, the chosen one the lowest criterion among them.
+  CHECK(!r.order_cap_reached);
+  CHECK(r.order_cap_warning.empty());
+  REQUIRE(r.order_trials.size() == static_cast<std::size_t>(r.den_order + kOrderSearchPatience));
+  double lowest = INFINITY;
+  for (std::size_t i = 0; i < r.order_trials.size(); ++i) {
+    const OrderTrial& t = r.order_trials[i];
+    CHECK(t.den_order == static_cast<int>(i) + 1);
+    CHECK(t.num_order == t.den_order);
+    if (t.success) lowest = std::min(lowest, t.criterion);
+    // Nested orders with warm starts: the weighted cost never rises with the order.
+    if (i > 0) CHECK(t.cost <= r.order_trials[i - 1].cost);
+  }
+  CHECK(r.criterion_value == lowest);
+  CHECK(r.order_trials[r.den_order - 1].criterion == r.criterion_value);
+  // The residual on every point, consistent with the model and with MaxRelativeError.
+  const std::vector<FitResidualPoint> res = FitResiduals(r.model, g);
+  REQUIRE(res.size() == g.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < res.size(); ++i) {
+    CHECK(res[i].freq_hz == g.freq_hz[i]);
+    CHECK(res[i].error == r.model.AtHz(g.freq_hz[i]) - g.value[i]);
+    CHECK(res[i].relative_error == std::abs(res[i].error) / std::abs(g.value[i]));
+    worst = std::max(worst, res[i].relative_error);
+  }
+  CHECK(worst == rel);
+  CHECK(FitResiduals(r.model, g, 20000.0).size() < g.size());
+  std::ostringstream line;
+  line << "fit order search, 8-mode hdd-pzt data (N 840, P 16, sigma 1e-3): chosen "
+       << r.num_order << "/" << r.den_order << " delay " << r.delay << ", BIC "
+       << r.criterion_value << ", max relative error vs ETFE " << Sci(rel)
+       << ", linear fit condition " << Sci(r.linear_condition) << "; BIC per order";
+  for (const OrderTrial& t : r.order_trials) line << " " << t.den_order << ":" << t.criterion;
+  Record(line.str());
+}
+
+TEST_CASE("the order cap warning fires when the criterion is still improving at max_order") {
+  // An order-10 plant searched only up to 6: BIC falls at every order tried.
+  const FrequencyResponseData data = NoisyRandomPlantData(10, 1, 11);
+  const RationalFitResult r = FitRational(data, {.max_delay = 3, .max_order = 6});
+  CAPTURE(r.message);
+  REQUIRE(r.success);
+  CHECK(r.den_order == 6);
+  CHECK(r.order_cap_reached);
+  CHECK_THAT(r.order_cap_warning,
+             Catch::Contains("still improving") && Catch::Contains("max_order = 6"));
+  CHECK_THAT(r.message, Catch::Contains(r.order_cap_warning));
+  REQUIRE(r.order_trials.size() == 6);
+  for (std::size_t i = 1; i < r.order_trials.size(); ++i)
+    CHECK(r.order_trials[i].criterion < r.order_trials[i - 1].criterion);
+  // With room to go on, the search finds the true order and stops by the rule.
+  const RationalFitResult full = FitRational(data, {.max_delay = 3});
+  CAPTURE(full.message);
+  CHECK(full.den_order == 10);
+  CHECK(full.delay == 1);
+  CHECK(!full.order_cap_reached);
+  CHECK(full.order_cap_warning.empty());
+  // Fixed orders search nothing: no trials, no warning.
+  const RationalFitResult fixed = FitRational(data, {.num_order = 4, .den_order = 4});
+  CHECK(fixed.order_trials.empty());
+  CHECK(!fixed.order_cap_reached);
+}
+
+TEST_CASE("the order search stops kOrderSearchPatience orders after the best on a low-order plant") {
+  const FrequencyResponseData data = NoisyRandomPlantData(4, 1, 99);
+  const RationalFitResult r = FitRational(data, {.max_delay = 3});
+  CAPTURE(r.message);
+  CHECK(r.den_order == 4);
+  CHECK(r.delay == 1);
+  CHECK(r.order_trials.size() == 4 + kOrderSearchPatience);
+  CHECK(!r.order_cap_reached);
+  CHECK_THAT(r.message, Catch::Contains("stopped after"));
+  static_assert(RationalFitOptions{}.max_order == kMaxFitOrder);
 }
