@@ -1046,12 +1046,24 @@ if expect_ok "identify: the 250-sample ETFE" "$T/etfe250.csv" \
   fit_bad "--max-freq-hz inf" "--max-freq-hz|no hex, inf or nan|got 'inf'" --max-freq-hz inf
   fit_bad "--max-freq-hz above Nyquist" "--max-freq-hz must be 0|5000] Hz|got 6000" \
     --max-freq-hz 6000
-  fit_bad "negative --den-order" "--den-order must be in [0, 20], got -5" --den-order -5
-  fit_bad "--num-order above 20" "--num-order must be in [0, 20], got 25" --num-order 25
+  fit_bad "negative --den-order" "--den-order must be in [0, 30], got -5" --den-order -5
+  fit_bad "--num-order above 30" "--num-order must be in [0, 30], got 35" --num-order 35
   fit_bad "--max-delay with a given --delay" "--max-delay|--delay 2" --delay 2 --max-delay 5
   fit_bad "orders with too few points in the band" \
     "orders 6/6 need at least 7 points|etfe250.csv has 5 up to --max-freq-hz 200" \
     --num-order 6 --den-order 6 --max-freq-hz 200
+  fit_bad "--max-order above 30" "--max-order must be in [1, 30], got 31" --max-order 31
+  fit_bad "--max-order with a given --den-order" "--max-order|--den-order 4" \
+    --den-order 4 --max-order 6
+  # The order search stopped at its cap with BIC still falling and said nothing.
+  if expect_ok "fit: the order search up to --max-order 1" "$T/out/fit1.json" \
+    fit --etfe "$T/etfe250.csv" --max-order 1 --out "$T/out/fit1.json"; then
+    if stderr_has "warning: BIC was still improving|max_order = 1 reached"; then
+      note_pass "fit: the order cap's warning on stderr"
+    else
+      note_fail "fit: no order cap warning on stderr at --max-order 1"
+    fi
+  fi
 fi
 # ETFEs the readers took with different rigour: verify gave a verdict on points beyond
 # Nyquist and below 0 Hz, and on data at another sample period; design --etfe took a bin

@@ -1,8 +1,10 @@
 // rcbench fit --etfe etfe.csv [--num-order m --den-order n --delay d|auto]
-//             [--max-freq-hz F] [--sample-rate-hz F] --out model.json
+//             [--max-order N] [--max-freq-hz F] [--sample-rate-hz F] --out model.json
 // Rational fit z^-d B/A (plant/rational_fit.h) of an ETFE file (plant/etfe_file.h; the
 // sample rate from its metadata or --sample-rate-hz, which must agree if both are given).
-// Orders not given are chosen by BIC; the delay is searched unless given (on the ETFE's
+// Orders not given are chosen by BIC, searched from 1 up until BIC stops improving (with no
+// order flags the choice is FitRational's with default options); a warning on stderr when
+// the search reached --max-order first. The delay is searched unless given (on the ETFE's
 // M-bin grid: --delay < M, --max-delay <= (M-1)/2). Writes model.json (io/model_file.h)
 // if the fit is finite and stable, else exits 1.
 #include <algorithm>
@@ -28,12 +30,14 @@ namespace {
 
 struct FitCliOptions {
   std::string etfe, out, delay = "auto";
-  int num_order = -1, den_order = -1, max_delay = 10;
+  // With no order or delay flags the options are FitRational's defaults (issue 26: the
+  // report's measured-data pipeline calls it so and must make the same choice).
+  int num_order = -1, den_order = -1, max_delay = RationalFitOptions{}.max_delay,
+      max_order = RationalFitOptions{}.max_order;
   double max_freq_hz = 0.0, sample_rate_hz = 0.0;
-  bool num_given = false, den_given = false, max_delay_given = false;
+  bool num_given = false, den_given = false, max_delay_given = false, max_order_given = false;
 };
 
-constexpr int kMaxOrder = 20;            // RationalFitOptions' orders
 constexpr int kMaxGridlessDelay = 1000;  // RationalFitOptions' delays without a grid
 
 // The option checks that need no file, then the file, then those that need its grid.
@@ -41,9 +45,15 @@ void Run(const FitCliOptions& o) {
   CheckOutputFile("--out", o.out, {{"--etfe", o.etfe}});
   for (const auto& [flag, given, v] : {std::tuple{"--num-order", o.num_given, o.num_order},
                                        std::tuple{"--den-order", o.den_given, o.den_order}})
-    if (given && (v < 0 || v > kMaxOrder))
+    if (given && (v < 0 || v > kMaxFitOrder))
       throw std::invalid_argument(std::string(flag) + " must be in [0, " +
-                                  std::to_string(kMaxOrder) + "], got " + std::to_string(v));
+                                  std::to_string(kMaxFitOrder) + "], got " + std::to_string(v));
+  if (o.max_order_given && (o.max_order < 1 || o.max_order > kMaxFitOrder))
+    throw std::invalid_argument("--max-order must be in [1, " + std::to_string(kMaxFitOrder) +
+                                "], got " + std::to_string(o.max_order));
+  if (o.max_order_given && o.den_given)
+    throw std::invalid_argument("--max-order bounds the order search; with --den-order " +
+                                std::to_string(o.den_order) + " there is none");
   if (!(o.max_freq_hz >= 0.0 && std::isfinite(o.max_freq_hz)))
     throw std::invalid_argument(
         "--max-freq-hz must be 0 (every point) or a finite frequency > 0, "
@@ -105,8 +115,10 @@ void Run(const FitCliOptions& o) {
   fo.max_freq_hz = o.max_freq_hz;
   fo.max_delay = o.max_delay_given ? o.max_delay : std::min(o.max_delay, search_hi);
   if (delay) fo.delay = static_cast<int>(*delay);
-  if (o.den_order < 0 && o.num_order >= 0)
-    fo.max_order = std::max(1, std::min(kMaxOrder, o.num_order + 2));
+  if (o.max_order_given)
+    fo.max_order = o.max_order;
+  else if (o.den_order < 0 && o.num_order >= 0)
+    fo.max_order = std::max(1, std::min(kMaxFitOrder, o.num_order + 2));
   if (o.den_order >= 0) {
     // Re and Im of each point: 2K residuals for m + 1 + n parameters.
     const int mm = o.num_order >= 0 ? o.num_order : o.den_order;
@@ -133,6 +145,7 @@ void Run(const FitCliOptions& o) {
       r.num_order, r.den_order, r.delay, r.termination.c_str(), r.initial_cost, r.final_cost,
       r.iterations, r.fit_percent);
   std::printf("     %s\n", r.message.c_str());
+  if (r.order_cap_reached) std::fprintf(stderr, "warning: %s\n", r.order_cap_warning.c_str());
   for (const Complex& p : r.poles)
     std::printf("     pole %.9f%+.9fj  |z| = %.9f\n", p.real(), p.imag(), std::abs(p));
   if (!r.success)
@@ -152,6 +165,11 @@ void RegisterFit(CLI::App& app) {
       cmd->add_option("--num-order", o->num_order, "m, numerator order (default: = den order)");
   CLI::Option* den =
       cmd->add_option("--den-order", o->den_order, "n, denominator order (default: chosen by BIC)");
+  CLI::Option* max_order =
+      cmd->add_option("--max-order", o->max_order,
+                      "upper end of the order search (default " + std::to_string(kMaxFitOrder) +
+                          "; it stops earlier once BIC has not improved for " +
+                          std::to_string(kOrderSearchPatience) + " orders)");
   cmd->add_option("--delay", o->delay, "d samples, or auto (searched over 0..--max-delay)");
   CLI::Option* max_delay = cmd->add_option(
       "--max-delay", o->max_delay, "upper end of the delay search (default 10, at most (M-1)/2)");
@@ -159,10 +177,11 @@ void RegisterFit(CLI::App& app) {
   cmd->add_option("--sample-rate-hz", o->sample_rate_hz, "sample rate (else the etfe.csv metadata)")
       ->check(FiniteRange(kMinSampleRateHz, kMaxSampleRateHz));
   AddOutOption(cmd, o->out, "model.json to write")->required();
-  cmd->callback([o, num, den, max_delay] {
+  cmd->callback([o, num, den, max_delay, max_order] {
     o->num_given = num->count() > 0;
     o->den_given = den->count() > 0;
     o->max_delay_given = max_delay->count() > 0;
+    o->max_order_given = max_order->count() > 0;
     Run(*o);
   });
 }

@@ -1,13 +1,16 @@
 // Identification benchmarks: the periodic ETFE for N = 250 ... 65536 with P = 16 (anchored
 // by one RealFft of the same size in the same run) and the rational fit for orders 2 ... 8
-// (anchored by the linear Levy/SK initial fit alone).
+// (anchored by the linear Levy/SK initial fit alone), and the order search on issue 26's
+// 8-mode data up to where BIC stops improving (anchored by the search over orders 1..8).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <complex>
+#include <memory>
 #include <vector>
 
 #include "core/fft.h"
+#include "plant/decorators.h"
 #include "plant/etfe.h"
 #include "plant/excitation.h"
 #include "plant/experiment.h"
@@ -94,6 +97,31 @@ void BM_FitLinearOnly(benchmark::State& state) {
   }
 }
 
+// Issue 26's 8-mode data: hdd-pzt, binary +-0.5 V, N = 840, 20 periods, noise 1e-3, the
+// first 4 dropped (plant/rational_fit_test.cc's EightModeEtfe, `rcbench plant` + identify).
+FrequencyResponseData EightModeData() {
+  const PlantPreset p = GetPlantPreset("hdd-pzt");
+  auto plant = WithNoise(std::make_unique<ModalPlant>(p.spec), {.std_um = 1e-3, .seed = 1});
+  const Excitation e = FlatBinary({.period_samples = 840, .amplitude_v = 0.5});
+  const ExperimentData d = RunPeriodicExperiment(*plant, e.period, {.periods = 20});
+  return Etfe(
+      d.u, d.y,
+      {.period_samples = 840, .sample_period_s = p.spec.sample_period_s, .discard_periods = 4});
+}
+
+// Arg: max_order (kMaxFitOrder = the default search; 8 = the search over 1..8 as anchor).
+void BM_OrderSearch(benchmark::State& state) {
+  static const FrequencyResponseData data = EightModeData();
+  const RationalFitOptions o{.max_order = static_cast<int>(state.range(0))};
+  RationalFitResult r;
+  for (auto _ : state) {
+    r = FitRational(data, o);
+    benchmark::DoNotOptimize(r.final_cost);
+  }
+  state.counters["order"] = r.den_order;
+  state.counters["tried"] = static_cast<double>(r.order_trials.size());
+}
+
 BENCHMARK(BM_Etfe)->Arg(250)->Arg(500)->Arg(1024)->Arg(4096)->Arg(16384)->Arg(65536)->Unit(
     benchmark::kMicrosecond);
 BENCHMARK(BM_RealFftAnchor)
@@ -106,6 +134,7 @@ BENCHMARK(BM_RealFftAnchor)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Fit)->DenseRange(2, 8)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FitLinearOnly)->DenseRange(2, 8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OrderSearch)->Arg(8)->Arg(kMaxFitOrder)->Iterations(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace rcbench

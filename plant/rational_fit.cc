@@ -573,13 +573,13 @@ RationalFitResult FitRational(const FrequencyResponseData& data, const RationalF
   best.r.message += std::string("; ") + name + " over m/n:" + log.str();
   if (std::isfinite(best_ic)) {
     if (stopped) {
-      best.r.message += "; stopped after " + std::to_string(kOrderSearchPatience) +
-                        " orders without improvement";
+      best.r.message +=
+          "; stopped after " + std::to_string(kOrderSearchPatience) + " orders without improvement";
     } else {
       best.r.order_cap_reached = true;
       std::ostringstream w;
-      w << name << " was still improving when the order search ended at n = " << last_n
-        << " (best " << best.r.num_order << "/" << best.r.den_order << "): "
+      w << name << " was still improving when the order search ended at n = " << last_n << " (best "
+        << best.r.num_order << "/" << best.r.den_order << "): "
         << (out_of_points ? "the " + std::to_string(pts.size()) + " points allow no higher order"
                           : "max_order = " + std::to_string(o.max_order) + " reached (at most " +
                                 std::to_string(kMaxFitOrder) + ")")

@@ -91,9 +91,9 @@ FrequencyResponseData EightModeEtfe() {
   auto plant = WithNoise(std::make_unique<ModalPlant>(p.spec), {.std_um = 1e-3, .seed = 1});
   const Excitation e = FlatBinary({.period_samples = 840, .amplitude_v = 0.5});
   const ExperimentData d = RunPeriodicExperiment(*plant, e.period, {.periods = 20});
-  return Etfe(d.u, d.y,
-              {.period_samples = 840, .sample_period_s = p.spec.sample_period_s,
-               .discard_periods = 4});
+  return Etfe(
+      d.u, d.y,
+      {.period_samples = 840, .sample_period_s = p.spec.sample_period_s, .discard_periods = 4});
 }
 
 // Random plant of order n with white error of 1e-6 relative on N = 250 bins, the variance
@@ -368,7 +368,6 @@ TEST_CASE("reported parameter standard deviations match the Monte Carlo spread")
   }
 }
 
-
 TEST_CASE("order search on the 8-mode hdd-pzt data: BIC chooses >= 14 within 1 % of the ETFE") {
   // Issue 26: at least order 14 (eight modes), max relative error below 1 % against the ETFE.
   constexpr int kEightModeMinOrder = 14;
@@ -410,10 +409,10 @@ TEST_CASE("order search on the 8-mode hdd-pzt data: BIC chooses >= 14 within 1 %
   CHECK(worst == rel);
   CHECK(FitResiduals(r.model, g, 20000.0).size() < g.size());
   std::ostringstream line;
-  line << "fit order search, 8-mode hdd-pzt data (N 840, P 16, sigma 1e-3): chosen "
-       << r.num_order << "/" << r.den_order << " delay " << r.delay << ", BIC "
-       << r.criterion_value << ", max relative error vs ETFE " << Sci(rel)
-       << ", linear fit condition " << Sci(r.linear_condition) << "; BIC per order";
+  line << "fit order search, 8-mode hdd-pzt data (N 840, P 16, sigma 1e-3): chosen " << r.num_order
+       << "/" << r.den_order << " delay " << r.delay << ", BIC " << r.criterion_value
+       << ", max relative error vs ETFE " << Sci(rel) << ", linear fit condition "
+       << Sci(r.linear_condition) << "; BIC per order";
   for (const OrderTrial& t : r.order_trials) line << " " << t.den_order << ":" << t.criterion;
   Record(line.str());
 }
@@ -445,7 +444,8 @@ TEST_CASE("the order cap warning fires when the criterion is still improving at 
   CHECK(!fixed.order_cap_reached);
 }
 
-TEST_CASE("the order search stops kOrderSearchPatience orders after the best on a low-order plant") {
+TEST_CASE(
+    "the order search stops kOrderSearchPatience orders after the best on a low-order plant") {
   const FrequencyResponseData data = NoisyRandomPlantData(4, 1, 99);
   const RationalFitResult r = FitRational(data, {.max_delay = 3});
   CAPTURE(r.message);
