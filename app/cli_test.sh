@@ -1065,6 +1065,26 @@ if expect_ok "identify: the 250-sample ETFE" "$T/etfe250.csv" \
     fi
   fi
 fi
+# Issue 26's 8-mode data (hdd-pzt at 100.8 kHz, N = 840): fit's BIC search stopped at 8/8
+# with BIC still falling and said nothing; with no order flags it must reach order >= 14
+# (FitRational's defaults, which the report uses) and stop by its rule, without a warning.
+if expect_ok "excite: the 8-mode experiment" "$T/u840.csv" \
+  excite --signal binary --period-samples 840 --periods 20 --amplitude-v 0.5 \
+  --sample-rate-hz 100800 --out "$T/u840.csv" &&
+  expect_ok "plant: the 8-mode experiment" "$T/uy840.csv" \
+    plant --preset hdd-pzt --experiment "$T/u840.csv" --uy "$T/uy840.csv" --noise-std-um 1e-3 &&
+  expect_ok "identify: the 8-mode ETFE" "$T/etfe840.csv" \
+    identify --data "$T/uy840.csv" --period-samples 840 --discard 4 --out "$T/etfe840.csv" &&
+  expect_ok "fit: the 8-mode ETFE with no order flags" "$T/out/fit840.json" \
+    fit --etfe "$T/etfe840.csv" --out "$T/out/fit840.json"; then
+  n840=$(sed -n 's|^fit: orders \([0-9]*\)/\([0-9]*\),.*|\2|p' "$T/stdout")
+  if [ "${n840:-0}" -ge 14 ] && grep -qF "stopped after" "$T/stdout" &&
+    ! grep -qF "warning" "$T/stderr"; then
+    note_pass "fit: the 8-mode ETFE gets order $n840 (>= 14), no cap warning"
+  else
+    note_fail "fit: the 8-mode ETFE got order '${n840}' (< 14) or a cap warning"
+  fi
+fi
 # ETFEs the readers took with different rigour: verify gave a verdict on points beyond
 # Nyquist and below 0 Hz, and on data at another sample period; design --etfe took a bin
 # twice with other values, unsorted rows and a frequency that disagrees with its bin.
