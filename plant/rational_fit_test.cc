@@ -456,3 +456,17 @@ TEST_CASE(
   CHECK_THAT(r.message, Catch::Contains("stopped after"));
   static_assert(RationalFitOptions{}.max_order == kMaxFitOrder);
 }
+TEST_CASE("warm starts: along the order search the cost never rises with the order") {
+  // AIC's lighter penalty takes the search on the 8-mode data past the noise floor, where
+  // each further order is nearly free: there the linear fit alone started LM above the
+  // previous order's optimum, and orders 20 and 23 ended above it (200.5 against 198.8,
+  // 197.4 against 193.5).
+  const FrequencyResponseData g = EightModeEtfe();
+  const RationalFitResult r = FitRational(g, {.max_order = 23, .criterion = OrderCriterion::kAic});
+  CAPTURE(r.message);
+  REQUIRE(r.order_trials.size() == 23);
+  for (std::size_t i = 1; i < r.order_trials.size(); ++i) {
+    CAPTURE(i + 1);
+    CHECK(r.order_trials[i].cost <= r.order_trials[i - 1].cost);
+  }
+}
