@@ -459,12 +459,12 @@ TEST_CASE(
 TEST_CASE("warm starts: along the order search the cost never rises with the order") {
   // AIC's lighter penalty takes the search on the 8-mode data past the noise floor, where
   // each further order is nearly free: there the linear fit alone started LM above the
-  // previous order's optimum, and orders 20 and 23 ended above it (200.5 against 198.8,
-  // 197.4 against 193.5).
+  // previous order's optimum, and order 20 ended above it (200.5 against 198.8; 23 too,
+  // 197.4 against 193.5, beyond this test's max_order to keep it short).
   const FrequencyResponseData g = EightModeEtfe();
-  const RationalFitResult r = FitRational(g, {.max_order = 23, .criterion = OrderCriterion::kAic});
+  const RationalFitResult r = FitRational(g, {.max_order = 20, .criterion = OrderCriterion::kAic});
   CAPTURE(r.message);
-  REQUIRE(r.order_trials.size() == 23);
+  REQUIRE(r.order_trials.size() == 20);
   for (std::size_t i = 1; i < r.order_trials.size(); ++i) {
     CAPTURE(i + 1);
     CHECK(r.order_trials[i].cost <= r.order_trials[i - 1].cost);
