@@ -85,6 +85,7 @@ double Cost(const Poly& b, const Poly& a, int d, const Points& pts) {
 struct LinearFit {
   Poly b, a;
   bool ok = false;
+  double condition = 0.0;  // of the last iteration's column-scaled matrix (pivoted QR estimate)
 };
 
 LinearFit LevySk(const Points& pts, int m, int n, int d, int sk_iterations) {
@@ -120,8 +121,14 @@ LinearFit LevySk(const Points& pts, int m, int n, int d, int sk_iterations) {
     Eigen::VectorXd scale = mat.colwise().norm().transpose();
     for (int j = 0; j < np; ++j) scale(j) = scale(j) > 0.0 ? 1.0 / scale(j) : 1.0;
     const Eigen::MatrixXd ms = mat * scale.asDiagonal();
-    const Eigen::VectorXd x = scale.asDiagonal() * ms.colPivHouseholderQr().solve(rhs);
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(ms);
+    const Eigen::VectorXd x = scale.asDiagonal() * qr.solve(rhs);
     if (!x.allFinite()) return f;
+    // |R_00| / |R_pp| of the pivoted QR: within a small factor of the 2-norm condition
+    // number, which it bounds from below.
+    const double r_min = std::abs(qr.matrixR()(np - 1, np - 1));
+    f.condition = r_min > 0.0 ? std::abs(qr.matrixR()(0, 0)) / r_min
+                              : std::numeric_limits<double>::infinity();
     for (int j = 0; j <= m; ++j) f.b[j] = x(j);
     for (int j = 1; j <= n; ++j) f.a[j] = x(m + j);
     f.ok = true;
@@ -207,53 +214,79 @@ Poly DenFromTheta(const std::vector<double>& t, int n, std::vector<C>* poles) {
   return a;
 }
 
-// One frequency point: two real residuals w (Re, Im)(z^-d B / A - G).
-struct PointResidual {
-  PointResidual(double omega, C g, double w, int m, int n, int d) : g_(g), w_(w), m_(m), n_(n) {
-    for (int k = 0; k <= m; ++k) {
-      cb_.push_back(std::cos((k + d) * omega));
-      sb_.push_back(-std::sin((k + d) * omega));
+// Every point's two real residuals w (Re, Im)(z^-d B / A - G) in one block, with the
+// analytic Jacobian: dG/db_k = z^-(d+k) / A, and for a section S of A, dG/dt = -G S'(t) / S
+// with S = 1 + q1 z^-1 + q2 z^-2, q2 = tanh(t2), q1 = tanh(t1) (1 + q2):
+// dS/dt1 = sech^2(t1) (1 + q2) z^-1, dS/dt2 = sech^2(t2) (tanh(t1) z^-1 + z^-2); a
+// first-order section 1 + tanh(t) z^-1 has dS/dt = sech^2(t) z^-1.
+class FitCost final : public ceres::CostFunction {
+ public:
+  FitCost(const Points& pts, int m, int n, int d) : pts_(pts), m_(m), n_(n) {
+    const std::size_t k = pts.size();
+    zb_.resize(k * (m + 1));
+    z1_.resize(k);
+    for (std::size_t i = 0; i < k; ++i) {
+      z1_[i] = std::polar(1.0, -pts.omega[i]);
+      for (int q = 0; q <= m; ++q) zb_[i * (m + 1) + q] = std::polar(1.0, -(q + d) * pts.omega[i]);
     }
-    c1_ = std::cos(omega), s1_ = -std::sin(omega);
-    c2_ = std::cos(2 * omega), s2_ = -std::sin(2 * omega);
+    set_num_residuals(static_cast<int>(2 * k));
+    mutable_parameter_block_sizes()->push_back(m + 1);
+    if (n > 0) mutable_parameter_block_sizes()->push_back(n);
   }
 
-  template <typename T>
-  bool operator()(T const* const* p, T* r) const {
-    const T* b = p[0];
-    T br(0.0), bi(0.0);
-    for (int k = 0; k <= m_; ++k) br += b[k] * cb_[k], bi += b[k] * sb_[k];
-    T ar(1.0), ai(0.0);
-    if (n_ > 0) {
-      const T* t = p[1];
-      const SosLayout lay{n_};
-      for (int s = 0; s < lay.sections2(); ++s) {
-        const T q2 = tanh(t[2 * s + 1]);
-        const T q1 = tanh(t[2 * s]) * (T(1.0) + q2);
-        const T sr = T(1.0) + q1 * c1_ + q2 * c2_, si = q1 * s1_ + q2 * s2_;
-        const T nr = ar * sr - ai * si, ni = ar * si + ai * sr;
-        ar = nr, ai = ni;
+  bool Evaluate(double const* const* p, double* res, double** jac) const override {
+    const double* b = p[0];
+    const double* t = n_ > 0 ? p[1] : nullptr;
+    const SosLayout lay{n_};
+    const int ns = lay.sections2() + (lay.has_first() ? 1 : 0);
+    std::vector<C> sec(ns);
+    std::vector<double> q1(ns), q2(ns), th1(ns);
+    for (int s = 0; s < lay.sections2(); ++s) {
+      q2[s] = std::tanh(t[2 * s + 1]);
+      th1[s] = std::tanh(t[2 * s]);
+      q1[s] = th1[s] * (1.0 + q2[s]);
+    }
+    if (lay.has_first()) q1[ns - 1] = std::tanh(t[n_ - 1]), q2[ns - 1] = 0.0;
+    const int mb = m_ + 1;
+    for (std::size_t i = 0; i < pts_.size(); ++i) {
+      const C z1 = z1_[i], z2 = z1 * z1;
+      C bz(0.0, 0.0), a(1.0, 0.0);
+      for (int q = 0; q < mb; ++q) bz += b[q] * zb_[i * mb + q];
+      for (int s = 0; s < ns; ++s) a *= sec[s] = 1.0 + q1[s] * z1 + q2[s] * z2;
+      const C g = bz / a, e = pts_.w[i] * (g - pts_.g[i]);
+      res[2 * i] = e.real(), res[2 * i + 1] = e.imag();
+      if (!jac) continue;
+      if (jac[0]) {
+        const C wa = pts_.w[i] / a;
+        for (int q = 0; q < mb; ++q) {
+          const C v = wa * zb_[i * mb + q];
+          jac[0][2 * i * mb + q] = v.real(), jac[0][(2 * i + 1) * mb + q] = v.imag();
+        }
       }
-      if (lay.has_first()) {
-        const T q = tanh(t[n_ - 1]);
-        const T sr = T(1.0) + q * c1_, si = q * s1_;
-        const T nr = ar * sr - ai * si, ni = ar * si + ai * sr;
-        ar = nr, ai = ni;
+      if (n_ > 0 && jac[1]) {
+        double* j_re = jac[1] + 2 * i * n_;
+        double* j_im = j_re + n_;
+        const C mg = -pts_.w[i] * g;
+        for (int s = 0; s < lay.sections2(); ++s) {
+          const C f = mg / sec[s];
+          const C d1 = f * ((1.0 - th1[s] * th1[s]) * (1.0 + q2[s]) * z1);
+          const C d2 = f * ((1.0 - q2[s] * q2[s]) * (th1[s] * z1 + z2));
+          j_re[2 * s] = d1.real(), j_im[2 * s] = d1.imag();
+          j_re[2 * s + 1] = d2.real(), j_im[2 * s + 1] = d2.imag();
+        }
+        if (lay.has_first()) {
+          const C d1 = mg / sec[ns - 1] * ((1.0 - q1[ns - 1] * q1[ns - 1]) * z1);
+          j_re[n_ - 1] = d1.real(), j_im[n_ - 1] = d1.imag();
+        }
       }
     }
-    const T den = ar * ar + ai * ai;
-    const T gr = (br * ar + bi * ai) / den, gi = (bi * ar - br * ai) / den;
-    r[0] = w_ * (gr - g_.real());
-    r[1] = w_ * (gi - g_.imag());
     return true;
   }
 
  private:
-  C g_;
-  double w_;
+  const Points& pts_;
   int m_, n_;
-  std::vector<double> cb_, sb_;
-  double c1_, s1_, c2_, s2_;
+  std::vector<C> zb_, z1_;  // z^-(d+q) per point and q; z^-1 per point
 };
 
 const char* TerminationName(ceres::TerminationType t) { return ceres::TerminationTypeToString(t); }
@@ -261,6 +294,7 @@ const char* TerminationName(ceres::TerminationType t) { return ceres::Terminatio
 struct Candidate {
   RationalFitResult r;
   double ssr = 0.0;
+  std::vector<double> theta;  // A's reflection parameters (SosLayout), for a warm start
 };
 
 // Standard deviations of [b; a_1..a_n] from the analytic Jacobian at the optimum.
@@ -296,7 +330,11 @@ std::vector<double> ParameterStd(const Poly& b, const Poly& a, int d, const Poin
   return sd;
 }
 
-Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const RationalFitOptions& o) {
+// Orders m/n from the linear fit, or from `warm` (the search's previous order, m - 1 or m
+// over n - 1) extended by a pole and a zero at the origin when that starts LM at a lower
+// cost: the extension is the same model, so the search's cost never rises with the order.
+Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const RationalFitOptions& o,
+                         const Candidate* warm = nullptr) {
   Candidate c;
   RationalFitResult& r = c.r;
   r.num_order = m, r.den_order = n;
@@ -329,7 +367,22 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
     if (!x.allFinite()) continue;
     const Poly bb(x.data(), x.data() + m + 1);
     const double cost = Cost(bb, a, d, pts);
-    if (cost < best) best = cost, best_d = d, theta = th, b = bb;
+    if (cost < best) best = cost, best_d = d, theta = th, b = bb, r.linear_condition = lf.condition;
+  }
+  std::ostringstream msg;
+  if (warm && warm->r.success && warm->r.den_order == n - 1 && warm->r.num_order <= m &&
+      (o.delay < 0 || warm->r.delay == o.delay)) {
+    // theta + {0}: a first-order section c = 0 after an even n - 1, or the odd order's
+    // first-order section c as the pair (c1 = c, c2 = 0); both are A_prev (1 + 0 z^-1).
+    std::vector<double> th = warm->theta;
+    th.push_back(0.0);
+    Poly bb = warm->r.model.num;
+    bb.resize(m + 1, 0.0);
+    const double cost = Cost(bb, DenFromTheta(th, n, nullptr), warm->r.delay, pts);
+    if (cost < best) {
+      best = cost, best_d = warm->r.delay, theta = th, b = bb;
+      msg << "warm start from " << warm->r.num_order << "/" << warm->r.den_order << "; ";
+    }
   }
   if (!std::isfinite(best)) {
     r.termination = "FAILURE";
@@ -341,20 +394,13 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
   r.initial_cost = best;
   r.final_cost = best;
   r.termination = "LINEAR_ONLY";
-  std::ostringstream msg;
   if (o.max_lm_iterations > 0) {
     ceres::Problem problem;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      auto* cf = new ceres::DynamicAutoDiffCostFunction<PointResidual, 8>(
-          new PointResidual(pts.omega[i], pts.g[i], pts.w[i], m, n, best_d));
-      cf->AddParameterBlock(m + 1);
-      if (n > 0) cf->AddParameterBlock(n);
-      cf->SetNumResiduals(2);
-      if (n > 0)
-        problem.AddResidualBlock(cf, nullptr, b.data(), theta.data());
-      else
-        problem.AddResidualBlock(cf, nullptr, b.data());
-    }
+    auto* cf = new FitCost(pts, m, n, best_d);
+    if (n > 0)
+      problem.AddResidualBlock(cf, nullptr, b.data(), theta.data());
+    else
+      problem.AddResidualBlock(cf, nullptr, b.data());
     // Bounded reflection parameters: |k| <= kMaxRadius keeps every section strictly stable in
     // floating point (tanh saturates to 1 beyond |theta| ~ 19).
     for (int q = 0; q < n; ++q) {
@@ -424,21 +470,23 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
   if (r.success && radius > kAtBoundRadius) msg << " (a pole is at the stability bound)";
   r.message = msg.str();
   c.ssr = 2.0 * r.final_cost;
+  c.theta = theta;
   return c;
 }
 
 void CheckOptions(const RationalFitOptions& o) {
   auto bad = [](const std::string& s) { throw std::invalid_argument("FitRational: " + s); };
-  if (o.num_order < -1 || o.num_order > 20)
-    bad("num_order = " + std::to_string(o.num_order) + " outside [-1, 20]");
-  if (o.den_order < -1 || o.den_order > 20)
-    bad("den_order = " + std::to_string(o.den_order) + " outside [-1, 20]");
+  const std::string hi = std::to_string(kMaxFitOrder);
+  if (o.num_order < -1 || o.num_order > kMaxFitOrder)
+    bad("num_order = " + std::to_string(o.num_order) + " outside [-1, " + hi + "]");
+  if (o.den_order < -1 || o.den_order > kMaxFitOrder)
+    bad("den_order = " + std::to_string(o.den_order) + " outside [-1, " + hi + "]");
   if (o.delay < -1 || o.delay > 1000)
     bad("delay = " + std::to_string(o.delay) + " outside [-1 (search), 1000]");
   if (o.min_delay < 0 || o.max_delay < o.min_delay || o.max_delay > 1000)
     bad("need 0 <= min_delay <= max_delay <= 1000");
-  if (o.max_order < 1 || o.max_order > 20)
-    bad("max_order = " + std::to_string(o.max_order) + " outside [1, 20]");
+  if (o.max_order < 1 || o.max_order > kMaxFitOrder)
+    bad("max_order = " + std::to_string(o.max_order) + " outside [1, " + hi + "]");
   if (o.sk_iterations < 0) bad("sk_iterations must be >= 0");
   if (o.max_lm_iterations < 0) bad("max_lm_iterations must be >= 0");
   if (o.max_freq_hz < 0.0 || !std::isfinite(o.max_freq_hz)) bad("max_freq_hz must be >= 0");
@@ -487,16 +535,33 @@ RationalFitResult FitRational(const FrequencyResponseData& data, const RationalF
     c.r.criterion_value = criterion(c);
     return c.r;
   }
-  Candidate best;
+  const char* name = o.criterion == OrderCriterion::kAic ? "AIC" : "BIC";
+  Candidate best, prev;
   double best_ic = std::numeric_limits<double>::infinity();
+  std::vector<OrderTrial> trials;
   std::ostringstream log;
+  int since_best = 0, last_n = 0;
+  bool stopped = false, out_of_points = false;
   for (int n = 1; n <= o.max_order; ++n) {
     const int m = o.num_order >= 0 ? o.num_order : n;
-    if (nr < m + 1 + n + 1) break;
-    Candidate c = FitFixedOrders(pts, data.sample_period_s, m, n, o);
+    if (nr < m + 1 + n + 1) {
+      out_of_points = true;
+      break;
+    }
+    Candidate c = FitFixedOrders(pts, data.sample_period_s, m, n, o, n > 1 ? &prev : nullptr);
     const double ic = criterion(c);
+    c.r.criterion_value = ic;
+    trials.push_back(
+        {m, n, c.r.delay, ic, c.r.final_cost, c.r.fit_percent, c.r.linear_condition, c.r.success});
     log << " " << m << "/" << n << ":" << ic;
-    if (c.r.success && ic < best_ic) best_ic = ic, best = c;
+    last_n = n;
+    if (c.r.success && ic < best_ic) {
+      best_ic = ic, best = c, since_best = 0;
+    } else if (++since_best >= kOrderSearchPatience) {
+      stopped = true;
+    }
+    prev = std::move(c);
+    if (stopped) break;
   }
   if (!std::isfinite(best_ic)) {
     best.r.success = false;
@@ -504,18 +569,44 @@ RationalFitResult FitRational(const FrequencyResponseData& data, const RationalF
     best.r.message = "no stable candidate;";
   }
   best.r.criterion_value = best_ic;
-  best.r.message += std::string("; ") + (o.criterion == OrderCriterion::kAic ? "AIC" : "BIC") +
-                    " over m/n:" + log.str();
+  best.r.order_trials = std::move(trials);
+  best.r.message += std::string("; ") + name + " over m/n:" + log.str();
+  if (std::isfinite(best_ic)) {
+    if (stopped) {
+      best.r.message +=
+          "; stopped after " + std::to_string(kOrderSearchPatience) + " orders without improvement";
+    } else {
+      best.r.order_cap_reached = true;
+      std::ostringstream w;
+      w << name << " was still improving when the order search ended at n = " << last_n << " (best "
+        << best.r.num_order << "/" << best.r.den_order << "): "
+        << (out_of_points ? "the " + std::to_string(pts.size()) + " points allow no higher order"
+                          : "max_order = " + std::to_string(o.max_order) + " reached (at most " +
+                                std::to_string(kMaxFitOrder) + ")")
+        << "; the data may need a higher order than the search tried";
+      best.r.order_cap_warning = w.str();
+      best.r.message += "; " + best.r.order_cap_warning;
+    }
+  }
   return best.r;
+}
+
+std::vector<FitResidualPoint> FitResiduals(const TransferFunction& g,
+                                           const FrequencyResponseData& data, double max_freq_hz) {
+  std::vector<FitResidualPoint> out;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (max_freq_hz > 0.0 && data.freq_hz[i] > max_freq_hz) continue;
+    const Complex e = g.AtHz(data.freq_hz[i]) - data.value[i];
+    out.push_back({data.freq_hz[i], e, std::abs(e) / std::abs(data.value[i])});
+  }
+  return out;
 }
 
 double MaxRelativeError(const TransferFunction& g, const FrequencyResponseData& data,
                         double max_freq_hz) {
   double e = 0.0;
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    if (max_freq_hz > 0.0 && data.freq_hz[i] > max_freq_hz) continue;
-    e = std::max(e, std::abs(g.AtHz(data.freq_hz[i]) - data.value[i]) / std::abs(data.value[i]));
-  }
+  for (const FitResidualPoint& p : FitResiduals(g, data, max_freq_hz))
+    e = std::max(e, p.relative_error);
   return e;
 }
 
