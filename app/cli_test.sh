@@ -593,10 +593,6 @@ expect_error "report --data: length not whole periods" absent "$T/out/report" "u
 expect_error "report --data: no excited bins" absent "$T/out/report" "uy_silent.csv|excited" \
   report --data "$T/uy_silent.csv" --period-samples 8 --sample-rate-hz 10000 \
   --out "$T/out/report"
-# N = 4 leaves one bin below 40 % of the rate: no stable fit (refused naming the file).
-expect_error "report --data: period too short for the fit" absent "$T/out/report" \
-  "uy.csv|rational fit" \
-  report --data "$T/uy.csv" --period-samples 4 --sample-rate-hz 10000 --out "$T/out/report"
 expect_error "report --data: a rate that disagrees with the data's" absent "$T/out/report" \
   "uy.csv:1|sample_rate_hz|20000" \
   report --data "$T/uy.csv" --period-samples 8 --sample-rate-hz 20000 --out "$T/out/report"
@@ -1358,6 +1354,44 @@ if [ -f "$T/etfe_exp.csv" ]; then
   expect_error "design --frf: without --period-samples" absent "$T/out/design.json" \
     "--frf needs --period-samples" \
     design --variant fir-inverse-rc --frf "$T/frf_db.csv" --out "$T/out/design.json"
+fi
+
+echo "== report --etfe and report --frf on the same response give the same designs"
+# The 8-mode data of issue 26 (hdd-pzt, N = 840, 100.8 kHz); the ETFE without its variance
+# column, so that both fits weight the bins alike, and the same columns as an frf.csv.
+if "$RCBENCH" excite --signal binary --period-samples 840 --periods 20 --amplitude-v 0.5 \
+  --sample-rate-hz 100800 --out "$T/hdd_u.csv" >/dev/null &&
+  "$RCBENCH" plant --preset hdd-pzt --experiment "$T/hdd_u.csv" --uy "$T/hdd_uy.csv" \
+    --noise-std-um 1e-3 >/dev/null &&
+  "$RCBENCH" identify --data "$T/hdd_uy.csv" --period-samples 840 --discard 4 \
+    --out "$T/hdd_etfe.csv" >/dev/null; then
+  awk -F, 'BEGIN { OFS = "," } /^#/ { print; next } { print $1, $2, $3 }' "$T/hdd_etfe.csv" \
+    >"$T/hdd_etfe_nv.csv"
+  grep -v '^# \(discard_periods\|periods\|period_samples\|sample_period_s\)' \
+    "$T/hdd_etfe_nv.csv" >"$T/hdd_frf.csv"
+  if expect_ok "report --etfe (8-mode data)" "$T/rep_etfe/index.html" \
+    report --quiet --etfe "$T/hdd_etfe_nv.csv" --out "$T/rep_etfe" &&
+    expect_ok "report --frf (the same response)" "$T/rep_frf/index.html" \
+      report --quiet --frf "$T/hdd_frf.csv" --period-samples 840 --out "$T/rep_frf"; then
+    same=1
+    for f in "$T"/rep_etfe/designs/*.json; do
+      cmp -s "$f" "$T/rep_frf/designs/$(basename "$f")" || same=0
+    done
+    n=$(ls "$T"/rep_etfe/designs/*.json | wc -l)
+    if [ $same = 1 ] && [ "$n" -ge 7 ]; then
+      pass=$((pass + 1)); echo "PASS report --etfe and --frf: $n identical design files"
+    else
+      fail=$((fail + 1)); failed+=("report --etfe and --frf designs differ")
+      echo "FAIL report --etfe and --frf: designs differ"
+    fi
+  fi
+  expect_error "report --frf without --period-samples" absent "$T/rep_frf2" \
+    "hdd_frf.csv|period_samples|--period-samples" \
+    report --quiet --frf "$T/hdd_frf.csv" --out "$T/rep_frf2"
+  expect_error "report --etfe and --frf together" absent "$T/rep_frf3" "at most one of" \
+    report --quiet --etfe "$T/hdd_etfe_nv.csv" --frf "$T/hdd_frf.csv" --out "$T/rep_frf3"
+else
+  fail=$((fail + 1)); failed+=("report --frf: the 8-mode data could not be made")
 fi
 
 echo

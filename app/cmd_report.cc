@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "app/cli_frf.h"
 #include "app/commands.h"
 #include "io/atomic_file.h"
 #include "reports/report.h"
@@ -70,25 +71,37 @@ void RegisterReport(CLI::App& app) {
                                "reference of the predicted tracking, repeatable (e.g. "
                                "sine:120Hz:1um; default a sine and a triangle of 1 um at fs/N)");
   cmd->add_flag("--quiet", a->quiet, "no progress display");
-  cmd->callback([a, period, rate, refs] {
-    CheckOutputDirectory(
-        "--out", a->out,
-        {{"--config", a->config}, {"--data", a->data}, {"--etfe", a->etfe}, {"--model", a->model}});
+  // Last: it takes the --sample-rate-hz above.
+  const std::shared_ptr<FrfCliOptions> frf = AddFrfOptions(cmd);
+  cmd->callback([a, frf, period, rate, refs] {
+    CheckOutputDirectory("--out", a->out,
+                         {{"--config", a->config},
+                          {"--data", a->data},
+                          {"--etfe", a->etfe},
+                          {kFrfFlag, frf->path},
+                          {"--model", a->model}});
+    if (!a->data.empty() + !a->etfe.empty() + frf->Given() > 1)
+      throw std::invalid_argument(
+          "give at most one of --data, --etfe, --frf (with --model or not)");
+    const FrfReadOptions frf_read = FrfReadOptionsOf(*frf);  // refuses --frf-* without --frf
     ReportOptions o;
     o.out_dir = a->out;
     if (!a->config.empty()) o.config = LoadReportConfig(a->config);
     if (a->seed) o.config.seed = static_cast<std::uint64_t>(*a->seed);
-    const bool plant = !a->data.empty() || !a->etfe.empty() || !a->model.empty();
+    const bool plant = !a->data.empty() || !a->etfe.empty() || frf->Given() || !a->model.empty();
     for (const auto& [given, name] : {std::pair{period->count() > 0, "--period-samples"},
                                       {rate->count() > 0, "--sample-rate-hz"},
                                       {refs->count() > 0, "--reference"}})
       if (given && !plant)
-        throw std::invalid_argument(std::string(name) +
-                                    " describes the user's plant: give --data, --etfe or --model");
+        throw std::invalid_argument(
+            std::string(name) +
+            " describes the user's plant: give --data, --etfe, --frf or --model");
     if (plant) {
       o.config.data_csv = a->data;
       o.config.data_etfe = a->etfe;
       o.config.data_model = a->model;
+      o.config.data_frf = frf->path;
+      o.config.data_frf_read = frf_read;
       o.config.data_period_samples = a->period_samples;
       o.config.data_sample_rate_hz = a->sample_rate_hz;
       o.config.data_references = a->references;

@@ -235,8 +235,8 @@ void ValidateReportConfig(const ReportConfig& c) {
     fail("seed", "must be in [0, 4611686018427387904], got " + std::to_string(c.seed));
   if (const std::string v = VariantOffStage(c); !v.empty()) fail("variants", OffStageMessage(v));
   if (c.has_measured()) {
-    if (!c.data_csv.empty() && !c.data_etfe.empty())
-      fail("--data", "and --etfe are two identifications of one plant: give one of them");
+    if (!c.data_csv.empty() + !c.data_etfe.empty() + !c.data_frf.empty() > 1)
+      fail("--data", "--etfe and --frf are identifications of one plant: give one of them");
     if (c.data_period_samples != 0 &&
         (c.data_period_samples < 4 || c.data_period_samples > kMaxPeriodSamples))
       fail("--period-samples", "must be in [4, " + std::to_string(kMaxPeriodSamples) +

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "plant/frf_file.h"
 #include "plant/presets.h"
 #include "variants/controller.h"
 #include "verify/claims.h"
@@ -62,13 +63,17 @@ struct ReportConfig {
   // --data or --etfe it replaces the fit). Rate and N come from the inputs' metadata when
   // they state them; a value set here must then agree; 0 = from the inputs.
   std::string data_csv, data_etfe, data_model;
+  // Or a measured frequency response (--frf, plant/frf_file.h: any spacing, interpolated onto
+  // the N-bin grid; N from data_period_samples) read with these column and unit options.
+  std::string data_frf;
+  FrfReadOptions data_frf_read;
   int data_period_samples = 0;
   double data_sample_rate_hz = 0.0;
   // References of the predicted tracking (verify/reference.h text); empty = a sine and a
   // triangle of 1 um at fs/N.
   std::vector<std::string> data_references;
   bool has_measured() const {
-    return !data_csv.empty() || !data_etfe.empty() || !data_model.empty();
+    return !data_csv.empty() || !data_etfe.empty() || !data_frf.empty() || !data_model.empty();
   }
 
   bool progress = false;  // progress lines on stderr (set when stderr is a terminal)

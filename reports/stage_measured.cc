@@ -34,9 +34,10 @@
 namespace rcbench {
 namespace {
 
-// The fit's band: 40 % of the sample rate, where an anti-alias chain and the ZOH leave the
-// response well above the noise; the same band as `rcbench fit --max-freq-hz 0.4 fs`.
-constexpr double kFitBandFractionOfRate = 0.4;
+// The fit's band: every bin up to Nyquist, as `rcbench fit` with no --max-freq-hz, so that
+// the report makes fit's order choice (a plant's modes can sit close to Nyquist: hdd-pzt's
+// at 40-46 kHz of 50.4 kHz).
+constexpr double kFitBandFractionOfRate = 0.5;
 // A design whose error with the measured noise exceeds its noise-free error by this factor
 // is limited by the noise, not by its own learning (for the ranking's reason).
 constexpr double kNoiseLimitedRatio = 2.0;
@@ -89,7 +90,7 @@ void Identification(ReportContext& ctx, Pipeline& p) {
     p.model_text = "given (" + ctx.config().data_model + ")";
   } else {
     RationalFitOptions fo;  // orders searched by BIC, as `rcbench fit` does
-    fo.max_freq_hz = band_hz;
+    fo.max_freq_hz = 0.0;  // every bin (band_hz is Nyquist)
     fo.max_delay = std::min(fo.max_delay, MaxSearchDelay(p.n));  // delays alias past N/2
     // A sampled plant has no feedthrough (ZOH: y[n] is read before u[n] acts), and the
     // simulation and the exact test need none: the delay search starts at one sample.

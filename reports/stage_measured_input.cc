@@ -10,6 +10,7 @@
 #include "io/model_file.h"
 #include "plant/etfe.h"
 #include "plant/etfe_file.h"
+#include "plant/frf_file.h"
 #include "reports/document.h"
 #include "reports/stage_measured.h"
 
@@ -186,6 +187,31 @@ MeasuredInput LoadMeasuredInput(const ReportConfig& cfg) {
     in.noise_method =
         "not known: an ETFE file does not state the output noise, so the prediction runs "
         "without noise only";
+  } else if (!cfg.data_frf.empty()) {
+    FrfReadOptions ro = cfg.data_frf_read;
+    if (in.sample_rate_hz > 0.0) {  // --sample-rate-hz, or the model's rate
+      ro.sample_period_s = 1.0 / in.sample_rate_hz;
+      ro.sample_period_origin = rate_origin;
+    }
+    const FrequencyResponseData frf = ReadFrfFile(cfg.data_frf, ro);
+    in.sample_rate_hz = 1.0 / frf.sample_period_s;
+    if (in.period_samples == 0)
+      throw InputError(cfg.data_frf, 0, "period_samples",
+                       "is not part of a frequency response: give --period-samples in [4, " +
+                           std::to_string(kMaxPeriodSamples) +
+                           "] (the response is interpolated onto the N-bin grid)");
+    try {
+      GridInterpolation g = InterpolateOntoGrid(frf, in.period_samples);
+      in.response = std::move(g.grid);
+      in.description = "frequency response (" + g.note + ")";
+    } catch (const std::invalid_argument& e) {
+      throw InputError(cfg.data_frf, 0, "freq", e.what());
+    }
+    in.response_measured = true;
+    in.source = cfg.data_frf;
+    in.noise_method =
+        "not known: a frequency response does not state the output noise, so the prediction "
+        "runs without noise only";
   }
   if (!in.response_measured) {  // a model alone
     if (in.period_samples == 0)

@@ -38,8 +38,10 @@ void StageReproducibility(ReportContext& ctx) {
   if (const auto& m = ctx.measured()) {
     // The user's plant: what ran, not the preset settings it did not use.
     row("variants", join(c.variants));
-    for (const auto& [key, file] :
-         {std::pair{"data", c.data_csv}, {"etfe", c.data_etfe}, {"model", c.data_model}})
+    for (const auto& [key, file] : {std::pair{"data", c.data_csv},
+                                    {"etfe", c.data_etfe},
+                                    {"frf", c.data_frf},
+                                    {"model", c.data_model}})
       if (!file.empty()) row(key, file);
     num("sample_rate_hz", m->sample_rate_hz);
     num("period_samples", m->period_samples);
