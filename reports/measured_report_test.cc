@@ -114,8 +114,9 @@ void RunCase(const Case& c) {
     CHECK(ArgumentPrincipleTest(BuildLoop(d, truth)).stable);
     ModalPlant plant(c.spec);
     auto ctl = MakeController(d);
-    const SimulationResult s =
-        Simulate(*ctl, plant, ParseReference(sine), {.periods = o.config.tracking_periods});
+    SimulationOptions so;
+    so.periods = o.config.tracking_periods;
+    const SimulationResult s = Simulate(*ctl, plant, ParseReference(sine), so);
     const double predicted = ResultOf(out.out_dir + "/results.json",
                                       "report/data/" + v.name + "/" + sine + "/e_rms_pct");
     CAPTURE(predicted, s.metrics.e_rms_pct);
@@ -200,7 +201,7 @@ TEST_CASE("design rules from data: cut-offs from the first resonance, the notch 
   CHECK(DataCutoffHz(p, kDataH1CutoffOfFirstMode) == Approx(1018.0));
 }
 
-TEST_CASE("report --etfe of the same data gives the same designs; --model alone designs too",
+TEST_CASE("report --etfe of the same data gives the same designs, and --model alone designs too",
           "[report][measured]") {
   const Case c = PiezoAt25k();
   const std::string dir =
