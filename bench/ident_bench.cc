@@ -17,6 +17,7 @@
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
 #include "plant/rational_fit.h"
+#include "testing/eight_mode_data.h"
 
 namespace rcbench {
 namespace {
@@ -97,21 +98,9 @@ void BM_FitLinearOnly(benchmark::State& state) {
   }
 }
 
-// Issue 26's 8-mode data: hdd-pzt, binary +-0.5 V, N = 840, 20 periods, noise 1e-3, the
-// first 4 dropped (plant/rational_fit_test.cc's EightModeEtfe, `rcbench plant` + identify).
-FrequencyResponseData EightModeData() {
-  const PlantPreset p = GetPlantPreset("hdd-pzt");
-  auto plant = WithNoise(std::make_unique<ModalPlant>(p.spec), {.std_um = 1e-3, .seed = 1});
-  const Excitation e = FlatBinary({.period_samples = 840, .amplitude_v = 0.5});
-  const ExperimentData d = RunPeriodicExperiment(*plant, e.period, {.periods = 20});
-  return Etfe(
-      d.u, d.y,
-      {.period_samples = 840, .sample_period_s = p.spec.sample_period_s, .discard_periods = 4});
-}
-
 // Arg: max_order (kMaxFitOrder = the default search; 8 = the search over 1..8 as anchor).
 void BM_OrderSearch(benchmark::State& state) {
-  static const FrequencyResponseData data = EightModeData();
+  static const FrequencyResponseData data = testing::EightModeEtfe();
   const RationalFitOptions o{.max_order = static_cast<int>(state.range(0))};
   RationalFitResult r;
   for (auto _ : state) {

@@ -16,6 +16,7 @@
 #include "plant/experiment.h"
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
+#include "testing/eight_mode_data.h"
 
 using namespace rcbench;
 
@@ -82,19 +83,6 @@ TransferFunction RandomPlant(int n, int d, std::mt19937_64& rng, std::vector<Com
 }
 
 ModalPlant PaperStage() { return ModalPlant(GetPlantPreset("paper-fir-inversion").spec); }
-
-// Issue 26's "8-mode data": the hdd-pzt stage at 100.8 kHz, a flat binary +-0.5 V
-// excitation of N = 840 repeated 20 times (after the automatic settling periods, as
-// `rcbench plant` runs it), output noise sigma = 1e-3, the first 4 periods dropped.
-FrequencyResponseData EightModeEtfe() {
-  const PlantPreset p = GetPlantPreset("hdd-pzt");
-  auto plant = WithNoise(std::make_unique<ModalPlant>(p.spec), {.std_um = 1e-3, .seed = 1});
-  const Excitation e = FlatBinary({.period_samples = 840, .amplitude_v = 0.5});
-  const ExperimentData d = RunPeriodicExperiment(*plant, e.period, {.periods = 20});
-  return Etfe(
-      d.u, d.y,
-      {.period_samples = 840, .sample_period_s = p.spec.sample_period_s, .discard_periods = 4});
-}
 
 // Random plant of order n with white error of 1e-6 relative on N = 250 bins, the variance
 // stated (so that overfitting is penalised).
@@ -372,7 +360,7 @@ TEST_CASE("order search on the 8-mode hdd-pzt data: BIC chooses >= 14 within 1 %
   // Issue 26: at least order 14 (eight modes), max relative error below 1 % against the ETFE.
   constexpr int kEightModeMinOrder = 14;
   constexpr double kEightModeMaxRel = 0.01;
-  const FrequencyResponseData g = EightModeEtfe();
+  const FrequencyResponseData g = testing::EightModeEtfe();
   const RationalFitResult r = FitRational(g, {});
   CAPTURE(r.message);
   REQUIRE(r.success);
@@ -461,7 +449,7 @@ TEST_CASE("warm starts: along the order search the cost never rises with the ord
   // each further order is nearly free: there the linear fit alone started LM above the
   // previous order's optimum, and order 20 ended above it (200.5 against 198.8; 23 too,
   // 197.4 against 193.5, beyond this test's max_order to keep it short).
-  const FrequencyResponseData g = EightModeEtfe();
+  const FrequencyResponseData g = testing::EightModeEtfe();
   const RationalFitResult r = FitRational(g, {.max_order = 20, .criterion = OrderCriterion::kAic});
   CAPTURE(r.message);
   REQUIRE(r.order_trials.size() == 20);

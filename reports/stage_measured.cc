@@ -90,7 +90,7 @@ void Identification(ReportContext& ctx, Pipeline& p) {
     p.model_text = "given (" + ctx.config().data_model + ")";
   } else {
     RationalFitOptions fo;  // orders searched by BIC, as `rcbench fit` does
-    fo.max_freq_hz = 0.0;  // every bin (band_hz is Nyquist)
+    fo.max_freq_hz = 0.0;   // every bin (band_hz is Nyquist)
     fo.max_delay = std::min(fo.max_delay, MaxSearchDelay(p.n));  // delays alias past N/2
     // A sampled plant has no feedthrough (ZOH: y[n] is read before u[n] acts), and the
     // simulation and the exact test need none: the delay search starts at one sample.
@@ -165,11 +165,7 @@ void Identification(ReportContext& ctx, Pipeline& p) {
     ctx.Value("report/data/welch_max_rel_diff", worst, 3);
   }
   mag.series.push_back({ff, 1, 4, "model", "lines", "lt 2"});
-  Plot ph = mag;
-  ph.title = "Phase";
-  ph.ylabel = "phase (deg)";
-  for (auto& s : ph.series) s.y_column = 5;
-  f.panels = {mag, ph};
+  f.panels = {mag, PhasePanelOf(mag)};
   sec.figures.push_back(ctx.AddFigure(
       f, "The measured response, the model the designs use (" + p.model_text + ")." + welch_note));
 

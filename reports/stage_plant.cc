@@ -180,11 +180,7 @@ void StagePlant(ReportContext& ctx) {
                   {f_fit, 1, 4, "fitted model", "lines", "lt 2 dt 2"}};
     if (!f_printed.empty())
       mag.series.push_back({f_printed, 1, 4, "printed model (paper)", "lines", "lt 3 dt 4 lw 1"});
-    Plot ph = mag;
-    ph.title = "Phase";
-    ph.ylabel = "phase (deg)";
-    for (auto& s : ph.series) s.y_column = 5;
-    f.panels = {mag, ph};
+    f.panels = {mag, PhasePanelOf(mag)};
     sec.figures.push_back(ctx.AddFigure(
         f, "Frequency response of the " + name +
                " stage: ETFE from the simulated periodic experiment (points), the " +

@@ -23,6 +23,14 @@ std::vector<double> ResponseGridHz(double sample_period_s, int points) {
   return LogGridHz(std::min(10.0, hi_hz / 100.0), hi_hz, points);
 }
 
+Plot PhasePanelOf(const Plot& magnitude) {
+  Plot ph = magnitude;
+  ph.title = "Phase";
+  ph.ylabel = "phase (deg)";
+  for (PlotSeries& s : ph.series) s.y_column = 5;
+  return ph;
+}
+
 Cell CheckVerdictCell(const CheckResult& c) {
   switch (c.verdict) {
     case Verdict::kPass:
