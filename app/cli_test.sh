@@ -308,6 +308,12 @@ expect_error "design: pid-notch spec above a model's Nyquist" absent "$T/out/des
   design --variant pid-notch --model "$T/model_1khz.json" --out "$T/out/design.json"
 expect_error "design: standard-rc spec above a model's Nyquist" keep "$T/out/design.json" \
   "model_1khz.json|cannot design from this file|notch_freq_hz = 509" \
+  design --variant standard-rc --model "$T/model_1khz.json" --period-samples 25 \
+  --out "$T/out/design.json"
+# N without --period-samples is the variant's own stage's, a period in time only at that
+# stage's rate: at another rate it is refused, at the same rate the notes say where N is from.
+expect_error "design --model at another rate without --period-samples" absent \
+  "$T/out/design.json" "model_1khz.json|'sample_period_s'|1000 Hz|default N = 500|--period-samples N" \
   design --variant standard-rc --model "$T/model_1khz.json" --out "$T/out/design.json"
 
 echo "== design specifications (design)"
@@ -784,6 +790,15 @@ expect_ok "identify: an ETFE to fit" "$T/etfe_good.csv" \
   identify --data "$T/uy.csv" --period-samples 8 --out "$T/etfe_good.csv"
 expect_ok "plant: a model file" "$T/model_good.json" \
   plant --preset paper-fir-inversion --out "$T/model_good.json"
+if expect_ok "design --model at the own stage's rate: N from the stage" "$T/out/design_n.json" \
+  design --variant zpetc-rc --model "$T/model_good.json" --out "$T/out/design_n.json"; then
+  if grep -qF "N = 250: the period of zpetc-rc's own stage" "$T/stdout" &&
+    grep -qF "N = 250: the period of zpetc-rc's own stage" "$T/out/design_n.json"; then
+    note_pass "design --model: the note says N is the own stage's"
+  else
+    note_fail "design --model: no note on where N = 250 came from"
+  fi
+fi
 printf 'r_um\n0\n1\n0\n-1\n' >"$T/ref4.csv"
 expect_input_kept "identify: --out is --data" "$T/uy.csv" "$S/uy.csv" \
   "--out $S/uy.csv names the same file as --data ($S/uy.csv)" \

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -30,6 +31,7 @@
 #include "variants/fir_design.h"
 #include "variants/presets.h"
 #include "variants/registry.h"
+#include "verify/loop.h"
 
 namespace rcbench::cli {
 namespace {
@@ -120,6 +122,27 @@ void RequireApplicable(const DesignOptions& o, const VariantDescriptor& variant)
         (o.window.empty() ? std::string("no --window") : "--window " + o.window) + ")");
 }
 
+// N of a period-memory variant designed from `file` (a model or a response) without
+// --period-samples: its own stage's N, which is that stage's period in time only at that
+// stage's rate. At another rate it would be a different reference period, so N must be
+// given (InputError naming `file`); at the same rate the returned note says where N came from.
+std::optional<std::string> DefaultPeriodNote(const DesignOptions& o, const VariantDescriptor& v,
+                                             double ts, const std::string& file) {
+  if (!v.Takes(kOptionPeriod) || o.period_given) return std::nullopt;
+  const PlantPreset& own = GetPlantPreset(v.own_stage);
+  const double own_ts = own.spec.sample_period_s;
+  const std::string period = std::to_string(own.period_samples);
+  if (std::abs(ts - own_ts) <= kSamplePeriodRelTol * std::max(std::abs(ts), std::abs(own_ts)))
+    return "N = " + period + ": the period of " + v.name + "'s own stage " + v.own_stage +
+           " at this rate (no --period-samples)";
+  throw InputError(file, 0, "sample_period_s",
+                   "is " + FormatSignificant(ts, 9) + " s (" + FormatSignificant(1.0 / ts, 9) +
+                       " Hz), but " + v.name + "'s default N = " + period +
+                       " is the period of its own stage " + v.own_stage + " at " +
+                       FormatSignificant(1.0 / own_ts, 9) + " Hz: give --period-samples N (2.." +
+                       std::to_string(kMaxPeriodSamples) + ") for this rate");
+}
+
 ControllerDesign Design(const DesignOptions& o, const FrfCliOptions& frf) {
   const FrfReadOptions frf_read = FrfReadOptionsOf(frf);
   const int given = !o.preset.empty() + !o.model.empty() + !o.etfe.empty() + frf.Given();
@@ -193,7 +216,12 @@ ControllerDesign Design(const DesignOptions& o, const FrfCliOptions& frf) {
   if (frf.Given() && v.needs != DesignInput::kEtfe) {
     // The response states the rate; these variants are designed from specifications.
     r.sample_period_s = ReadFrfFile(frf.path, frf_read).sample_period_s;
-    return NamingInput(frf.path, o, [&] { return v.design_from_request(r); });
+    const std::optional<std::string> n_note = DefaultPeriodNote(o, v, *r.sample_period_s, frf.path);
+    return NamingInput(frf.path, o, [&] {
+      ControllerDesign d = v.design_from_request(r);
+      if (n_note) d.notes.push_back(*n_note);
+      return d;
+    });
   }
   if (frf.Given()) {
     // The response at any spacing, interpolated onto the N-bin grid the inverse needs.
@@ -215,7 +243,13 @@ ControllerDesign Design(const DesignOptions& o, const FrfCliOptions& frf) {
     // file's error as much as the spec's.
     const TransferFunction model = ReadModelFile(o.model);
     r.model = &model;
-    return NamingInput(o.model, o, [&] { return v.design_from_request(r); });
+    const std::optional<std::string> n_note =
+        DefaultPeriodNote(o, v, model.sample_period_s, o.model);
+    return NamingInput(o.model, o, [&] {
+      ControllerDesign d = v.design_from_request(r);
+      if (n_note) d.notes.push_back(*n_note);
+      return d;
+    });
   }
   return v.design_from_request(r);  // a preset's specification with options
 }
