@@ -1394,6 +1394,38 @@ else
   fail=$((fail + 1)); failed+=("report --frf: the 8-mode data could not be made")
 fi
 
+echo "== issue 26: report --discard, sweep --merge names the plant it swept"
+help_has report --discard "default 0, as rcbench identify"
+# uy.csv holds 6 periods of 8 (its last row is line 50): at most 4 may be discarded.
+expect_error "report --data: --discard leaving one period" absent "$T/out/report" \
+  "uy.csv:50|--discard|is 5|6 whole periods|[0, 4]" \
+  report --data "$T/uy.csv" --period-samples 8 --sample-rate-hz 10000 --discard 5 \
+  --out "$T/out/report"
+expect_error "report: --discard without --data" absent "$T/out/report" "--discard|--data" \
+  report --model "$T/no_model.json" --discard 1 --out "$T/out/report"
+if expect_ok "design pid-notch for a sharded model sweep" "$T/sw_pid.json" design \
+  --variant pid-notch --preset paper-noncausal-fir --out "$T/sw_pid.json"; then
+  for i in 0 1; do
+    expect_ok "sweep --design --plant, shard $i/2" "$T/sw_pid$i.csv" sweep --design \
+      "$T/sw_pid.json" --plant paper-noncausal-fir --reference sine:20Hz:1um --periods 5 \
+      --shard $i/2 --out "$T/sw_pid$i.csv"
+  done
+  if expect_ok "sweep --merge of a model sweep" "$T/sw_pid_merged.csv" sweep --merge \
+    "$T/sw_pid0.csv" "$T/sw_pid1.csv" --out "$T/sw_pid_merged.csv"; then
+    if head -1 "$T/sw_pid_merged.csv" | grep -qF " plant=paper-noncausal-fir designs=$T/sw_pid.json" &&
+      head -1 "$T/sw_pid_merged.csv" | grep -qF "shard=0/1" &&
+      grep -qF "plant paper-noncausal-fir, designs $T/sw_pid.json" "$T/stdout"; then
+      note_pass "sweep --merge: the merged CSV and the summary name the plant and design"
+    else
+      note_fail "sweep --merge: plant or design not named"; head -1 "$T/sw_pid_merged.csv"
+    fi
+  fi
+  sed 's/ plant=paper-noncausal-fir / plant=hdd-pzt /' "$T/sw_pid1.csv" >"$T/sw_pid1_other.csv"
+  expect_error "sweep --merge: shards of another plant" absent "$T/out/sw_m.csv" \
+    "sw_pid1_other.csv:1|plant|hdd-pzt" \
+    sweep --merge "$T/sw_pid0.csv" "$T/sw_pid1_other.csv" --out "$T/out/sw_m.csv"
+fi
+
 echo
 echo "cli_test: $pass passed, $fail failed, $skip skipped"
 for s in "${skipped[@]}"; do echo "  skipped: $s"; done

@@ -1,6 +1,6 @@
 // rcbench report [--out DIR] [--config FILE] [--seed S]
 //                [--data uy.csv | --etfe etfe.csv] [--model model.json]
-//                [--period-samples N] [--sample-rate-hz F] [--reference TEXT]...
+//                [--period-samples N] [--sample-rate-hz F] [--discard K] [--reference TEXT]...
 // The main job: the whole comparison on the built-in defaults (docs/report.md).
 #include <unistd.h>
 
@@ -12,6 +12,7 @@
 #include "app/cli_frf.h"
 #include "app/commands.h"
 #include "io/atomic_file.h"
+#include "plant/uy_file.h"
 #include "reports/report.h"
 #include "variants/controller.h"
 
@@ -26,6 +27,7 @@ void RegisterReport(CLI::App& app) {
     std::string data, etfe, model;
     std::vector<std::string> references;
     int period_samples = 0;
+    int discard = 0;
     double sample_rate_hz = 0.0;
     bool quiet = false;
   };
@@ -63,6 +65,12 @@ void RegisterReport(CLI::App& app) {
                                  "samples per period N (default: the inputs' metadata, which "
                                  "it must then agree with)")
                      ->check(CLI::Range(4, kMaxPeriodSamples));
+  cmd->add_option("--discard", a->discard,
+                  "with --data: leading transient periods to drop, leaving at least " +
+                      std::to_string(kMinUyPeriods) +
+                      " whole periods (default 0, as rcbench identify)")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(data);
   auto* rate = cmd->add_option("--sample-rate-hz", a->sample_rate_hz,
                                "sample rate (Hz; default: the inputs' metadata, which it must "
                                "then agree with)")
@@ -103,6 +111,7 @@ void RegisterReport(CLI::App& app) {
       o.config.data_frf = frf->path;
       o.config.data_frf_read = frf_read;
       o.config.data_period_samples = a->period_samples;
+      o.config.data_discard_periods = a->discard;
       o.config.data_sample_rate_hz = a->sample_rate_hz;
       o.config.data_references = a->references;
     }

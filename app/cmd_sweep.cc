@@ -178,6 +178,10 @@ void RegisterSweep(CLI::App& app) {
       rows = MergeSweepShards(shards, a->expect);
       meta = shards.front().meta;
       meta.shard = {0, 1};  // the merged file is the whole sweep, itself mergeable
+      std::string designs;
+      for (const std::string& d : meta.designs) designs += (designs.empty() ? "" : ", ") + d;
+      std::printf("plant %s, designs %s (from the shards)\n", meta.plant.c_str(),
+                  meta.designs.empty() ? kPresetSweepPlant : designs.c_str());
     } else if (!a->designs.empty()) {
       ModelSweep m = ReadModelSweep(a->designs, a->plant);
       m.axes = DefaultSweep();
@@ -185,6 +189,8 @@ void RegisterSweep(CLI::App& app) {
       m.reference = a->reference;
       const Shard shard = ParseShard(a->shard);
       meta = MetaOf(ModelSweepAxes(m), shard);
+      meta.plant = a->plant;  // recorded in the CSV, so that a merge names them too
+      meta.designs = a->designs;
       rows = RunModelSweep(m, shard, a->threads);
     } else {
       SweepSpec s = DefaultSweep();

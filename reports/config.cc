@@ -245,6 +245,10 @@ void ValidateReportConfig(const ReportConfig& c) {
     if (!(c.data_sample_rate_hz == 0 ||
           (c.data_sample_rate_hz > 0 && c.data_sample_rate_hz <= 1e9)))
       fail("--sample-rate-hz", "must be in (0, 1e9] (or 0: from the inputs)");
+    if (c.data_discard_periods < 0)
+      fail("--discard", "must be >= 0 (and leave at least 2 whole periods of the data)");
+    if (c.data_discard_periods > 0 && c.data_csv.empty())
+      fail("--discard", "drops periods of u,y data: give --data");
   }
 }
 

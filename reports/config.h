@@ -69,6 +69,9 @@ struct ReportConfig {
   FrfReadOptions data_frf_read;
   int data_period_samples = 0;
   double data_sample_rate_hz = 0.0;
+  // Leading periods of data_csv dropped as transient (--discard), [0, P - 2] for a file of
+  // P whole periods (checked when it is read); 0, as `rcbench identify --discard`'s default.
+  int data_discard_periods = 0;
   // References of the predicted tracking (verify/reference.h text); empty = a sine and a
   // triangle of 1 um at fs/N.
   std::vector<std::string> data_references;

@@ -2,11 +2,13 @@
 // has never seen, made here, and every output checked against the TRUE plant.
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -19,16 +21,21 @@
 #include "plant/experiment.h"
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
+#include "plant/rational_fit.h"
 #include "reports/document.h"
 #include "reports/report.h"
 #include "reports/stage_measured.h"
 #include "reports/test_fixture.h"
+#include "testing/eight_mode_data.h"
 #include "variants/design_file.h"
+#include "variants/pid_notch.h"
 #include "variants/registry.h"
 #include "verify/argument_principle.h"
+#include "verify/floor.h"
 #include "verify/gate.h"
 #include "verify/loop.h"
 #include "verify/simulate.h"
+#include "verify/stability.h"
 
 namespace rcbench {
 namespace {
@@ -39,6 +46,11 @@ namespace fs = std::filesystem;
 constexpr double kPredictionRelTol = 0.10;
 // Figures the measured-data report must hold (issue 26: at least 8).
 constexpr int kMinFigures = 8;
+// The report's sensitivity peak (on the fitted model, from the loop's wiring) against
+// 1/(1 + C G) of the design on the TRUE plant on the same grid: the fit's error moves |S| by
+// about |T| |dG/G| (the fits here miss the ETFE by at most 1.5e-3; 3e-3 dB measured); 0.05
+// dB is 0.6 % of |S|.
+constexpr double kLoopPeakDbTol = 0.05;
 
 struct Case {
   std::string name;
@@ -62,6 +74,16 @@ std::string WriteExperiment(const Case& c, const std::string& dir) {
            {{"sample_rate_hz", FormatNumber(1.0 / c.spec.sample_period_s, 17)},
             {"period_samples", std::to_string(c.period_samples)}});
   return path;
+}
+
+// 20 log10 |1/(1 + C G)| of a design on a plant from its law C(z) on the report's loop grid
+// (omega_k = 2 pi k / M, M = kLoopGridPointsPerBin N, k = 1 .. M/2), element k - 1.
+std::vector<double> SensitivityDb(const ControllerDesign& d, const TransferFunction& g, int n) {
+  const int m = kLoopGridPointsPerBin * n;
+  const std::vector<Complex> c = UniformResponse(ControllerLaw(d), m), gw = UniformResponse(g, m);
+  std::vector<double> s;
+  for (int k = 1; k <= m / 2; ++k) s.push_back(-20.0 * std::log10(std::abs(1.0 + c[k] * gw[k])));
+  return s;
 }
 
 double ResultOf(const std::string& results_json, const std::string& id) {
@@ -121,6 +143,21 @@ void RunCase(const Case& c) {
                                       "report/data/" + v.name + "/" + sine + "/e_rms_pct");
     CAPTURE(predicted, s.metrics.e_rms_pct);
     CHECK(std::abs(predicted - s.metrics.e_rms_pct) <= kPredictionRelTol * s.metrics.e_rms_pct);
+    // Its Bode figure, and the sensitivity peak against the true plant's at the same grid.
+    CHECK(fs::exists(out.out_dir + "/fig-data-loop-" + v.name + ".gp"));
+    const std::string id = "report/data/" + v.name + "/";
+    const double s_db = ResultOf(out.out_dir + "/results.json", id + "s_peak_db");
+    const double s_hz = ResultOf(out.out_dir + "/results.json", id + "s_peak_hz");
+    const std::vector<double> st = SensitivityDb(d, truth.tf, c.period_samples);
+    const double true_peak = *std::max_element(st.begin(), st.end());
+    const long k = std::lround(s_hz * kLoopGridPointsPerBin * c.period_samples / fs_hz);
+    CAPTURE(s_db, s_hz, true_peak);
+    WARN(c.name << " " << v.name << ": peak |S| " << s_db << " dB at " << s_hz
+                << " Hz, on the true plant " << true_peak << " dB");
+    CHECK(std::abs(s_db - true_peak) <= kLoopPeakDbTol);
+    REQUIRE(k >= 1);
+    REQUIRE(k <= static_cast<long>(st.size()));
+    CHECK(std::abs(st[k - 1] - s_db) <= kLoopPeakDbTol);  // the peak is where it says
   }
 }
 
@@ -176,8 +213,11 @@ TEST_CASE("report --data: rate and N that disagree with the data's metadata, exi
 
 TEST_CASE("design rules from data: cut-offs from the first resonance, the notch on the dominant",
           "[report][measured]") {
-  // hdd-pzt-like: first mode 14.76 kHz, the largest peak at 40.19 kHz, fs = 100.8 kHz.
-  MeasuredPlant m{.sample_period_s = 1.0 / 100800.0,
+  // hdd-pzt-like: first mode 14.76 kHz, the largest peak at 40.19 kHz, fs = 100.8 kHz
+  // (hdd-pzt's own model as the fit: pid-notch's integral gain is set on it).
+  const TransferFunction hdd = PlantModelFromSpec(GetPlantPreset("hdd-pzt").spec).tf;
+  MeasuredPlant m{.fitted_model = &hdd,
+                  .sample_period_s = 1.0 / 100800.0,
                   .period_samples = 840,
                   .first_mode_hz = 14760.0,
                   .first_mode_zeta = 0.03,
@@ -240,6 +280,144 @@ TEST_CASE("report --etfe of the same data gives the same designs, and --model al
   for (const VariantDescriptor& v : Variants())
     CHECK(fs::exists(m + "/designs/" + v.name + ".json"));
   CHECK(ResultOf(m + "/results.json", "report/data/fit_max_rel_error") < 1e-9);
+}
+
+TEST_CASE("report --data --discard: the transient periods dropped, checked against the data",
+          "[report][measured]") {
+  const Case c = PiezoAt25k();
+  const std::string dir =
+      testing::TestOutputRoot() + "/measured-discard-" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  const CsvTable t = ReadCsv(WriteExperiment(c, dir), {"u", "y"});  // 8 steady periods
+  // A transient over the first period: a decaying offset of 100 noise levels.
+  std::vector<double> y = t.Column("y");
+  for (int k = 0; k < c.period_samples; ++k)
+    y[k] += 100.0 * c.noise_std * std::exp(-4.0 * k / c.period_samples);
+  const std::string uy = dir + "/uy_transient.csv";
+  WriteCsv(uy, {"u", "y"}, {t.Column("u"), y},
+           {{"sample_rate_hz", FormatNumber(1.0 / c.spec.sample_period_s, 17)},
+            {"period_samples", std::to_string(c.period_samples)}});
+  ReportConfig cfg = testing::ReducedConfig();
+  cfg.data_csv = uy;
+  const MeasuredInput all = LoadMeasuredInput(cfg);
+  cfg.data_discard_periods = 1;
+  const MeasuredInput kept = LoadMeasuredInput(cfg);
+  CHECK(kept.y.size() == 7u * c.period_samples);
+  CHECK(std::equal(kept.y.begin(), kept.y.end(), y.begin() + c.period_samples));
+  // The noise estimate sees the transient unless it is dropped.
+  CHECK(kept.noise_std == Approx(c.noise_std).epsilon(0.05));
+  CHECK(all.noise_std > 2.0 * c.noise_std);
+  // The report records it in its configuration table.
+  ReportOptions o;
+  o.config = cfg;
+  o.config.bench = false;
+  o.config.sweep = false;
+  o.out_dir = dir + "/report";
+  const ReportOutcome out = RunReport(o);
+  CHECK_THAT(Slurp(out.out_dir + "/summary.md"), Catch::Contains("| discard_periods | 1 |"));
+  CHECK(ResultOf(out.out_dir + "/results.json", "report/data/noise_std") ==
+        Approx(c.noise_std).epsilon(0.05));
+  // At least 2 whole periods must remain: 7 of 8 is refused, naming the file and the range.
+  o.config.data_discard_periods = 7;
+  o.out_dir = dir + "/report7";
+  CHECK_THROWS_AS(RunReport(o), InputError);
+  CHECK_THROWS_WITH(RunReport(o), Catch::Contains("uy_transient.csv") &&
+                                      Catch::Contains("--discard") && Catch::Contains("[0, 6]"));
+  CHECK_FALSE(fs::exists(o.out_dir));
+  o.config.data_discard_periods = 6;
+  CHECK(LoadMeasuredInput(o.config).y.size() == 2u * c.period_samples);
+}
+
+// The data rule's plant description, as the report's Designs stage makes it.
+MeasuredPlant DataPlant(const TransferFunction& g, int period_samples) {
+  const ModelCharacteristics mc = Characterize(g);
+  REQUIRE_FALSE(mc.resonances.empty());
+  MeasuredPlant m{.fitted_model = &g,
+                  .sample_period_s = g.sample_period_s,
+                  .period_samples = period_samples,
+                  .first_mode_hz = mc.resonances.front().freq_hz,
+                  .first_mode_zeta = std::clamp(mc.resonances.front().zeta, 1e-4, 0.5)};
+  return m;
+}
+
+double IntegralGainOf(const ControllerDesign& d) {
+  return PidTermsOf(d.Block("PID")).ki_ts / d.sample_period_s;
+}
+
+// Peak of 20 log10 |S| of a pid-notch design with its loop gain scaled by `scale`, on a
+// plant, from the loop's own wiring (verify/floor.h) on a grid of `points` around the circle.
+double PeakSensitivityDb(const ControllerDesign& d, const TransferFunction& g, double scale,
+                         int points) {
+  const LoopModel loop = BuildLoop(d, {.tf = g, .ss = std::nullopt});
+  const TransferFunction c = ControllerLaw(d);
+  double peak = -1e300;
+  for (int k = 1; k <= points / 2; ++k) {
+    const double w = 2.0 * std::numbers::pi * k / points;
+    // scale 1: the loop as wired; otherwise 1/(1 + scale C G).
+    const Complex s =
+        scale == 1.0 ? SensitivityAt(loop, w) : 1.0 / (1.0 + scale * c.AtOmega(w) * g.AtOmega(w));
+    peak = std::max(peak, 20.0 * std::log10(std::abs(s)));
+  }
+  return peak;
+}
+
+TEST_CASE("pid-notch's data rule: Ki for a crossover at 0.3 f1, lowered until |S| <= 2",
+          "[report][measured]") {
+  static_assert(kDataPidMaxSensitivity == kSensitivityPeakGuideline);
+  // A grid for the test's own peak search, finer than the rule's.
+  constexpr int kTestGridPoints = 1 << 17;
+  const double max_db = 20.0 * std::log10(kDataPidMaxSensitivity);
+  // Paper 002's stage (1.9 um/V, 509 Hz): the rule gives about the paper's 500 V/(um s),
+  // whose crossover is 0.297 f1; 0.3 rounds it up by 1.0 % (505 V/(um s) measured).
+  constexpr double kPaperKiRelTol = 0.02;
+  const TransferFunction g002 = PlantModelFromSpec(GetPlantPreset(kPaperNoncausalFirStage).spec).tf;
+  const ControllerDesign d002 = FindVariant("pid-notch").design_from_data(DataPlant(g002, 500));
+  const double ki002 = IntegralGainOf(d002);
+  WARN("paper 002's stage: Ki = " << ki002 << " V/(um s), the paper's 500");
+  CHECK(ki002 == Approx(500.0).epsilon(kPaperKiRelTol));
+  CHECK(PeakSensitivityDb(d002, g002, 1.0, kTestGridPoints) <= max_db);
+  CHECK(ArgumentPrincipleTest(BuildLoop(d002, {.tf = g002, .ss = std::nullopt})).stable);
+
+  // The 8-mode data, fitted as the report fits it: the start (crossover 4.4 kHz) is lowered
+  // to the first gain whose sensitivity peak on the fit is within 6 dB.
+  const FrequencyResponseData etfe = testing::EightModeEtfe();
+  RationalFitOptions fo;
+  fo.max_freq_hz = 0.0;
+  fo.min_delay = 1;
+  fo.max_delay = std::min(fo.max_delay, MaxSearchDelay(840));
+  const RationalFitResult fit = FitRational(etfe, fo);
+  REQUIRE(fit.success);
+  const MeasuredPlant m8 = DataPlant(fit.model, 840);
+  const ControllerDesign d8 = FindVariant("pid-notch").design_from_data(m8);
+  const double ki8 = IntegralGainOf(d8);
+  const double ki8_start = 2.0 * std::numbers::pi * kDataPidCrossoverOfFirstMode *
+                           m8.first_mode_hz / fit.model.AtOmega(0.0).real();
+  const double peak8 = PeakSensitivityDb(d8, fit.model, 1.0, kTestGridPoints);
+  const double peak8_up = PeakSensitivityDb(d8, fit.model, 1.0 / kDataPidGainStep, kTestGridPoints);
+  WARN("8-mode data: Ki = " << ki8 << " V/(um s) (start " << ki8_start << "), peak |S| " << peak8
+                            << " dB, one step higher " << peak8_up << " dB");
+  CHECK(ki8 < ki8_start);
+  CHECK(peak8 <= max_db);
+  CHECK(peak8_up > max_db);  // the rule stops at the first gain within the margin
+  const PlantModel hdd = PlantModelFromSpec(GetPlantPreset("hdd-pzt").spec);
+  CHECK(ArgumentPrincipleTest(BuildLoop(d8, hdd)).stable);  // and on the true stage
+  // Against the paper's gain with the same notch, on the true stage: the rule tracks better.
+  PidNotchSpec paper;
+  paper.sample_period_s = m8.sample_period_s;
+  paper.notch_freq_hz = DataNotchHz(m8);
+  paper.notch_zeta = DataNotchZeta(m8);
+  const ControllerDesign d_paper = DesignPidNotch(paper);
+  auto e_rms = [&](const ControllerDesign& d) {
+    ModalPlant plant(GetPlantPreset("hdd-pzt").spec);
+    auto ctl = MakeController(d);
+    SimulationOptions so;
+    so.periods = 20;
+    return Simulate(*ctl, plant, ParseReference("sine:120Hz:1um"), so).metrics.e_rms_pct;
+  };
+  const double e_rule = e_rms(d8), e_paper = e_rms(d_paper);
+  WARN("8-mode stage, sine:120Hz:1um: e_rms " << e_rule << " % (rule), " << e_paper
+                                              << " % (the paper's Ki = 500)");
+  CHECK(e_rule < e_paper);
 }
 
 TEST_CASE("MeasuredNoiseStd: the spread of the periods about their mean", "[report][measured]") {

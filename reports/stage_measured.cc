@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <numbers>
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -26,6 +27,7 @@
 #include "variants/design_file.h"
 #include "variants/registry.h"
 #include "verify/argument_principle.h"
+#include "verify/floor.h"
 #include "verify/loop.h"
 #include "verify/simulate.h"
 #include "verify/stability.h"
@@ -355,6 +357,112 @@ void Stability(ReportContext& ctx, Pipeline& p) {
       "value is drawn at the top)."));
 }
 
+// Bode plots of each design and its loop on the model: C(z) (ControllerLaw), L = C G on the
+// model's grid and on the measured bins, S = E/R from the loop as the structure wires it
+// (verify/loop.h BuildLoop, verify/floor.h SensitivityAt) and T = 1 - S = Y/R.
+void Loops(ReportContext& ctx, const Pipeline& p) {
+  Section& sec = ctx.doc().AddSection("data-loops", "Designs and loops on the measured plant");
+  const double fs = p.in.sample_rate_hz;
+  // The grid: omega_k = 2 pi k / M, M = kLoopGridPointsPerBin N, k = 1 .. M/2: the harmonics
+  // of fs/N and the points between them (at 4 per bin the midpoint, where z^-N = -1).
+  const int m = kLoopGridPointsPerBin * p.n;
+  std::vector<double> f, w;
+  for (int k = 1; k <= m / 2; ++k) {
+    w.push_back(2.0 * std::numbers::pi * k / m);
+    f.push_back(fs * k / m);
+  }
+  sec.paragraphs.push_back(
+      "Each design's controller C(z) (the structure's law), the loop gain L = C G on the model "
+      "and on the measured bins (C at each bin times the measured response), the sensitivity "
+      "S = E/R of the loop as its structure wires it and T = Y/R = 1 - S. An RC loop is "
+      "N-periodic in frequency: the grid has " +
+      std::to_string(kLoopGridPointsPerBin) +
+      " points per harmonic spacing fs/N = " + FormatNumber(fs / p.n, 6) +
+      " Hz (the harmonics, where |S| has its notches, the quarter points and the midpoints "
+      "between harmonics, where its comb peaks), " +
+      std::to_string(f.size()) +
+      " frequencies up to Nyquist. Peaks are the grid's largest values; ids "
+      "report/data/<variant>/s_peak_db, s_peak_hz, t_peak_db, t_peak_hz.");
+  const std::vector<Complex> gw = UniformResponse(p.model, m);
+  const FrequencyResponseData& g = p.in.response;
+  Table t{"tab-data-loops",
+          "Sensitivity and complementary sensitivity peaks of each loop on the model.",
+          {"variant", "peak |S| (dB)", "at (Hz)", "peak |T| (dB)", "at (Hz)"},
+          {},
+          ""};
+  const PlantModel pm{.tf = p.model, .ss = std::nullopt};
+  for (const MeasuredDesign& md : p.designs) {
+    const ControllerDesign& d = md.design;
+    ctx.Progress("data", "loops of " + d.variant);
+    const TransferFunction c = ControllerLaw(d);
+    const std::vector<Complex> cw = UniformResponse(c, m);
+    const LoopModel loop = BuildLoop(d, pm);
+    std::vector<Complex> cv(f.size()), lv(f.size());
+    std::vector<double> s_db(f.size()), t_db(f.size());
+    std::size_t s_at = 0, t_at = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      cv[i] = cw[i + 1];
+      lv[i] = cw[i + 1] * gw[i + 1];
+      const Complex s = SensitivityAt(loop, w[i]);
+      s_db[i] = 20.0 * std::log10(std::max(std::abs(s), 1e-15));
+      t_db[i] = 20.0 * std::log10(std::max(std::abs(1.0 - s), 1e-15));
+      if (s_db[i] > s_db[s_at]) s_at = i;
+      if (t_db[i] > t_db[t_at]) t_at = i;
+    }
+    std::vector<Complex> lb(g.size());
+    for (std::size_t k = 0; k < g.size(); ++k)
+      lb[k] = c.AtOmega(2.0 * std::numbers::pi * g.freq_hz[k] / fs) * g.value[k];
+    const std::string stem = "fig-data-loop-" + d.variant;
+    const std::string fc = ctx.WriteResponseCsv(stem + "-c.csv", f, cv);
+    const std::string fl = ctx.WriteResponseCsv(stem + "-l.csv", f, lv);
+    const std::string fb = ctx.WriteResponseCsv(stem + "-l-bins.csv", g.freq_hz, lb);
+    const std::string fst =
+        ctx.WriteCsvFile(stem + "-st.csv", {"freq_hz", "s_db", "t_db"}, {f, s_db, t_db});
+    const std::string id = "report/data/" + d.variant + "/";
+    t.rows.push_back({TextCell(d.variant), ctx.Value(id + "s_peak_db", s_db[s_at], 4),
+                      ctx.Value(id + "s_peak_hz", f[s_at], 6),
+                      ctx.Value(id + "t_peak_db", t_db[t_at], 4),
+                      ctx.Value(id + "t_peak_hz", f[t_at], 6)});
+    const std::pair<double, double> xr{f.front(), f.back()};
+    Plot mag{"Controller and loop gain",
+             "frequency (Hz)",
+             "magnitude (dB)",
+             true,
+             false,
+             xr,
+             std::nullopt,
+             {},
+             {}};
+    mag.series = {
+        {fc, 1, 4, "C(z)", "lines", "lt 1"},
+        {fl, 1, 4, "L = C G (model)", "lines", "lt 2"},
+        {fb, 1, 4, p.in.response_measured ? "L = C G (measured bins)" : "L = C G (model bins)",
+         "points", "lt 3 pt 7 ps 0.4"}};
+    Plot st{"Sensitivity S and complementary sensitivity T",
+            "frequency (Hz)",
+            "magnitude (dB)",
+            true,
+            false,
+            xr,
+            std::nullopt,
+            {},
+            {}};
+    st.series = {{fst, 1, 2, "S = E/R", "lines", "lt 1"}, {fst, 1, 3, "T = Y/R", "lines", "lt 2"}};
+    st.commands = {"set arrow from graph 0, first " +
+                   FormatNumber(20.0 * std::log10(kSensitivityPeakGuideline), 6) +
+                   " to graph 1, first " +
+                   FormatNumber(20.0 * std::log10(kSensitivityPeakGuideline), 6) + " nohead dt 2"};
+    Figure fig{stem, "Design and loop of " + d.variant, {mag, PhasePanelOf(mag), st}, 900, 1100};
+    sec.figures.push_back(ctx.AddFigure(
+        fig, d.variant + (md.stable ? "" : " (NOT stable on the model)") +
+                 ": C(z), L = C G on the model and on the measured bins, and the loop's S and "
+                 "T on the model; the dashed line is |S| = " +
+                 FormatNumber(20.0 * std::log10(kSensitivityPeakGuideline), 3) +
+                 " dB (a modulus margin of 0.5)."));
+  }
+  sec.tables.push_back(std::move(t));
+}
+
 void Tracking(ReportContext& ctx, Pipeline& p) {
   Section& sec = ctx.doc().AddSection("data-tracking", "Predicted tracking on the measured plant");
   const ReportConfig& cfg = ctx.config();
@@ -545,6 +653,7 @@ void StageMeasuredData(ReportContext& ctx) {
   Identification(ctx, p);
   Designs(ctx, p);
   Stability(ctx, p);
+  Loops(ctx, p);
   Tracking(ctx, p);
   MeasuredFindings(ctx, p);
   ctx.measured() = MeasuredRun{.model = p.model,

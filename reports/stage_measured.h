@@ -10,6 +10,7 @@
 
 #include "core/transfer_function.h"
 #include "plant/frequency_response_data.h"
+#include "plant/uy_file.h"
 #include "reports/config.h"
 
 namespace rcbench {
@@ -38,14 +39,20 @@ struct MeasuredInput {
 // non-finite sample; nothing is written before it returns.
 MeasuredInput LoadMeasuredInput(const ReportConfig& config);
 
-// Whole periods the u,y data must hold: the ETFE averages them, and the noise estimate
-// compares them with their mean (one period gives no spread).
-inline constexpr int kMinMeasuredPeriods = 2;
+// Whole periods the u,y data must hold after --discard: the ETFE averages them, and the
+// noise estimate compares them with their mean (one period gives no spread); as identify's.
+inline constexpr int kMinMeasuredPeriods = kMinUyPeriods;
 
 // The output noise standard deviation of P >= 2 whole periods of a periodic experiment in
 // steady state: the residual of each period about the period mean, sum r^2 / (N (P - 1)),
 // unbiased for white noise. Throws std::invalid_argument for fewer than 2 periods.
 double MeasuredNoiseStd(const std::vector<double>& y, int period_samples);
+
+// The loops' Bode grid (report --data's loop figures and their peak ids): points per
+// harmonic spacing fs/N, from fs/(4N) to Nyquist. An RC loop's comb is N-periodic: 4
+// holds each harmonic (where |S| has its notches) and each midpoint (z^-N = -1, where the
+// comb peaks) with the quarter points between; for N = 840 it is 1680 frequencies.
+inline constexpr int kLoopGridPointsPerBin = 4;
 
 // The default references of the predicted tracking: a sine and a triangle of 1 um at fs/N.
 std::vector<std::string> DefaultMeasuredReferences(double sample_rate_hz, int period_samples);

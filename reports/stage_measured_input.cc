@@ -146,9 +146,21 @@ MeasuredInput LoadMeasuredInput(const ReportConfig& cfg) {
                        "must be a whole number (>= " + std::to_string(kMinMeasuredPeriods) +
                            ") of periods of N = " + std::to_string(n) + " (" + n_origin +
                            "), got " + std::to_string(t.rows()) + " rows");
+    const long periods = static_cast<long>(t.rows() / n);
+    const int k = cfg.data_discard_periods;
+    if (periods - k < kMinMeasuredPeriods)
+      throw InputError(cfg.data_csv, t.row_lines.back(), "--discard",
+                       "is " + std::to_string(k) + ", but the file holds " +
+                           std::to_string(periods) + " whole periods of N = " + std::to_string(n) +
+                           ": allowed [0, " + std::to_string(periods - kMinMeasuredPeriods) +
+                           "] (at least " + std::to_string(kMinMeasuredPeriods) +
+                           " periods must remain)");
     for (const char* c : {"u", "y"}) CheckColumnMagnitude(t, c, kMaxEtfeSampleMagnitude);
-    in.u = t.Column("u");
-    in.y = t.Column("y");
+    // The discarded transient periods take part in nothing: ETFE, Welch, noise estimate.
+    const std::vector<double>& u_all = t.Column("u");
+    const std::vector<double>& y_all = t.Column("y");
+    in.u.assign(u_all.begin() + k * n, u_all.end());
+    in.y.assign(y_all.begin() + k * n, y_all.end());
     try {
       in.response =
           Etfe(in.u, in.y,
@@ -160,12 +172,14 @@ MeasuredInput LoadMeasuredInput(const ReportConfig& cfg) {
     }
     in.response_measured = true;
     in.source = cfg.data_csv;
-    in.description = "u,y data (" + std::to_string(t.rows() / n) + " periods)";
+    const std::string kept = std::to_string(periods - k);
+    in.description = "u,y data (" + kept + " periods" +
+                     (k > 0 ? " after " + std::to_string(k) + " discarded as transient" : "") + ")";
     in.noise_std = MeasuredNoiseStd(in.y, in.period_samples);
     in.noise_method =
-        "estimated from the data: the spread of the " + std::to_string(t.rows() / n) +
+        "estimated from the data: the spread of the " + kept +
         " periods of y about their mean, sqrt(sum r^2 / (N (P - 1))), unbiased for white "
-        "output noise once the transient is gone (drop transient periods before the report)";
+        "output noise once the transient is gone (--discard drops transient periods)";
   } else if (!cfg.data_etfe.empty()) {
     const CsvTable t = ReadCsv(cfg.data_etfe, {"freq_hz", "re", "im"});
     if (const StatedRate r = CsvRate(t); r.hz > 0)

@@ -43,6 +43,7 @@ void StageReproducibility(ReportContext& ctx) {
                                     {"frf", c.data_frf},
                                     {"model", c.data_model}})
       if (!file.empty()) row(key, file);
+    if (!c.data_csv.empty()) num("discard_periods", c.data_discard_periods);
     num("sample_rate_hz", m->sample_rate_hz);
     num("period_samples", m->period_samples);
     row("model used", m->model_text);

@@ -1,5 +1,6 @@
 #include "variants/pid_notch.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -208,12 +209,57 @@ ControllerDesign PidNotchFromRequest(const DesignRequest& r) {
   return DesignPidNotch(s);
 }
 
+// The data rule (docs/measured.md, variants/registry.h kDataPid*): an integral controller
+// (kp = kd = 0, as the paper's) whose crossover is kDataPidCrossoverOfFirstMode f1 with the
+// fitted model's DC gain, lowered until its sensitivity peak on the model is within
+// kDataPidMaxSensitivity. The loop is linear in Ki, so each trial scales one response.
 ControllerDesign PidNotchFromData(const MeasuredPlant& m) {
+  if (!m.fitted_model) throw std::invalid_argument("pid-notch's data rule needs a fitted model");
+  const TransferFunction& g = *m.fitted_model;
+  const double g0 = g.AtOmega(0.0).real();
+  if (!(g0 > 0.0) || !std::isfinite(g0))
+    throw std::invalid_argument(
+        "pid-notch's data rule needs a positive, finite DC gain; the model's is " +
+        FormatForMessage(g0) + " (an integral controller of positive gain would not stabilise it)");
+  if (!(m.first_mode_hz > 0.0))
+    throw std::invalid_argument("pid-notch's data rule needs the model's first resonance");
   PidNotchSpec s;
   s.sample_period_s = m.sample_period_s;
   s.notch_freq_hz = DataNotchHz(m);
   s.notch_zeta = DataNotchZeta(m);
-  return DesignPidNotch(s);
+  const double ki0 = 2.0 * std::numbers::pi * kDataPidCrossoverOfFirstMode * m.first_mode_hz / g0;
+  // L(Ki) = Ki L1 with L1 = PID(Ki = 1) N G, on k = 1 .. M/2 (the integrator is infinite at DC).
+  const TransferFunction l1 =
+      Series(Series(DesignPid(0.0, 1.0, 0.0, s.sample_period_s),
+                    DesignInverseNotch(s.notch_freq_hz, s.notch_zeta, s.sample_period_s)),
+             g);
+  const std::vector<Complex> r = UniformResponse(l1, kDataPidGridPoints);
+  auto peak_s = [&](double ki) {
+    double p = 0.0;
+    for (std::size_t k = 1; k < r.size(); ++k) p = std::max(p, 1.0 / std::abs(1.0 + ki * r[k]));
+    return p;
+  };
+  constexpr int kMaxSteps = 60;  // 0.8^60 = 1.5e-6 of the start
+  double ki = ki0;
+  int steps = 0;
+  double peak = peak_s(ki);
+  for (; !(peak <= kDataPidMaxSensitivity); ++steps, ki *= kDataPidGainStep, peak = peak_s(ki))
+    if (steps == kMaxSteps)
+      throw std::invalid_argument("pid-notch's data rule: no integral gain down to " +
+                                  FormatForMessage(ki) +
+                                  " V/(um s) keeps the sensitivity peak "
+                                  "on the model within " +
+                                  FormatForMessage(kDataPidMaxSensitivity));
+  s.ki_per_s = ki;
+  ControllerDesign d = DesignPidNotch(s);
+  d.notes.push_back("data rule: Ki = 2 pi " + FormatShortest(kDataPidCrossoverOfFirstMode) +
+                    " f1 / G(1) = " + FormatSignificant(ki0, 6) +
+                    " V/(um s) (f1 = " + FormatSignificant(m.first_mode_hz, 6) +
+                    " Hz, G(1) = " + FormatSignificant(g0, 6) + "), lowered " +
+                    std::to_string(steps) + " times by " + FormatShortest(kDataPidGainStep) +
+                    " to " + FormatSignificant(ki, 6) + ": peak |S| on the model " +
+                    FormatSignificant(peak, 4) + " <= " + FormatShortest(kDataPidMaxSensitivity));
+  return d;
 }
 
 }  // namespace

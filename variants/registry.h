@@ -75,6 +75,19 @@ inline double DataCutoffHz(const MeasuredPlant& m, double fraction_of_first_mode
   const double cap = kDataCutoffMaxFractionOfRate / m.sample_period_s;
   return m.first_mode_hz > 0 ? std::min(fraction_of_first_mode * m.first_mode_hz, cap) : cap;
 }
+// pid-notch's integral gain from data (docs/measured.md): the integral loop's crossover
+// Ki |G(1)| / (2 pi) at this fraction of the first resonance; the paper's 500 V/(um s) on its
+// 1.9 um/V, 509 Hz stage is a crossover at 0.297 f1. Then Ki is lowered by
+// kDataPidGainStep until the loop's sensitivity peak on the fitted model is at most
+// kDataPidMaxSensitivity (a modulus margin of 0.5, verify/stability.h
+// kSensitivityPeakGuideline), evaluated on kDataPidGridPoints points around the circle
+// (fs / 65536 apart: 1.5 Hz at 100.8 kHz, well inside a mode's half-power width 2 zeta f
+// for zeta >= 1e-4 above 8 kHz, or zeta >= 1e-3 above 800 Hz).
+inline constexpr double kDataPidCrossoverOfFirstMode = 0.3;
+inline constexpr double kDataPidMaxSensitivity = 2.0;
+inline constexpr double kDataPidGainStep = 0.8;
+inline constexpr int kDataPidGridPoints = 1 << 16;
+
 // The notch's resonance: the dominant one, else the first.
 inline double DataNotchHz(const MeasuredPlant& m) {
   return m.dominant_mode_hz > 0 ? m.dominant_mode_hz : m.first_mode_hz;

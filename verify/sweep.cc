@@ -447,9 +447,44 @@ std::string JoinValues(const std::vector<T>& v) {
   return os.str();
 }
 
-const std::vector<std::string> kMetaKeys{"periods",     "shard",        "points",
-                                         "variants",    "freq_scales",  "zeta_scales",
-                                         "gain_scales", "extra_delays", "noise_std_um"};
+const std::vector<std::string> kMetaKeys{
+    "periods",     "shard",        "points",       "variants", "freq_scales", "zeta_scales",
+    "gain_scales", "extra_delays", "noise_std_um", "plant",    "designs"};
+
+// A file name in the space-separated metadata line: ' ', '%', ';' and control characters
+// as %XX (Decode inverts it).
+std::string Encode(const std::string& s) {
+  static const char* kHex = "0123456789ABCDEF";
+  std::string out;
+  for (unsigned char c : s)
+    if (c <= ' ' || c == '%' || c == ';' || c == 0x7f)
+      out += std::string("%") + kHex[c >> 4] + kHex[c & 15];
+    else
+      out += static_cast<char>(c);
+  return out;
+}
+std::string Decode(const std::string& s, const std::string& file, const std::string& key) {
+  std::string out;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != '%') {
+      out += s[i];
+      continue;
+    }
+    auto hex = [&](size_t j) -> int {
+      if (j >= s.size()) return -1;
+      const char c = s[j];
+      return c >= '0' && c <= '9' ? c - '0' : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+    };
+    const int hi = hex(i + 1), lo = hex(i + 2);
+    if (hi < 0 || lo < 0)
+      throw InputError(file, 1, key,
+                       "'" + s + "': '%' must be followed by two hex digits (0-9A-F)");
+    out += static_cast<char>(hi * 16 + lo);
+    i += 2;
+  }
+  return out;
+}
+constexpr const char* kPresetDesigns = "(presets)";
 
 SweepMeta ParseMeta(const std::string& line, const std::string& file) {
   std::string expect = kMetaPrefix;
@@ -501,6 +536,13 @@ SweepMeta ParseMeta(const std::string& line, const std::string& file) {
       m.spec.gain_scales = doubles();
     } else if (key == "noise_std_um") {
       m.spec.noise_std_um = doubles();
+    } else if (key == "plant") {
+      if (v.empty())
+        throw InputError(file, 1, key, "is empty: a preset, a model file or (presets)");
+      m.plant = Decode(v, file, key);
+    } else if (key == "designs") {
+      if (v != kPresetDesigns)
+        for (const std::string& d : Split(v, ';')) m.designs.push_back(Decode(d, file, key));
     } else {
       m.spec.extra_delays.clear();
       for (const std::string& t : Split(v, ';'))
@@ -519,7 +561,10 @@ std::string MetaLine(const SweepMeta& m) {
      << " zeta_scales=" << JoinValues(m.spec.zeta_scales)
      << " gain_scales=" << JoinValues(m.spec.gain_scales)
      << " extra_delays=" << JoinValues(m.spec.extra_delays)
-     << " noise_std_um=" << JoinValues(m.spec.noise_std_um);
+     << " noise_std_um=" << JoinValues(m.spec.noise_std_um) << " plant=" << Encode(m.plant)
+     << " designs=";
+  if (m.designs.empty()) os << kPresetDesigns;
+  for (size_t i = 0; i < m.designs.size(); ++i) os << (i ? ";" : "") << Encode(m.designs[i]);
   return os.str();
 }
 
@@ -654,6 +699,9 @@ std::vector<SweepRow> MergeSweepShards(const std::vector<SweepShardFile>& shards
       differ("extra_delays", JoinValues(a.extra_delays), JoinValues(b.extra_delays));
     if (a.noise_std_um != b.noise_std_um)
       differ("noise_std_um", JoinValues(a.noise_std_um), JoinValues(b.noise_std_um));
+    if (s.meta.plant != ref.meta.plant) differ("plant", ref.meta.plant, s.meta.plant);
+    if (s.meta.designs != ref.meta.designs)
+      differ("designs", Join(ref.meta.designs, ';'), Join(s.meta.designs, ';'));
     if (s.meta.points != ref.meta.points)
       differ("points", std::to_string(ref.meta.points), std::to_string(s.meta.points));
     if (s.meta.shard.count != count)

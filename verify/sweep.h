@@ -114,12 +114,18 @@ std::vector<SweepRow> RunModelSweep(const ModelSweep& m, Shard shard, int thread
 // of different runs and check every row against the point its index names:
 //   # rcbench-sweep periods=30 shard=0/2 points=900 variants=pid-notch;standard-rc;...
 //     freq_scales=0.8;...;1.2 zeta_scales=... gain_scales=... extra_delays=0;...
-//     noise_std_um=0                                           (one line in the file)
-// points counts the whole sweep (every shard).
+//     noise_std_um=0 plant=(presets) designs=(presets)         (one line in the file)
+// points counts the whole sweep (every shard). plant and designs name what was swept: a
+// --design sweep's --plant text (a preset's name or a model file) and design files as given
+// (a space, '%' or ';' in them written as %20, %25, %3B), or kPresetSweepPlant for the
+// preset sweep (each variant's preset design on its own stage).
+inline constexpr const char* kPresetSweepPlant = "(presets)";
 struct SweepMeta {
   SweepSpec spec;  // variants filled in
   Shard shard;
   long points = 0;
+  std::string plant = kPresetSweepPlant;
+  std::vector<std::string> designs;  // empty: the preset designs
 };
 SweepMeta MetaOf(const SweepSpec& s, Shard shard);
 

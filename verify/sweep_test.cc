@@ -365,6 +365,52 @@ TEST_CASE(
   CHECK_THROWS_AS(RunModelSweep(bad_axis, {0, 1}, 1), std::invalid_argument);
 }
 
+TEST_CASE("a shard records the plant and designs it swept, and a merge keeps and checks them") {
+  SweepSpec s = Small();
+  s.freq_scales = {1.0};
+  s.gain_scales = {1.0};
+  const std::vector<SweepRow> a = RunSweep(s, {0, 2}, 1), b = RunSweep(s, {1, 2}, 1);
+  // The preset sweep says so.
+  const SweepShardFile pa = SweepRowsFromCsv(SweepRowsToCsv(MetaOf(s, {0, 2}), a), "pa");
+  CHECK(pa.meta.plant == kPresetSweepPlant);
+  CHECK(pa.meta.designs.empty());
+  // A --design sweep's plant and files, with the characters the line's syntax uses.
+  SweepMeta ma = MetaOf(s, {0, 2}), mb = MetaOf(s, {1, 2});
+  ma.plant = mb.plant = "fits/my model;1%.json";
+  ma.designs = mb.designs = {"d/pid notch.json"};
+  const std::string ta = SweepRowsToCsv(ma, a), tb = SweepRowsToCsv(mb, b);
+  CHECK_THAT(ta.substr(0, ta.find('\n')),
+             Catch::EndsWith(" plant=fits/my%20model%3B1%25.json designs=d/pid%20notch.json"));
+  const SweepShardFile fa = SweepRowsFromCsv(ta, "a"), fb = SweepRowsFromCsv(tb, "b");
+  CHECK(fa.meta.plant == "fits/my model;1%.json");
+  CHECK(fa.meta.designs == std::vector<std::string>{"d/pid notch.json"});
+  CHECK(MergeSweepShards({fa, fb}, 0).size() == a.size() + b.size());
+  // The merged file (sweep --merge writes the shards' meta as shard 0/1) names them too.
+  SweepMeta merged = fa.meta;
+  merged.shard = {0, 1};
+  const SweepShardFile fm =
+      SweepRowsFromCsv(SweepRowsToCsv(merged, MergeSweepShards({fa, fb}, 0)), "merged");
+  CHECK(fm.meta.plant == ma.plant);
+  CHECK(fm.meta.designs == ma.designs);
+  // Shards of another plant, other designs or the preset sweep are another run.
+  mb.plant = "other.json";
+  CHECK_THROWS_WITH(
+      MergeSweepShards({fa, SweepRowsFromCsv(SweepRowsToCsv(mb, b), "b2")}, 0),
+      Catch::Contains("b2") && Catch::Contains("plant") && Catch::Contains("other.json"));
+  mb.plant = ma.plant;
+  mb.designs = {"d/other.json"};
+  CHECK_THROWS_WITH(MergeSweepShards({fa, SweepRowsFromCsv(SweepRowsToCsv(mb, b), "b3")}, 0),
+                    Catch::Contains("designs"));
+  CHECK_THROWS_AS(
+      MergeSweepShards({fa, SweepRowsFromCsv(SweepRowsToCsv(MetaOf(s, {1, 2}), b), "b4")}, 0),
+      InputError);
+  // A malformed escape is named.
+  std::string bad = ta;
+  bad.replace(bad.find("%20"), 3, "%2");
+  CHECK_THROWS_WITH(SweepRowsFromCsv(bad, "bad"),
+                    Catch::Contains("plant") && Catch::Contains("hex"));
+}
+
 TEST_CASE("a model sweep's default reference: each design's period, pid-notch the longest") {
   const std::string stage = "paper-noncausal-fir";
   ModelSweep m;
