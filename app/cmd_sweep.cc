@@ -180,8 +180,9 @@ void RegisterSweep(CLI::App& app) {
       meta.shard = {0, 1};  // the merged file is the whole sweep, itself mergeable
       std::string designs;
       for (const std::string& d : meta.designs) designs += (designs.empty() ? "" : ", ") + d;
-      std::printf("plant %s, designs %s (from the shards)\n", meta.plant.c_str(),
-                  meta.designs.empty() ? kPresetSweepPlant : designs.c_str());
+      std::printf("plant %s, designs %s (from the shards)\n",
+                  meta.plant.empty() ? kPresetSweepText : meta.plant.c_str(),
+                  meta.designs.empty() ? kPresetSweepText : designs.c_str());
     } else if (!a->designs.empty()) {
       ModelSweep m = ReadModelSweep(a->designs, a->plant);
       m.axes = DefaultSweep();

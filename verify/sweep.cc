@@ -451,13 +451,13 @@ const std::vector<std::string> kMetaKeys{
     "periods",     "shard",        "points",       "variants", "freq_scales", "zeta_scales",
     "gain_scales", "extra_delays", "noise_std_um", "plant",    "designs"};
 
-// A file name in the space-separated metadata line: ' ', '%', ';' and control characters
-// as %XX (Decode inverts it).
+// A file name in the space-separated metadata line: ' ', '%', ';', '(' and control
+// characters as %XX (Decode inverts it), so that no name reads as kPresetSweepText.
 std::string Encode(const std::string& s) {
   static const char* kHex = "0123456789ABCDEF";
   std::string out;
   for (unsigned char c : s)
-    if (c <= ' ' || c == '%' || c == ';' || c == 0x7f)
+    if (c <= ' ' || c == '%' || c == ';' || c == '(' || c == 0x7f)
       out += std::string("%") + kHex[c >> 4] + kHex[c & 15];
     else
       out += static_cast<char>(c);
@@ -484,7 +484,6 @@ std::string Decode(const std::string& s, const std::string& file, const std::str
   }
   return out;
 }
-constexpr const char* kPresetDesigns = "(presets)";
 
 SweepMeta ParseMeta(const std::string& line, const std::string& file) {
   std::string expect = kMetaPrefix;
@@ -538,10 +537,11 @@ SweepMeta ParseMeta(const std::string& line, const std::string& file) {
       m.spec.noise_std_um = doubles();
     } else if (key == "plant") {
       if (v.empty())
-        throw InputError(file, 1, key, "is empty: a preset, a model file or (presets)");
-      m.plant = Decode(v, file, key);
+        throw InputError(file, 1, key,
+                         "is empty: a preset, a model file or " + std::string(kPresetSweepText));
+      if (v != kPresetSweepText) m.plant = Decode(v, file, key);
     } else if (key == "designs") {
-      if (v != kPresetDesigns)
+      if (v != kPresetSweepText)
         for (const std::string& d : Split(v, ';')) m.designs.push_back(Decode(d, file, key));
     } else {
       m.spec.extra_delays.clear();
@@ -561,9 +561,9 @@ std::string MetaLine(const SweepMeta& m) {
      << " zeta_scales=" << JoinValues(m.spec.zeta_scales)
      << " gain_scales=" << JoinValues(m.spec.gain_scales)
      << " extra_delays=" << JoinValues(m.spec.extra_delays)
-     << " noise_std_um=" << JoinValues(m.spec.noise_std_um) << " plant=" << Encode(m.plant)
-     << " designs=";
-  if (m.designs.empty()) os << kPresetDesigns;
+     << " noise_std_um=" << JoinValues(m.spec.noise_std_um)
+     << " plant=" << (m.plant.empty() ? kPresetSweepText : Encode(m.plant)) << " designs=";
+  if (m.designs.empty()) os << kPresetSweepText;
   for (size_t i = 0; i < m.designs.size(); ++i) os << (i ? ";" : "") << Encode(m.designs[i]);
   return os.str();
 }
@@ -699,7 +699,8 @@ std::vector<SweepRow> MergeSweepShards(const std::vector<SweepShardFile>& shards
       differ("extra_delays", JoinValues(a.extra_delays), JoinValues(b.extra_delays));
     if (a.noise_std_um != b.noise_std_um)
       differ("noise_std_um", JoinValues(a.noise_std_um), JoinValues(b.noise_std_um));
-    if (s.meta.plant != ref.meta.plant) differ("plant", ref.meta.plant, s.meta.plant);
+    auto plant = [](const SweepMeta& m) { return m.plant.empty() ? kPresetSweepText : m.plant; };
+    if (s.meta.plant != ref.meta.plant) differ("plant", plant(ref.meta), plant(s.meta));
     if (s.meta.designs != ref.meta.designs)
       differ("designs", Join(ref.meta.designs, ';'), Join(s.meta.designs, ';'));
     if (s.meta.points != ref.meta.points)

@@ -117,14 +117,14 @@ std::vector<SweepRow> RunModelSweep(const ModelSweep& m, Shard shard, int thread
 //     noise_std_um=0 plant=(presets) designs=(presets)         (one line in the file)
 // points counts the whole sweep (every shard). plant and designs name what was swept: a
 // --design sweep's --plant text (a preset's name or a model file) and design files as given
-// (a space, '%' or ';' in them written as %20, %25, %3B), or kPresetSweepPlant for the
-// preset sweep (each variant's preset design on its own stage).
-inline constexpr const char* kPresetSweepPlant = "(presets)";
+// (a space, '%', ';' or '(' in them written as %20, %25, %3B, %28), or kPresetSweepText for
+// the preset sweep (each variant's preset design on its own stage).
+inline constexpr const char* kPresetSweepText = "(presets)";
 struct SweepMeta {
   SweepSpec spec;  // variants filled in
   Shard shard;
   long points = 0;
-  std::string plant = kPresetSweepPlant;
+  std::string plant;                 // "": the preset sweep's stages
   std::vector<std::string> designs;  // empty: the preset designs
 };
 SweepMeta MetaOf(const SweepSpec& s, Shard shard);

@@ -372,18 +372,21 @@ TEST_CASE("a shard records the plant and designs it swept, and a merge keeps and
   const std::vector<SweepRow> a = RunSweep(s, {0, 2}, 1), b = RunSweep(s, {1, 2}, 1);
   // The preset sweep says so.
   const SweepShardFile pa = SweepRowsFromCsv(SweepRowsToCsv(MetaOf(s, {0, 2}), a), "pa");
-  CHECK(pa.meta.plant == kPresetSweepPlant);
+  CHECK(pa.meta.plant.empty());
   CHECK(pa.meta.designs.empty());
+  CHECK_THAT(SweepRowsToCsv(MetaOf(s, {0, 2}), a),
+             Catch::Contains(" plant=(presets) designs=(presets)\n"));
   // A --design sweep's plant and files, with the characters the line's syntax uses.
   SweepMeta ma = MetaOf(s, {0, 2}), mb = MetaOf(s, {1, 2});
   ma.plant = mb.plant = "fits/my model;1%.json";
-  ma.designs = mb.designs = {"d/pid notch.json"};
+  ma.designs = mb.designs = {"d/pid notch.json", "(presets)"};  // a file named so, too
   const std::string ta = SweepRowsToCsv(ma, a), tb = SweepRowsToCsv(mb, b);
   CHECK_THAT(ta.substr(0, ta.find('\n')),
-             Catch::EndsWith(" plant=fits/my%20model%3B1%25.json designs=d/pid%20notch.json"));
+             Catch::EndsWith(" plant=fits/my%20model%3B1%25.json "
+                             "designs=d/pid%20notch.json;%28presets)"));
   const SweepShardFile fa = SweepRowsFromCsv(ta, "a"), fb = SweepRowsFromCsv(tb, "b");
   CHECK(fa.meta.plant == "fits/my model;1%.json");
-  CHECK(fa.meta.designs == std::vector<std::string>{"d/pid notch.json"});
+  CHECK(fa.meta.designs == ma.designs);
   CHECK(MergeSweepShards({fa, fb}, 0).size() == a.size() + b.size());
   // The merged file (sweep --merge writes the shards' meta as shard 0/1) names them too.
   SweepMeta merged = fa.meta;
