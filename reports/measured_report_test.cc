@@ -115,6 +115,8 @@ void RunCase(const Case& c) {
               << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
               << " s");
   CHECK(out.figures >= kMinFigures);
+  // Beside them, one Bode figure of each design and its loop.
+  CHECK(out.figures >= kMinFigures + static_cast<int>(Variants().size()));
   // Title and configuration describe the user's data and what ran, not the presets.
   const std::string md = Slurp(out.out_dir + "/summary.md");
   CHECK_THAT(md, Catch::StartsWith("# Repetitive control of the user's plant") &&
