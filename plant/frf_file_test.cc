@@ -18,13 +18,14 @@ using namespace rcbench;
 namespace {
 
 // Two readings of one response in different column conventions differ by the rounding of
-// the conversions (dB and degrees, rad/s, 17 digits): ~1e-15 relative per point. Fitted at
-// the plant's own order (8/8), LM (analytic SOS Jacobian, plant/rational_fit.cc) ends within
-// 1e-8 of one optimum from each reading: measured 9.4e-9 on the response and 2.5e-8 on
-// the denominator's coefficients for the dB/degree file, each reading converged to its
-// tolerances. The bound is that resolution with a margin of about 1.2; issue 26's 1e-9 is
-// not met by this LM (a broken unit conversion differs by O(1) and still fails).
-constexpr double kSameFitRelTol = 3e-8;
+// the conversions (dB and degrees, rad/s, 17 digits): measured at most 6.4e-16 relative per
+// point. Fitted at the plant's own order (8/8), the fit (LM, then its Gauss-Newton polish,
+// plant/rational_fit.cc) moves the optimum by that perturbation times its sensitivity:
+// measured 1.9e-13 on the response and 4e-15 on the denominator's coefficients, an
+// amplification of about 300. Issue 26's 1e-9 leaves a factor 5000 for other data and
+// platforms; LM alone (stopped by the cost's change) ends 9.4e-9 and 2.1e-8 apart and fails
+// it, as does a broken unit conversion (O(1)).
+constexpr double kSameFitRelTol = 1e-9;
 // A value read from a 17-digit file and converted once (pow, polar): a few ulps.
 constexpr double kConversionRelTol = 1e-13;
 
@@ -158,7 +159,9 @@ TEST_CASE("frf file: the four column conventions give the same data and the same
   const RationalFitResult uniform = FitRational(flat, {.num_order = 8, .den_order = 8});
   double diff = 0.0;
   for (double f : m.f_hz) diff = std::max(diff, RelDiff(uniform.model.AtHz(f), ref.model.AtHz(f)));
-  CHECK(diff > 1e3 * kSameFitRelTol);
+  // Another fit, not round-off: measured 9 (max relative difference of the responses).
+  constexpr double kOtherFitRel = 0.1;
+  CHECK(diff > kOtherFitRel);
 }
 
 TEST_CASE("frf file: coherence gives |G|^2 (1 - gamma^2) / (n_d gamma^2)") {

@@ -289,6 +289,58 @@ class FitCost final : public ceres::CostFunction {
   std::vector<C> zb_, z1_;  // z^-(d+q) per point and q; z^-1 per point
 };
 
+// Gauss-Newton steps after LM, on the same residuals and analytic Jacobian. LM accepts a
+// step and stops by the change of the cost, which resolves the optimum only to about
+// sqrt(eps) along its weakest direction: a displacement delta changes the cost by
+// 1/2 |J delta|^2, below the cost's round-off (~4e-14 relative, measured) once delta is
+// ~1e-8. A Gauss-Newton step -J^+ r (column-scaled, pivoted QR) is computed from the
+// residuals, not from the cost's change, so the steps contract (linearly, at the rate the
+// nonzero residual's curvature sets) down to round-off times J's conditioning
+// (docs/identification.md). Steps are taken while their norm shrinks, at most
+// kPolishSteps; a first step above kPolishMaxRelStep of the parameters' norm (LM stopped
+// far from a stationary point: its iteration cap) or a step leaving the reflection bounds
+// ends the polish. Returns the steps taken; b and theta are updated in place.
+// The linear contraction measured on the four-convention test, 0.12 per step, takes 1e-8 to
+// 1e-15 in 8 steps; 20 leaves room for a slower rate (a larger residual).
+constexpr int kPolishSteps = 20;
+// LM's stopping point is within ~sqrt(eps) = 1.5e-8 of the optimum relative to the
+// parameters in a well-scaled direction; 1e-6 allows a weakest direction 100 x worse.
+constexpr double kPolishMaxRelStep = 1e-6;
+int PolishGaussNewton(const ceres::CostFunction& cf, int m, int n, Poly& b,
+                      std::vector<double>& theta) {
+  const int nr = cf.num_residuals(), mb = m + 1, np = mb + n;
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMajor jb(nr, mb), jt(nr, std::max(n, 1));
+  Eigen::VectorXd res(nr);
+  Eigen::MatrixXd j(nr, np);
+  double x_norm = 0.0;
+  for (double v : b) x_norm += v * v;
+  for (double v : theta) x_norm += v * v;
+  x_norm = std::sqrt(x_norm);
+  double last_step = kPolishMaxRelStep * x_norm;
+  int steps = 0;
+  for (; steps < kPolishSteps; ++steps) {
+    const double* params[2] = {b.data(), theta.data()};
+    double* jac[2] = {jb.data(), jt.data()};
+    if (!cf.Evaluate(params, res.data(), jac)) break;
+    j.leftCols(mb) = jb;
+    if (n > 0) j.rightCols(n) = jt.leftCols(n);
+    Eigen::VectorXd scale = j.colwise().norm().transpose();
+    for (int q = 0; q < np; ++q) scale(q) = scale(q) > 0.0 ? 1.0 / scale(q) : 1.0;
+    const Eigen::MatrixXd js = j * scale.asDiagonal();
+    const Eigen::VectorXd dx = -(scale.asDiagonal() * js.colPivHouseholderQr().solve(res));
+    const double step = dx.norm();
+    if (!dx.allFinite() || !(step < last_step)) break;
+    bool inside = true;
+    for (int q = 0; q < n; ++q) inside = inside && std::abs(theta[q] + dx(mb + q)) <= kMaxTheta;
+    if (!inside) break;
+    for (int q = 0; q < mb; ++q) b[q] += dx(q);
+    for (int q = 0; q < n; ++q) theta[q] += dx(mb + q);
+    last_step = step;
+  }
+  return steps;
+}
+
 const char* TerminationName(ceres::TerminationType t) { return ceres::TerminationTypeToString(t); }
 
 struct Candidate {
@@ -435,6 +487,25 @@ Candidate FitFixedOrders(const Points& pts, double ts, int m, int n, const Ratio
     } else {
       r.final_cost = sum.final_cost;
       msg << "LM: " << sum.message << "; ";
+      // The polish is kept unless the cost rose beyond its round-off: on the FRF test's 8/8
+      // fit the cost's evaluations scatter by ~4e-14 relative while the parameters move by
+      // 1e-14 to 1e-8 (measured), so a cost comparison cannot rank those points; 1e-12 is 25 x
+      // that scatter. Where the evaluations scatter more (measured 1e-9 at order 15 of the
+      // 8-mode data, linear condition 1e8) the polish is discarded and LM's result stands.
+      constexpr double kCostRoundoffRel = 1e-12;
+      const Poly b_lm = b;
+      const std::vector<double> t_lm = theta;
+      const double lm_cost = Cost(b, DenFromTheta(theta, n, nullptr), best_d, pts);
+      const int steps = PolishGaussNewton(*cf, m, n, b, theta);
+      if (steps > 0) {
+        const double polished = Cost(b, DenFromTheta(theta, n, nullptr), best_d, pts);
+        if (polished <= lm_cost * (1.0 + kCostRoundoffRel)) {
+          msg << "Gauss-Newton polish: " << steps << " steps; ";
+        } else {
+          b = b_lm, theta = t_lm;
+          msg << "Gauss-Newton polish discarded (cost rose); ";
+        }
+      }
     }
   }
   r.model.num = b;

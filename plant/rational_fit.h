@@ -1,9 +1,9 @@
 // Rational fit G(z) = z^-d B(z^-1) / A(z^-1) to frequency-response data: linear initial
 // values (Levy, then Sanathanan-Koerner iterations in the z^-k basis, column-scaled and
-// solved by pivoted QR), then
-// Ceres Levenberg-Marquardt on Re/Im residuals weighted by 1/sigma with A kept stable and
-// factored (second-order sections in reflection coefficients k = tanh(theta), |k| < 1;
-// analytic Jacobian). Orders not given are searched from 1 up until the criterion stops
+// solved by pivoted QR), then Ceres Levenberg-Marquardt on Re/Im residuals weighted by
+// 1/sigma with A kept stable and factored (second-order sections in reflection coefficients
+// k = tanh(theta), |k| < 1; analytic Jacobian), then Gauss-Newton steps from LM's result to
+// the stationary point. Orders not given are searched from 1 up until the criterion stops
 // improving (kOrderSearchPatience), at most kMaxFitOrder (docs/identification.md).
 //   RationalFitResult r = FitRational(etfe, {});  // orders by BIC
 //   if (r.order_cap_reached) warn(r.order_cap_warning);
