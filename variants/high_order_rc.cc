@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -400,35 +401,86 @@ double WorstRootBound(const ControllerDesign& d, const TransferFunction* g,
   return worst;
 }
 
-// standard-rc's design with Q's cut-off lowered (and the leads P1 = P2 following Q's delay,
-// QLeadSamples, within standard-rc's lead cap) until the sharp condition holds on g.
+// Q's cut-off is kept at or above kMinCutoffPerFundamental x fs/N while a lead can be found:
+// below the fundamental |Q| < 0.71 there and the memory cannot learn the reference (on
+// hdd-pzt, fs/N = 120 Hz, lowering Q alone reached 30 Hz: e_rms 63 % against standard-rc's
+// 11 %).
+constexpr double kMinCutoffPerFundamental = 1.0;
+// Where the leads P1 = P2 = Q's delay fail above that floor, P2's lead m2 is searched over
+// [m1 / kLeadSearchSpan, kLeadSearchSpan m1] (within m1 + m2 <= N - 1): the sharp
+// condition is tight where T = I G S is small inside Q's pass band, and there the phase of
+// P2 T decides it (the admissible a = Q P1 (1 - P2 T) narrows to a cusp at a = 1). On
+// hdd-pzt the best m2 was 97-103 against Q's delay 80-107 (measured over m2 = 0..419).
+constexpr double kLeadSearchSpan = 1.5;
+
+// standard-rc's design with Q's cut-off lowered (the leads P1 = P2 following Q's delay,
+// QLeadSamples, within standard-rc's lead cap) until the sharp condition holds on g; where
+// that needs Q below the floor, the cut-offs above it again with P2's lead searched; and
+// only if no lead holds there either, Q below the floor with P1 = P2.
 ControllerDesign FitHighOrder(const ControllerDesign& standard, HighOrderWeights weights,
                               const TransferFunction* g) {
-  StandardRcSpec s = SpecOf(standard);
+  const StandardRcSpec s0 = SpecOf(standard);
   const std::vector<double> w = HighOrderWeightsOf(weights);
-  ControllerDesign d = standard;
-  for (int step = 0; step <= kFitSteps; ++step) {
+  const double floor_hz = kMinCutoffPerFundamental / (s0.period_samples * s0.sample_period_s);
+  auto design_at = [&](int step, int m2) {
+    StandardRcSpec s = s0;
     if (step > 0) {
-      s.q_cutoff_hz *= kFitStep;
+      for (int k = 0; k < step; ++k)
+        s.q_cutoff_hz *= kFitStep;  // as kFitStep^step, rounded per step
       // (18)'s rule at this Q, within m1 + m2 <= N - 1 (as standard-rc's design options).
       s.m1_samples = s.m2_samples =
           std::min(QLeadSamples(s.q_cutoff_hz, s.sample_period_s), (s.period_samples - 1) / 2);
-      d = DesignStandardRc(s);
-      d.notes = standard.notes;
     }
+    if (m2 >= 0) s.m2_samples = m2;
+    ControllerDesign d = step > 0 || m2 >= 0 ? DesignStandardRc(s) : standard;
+    d.notes = standard.notes;
+    return std::make_pair(d, s);
+  };
+  auto accept = [&](const ControllerDesign& d, const StandardRcSpec& s, int step, const char* how) {
+    ControllerDesign h = ToHighOrder(d, weights);
+    std::ostringstream os;
+    os << "Q: standard-rc's cut-off " << s0.q_cutoff_hz << " Hz lowered by " << kFitStep << "^"
+       << step << " to " << s.q_cutoff_hz << " Hz (leads P1 " << s.m1_samples << ", P2 "
+       << s.m2_samples << " samples" << how << ") until the sharp small-gain condition holds "
+       << (g ? "on the plant model" : "for the memory alone (no model)");
+    h.notes.push_back(os.str());
+    return h;
+  };
+  // Phase 1: P1 = P2 = Q's delay, down to the floor.
+  int step = 0;
+  for (; step <= kFitSteps; ++step) {
+    const auto [d, s] = design_at(step, -1);
+    if (s.q_cutoff_hz < floor_hz) break;
+    if (WorstRootBound(d, g, w) < kFitBound) return accept(d, s, step, "");
+  }
+  // Phase 2: the same cut-offs with P2's lead searched.
+  for (int k = 0; k < step; ++k) {
+    const int m1 = design_at(k, -1).second.m1_samples;
+    const int lo = static_cast<int>(std::floor(m1 / kLeadSearchSpan));
+    const int hi =
+        std::min(static_cast<int>(std::ceil(kLeadSearchSpan * m1)), s0.period_samples - 1 - m1);
+    double best = std::numeric_limits<double>::infinity();
+    int best_m2 = -1;
+    for (int m2 = lo; m2 <= hi; ++m2) {
+      const double b = WorstRootBound(design_at(k, m2).first, g, w);
+      if (b < best) best = b, best_m2 = m2;
+    }
+    if (best < kFitBound) {
+      const auto [d, s] = design_at(k, best_m2);
+      return accept(d, s, k, ", P2's lead searched");
+    }
+  }
+  // Phase 3: below the floor, P1 = P2.
+  for (; step <= kFitSteps; ++step) {
+    const auto [d, s] = design_at(step, -1);
     if (WorstRootBound(d, g, w) < kFitBound) {
-      ControllerDesign h = ToHighOrder(d, weights);
-      std::ostringstream os;
-      os << "Q: standard-rc's cut-off " << Spec(standard, "q_cutoff_hz") << " Hz lowered by "
-         << kFitStep << "^" << step << " to " << s.q_cutoff_hz << " Hz (leads " << s.m1_samples
-         << " samples) until the sharp small-gain condition holds "
-         << (g ? "on the plant model" : "for the memory alone (no model)");
-      h.notes.push_back(os.str());
+      ControllerDesign h = accept(d, s, step, "");
+      h.notes.push_back("Q's cut-off is below fs/N: the memory does not pass the fundamental");
       return h;
     }
   }
   throw std::invalid_argument("DesignHighOrderRc: no Q cut-off below " +
-                              std::to_string(Spec(standard, "q_cutoff_hz")) +
+                              std::to_string(s0.q_cutoff_hz) +
                               " Hz meets the sharp small-gain condition");
 }
 

@@ -134,6 +134,25 @@ TEST_CASE("high-order-rc designs on every stage from standard-rc's specification
   CHECK(d.spec.at("order") == 2.0);
 }
 
+TEST_CASE("high-order-rc on hdd-pzt keeps Q above fs/N and learns the fundamental",
+          "[high_order_rc]") {
+  // hdd-pzt: fs/N = 120 Hz. Lowering Q alone with P1 = P2 needs Q at 30 Hz there; the rule
+  // keeps Q at or above fs/N and searches P2's lead instead (docs/variants.md).
+  const ControllerDesign d = DesignFromPreset("high-order-rc", "hdd-pzt");
+  const ControllerDesign s = DesignFromPreset("standard-rc", "hdd-pzt");
+  const double f0 = 1.0 / (d.period_samples * d.sample_period_s);
+  CHECK(d.spec.at("q_cutoff_hz") >= f0);
+  const TransferFunction g = ToTransferFunction(ModalDiscrete(GetPlantPreset("hdd-pzt").spec));
+  auto e_over_r = [&](const ControllerDesign& c, double f) {
+    return std::abs(1.0 / (1.0 + ControllerLaw(c).AtHz(f) * g.AtHz(f)));
+  };
+  const double ho = e_over_r(d, f0), st = e_over_r(s, f0);
+  INFO("|E/R(fs/N)|: high-order-rc " << ho << ", standard-rc " << st);
+  // Measured 0.383 (standard-rc 0.254); Q at 30 Hz gave 0.961, no learning at all.
+  constexpr double kFundamentalErrorBound = 0.5;
+  CHECK(ho < kFundamentalErrorBound);
+}
+
 TEST_CASE("high-order-rc designs from measured data: the fitted model decides Q",
           "[high_order_rc]") {
   const PlantPreset pp = GetPlantPreset("paper-noncausal-fir");
