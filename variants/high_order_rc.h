@@ -38,7 +38,8 @@ ControllerDesign DesignHighOrderRc(const HighOrderRcSpec& spec);
 
 // The variant on a stage: standard-rc's design there (StandardRcPresetSpec) with Q's
 // cut-off lowered by factors of 0.9, the leads following Q's delay, until the sharp
-// small-gain condition holds on the stage's model (docs/variants.md, high-order-rc).
+// small-gain condition holds on the stage's model; Q stays at or above fs/N while a searched
+// P2 lead can make it hold there (docs/variants.md, high-order-rc).
 ControllerDesign DesignHighOrderRcOnStage(const std::string& stage, HighOrderWeights weights);
 
 // The roots' bound of the structure's sharp small-gain condition: the largest |mu| over the
