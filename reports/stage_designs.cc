@@ -8,6 +8,7 @@
 #include "reports/context.h"
 #include "reports/util.h"
 #include "reports/variant_style.h"
+#include "variants/design_file.h"
 #include "variants/fir_inverse_rc.h"
 #include "variants/inverse_presets.h"
 #include "variants/presets.h"
@@ -36,7 +37,7 @@ std::string BlockSummary(const ControllerDesign& d) {
 
 std::string GainSummary(const ControllerDesign& d) {
   std::string s;
-  for (const auto& [k, v] : d.gains) {
+  for (const auto& [k, v] : GainEntries(d)) {
     if (!std::isfinite(v)) continue;
     s += (s.empty() ? "" : ", ") + k + " = " + FormatNumber(v, 4);
   }

@@ -17,8 +17,7 @@ namespace rcbench::testing {
 // The probe grows to ~1e11, far beyond any stage's actuator range (a preset design clips
 // at +-10 V): probe a design's linear law without its limits.
 inline ControllerDesign WithoutActuatorRange(ControllerDesign d) {
-  d.gains.erase("u_min_v");
-  d.gains.erase("u_max_v");
+  d.limits = {};
   return d;
 }
 

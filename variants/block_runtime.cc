@@ -184,14 +184,11 @@ ActuatorLimits ActuatorLimits::Checked(double u_min_v, double u_max_v) {
 }
 
 ActuatorLimits ActuatorLimits::FromDesign(const ControllerDesign& d) {
-  const ActuatorLimits none;
-  return Checked(d.Gain("u_min_v", none.u_min_v), d.Gain("u_max_v", none.u_max_v));
+  return ActuatorLimits::Checked(d.limits.u_min_v, d.limits.u_max_v);
 }
 
 void SetActuatorLimits(ControllerDesign& d, double u_min_v, double u_max_v) {
-  ActuatorLimits::Checked(u_min_v, u_max_v);
-  if (std::isfinite(u_min_v)) d.gains["u_min_v"] = u_min_v;
-  if (std::isfinite(u_max_v)) d.gains["u_max_v"] = u_max_v;
+  d.limits = ActuatorLimits::Checked(u_min_v, u_max_v);
 }
 
 }  // namespace rcbench

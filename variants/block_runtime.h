@@ -133,24 +133,11 @@ class MemoryFir {
   bool round_input_ = false;  // float precision, partitioned
 };
 
-// Actuator limits from gains "u_min_v" / "u_max_v" (absent = +-infinity).
-// Throws std::invalid_argument unless u_min_v < u_max_v.
-struct ActuatorLimits {
-  double u_min_v = -std::numeric_limits<double>::infinity();
-  double u_max_v = std::numeric_limits<double>::infinity();
-  static ActuatorLimits FromDesign(const ControllerDesign& d);
-  // Throws std::invalid_argument unless u_min_v < u_max_v (NaN fails; so does u_min_v = 5
-  // with u_max_v = -inf, which dropping the infinite bound would have hidden).
-  static ActuatorLimits Checked(double u_min_v, double u_max_v);
-  bool limited() const noexcept { return std::isfinite(u_min_v) || std::isfinite(u_max_v); }
-};
-
 // Throws std::invalid_argument naming `what` if a tap is not finite (taps scaled by
 // 1 / den[0] can overflow although every coefficient of the design is finite).
 void CheckFiniteTaps(const std::vector<double>& taps, const std::string& what);
 
-// Validates a spec's limits (ActuatorLimits::Checked) and stores the finite ones in
-// d.gains as "u_min_v" / "u_max_v".
+// Validates a spec's limits (ActuatorLimits::Checked) and stores them in d.limits.
 void SetActuatorLimits(ControllerDesign& d, double u_min_v, double u_max_v);
 
 // Shared per-sample bookkeeping: fault counting, command hold, clipping, and the

@@ -67,14 +67,15 @@ TEST_CASE("BlockFilter realises gains, delays, FIRs and IIRs like their transfer
                     Catch::Contains("overflows"));
 }
 
-TEST_CASE("SetActuatorLimits: validates the raw limits, stores the finite ones",
+TEST_CASE("SetActuatorLimits: validates the raw limits, stores them in the design",
           "[block_runtime]") {
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   ControllerDesign d;
   SetActuatorLimits(d, -inf, 2.0);
-  CHECK(d.gains.count("u_min_v") == 0);
-  CHECK(d.gains.at("u_max_v") == 2.0);
+  CHECK(d.limits.u_min_v == -inf);
+  CHECK(d.limits.u_max_v == 2.0);
+  CHECK(d.gains.empty());
   CHECK(ActuatorLimits::FromDesign(d).u_max_v == 2.0);
   // Dropping the infinite bound would leave [5, inf): reject the spec itself.
   CHECK_THROWS_WITH(SetActuatorLimits(d, 5.0, -inf), Catch::Contains("need u_min_v < u_max_v"));
@@ -110,7 +111,7 @@ TEST_CASE("StepGuard: fault counting, hold, clipping and the freeze flag", "[blo
   CHECK(g.Freeze(-0.1));
   CHECK(g.Emit(std::numeric_limits<double>::quiet_NaN()) == -1.0);  // never non-finite
   ControllerDesign d;
-  d.gains = {{"u_min_v", 1.0}, {"u_max_v", 1.0}};
+  d.limits = {1.0, 1.0};
   CHECK_THROWS_WITH(ActuatorLimits::FromDesign(d), Catch::Contains("u_min_v < u_max_v"));
 }
 

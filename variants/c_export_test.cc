@@ -305,8 +305,7 @@ ControllerDesign Limited(ControllerDesign d, const ModalSpec& stage) {
   const Run free = ClosedLoop(d, stage);
   double peak = 0.0;
   for (double u : free.u) peak = std::max(peak, std::abs(u));
-  d.gains["u_min_v"] = -0.7 * peak;
-  d.gains["u_max_v"] = 0.7 * peak;
+  d.limits = {-0.7 * peak, 0.7 * peak};
   return d;
 }
 

@@ -40,11 +40,6 @@ bool ControllerDesign::HasBlock(const std::string& name) const {
   return false;
 }
 
-double ControllerDesign::Gain(const std::string& name, double fallback) const {
-  const auto it = gains.find(name);
-  return it == gains.end() ? fallback : it->second;
-}
-
 TransferFunction ControllerLaw(const ControllerDesign& d) {
   return FindStructure(d.structure).law(d);
 }

@@ -12,17 +12,21 @@
 //
 // Discrete semantics: u[n] may depend on e[n] (controllers may have feedthrough; the
 // plant has none), but every memory loop is strictly causal (no lag-0 tap).
-// Optional actuator limits: gains "u_min_v" / "u_max_v" (absent = unlimited); the command
-// is clipped and each variant applies the anti-windup scheme written in docs/variants.md.
+// Optional actuator limits: ControllerDesign::limits (infinite = unlimited; design.json
+// writes the finite ones as gains "u_min_v" / "u_max_v"); the command is clipped and each
+// variant applies the anti-windup scheme written in docs/variants.md.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "core/transfer_function.h"
+#include "variants/fir_design.h"
 
 namespace rcbench {
 
@@ -41,6 +45,20 @@ struct NamedBlock {
 };
 
 struct ControllerDesign;
+
+// The actuator's command range in volts; an infinite bound is no limit.
+struct ActuatorLimits {
+  double u_min_v = -std::numeric_limits<double>::infinity();
+  double u_max_v = std::numeric_limits<double>::infinity();
+  // Throws std::invalid_argument unless u_min_v < u_max_v (NaN fails; so does u_min_v = 5
+  // with u_max_v = -inf, which dropping the infinite bound would have hidden).
+  static ActuatorLimits Checked(double u_min_v, double u_max_v);
+  // d.limits, checked (variants/block_runtime.cc).
+  static ActuatorLimits FromDesign(const ControllerDesign& d);
+  bool limited() const noexcept { return std::isfinite(u_min_v) || std::isfinite(u_max_v); }
+  bool operator==(const ActuatorLimits&) const = default;
+};
+
 // Throws std::invalid_argument naming the variant, block and coefficient if a block holds a
 // coefficient above kMaxCoefficientRatio x |den[0]| (core/transfer_function.h): every design
 // function ends with it, so that an accepted design always reads back from design.json.
@@ -51,15 +69,20 @@ struct ControllerDesign {
   std::string structure;  // a name of the structure registry (variants/structure.h)
   double sample_period_s = 1e-4;
   int period_samples = 0;               // N; 0 for pid-notch
-  std::map<std::string, double> gains;  // scalar gains, e.g. {"K", 0.3}, "u_min_v", "u_max_v"
-  std::map<std::string, double> spec;   // the specification it was designed from (for reports)
+  std::map<std::string, double> gains;  // scalar gains, e.g. {"K", 0.3}
+  ActuatorLimits limits;                // unlimited by default
+  // The specification it was designed from (for reports): its numbers, its window choices
+  // (e.g. "window", "h1_window") and its on/off choices ("notch"). design.json writes all
+  // three in one "spec" object of numbers; the variant's schema says which key is which
+  // (variants/design_schema.h).
+  std::map<std::string, double> spec;
+  std::map<std::string, Window> spec_windows;
+  std::map<std::string, bool> spec_switches;
   std::vector<NamedBlock> blocks;
   std::vector<std::string> notes;  // interpretations and diagnostics of the design
 
   const TransferFunction& Block(const std::string& name) const;  // throws if absent
   bool HasBlock(const std::string& name) const;
-  // gains[name] if present, otherwise fallback.
-  double Gain(const std::string& name, double fallback) const;
 };
 
 // C(z) of the structure equation, as one (possibly long) transfer function. Exact common

@@ -102,13 +102,13 @@ void CheckKeys(const Json& j, const std::string& file, const std::string& where,
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-void CheckSpecRanges(const ControllerDesign& d, const DesignSchema& schema,
-                     const std::string& file) {
+void CheckSpecRanges(const ControllerDesign& d, const DesignFileValues& spec,
+                     const DesignSchema& schema, const std::string& file) {
   const double nyquist = 0.5 / d.sample_period_s;
   const auto bound = [](double x) { return FormatForMessage(x); };
   for (const SpecRange& r : schema.ranges) {
-    const auto it = d.spec.find(r.key);
-    if (it == d.spec.end()) continue;
+    const auto it = spec.find(r.key);
+    if (it == spec.end()) continue;
     const double v = it->second, hi = r.nyquist ? nyquist : r.hi;
     const bool ok = (r.lo_open ? v > r.lo : v >= r.lo) && (r.hi_open ? v < hi : v <= hi) &&
                     (!r.whole || v == std::floor(v));
@@ -157,12 +157,51 @@ long FirstNonzero(const Poly& p) {
   return -1;
 }
 
+// The gains keys of the actuator limits (ControllerDesign::limits inside the library).
+constexpr const char* kUMinKey = "u_min_v";
+constexpr const char* kUMaxKey = "u_max_v";
+
+// The kind of spec value `key` is in `schema` (SpecKind::kNumber without a row).
+SpecKind KindOf(const DesignSchema& schema, const std::string& key) {
+  for (const SpecRange& r : schema.ranges)
+    if (r.key == key) return r.kind;
+  return SpecKind::kNumber;
+}
+
+// The file's gains and spec numbers as typed members of `d`: the limits out of gains, the
+// window and on/off choices out of spec (their ranges are checked already).
+void ToTyped(const DesignFileValues& gains, const DesignFileValues& spec,
+             const DesignSchema& schema, ControllerDesign& d) {
+  for (const auto& [k, v] : gains) {
+    if (k == kUMinKey)
+      d.limits.u_min_v = v;
+    else if (k == kUMaxKey)
+      d.limits.u_max_v = v;
+    else
+      d.gains[k] = v;
+  }
+  for (const auto& [k, v] : spec) switch (KindOf(schema, k)) {
+      case SpecKind::kNumber:
+        d.spec[k] = v;
+        break;
+      case SpecKind::kWindow:
+        d.spec_windows[k] = static_cast<Window>(static_cast<int>(v));
+        break;
+      case SpecKind::kSwitch:
+        d.spec_switches[k] = v != 0.0;
+        break;
+    }
+}
+
 // The checks of a design against its variant that need no design computation: the key
 // sets, and every gain, spec value and the period that restates a block exactly (a lag, a
 // tap count) or through a PID term (kGainRelTol). Shapes (cut-offs, windows, notch
 // frequencies, ZPETC factors, the ETFE behind an FIR inverse) are not re-derived: they
-// depend on the design code's version and on data that is not in the file.
-void CheckAgainstVariant(const ControllerDesign& d, const std::string& file) {
+// depend on the design code's version and on data that is not in the file. `d` holds the
+// file's structure, rate, period and blocks; `gains` and `spec` are the file's numbers,
+// which this stores in d once they pass the ranges.
+void CheckAgainstVariant(ControllerDesign& d, const DesignFileValues& gains,
+                         const DesignFileValues& spec, const std::string& file) {
   const VariantDescriptor& variant = FindVariant(d.variant);
   const DesignSchema& schema = variant.schema;
   std::vector<std::string> all_blocks = schema.blocks;
@@ -180,19 +219,20 @@ void CheckAgainstVariant(const ControllerDesign& d, const std::string& file) {
       Fail(file, "blocks." + b,
            "is missing (a " + d.variant + " design has blocks " + block_list + ")");
   for (const auto& [section, map, allowed] :
-       {std::tuple{"gains", &d.gains, &schema.gains}, std::tuple{"spec", &d.spec, &schema.spec}})
+       {std::tuple{"gains", &gains, &schema.gains}, std::tuple{"spec", &spec, &schema.spec}})
     for (const auto& [k, v] : *map)
       if (!Has(*allowed, k))
         Fail(file, std::string(section) + "." + k,
              std::string("unknown key for variant '") + d.variant +
                  "' (allowed: " + Join(*allowed) + ")");
-  CheckSpecRanges(d, schema, file);
-  const auto lo = d.gains.find("u_min_v"), hi = d.gains.find("u_max_v");
-  if (lo != d.gains.end() && hi != d.gains.end() && !(lo->second < hi->second))
-    Fail(file, "gains.u_max_v",
-         "= " + FormatForMessage(hi->second) +
-             ", allowed above gains.u_min_v = " + FormatForMessage(lo->second));
-  if (variant.check_file) variant.check_file(DesignFileCheck(d, file));
+  CheckSpecRanges(d, spec, schema, file);
+  const auto lo = gains.find(kUMinKey), hi = gains.find(kUMaxKey);
+  if (lo != gains.end() && hi != gains.end() && !(lo->second < hi->second))
+    Fail(file, std::string("gains.") + kUMaxKey,
+         "= " + FormatForMessage(hi->second) + ", allowed above gains." + kUMinKey + " = " +
+             FormatForMessage(lo->second));
+  ToTyped(gains, spec, schema, d);
+  if (variant.check_file) variant.check_file(DesignFileCheck(d, gains, spec, file));
 }
 
 }  // namespace
@@ -202,7 +242,7 @@ void DesignFileCheck::Fail(const std::string& field, const std::string& what) co
 }
 
 const double* DesignFileCheck::Find(const std::string& section, const std::string& key) const {
-  const std::map<std::string, double>& m = section == "gains" ? d_.gains : d_.spec;
+  const DesignFileValues& m = section == "gains" ? gains_ : spec_;
   const auto it = m.find(key);
   return it == m.end() ? nullptr : &it->second;
 }
@@ -295,6 +335,20 @@ long DesignFileCheck::Fig2Memory() const {
   return h2_delay;
 }
 
+std::map<std::string, double> GainEntries(const ControllerDesign& d) {
+  std::map<std::string, double> m = d.gains;
+  if (std::isfinite(d.limits.u_min_v)) m[kUMinKey] = d.limits.u_min_v;
+  if (std::isfinite(d.limits.u_max_v)) m[kUMaxKey] = d.limits.u_max_v;
+  return m;
+}
+
+std::map<std::string, double> SpecEntries(const ControllerDesign& d) {
+  std::map<std::string, double> m = d.spec;
+  for (const auto& [k, w] : d.spec_windows) m[k] = static_cast<double>(static_cast<int>(w));
+  for (const auto& [k, on] : d.spec_switches) m[k] = on ? 1.0 : 0.0;
+  return m;
+}
+
 nlohmann::ordered_json DesignToJson(const ControllerDesign& d) {
   Json j;
   j["variant"] = d.variant;
@@ -302,9 +356,9 @@ nlohmann::ordered_json DesignToJson(const ControllerDesign& d) {
   j["sample_period_s"] = d.sample_period_s;
   j["period_samples"] = d.period_samples;
   j["gains"] = Json::object();
-  for (const auto& [k, v] : d.gains) j["gains"][k] = v;
+  for (const auto& [k, v] : GainEntries(d)) j["gains"][k] = v;
   j["spec"] = Json::object();
-  for (const auto& [k, v] : d.spec) j["spec"][k] = v;
+  for (const auto& [k, v] : SpecEntries(d)) j["spec"][k] = v;
   j["blocks"] = Json::object();
   for (const NamedBlock& b : d.blocks)
     j["blocks"][b.name] = Json{{"num", b.tf.num}, {"den", b.tf.den}, {"delay", b.tf.delay}};
@@ -331,8 +385,9 @@ ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::stri
   if (!(d.sample_period_s > 0.0)) Fail(file, "sample_period_s", "must be > 0 s");
   d.period_samples =
       Integer(Field(j, "period_samples", file, ""), file, "period_samples", 0, kMaxPeriodSamples);
-  d.gains = NumberMap(Field(j, "gains", file, ""), file, "gains");
-  if (j.contains("spec")) d.spec = NumberMap(j["spec"], file, "spec");
+  const DesignFileValues gains = NumberMap(Field(j, "gains", file, ""), file, "gains");
+  const DesignFileValues spec =
+      j.contains("spec") ? NumberMap(j["spec"], file, "spec") : DesignFileValues{};
   const Json& blocks = Field(j, "blocks", file, "");
   if (!blocks.is_object() || blocks.empty())
     Fail(file, "blocks", "must be a non-empty object of {num, den, delay}");
@@ -370,7 +425,7 @@ ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::stri
       d.notes.push_back(n.get<std::string>());
     }
   }
-  CheckAgainstVariant(d, file);
+  CheckAgainstVariant(d, gains, spec, file);
   return d;
 }
 

@@ -7,12 +7,20 @@
 //   WriteDesignFile("design.json", d);   ControllerDesign e = ReadDesignFile("design.json");
 #pragma once
 
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "variants/controller.h"
 
 namespace rcbench {
+
+// A design's "gains" and "spec" objects as design.json writes them (and reports show them):
+// gains with the finite actuator limits as "u_min_v" / "u_max_v"; spec with each window
+// choice as its Window index and each on/off choice as 1 or 0. Inside the library they
+// are typed members of ControllerDesign; these maps exist only for files and display.
+std::map<std::string, double> GainEntries(const ControllerDesign& d);
+std::map<std::string, double> SpecEntries(const ControllerDesign& d);
 
 nlohmann::ordered_json DesignToJson(const ControllerDesign& d);
 // Throws InputError naming `file` and the field (e.g. "blocks.Q.den") for a bad field, a

@@ -1,10 +1,12 @@
 #include "variants/design_file.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -13,6 +15,7 @@
 #include "variants/noncausal_fir_rc.h"
 #include "variants/pid_notch.h"
 #include "variants/presets.h"
+#include "variants/registry.h"
 #include "variants/standard_rc.h"
 
 namespace rcbench {
@@ -39,7 +42,10 @@ TEST_CASE("design files round-trip to the identical controller", "[design_file]"
   CHECK(e.sample_period_s == d.sample_period_s);
   CHECK(e.period_samples == d.period_samples);
   CHECK(e.gains == d.gains);
+  CHECK(e.limits == d.limits);
   CHECK(e.spec == d.spec);
+  CHECK(e.spec_windows == d.spec_windows);
+  CHECK(e.spec_switches == d.spec_switches);
   CHECK(e.notes == d.notes);
   REQUIRE(e.blocks.size() == d.blocks.size());
   for (std::size_t i = 0; i < d.blocks.size(); ++i) {
@@ -175,7 +181,10 @@ TEST_CASE("design files: every design the project writes reads back", "[design_f
     CAPTURE(d.variant);
     const ControllerDesign e = ParseDesignJson(DesignToJson(d).dump(2), "rt.json");
     CHECK(e.gains == d.gains);
+    CHECK(e.limits == d.limits);
     CHECK(e.spec == d.spec);
+    CHECK(e.spec_windows == d.spec_windows);
+    CHECK(e.spec_switches == d.spec_switches);
     CHECK(e.period_samples == d.period_samples);
   }
 }
@@ -363,6 +372,87 @@ TEST_CASE("design files: spec values outside their design function's range are r
     CHECK_THAT(e.what(), Catch::Contains("= -5") && Catch::Contains("(0, 5000) Hz") &&
                              Catch::Contains("DesignButterworth1"));
   }
+}
+
+TEST_CASE("design files: the actuator limits are the design's typed limits, gains in the file",
+          "[design_file]") {
+  const double inf = std::numeric_limits<double>::infinity();
+  PidNotchSpec pid = PidNotchPresetSpec("paper-noncausal-fir");
+  pid.u_min_v = -inf;
+  pid.u_max_v = 3.0;
+  const ControllerDesign d = DesignPidNotch(pid);
+  CHECK(d.limits.u_max_v == 3.0);
+  CHECK(d.gains.count("u_max_v") == 0);  // a limit is not a gain inside the library
+  const Json j = DesignToJson(d);
+  CHECK(j["gains"]["u_max_v"] == 3.0);
+  CHECK_FALSE(j["gains"].contains("u_min_v"));  // the infinite bound is not written
+  const ControllerDesign e = DesignFromJson(j, "d.json");
+  CHECK(e.limits.u_min_v == -inf);
+  CHECK(e.limits.u_max_v == 3.0);
+  CHECK(e.gains == d.gains);
+  // A limit written into a file reaches the controller: a large error clips at it.
+  Json k = j;
+  k["gains"]["u_min_v"] = -0.25;
+  k["gains"]["u_max_v"] = 0.5;
+  const ControllerDesign f = DesignFromJson(k, "d.json");
+  CHECK(f.limits == ActuatorLimits{-0.25, 0.5});
+  CHECK(f.gains.count("u_min_v") == 0);
+  auto c = MakeController(f);
+  double u = 0.0;
+  for (int n = 0; n < 5; ++n) u = c->Step(1e6, 0.0);
+  CHECK(u == 0.5);
+  for (int n = 0; n < 5; ++n) u = c->Step(-1e6, 0.0);
+  CHECK(u == -0.25);
+}
+
+TEST_CASE("design files: window and on/off choices are typed inside, numbers in the file",
+          "[design_file]") {
+  NoncausalFirRcSpec nc = NoncausalFirRcPresetSpec("paper-noncausal-fir");
+  nc.window = Window::kHamming;
+  const ControllerDesign d = DesignNoncausalFirRc(nc);
+  CHECK(d.spec_windows.at("window") == Window::kHamming);
+  CHECK(d.spec.count("window") == 0);
+  Json j = DesignToJson(d);
+  CHECK(j["spec"]["window"] == static_cast<double>(static_cast<int>(Window::kHamming)));
+  j["spec"]["window"] = 4.0;  // kaiser
+  CHECK(DesignFromJson(j, "d.json").spec_windows.at("window") == Window::kKaiser);
+
+  PidNotchSpec pid = PidNotchPresetSpec("paper-noncausal-fir");
+  pid.notch = false;
+  const ControllerDesign p = DesignPidNotch(pid);
+  CHECK(p.spec_switches.at("notch") == false);
+  CHECK(p.spec.count("notch") == 0);
+  Json pj = DesignToJson(p);
+  CHECK(pj["spec"]["notch"] == 0.0);
+  CHECK_FALSE(DesignFromJson(pj, "d.json").spec_switches.at("notch"));
+  // An on/off choice is 0 or 1: another number is refused at the boundary, naming the field
+  // and the range (the schema's row), before any check of the blocks it restates.
+  for (double bad : {0.5, 2.0, -1.0}) {
+    CAPTURE(bad);
+    pj["spec"]["notch"] = bad;
+    try {
+      DesignFromJson(pj, "d.json");
+      FAIL("notch = " << bad << " accepted");
+    } catch (const InputError& e) {
+      CHECK(e.field() == "spec.notch");
+      CHECK_THAT(e.what(), Catch::Contains("a whole number in [0, 1]"));
+    }
+  }
+}
+
+TEST_CASE("design schemas: every typed spec row has its type's range", "[design_file]") {
+  for (const VariantDescriptor& v : Variants())
+    for (const SpecRange& r : v.schema.ranges) {
+      CAPTURE(v.name, r.key);
+      if (r.kind == SpecKind::kNumber) continue;
+      CHECK(r.whole);
+      CHECK(r.lo == 0.0);
+      CHECK_FALSE(r.lo_open);
+      CHECK_FALSE(r.hi_open);
+      CHECK_FALSE(r.nyquist);
+      CHECK(r.hi == (r.kind == SpecKind::kWindow ? kLastWindowIndex : 1.0));
+      CHECK(std::find(v.schema.spec.begin(), v.schema.spec.end(), r.key) != v.schema.spec.end());
+    }
 }
 
 }  // namespace

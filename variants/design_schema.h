@@ -3,6 +3,7 @@
 // the checks of the values that restate a block. variants/design_file.cc applies it.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -13,12 +14,18 @@ namespace rcbench {
 // The range a design function allows for a spec value (the spec struct's comments): a
 // value outside it is one no design could have written. `nyquist`: the upper end is 1/(2 Ts)
 // of the design's sample_period_s; `whole`: an integer.
+// What a spec value is inside the library: a number (ControllerDesign::spec), a window
+// choice (spec_windows: a whole number in [0, kLastWindowIndex] in design.json) or an
+// on/off choice (spec_switches: 0 or 1). A key without a row is a number.
+enum class SpecKind { kNumber, kWindow, kSwitch };
+
 struct SpecRange {
   const char* key;
   double lo, hi;
   bool lo_open, hi_open, nyquist, whole;
   const char* unit;
   const char* by;  // the design function
+  SpecKind kind = SpecKind::kNumber;
 };
 
 struct DesignSchema {
@@ -26,11 +33,16 @@ struct DesignSchema {
   std::vector<SpecRange> ranges;
 };
 
+// design.json's "gains" or "spec" object, as read (variants/design_file.cc).
+using DesignFileValues = std::map<std::string, double>;
+
 // The checks a variant's schema runs on a design read from `file`: each throws InputError
-// naming the file and field.
+// naming the file and field. The gains and spec values are the file's, as numbers.
 class DesignFileCheck {
  public:
-  DesignFileCheck(const ControllerDesign& d, const std::string& file) : d_(d), file_(file) {}
+  DesignFileCheck(const ControllerDesign& d, const DesignFileValues& gains,
+                  const DesignFileValues& spec, const std::string& file)
+      : d_(d), gains_(gains), spec_(spec), file_(file) {}
   const ControllerDesign& design() const { return d_; }
 
   [[noreturn]] void Fail(const std::string& field, const std::string& what) const;
@@ -55,6 +67,8 @@ class DesignFileCheck {
  private:
   const double* Find(const std::string& section, const std::string& key) const;
   const ControllerDesign& d_;
+  const DesignFileValues& gains_;
+  const DesignFileValues& spec_;
   const std::string& file_;
 };
 

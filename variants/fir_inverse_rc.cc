@@ -186,19 +186,17 @@ ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
   d.structure = kFig2RcStructure;
   d.sample_period_s = ts;
   d.period_samples = n;
-  if (std::isfinite(spec.u_min_v)) d.gains["u_min_v"] = spec.u_min_v;
-  if (std::isfinite(spec.u_max_v)) d.gains["u_max_v"] = spec.u_max_v;
+  d.limits = {spec.u_min_v, spec.u_max_v};
   d.spec = {{"period_samples", n},
             {"h1_cutoff_hz", spec.h1_cutoff_hz},
-            {"h1_window", static_cast<double>(static_cast<int>(spec.h1_window))},
             {"h1_kaiser_beta", spec.h1_kaiser_beta},
-            {"inverse_window", static_cast<double>(static_cast<int>(spec.inverse_window))},
             {"inverse_kaiser_beta", spec.inverse_kaiser_beta},
             {"inverse_max_hz", spec.inverse_max_hz},
             {"inverse_shift_samples", shift},
             {"h1_taps", h1_taps},
             {"filled_bins", inv.filled},
             {"zeroed_bins", inv.zeroed}};
+  d.spec_windows = {{"h1_window", spec.h1_window}, {"inverse_window", spec.inverse_window}};
   std::vector<double> h1 = DesignLowPassFir({.taps = h1_taps,
                                              .cutoff_hz = spec.h1_cutoff_hz,
                                              .sample_period_s = ts,
@@ -306,8 +304,10 @@ VariantDescriptor FirInverseRcVariant() {
        "inverse_kaiser_beta", "inverse_max_hz", "inverse_shift_samples", "h1_taps", "filled_bins",
        "zeroed_bins", "snr_db"},
       {{"h1_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignFirInverseRc"},
-       {"h1_window", 0, kLastWindowIndex, false, false, false, true, "", "DesignFirInverseRc"},
-       {"inverse_window", 0, kLastWindowIndex, false, false, false, true, "", "DesignFirInverseRc"},
+       {"h1_window", 0, kLastWindowIndex, false, false, false, true, "", "DesignFirInverseRc",
+        SpecKind::kWindow},
+       {"inverse_window", 0, kLastWindowIndex, false, false, false, true, "", "DesignFirInverseRc",
+        SpecKind::kWindow},
        {"h1_kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false, "", "DesignFirInverseRc"},
        {"inverse_kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false, "",
         "DesignFirInverseRc"},

@@ -165,7 +165,7 @@ TEST_CASE("FIR inverse: the Kaiser windows' betas shape H1 and H3, are recorded,
         FirInverseTaps(InverseOnGrid(frd, 250, 0.0), 250, Window::kKaiser, 12.0));
   CHECK(b.spec.at("h1_kaiser_beta") == 3.0);
   CHECK(b.spec.at("inverse_kaiser_beta") == 12.0);
-  CHECK(b.spec.at("inverse_window") == static_cast<double>(static_cast<int>(Window::kKaiser)));
+  CHECK(b.spec_windows.at("inverse_window") == Window::kKaiser);
   // Another window ignores its beta, but a beta out of range is refused whatever the window.
   const FirInverseRcSpec hann_b3{.h1_kaiser_beta = 3.0, .inverse_kaiser_beta = 3.0};
   CHECK(DesignFirInverseRc(hann_b3, frd).Block("H3").num ==

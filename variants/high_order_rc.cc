@@ -372,7 +372,10 @@ StandardRcSpec SpecOf(const ControllerDesign& d) {
   s.m1_samples = static_cast<int>(Spec(d, "m1_samples"));
   s.m2_samples = static_cast<int>(Spec(d, "m2_samples"));
   s.d_ki_per_s = Spec(d, "d_ki_per_s");
-  s.notch = Spec(d, "notch") != 0.0;
+  const auto notch = d.spec_switches.find("notch");
+  if (notch == d.spec_switches.end())
+    throw std::invalid_argument("high-order-rc: standard-rc design has no spec.notch");
+  s.notch = notch->second;
   s.notch_freq_hz = Spec(d, "notch_freq_hz");
   s.notch_zeta = Spec(d, "notch_zeta");
   const ActuatorLimits lim = ActuatorLimits::FromDesign(d);

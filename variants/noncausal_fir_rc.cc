@@ -60,11 +60,9 @@ ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& s) {
   d.blocks.push_back({"C", DesignPid(0.0, s.c_ki_per_s, 0.0, ts)});
   d.gains = {{"K", s.rc_gain}, {"L", taps}, {"Ki", s.c_ki_per_s}};
   SetActuatorLimits(d, s.u_min_v, s.u_max_v);
-  d.spec = {
-      {"period_samples", n},          {"fir_taps", taps},
-      {"cutoff_hz", s.cutoff_hz},     {"window", static_cast<double>(static_cast<int>(s.window))},
-      {"kaiser_beta", s.kaiser_beta}, {"rc_gain", s.rc_gain},
-      {"c_ki_per_s", s.c_ki_per_s}};
+  d.spec = {{"period_samples", n},          {"fir_taps", taps},     {"cutoff_hz", s.cutoff_hz},
+            {"kaiser_beta", s.kaiser_beta}, {"rc_gain", s.rc_gain}, {"c_ki_per_s", s.c_ki_per_s}};
+  d.spec_windows = {{"window", s.window}};
   d.notes.push_back("H = z^-N F(z): F a " + std::to_string(taps) + "-tap zero-phase " +
                     WindowName(s.window) + " windowed sinc, nonzero lags " +
                     std::to_string(lo_lag) + ".." + std::to_string(lo_lag + taps - 1) +
@@ -204,7 +202,8 @@ VariantDescriptor NoncausalFirRcVariant() {
       {"K", "L", "Ki", "u_min_v", "u_max_v"},
       {"period_samples", "fir_taps", "cutoff_hz", "window", "kaiser_beta", "rc_gain", "c_ki_per_s"},
       {{"cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignLowPassFir"},
-       {"window", 0, kLastWindowIndex, false, false, false, true, "", "DesignNoncausalFirRc"},
+       {"window", 0, kLastWindowIndex, false, false, false, true, "", "DesignNoncausalFirRc",
+        SpecKind::kWindow},
        {"kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false, "", "DesignNoncausalFirRc"},
        {"rc_gain", 0, 2, true, true, false, false, "", "DesignNoncausalFirRc"},
        {"c_ki_per_s", 0, 1e6, false, false, false, false, " V/(um s)", "DesignNoncausalFirRc"}}};

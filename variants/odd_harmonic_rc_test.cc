@@ -134,9 +134,8 @@ TEST_CASE("odd-harmonic-rc: its run time is standard-rc's step on -Q and the hal
   CHECK(p.Block("Q").den == d.Block("Q").den);
   // Same commands sample for sample from the variant's own controller and standard-rc's
   // controller on the equivalent plug-in design, with actuator limits hit.
-  d.gains["u_max_v"] = 0.05;
-  d.gains["u_min_v"] = -0.05;
-  p.gains = d.gains;
+  d.limits = {-0.05, 0.05};
+  p.limits = d.limits;
   const auto a = MakeController(d), b = MakeController(p);
   int clipped = 0;
   for (int n = 0; n < 3000; ++n) {

@@ -104,9 +104,9 @@ ControllerDesign DesignPidNotch(const PidNotchSpec& s) {
   d.spec = {{"kp", s.kp},
             {"ki_per_s", s.ki_per_s},
             {"kd_s", s.kd_s},
-            {"notch", s.notch ? 1.0 : 0.0},
             {"notch_freq_hz", s.notch_freq_hz},
             {"notch_zeta", s.notch_zeta}};
+  d.spec_switches = {{"notch", s.notch}};
   d.notes.push_back(
       "PID: forward-Euler integral Ki Ts z^-1/(1-z^-1), backward-difference derivative.");
   if (s.notch)
@@ -230,13 +230,15 @@ VariantDescriptor PidNotchVariant() {
   v.make = [](const ControllerDesign& d, FirPrecision) -> std::unique_ptr<Controller> {
     return std::make_unique<PidNotchController>(d);
   };
-  v.schema = {{"PID"},
-              {"N"},
-              {"Kp", "Ki", "Kd", "u_min_v", "u_max_v"},
-              {"kp", "ki_per_s", "kd_s", "notch", "notch_freq_hz", "notch_zeta"},
-              {{"ki_per_s", 0, 1e6, false, false, false, false, " V/(um s)", "DesignPid"},
-               {"notch_freq_hz", 0, 0, true, true, true, false, " Hz", "DesignInverseNotch"},
-               {"notch_zeta", 0, 1, false, true, false, false, "", "DesignInverseNotch"}}};
+  v.schema = {
+      {"PID"},
+      {"N"},
+      {"Kp", "Ki", "Kd", "u_min_v", "u_max_v"},
+      {"kp", "ki_per_s", "kd_s", "notch", "notch_freq_hz", "notch_zeta"},
+      {{"ki_per_s", 0, 1e6, false, false, false, false, " V/(um s)", "DesignPid"},
+       {"notch_freq_hz", 0, 0, true, true, true, false, " Hz", "DesignInverseNotch"},
+       {"notch_zeta", 0, 1, false, true, false, false, "", "DesignInverseNotch"},
+       {"notch", 0, 1, false, false, false, true, "", "DesignPidNotch", SpecKind::kSwitch}}};
   v.check_file = [](const DesignFileCheck& c) {
     const ControllerDesign& d = c.design();
     if (d.period_samples != 0)

@@ -90,8 +90,8 @@ TEST_CASE("presets: every variant designs on every stage, own paper's stage firs
       const PlantPreset::ActuatorRange range = GetPlantPreset(preset).actuator;
       REQUIRE(std::isfinite(range.u_min_v));
       REQUIRE(std::isfinite(range.u_max_v));
-      CHECK(d.gains.at("u_min_v") == range.u_min_v);
-      CHECK(d.gains.at("u_max_v") == range.u_max_v);
+      CHECK(d.limits.u_min_v == range.u_min_v);
+      CHECK(d.limits.u_max_v == range.u_max_v);
       auto c = MakeController(d);
       double u = 0.0;
       for (int n = 0; n < 2000; ++n) u = c->Step(std::sin(0.01 * n), 0.0);
@@ -108,24 +108,23 @@ TEST_CASE("presets: a design on a stage takes its actuator range, one from a mod
     DesignRequest r;
     r.model = &model;
     const ControllerDesign from_model = v.design_from_request(r);
-    CHECK(from_model.gains.count("u_min_v") == 0);
-    CHECK(from_model.gains.count("u_max_v") == 0);
+    CHECK_FALSE(from_model.limits.limited());
     // --preset with design options: the stage's range.
     DesignRequest on_stage;
     on_stage.stage = "hdd-pzt";
     if (v.Takes(kOptionCutoff)) on_stage.cutoff_hz = 300.0;
     const ControllerDesign d = v.design_from_request(on_stage);
-    CHECK(d.gains.at("u_min_v") == GetPlantPreset("hdd-pzt").actuator.u_min_v);
-    CHECK(d.gains.at("u_max_v") == GetPlantPreset("hdd-pzt").actuator.u_max_v);
+    CHECK(d.limits.u_min_v == GetPlantPreset("hdd-pzt").actuator.u_min_v);
+    CHECK(d.limits.u_max_v == GetPlantPreset("hdd-pzt").actuator.u_max_v);
   }
   // The data-based variants from a model or an ETFE alone: the paper's spec, unlimited.
   const InversePresetData data = IdentifyStage("paper-fir-inversion", {});
   DesignRequest r;
   r.model = &data.fitted_model;
-  CHECK(FindVariant("zpetc-rc").design_from_request(r).gains.count("u_max_v") == 0);
+  CHECK_FALSE(FindVariant("zpetc-rc").design_from_request(r).limits.limited());
   r.model = nullptr;
   r.etfe = &data.etfe;
-  CHECK(FindVariant("fir-inverse-rc").design_from_request(r).gains.count("u_max_v") == 0);
+  CHECK_FALSE(FindVariant("fir-inverse-rc").design_from_request(r).limits.limited());
 }
 
 TEST_CASE("presets: cross-stage paper-002 designs use N = 250 and the stage's first mode") {

@@ -79,8 +79,9 @@ ControllerDesign DesignStandardRc(const StandardRcSpec& s) {
   SetActuatorLimits(d, s.u_min_v, s.u_max_v);
   d.spec = {{"period_samples", s.period_samples}, {"q_cutoff_hz", s.q_cutoff_hz},
             {"m1_samples", s.m1_samples},         {"m2_samples", s.m2_samples},
-            {"d_ki_per_s", s.d_ki_per_s},         {"notch", s.notch ? 1.0 : 0.0},
-            {"notch_freq_hz", s.notch_freq_hz},   {"notch_zeta", s.notch_zeta}};
+            {"d_ki_per_s", s.d_ki_per_s},         {"notch_freq_hz", s.notch_freq_hz},
+            {"notch_zeta", s.notch_zeta}};
+  d.spec_switches = {{"notch", s.notch}};
   d.notes.push_back(
       "Q: first-order Butterworth, bilinear prewarped at the cut-off, at the "
       "design's own sample rate (the printed (17) is the same design at 5 kHz).");
@@ -207,15 +208,17 @@ VariantDescriptor StandardRcVariant() {
   v.make = [](const ControllerDesign& d, FirPrecision) -> std::unique_ptr<Controller> {
     return std::make_unique<StandardRcController>(d);
   };
-  v.schema = {{"Q", "P1", "P2", "D"},
-              {"N"},
-              {"m1", "m2", "Ki", "u_min_v", "u_max_v"},
-              {"period_samples", "q_cutoff_hz", "m1_samples", "m2_samples", "d_ki_per_s", "notch",
-               "notch_freq_hz", "notch_zeta"},
-              {{"q_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignButterworth1"},
-               {"d_ki_per_s", 0, 1e6, true, false, false, false, " V/(um s)", "DesignStandardRc"},
-               {"notch_freq_hz", 0, 0, true, true, true, false, " Hz", "DesignInverseNotch"},
-               {"notch_zeta", 0, 1, false, true, false, false, "", "DesignInverseNotch"}}};
+  v.schema = {
+      {"Q", "P1", "P2", "D"},
+      {"N"},
+      {"m1", "m2", "Ki", "u_min_v", "u_max_v"},
+      {"period_samples", "q_cutoff_hz", "m1_samples", "m2_samples", "d_ki_per_s", "notch",
+       "notch_freq_hz", "notch_zeta"},
+      {{"q_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignButterworth1"},
+       {"d_ki_per_s", 0, 1e6, true, false, false, false, " V/(um s)", "DesignStandardRc"},
+       {"notch_freq_hz", 0, 0, true, true, true, false, " Hz", "DesignInverseNotch"},
+       {"notch_zeta", 0, 1, false, true, false, false, "", "DesignInverseNotch"},
+       {"notch", 0, 1, false, false, false, true, "", "DesignStandardRc", SpecKind::kSwitch}}};
   v.check_file = [](const DesignFileCheck& c) {
     const ControllerDesign& d = c.design();
     const int n = d.period_samples;

@@ -195,18 +195,17 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
   d.structure = kFig2RcStructure;
   d.sample_period_s = ts;
   d.period_samples = n;
-  if (std::isfinite(spec.u_min_v)) d.gains["u_min_v"] = spec.u_min_v;
-  if (std::isfinite(spec.u_max_v)) d.gains["u_max_v"] = spec.u_max_v;
+  d.limits = {spec.u_min_v, spec.u_max_v};
   const int h1_taps = 2 * (n - lead) + 1;
   d.spec = {{"period_samples", n},
             {"h1_cutoff_hz", spec.h1_cutoff_hz},
-            {"h1_window", static_cast<double>(static_cast<int>(spec.h1_window))},
             {"h1_kaiser_beta", spec.h1_kaiser_beta},
             {"unacceptable_radius", spec.unacceptable_radius},
             {"d", f.d},
             {"s", f.s},
             {"h1_taps", h1_taps},
             {"b_u_dc", f.b_u_dc}};
+  d.spec_windows = {{"h1_window", spec.h1_window}};
   std::vector<double> h1 = DesignLowPassFir({.taps = h1_taps,
                                              .cutoff_hz = spec.h1_cutoff_hz,
                                              .sample_period_s = ts,
@@ -413,7 +412,8 @@ VariantDescriptor ZpetcRcVariant() {
       {"period_samples", "h1_cutoff_hz", "h1_window", "h1_kaiser_beta", "unacceptable_radius", "d",
        "s", "h1_taps", "b_u_dc", "snr_db"},
       {{"h1_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignZpetcRc"},
-       {"h1_window", 0, kLastWindowIndex, false, false, false, true, "", "DesignZpetcRc"},
+       {"h1_window", 0, kLastWindowIndex, false, false, false, true, "", "DesignZpetcRc",
+        SpecKind::kWindow},
        {"h1_kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false, "", "DesignZpetcRc"},
        {"unacceptable_radius", 0, 1, true, false, false, false, "", "FactorForZpetc"},
        {"d", 0, kMaxPeriodSamples, false, false, false, true, " samples", "FactorForZpetc"},

@@ -57,7 +57,7 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
 
 // Run-time of fig2-rc: u = H1 v, v = H2 u_sat + H3 e. H1 is an FIR, H2 = c z^-D (D >= 1,
 // so the memory loop is strictly causal), H3 = FIR numerator then 1/den as SOS. The
-// saturated command enters H2 (anti-windup). Limits come from gains "u_min_v"/"u_max_v".
+// saturated command enters H2 (anti-windup). Limits come from the design's limits.
 class Fig2RcController : public Controller {
  public:
   // Throws std::invalid_argument if the blocks are not of that form.

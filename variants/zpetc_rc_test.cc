@@ -166,7 +166,7 @@ TEST_CASE("ZPETC: H1's Kaiser beta shapes H1, is recorded, and is checked", "[zp
   CHECK(b.Block("H1").num != a.Block("H1").num);
   CHECK(b.Block("H3").num == a.Block("H3").num);
   CHECK(b.spec.at("h1_kaiser_beta") == 3.0);
-  CHECK(b.spec.at("h1_window") == static_cast<double>(static_cast<int>(Window::kKaiser)));
+  CHECK(b.spec_windows.at("h1_window") == Window::kKaiser);
   for (double beta : {-1.0, 101.0, std::numeric_limits<double>::quiet_NaN()}) {
     CAPTURE(beta);
     CHECK_THROWS_WITH(DesignZpetcRc({.h1_kaiser_beta = beta}, g),

@@ -224,8 +224,7 @@ TEST_CASE("faults: saturation episode, anti-windup recovery", "[verify][faults]"
          n < kPushPeriod * c.period_samples; ++n)
       peak = std::max(peak, std::abs(free_run.u_v[n]));
     const double limit_v = 1.5 * peak;
-    d.gains["u_min_v"] = -limit_v;
-    d.gains["u_max_v"] = limit_v;
+    d.limits = {-limit_v, limit_v};
     auto ctl = MakeController(d);
     const SaturationSpec sat{-limit_v, limit_v};
     auto nom_plant = WithSaturation(Stage(c), sat);
