@@ -386,9 +386,13 @@ StandardRcSpec SpecOf(const ControllerDesign& d) {
 }
 
 // The largest root bound over the grid: a = Q P1 (1 - P2 I G S) with the plant g, or the
-// memory alone (a = Q P1, the poles of 1 - W) without one.
+// memory alone (a = Q P1, the poles of 1 - W) without one. The scan stops at the first
+// point whose bound reaches `stop_at` and returns that bound: the callers only compare the
+// result against a threshold (kFitBound, or the best lead so far), and any value at or above
+// it decides that comparison the same way as the exact maximum.
 double WorstRootBound(const ControllerDesign& d, const TransferFunction* g,
-                      const std::vector<double>& w) {
+                      const std::vector<double>& w,
+                      double stop_at = std::numeric_limits<double>::infinity()) {
   const TransferFunction qp1 = Series(d.Block("Q"), d.Block("P1"));
   const TransferFunction i = PartI(d);
   double worst = 0.0;
@@ -400,6 +404,7 @@ double WorstRootBound(const ControllerDesign& d, const TransferFunction* g,
       a *= 1.0 - d.Block("P2").AtOmega(om) * ig / (1.0 + ig);
     }
     worst = std::max(worst, HighOrderRootBound(a, w));
+    if (worst >= stop_at) break;
   }
   return worst;
 }
@@ -454,7 +459,7 @@ ControllerDesign FitHighOrder(const ControllerDesign& standard, HighOrderWeights
   for (; step <= kFitSteps; ++step) {
     const auto [d, s] = design_at(step, -1);
     if (s.q_cutoff_hz < floor_hz) break;
-    if (WorstRootBound(d, g, w) < kFitBound) return accept(d, s, step, "");
+    if (WorstRootBound(d, g, w, kFitBound) < kFitBound) return accept(d, s, step, "");
   }
   // Phase 2: the same cut-offs with P2's lead searched.
   for (int k = 0; k < step; ++k) {
@@ -465,7 +470,7 @@ ControllerDesign FitHighOrder(const ControllerDesign& standard, HighOrderWeights
     double best = std::numeric_limits<double>::infinity();
     int best_m2 = -1;
     for (int m2 = lo; m2 <= hi; ++m2) {
-      const double b = WorstRootBound(design_at(k, m2).first, g, w);
+      const double b = WorstRootBound(design_at(k, m2).first, g, w, std::min(best, kFitBound));
       if (b < best) best = b, best_m2 = m2;
     }
     if (best < kFitBound) {
@@ -476,7 +481,7 @@ ControllerDesign FitHighOrder(const ControllerDesign& standard, HighOrderWeights
   // Phase 3: below the floor, P1 = P2.
   for (; step <= kFitSteps; ++step) {
     const auto [d, s] = design_at(step, -1);
-    if (WorstRootBound(d, g, w) < kFitBound) {
+    if (WorstRootBound(d, g, w, kFitBound) < kFitBound) {
       ControllerDesign h = accept(d, s, step, "");
       h.notes.push_back("Q's cut-off is below fs/N: the memory does not pass the fundamental");
       return h;
