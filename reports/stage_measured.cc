@@ -424,34 +424,21 @@ void Loops(ReportContext& ctx, const Pipeline& p) {
                       ctx.Value(id + "t_peak_db", t_db[t_at], 4),
                       ctx.Value(id + "t_peak_hz", f[t_at], 6)});
     const std::pair<double, double> xr{f.front(), f.back()};
-    Plot mag{"Controller and loop gain",
-             "frequency (Hz)",
-             "magnitude (dB)",
-             true,
-             false,
-             xr,
-             std::nullopt,
-             {},
-             {}};
+    // A magnitude panel in dB over the loop grid, log frequency axis.
+    auto db_panel = [&xr](const std::string& title) {
+      return Plot{title, "frequency (Hz)", "magnitude (dB)", true, false, xr, std::nullopt, {}, {}};
+    };
+    Plot mag = db_panel("Controller and loop gain");
     mag.series = {
         {fc, 1, 4, "C(z)", "lines", "lt 1"},
         {fl, 1, 4, "L = C G (model)", "lines", "lt 2"},
         {fb, 1, 4, p.in.response_measured ? "L = C G (measured bins)" : "L = C G (model bins)",
          "points", "lt 3 pt 7 ps 0.4"}};
-    Plot st{"Sensitivity S and complementary sensitivity T",
-            "frequency (Hz)",
-            "magnitude (dB)",
-            true,
-            false,
-            xr,
-            std::nullopt,
-            {},
-            {}};
+    Plot st = db_panel("Sensitivity S and complementary sensitivity T");
     st.series = {{fst, 1, 2, "S = E/R", "lines", "lt 1"}, {fst, 1, 3, "T = Y/R", "lines", "lt 2"}};
-    st.commands = {"set arrow from graph 0, first " +
-                   FormatNumber(20.0 * std::log10(kSensitivityPeakGuideline), 6) +
-                   " to graph 1, first " +
-                   FormatNumber(20.0 * std::log10(kSensitivityPeakGuideline), 6) + " nohead dt 2"};
+    const std::string guide_db = FormatNumber(20.0 * std::log10(kSensitivityPeakGuideline), 6);
+    st.commands = {"set arrow from graph 0, first " + guide_db + " to graph 1, first " + guide_db +
+                   " nohead dt 2"};
     Figure fig{stem, "Design and loop of " + d.variant, {mag, PhasePanelOf(mag), st}, 900, 1100};
     sec.figures.push_back(ctx.AddFigure(
         fig, d.variant + (md.stable ? "" : " (NOT stable on the model)") +
