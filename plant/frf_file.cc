@@ -274,13 +274,15 @@ FrequencyResponseData ParseFrfCsv(const std::string& text, const std::string& fi
   g.period_samples = 0;
   for (std::size_t i = 0; i < t.rows(); ++i) {
     const int line = t.row_lines[i];
-    const double fi = rad_s ? fcol[i] / (2.0 * M_PI) : fcol[i];
-    if (!(fi >= 0.0 && fi <= nyquist * (1.0 + kEtfeSamplePeriodRelTol)))
+    const double f_read = rad_s ? fcol[i] / (2.0 * M_PI) : fcol[i];
+    if (!(f_read >= 0.0 && f_read <= nyquist * (1.0 + kEtfeSamplePeriodRelTol)))
       throw InputError(file, line, freq.name,
                        "= " + FormatForMessage(fcol[i]) + funit + ", allowed [0, " +
                            FormatForMessage(rad_s ? 2.0 * M_PI * nyquist : nyquist) + "]" + funit +
                            " (0 to Nyquist at the sample rate " + FormatForMessage(1.0 / ts) +
                            " Hz)");
+    // A Nyquist row printed with rounding (within kEtfeSamplePeriodRelTol) is Nyquist.
+    const double fi = std::min(f_read, nyquist);
     // Also after the conversion: two rad/s values an ulp apart can be one frequency in Hz.
     if (i > 0 && !(fcol[i] > fcol[i - 1] && fi > g.freq_hz.back()))
       throw InputError(file, line, freq.name,

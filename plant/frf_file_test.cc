@@ -226,6 +226,26 @@ TEST_CASE("frf file: an analyzer's headers state their units in brackets") {
   CHECK_THAT(both.what, Catch::Contains("different frequency units"));
 }
 
+TEST_CASE("frf file: a Nyquist row printed with rounding reads as Nyquist") {
+  // pi * 1000 rad/s rounded in its last digits, 5.7e-10 above Nyquist, inside
+  // kEtfeSamplePeriodRelTol; the data hold exactly Nyquist, never a frequency above it.
+  const FrequencyResponseData g = ParseFrfCsv(
+      "# sample_rate_hz = 1000\nFrequency (rad/s),Magnitude (dB),Phase (deg)\n"
+      "31.83185307179586,0,-10\n3141.592655389793,-40,-175\n",
+      "f.csv", {});
+  REQUIRE(g.freq_hz.size() == 2);
+  CHECK(g.freq_hz[1] == 500.0);
+  // Two rows that both round to Nyquist are one frequency: refused as not ascending.
+  const Refusal twice =
+      Refused("# sample_rate_hz = 1000\nfreq_hz,re,im\n10,1,0\n500.0000001,1,0\n500.0000002,1,0\n");
+  CHECK(twice.line == 5);
+  CHECK_THAT(twice.what, Catch::Contains("strictly ascending"));
+  // Beyond the tolerance the row is refused, naming Nyquist.
+  const Refusal above = Refused("# sample_rate_hz = 1000\nfreq_hz,re,im\n10,1,0\n500.001,1,0\n");
+  CHECK(above.line == 4);
+  CHECK_THAT(above.what, Catch::Contains("Nyquist"));
+}
+
 TEST_CASE("frf file: bad input names the file, the line and the field") {
   const std::string rate = "# sample_rate_hz = 1000\n";
   struct Case {
