@@ -201,8 +201,18 @@ double HighOrderRootBound(Complex a, const std::vector<double>& w) {
   return out;
 }
 
+namespace {
+
+// a = A (1 - P2 I G S), S = 1/(1 + I G).
+Complex LoopGainA(Complex g, const HighOrderPlugInRcParts<Complex>& v) {
+  const Complex t = v.i * g / (1.0 + v.i * g);
+  return v.a * (1.0 - v.p2 * t);
+}
+
+}  // namespace
+
 StructureDescriptor HighOrderPlugInRc() {
-  StructureDescriptor s;
+  TypedStructure<HighOrderPlugInRcParts> s;
   s.name = "high-order-plug-in-rc";
   s.equation = "W = Q P1 sum_i w_i z^-iN, C = I (1 - W + P2 W)/(1 - W), I = D N";
   // W = wn z^-k / wd, P2 = pn z^-l / pd (k + l >= 0):
@@ -219,65 +229,46 @@ StructureDescriptor HighOrderPlugInRc() {
     const Poly num = PolyAdd(den, PolyShift(PolyMul(p2.num, w.num), w.delay + p2.delay));
     return Series(PartI(d), {num, den, 0, d.sample_period_s});
   };
-  // Parts: W, P2, I, A = Q P1 (the memory's gain without its delays), w1..wm (gains).
-  s.parts = [](const ControllerDesign& d) {
+  s.parts = [](const ControllerDesign& d) -> HighOrderPlugInRcParts<TransferFunction> {
     if (d.period_samples <= 0)
       throw std::invalid_argument("high-order-plug-in-rc design needs period_samples > 0, got " +
                                   std::to_string(d.period_samples));
     const std::vector<double> w = DesignWeights(d);
-    StructureParts p;
-    p.structure = d.structure;
-    const double ts = d.sample_period_s;
-    p.names = {"W", "P2", "I", "A"};
-    p.tfs = {MemoryW(d, w), d.Block("P2"), PartI(d), Series(d.Block("Q"), d.Block("P1"))};
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      p.names.push_back(kWeightGain[i]);
-      p.tfs.push_back(TransferFunction::Gain(w[i], ts));
-    }
-    return p;
+    return {MemoryW(d, w), d.Block("P2"), PartI(d), Series(d.Block("Q"), d.Block("P1")), w};
   };
   // u = I (e + a), a = P2 W w, w = e + x, x = W w = P2^-1 a (the design's P2 is a pure
   // lead z^m2, so x is a's output m2 samples later: the m N-sample memory is realised once).
-  s.wire = [](const ControllerDesign& d, const StructureParts& p, LoopWiring& wr) {
+  s.wire = [](const ControllerDesign& d, const HighOrderPlugInRcParts<TransferFunction>& p,
+              LoopWiring& wr) {
     constexpr int kG = 0;  // the plant's block
-    const TransferFunction& p2 = p.Get("P2");
-    const int i = wr.Add("I", p.Get("I"));
-    const int a = wr.Add("P2W", Series(p2, p.Get("W")));
+    const int i = wr.Add("I", p.i);
+    const int a = wr.Add("P2W", Series(p.p2, p.w));
     const int x = wr.Add("P2^-1", TransferFunction::Delay(LeadOf(d, "P2"), d.sample_period_s));
     wr.links = {{kG, i, 1.0}, {i, kG, -1.0}, {i, a, 1.0}, {a, kG, -1.0}, {x, a, 1.0}, {a, x, 1.0}};
     wr.ext = {{i, 1.0}, {a, 1.0}};
   };
-  // v = [G, W, P2, I, A, w1..wm]: a = A (1 - P2 I G S), S = 1/(1 + I G).
-  auto a_of = [](const std::vector<Complex>& v) {
-    const Complex t = v[3] * v[0] / (1.0 + v[3] * v[0]);
-    return v[4] * (1.0 - v[2] * t);
-  };
-  auto weights_of = [](const std::vector<Complex>& v) {
-    std::vector<double> w;
-    for (std::size_t i = 5; i < v.size(); ++i) w.push_back(v[i].real());
-    return w;
-  };
+  using V = HighOrderPlugInRcParts<Complex>;
   s.conditions = {
       {"small-gain",
-       [a_of, weights_of](const auto& v, double) {
-         return Complex(HighOrderRootBound(a_of(v), weights_of(v)));
+       [](Complex g, const V& v) {
+         return Complex(HighOrderRootBound(LoopGainA(g, v), v.weights));
        },
        "every root delta of 1 - a sum_i w_i delta^i outside the unit disk, a = Q P1 (1 - P2 I "
        "G S), S = 1/(1 + I G): 1/min|delta| < 1 (any N)"},
       {"small-gain-plain",
-       [a_of, weights_of](const auto& v, double) {
+       [](Complex g, const V& v) {
          double l1 = 0.0;
-         for (double x : weights_of(v)) l1 += std::abs(x);
-         return a_of(v) * l1;
+         for (double x : v.weights) l1 += std::abs(x);
+         return LoopGainA(g, v) * l1;
        },
        "|Q P1 (1 - P2 I G S)| sum_i |w_i| < 1 (implies small-gain)", CheckRole::kImplies,
        "small-gain"}};
   s.side_conditions =
       PlugInSideConditions("pole radius of W = Q P1 sum_i w_i z^-iN ([1 - W] stable)");
-  s.memory = [](const StructureParts& p) { return p.Get("W"); };
+  s.memory = [](const HighOrderPlugInRcParts<TransferFunction>& p) { return p.w; };
   s.emit_c = EmitHighOrderPlugInRcC;
   s.c_fault_note = "no error enters the memory (which repeats its last period through Q)";
-  return s;
+  return MakeStructure(std::move(s));
 }
 
 HighOrderRcController::HighOrderRcController(ControllerDesign d)

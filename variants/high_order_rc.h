@@ -48,6 +48,20 @@ ControllerDesign DesignHighOrderRcOnStage(const std::string& stage, HighOrderWei
 // a(w) sum_i w_i delta^i has no root with |delta| <= 1 (docs/variants.md, high-order-rc).
 double HighOrderRootBound(std::complex<double> a, const std::vector<double>& w);
 
+// The parts of "high-order-plug-in-rc": W = Q P1 sum_i w_i z^-iN, P2, I = D N, A = Q P1
+// (the memory's gain without its delays) and the weights w_1..w_m.
+template <class T>
+struct HighOrderPlugInRcParts {
+  T w, p2, i, a;
+  std::vector<double> weights;
+  static constexpr auto Fields() {
+    return std::tuple{Part("W", &HighOrderPlugInRcParts::w),
+                      Part("P2", &HighOrderPlugInRcParts::p2),
+                      Part("I", &HighOrderPlugInRcParts::i), Part("A", &HighOrderPlugInRcParts::a),
+                      Part("weights", &HighOrderPlugInRcParts::weights)};
+  }
+};
+
 // The structure "high-order-plug-in-rc" (listed in variants/structure.cc).
 StructureDescriptor HighOrderPlugInRc();
 

@@ -108,13 +108,12 @@ TEST_CASE("high-order-rc designs on every stage from standard-rc's specification
     // The structure's sharp condition holds on the stage's model at every grid frequency.
     const StructureDescriptor& st = FindStructure(d.structure);
     const StructureParts p = st.parts(d);
+    const PartsFunction sharp = st.conditions[0].bind(p);
     const TransferFunction g = ToTransferFunction(ModalDiscrete(GetPlantPreset(stage).spec));
     double worst = 0.0;
     for (int k = 1; k < 2000; ++k) {
       const double om = kPi * (k + 0.5) / 2000;  // between the design's own grid points
-      std::vector<Complex> v{g.AtOmega(om)};
-      for (const TransferFunction& t : p.tfs) v.push_back(t.AtOmega(om));
-      worst = std::max(worst, std::abs(st.conditions[0].f(v, p.k)));
+      worst = std::max(worst, std::abs(sharp(g.AtOmega(om), PartResponsesAt(p, om))));
     }
     CAPTURE(worst);
     CHECK(worst < 1.0);
@@ -169,12 +168,11 @@ TEST_CASE("high-order-rc designs from measured data: the fitted model decides Q"
   CHECK(d.spec.at("order") == 2.0);
   const StructureDescriptor& st = FindStructure(d.structure);
   const StructureParts p = st.parts(d);
+  const PartsFunction sharp = st.conditions[0].bind(p);
   double worst = 0.0;
   for (int k = 1; k < 2000; ++k) {
     const double om = kPi * (k + 0.5) / 2000;
-    std::vector<Complex> v{g.AtOmega(om)};
-    for (const TransferFunction& t : p.tfs) v.push_back(t.AtOmega(om));
-    worst = std::max(worst, std::abs(st.conditions[0].f(v, p.k)));
+    worst = std::max(worst, std::abs(sharp(g.AtOmega(om), PartResponsesAt(p, om))));
   }
   CAPTURE(worst);
   CHECK(worst < 1.0);

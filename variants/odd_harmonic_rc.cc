@@ -132,39 +132,34 @@ OddHarmonicRcController::OddHarmonicRcController(ControllerDesign d)
 
 // ---- the structure: plug-in-rc's wiring, law and C99 step on W = -Q P1 z^{-N/2} ----
 
+// Its parts are plug-in-rc's (W, P2, I) with W = -Q P1 z^-(N/2).
+template <class T>
+using OddHarmonicPlugInRcParts = PlugInRcParts<T>;
+
 StructureDescriptor OddHarmonicPlugInRc() {
-  StructureDescriptor s;
+  TypedStructure<OddHarmonicPlugInRcParts> s;
   s.name = kStructure;
   s.equation = "W = -Q P1 z^-(N/2), C = I (1 - W + P2 W)/(1 - W), I = D N";
   s.law = [](const ControllerDesign& d) { return PlugIn().law(OddHarmonicAsPlugIn(d)); };
-  s.parts = [](const ControllerDesign& d) {
-    StructureParts p = PlugIn().parts(OddHarmonicAsPlugIn(d));  // W, P2, I
-    p.structure = d.structure;
-    return p;
-  };
-  s.wire = [](const ControllerDesign& d, const StructureParts& p, LoopWiring& w) {
-    PlugIn().wire(OddHarmonicAsPlugIn(d), p, w);
-  };
+  s.parts = [](const ControllerDesign& d) { return PlugInRcPartsOf(OddHarmonicAsPlugIn(d)); };
+  s.wire = [](const ControllerDesign& d, const OddHarmonicPlugInRcParts<TransferFunction>& p,
+              LoopWiring& w) { WirePlugInRc(OddHarmonicAsPlugIn(d), p, w); };
   // 1 + G C = 0 <=> (1 - W) + I G (1 - W + P2 W) = 0 <=> (1 + I G) (1 - W (1 - P2 I G S)) = 0:
   // with S and W stable, |W (1 - P2 I G S)| < 1 on the unit circle is sufficient. |z^-(N/2)| = 1
   // and |-1| = 1, so it reads |Q P1 (1 - P2 I G S)| < 1: standard-rc's magnitude condition.
-  s.conditions = {{"small-gain",
-                   [](const auto& v, double) {
-                     const std::complex<double> sens = 1.0 / (1.0 + v[3] * v[0]);
-                     return v[1] * (1.0 - v[2] * v[3] * v[0] * sens);
-                   },
+  s.conditions = {{"small-gain", PlugInRcSmallGain,
                    "|W (1 - P2 I G S)| = |Q P1 (1 - P2 I G S)| < 1, S = 1/(1 + I G) (paper 002 "
                    "eq. (4) with W = -Q P1 z^-(N/2))"}};
   s.side_conditions = PlugInSideConditions(
       "pole radius of W = -Q P1 z^-(N/2) ([1 - W] stable; the memory's poles, z^(N/2) = -1 "
       "for Q = 1, are the odd harmonics (2k + 1)/(N Ts))");
-  s.memory = [](const StructureParts& p) { return p.Get("W"); };
+  s.memory = [](const OddHarmonicPlugInRcParts<TransferFunction>& p) { return p.w; };
   // Q -> -Q: the exported buffer holds -Q (e + m), as the C++ run time's.
   s.emit_c = [](const ControllerDesign& d, CStep& c) {
     PlugIn().emit_c(OddHarmonicAsPlugIn(d), c);
   };
   s.c_fault_note = "no error enters the memory (which keeps circulating)";
-  return s;
+  return MakeStructure(std::move(s));
 }
 
 namespace {

@@ -11,8 +11,6 @@
 namespace rcbench {
 namespace {
 
-using Complex = std::complex<double>;
-
 // a / b, with b's leading numerator zeros moved into the delay (b must not be 0).
 TransferFunction Divide(const TransferFunction& a, const TransferFunction& b) {
   Poly bn = PolyTrim(b.num);
@@ -92,11 +90,6 @@ bool IsPureGainDelay(const TransferFunction& g) {
   return PolyTrim(g.num).size() == 1 && PolyTrim(g.den).size() == 1;
 }
 
-void Add(StructureParts& p, const std::string& n, TransferFunction t) {
-  p.names.push_back(n);
-  p.tfs.push_back(std::move(t));
-}
-
 constexpr int kG = 0;  // the plant's block in LoopWiring
 
 // ---- feedback (paper 002 Sec. IV-B): C = PID N ----
@@ -123,7 +116,7 @@ void EmitFeedbackC(const ControllerDesign& d, CStep& c) {
 }
 
 StructureDescriptor Feedback() {
-  StructureDescriptor s;
+  TypedStructure<FeedbackParts> s;
   s.name = kFeedbackStructure;
   s.equation = "C = PID N";
   s.law = [](const ControllerDesign& d) {
@@ -131,29 +124,23 @@ StructureDescriptor Feedback() {
     if (d.HasBlock("N")) c = Series(c, d.Block("N"));
     return c;
   };
-  s.parts = [](const ControllerDesign& d) {
-    StructureParts p;
-    p.structure = d.structure;
-    if (const TransferFunction* c = Find(d, "C")) {
-      Add(p, "C", *c);
-    } else {
-      bool any = false;
-      TransferFunction c2 = ProductOf(d, {"PID", "N"}, &any);
-      if (!any)
-        throw std::invalid_argument("feedback design '" + d.variant + "' has no PID/N/C block");
-      Add(p, "C", c2);
-    }
-    return p;
+  s.parts = [](const ControllerDesign& d) -> FeedbackParts<TransferFunction> {
+    if (const TransferFunction* c = Find(d, "C")) return {*c};
+    bool any = false;
+    TransferFunction c2 = ProductOf(d, {"PID", "N"}, &any);
+    if (!any)
+      throw std::invalid_argument("feedback design '" + d.variant + "' has no PID/N/C block");
+    return {c2};
   };
-  s.wire = [](const ControllerDesign&, const StructureParts& p, LoopWiring& w) {
-    const int c = w.Add("C", p.Get("C"));
+  s.wire = [](const ControllerDesign&, const FeedbackParts<TransferFunction>& p, LoopWiring& w) {
+    const int c = w.Add("C", p.c);
     w.links = {{kG, c, 1.0}, {c, kG, -1.0}};
     w.ext = {{c, 1.0}};
   };
   s.feedback_only = true;
   s.emit_c = EmitFeedbackC;
   s.c_fault_note = "no state is updated";
-  return s;
+  return MakeStructure(std::move(s));
 }
 
 // ---- plug-in-rc (paper 002 Fig. 3a): W = Q P1 z^-N, C = I (1 - W + P2 W) / (1 - W) ----
@@ -186,8 +173,49 @@ void EmitPlugInRcC(const ControllerDesign& d, CStep& c) {
        << " : v));\n";
 }
 
+}  // namespace
+
+PlugInRcParts<TransferFunction> PlugInRcPartsOf(const ControllerDesign& d) {
+  if (d.period_samples <= 0)
+    throw std::invalid_argument("plug-in-rc design needs period_samples > 0, got " +
+                                std::to_string(d.period_samples));
+  const double ts = d.sample_period_s;
+  TransferFunction w =
+      Series(Require(d, "Q"), Find(d, "P1") ? *Find(d, "P1") : TransferFunction::Gain(1.0, ts));
+  w.delay += d.period_samples;
+  return {w, Find(d, "P2") ? *Find(d, "P2") : TransferFunction::Gain(1.0, ts), FeedbackPartI(d)};
+}
+
+void WirePlugInRc(const ControllerDesign& d, const PlugInRcParts<TransferFunction>& p,
+                  LoopWiring& wr) {
+  const int i = wr.Add("I", p.i);
+  const int a = wr.Add("P2W", Series(p.p2, p.w));
+  wr.links = {{kG, i, 1.0}, {i, kG, -1.0}, {i, a, 1.0}, {a, kG, -1.0}};
+  wr.ext = {{i, 1.0}, {a, 1.0}};
+  const double g2 = IsPureGainDelay(p.p2) ? PolyTrim(p.p2.num)[0] / PolyTrim(p.p2.den)[0] : 0.0;
+  if (g2 != 0.0 && p.p2.delay <= 0) {
+    // x = P2^-1 a = z^-m2 a / g2: the N-sample delay is realised once.
+    const int x = wr.Add("P2^-1", {{1.0 / g2}, {1.0}, -p.p2.delay, d.sample_period_s});
+    wr.links.push_back({x, a, 1.0});
+    wr.links.push_back({a, x, 1.0});
+  } else {
+    const int x = wr.Add("W", p.w);
+    wr.links.push_back({x, kG, -1.0});
+    wr.links.push_back({x, x, 1.0});
+    wr.links.push_back({a, x, 1.0});
+    wr.ext.push_back({x, 1.0});
+  }
+}
+
+Complex PlugInRcSmallGain(Complex g, const PlugInRcParts<Complex>& v) {
+  const Complex sens = 1.0 / (1.0 + v.i * g);
+  return v.w * (1.0 - v.p2 * v.i * g * sens);
+}
+
+namespace {
+
 StructureDescriptor PlugInRc() {
-  StructureDescriptor s;
+  TypedStructure<PlugInRcParts> s;
   s.name = kPlugInRcStructure;
   s.equation = "W = Q P1 z^-N, C = I (1 - W + P2 W)/(1 - W), I = D N";
   s.law = [](const ControllerDesign& d) {
@@ -201,54 +229,15 @@ StructureDescriptor PlugInRc() {
     if (d.HasBlock("N")) i = Series(i, d.Block("N"));
     return Series(i, rc);
   };
-  s.parts = [](const ControllerDesign& d) {
-    StructureParts p;
-    p.structure = d.structure;
-    if (d.period_samples <= 0)
-      throw std::invalid_argument("plug-in-rc design needs period_samples > 0, got " +
-                                  std::to_string(d.period_samples));
-    TransferFunction w =
-        Series(Require(d, "Q"),
-               Find(d, "P1") ? *Find(d, "P1") : TransferFunction::Gain(1.0, d.sample_period_s));
-    w.delay += d.period_samples;
-    Add(p, "W", w);
-    Add(p, "P2", Find(d, "P2") ? *Find(d, "P2") : TransferFunction::Gain(1.0, d.sample_period_s));
-    Add(p, "I", FeedbackPartI(d));
-    return p;
-  };
-  // u = I (e + a), a = P2 W w, x = W w, w = e + x.
-  s.wire = [](const ControllerDesign& d, const StructureParts& p, LoopWiring& wr) {
-    const TransferFunction& w = p.Get("W");
-    const TransferFunction& p2 = p.Get("P2");
-    const int i = wr.Add("I", p.Get("I"));
-    const int a = wr.Add("P2W", Series(p2, w));
-    wr.links = {{kG, i, 1.0}, {i, kG, -1.0}, {i, a, 1.0}, {a, kG, -1.0}};
-    wr.ext = {{i, 1.0}, {a, 1.0}};
-    const double g2 = IsPureGainDelay(p2) ? PolyTrim(p2.num)[0] / PolyTrim(p2.den)[0] : 0.0;
-    if (g2 != 0.0 && p2.delay <= 0) {
-      // x = P2^-1 a = z^-m2 a / g2: the N-sample delay is realised once.
-      const int x = wr.Add("P2^-1", {{1.0 / g2}, {1.0}, -p2.delay, d.sample_period_s});
-      wr.links.push_back({x, a, 1.0});
-      wr.links.push_back({a, x, 1.0});
-    } else {
-      const int x = wr.Add("W", w);
-      wr.links.push_back({x, kG, -1.0});
-      wr.links.push_back({x, x, 1.0});
-      wr.links.push_back({a, x, 1.0});
-      wr.ext.push_back({x, 1.0});
-    }
-  };
-  s.conditions = {{"small-gain",
-                   [](const auto& v, double) {
-                     const Complex sens = 1.0 / (1.0 + v[3] * v[0]);
-                     return v[1] * (1.0 - v[2] * v[3] * v[0] * sens);
-                   },
+  s.parts = PlugInRcPartsOf;
+  s.wire = WirePlugInRc;
+  s.conditions = {{"small-gain", PlugInRcSmallGain,
                    "paper 002 eq. (4): |W (1 - P2 I G S)| < 1, S = 1/(1 + I G)"}};
   s.side_conditions = PlugInSideConditions("pole radius of W = Q P1 z^-N ([1 - W] stable)");
-  s.memory = [](const StructureParts& p) { return p.Get("W"); };
+  s.memory = [](const PlugInRcParts<TransferFunction>& p) { return p.w; };
   s.emit_c = EmitPlugInRcC;
   s.c_fault_note = "no error enters the memory (which keeps circulating)";
-  return s;
+  return MakeStructure(std::move(s));
 }
 
 // ---- parallel-rc (paper 002 Fig. 3b as realised here): C = Cfb + K H / (1 - H) ----
@@ -280,7 +269,7 @@ void EmitParallelRcC(const ControllerDesign& d, CStep& c) {
 }
 
 StructureDescriptor ParallelRc() {
-  StructureDescriptor s;
+  TypedStructure<ParallelRcParts> s;
   s.name = kParallelRcStructure;
   s.equation = "C = Cfb + K H/(1 - H), H causal with the N-sample delay merged in";
   s.law = [](const ControllerDesign& d) {
@@ -293,10 +282,9 @@ StructureDescriptor ParallelRc() {
     return CancelAtOne(Parallel(d.Block("C"), rc));
   };
   s.parts = [](const ControllerDesign& d) {
-    StructureParts p;
-    p.structure = d.structure;
-    Add(p, "H", Require(d, "H"));
-    TransferFunction cfb;
+    ParallelRcParts<TransferFunction> p;
+    p.h = Require(d, "H");
+    TransferFunction& cfb = p.cfb;
     if (const TransferFunction* c = Find(d, "Cfb")) {
       cfb = *c;
     } else if (const TransferFunction* c2 = Find(d, "C")) {
@@ -307,27 +295,23 @@ StructureDescriptor ParallelRc() {
       bool any = false;
       cfb = ProductOf(d, {"PID", "N"}, &any);
     }
-    Add(p, "Cfb", cfb);
     // Cfb (1 - H) with their shared roots at z = 1 cancelled: finite at DC, where an
     // integrating Cfb meets the memory's DC mode (the small-gain condition below).
-    const TransferFunction& h = p.Get("H");
-    Add(p, "Cfb(1-H)", CancelAtOne(Series(cfb, Difference(One(h.sample_period_s), h))));
+    p.cfb_one_minus_h = CancelAtOne(Series(cfb, Difference(One(p.h.sample_period_s), p.h)));
     auto it = d.gains.find("K");
-    p.k = it == d.gains.end() ? 1.0 : it->second;
+    p.k_gain = it == d.gains.end() ? 1.0 : it->second;
     return p;
   };
   // u = Cfb e + K x, x = H (x + e).
-  s.wire = [](const ControllerDesign&, const StructureParts& p, LoopWiring& w) {
-    const int cfb = w.Add("Cfb", p.Get("Cfb"));
-    const int h = w.Add("H", p.Get("H"));
-    w.links = {{kG, cfb, 1.0}, {kG, h, p.k}, {cfb, kG, -1.0}, {h, kG, -1.0}, {h, h, 1.0}};
+  s.wire = [](const ControllerDesign&, const ParallelRcParts<TransferFunction>& p, LoopWiring& w) {
+    const int cfb = w.Add("Cfb", p.cfb);
+    const int h = w.Add("H", p.h);
+    w.links = {{kG, cfb, 1.0}, {kG, h, p.k_gain}, {cfb, kG, -1.0}, {h, kG, -1.0}, {h, h, 1.0}};
     w.ext = {{cfb, 1.0}, {h, 1.0}};
-    const TransferFunction& ht = p.Get("H");
     const Poly one_minus_h =
-        PolyAdd(ht.den, PolyScale(PolyShift(ht.num, std::max(ht.delay, 0)), -1.0));
-    w.hidden_modes_at_one = ht.delay >= 0 ? std::min(MultiplicityAtOne(p.Get("Cfb").den),
-                                                     MultiplicityAtOne(one_minus_h))
-                                          : 0;
+        PolyAdd(p.h.den, PolyScale(PolyShift(p.h.num, std::max(p.h.delay, 0)), -1.0));
+    w.hidden_modes_at_one =
+        p.h.delay >= 0 ? std::min(MultiplicityAtOne(p.cfb.den), MultiplicityAtOne(one_minus_h)) : 0;
   };
   // The realised loop's return difference is (1 - H)(1 + Cfb G) + K G H = 1 - f with
   // f = H (1 - K G) - G Cfb (1 - H); its characteristic polynomial is den_Cfb den_H den_G
@@ -336,7 +320,10 @@ StructureDescriptor ParallelRc() {
   // |f| < 1 with G, H and Cfb (1 - H) stable leaves no other pole on or outside the circle
   // (docs/verification.md). f = 1 - (1 - H (1 - K G S))/S, S = 1/(1 + Cfb G).
   s.conditions = {
-      {"small-gain", [](const auto& v, double k) { return v[1] * (1.0 - k * v[0]) - v[0] * v[3]; },
+      {"small-gain",
+       [](Complex g, const ParallelRcParts<Complex>& v) {
+         return v.h * (1.0 - v.k_gain * g) - g * v.cfb_one_minus_h;
+       },
        "derived for C = Cfb + K H/(1-H), DC mode removed: |H (1 - K G) - G Cfb (1 - H)| "
        "< 1, the root z = 1 shared by Cfb and 1 - H cancelled"}};
   s.side_conditions = {{"G-stable",
@@ -349,10 +336,10 @@ StructureDescriptor ParallelRc() {
                         {"Cfb(1-H)"},
                         "pole radius of Cfb (1 - H): Cfb's poles but the integrators 1 - H "
                         "cancels"}};
-  s.memory = [](const StructureParts& p) { return p.Get("H"); };
+  s.memory = [](const ParallelRcParts<TransferFunction>& p) { return p.h; };
   s.emit_c = EmitParallelRcC;
   s.c_fault_note = "no error enters the memory (which keeps circulating)";
-  return s;
+  return MakeStructure(std::move(s));
 }
 
 // ---- fig2-rc (paper 000 Fig. 2): u = H1 (H2 u + H3 e), C = H1 H3 / (1 - H1 H2) ----
@@ -414,7 +401,7 @@ void EmitFig2RcC(const ControllerDesign& d, CStep& c) {
 }
 
 StructureDescriptor Fig2Rc() {
-  StructureDescriptor s;
+  TypedStructure<Fig2RcParts> s;
   s.name = kFig2RcStructure;
   s.equation = "u = H1 (H2 u + H3 e), C = H1 H3/(1 - H1 H2)";
   s.law = [](const ControllerDesign& d) {
@@ -422,26 +409,22 @@ StructureDescriptor Fig2Rc() {
     return Divide(Series(h1, d.Block("H3")),
                   Difference(One(d.sample_period_s), Series(h1, d.Block("H2"))));
   };
-  s.parts = [](const ControllerDesign& d) {
-    StructureParts p;
-    p.structure = d.structure;
-    Add(p, "H1", Require(d, "H1"));
-    Add(p, "H2", Require(d, "H2"));
-    Add(p, "H3", Require(d, "H3"));
-    return p;
+  s.parts = [](const ControllerDesign& d) -> Fig2RcParts<TransferFunction> {
+    return {Require(d, "H1"), Require(d, "H2"), Require(d, "H3")};
   };
-  s.wire = [](const ControllerDesign&, const StructureParts& p, LoopWiring& w) {
-    const int h1 = w.Add("H1", p.Get("H1"));
-    const int h2 = w.Add("H2", p.Get("H2"));
-    const int h3 = w.Add("H3", p.Get("H3"));
+  s.wire = [](const ControllerDesign&, const Fig2RcParts<TransferFunction>& p, LoopWiring& w) {
+    const int h1 = w.Add("H1", p.h1);
+    const int h2 = w.Add("H2", p.h2);
+    const int h3 = w.Add("H3", p.h3);
     w.links = {{kG, h1, 1.0}, {h1, h2, 1.0}, {h1, h3, 1.0}, {h2, h1, 1.0}, {h3, kG, -1.0}};
     w.ext = {{h3, 1.0}};
   };
-  s.conditions = {{"cond2", [](const auto& v, double) { return v[1] * (v[2] - v[3] * v[0]); },
+  using V = Fig2RcParts<Complex>;
+  s.conditions = {{"cond2", [](Complex g, const V& v) { return v.h1 * (v.h2 - v.h3 * g); },
                    "paper 000 eq. (2): ||H1 (H2 - H3 G)||inf < 1"},
-                  {"cond3", [](const auto& v, double) { return v[1]; },
+                  {"cond3", [](Complex, const V& v) { return v.h1; },
                    "paper 000 eq. (3): ||H1||inf < 1", CheckRole::kImplies, "cond2"},
-                  {"cond4", [](const auto& v, double) { return v[2] - v[3] * v[0]; },
+                  {"cond4", [](Complex g, const V& v) { return v.h2 - v.h3 * g; },
                    "paper 000 eq. (4): ||H2 - H3 G||inf < 1", CheckRole::kImplies, "cond2"}};
   s.side_conditions = {
       {"H-blocks-stable",
@@ -453,18 +436,46 @@ StructureDescriptor Fig2Rc() {
        SideCondition::Kind::kPolesOfPlant,
        {},
        "pole radius of the plant G (cond2 needs G stable)"}};
-  s.memory = [](const StructureParts& p) { return Series(p.Get("H1"), p.Get("H2")); };
+  s.memory = [](const Fig2RcParts<TransferFunction>& p) { return Series(p.h1, p.h2); };
   s.emit_c = EmitFig2RcC;
   s.c_fault_note = "e = 0 enters H3, the windows advance and the memory records the held command";
-  return s;
+  return MakeStructure(std::move(s));
 }
 
 }  // namespace
 
 const TransferFunction& StructureParts::Get(const std::string& name) const {
-  for (size_t i = 0; i < names.size(); ++i)
-    if (names[i] == name) return tfs[i];
-  throw std::invalid_argument("structure " + structure + " has no part '" + name + "'");
+  for (const auto& [n, tf] : named_)
+    if (n == name) return tf;
+  throw std::invalid_argument("structure " + structure_ + " has no part '" + name + "'");
+}
+
+void StructureParts::RefuseOtherStructure(const std::string& structure) const {
+  throw std::invalid_argument("the parts of structure " + structure_ +
+                              " were handed to structure " + structure);
+}
+
+std::vector<Complex> PartResponsesAt(const StructureParts& p, double omega_rad_per_sample) {
+  std::vector<Complex> out;
+  out.reserve(p.named().size());
+  for (const auto& [name, tf] : p.named()) out.push_back(tf.AtOmega(omega_rad_per_sample));
+  return out;
+}
+
+void CheckPartNames(const StructureDescriptor& s) {
+  for (std::size_t i = 0; i < s.part_fields.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (s.part_fields[i].name == s.part_fields[j].name)
+        throw std::logic_error("structure " + s.name + ": part '" + s.part_fields[i].name +
+                               "' is declared twice");
+  for (const SideCondition& c : s.side_conditions)
+    for (const std::string& part : c.parts) {
+      const auto it = std::find_if(s.part_fields.begin(), s.part_fields.end(),
+                                   [&](const PartFieldInfo& f) { return f.name == part; });
+      if (it == s.part_fields.end() || !it->transfer_function)
+        throw std::logic_error("structure " + s.name + ": side condition " + c.name + " names '" +
+                               part + "', not a transfer function of its parts");
+    }
 }
 
 int LoopWiring::Add(const std::string& name, const TransferFunction& tf) {

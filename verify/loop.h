@@ -61,11 +61,8 @@ struct LoopModel {
   int hidden_modes_at_one = 0;
 };
 
-// The parts of a design that its structure's equations use (variants/structure.h):
-//   fig2-rc:     H1, H2, H3
-//   plug-in-rc:  W = Q P1 z^-N, P2, I = D N (or the "I" block)
-//   parallel-rc: H, Cfb (the "C" block, else I, else PID N), gain K (default 1)
-//   feedback:    C = PID N (or the "C" block)
+// The parts of a design that its structure's equations use: the structure's typed parts
+// (FeedbackParts, PlugInRcParts, ... in variants/structure.h) behind a named view.
 // Throws std::invalid_argument for an unknown structure or a missing block.
 StructureParts ExtractParts(const ControllerDesign& d);
 

@@ -58,6 +58,22 @@ void SideConditions(const ControllerDesign& d, const StructureParts& p, const Tr
   }
 }
 
+// Largest length (num + |delay|, den) of G and the parts: the time span a grid must resolve.
+int PartsSpan(const TransferFunction& g, const StructureParts& p) {
+  int span = static_cast<int>(std::max(g.num.size() + std::max(g.delay, 0), g.den.size()));
+  for (const auto& [name, t] : p.named())
+    span = std::max(
+        {span, static_cast<int>(t.num.size()) + std::abs(t.delay), static_cast<int>(t.den.size())});
+  return span;
+}
+
+// The responses of the parts on an m-point uniform grid, in p.named() order.
+std::vector<std::vector<Complex>> PartsGridResponses(const StructureParts& p, int m) {
+  std::vector<std::vector<Complex>> resp;
+  for (const auto& [name, t] : p.named()) resp.push_back(UniformResponse(t, m));
+  return resp;
+}
+
 }  // namespace
 
 Peak RefinedPeak(const std::vector<double>& a, int m, const std::function<double(double)>& abs_at,
@@ -118,7 +134,7 @@ std::vector<CheckResult> SmallGainChecks(const ControllerDesign& d, const Transf
   const StructureParts p = structure.parts(d);
   std::vector<CheckResult> out;
   if (structure.feedback_only) {
-    const TransferFunction& c = p.Get("C");
+    const TransferFunction& c = p.As<FeedbackParts>(kFeedbackStructure)->c;
     const double rho = FeedbackSpectralRadius(c, g);
     out.push_back({"closed-loop-stable", rho, 1.0, rho < 1.0, kNaN,
                    "spectral radius of 1 + C G (char. polynomial roots)"});
@@ -137,27 +153,18 @@ std::vector<CheckResult> SmallGainChecks(const ControllerDesign& d, const Transf
     ClassifyChecks(out, stable);
     return out;
   }
-  int span = static_cast<int>(std::max(g.num.size() + std::max(g.delay, 0), g.den.size()));
-  for (const auto& t : p.tfs)
-    span = std::max(
-        {span, static_cast<int>(t.num.size()) + std::abs(t.delay), static_cast<int>(t.den.size())});
-  const int m = GridSizeFor(span, opt.oversample, opt.min_grid);
-  std::vector<std::vector<Complex>> resp;
-  resp.push_back(UniformResponse(g, m));
-  for (const auto& t : p.tfs) resp.push_back(UniformResponse(t, m));
-  const size_t bins = resp[0].size();
+  const int m = GridSizeFor(PartsSpan(g, p), opt.oversample, opt.min_grid);
+  const std::vector<Complex> g_resp = UniformResponse(g, m);
+  const std::vector<std::vector<Complex>> resp = PartsGridResponses(p, m);
+  const size_t bins = g_resp.size();
   std::vector<Complex> v(resp.size());
   for (const Condition& c : structure.conditions) {
-    auto abs_at = [&](double w) {
-      std::vector<Complex> u(resp.size());
-      u[0] = g.AtOmega(w);
-      for (size_t i = 0; i < p.tfs.size(); ++i) u[i + 1] = p.tfs[i].AtOmega(w);
-      return std::abs(c.f(u, p.k));
-    };
+    PartsFunction f = c.bind(p);
+    auto abs_at = [&](double w) { return std::abs(f(g.AtOmega(w), PartResponsesAt(p, w))); };
     std::vector<double> a(bins);
     for (size_t k = 0; k < bins; ++k) {
       for (size_t i = 0; i < resp.size(); ++i) v[i] = resp[i][k];
-      a[k] = AbsOrLimit(std::abs(c.f(v, p.k)), 2.0 * kPi * k / m, abs_at);
+      a[k] = AbsOrLimit(std::abs(f(g_resp[k], v)), 2.0 * kPi * k / m, abs_at);
     }
     const Peak pk = RefinedPeak(a, m, abs_at, opt.refine_peaks);
     const double f_hz = pk.omega_rad_per_sample / (2.0 * kPi * d.sample_period_s);
@@ -178,12 +185,17 @@ std::vector<CheckResult> SmallGainChecksOnData(const ControllerDesign& d,
   std::vector<CheckResult> out;
   std::vector<Condition> conds = structure.conditions;
   const bool feedback = structure.feedback_only;
+  using V = FeedbackParts<Complex>;
   if (feedback)
     conds = {
-        {"loop-on-data", [](const auto& v, double) { return v[1] * v[0]; },
-         "|C G| (information; stability needs a model)"},
-        {"sensitivity-on-data", [](const auto& v, double) { return 1.0 / (1.0 + v[1] * v[0]); },
-         "|1/(1 + C G)|, against the 6 dB guideline (information; stability needs a model)"}};
+        EraseCondition<FeedbackParts>(
+            kFeedbackStructure, {"loop-on-data", [](Complex g, const V& v) { return v.c * g; },
+                                 "|C G| (information; stability needs a model)"}),
+        EraseCondition<FeedbackParts>(
+            kFeedbackStructure,
+            {"sensitivity-on-data", [](Complex g, const V& v) { return 1.0 / (1.0 + v.c * g); },
+             "|1/(1 + C G)|, against the 6 dB guideline (information; stability needs a "
+             "model)"})};
   for (const Condition& c : conds) {
     CheckResult r{
         c.name, 0.0,
@@ -193,14 +205,10 @@ std::vector<CheckResult> SmallGainChecksOnData(const ControllerDesign& d,
     r.role = c.role;
     r.serves = c.serves;
     if (c.name == "sensitivity-on-data") r.bound = kSensitivityPeakGuideline;
-    std::vector<Complex> v(p.tfs.size() + 1);
+    PartsFunction f = c.bind(p);
     for (size_t k = 0; k < data.size(); ++k) {
-      v[0] = data.value[k];
       // The data point stays; only the controller parts are read beside a pole of their own.
-      auto abs_at = [&](double w) {
-        for (size_t i = 0; i < p.tfs.size(); ++i) v[i + 1] = p.tfs[i].AtOmega(w);
-        return std::abs(c.f(v, p.k));
-      };
+      auto abs_at = [&](double w) { return std::abs(f(data.value[k], PartResponsesAt(p, w))); };
       const double w = 2.0 * kPi * data.freq_hz[k] * d.sample_period_s;
       const double a = AbsOrLimit(abs_at(w), w, abs_at);
       if (k == 0 || a > r.value) {
@@ -227,28 +235,22 @@ CheckResult ConditionInBand(const ControllerDesign& d, const TransferFunction& g
   const StructureParts p = structure.parts(d);
   for (const Condition& c : structure.conditions) {
     if (c.name != name) continue;
-    int span = static_cast<int>(std::max(g.num.size() + std::max(g.delay, 0), g.den.size()));
-    for (const auto& t : p.tfs)
-      span = std::max({span, static_cast<int>(t.num.size()) + std::abs(t.delay),
-                       static_cast<int>(t.den.size())});
-    const int m = GridSizeFor(span, opt.oversample, opt.min_grid);
-    std::vector<std::vector<Complex>> resp{UniformResponse(g, m)};
-    for (const auto& t : p.tfs) resp.push_back(UniformResponse(t, m));
+    const int m = GridSizeFor(PartsSpan(g, p), opt.oversample, opt.min_grid);
+    const std::vector<Complex> g_resp = UniformResponse(g, m);
+    const std::vector<std::vector<Complex>> resp = PartsGridResponses(p, m);
     const double dw = 2.0 * kPi / m;
     std::vector<Complex> v(resp.size());
+    PartsFunction f = c.bind(p);
     auto abs_at = [&](double w) {
       w = std::clamp(w, w_lo, w_hi);
-      std::vector<Complex> u(resp.size());
-      u[0] = g.AtOmega(w);
-      for (size_t i = 0; i < p.tfs.size(); ++i) u[i + 1] = p.tfs[i].AtOmega(w);
-      return std::abs(c.f(u, p.k));
+      return std::abs(f(g.AtOmega(w), PartResponsesAt(p, w)));
     };
     // Grid values outside the band are set to -1 so no peak is taken there.
-    std::vector<double> a(resp[0].size(), -1.0);
+    std::vector<double> a(g_resp.size(), -1.0);
     for (size_t k = 0; k < a.size(); ++k) {
       if (k * dw < w_lo || k * dw > w_hi) continue;
       for (size_t i = 0; i < resp.size(); ++i) v[i] = resp[i][k];
-      a[k] = AbsOrLimit(std::abs(c.f(v, p.k)), k * dw, abs_at);
+      a[k] = AbsOrLimit(std::abs(f(g_resp[k], v)), k * dw, abs_at);
     }
     Peak pk = RefinedPeak(a, m, abs_at, opt.refine_peaks);
     for (double w : {w_lo, w_hi})
