@@ -16,6 +16,7 @@ option(RCBENCH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(RCBENCH_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 # Portable baseline; hot kernels dispatch at run time (core/simd_dispatch).
 set(RCBENCH_ARCH_FLAGS "" CACHE STRING "Extra -m flags for the whole build (e.g. -march=x86-64-v3 for callgrind)")
+set(RCBENCH_TEST_COMPILE_FLAGS "" CACHE STRING "Extra compile flags for the Catch2 test binaries only (e.g. -O1: the sanitizer gate)")
 
 add_compile_options(-Wall -Wextra)
 if(RCBENCH_ARCH_FLAGS)

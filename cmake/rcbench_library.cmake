@@ -21,6 +21,10 @@ function(rcbench_library name)
     add_executable(${name}_tests ${_tests} ${PROJECT_SOURCE_DIR}/testing/alloc_counter.cc)
     target_link_libraries(${name}_tests PRIVATE ${name} ${ARG_TEST_DEPS} rcbench_catch_main)
     target_compile_definitions(${name}_tests PRIVATE RCBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    if(RCBENCH_TEST_COMPILE_FLAGS)
+      separate_arguments(_test_flags UNIX_COMMAND "${RCBENCH_TEST_COMPILE_FLAGS}")
+      target_compile_options(${name}_tests PRIVATE ${_test_flags})
+    endif()
     # -w NoTests: a ctest entry whose name matches no test case fails instead of passing
     # empty (a ';' in a test name once split six tests into twelve entries that ran
     # nothing). Catch2 v2 takes one -w only.

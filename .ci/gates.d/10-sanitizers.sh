@@ -9,7 +9,11 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 jobs=$(nproc 2>/dev/null || echo 2)
 start=$(date +%s)
 # Benchmarks are timing code, not tests; callgrind cannot run under ASan.
+# Compile time is most of this gate: line tables only (-g1) still give file:line in every
+# report's stack, and the Catch2 test files (a third of the code, the slowest to compile)
+# build at -O1, while the library the tests spend their time in stays at -O2.
 cmake -S . -B build-ci-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRCBENCH_SANITIZE=ON \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" -DRCBENCH_TEST_COMPILE_FLAGS=-O1 \
   -DRCBENCH_BUILD_TESTS=ON -DRCBENCH_BUILD_BENCH=OFF >/dev/null
 if ! cmake --build build-ci-asan -j"$jobs" >build-ci-asan/build.log 2>&1; then
   tail -40 build-ci-asan/build.log
