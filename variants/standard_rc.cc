@@ -175,9 +175,10 @@ ControllerDesign StandardRcFromRequest(const DesignRequest& r) {
   if (r.sample_period_s) s.sample_period_s = *r.sample_period_s;
   if (r.period_samples) s.period_samples = *r.period_samples;
   if (r.cutoff_hz) s.q_cutoff_hz = *r.cutoff_hz;
-  // (18)'s rule at this Q and rate: lead by Q's delay, within m1 + m2 <= N - 1.
-  s.m1_samples = s.m2_samples =
-      std::min(QLeadSamples(s.q_cutoff_hz, s.sample_period_s), (s.period_samples - 1) / 2);
+  // (18)'s rule at this Q and rate: lead by Q's delay, within m1 + m2 <= N - 1. N is not
+  // yet checked (DesignStandardRc refuses N < 2): max keeps N = INT_MIN from overflowing.
+  s.m1_samples = s.m2_samples = std::min(QLeadSamples(s.q_cutoff_hz, s.sample_period_s),
+                                         (std::max(s.period_samples, 1) - 1) / 2);
   return DesignStandardRc(s);
 }
 
