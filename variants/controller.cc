@@ -41,7 +41,8 @@ bool ControllerDesign::HasBlock(const std::string& name) const {
 }
 
 TransferFunction ControllerLaw(const ControllerDesign& d) {
-  return FindStructure(d.structure).law(d);
+  const StructureDescriptor& s = FindStructure(d.structure);
+  return s.law(s.parts(d));
 }
 
 std::unique_ptr<Controller> MakeController(const ControllerDesign& d, FirPrecision precision) {

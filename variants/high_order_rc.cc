@@ -215,11 +215,18 @@ StructureDescriptor HighOrderPlugInRc() {
   TypedStructure<HighOrderPlugInRcParts> s;
   s.name = "high-order-plug-in-rc";
   s.equation = "W = Q P1 sum_i w_i z^-iN, C = I (1 - W + P2 W)/(1 - W), I = D N";
+  s.parts = [](const ControllerDesign& d) -> HighOrderPlugInRcParts<TransferFunction> {
+    if (d.period_samples <= 0)
+      throw std::invalid_argument("high-order-plug-in-rc design needs period_samples > 0, got " +
+                                  std::to_string(d.period_samples));
+    const std::vector<double> w = DesignWeights(d);
+    return {MemoryW(d, w), d.Block("P2"), PartI(d), Series(d.Block("Q"), d.Block("P1")), w};
+  };
   // W = wn z^-k / wd, P2 = pn z^-l / pd (k + l >= 0):
   // C = I [pd (wd - z^-k wn) + z^-(k+l) pn wn] / [pd (wd - z^-k wn)].
-  s.law = [](const ControllerDesign& d) {
-    const TransferFunction w = MemoryW(d, DesignWeights(d));
-    const TransferFunction& p2 = d.Block("P2");
+  s.law = [](const HighOrderPlugInRcParts<TransferFunction>& p) {
+    const TransferFunction& w = p.w;
+    const TransferFunction& p2 = p.p2;
     if (w.delay < 1 || w.delay + p2.delay < 0)
       throw std::invalid_argument(
           "high-order-plug-in-rc: W must be strictly causal and P2 W "
@@ -227,14 +234,7 @@ StructureDescriptor HighOrderPlugInRc() {
     const Poly one_minus_w = PolyAdd(w.den, PolyScale(PolyShift(w.num, w.delay), -1.0));
     const Poly den = PolyMul(p2.den, one_minus_w);
     const Poly num = PolyAdd(den, PolyShift(PolyMul(p2.num, w.num), w.delay + p2.delay));
-    return Series(PartI(d), {num, den, 0, d.sample_period_s});
-  };
-  s.parts = [](const ControllerDesign& d) -> HighOrderPlugInRcParts<TransferFunction> {
-    if (d.period_samples <= 0)
-      throw std::invalid_argument("high-order-plug-in-rc design needs period_samples > 0, got " +
-                                  std::to_string(d.period_samples));
-    const std::vector<double> w = DesignWeights(d);
-    return {MemoryW(d, w), d.Block("P2"), PartI(d), Series(d.Block("Q"), d.Block("P1")), w};
+    return Series(p.i, {num, den, 0, w.sample_period_s});
   };
   // u = I (e + a), a = P2 W w, w = e + x, x = W w = P2^-1 a (the design's P2 is a pure
   // lead z^m2, so x is a's output m2 samples later: the m N-sample memory is realised once).

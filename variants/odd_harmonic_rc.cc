@@ -140,8 +140,8 @@ StructureDescriptor OddHarmonicPlugInRc() {
   TypedStructure<OddHarmonicPlugInRcParts> s;
   s.name = kStructure;
   s.equation = "W = -Q P1 z^-(N/2), C = I (1 - W + P2 W)/(1 - W), I = D N";
-  s.law = [](const ControllerDesign& d) { return PlugIn().law(OddHarmonicAsPlugIn(d)); };
   s.parts = [](const ControllerDesign& d) { return PlugInRcPartsOf(OddHarmonicAsPlugIn(d)); };
+  s.law = PlugInRcLaw;
   s.wire = [](const ControllerDesign& d, const OddHarmonicPlugInRcParts<TransferFunction>& p,
               LoopWiring& w) { WirePlugInRc(OddHarmonicAsPlugIn(d), p, w); };
   // 1 + G C = 0 <=> (1 - W) + I G (1 - W + P2 W) = 0 <=> (1 + I G) (1 - W (1 - P2 I G S)) = 0:

@@ -119,11 +119,6 @@ StructureDescriptor Feedback() {
   TypedStructure<FeedbackParts> s;
   s.name = kFeedbackStructure;
   s.equation = "C = PID N";
-  s.law = [](const ControllerDesign& d) {
-    TransferFunction c = d.Block("PID");
-    if (d.HasBlock("N")) c = Series(c, d.Block("N"));
-    return c;
-  };
   s.parts = [](const ControllerDesign& d) -> FeedbackParts<TransferFunction> {
     if (const TransferFunction* c = Find(d, "C")) return {*c};
     bool any = false;
@@ -132,6 +127,7 @@ StructureDescriptor Feedback() {
       throw std::invalid_argument("feedback design '" + d.variant + "' has no PID/N/C block");
     return {c2};
   };
+  s.law = [](const FeedbackParts<TransferFunction>& p) { return p.c; };
   s.wire = [](const ControllerDesign&, const FeedbackParts<TransferFunction>& p, LoopWiring& w) {
     const int c = w.Add("C", p.c);
     w.links = {{kG, c, 1.0}, {c, kG, -1.0}};
@@ -207,6 +203,11 @@ void WirePlugInRc(const ControllerDesign& d, const PlugInRcParts<TransferFunctio
   }
 }
 
+TransferFunction PlugInRcLaw(const PlugInRcParts<TransferFunction>& p) {
+  const TransferFunction one_minus_w = Difference(One(p.w.sample_period_s), p.w);
+  return Series(p.i, Divide(Parallel(one_minus_w, Series(p.p2, p.w)), one_minus_w));
+}
+
 Complex PlugInRcSmallGain(Complex g, const PlugInRcParts<Complex>& v) {
   const Complex sens = 1.0 / (1.0 + v.i * g);
   return v.w * (1.0 - v.p2 * v.i * g * sens);
@@ -218,18 +219,8 @@ StructureDescriptor PlugInRc() {
   TypedStructure<PlugInRcParts> s;
   s.name = kPlugInRcStructure;
   s.equation = "W = Q P1 z^-N, C = I (1 - W + P2 W)/(1 - W), I = D N";
-  s.law = [](const ControllerDesign& d) {
-    const double ts = d.sample_period_s;
-    const TransferFunction w =
-        Series(Series(d.Block("Q"), d.Block("P1")), TransferFunction::Delay(d.period_samples, ts));
-    const TransferFunction one_minus_w = Difference(One(ts), w);
-    const TransferFunction rc =
-        Divide(Parallel(one_minus_w, Series(d.Block("P2"), w)), one_minus_w);
-    TransferFunction i = d.Block("D");
-    if (d.HasBlock("N")) i = Series(i, d.Block("N"));
-    return Series(i, rc);
-  };
   s.parts = PlugInRcPartsOf;
+  s.law = PlugInRcLaw;
   s.wire = WirePlugInRc;
   s.conditions = {{"small-gain", PlugInRcSmallGain,
                    "paper 002 eq. (4): |W (1 - P2 I G S)| < 1, S = 1/(1 + I G)"}};
@@ -272,15 +263,6 @@ StructureDescriptor ParallelRc() {
   TypedStructure<ParallelRcParts> s;
   s.name = kParallelRcStructure;
   s.equation = "C = Cfb + K H/(1 - H), H causal with the N-sample delay merged in";
-  s.law = [](const ControllerDesign& d) {
-    const double ts = d.sample_period_s;
-    const TransferFunction& h = d.Block("H");
-    const auto k = d.gains.find("K");
-    if (k == d.gains.end()) throw std::invalid_argument("parallel-rc design has no gain 'K'");
-    const TransferFunction rc =
-        Divide(Series(TransferFunction::Gain(k->second, ts), h), Difference(One(ts), h));
-    return CancelAtOne(Parallel(d.Block("C"), rc));
-  };
   s.parts = [](const ControllerDesign& d) {
     ParallelRcParts<TransferFunction> p;
     p.h = Require(d, "H");
@@ -301,6 +283,12 @@ StructureDescriptor ParallelRc() {
     auto it = d.gains.find("K");
     p.k_gain = it == d.gains.end() ? 1.0 : it->second;
     return p;
+  };
+  s.law = [](const ParallelRcParts<TransferFunction>& p) {
+    const double ts = p.h.sample_period_s;
+    const TransferFunction rc =
+        Divide(Series(TransferFunction::Gain(p.k_gain, ts), p.h), Difference(One(ts), p.h));
+    return CancelAtOne(Parallel(p.cfb, rc));
   };
   // u = Cfb e + K x, x = H (x + e).
   s.wire = [](const ControllerDesign&, const ParallelRcParts<TransferFunction>& p, LoopWiring& w) {
@@ -404,13 +392,11 @@ StructureDescriptor Fig2Rc() {
   TypedStructure<Fig2RcParts> s;
   s.name = kFig2RcStructure;
   s.equation = "u = H1 (H2 u + H3 e), C = H1 H3/(1 - H1 H2)";
-  s.law = [](const ControllerDesign& d) {
-    const TransferFunction& h1 = d.Block("H1");
-    return Divide(Series(h1, d.Block("H3")),
-                  Difference(One(d.sample_period_s), Series(h1, d.Block("H2"))));
-  };
   s.parts = [](const ControllerDesign& d) -> Fig2RcParts<TransferFunction> {
     return {Require(d, "H1"), Require(d, "H2"), Require(d, "H3")};
+  };
+  s.law = [](const Fig2RcParts<TransferFunction>& p) {
+    return Divide(Series(p.h1, p.h3), Difference(One(p.h1.sample_period_s), Series(p.h1, p.h2)));
   };
   s.wire = [](const ControllerDesign&, const Fig2RcParts<TransferFunction>& p, LoopWiring& w) {
     const int h1 = w.Add("H1", p.h1);

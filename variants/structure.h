@@ -4,7 +4,7 @@
 // the RC memory loop need; verify/ and reports/ iterate over it, and an unknown structure
 // is an error everywhere.
 //   const StructureDescriptor& s = FindStructure(design.structure);
-//   StructureParts p = s.parts(design);   TransferFunction c = s.law(design);
+//   StructureParts p = s.parts(design);   TransferFunction c = s.law(p);
 // A structure is written against its own typed parts (e.g. PlugInRcParts<T>) and erased by
 // MakeStructure into the descriptor.
 #pragma once
@@ -277,17 +277,20 @@ PlugInRcParts<TransferFunction> PlugInRcPartsOf(const ControllerDesign& d);
 // u = I (e + a), a = P2 W w, x = W w, w = e + x.
 void WirePlugInRc(const ControllerDesign& d, const PlugInRcParts<TransferFunction>& p,
                   LoopWiring& w);
+// C = I (1 - W + P2 W)/(1 - W).
+TransferFunction PlugInRcLaw(const PlugInRcParts<TransferFunction>& p);
 // W (1 - P2 I G S), S = 1/(1 + I G) (paper 002 eq. (4)).
 Complex PlugInRcSmallGain(Complex g, const PlugInRcParts<Complex>& v);
 
 struct StructureDescriptor {
   std::string name;
   std::string equation;  // C(z), as text
-  TransferFunction (*law)(const ControllerDesign& d) = nullptr;
   // Every field of the structure's parts, in declaration order.
   std::vector<PartFieldInfo> part_fields;
   // Throws std::invalid_argument for a missing block.
   std::function<StructureParts(const ControllerDesign& d)> parts;
+  // C(z) from the parts: the same decomposition the conditions and the loop use.
+  std::function<TransferFunction(const StructureParts& p)> law;
   // The loop the exact checks build (G is block 0; the function wires blocks 1..).
   std::function<void(const ControllerDesign& d, const StructureParts& p, LoopWiring& w)> wire;
   std::vector<SmallGainCondition> conditions;
@@ -309,8 +312,8 @@ template <template <class> class P>
 struct TypedStructure {
   std::string name;
   std::string equation;
-  TransferFunction (*law)(const ControllerDesign& d) = nullptr;
   std::function<P<TransferFunction>(const ControllerDesign& d)> parts;
+  std::function<TransferFunction(const P<TransferFunction>& p)> law;
   std::function<void(const ControllerDesign& d, const P<TransferFunction>& p, LoopWiring& w)> wire;
   std::vector<TypedCondition<P>> conditions;
   std::vector<SideCondition> side_conditions;
@@ -330,10 +333,12 @@ StructureDescriptor MakeStructure(TypedStructure<P> t) {
   StructureDescriptor s;
   s.name = t.name;
   s.equation = std::move(t.equation);
-  s.law = t.law;
   s.part_fields = PartFieldsOf<P>();
   s.parts = [name = t.name, f = std::move(t.parts)](const ControllerDesign& d) {
     return StructureParts(name, f(d));
+  };
+  s.law = [name = t.name, f = std::move(t.law)](const StructureParts& p) {
+    return f(*p.As<P>(name));
   };
   s.wire = [name = t.name, f = std::move(t.wire)](const ControllerDesign& d,
                                                   const StructureParts& p,

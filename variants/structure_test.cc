@@ -93,6 +93,7 @@ TEST_CASE("a structure refuses the parts of another structure, naming both", "[s
           "the parts of structure " + from.name + " were handed to structure " + to.name;
       LoopWiring w;
       CHECK(RefusalOf([&] { to.wire(d, p, w); }) == both);
+      CHECK(RefusalOf([&] { to.law(p); }) == both);
       if (to.memory) CHECK(RefusalOf([&] { to.memory(p); }) == both);
       for (const SmallGainCondition& c : to.conditions)
         CHECK(RefusalOf([&] { c.bind(p); }) == both);
