@@ -434,6 +434,10 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
   sed 's/"variant": *"zpetc-rc"/"variant": "standard-rc"/' "$T/zpetc.json" >"$T/design_other_variant.json"
   sed 's/"period_samples": *[0-9]*/"period_samples": -3/' "$T/zpetc.json" >"$T/design_bad_n.json"
   head -c 200 "$T/zpetc.json" >"$T/design_truncated.json"
+  sed 's/"schema_version": *[0-9]*/"schema_version": 2/' "$T/zpetc.json" >"$T/design_newer.json"
+  expect_error "export: design file of a newer schema version" absent "$T/out/controller.h" \
+    "design_newer.json|schema_version|newer|versions 1 to 1" \
+    export --design "$T/design_newer.json" --lang c --out "$T/out/controller.h"
   expect_error "export: design file of another variant" absent "$T/out/controller.h" \
     "design_other_variant.json|variant" \
     export --design "$T/design_other_variant.json" --lang c --out "$T/out/controller.h"
@@ -463,7 +467,7 @@ if expect_ok "design: preset zpetc-rc" "$T/zpetc.json" \
   # design.json: a key twice, a period that disagrees with the blocks' memory (H1 H2 = 250).
   awk '!done && /"period_samples"/ { print; done = 1 } 1' "$T/zpetc.json" >"$T/design_dupkey.json"
   expect_error "export: design key twice" absent "$T/out/controller.h" \
-    "design_dupkey.json:6|'period_samples'|twice|first at line 5" \
+    "design_dupkey.json:7|'period_samples'|twice|first at line 6" \
     export --design "$T/design_dupkey.json" --lang c --out "$T/out/controller.h"
   sed 's/"period_samples": *250/"period_samples": 300/' "$T/zpetc.json" >"$T/design_n300.json"
   expect_error "verify: design period disagrees with its blocks" absent "$T/out/verify.json" \

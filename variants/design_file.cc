@@ -100,6 +100,24 @@ void CheckKeys(const Json& j, const std::string& file, const std::string& where,
            "unknown key (allowed: " + Join(allowed) + ")");
 }
 
+// "schema_version", if present, is a version this reader knows (kDesignSchemaVersion).
+void CheckSchemaVersion(const Json& j, const std::string& file) {
+  if (!j.contains("schema_version")) return;  // read as version 1
+  std::string known;
+  for (const char* line : kDesignSchemaChanges)
+    known += std::string(known.empty() ? "" : "; ") + line;
+  const std::string allowed = "this rcbench reads design.json versions 1 to " +
+                              std::to_string(kDesignSchemaVersion) + " (" + known + ")";
+  const Json& v = j["schema_version"];
+  if (!v.is_number_integer()) Fail(file, "schema_version", "must be an integer; " + allowed);
+  const bool above = v.is_number_unsigned()
+                         ? v.get<unsigned long>() > static_cast<unsigned long>(kDesignSchemaVersion)
+                         : v.get<long>() > kDesignSchemaVersion;
+  if (above)
+    Fail(file, "schema_version", "is " + v.dump() + ", a file of a newer rcbench; " + allowed);
+  if (v.get<long>() < 1) Fail(file, "schema_version", "is " + v.dump() + "; " + allowed);
+}
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void CheckSpecRanges(const ControllerDesign& d, const DesignFileValues& spec,
@@ -351,6 +369,7 @@ std::map<std::string, double> SpecEntries(const ControllerDesign& d) {
 
 nlohmann::ordered_json DesignToJson(const ControllerDesign& d) {
   Json j;
+  j["schema_version"] = kDesignSchemaVersion;
   j["variant"] = d.variant;
   j["structure"] = d.structure;
   j["sample_period_s"] = d.sample_period_s;
@@ -369,9 +388,11 @@ nlohmann::ordered_json DesignToJson(const ControllerDesign& d) {
 ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::string& file) {
   ControllerDesign d;
   if (!j.is_object()) Fail(file, "(top level)", "must be a JSON object");
+  // The version first: a newer file's keys are unknown here.
+  CheckSchemaVersion(j, file);
   CheckKeys(j, file, "",
-            {"variant", "structure", "sample_period_s", "period_samples", "gains", "spec", "blocks",
-             "notes"});
+            {"schema_version", "variant", "structure", "sample_period_s", "period_samples", "gains",
+             "spec", "blocks", "notes"});
   const Json& variant = Field(j, "variant", file, "");
   if (!variant.is_string()) Fail(file, "variant", "must be a string");
   d.variant = variant.get<std::string>();

@@ -1,5 +1,5 @@
 // design.json: one controller design as a file.
-//   {"variant": "<name>", "structure": "<structure>", "sample_period_s": 1e-4,
+//   {"schema_version": 1, "variant": "<name>", "structure": "<structure>", "sample_period_s": 1e-4,
 //    "period_samples": 500, "gains": {"m1": 8, ...}, "spec": {...}, "notes": [...],
 //    "blocks": {"Q": {"num": [...], "den": [...], "delay": 0}, "P1": {..., "delay": -8}}}
 // Blocks keep their order (ordered_json). Coefficients ascend in z^-1; doubles are written
@@ -7,6 +7,7 @@
 //   WriteDesignFile("design.json", d);   ControllerDesign e = ReadDesignFile("design.json");
 #pragma once
 
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -14,6 +15,19 @@
 #include "variants/controller.h"
 
 namespace rcbench {
+
+// design.json's format version, written first as "schema_version". Version 1 is the format
+// above; a file without the field is read as version 1. A file of a higher version is
+// refused, naming the field and the versions this reader knows. A change of format raises
+// it and adds a line to kDesignSchemaChanges saying what changed, which the reader quotes
+// when it refuses a file of another version.
+inline constexpr int kDesignSchemaVersion = 1;
+// Line v - 1: what version v is.
+inline constexpr const char* kDesignSchemaChanges[] = {
+    "1: variant, structure, sample_period_s, period_samples, gains, spec, blocks, notes",
+};
+static_assert(std::size(kDesignSchemaChanges) == kDesignSchemaVersion,
+              "one kDesignSchemaChanges line per design.json version");
 
 // A design's "gains" and "spec" objects as design.json writes them (and reports show them):
 // gains with the finite actuator limits as "u_min_v" / "u_max_v"; spec with each window

@@ -234,6 +234,49 @@ TEST_CASE("design files: keys the format does not have are refused, naming the k
   }
 }
 
+TEST_CASE("design files: schema_version is written first, absent reads as 1, another is refused",
+          "[design_file]") {
+  const Json good = DesignToJson(DesignFromPreset("standard-rc", "paper-noncausal-fir"));
+  REQUIRE(good.begin().key() == "schema_version");
+  CHECK(good["schema_version"] == kDesignSchemaVersion);
+  // A file without the field is version 1, the format of every file without it.
+  Json unversioned = good;
+  unversioned.erase("schema_version");
+  CHECK(RefusedField(unversioned) == "(accepted)");
+  const ControllerDesign a = DesignFromJson(good, "a.json");
+  const ControllerDesign b = DesignFromJson(unversioned, "b.json");
+  CHECK(DesignToJson(a) == DesignToJson(b));
+  struct Case {
+    std::string what;
+    Json value;
+    std::string says;
+  };
+  const std::vector<Case> cases{
+      {"newer", kDesignSchemaVersion + 1, "a file of a newer rcbench"},
+      {"far newer (unsigned)", std::numeric_limits<unsigned long>::max(), "a file of a newer"},
+      {"zero", 0, "is 0;"},
+      {"negative", -1, "is -1;"},
+      {"not an integer", 1.5, "must be an integer"},
+      {"a string", "1", "must be an integer"},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.what);
+    Json j = good;
+    j["schema_version"] = c.value;
+    // A newer file may have keys this reader does not know: the version is named, not them.
+    j["a_key_of_a_newer_format"] = 1;
+    try {
+      DesignFromJson(j, "d.json");
+      FAIL("schema_version " + c.value.dump() + " accepted");
+    } catch (const InputError& e) {
+      CHECK(e.field() == "schema_version");
+      CHECK_THAT(e.what(), Catch::Contains(c.says));
+      CHECK_THAT(e.what(), Catch::Contains("versions 1 to " + std::to_string(kDesignSchemaVersion) +
+                                           " (" + kDesignSchemaChanges[0]));
+    }
+  }
+}
+
 TEST_CASE("design files: gains, spec and period that disagree with the blocks are refused",
           "[design_file]") {
   struct Case {
