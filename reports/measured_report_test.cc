@@ -12,6 +12,7 @@
 #include <random>
 #include <string>
 
+#include "core/polynomial.h"
 #include "io/csv.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
@@ -379,6 +380,18 @@ TEST_CASE("pid-notch's data rule: Ki for a crossover at 0.3 f1, lowered until |S
   CHECK(ki002 == Approx(500.0).epsilon(kPaperKiRelTol));
   CHECK(PeakSensitivityDb(d002, g002, 1.0, kTestGridPoints) <= max_db);
   CHECK(ArgumentPrincipleTest(BuildLoop(d002, {.tf = g002, .ss = std::nullopt})).stable);
+
+  // The same stage in other units (G x 1e-4): the rule's 5.05e6 V/(um s) is above
+  // DesignPid's range, so the search starts at its end and says so.
+  TransferFunction g_small = g002;
+  g_small.num = PolyScale(g_small.num, 1e-4);
+  const ControllerDesign d_small =
+      FindVariant("pid-notch").design_from_data(DataPlant(g_small, 500));
+  CHECK(IntegralGainOf(d_small) <= kMaxIntegralGainPerS);
+  CHECK(IntegralGainOf(d_small) == Approx(kMaxIntegralGainPerS).epsilon(1e-12));
+  CHECK_THAT(d_small.notes.back(), Catch::Contains("capped at DesignPid's largest Ki"));
+  CHECK(PeakSensitivityDb(d_small, g_small, 1.0, kTestGridPoints) <= max_db);
+  CHECK(ArgumentPrincipleTest(BuildLoop(d_small, {.tf = g_small, .ss = std::nullopt})).stable);
 
   // The 8-mode data, fitted as the report fits it: the start (crossover 4.4 kHz) is lowered
   // to the first gain whose sensitivity peak on the fit is within 6 dB.

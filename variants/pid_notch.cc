@@ -35,7 +35,8 @@ std::string Nyquist(double ts) { return "(0, " + FormatSignificant(0.5 / ts, 6) 
 TransferFunction DesignPid(double kp, double ki, double kd, double ts) {
   CheckTs("DesignPid", ts);
   if (!std::isfinite(kp)) Bad("DesignPid", "kp", kp, "finite V/um");
-  if (!(ki >= 0.0 && ki <= 1e6)) Bad("DesignPid", "ki_per_s", ki, "[0, 1e6] V/(um s)");
+  if (!(ki >= 0.0 && ki <= kMaxIntegralGainPerS))
+    Bad("DesignPid", "ki_per_s", ki, "[0, " + FormatShortest(kMaxIntegralGainPerS) + "] V/(um s)");
   if (!std::isfinite(kd)) Bad("DesignPid", "kd_s", kd, "finite V s/um");
   // Common denominator 1 - z^-1:
   //   Kp (1 - z^-1) + Ki Ts z^-1 + Kd/Ts (1 - z^-1)^2
@@ -227,7 +228,11 @@ ControllerDesign PidNotchFromData(const MeasuredPlant& m) {
   s.sample_period_s = m.sample_period_s;
   s.notch_freq_hz = DataNotchHz(m);
   s.notch_zeta = DataNotchZeta(m);
-  const double ki0 = 2.0 * std::numbers::pi * kDataPidCrossoverOfFirstMode * m.first_mode_hz / g0;
+  // A small DC gain (a plant in other units) can put the rule's Ki above DesignPid's range:
+  // the search then starts at the range's end.
+  const double ki_rule =
+      2.0 * std::numbers::pi * kDataPidCrossoverOfFirstMode * m.first_mode_hz / g0;
+  const double ki0 = std::min(ki_rule, kMaxIntegralGainPerS);
   // L(Ki) = Ki L1 with L1 = PID(Ki = 1) N G, on k = 1 .. M/2 (the integrator is infinite at DC).
   const TransferFunction l1 =
       Series(Series(DesignPid(0.0, 1.0, 0.0, s.sample_period_s),
@@ -252,13 +257,15 @@ ControllerDesign PidNotchFromData(const MeasuredPlant& m) {
                                   FormatForMessage(kDataPidMaxSensitivity));
   s.ki_per_s = ki;
   ControllerDesign d = DesignPidNotch(s);
-  d.notes.push_back("data rule: Ki = 2 pi " + FormatShortest(kDataPidCrossoverOfFirstMode) +
-                    " f1 / G(1) = " + FormatSignificant(ki0, 6) +
-                    " V/(um s) (f1 = " + FormatSignificant(m.first_mode_hz, 6) +
-                    " Hz, G(1) = " + FormatSignificant(g0, 6) + "), lowered " +
-                    std::to_string(steps) + " times by " + FormatShortest(kDataPidGainStep) +
-                    " to " + FormatSignificant(ki, 6) + ": peak |S| on the model " +
-                    FormatSignificant(peak, 4) + " <= " + FormatShortest(kDataPidMaxSensitivity));
+  d.notes.push_back(
+      "data rule: Ki = 2 pi " + FormatShortest(kDataPidCrossoverOfFirstMode) + " f1 / G(1) = " +
+      FormatSignificant(ki_rule, 6) + " V/(um s) (f1 = " + FormatSignificant(m.first_mode_hz, 6) +
+      " Hz, G(1) = " + FormatSignificant(g0, 6) + ")" +
+      (ki_rule > ki0 ? ", capped at DesignPid's largest Ki " + FormatShortest(kMaxIntegralGainPerS)
+                     : std::string()) +
+      ", lowered " + std::to_string(steps) + " times by " + FormatShortest(kDataPidGainStep) +
+      " to " + FormatSignificant(ki, 6) + ": peak |S| on the model " + FormatSignificant(peak, 4) +
+      " <= " + FormatShortest(kDataPidMaxSensitivity));
   return d;
 }
 
@@ -281,7 +288,7 @@ VariantDescriptor PidNotchVariant() {
       {"N"},
       {"Kp", "Ki", "Kd", "u_min_v", "u_max_v"},
       {"kp", "ki_per_s", "kd_s", "notch", "notch_freq_hz", "notch_zeta"},
-      {{"ki_per_s", 0, 1e6, false, false, false, false, " V/(um s)", "DesignPid"},
+      {{"ki_per_s", 0, kMaxIntegralGainPerS, false, false, false, false, " V/(um s)", "DesignPid"},
        {"notch_freq_hz", 0, 0, true, true, true, false, " Hz", "DesignInverseNotch"},
        {"notch_zeta", 0, 1, false, true, false, false, "", "DesignInverseNotch"},
        {"notch", 0, 1, false, false, false, true, "", "DesignPidNotch", SpecKind::kSwitch}}};

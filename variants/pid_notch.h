@@ -17,9 +17,12 @@ namespace rcbench {
 // The variant's registered name (variants/registry.h).
 inline constexpr const char* kPidNotchName = "pid-notch";
 
+// The largest integral gain DesignPid takes, V/(um s): 2000x the paper's 500.
+inline constexpr double kMaxIntegralGainPerS = 1e6;
+
 // PID(z) = Kp + Ki Ts z^-1/(1 - z^-1) + Kd (1 - z^-1)/Ts: forward-Euler integral,
 // backward-difference derivative. Gains: Kp in V/um, Ki in V/(um s), Kd in V s/um; all
-// finite, Ki >= 0 (the others any sign). Ts > 0.
+// finite, Ki in [0, kMaxIntegralGainPerS] (the others any sign). Ts > 0.
 TransferFunction DesignPid(double kp, double ki_per_s, double kd_s, double sample_period_s);
 
 // Matched pole-zero discretisation of eq. (11) with unit DC gain: zeros at
@@ -33,7 +36,7 @@ TransferFunction PrintedNotch14(double sample_period_s);
 
 struct PidNotchSpec {
   double kp = 0.0;                                            // V/um, finite
-  double ki_per_s = 500.0;                                    // V/(um s), [0, 1e6]
+  double ki_per_s = 500.0;                                    // V/(um s), [0, kMaxIntegralGainPerS]
   double kd_s = 0.0;                                          // V s/um, kp + 2 kd_s/Ts finite
   bool notch = true;                                          // include N(z)
   double notch_freq_hz = 509.0;                               // (0, 1/(2 Ts))
