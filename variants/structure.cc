@@ -280,8 +280,10 @@ StructureDescriptor ParallelRc() {
     // Cfb (1 - H) with their shared roots at z = 1 cancelled: finite at DC, where an
     // integrating Cfb meets the memory's DC mode (the small-gain condition below).
     p.cfb_one_minus_h = CancelAtOne(Series(cfb, Difference(One(p.h.sample_period_s), p.h)));
-    auto it = d.gains.find("K");
-    p.k_gain = it == d.gains.end() ? 1.0 : it->second;
+    const auto it = d.gains.find("K");
+    if (it == d.gains.end())
+      throw std::invalid_argument("parallel-rc design '" + d.variant + "' has no gain 'K'");
+    p.k_gain = it->second;
     return p;
   };
   s.law = [](const ParallelRcParts<TransferFunction>& p) {

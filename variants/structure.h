@@ -249,7 +249,7 @@ struct PlugInRcParts {
 };
 
 // parallel-rc: H, Cfb (the "Cfb" or "C" block, else I, else PID N), Cfb (1 - H) with their
-// shared roots at z = 1 cancelled, and the gain K (default 1).
+// shared roots at z = 1 cancelled, and the gain K (the design's gains.K; refused if absent).
 template <class T>
 struct ParallelRcParts {
   T h, cfb, cfb_one_minus_h;

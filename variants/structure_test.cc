@@ -101,6 +101,16 @@ TEST_CASE("a structure refuses the parts of another structure, naming both", "[s
   }
 }
 
+TEST_CASE("parallel-rc's parts refuse a design without its gain K", "[structure]") {
+  ControllerDesign d = DesignOf(kParallelRcStructure);
+  REQUIRE(d.gains.count("K") == 1);
+  CHECK_NOTHROW(FindStructure(kParallelRcStructure).parts(d));
+  d.gains.erase("K");
+  CHECK(RefusalOf([&] { FindStructure(kParallelRcStructure).parts(d); }) ==
+        "parallel-rc design '" + d.variant + "' has no gain 'K'");
+  CHECK_THROWS_WITH(ControllerLaw(d), Catch::Contains("has no gain 'K'"));
+}
+
 TEST_CASE("MakeStructure refuses repeated part names and side conditions on unknown parts",
           "[structure]") {
   TypedStructure<DuplicateParts> dup;
