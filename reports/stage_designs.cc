@@ -150,7 +150,7 @@ void StageDesigns(ReportContext& ctx) {
     int k = 0;
     for (const auto& [label, d] : inv) {
       ++k;
-      const TransferFunction h1 = d.Block("H1"), h2 = d.Block("H2"), h3 = d.Block("H3");
+      const auto& [h1, h2, h3] = d.blocks.As<Fig2RcBlocks>("the H3 impulse figure");
       std::vector<Complex> p(grid.size()), h1r(grid.size()), crit_r(grid.size());
       for (size_t i = 0; i < grid.size(); ++i) {
         const Complex h2i = h2.AtHz(grid[i]), h3i = h3.AtHz(grid[i]);

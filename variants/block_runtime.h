@@ -1,8 +1,8 @@
-// Per-sample realisation of one named LTI block, shared by every variant: a gain or pure
+// Per-sample realisation of one LTI block, shared by every variant: a gain or pure
 // delay (DelayLine), an FIR (core FirFilter, Dot()) or an IIR in factored form (core
 // SosFilter, second-order sections paired by nearest roots). Plus the shared fault and
 // actuator-limit helpers.
-//   BlockFilter q(d.Block("Q"));   double y = q.Step(x);
+//   BlockFilter q(d.blocks.As<PlugInRcBlocks>("who").q);   double y = q.Step(x);
 #pragma once
 
 #include <cmath>

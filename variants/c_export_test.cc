@@ -496,9 +496,9 @@ TEST_CASE("C99 export rejects bad prefixes and unknown structures", "[c-export]"
   CHECK(f.find("typedef float rc_real;") != std::string::npos);
   // A coefficient beyond float's range is refused in float (it was HUGE_VALF), kept in double.
   ControllerDesign big = DesignFromPreset("pid-notch", "paper-noncausal-fir");
-  for (NamedBlock& b : big.blocks)
-    if (b.name == "PID")
-      for (double& c : b.tf.num) c *= 1e40;
+  TransferFunction pid = big.Block("PID");
+  for (double& c : pid.num) c *= 1e40;
+  big.blocks = big.blocks.With("PID", pid);
   CHECK_THROWS_WITH(ExportC(big, {.prefix = "rc", .scalar = CScalar::kFloat}),
                     Catch::Contains("beyond float's range") && Catch::Contains("double"));
   CHECK_NOTHROW(ExportC(big));

@@ -35,9 +35,7 @@ const TransferFunction& ControllerDesign::Block(const std::string& name) const {
 }
 
 bool ControllerDesign::HasBlock(const std::string& name) const {
-  for (const NamedBlock& b : blocks)
-    if (b.name == name) return true;
-  return false;
+  return blocks.Find(name) != nullptr;
 }
 
 TransferFunction ControllerLaw(const ControllerDesign& d) {

@@ -1,8 +1,9 @@
 // The one controller interface and the common description of a design.
 // Every variant is error-driven and LTI apart from fault handling and actuator limits:
-// u = C(z) e, e = r - y. A design is a set of named LTI blocks plus the name of the
-// interconnection ("structure") whose equation gives C(z); verification and reports
-// compute every frequency response from the design alone, never from run-time state.
+// u = C(z) e, e = r - y. A design is its structure's typed set of LTI blocks (with a
+// named view for design.json) plus the name of the interconnection ("structure") whose equation
+// gives C(z); verification and reports compute every frequency response from the design alone,
+// never from run-time state.
 //   ControllerDesign d = DesignFromPreset(variant, stage);   // variants/presets.h
 //   std::unique_ptr<Controller> c = MakeController(d);
 //   double u = c->Step(r, y);
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "core/transfer_function.h"
+#include "variants/design_blocks.h"
 #include "variants/fir_design.h"
 
 namespace rcbench {
@@ -38,11 +40,6 @@ namespace rcbench {
 // grids stay at 2^22 points; it holds a 1 Hz scan at the hdd-pzt stage's 100.8 kHz
 // (N = 100800).
 inline constexpr int kMaxPeriodSamples = 131072;
-
-struct NamedBlock {
-  std::string name;     // the paper's name: H1, H2, H3, Q, P1, P2, D, N, H, C, PID
-  TransferFunction tf;  // in z^-1; a lead z^m is delay = -m
-};
 
 struct ControllerDesign;
 
@@ -78,10 +75,12 @@ struct ControllerDesign {
   std::map<std::string, double> spec;
   std::map<std::string, Window> spec_windows;
   std::map<std::string, bool> spec_switches;
-  std::vector<NamedBlock> blocks;
+  // The structure's typed block set (variants/structure.h), with its named view.
+  DesignBlocks blocks;
   std::vector<std::string> notes;  // interpretations and diagnostics of the design
 
-  const TransferFunction& Block(const std::string& name) const;  // throws if absent
+  // The named view, for the design.json boundary and reports; throws if absent.
+  const TransferFunction& Block(const std::string& name) const;
   bool HasBlock(const std::string& name) const;
 };
 

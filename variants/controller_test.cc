@@ -105,10 +105,12 @@ TEST_CASE("every variant: a block whose coefficients over den[0] overflow is rej
   // 5e-324): no run-time may build on inf or NaN taps, gains or sections.
   const std::string variant = GENERATE(from_range(VariantNames()));
   const ControllerDesign d = PresetOf(variant);
-  for (std::size_t b = 0; b < d.blocks.size(); ++b) {
+  for (const NamedBlock& b : d.blocks) {
     ControllerDesign bad = d;
-    for (double& c : bad.blocks[b].tf.den) c *= std::numeric_limits<double>::denorm_min();
-    CAPTURE(variant, bad.blocks[b].name);
+    TransferFunction tf = b.tf;
+    for (double& c : tf.den) c *= std::numeric_limits<double>::denorm_min();
+    bad.blocks = d.blocks.With(b.name, tf);
+    CAPTURE(variant, b.name);
     CHECK_THROWS_AS(MakeController(bad), std::invalid_argument);
   }
 }
@@ -340,10 +342,12 @@ TEST_CASE("every variant: an FIR tap beyond float's range is refused in float, b
   CAPTURE(variant);
   ControllerDesign d = PresetOf(variant);
   bool scaled = false;  // the first FIR block of at least 8 taps (a float memory)
-  for (NamedBlock& b : d.blocks)
+  for (const NamedBlock& b : PresetOf(variant).blocks)
     if (!scaled && b.tf.den.size() == 1 && b.tf.num.size() >= 8) {
       CAPTURE(b.name);
-      b.tf.num[b.tf.num.size() / 2] = 1e39;  // finite in double, inf in float
+      TransferFunction tf = b.tf;
+      tf.num[tf.num.size() / 2] = 1e39;  // finite in double, inf in float
+      d.blocks = d.blocks.With(b.name, tf);
       scaled = true;
     }
   if (!scaled) return;  // standard-rc, pid-notch: no long FIR block, no float memory
@@ -356,8 +360,13 @@ TEST_CASE("ControllerLaw refuses a programmatic design with an empty block", "[c
   // H = {}/{}, 1 - H still has a (zero) numerator, since Parallel pads it, so Divide's
   // zero-block check refuses it before any coefficient is read out of range.
   ControllerDesign d = PresetOf("noncausal-fir-rc");
-  for (NamedBlock& b : d.blocks)
-    if (b.name == "H") b.tf.num.clear(), b.tf.den.clear();
+  TransferFunction h = d.Block("H");
+  h.num.clear(), h.den.clear();
+  d.blocks = d.blocks.With("H", h);
+  CHECK_THROWS_WITH(ControllerLaw(d), Catch::Contains("ControllerLaw: division by"));
+  // At delay 0, 1 - H = 1 - 0: the divisor is empty after trimming.
+  h.delay = 0;
+  d.blocks = d.blocks.With("H", h);
   CHECK_THROWS_WITH(ControllerLaw(d), Catch::Contains("ControllerLaw: division by"));
 }
 

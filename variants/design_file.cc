@@ -18,6 +18,7 @@
 #include "variants/fir_design.h"
 #include "variants/pid_notch.h"
 #include "variants/registry.h"
+#include "variants/structure.h"
 
 namespace rcbench {
 namespace {
@@ -218,24 +219,37 @@ void ToTyped(const DesignFileValues& gains, const DesignFileValues& spec,
 // depend on the design code's version and on data that is not in the file. `d` holds the
 // file's structure, rate, period and blocks; `gains` and `spec` are the file's numbers,
 // which this stores in d once they pass the ranges.
-void CheckAgainstVariant(ControllerDesign& d, const DesignFileValues& gains,
-                         const DesignFileValues& spec, const std::string& file) {
+void CheckAgainstVariant(ControllerDesign& d, const std::vector<NamedBlock>& blocks,
+                         const DesignFileValues& gains, const DesignFileValues& spec,
+                         const std::string& file) {
   const VariantDescriptor& variant = FindVariant(d.variant);
   const DesignSchema& schema = variant.schema;
-  std::vector<std::string> all_blocks = schema.blocks;
-  all_blocks.insert(all_blocks.end(), schema.optional_blocks.begin(), schema.optional_blocks.end());
+  if (d.structure != variant.structure)
+    Fail(file, "structure",
+         "is '" + d.structure + "', but a " + d.variant + " design has structure '" +
+             variant.structure + "'");
+  const StructureDescriptor& structure = FindStructure(variant.structure);
+  std::vector<std::string> all_blocks, required, optional;
+  for (const BlockFieldInfo& f : structure.block_fields) {
+    all_blocks.push_back(f.name);
+    (f.optional ? optional : required).push_back(f.name);
+  }
   const std::string block_list =
-      Join(schema.blocks) +
-      (schema.optional_blocks.empty() ? "" : " and optionally " + Join(schema.optional_blocks));
-  for (const NamedBlock& b : d.blocks)
+      Join(required) + (optional.empty() ? "" : " and optionally " + Join(optional));
+  for (const NamedBlock& b : blocks)
     if (!Has(all_blocks, b.name))
       Fail(file, "blocks." + b.name,
            "is not a block of a " + d.variant + " design (variant '" + d.variant + "' has blocks " +
                block_list + ")");
-  for (const std::string& b : schema.blocks)
-    if (!d.HasBlock(b))
+  for (const std::string& b : required) {
+    bool present = false;
+    for (const NamedBlock& nb : blocks) present = present || nb.name == b;
+    if (!present)
       Fail(file, "blocks." + b,
            "is missing (a " + d.variant + " design has blocks " + block_list + ")");
+  }
+  // The names are the structure's, each once (the JSON reader refuses a repeated key).
+  d.blocks = structure.blocks_from_named(blocks);
   for (const auto& [section, map, allowed] :
        {std::tuple{"gains", &gains, &schema.gains}, std::tuple{"spec", &spec, &schema.spec}})
     for (const auto& [k, v] : *map)
@@ -412,6 +426,7 @@ ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::stri
   const Json& blocks = Field(j, "blocks", file, "");
   if (!blocks.is_object() || blocks.empty())
     Fail(file, "blocks", "must be a non-empty object of {num, den, delay}");
+  std::vector<NamedBlock> named;
   for (auto it = blocks.begin(); it != blocks.end(); ++it) {
     const std::string where = "blocks." + it.key();
     NamedBlock b;
@@ -437,7 +452,7 @@ ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::stri
                    std::to_string(kMaxSosOrder + 1) +
                    " (degree <= " + std::to_string(kMaxSosOrder) + ")");
       }
-    d.blocks.push_back(std::move(b));
+    named.push_back(std::move(b));
   }
   if (j.contains("notes")) {
     if (!j["notes"].is_array()) Fail(file, "notes", "must be an array of strings");
@@ -446,7 +461,7 @@ ControllerDesign DesignFromJson(const nlohmann::ordered_json& j, const std::stri
       d.notes.push_back(n.get<std::string>());
     }
   }
-  CheckAgainstVariant(d, gains, spec, file);
+  CheckAgainstVariant(d, named, gains, spec, file);
   return d;
 }
 

@@ -126,12 +126,13 @@ TEST_CASE("design files: wrong variant and bad fields are rejected with file and
     CHECK_THAT(e.what(), Catch::Contains("18446744073709551615"));
   }
   j = DesignToJson(d);
-  j["structure"] = "plug-in-rc";  // blocks of a pid-notch do not form a plug-in RC
+  j["structure"] = "plug-in-rc";  // a pid-notch is a feedback design
   try {
     ReadDesignFile(write(j));
     FAIL("inconsistent structure accepted");
   } catch (const InputError& e) {
-    CHECK(e.field() == "blocks");
+    CHECK(e.field() == "structure");
+    CHECK_THAT(e.what(), Catch::Contains("'feedback'"));
   }
   std::ofstream(path) << "{not json";
   CHECK_THROWS_AS(ReadDesignFile(path), InputError);

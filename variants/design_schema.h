@@ -1,6 +1,7 @@
 // A variant's design.json schema, in one table per variant (its VariantDescriptor): the
-// blocks, gains and spec keys its design function writes, the range of each spec value, and
-// the checks of the values that restate a block. variants/design_file.cc applies it.
+// gains and spec keys its design function writes (its blocks are its structure's block
+// set), the range of each spec value, and the checks of the values that restate a block.
+// variants/design_file.cc applies it.
 #pragma once
 
 #include <map>
@@ -28,8 +29,9 @@ struct SpecRange {
   SpecKind kind = SpecKind::kNumber;
 };
 
+// The blocks are the structure's (StructureDescriptor::block_fields).
 struct DesignSchema {
-  std::vector<std::string> blocks, optional_blocks, gains, spec;
+  std::vector<std::string> gains, spec;
   std::vector<SpecRange> ranges;
 };
 

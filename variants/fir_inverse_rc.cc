@@ -206,13 +206,12 @@ ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
   // Condition (3), ||H1||inf < 1, by construction: the windowed sinc's pass-band ripple
   // rises above its unit DC gain (docs/inverse-rc.md).
   const double h1_scale = ScaleToPeakGainAtMostOne(h1);
-  d.blocks.push_back({"H1", TransferFunction::Fir(h1, 0, ts)});
   d.notes.push_back("H1 scaled by " + FormatForMessage(h1_scale) +
                     " so that its peak gain is at most 1 (condition (3) by construction); "
                     "DC gain " +
                     FormatForMessage(std::accumulate(h1.begin(), h1.end(), 0.0)));
-  d.blocks.push_back({"H2", TransferFunction::Delay(shift, ts)});
-  d.blocks.push_back({"H3", TransferFunction::Fir(h3, 0, ts)});
+  d.blocks = Fig2RcBlocks{TransferFunction::Fir(h1, 0, ts), TransferFunction::Delay(shift, ts),
+                          TransferFunction::Fir(h3, 0, ts)};
   d.notes.push_back("H3: IDFT of 1/G_hat on the " + std::to_string(n) +
                     "-bin grid, circular shift " + std::to_string(shift) + ", " +
                     WindowName(spec.inverse_window) + " window");
@@ -297,8 +296,6 @@ VariantDescriptor FirInverseRcVariant() {
   };
   constexpr double kInf = std::numeric_limits<double>::infinity();
   v.schema = {
-      {"H1", "H2", "H3"},
-      {},
       {"u_min_v", "u_max_v"},
       {"period_samples", "h1_cutoff_hz", "h1_window", "h1_kaiser_beta", "inverse_window",
        "inverse_kaiser_beta", "inverse_max_hz", "inverse_shift_samples", "h1_taps", "filled_bins",

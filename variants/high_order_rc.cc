@@ -51,8 +51,7 @@ std::vector<double> DesignWeights(const ControllerDesign& d) {
 }
 
 // A pure lead z^k (num = den = [c]), as the run-time needs P1 and P2.
-int LeadOf(const ControllerDesign& d, const char* name) {
-  const TransferFunction& p = d.Block(name);
+int LeadOf(const TransferFunction& p, const char* name) {
   if (p.num.size() != 1 || p.den.size() != 1 || p.num[0] != p.den[0] || p.delay > 0)
     throw std::invalid_argument(std::string("high-order-rc: block ") + name +
                                 " must be a pure lead z^m (num = den = [1], delay <= 0)");
@@ -62,8 +61,9 @@ int LeadOf(const ControllerDesign& d, const char* name) {
 // N, m1, m2 of a design, checked: m1 + m2 <= N - 1 and m N <= kMaxPeriodSamples.
 void CheckLags(const ControllerDesign& d, int order, int* m1, int* m2) {
   const int n = d.period_samples;
-  *m1 = LeadOf(d, "P1");
-  *m2 = LeadOf(d, "P2");
+  const PlugInRcBlocks& b = PlugInBlocksOf(d, "high-order-rc design '" + d.variant + "'");
+  *m1 = LeadOf(b.p1, "P1");
+  *m2 = LeadOf(b.p2, "P2");
   if (n < 2 || static_cast<long long>(*m1) + *m2 > n - 1 ||
       static_cast<long long>(order) * n > kMaxPeriodSamples) {
     std::ostringstream os;
@@ -94,18 +94,13 @@ ControllerDesign ToHighOrder(ControllerDesign d, HighOrderWeights weights) {
   return d;
 }
 
-TransferFunction PartI(const ControllerDesign& d) {
-  TransferFunction i = d.Block("D");
-  if (d.HasBlock("N")) i = Series(i, d.Block("N"));
-  return i;
-}
-
 // W = Q P1 sum_i w_i z^{-iN}: sum_i w_i z^{-(i-1)N} with the first period's delay.
 TransferFunction MemoryW(const ControllerDesign& d, const std::vector<double>& w) {
   const int n = d.period_samples;
   Poly s(static_cast<std::size_t>(n) * (w.size() - 1) + 1, 0.0);
   for (std::size_t i = 0; i < w.size(); ++i) s[i * static_cast<std::size_t>(n)] = w[i];
-  return Series(Series(d.Block("Q"), d.Block("P1")), {s, {1.0}, n, d.sample_period_s});
+  const PlugInRcBlocks& b = PlugInBlocksOf(d, "high-order-rc design '" + d.variant + "'");
+  return Series(Series(b.q, b.p1), {s, {1.0}, n, d.sample_period_s});
 }
 
 // C99 step of high-order-plug-in-rc, as HighOrderRcController::Step.
@@ -119,9 +114,10 @@ void EmitHighOrderPlugInRcC(const ControllerDesign& d, CStep& c) {
   int m1 = 0, m2 = 0;
   CheckLags(d, static_cast<int>(w.size()), &m1, &m2);
   const int n = d.period_samples;
-  em.Block(AsCBlock("Q", d.Block("Q")));
-  em.Block(AsCBlock("N", d.HasBlock("N") ? d.Block("N") : TransferFunction::Gain(1.0, ts)));
-  em.Block(AsCBlock("D", d.Block("D")));
+  const PlugInRcBlocks& b = PlugInBlocksOf(d, "the C99 export of " + d.variant);
+  em.Block(AsCBlock("Q", b.q));
+  em.Block(AsCBlock("N", b.n ? *b.n : TransferFunction::Gain(1.0, ts)));
+  em.Block(AsCBlock("D", b.d));
   em.Window("qbuf", static_cast<std::size_t>(static_cast<int>(w.size()) * n - m1));
   // sum_i w_i q[n - lag_i], lag_i = i N - shift, summed from i = 1 as the C++ run-time.
   auto weighted = [&](int shift) {
@@ -212,7 +208,7 @@ Complex LoopGainA(Complex g, const HighOrderPlugInRcParts<Complex>& v) {
 }  // namespace
 
 StructureDescriptor HighOrderPlugInRc() {
-  TypedStructure<HighOrderPlugInRcParts> s;
+  TypedStructure<HighOrderPlugInRcParts, PlugInRcBlocks> s;
   s.name = "high-order-plug-in-rc";
   s.equation = "W = Q P1 sum_i w_i z^-iN, C = I (1 - W + P2 W)/(1 - W), I = D N";
   s.parts = [](const ControllerDesign& d) -> HighOrderPlugInRcParts<TransferFunction> {
@@ -220,7 +216,8 @@ StructureDescriptor HighOrderPlugInRc() {
       throw std::invalid_argument("high-order-plug-in-rc design needs period_samples > 0, got " +
                                   std::to_string(d.period_samples));
     const std::vector<double> w = DesignWeights(d);
-    return {MemoryW(d, w), d.Block("P2"), PartI(d), Series(d.Block("Q"), d.Block("P1")), w};
+    const PlugInRcBlocks& b = PlugInBlocksOf(d, "high-order-plug-in-rc design '" + d.variant + "'");
+    return {MemoryW(d, w), b.p2, b.I(), Series(b.q, b.p1), w};
   };
   // W = wn z^-k / wd, P2 = pn z^-l / pd (k + l >= 0):
   // C = I [pd (wd - z^-k wn) + z^-(k+l) pn wn] / [pd (wd - z^-k wn)].
@@ -243,7 +240,8 @@ StructureDescriptor HighOrderPlugInRc() {
     constexpr int kG = 0;  // the plant's block
     const int i = wr.Add("I", p.i);
     const int a = wr.Add("P2W", Series(p.p2, p.w));
-    const int x = wr.Add("P2^-1", TransferFunction::Delay(LeadOf(d, "P2"), d.sample_period_s));
+    const PlugInRcBlocks& b = PlugInBlocksOf(d, "high-order-plug-in-rc design '" + d.variant + "'");
+    const int x = wr.Add("P2^-1", TransferFunction::Delay(LeadOf(b.p2, "P2"), d.sample_period_s));
     wr.links = {{kG, i, 1.0}, {i, kG, -1.0}, {i, a, 1.0}, {a, kG, -1.0}, {x, a, 1.0}, {a, x, 1.0}};
     wr.ext = {{i, 1.0}, {a, 1.0}};
   };
@@ -277,10 +275,10 @@ HighOrderRcController::HighOrderRcController(ControllerDesign d)
       w_{},
       memory_lag_{},
       lead_lag_{},
-      q_(design_.Block("Q")),
-      notch_(design_.HasBlock("N") ? design_.Block("N")
-                                   : TransferFunction::Gain(1.0, design_.sample_period_s)),
-      d_(design_.Block("D")),
+      q_(PlugInBlocksOf(design_, "HighOrderRcController").q),
+      notch_(PlugInBlocksOf(design_, "HighOrderRcController")
+                 .n.value_or(TransferFunction::Gain(1.0, design_.sample_period_s))),
+      d_(PlugInBlocksOf(design_, "HighOrderRcController").d),
       qbuf_(1),
       guard_(ActuatorLimits::FromDesign(design_)) {
   if (design_.variant != "high-order-rc" || design_.structure != "high-order-plug-in-rc")
@@ -384,15 +382,16 @@ StandardRcSpec SpecOf(const ControllerDesign& d) {
 double WorstRootBound(const ControllerDesign& d, const TransferFunction* g,
                       const std::vector<double>& w,
                       double stop_at = std::numeric_limits<double>::infinity()) {
-  const TransferFunction qp1 = Series(d.Block("Q"), d.Block("P1"));
-  const TransferFunction i = PartI(d);
+  const PlugInRcBlocks& b = PlugInBlocksOf(d, "high-order-rc design '" + d.variant + "'");
+  const TransferFunction qp1 = Series(b.q, b.p1);
+  const TransferFunction i = b.I();
   double worst = 0.0;
   for (int k = 1; k < kFitGridPoints; ++k) {
     const double om = kPi * k / kFitGridPoints;
     Complex a = qp1.AtOmega(om);
     if (g) {
       const Complex ig = i.AtOmega(om) * g->AtOmega(om);
-      a *= 1.0 - d.Block("P2").AtOmega(om) * ig / (1.0 + ig);
+      a *= 1.0 - b.p2.AtOmega(om) * ig / (1.0 + ig);
     }
     worst = std::max(worst, HighOrderRootBound(a, w));
     if (worst >= stop_at) break;

@@ -13,6 +13,7 @@
 #include "plant/presets.h"
 #include "plant/rational_fit.h"
 #include "variants/presets.h"
+#include "variants/structure.h"
 
 namespace rcbench {
 
@@ -74,15 +75,13 @@ void AddIdentificationNotes(const std::string& preset, const InversePresetIdenti
 SmallGainValues Fig2SmallGain(const ControllerDesign& d,
                               const std::function<std::complex<double>(double)>& plant_at_hz,
                               double h1_cutoff_hz, int points) {
-  if (!d.HasBlock("H1") || !d.HasBlock("H2") || !d.HasBlock("H3"))
+  if (!d.blocks.Is<Fig2RcBlocks>())
     throw std::invalid_argument("Fig2SmallGain: structure '" + d.structure +
                                 "' has no blocks H1, H2 and H3 (allowed: a fig2-rc design)");
   if (points < 2)
     throw std::invalid_argument("Fig2SmallGain: points = " + std::to_string(points) +
                                 ", allowed >= 2");
-  const TransferFunction& h1 = d.Block("H1");
-  const TransferFunction& h2 = d.Block("H2");
-  const TransferFunction& h3 = d.Block("H3");
+  const auto& [h1, h2, h3] = d.blocks.As<Fig2RcBlocks>("Fig2SmallGain");
   SmallGainValues v;
   const double nyquist_hz = 0.5 / d.sample_period_s;
   for (int i = 0; i < points; ++i) {

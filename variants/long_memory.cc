@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "variants/registry.h"
+#include "variants/structure.h"
 
 namespace rcbench {
 
@@ -28,10 +29,13 @@ ControllerDesign DesignFirMemoryVariantAtPeriod(const std::string& variant, int 
 }
 
 std::size_t FirMemoryTaps(const ControllerDesign& d) {
-  std::size_t taps = 0;
-  for (const auto& b : d.blocks)
-    if (b.name == "H" || b.name == "H1" || b.name == "H3") taps += b.tf.num.size();
-  return taps;
+  if (d.blocks.Is<Fig2RcBlocks>()) {
+    const Fig2RcBlocks& b = d.blocks.As<Fig2RcBlocks>("FirMemoryTaps");
+    return b.h1.num.size() + b.h3.num.size();
+  }
+  if (d.blocks.Is<ParallelRcBlocks>())
+    return d.blocks.As<ParallelRcBlocks>("FirMemoryTaps").h.num.size();
+  return 0;
 }
 
 }  // namespace rcbench

@@ -56,8 +56,8 @@ ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& s) {
   d.structure = kParallelRcStructure;
   d.sample_period_s = ts;
   d.period_samples = n;
-  d.blocks.push_back({"H", TransferFunction::Fir(f, lo_lag, ts)});
-  d.blocks.push_back({"C", DesignPid(0.0, s.c_ki_per_s, 0.0, ts)});
+  d.blocks =
+      ParallelRcBlocks{TransferFunction::Fir(f, lo_lag, ts), DesignPid(0.0, s.c_ki_per_s, 0.0, ts)};
   d.gains = {{"K", s.rc_gain}, {"L", taps}, {"Ki", s.c_ki_per_s}};
   SetActuatorLimits(d, s.u_min_v, s.u_max_v);
   d.spec = {{"period_samples", n},          {"fir_taps", taps},     {"cutoff_hz", s.cutoff_hz},
@@ -81,7 +81,7 @@ const ControllerDesign& CheckNoncausal(const ControllerDesign& d) {
     throw std::invalid_argument("NoncausalFirRcController: design is variant '" + d.variant +
                                 "', structure '" + d.structure +
                                 "' (expected noncausal-fir-rc, parallel-rc)");
-  const TransferFunction& h = d.Block("H");
+  const TransferFunction& h = d.blocks.As<ParallelRcBlocks>("NoncausalFirRcController").h;
   if (h.den.size() != 1 || h.den[0] == 0.0 || h.num.empty())
     throw std::invalid_argument("NoncausalFirRcController: block H must be an FIR (den = [a0])");
   if (h.delay < 1) {
@@ -108,10 +108,12 @@ std::vector<double> MemoryTaps(const TransferFunction& h) {
 NoncausalFirRcController::NoncausalFirRcController(ControllerDesign d, FirPrecision precision)
     : design_(CheckNoncausal(d)),
       k_(design_.gains.at("K")),
-      c_(design_.Block("C")),
-      delay_samples_(static_cast<std::size_t>(design_.Block("H").delay - 1)),
+      c_(design_.blocks.As<ParallelRcBlocks>("NoncausalFirRcController").c),
+      delay_samples_(static_cast<std::size_t>(
+          design_.blocks.As<ParallelRcBlocks>("NoncausalFirRcController").h.delay - 1)),
       xdelay_(std::max<std::size_t>(delay_samples_, 1)),
-      xfir_(MemoryTaps(design_.Block("H")), precision),
+      xfir_(MemoryTaps(design_.blocks.As<ParallelRcBlocks>("NoncausalFirRcController").h),
+            precision),
       guard_(ActuatorLimits::FromDesign(design_)) {}
 
 void NoncausalFirRcController::Reset() noexcept {
@@ -197,8 +199,6 @@ VariantDescriptor NoncausalFirRcVariant() {
     return std::make_unique<NoncausalFirRcController>(d, p);
   };
   v.schema = {
-      {"H", "C"},
-      {},
       {"K", "L", "Ki", "u_min_v", "u_max_v"},
       {"period_samples", "fir_taps", "cutoff_hz", "window", "kaiser_beta", "rc_gain", "c_ki_per_s"},
       {{"cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignLowPassFir"},

@@ -188,7 +188,9 @@ TEST_CASE("noncausal-fir-rc rejects infeasible specifications", "[noncausal_fir_
   CHECK_THROWS_WITH(DesignNoncausalFirRc(s), Catch::Contains("cutoff_hz = 6000"));
   // A hand-made H with a lag-0 tap is refused by the run-time (algebraic loop).
   ControllerDesign d = DesignFromPreset("noncausal-fir-rc", "paper-noncausal-fir");
-  d.blocks[0].tf.delay = 0;
+  TransferFunction h = d.Block("H");
+  h.delay = 0;
+  d.blocks = d.blocks.With("H", h);
   CHECK_THROWS_WITH(NoncausalFirRcController(d), Catch::Contains("lag >= 1"));
 }
 

@@ -94,14 +94,13 @@ ControllerDesign DesignOddHarmonicRc(const OddHarmonicRcSpec& s) {
 
 ControllerDesign OddHarmonicAsPlugIn(const ControllerDesign& d) {
   CheckPeriod(d.period_samples, "odd-harmonic design '" + d.variant + "'");
-  if (!d.HasBlock("Q"))
-    throw std::invalid_argument("odd-harmonic design '" + d.variant + "' has no block 'Q'");
+  PlugInRcBlocks b = PlugInBlocksOf(d, "odd-harmonic design '" + d.variant + "'");
+  b.q.num = PolyScale(b.q.num, -1.0);
   ControllerDesign p = d;
   p.variant = StandardRc().name;
   p.structure = StandardRc().structure;
   p.period_samples = d.period_samples / 2;
-  for (NamedBlock& b : p.blocks)
-    if (b.name == "Q") b.tf.num = PolyScale(b.tf.num, -1.0);
+  p.blocks = std::move(b);
   return p;
 }
 
@@ -114,8 +113,9 @@ const ControllerDesign& CheckOddHarmonicRc(const ControllerDesign& d) {
                                 kStructure + ")");
   CheckPeriod(d.period_samples, "OddHarmonicRcController");
   const int half = d.period_samples / 2;
-  const long long m1 = -static_cast<long long>(d.Block("P1").delay);
-  const long long m2 = -static_cast<long long>(d.Block("P2").delay);
+  const PlugInRcBlocks& b = PlugInBlocksOf(d, "OddHarmonicRcController");
+  const long long m1 = -static_cast<long long>(b.p1.delay);
+  const long long m2 = -static_cast<long long>(b.p2.delay);
   if (m1 + m2 > half - 1) {
     std::ostringstream os;
     os << "OddHarmonicRcController: N = " << d.period_samples << ", m1 = " << m1 << ", m2 = " << m2
@@ -137,7 +137,7 @@ template <class T>
 using OddHarmonicPlugInRcParts = PlugInRcParts<T>;
 
 StructureDescriptor OddHarmonicPlugInRc() {
-  TypedStructure<OddHarmonicPlugInRcParts> s;
+  TypedStructure<OddHarmonicPlugInRcParts, PlugInRcBlocks> s;
   s.name = kStructure;
   s.equation = "W = -Q P1 z^-(N/2), C = I (1 - W + P2 W)/(1 - W), I = D N";
   s.parts = [](const ControllerDesign& d) { return PlugInRcPartsOf(OddHarmonicAsPlugIn(d)); };

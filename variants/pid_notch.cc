@@ -96,11 +96,11 @@ ControllerDesign DesignPidNotch(const PidNotchSpec& s) {
   d.structure = kFeedbackStructure;
   d.sample_period_s = s.sample_period_s;
   d.period_samples = 0;
-  d.blocks.push_back({"PID", DesignPid(s.kp, s.ki_per_s, s.kd_s, s.sample_period_s)});
+  TransferFunction pid = DesignPid(s.kp, s.ki_per_s, s.kd_s, s.sample_period_s);
   // The notch spec is validated even when the notch is off: it is stored in the design.
   const TransferFunction notch =
       DesignInverseNotch(s.notch_freq_hz, s.notch_zeta, s.sample_period_s);
-  if (s.notch) d.blocks.push_back({"N", notch});
+  d.blocks = FeedbackBlocks{std::move(pid), s.notch ? std::optional(notch) : std::nullopt};
   d.gains = {{"Kp", s.kp}, {"Ki", s.ki_per_s}, {"Kd", s.kd_s}};
   SetActuatorLimits(d, s.u_min_v, s.u_max_v);
   d.spec = {{"kp", s.kp},
@@ -128,8 +128,8 @@ const ControllerDesign& CheckPidNotch(const ControllerDesign& d) {
   return d;
 }
 
-TransferFunction NotchOrOne(const ControllerDesign& d) {
-  return d.HasBlock("N") ? d.Block("N") : TransferFunction::Gain(1.0, d.sample_period_s);
+const FeedbackBlocks& PidNotchBlocks(const ControllerDesign& d) {
+  return d.blocks.As<FeedbackBlocks>("PidNotchController");
 }
 
 }  // namespace
@@ -168,8 +168,9 @@ PidTerms PidTermsOf(const TransferFunction& pid) {
 
 PidNotchController::PidNotchController(ControllerDesign d)
     : design_(std::move(CheckPidNotch(d))),
-      notch_(NotchOrOne(design_)),
-      pid_(PidTermsOf(design_.Block("PID"))),
+      notch_(
+          PidNotchBlocks(design_).n.value_or(TransferFunction::Gain(1.0, design_.sample_period_s))),
+      pid_(PidTermsOf(PidNotchBlocks(design_).pid)),
       guard_(ActuatorLimits::FromDesign(design_)) {}
 
 void PidNotchController::Reset() noexcept {
@@ -284,8 +285,6 @@ VariantDescriptor PidNotchVariant() {
     return std::make_unique<PidNotchController>(d);
   };
   v.schema = {
-      {"PID"},
-      {"N"},
       {"Kp", "Ki", "Kd", "u_min_v", "u_max_v"},
       {"kp", "ki_per_s", "kd_s", "notch", "notch_freq_hz", "notch_zeta"},
       {{"ki_per_s", 0, kMaxIntegralGainPerS, false, false, false, false, " V/(um s)", "DesignPid"},

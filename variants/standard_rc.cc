@@ -68,13 +68,14 @@ ControllerDesign DesignStandardRc(const StandardRcSpec& s) {
   d.structure = kPlugInRcStructure;
   d.sample_period_s = ts;
   d.period_samples = s.period_samples;
-  d.blocks.push_back({"Q", DesignButterworth1(s.q_cutoff_hz, ts)});
-  d.blocks.push_back({"P1", TransferFunction::Delay(-s.m1_samples, ts)});
-  d.blocks.push_back({"P2", TransferFunction::Delay(-s.m2_samples, ts)});
-  d.blocks.push_back({"D", DesignPid(0.0, s.d_ki_per_s, 0.0, ts)});
+  PlugInRcBlocks b{DesignButterworth1(s.q_cutoff_hz, ts),
+                   TransferFunction::Delay(-s.m1_samples, ts),
+                   TransferFunction::Delay(-s.m2_samples, ts),
+                   DesignPid(0.0, s.d_ki_per_s, 0.0, ts), std::nullopt};
   // The notch spec is validated even when the notch is off: it is stored in the design.
   const TransferFunction notch = DesignInverseNotch(s.notch_freq_hz, s.notch_zeta, ts);
-  if (s.notch) d.blocks.push_back({"N", notch});
+  if (s.notch) b.n = notch;
+  d.blocks = std::move(b);
   d.gains = {{"m1", s.m1_samples}, {"m2", s.m2_samples}, {"Ki", s.d_ki_per_s}};
   SetActuatorLimits(d, s.u_min_v, s.u_max_v);
   d.spec = {{"period_samples", s.period_samples}, {"q_cutoff_hz", s.q_cutoff_hz},
@@ -98,10 +99,10 @@ const ControllerDesign& CheckStandardRc(const ControllerDesign& d) {
                                 "', structure '" + d.structure +
                                 "' (expected standard-rc, plug-in-rc)");
   const int n = d.period_samples;
-  const int m1 = -d.Block("P1").delay, m2 = -d.Block("P2").delay;
-  for (const char* lead : {"P1", "P2"}) {
-    const TransferFunction& p = d.Block(lead);
-    if (p.num.size() != 1 || p.den.size() != 1 || p.num[0] != p.den[0] || p.delay > 0)
+  const PlugInRcBlocks& b = PlugInBlocksOf(d, "StandardRcController");
+  const int m1 = -b.p1.delay, m2 = -b.p2.delay;
+  for (const auto& [lead, p] : {std::pair{"P1", &b.p1}, std::pair{"P2", &b.p2}}) {
+    if (p->num.size() != 1 || p->den.size() != 1 || p->num[0] != p->den[0] || p->delay > 0)
       throw std::invalid_argument(std::string("StandardRcController: block ") + lead +
                                   " must be a pure lead z^m (num = den = [1], delay <= 0)");
   }
@@ -118,12 +119,14 @@ const ControllerDesign& CheckStandardRc(const ControllerDesign& d) {
 
 StandardRcController::StandardRcController(ControllerDesign d)
     : design_(CheckStandardRc(d)),
-      memory_lag_(static_cast<std::size_t>(design_.period_samples + design_.Block("P1").delay)),
-      lead_lag_(memory_lag_ + static_cast<std::size_t>(design_.Block("P2").delay)),
-      q_(design_.Block("Q")),
-      notch_(design_.HasBlock("N") ? design_.Block("N")
-                                   : TransferFunction::Gain(1.0, design_.sample_period_s)),
-      d_(design_.Block("D")),
+      memory_lag_(static_cast<std::size_t>(
+          design_.period_samples + PlugInBlocksOf(design_, "StandardRcController").p1.delay)),
+      lead_lag_(memory_lag_ +
+                static_cast<std::size_t>(PlugInBlocksOf(design_, "StandardRcController").p2.delay)),
+      q_(PlugInBlocksOf(design_, "StandardRcController").q),
+      notch_(PlugInBlocksOf(design_, "StandardRcController")
+                 .n.value_or(TransferFunction::Gain(1.0, design_.sample_period_s))),
+      d_(PlugInBlocksOf(design_, "StandardRcController").d),
       qbuf_(memory_lag_),
       guard_(ActuatorLimits::FromDesign(design_)) {}
 
@@ -210,8 +213,6 @@ VariantDescriptor StandardRcVariant() {
     return std::make_unique<StandardRcController>(d);
   };
   v.schema = {
-      {"Q", "P1", "P2", "D"},
-      {"N"},
       {"m1", "m2", "Ki", "u_min_v", "u_max_v"},
       {"period_samples", "q_cutoff_hz", "m1_samples", "m2_samples", "d_ki_per_s", "notch",
        "notch_freq_hz", "notch_zeta"},

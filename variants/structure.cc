@@ -16,7 +16,8 @@ TransferFunction Divide(const TransferFunction& a, const TransferFunction& b) {
   Poly bn = PolyTrim(b.num);
   std::size_t lead = 0;
   while (lead + 1 < bn.size() && bn[lead] == 0.0) ++lead;
-  if (bn[lead] == 0.0) throw std::invalid_argument("ControllerLaw: division by a zero block");
+  if (bn.empty() || bn[lead] == 0.0)
+    throw std::invalid_argument("ControllerLaw: division by a zero block");
   const Poly bnum(bn.begin() + static_cast<long>(lead), bn.end());
   return {PolyMul(a.num, b.den), PolyMul(a.den, bnum), a.delay - b.delay - static_cast<int>(lead),
           a.sample_period_s};
@@ -53,39 +54,6 @@ TransferFunction CancelAtOne(TransferFunction g) {
   return g;
 }
 
-const TransferFunction* Find(const ControllerDesign& d, const std::string& name) {
-  for (const NamedBlock& b : d.blocks)
-    if (b.name == name) return &b.tf;
-  return nullptr;
-}
-
-TransferFunction Require(const ControllerDesign& d, const std::string& name) {
-  const TransferFunction* t = Find(d, name);
-  if (!t)
-    throw std::invalid_argument("design '" + d.variant + "' (structure " + d.structure +
-                                ") has no block '" + name + "'");
-  return *t;
-}
-
-// Product of the present blocks among `names`; unity if none is present.
-TransferFunction ProductOf(const ControllerDesign& d, std::initializer_list<const char*> names,
-                           bool* any) {
-  TransferFunction g = TransferFunction::Gain(1.0, d.sample_period_s);
-  *any = false;
-  for (const char* n : names)
-    if (const TransferFunction* t = Find(d, n)) {
-      g = Series(g, *t);
-      *any = true;
-    }
-  return g;
-}
-
-TransferFunction FeedbackPartI(const ControllerDesign& d) {
-  if (const TransferFunction* t = Find(d, "I")) return *t;
-  bool any = false;
-  return ProductOf(d, {"D", "N"}, &any);
-}
-
 bool IsPureGainDelay(const TransferFunction& g) {
   return PolyTrim(g.num).size() == 1 && PolyTrim(g.den).size() == 1;
 }
@@ -101,9 +69,10 @@ void EmitFeedbackC(const ControllerDesign& d, CStep& c) {
   std::ostringstream& step = c.body;
   const std::string& P = c.P;
   const double ts = d.sample_period_s;
+  const FeedbackBlocks& b = d.blocks.As<FeedbackBlocks>("the C99 export of " + d.variant);
   // As PidNotchController (variants/pid_notch.cc).
-  em.Block(AsCBlock("N", d.HasBlock("N") ? d.Block("N") : TransferFunction::Gain(1.0, ts)));
-  const PidTerms pid = PidTermsOf(d.Block("PID"));
+  em.Block(AsCBlock("N", b.n ? *b.n : TransferFunction::Gain(1.0, ts)));
+  const PidTerms pid = PidTermsOf(b.pid);
   em.State("pid", 2);  // [0] the integral, [1] the previous notch output
   step << "  " << t.type << " v, u;\n"
        << "  if (!" << P << "accept(r, y)) return " << P << "guard.last;\n"
@@ -116,16 +85,12 @@ void EmitFeedbackC(const ControllerDesign& d, CStep& c) {
 }
 
 StructureDescriptor Feedback() {
-  TypedStructure<FeedbackParts> s;
+  TypedStructure<FeedbackParts, FeedbackBlocks> s;
   s.name = kFeedbackStructure;
   s.equation = "C = PID N";
   s.parts = [](const ControllerDesign& d) -> FeedbackParts<TransferFunction> {
-    if (const TransferFunction* c = Find(d, "C")) return {*c};
-    bool any = false;
-    TransferFunction c2 = ProductOf(d, {"PID", "N"}, &any);
-    if (!any)
-      throw std::invalid_argument("feedback design '" + d.variant + "' has no PID/N/C block");
-    return {c2};
+    const FeedbackBlocks& b = d.blocks.As<FeedbackBlocks>("feedback design '" + d.variant + "'");
+    return {b.n ? Series(b.pid, *b.n) : b.pid};
   };
   s.law = [](const FeedbackParts<TransferFunction>& p) { return p.c; };
   s.wire = [](const ControllerDesign&, const FeedbackParts<TransferFunction>& p, LoopWiring& w) {
@@ -148,12 +113,13 @@ void EmitPlugInRcC(const ControllerDesign& d, CStep& c) {
   std::ostringstream& step = c.body;
   const std::string& P = c.P;
   const double ts = d.sample_period_s;
+  const PlugInRcBlocks& b = PlugInBlocksOf(d, "the C99 export of " + d.variant);
   // As StandardRcController (variants/standard_rc.cc).
-  const int memory_lag = d.period_samples + d.Block("P1").delay;
-  const int lead_lag = memory_lag + d.Block("P2").delay;
-  em.Block(AsCBlock("Q", d.Block("Q")));
-  em.Block(AsCBlock("N", d.HasBlock("N") ? d.Block("N") : TransferFunction::Gain(1.0, ts)));
-  em.Block(AsCBlock("D", d.Block("D")));
+  const int memory_lag = d.period_samples + b.p1.delay;
+  const int lead_lag = memory_lag + b.p2.delay;
+  em.Block(AsCBlock("Q", b.q));
+  em.Block(AsCBlock("N", b.n ? *b.n : TransferFunction::Gain(1.0, ts)));
+  em.Block(AsCBlock("D", b.d));
   em.Window("qbuf", static_cast<std::size_t>(memory_lag));
   step << "  " << t.type << " m, e, q, lead, v;\n  int fr;\n"
        << "  m = " << P << "win_lag(&" << P << "qbuf, " << memory_lag - 1 << ");\n"
@@ -171,15 +137,18 @@ void EmitPlugInRcC(const ControllerDesign& d, CStep& c) {
 
 }  // namespace
 
+const PlugInRcBlocks& PlugInBlocksOf(const ControllerDesign& d, const std::string& who) {
+  return d.blocks.As<PlugInRcBlocks>(who);
+}
+
 PlugInRcParts<TransferFunction> PlugInRcPartsOf(const ControllerDesign& d) {
   if (d.period_samples <= 0)
     throw std::invalid_argument("plug-in-rc design needs period_samples > 0, got " +
                                 std::to_string(d.period_samples));
-  const double ts = d.sample_period_s;
-  TransferFunction w =
-      Series(Require(d, "Q"), Find(d, "P1") ? *Find(d, "P1") : TransferFunction::Gain(1.0, ts));
+  const PlugInRcBlocks& b = PlugInBlocksOf(d, d.structure + " design '" + d.variant + "'");
+  TransferFunction w = Series(b.q, b.p1);
   w.delay += d.period_samples;
-  return {w, Find(d, "P2") ? *Find(d, "P2") : TransferFunction::Gain(1.0, ts), FeedbackPartI(d)};
+  return {w, b.p2, b.I()};
 }
 
 void WirePlugInRc(const ControllerDesign& d, const PlugInRcParts<TransferFunction>& p,
@@ -216,7 +185,7 @@ Complex PlugInRcSmallGain(Complex g, const PlugInRcParts<Complex>& v) {
 namespace {
 
 StructureDescriptor PlugInRc() {
-  TypedStructure<PlugInRcParts> s;
+  TypedStructure<PlugInRcParts, PlugInRcBlocks> s;
   s.name = kPlugInRcStructure;
   s.equation = "W = Q P1 z^-N, C = I (1 - W + P2 W)/(1 - W), I = D N";
   s.parts = PlugInRcPartsOf;
@@ -239,15 +208,16 @@ void EmitParallelRcC(const ControllerDesign& d, CStep& c) {
   const CScalarType& t = c.t;
   std::ostringstream& step = c.body;
   const std::string& P = c.P;
+  const ParallelRcBlocks& b = d.blocks.As<ParallelRcBlocks>("the C99 export of " + d.variant);
   // As NoncausalFirRcController (variants/noncausal_fir_rc.cc).
-  const TransferFunction& h = d.Block("H");
+  const TransferFunction& h = b.h;
   std::vector<double> rev(h.num.rbegin(), h.num.rend());
   for (double& c : rev) c /= h.den[0];
   const std::size_t lo = static_cast<std::size_t>(h.delay);
   CheckExportedMemory(d.structure, "H", rev.size());
   em.Array("h_rev", rev, true);
   em.Window("xbuf", lo + rev.size() - 1);
-  em.Block(AsCBlock("C", d.Block("C")));
+  em.Block(AsCBlock("C", b.c));
   step << "  " << t.type << " s, e;\n  int fr;\n"
        << "  s = " << P << "dot(" << P << "h_rev, " << P << "win_data(&" << P << "xbuf), "
        << rev.size() << ");\n"
@@ -260,23 +230,15 @@ void EmitParallelRcC(const ControllerDesign& d, CStep& c) {
 }
 
 StructureDescriptor ParallelRc() {
-  TypedStructure<ParallelRcParts> s;
+  TypedStructure<ParallelRcParts, ParallelRcBlocks> s;
   s.name = kParallelRcStructure;
   s.equation = "C = Cfb + K H/(1 - H), H causal with the N-sample delay merged in";
   s.parts = [](const ControllerDesign& d) {
+    const ParallelRcBlocks& b =
+        d.blocks.As<ParallelRcBlocks>("parallel-rc design '" + d.variant + "'");
     ParallelRcParts<TransferFunction> p;
-    p.h = Require(d, "H");
-    TransferFunction& cfb = p.cfb;
-    if (const TransferFunction* c = Find(d, "Cfb")) {
-      cfb = *c;
-    } else if (const TransferFunction* c2 = Find(d, "C")) {
-      cfb = *c2;
-    } else if (Find(d, "I") || Find(d, "D")) {
-      cfb = FeedbackPartI(d);
-    } else {
-      bool any = false;
-      cfb = ProductOf(d, {"PID", "N"}, &any);
-    }
+    p.h = b.h;
+    const TransferFunction& cfb = p.cfb = b.c;
     // Cfb (1 - H) with their shared roots at z = 1 cancelled: finite at DC, where an
     // integrating Cfb meets the memory's DC mode (the small-gain condition below).
     p.cfb_one_minus_h = CancelAtOne(Series(cfb, Difference(One(p.h.sample_period_s), p.h)));
@@ -341,9 +303,10 @@ void EmitFig2RcC(const ControllerDesign& d, CStep& c) {
   std::ostringstream& step = c.body;
   const std::string& P = c.P;
   const double ts = d.sample_period_s;
-  const TransferFunction& h1 = d.Block("H1");
-  const TransferFunction& h3 = d.Block("H3");
-  const TransferFunction& h2 = d.Block("H2");
+  const Fig2RcBlocks& b = d.blocks.As<Fig2RcBlocks>("the C99 export of " + d.variant);
+  const TransferFunction& h1 = b.h1;
+  const TransferFunction& h3 = b.h3;
+  const TransferFunction& h2 = b.h2;
   // Same taps as Fig2RcController (variants/zpetc_rc.cc).
   std::vector<double> t1 = PolyShift(PolyScale(h1.num, 1.0 / h1.den[0]), h1.delay);
   std::vector<double> t3 = PolyShift(h3.num, h3.delay);
@@ -391,11 +354,12 @@ void EmitFig2RcC(const ControllerDesign& d, CStep& c) {
 }
 
 StructureDescriptor Fig2Rc() {
-  TypedStructure<Fig2RcParts> s;
+  TypedStructure<Fig2RcParts, Fig2RcBlocks> s;
   s.name = kFig2RcStructure;
   s.equation = "u = H1 (H2 u + H3 e), C = H1 H3/(1 - H1 H2)";
   s.parts = [](const ControllerDesign& d) -> Fig2RcParts<TransferFunction> {
-    return {Require(d, "H1"), Require(d, "H2"), Require(d, "H3")};
+    const Fig2RcBlocks& b = d.blocks.As<Fig2RcBlocks>("fig2-rc design '" + d.variant + "'");
+    return {b.h1, b.h2, b.h3};
   };
   s.law = [](const Fig2RcParts<TransferFunction>& p) {
     return Divide(Series(p.h1, p.h3), Difference(One(p.h1.sample_period_s), Series(p.h1, p.h2)));

@@ -10,10 +10,12 @@
 #pragma once
 
 #include <any>
+#include <array>
 #include <complex>
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -231,14 +233,61 @@ inline constexpr const char* kPlugInRcStructure = "plug-in-rc";
 inline constexpr const char* kParallelRcStructure = "parallel-rc";
 inline constexpr const char* kFig2RcStructure = "fig2-rc";
 
-// feedback: C = PID N (or the "C" block).
+// The block sets a design of each structure realises (variants/design_blocks.h): the
+// run-time objects, the C99 emitters and the parts read these fields; design.json names them.
+// feedback: PID, and the inverse notch N if on.
+struct FeedbackBlocks {
+  TransferFunction pid;
+  std::optional<TransferFunction> n;
+  static constexpr const char* kKind = "feedback blocks";
+  static constexpr auto Fields() {
+    return std::array{RequiredBlock("PID", &FeedbackBlocks::pid),
+                      OptionalBlock("N", &FeedbackBlocks::n)};
+  }
+};
+// The plug-in structures (plug-in-rc, odd-harmonic-rc, high-order-plug-in-rc): the memory's
+// filter Q, the leads P1 (memory) and P2 (output), the feedback D and the notch N if on.
+struct PlugInRcBlocks {
+  TransferFunction q, p1, p2, d;
+  std::optional<TransferFunction> n;
+  static constexpr const char* kKind = "plug-in blocks";
+  static constexpr auto Fields() {
+    return std::array{
+        RequiredBlock("Q", &PlugInRcBlocks::q), RequiredBlock("P1", &PlugInRcBlocks::p1),
+        RequiredBlock("P2", &PlugInRcBlocks::p2), RequiredBlock("D", &PlugInRcBlocks::d),
+        OptionalBlock("N", &PlugInRcBlocks::n)};
+  }
+  // I = D N.
+  TransferFunction I() const { return n ? Series(d, *n) : d; }
+};
+// parallel-rc: the memory's FIR H (the N-sample delay merged in) and the feedback C.
+struct ParallelRcBlocks {
+  TransferFunction h, c;
+  static constexpr const char* kKind = "parallel-rc blocks";
+  static constexpr auto Fields() {
+    return std::array{RequiredBlock("H", &ParallelRcBlocks::h),
+                      RequiredBlock("C", &ParallelRcBlocks::c)};
+  }
+};
+// fig2-rc: H1, H2, H3 of paper 000 Fig. 2.
+struct Fig2RcBlocks {
+  TransferFunction h1, h2, h3;
+  static constexpr const char* kKind = "fig2-rc blocks";
+  static constexpr auto Fields() {
+    return std::array{RequiredBlock("H1", &Fig2RcBlocks::h1),
+                      RequiredBlock("H2", &Fig2RcBlocks::h2),
+                      RequiredBlock("H3", &Fig2RcBlocks::h3)};
+  }
+};
+
+// feedback: C = PID N.
 template <class T>
 struct FeedbackParts {
   T c;
   static constexpr auto Fields() { return std::tuple{Part("C", &FeedbackParts::c)}; }
 };
 
-// plug-in-rc: W = Q P1 z^-N, P2, I = D N (or the "I" block).
+// plug-in-rc: W = Q P1 z^-N, P2, I = D N.
 template <class T>
 struct PlugInRcParts {
   T w, p2, i;
@@ -248,7 +297,7 @@ struct PlugInRcParts {
   }
 };
 
-// parallel-rc: H, Cfb (the "Cfb" or "C" block, else I, else PID N), Cfb (1 - H) with their
+// parallel-rc: H, Cfb (the C block), Cfb (1 - H) with their
 // shared roots at z = 1 cancelled, and the gain K (the design's gains.K; refused if absent).
 template <class T>
 struct ParallelRcParts {
@@ -272,8 +321,11 @@ struct Fig2RcParts {
 };
 
 // plug-in-rc's parts, wiring and small-gain function, which the plug-in structures of other
-// memories (odd-harmonic-rc) reuse. Throws std::invalid_argument for a missing block.
+// memories (odd-harmonic-rc) reuse. Throws std::invalid_argument for a design without
+// plug-in blocks or a period.
 PlugInRcParts<TransferFunction> PlugInRcPartsOf(const ControllerDesign& d);
+// d's plug-in blocks; throws std::invalid_argument naming `who` if it has others.
+const PlugInRcBlocks& PlugInBlocksOf(const ControllerDesign& d, const std::string& who);
 // u = I (e + a), a = P2 W w, x = W w, w = e + x.
 void WirePlugInRc(const ControllerDesign& d, const PlugInRcParts<TransferFunction>& p,
                   LoopWiring& w);
@@ -287,7 +339,11 @@ struct StructureDescriptor {
   std::string equation;  // C(z), as text
   // Every field of the structure's parts, in declaration order.
   std::vector<PartFieldInfo> part_fields;
-  // Throws std::invalid_argument for a missing block.
+  // Its block set's fields (design.json's "blocks"), and the reader of their named form
+  // (throws std::invalid_argument for an unknown, repeated or missing block).
+  std::vector<BlockFieldInfo> block_fields;
+  DesignBlocks (*blocks_from_named)(const std::vector<NamedBlock>& named) = nullptr;
+  // Throws std::invalid_argument for a design holding another structure's blocks.
   std::function<StructureParts(const ControllerDesign& d)> parts;
   // C(z) from the parts: the same decomposition the conditions and the loop use.
   std::function<TransferFunction(const StructureParts& p)> law;
@@ -307,8 +363,8 @@ struct StructureDescriptor {
   std::string c_fault_note;
 };
 
-// A structure written against its typed parts P; MakeStructure erases it.
-template <template <class> class P>
+// A structure written against its typed parts P and block set B; MakeStructure erases it.
+template <template <class> class P, class B>
 struct TypedStructure {
   std::string name;
   std::string equation;
@@ -328,12 +384,14 @@ struct TypedStructure {
 void CheckPartNames(const StructureDescriptor& s);
 
 // The descriptor of a typed structure: its functions refuse another structure's parts.
-template <template <class> class P>
-StructureDescriptor MakeStructure(TypedStructure<P> t) {
+template <template <class> class P, class B>
+StructureDescriptor MakeStructure(TypedStructure<P, B> t) {
   StructureDescriptor s;
   s.name = t.name;
   s.equation = std::move(t.equation);
   s.part_fields = PartFieldsOf<P>();
+  s.block_fields = BlockFieldsOf<B>();
+  s.blocks_from_named = &ReadBlocks<B>;
   s.parts = [name = t.name, f = std::move(t.parts)](const ControllerDesign& d) {
     return StructureParts(name, f(d));
   };

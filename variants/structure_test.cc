@@ -51,6 +51,13 @@ struct GainParts {
   }
 };
 
+// The block set of the test structures: one block H.
+struct OneBlock {
+  TransferFunction h;
+  static constexpr const char* kKind = "test blocks";
+  static constexpr auto Fields() { return std::array{RequiredBlock("H", &OneBlock::h)}; }
+};
+
 }  // namespace structure_test
 
 using structure_test::DuplicateParts;
@@ -113,10 +120,10 @@ TEST_CASE("parallel-rc's parts refuse a design without its gain K", "[structure]
 
 TEST_CASE("MakeStructure refuses repeated part names and side conditions on unknown parts",
           "[structure]") {
-  TypedStructure<DuplicateParts> dup;
+  TypedStructure<DuplicateParts, structure_test::OneBlock> dup;
   dup.name = "dup";
   CHECK_THROWS_WITH(MakeStructure(dup), Catch::Contains("structure dup: part 'A'"));
-  TypedStructure<GainParts> gain;
+  TypedStructure<GainParts, structure_test::OneBlock> gain;
   gain.name = "gain";
   gain.side_conditions = {{"X-stable", SideCondition::Kind::kPolesOfParts, {"X"}, ""}};
   CHECK_THROWS_WITH(MakeStructure(gain), Catch::Contains("side condition X-stable names 'X'"));
@@ -129,7 +136,7 @@ TEST_CASE("MakeStructure refuses repeated part names and side conditions on unkn
 
 TEST_CASE("a bound small-gain condition reads the typed parts and their scalar gains",
           "[structure]") {
-  TypedStructure<GainParts> s;
+  TypedStructure<GainParts, structure_test::OneBlock> s;
   s.name = "gain";
   s.parts = [](const ControllerDesign&) -> GainParts<TransferFunction> {
     return {TransferFunction::Gain(2.0, 1e-4), 3.0};

@@ -215,13 +215,11 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
   // Condition (3), ||H1||inf < 1, by construction: the windowed sinc's pass-band ripple
   // rises above its unit DC gain (docs/inverse-rc.md).
   const double h1_scale = ScaleToPeakGainAtMostOne(h1);
-  d.blocks.push_back({"H1", TransferFunction::Fir(h1, 0, ts)});
   d.notes.push_back("H1 scaled by " + FormatForMessage(h1_scale) +
                     " so that its peak gain is at most 1 (condition (3) by construction); "
                     "DC gain " +
                     FormatForMessage(std::accumulate(h1.begin(), h1.end(), 0.0)));
-  d.blocks.push_back({"H2", TransferFunction::Delay(lead, ts)});
-  d.blocks.push_back({"H3", h3});
+  d.blocks = Fig2RcBlocks{TransferFunction::Fir(h1, 0, ts), TransferFunction::Delay(lead, ts), h3};
   d.notes.push_back("model dead time d = " + std::to_string(f.d) +
                     ", unacceptable zeros s = " + std::to_string(f.s) +
                     " (|z| >= " + FormatForMessage(spec.unacceptable_radius) + ")");
@@ -242,8 +240,12 @@ namespace {
 
 // H3's numerator taps over den = 1; a constant den[0] is folded in here, otherwise the
 // SOS of 1/den carries 1/den[0] as its gain.
+const Fig2RcBlocks& Fig2Blocks(const ControllerDesign& d) {
+  return d.blocks.As<Fig2RcBlocks>("Fig2RcController");
+}
+
 std::vector<double> H3NumeratorTaps(const ControllerDesign& d) {
-  const TransferFunction& h3 = d.Block("H3");
+  const TransferFunction& h3 = Fig2Blocks(d).h3;
   std::vector<double> taps =
       FirTaps(TransferFunction{h3.num, {1.0}, h3.delay, d.sample_period_s}, "H3");
   if (PolyTrim(h3.den).size() == 1)
@@ -256,7 +258,7 @@ std::vector<double> H3NumeratorTaps(const ControllerDesign& d) {
 // proportion to their taps (two 501-tap filters with eight copies each would not stay in
 // L1 together).
 std::size_t SharedPhaseCopies(const ControllerDesign& d, std::size_t taps) {
-  const std::size_t total = FirTaps(d.Block("H1"), "H1").size() + H3NumeratorTaps(d).size();
+  const std::size_t total = FirTaps(Fig2Blocks(d).h1, "H1").size() + H3NumeratorTaps(d).size();
   return AlignedFir::AutoPhaseCopies(taps, AlignedFir::kPhaseCopyBudgetBytes * taps / total);
 }
 
@@ -264,11 +266,11 @@ std::size_t SharedPhaseCopies(const ControllerDesign& d, std::size_t taps) {
 
 Fig2RcController::Fig2RcController(ControllerDesign design, FirPrecision precision)
     : design_(std::move(design)),
-      h3_has_den_(PolyTrim(design_.Block("H3").den).size() > 1),
-      h3_den_(DenominatorSos(design_.Block("H3"))),
+      h3_has_den_(PolyTrim(Fig2Blocks(design_).h3.den).size() > 1),
+      h3_den_(DenominatorSos(Fig2Blocks(design_).h3)),
       guard_(ActuatorLimits::FromDesign(design_)),
-      h1_(FirTaps(design_.Block("H1"), "H1"), precision,
-          SharedPhaseCopies(design_, FirTaps(design_.Block("H1"), "H1").size())),
+      h1_(FirTaps(Fig2Blocks(design_).h1, "H1"), precision,
+          SharedPhaseCopies(design_, FirTaps(Fig2Blocks(design_).h1, "H1").size())),
       h3_num_(H3NumeratorTaps(design_), precision,
               SharedPhaseCopies(design_, H3NumeratorTaps(design_).size())),
       u_past_(1) {
@@ -276,20 +278,20 @@ Fig2RcController::Fig2RcController(ControllerDesign design, FirPrecision precisi
     throw std::invalid_argument("Fig2RcController: structure '" + design_.structure +
                                 "', allowed 'fig2-rc'");
   if (h3_has_den_) {
-    const Poly& den = design_.Block("H3").den;
+    const Poly& den = Fig2Blocks(design_).h3.den;
     if (SpectralRadius(den) >= 1.0)
       throw std::invalid_argument("fig2-rc: H3 is unstable (pole radius " +
                                   FormatForMessage(SpectralRadius(den)) + "), allowed < 1");
   }
   fused_h3_h1_ = !h3_has_den_ && MemoryFir::FusesSeries(h3_num_, h1_);
-  const auto [gain, lag] = PureDelay(design_.Block("H2"));
+  const auto [gain, lag] = PureDelay(Fig2Blocks(design_).h2);
   h2_gain_ = gain;
   h2_delay_ = static_cast<std::size_t>(lag);
   u_past_ = MirroredWindow(h2_delay_);
   // SosFilter keeps two states per section plus a two-sample (mirrored) delay window.
   if (h3_has_den_)
     sos_state_bytes_ =
-        (2 * DenominatorSos(design_.Block("H3")).sections.size() + 2) * sizeof(double);
+        (2 * DenominatorSos(Fig2Blocks(design_).h3).sections.size() + 2) * sizeof(double);
 }
 
 void Fig2RcController::Reset() noexcept {
@@ -406,8 +408,6 @@ VariantDescriptor ZpetcRcVariant() {
     return std::make_unique<ZpetcRc>(d, p);
   };
   v.schema = {
-      {"H1", "H2", "H3"},
-      {},
       {"u_min_v", "u_max_v"},
       {"period_samples", "h1_cutoff_hz", "h1_window", "h1_kaiser_beta", "unacceptable_radius", "d",
        "s", "h1_taps", "b_u_dc", "snr_db"},

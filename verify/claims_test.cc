@@ -174,15 +174,12 @@ TEST_CASE("every variant's simulated steady state is its linear law's prediction
 TEST_CASE("RcPoleShiftHz finds the exact pole shift of a pure-delay memory with a gain") {
   // W = q z^-N: roots of 1 - q z^-N are z = q^(1/N) e^{j 2 pi k/N}: no angular shift.
   ControllerDesign d = DesignFromPreset("standard-rc", "paper-noncausal-fir");
-  for (NamedBlock& b : d.blocks) {
-    if (b.name == "Q") b.tf = TransferFunction::Gain(0.9, d.sample_period_s);
-    if (b.name == "P1") b.tf = TransferFunction::Gain(1.0, d.sample_period_s);
-  }
+  d.blocks = d.blocks.With("Q", TransferFunction::Gain(0.9, d.sample_period_s))
+                 .With("P1", TransferFunction::Gain(1.0, d.sample_period_s));
   constexpr double kNewtonHz = 1e-6;  // Newton's accuracy on a 500-degree polynomial
   CHECK(RcPoleShiftHz(d, 200.0) < kNewtonHz);
   // A lead of 4 samples: 1 - 0.9 z^-(N-4): poles at k/(N-4) harmonics, shift k (1/(N-4) - 1/N) fs.
-  for (NamedBlock& b : d.blocks)
-    if (b.name == "P1") b.tf = TransferFunction::Delay(-4, d.sample_period_s);
+  d.blocks = d.blocks.With("P1", TransferFunction::Delay(-4, d.sample_period_s));
   const double n = d.period_samples, fs = 1.0 / d.sample_period_s;
   const int kmax = static_cast<int>(200.0 * n / fs);
   CHECK(RcPoleShiftHz(d, 200.0) ==

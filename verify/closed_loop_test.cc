@@ -31,11 +31,13 @@ ControllerDesign RandomPlugIn(std::mt19937_64& rng, int n) {
   d.sample_period_s = kTs;
   d.period_samples = n;
   const int m1 = static_cast<int>(u(rng) * 6), m2 = static_cast<int>(u(rng) * 6);
-  d.blocks.push_back({"Q", LowPass1(50 + 450 * u(rng))});
-  d.blocks.push_back({"P1", TransferFunction::Delay(-m1, kTs)});
-  d.blocks.push_back({"P2", TransferFunction::Delay(-m2, kTs)});
+  std::vector<NamedBlock> named;
+  named.push_back({"Q", LowPass1(50 + 450 * u(rng))});
+  named.push_back({"P1", TransferFunction::Delay(-m1, kTs)});
+  named.push_back({"P2", TransferFunction::Delay(-m2, kTs)});
   const double ki = 20 + 300 * u(rng);  // V/(um s)
-  d.blocks.push_back({"D", {{ki * kTs}, {1.0, -1.0}, 1, kTs}});
+  named.push_back({"D", {{ki * kTs}, {1.0, -1.0}, 1, kTs}});
+  d.blocks = testing::BlocksOf(d.structure, named);
   return d;
 }
 
@@ -56,9 +58,11 @@ ControllerDesign RandomParallel(std::mt19937_64& rng, int n) {
     s += taps[k + half];
   }
   for (double& t : taps) t /= s;
-  d.blocks.push_back({"H", TransferFunction::Fir(taps, n - half, kTs)});
+  std::vector<NamedBlock> named;
+  named.push_back({"H", TransferFunction::Fir(taps, n - half, kTs)});
   const double ki = 1 + 200 * u(rng);
-  d.blocks.push_back({"C", {{ki * kTs}, {1.0, -1.0}, 1, kTs}});
+  named.push_back({"C", {{ki * kTs}, {1.0, -1.0}, 1, kTs}});
+  d.blocks = testing::BlocksOf(d.structure, named);
   d.gains["K"] = 0.02 + 0.5 * u(rng);
   return d;
 }
@@ -81,9 +85,11 @@ ControllerDesign RandomFig2(std::mt19937_64& rng, int n) {
   }
   const double scale = 0.9 + 0.2 * u(rng);
   for (double& t : taps) t *= scale / s;
-  d.blocks.push_back({"H1", TransferFunction::Fir(taps, n - dd - half, kTs)});
-  d.blocks.push_back({"H2", TransferFunction::Delay(dd, kTs)});
-  d.blocks.push_back({"H3", {{0.05 + 0.6 * u(rng)}, {1.0}, dd, kTs}});
+  std::vector<NamedBlock> named;
+  named.push_back({"H1", TransferFunction::Fir(taps, n - dd - half, kTs)});
+  named.push_back({"H2", TransferFunction::Delay(dd, kTs)});
+  named.push_back({"H3", {{0.05 + 0.6 * u(rng)}, {1.0}, dd, kTs}});
+  d.blocks = testing::BlocksOf(d.structure, named);
   return d;
 }
 
@@ -99,7 +105,7 @@ ModalSpec RandomPlant(std::mt19937_64& rng) {
 
 TEST_CASE("closed-loop matrix of a plain loop has the characteristic-polynomial roots") {
   // G = z^-1 / (1 - 0.5 z^-1), C = k: closed-loop pole 0.5 - k.
-  ControllerDesign d = testing::HandFeedback("gain", "C", TransferFunction::Gain(1.2, kTs));
+  ControllerDesign d = testing::HandFeedback("gain", TransferFunction::Gain(1.2, kTs));
   const LoopModel loop = BuildLoop(d, {TransferFunction{{1.0}, {1.0, -0.5}, 1, kTs}, std::nullopt});
   const ClosedLoopSpectrum s = ClosedLoopEigen(loop);
   CHECK(s.states == 1);
@@ -108,7 +114,7 @@ TEST_CASE("closed-loop matrix of a plain loop has the characteristic-polynomial 
   const ArgumentPrincipleResult a = ArgumentPrincipleTest(loop);
   CHECK(a.stable);
   CHECK(a.grid_ok);
-  d.blocks[0].tf = TransferFunction::Gain(1.6, kTs);  // pole -1.1
+  d.blocks = d.blocks.With("PID", TransferFunction::Gain(1.6, kTs));  // pole -1.1
   const LoopModel bad = BuildLoop(d, {TransferFunction{{1.0}, {1.0, -0.5}, 1, kTs}, std::nullopt});
   CHECK(ClosedLoopEigen(bad).unstable == 1);
   const ArgumentPrincipleResult ab = ArgumentPrincipleTest(bad);
@@ -120,7 +126,7 @@ TEST_CASE("argument principle refuses a block whose poles cannot be computed") {
   // A plant state space whose state matrix holds a NaN: its eigenvalues are undefined. A
   // NaN root compares as inside the contour (NaN > rho is false), so counting it would
   // lower the open-loop count P and could turn an unstable loop into a stable verdict.
-  ControllerDesign d = testing::HandFeedback("gain", "C", TransferFunction::Gain(1.2, kTs));
+  ControllerDesign d = testing::HandFeedback("gain", TransferFunction::Gain(1.2, kTs));
   StateSpace ss;
   ss.a = Eigen::MatrixXd::Constant(1, 1, std::nan(""));
   ss.b = Eigen::MatrixXd::Ones(1, 1);
@@ -137,7 +143,7 @@ TEST_CASE("argument principle refuses a return difference that overflows") {
   // Delta is undefined there, and the bisection must not split such intervals to max_depth
   // (rcbench verify would hang on a design file with a coefficient of 1e308).
   ControllerDesign d =
-      testing::HandFeedback("gain", "C", TransferFunction{{1e308, 1e308}, {1.0}, 0, kTs});
+      testing::HandFeedback("gain", TransferFunction{{1e308, 1e308}, {1.0}, 0, kTs});
   const LoopModel loop = BuildLoop(d, {TransferFunction{{1.0}, {1.0, -0.5}, 1, kTs}, std::nullopt});
   CHECK_THROWS_WITH(ArgumentPrincipleTest(loop), Catch::Contains("not finite"));
 }

@@ -45,10 +45,12 @@ ControllerDesign ExactInverseFig2(int n, int d, double gain_error) {
   c.structure = "fig2-rc";
   c.sample_period_s = kTs;
   c.period_samples = n;
-  c.blocks.push_back({"H1", TransferFunction::Fir(HannLowPass((n - d) / 2, 1000.0), 0, kTs)});
-  c.blocks.push_back({"H2", TransferFunction::Delay(d, kTs)});
+  std::vector<NamedBlock> named;
+  named.push_back({"H1", TransferFunction::Fir(HannLowPass((n - d) / 2, 1000.0), 0, kTs)});
+  named.push_back({"H2", TransferFunction::Delay(d, kTs)});
   // H3 = gain_error * 2 (1 - 0.5 z^-1) z^-(d-1).
-  c.blocks.push_back({"H3", {{2.0 * gain_error, -1.0 * gain_error}, {1.0}, d - 1, kTs}});
+  named.push_back({"H3", {{2.0 * gain_error, -1.0 * gain_error}, {1.0}, d - 1, kTs}});
+  c.blocks = testing::BlocksOf(c.structure, named);
   return c;
 }
 
@@ -105,9 +107,11 @@ TEST_CASE("fig2-rc: the three norms pass on an unstable plant, G-stable fails") 
   d.structure = "fig2-rc";
   d.sample_period_s = kTs;
   d.period_samples = 100;
-  d.blocks.push_back({"H1", TransferFunction::Gain(0.5, kTs)});
-  d.blocks.push_back({"H2", TransferFunction::Gain(0.0, kTs)});
-  d.blocks.push_back({"H3", TransferFunction::Gain(0.9, kTs)});
+  std::vector<NamedBlock> named;
+  named.push_back({"H1", TransferFunction::Gain(0.5, kTs)});
+  named.push_back({"H2", TransferFunction::Gain(0.0, kTs)});
+  named.push_back({"H3", TransferFunction::Gain(0.9, kTs)});
+  d.blocks = testing::BlocksOf(d.structure, named);
   const TransferFunction g{{1.0}, {1.0, -2.0}, 1, kTs};
   const auto r = SmallGainChecks(d, g);
   REQUIRE(r.size() == 5);
@@ -133,9 +137,12 @@ TEST_CASE("plug-in-rc: a condition at an integrator's pole is read as its limit,
   d.sample_period_s = kTs;
   d.period_samples = 100;
   const double a = 0.999;
-  d.blocks.push_back({"Q", {{1.01 * (1 - a)}, {1.0, -a}, 0, kTs}});
-  d.blocks.push_back({"P2", TransferFunction::Gain(0.0, kTs)});
-  d.blocks.push_back({"D", {{0.02}, {1.0, -1.0}, 1, kTs}});
+  std::vector<NamedBlock> named;
+  named.push_back({"Q", {{1.01 * (1 - a)}, {1.0, -a}, 0, kTs}});
+  named.push_back({"P1", TransferFunction::Gain(1.0, kTs)});
+  named.push_back({"P2", TransferFunction::Gain(0.0, kTs)});
+  named.push_back({"D", {{0.02}, {1.0, -1.0}, 1, kTs}});
+  d.blocks = testing::BlocksOf(d.structure, named);
   const auto r = SmallGainChecks(d, SimplePlant());
   REQUIRE(r[0].name == "small-gain");
   CHECK(r[0].value == Approx(1.01).epsilon(1e-9));
@@ -190,7 +197,7 @@ TEST_CASE("feedback structure on data: loop gain and sensitivity peak, for infor
   // L = 0.5 z^-1 / (1 - z^-1) on G = 1: 1 + L = (1 - 0.5 z^-1)/(1 - z^-1), so
   // |S| = |1 - z^-1| / |1 - 0.5 z^-1|, largest at Nyquist: 2 / 1.5. The loop is stable
   // (pole 0.5), yet |C G| is above 1 near DC: no small-gain verdict exists on data.
-  const ControllerDesign d = testing::HandFeedback("hand-i", "PID", {{0.5}, {1.0, -1.0}, 1, kTs});
+  const ControllerDesign d = testing::HandFeedback("hand-i", {{0.5}, {1.0, -1.0}, 1, kTs});
   const FrequencyResponseData data = SampleOnGrid(TransferFunction::Gain(1.0, kTs), 100);
   const auto r = SmallGainChecksOnData(d, data);
   REQUIRE(r.size() == 2);
@@ -212,7 +219,7 @@ TEST_CASE("feedback structure on data: loop gain and sensitivity peak, for infor
 
 TEST_CASE("feedback structure: margins of a known loop") {
   // L = k z^-1 / (1 - z^-1): phase -90 - w/2 ... crosses -180 at w = pi where |L| = k/2.
-  const ControllerDesign d = testing::HandFeedback("hand-i", "PID", {{0.5}, {1.0, -1.0}, 1, kTs});
+  const ControllerDesign d = testing::HandFeedback("hand-i", {{0.5}, {1.0, -1.0}, 1, kTs});
   const auto r = SmallGainChecks(d, TransferFunction::Gain(1.0, kTs));
   REQUIRE(r.size() == 2);
   // Closed loop 1 - z^-1 + 0.5 z^-1: pole 0.5.
@@ -226,7 +233,7 @@ TEST_CASE("feedback structure: an unstable loop has no gain margin to pass") {
   // C = 0.1 z^-1 / (1 - z^-1) on G = -z^-1 0.5 / (1 - 0.5 z^-1): the negative DC gain makes
   // the integrator push the wrong way (a closed-loop pole above 1), and the only phase
   // crossover on the circle is at w = pi with |L| = 0.05 / 3: 1/GM read 0.017 and passed.
-  const ControllerDesign d = testing::HandFeedback("hand-i", "PID", {{0.1}, {1.0, -1.0}, 1, kTs});
+  const ControllerDesign d = testing::HandFeedback("hand-i", {{0.1}, {1.0, -1.0}, 1, kTs});
   const TransferFunction g{{-0.5}, {1.0, -0.5}, 1, kTs};
   const auto r = SmallGainChecks(d, g);
   REQUIRE(r.size() == 2);
