@@ -65,9 +65,11 @@ struct ControllerDesign {
   std::string variant;    // a name of the variant registry (variants/registry.h)
   std::string structure;  // a name of the structure registry (variants/structure.h)
   double sample_period_s = 1e-4;
-  int period_samples = 0;               // N; 0 for pid-notch
-  std::map<std::string, double> gains;  // scalar gains, e.g. {"K", 0.3}
-  ActuatorLimits limits;                // unlimited by default
+  int period_samples = 0;  // N; 0 for pid-notch
+  // Scalar gains that restate a block (e.g. {"Ki", 200}, {"m1", 8}) or a memory's weights
+  // (high-order-rc's w1..wm); a gain the structure runs is in its block set (parallel-rc's K).
+  std::map<std::string, double> gains;
+  ActuatorLimits limits;  // unlimited by default
   // The specification it was designed from (for reports): its numbers, its window choices
   // (e.g. "window", "h1_window") and its on/off choices ("notch"). design.json writes all
   // three in one "spec" object of numbers; the variant's schema says which key is which

@@ -27,7 +27,7 @@ DesignBlocks DesignBlocks::With(const std::string& name, const TransferFunction&
   for (NamedBlock& b : named)
     if (b.name == name) b.tf = tf, found = true;
   if (!found) named.push_back({name, tf});
-  return from_named_(named);
+  return from_named_(named, gains_);
 }
 
 DesignBlocks DesignBlocks::Without(const std::string& name) const {
@@ -35,7 +35,15 @@ DesignBlocks DesignBlocks::Without(const std::string& name) const {
   std::vector<NamedBlock> named;
   for (const NamedBlock& b : named_)
     if (b.name != name) named.push_back(b);
-  return from_named_(named);
+  return from_named_(named, gains_);
+}
+
+DesignBlocks DesignBlocks::WithGain(const std::string& name, double value) const {
+  if (!gains_.count(name))
+    blocks_detail::Refuse(std::string("gain '") + name + "' is not a gain of the " + kind_);
+  BlockGainValues gains = gains_;
+  gains[name] = value;
+  return from_named_(named_, gains);
 }
 
 }  // namespace rcbench

@@ -10,6 +10,7 @@
 #include <any>
 #include <array>
 #include <cstddef>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -42,7 +43,19 @@ constexpr BlockField<B> OptionalBlock(const char* name, std::optional<TransferFu
   return {name, nullptr, m};
 }
 
-// A block set B lists its fields once and names itself:
+// A scalar gain a block set B holds with its blocks (parallel-rc's K): its name among
+// design.json's gains, and its member. Every listed gain is required.
+template <class B>
+struct GainField {
+  const char* name;
+  double B::*member;
+};
+template <class B>
+constexpr GainField<B> BlockGain(const char* name, double B::*m) {
+  return {name, m};
+}
+
+// A block set B lists its fields once and names itself; it may list gains in Gains():
 //   struct Fig2RcBlocks {
 //     TransferFunction h1, h2, h3;
 //     static constexpr const char* kKind = "fig2-rc blocks";
@@ -53,6 +66,24 @@ struct BlockFieldInfo {
   std::string name;
   bool optional = false;
 };
+
+// The design.json gains of a set as (name, value), by name.
+using BlockGainValues = std::map<std::string, double>;
+
+template <class B>
+constexpr auto GainFieldsOf() {
+  if constexpr (requires { B::Gains(); })
+    return B::Gains();
+  else
+    return std::array<GainField<B>, 0>{};
+}
+
+template <class B>
+std::vector<std::string> GainNamesOf() {
+  std::vector<std::string> out;
+  for (const GainField<B>& g : GainFieldsOf<B>()) out.push_back(g.name);
+  return out;
+}
 
 template <class B>
 std::vector<BlockFieldInfo> BlockFieldsOf() {
@@ -67,10 +98,18 @@ std::string Names(const std::vector<BlockFieldInfo>& fields);
 }  // namespace blocks_detail
 
 // B from (name, block) pairs: every required block once, optional ones at most once, no
-// other name. Throws std::invalid_argument naming the block and B's fields.
+// other name; and each of B's gains from `gains` (other keys are not B's and are left).
+// Throws std::invalid_argument naming the block or gain and B's fields.
 template <class B>
-B BlocksFromNamed(const std::vector<NamedBlock>& named) {
+B BlocksFromNamed(const std::vector<NamedBlock>& named, const BlockGainValues& gains = {}) {
   B out{};
+  for (const GainField<B>& g : GainFieldsOf<B>()) {
+    const auto it = gains.find(g.name);
+    if (it == gains.end())
+      blocks_detail::Refuse(std::string("gain '") + g.name + "' is missing (the " + B::kKind +
+                            " hold it)");
+    out.*g.member = it->second;
+  }
   const auto fields = B::Fields();
   std::array<bool, fields.size()> seen{};
   for (const NamedBlock& nb : named) {
@@ -96,7 +135,7 @@ B BlocksFromNamed(const std::vector<NamedBlock>& named) {
 class DesignBlocks;
 // The reader of block set B's named form (a structure descriptor's blocks_from_named).
 template <class B>
-DesignBlocks ReadBlocks(const std::vector<NamedBlock>& named);
+DesignBlocks ReadBlocks(const std::vector<NamedBlock>& named, const BlockGainValues& gains);
 
 class DesignBlocks {
  public:
@@ -111,6 +150,7 @@ class DesignBlocks {
       else if (typed.*f.optional)
         named_.push_back({f.name, *(typed.*f.optional)});
     }
+    for (const GainField<B>& g : GainFieldsOf<B>()) gains_[g.name] = typed.*g.member;
     payload_ = std::make_shared<const B>(std::move(typed));
   }
 
@@ -121,6 +161,8 @@ class DesignBlocks {
   std::size_t size() const { return named_.size(); }
   bool empty() const { return named_.empty(); }
   const NamedBlock& operator[](std::size_t i) const { return named_.at(i); }
+  // The set's gains (design.json writes them among "gains").
+  const BlockGainValues& gains() const { return gains_; }
   // The block called `name`, or null.
   const TransferFunction* Find(const std::string& name) const;
   // "plug-in-rc blocks", or "no blocks".
@@ -144,17 +186,20 @@ class DesignBlocks {
   DesignBlocks With(const std::string& name, const TransferFunction& tf) const;
   // The same kind of block set without optional block `name`.
   DesignBlocks Without(const std::string& name) const;
+  // The same kind of block set with gain `name` set to `value` (one of its gains).
+  DesignBlocks WithGain(const std::string& name, double value) const;
 
  private:
   std::vector<NamedBlock> named_;
+  BlockGainValues gains_;
   std::any payload_;  // std::shared_ptr<const B>
   const char* kind_ = "no blocks";
-  DesignBlocks (*from_named_)(const std::vector<NamedBlock>&) = nullptr;
+  DesignBlocks (*from_named_)(const std::vector<NamedBlock>&, const BlockGainValues&) = nullptr;
 };
 
 template <class B>
-DesignBlocks ReadBlocks(const std::vector<NamedBlock>& named) {
-  return DesignBlocks(BlocksFromNamed<B>(named));
+DesignBlocks ReadBlocks(const std::vector<NamedBlock>& named, const BlockGainValues& gains) {
+  return DesignBlocks(BlocksFromNamed<B>(named, gains));
 }
 
 }  // namespace rcbench

@@ -41,9 +41,10 @@ TEST_CASE("every variant on every stage: its blocks are its structure's typed se
       }
       CHECK(next == d.blocks.size());
       // Its reader rebuilds the same typed set from the named view (design.json's path).
-      const DesignBlocks back = s.blocks_from_named(d.blocks.named());
+      const DesignBlocks back = s.blocks_from_named(d.blocks.named(), d.blocks.gains());
       CHECK(std::string(back.kind()) == d.blocks.kind());
       CHECK(SameBlocks(back, d.blocks));
+      CHECK(back.gains() == d.blocks.gains());
     }
 }
 

@@ -190,9 +190,12 @@ SpecKind KindOf(const DesignSchema& schema, const std::string& key) {
 // The file's gains and spec numbers as typed members of `d`: the limits out of gains, the
 // window and on/off choices out of spec (their ranges are checked already).
 void ToTyped(const DesignFileValues& gains, const DesignFileValues& spec,
-             const DesignSchema& schema, ControllerDesign& d) {
+             const DesignSchema& schema, const std::vector<std::string>& block_gains,
+             ControllerDesign& d) {
   for (const auto& [k, v] : gains) {
-    if (k == kUMinKey)
+    if (Has(block_gains, k))
+      continue;  // in d.blocks
+    else if (k == kUMinKey)
       d.limits.u_min_v = v;
     else if (k == kUMaxKey)
       d.limits.u_max_v = v;
@@ -248,10 +251,19 @@ void CheckAgainstVariant(ControllerDesign& d, const std::vector<NamedBlock>& blo
       Fail(file, "blocks." + b,
            "is missing (a " + d.variant + " design has blocks " + block_list + ")");
   }
+  for (const std::string& g : structure.block_gains)
+    if (!gains.count(g))
+      Fail(file, "gains." + g,
+           "is missing (a " + d.variant + " design's structure " + structure.name + " runs gain " +
+               g + ")");
   // The names are the structure's, each once (the JSON reader refuses a repeated key).
-  d.blocks = structure.blocks_from_named(blocks);
+  d.blocks = structure.blocks_from_named(blocks, gains);
+  std::vector<std::string> allowed_gains_v = schema.gains;
+  allowed_gains_v.insert(allowed_gains_v.end(), structure.block_gains.begin(),
+                         structure.block_gains.end());
+  const std::vector<std::string>& allowed_gains = allowed_gains_v;
   for (const auto& [section, map, allowed] :
-       {std::tuple{"gains", &gains, &schema.gains}, std::tuple{"spec", &spec, &schema.spec}})
+       {std::tuple{"gains", &gains, &allowed_gains}, std::tuple{"spec", &spec, &schema.spec}})
     for (const auto& [k, v] : *map)
       if (!Has(*allowed, k))
         Fail(file, std::string(section) + "." + k,
@@ -263,7 +275,7 @@ void CheckAgainstVariant(ControllerDesign& d, const std::vector<NamedBlock>& blo
     Fail(file, std::string("gains.") + kUMaxKey,
          "= " + FormatForMessage(hi->second) + ", allowed above gains." + kUMinKey + " = " +
              FormatForMessage(lo->second));
-  ToTyped(gains, spec, schema, d);
+  ToTyped(gains, spec, schema, structure.block_gains, d);
   if (variant.check_file) variant.check_file(DesignFileCheck(d, gains, spec, file));
 }
 
@@ -369,6 +381,7 @@ long DesignFileCheck::Fig2Memory() const {
 
 std::map<std::string, double> GainEntries(const ControllerDesign& d) {
   std::map<std::string, double> m = d.gains;
+  for (const auto& [k, v] : d.blocks.gains()) m[k] = v;
   if (std::isfinite(d.limits.u_min_v)) m[kUMinKey] = d.limits.u_min_v;
   if (std::isfinite(d.limits.u_max_v)) m[kUMaxKey] = d.limits.u_max_v;
   return m;

@@ -30,7 +30,8 @@ static_assert(std::size(kDesignSchemaChanges) == kDesignSchemaVersion,
               "one kDesignSchemaChanges line per design.json version");
 
 // A design's "gains" and "spec" objects as design.json writes them (and reports show them):
-// gains with the finite actuator limits as "u_min_v" / "u_max_v"; spec with each window
+// gains with the block set's gains (parallel-rc's K) and the finite actuator limits as
+// "u_min_v" / "u_max_v"; spec with each window
 // choice as its Window index and each on/off choice as 1 or 0. Inside the library they
 // are typed members of ControllerDesign; these maps exist only for files and display.
 std::map<std::string, double> GainEntries(const ControllerDesign& d);

@@ -56,9 +56,9 @@ ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& s) {
   d.structure = kParallelRcStructure;
   d.sample_period_s = ts;
   d.period_samples = n;
-  d.blocks =
-      ParallelRcBlocks{TransferFunction::Fir(f, lo_lag, ts), DesignPid(0.0, s.c_ki_per_s, 0.0, ts)};
-  d.gains = {{"K", s.rc_gain}, {"L", taps}, {"Ki", s.c_ki_per_s}};
+  d.blocks = ParallelRcBlocks{TransferFunction::Fir(f, lo_lag, ts),
+                              DesignPid(0.0, s.c_ki_per_s, 0.0, ts), s.rc_gain};
+  d.gains = {{"L", taps}, {"Ki", s.c_ki_per_s}};
   SetActuatorLimits(d, s.u_min_v, s.u_max_v);
   d.spec = {{"period_samples", n},          {"fir_taps", taps},     {"cutoff_hz", s.cutoff_hz},
             {"kaiser_beta", s.kaiser_beta}, {"rc_gain", s.rc_gain}, {"c_ki_per_s", s.c_ki_per_s}};
@@ -90,8 +90,6 @@ const ControllerDesign& CheckNoncausal(const ControllerDesign& d) {
        << "; the memory loop needs every tap at lag >= 1";
     throw std::invalid_argument(os.str());
   }
-  if (d.gains.find("K") == d.gains.end())
-    throw std::invalid_argument("NoncausalFirRcController: design has no gain 'K'");
   return d;
 }
 
@@ -107,7 +105,7 @@ std::vector<double> MemoryTaps(const TransferFunction& h) {
 
 NoncausalFirRcController::NoncausalFirRcController(ControllerDesign d, FirPrecision precision)
     : design_(CheckNoncausal(d)),
-      k_(design_.gains.at("K")),
+      k_(design_.blocks.As<ParallelRcBlocks>("NoncausalFirRcController").k_gain),
       c_(design_.blocks.As<ParallelRcBlocks>("NoncausalFirRcController").c),
       delay_samples_(static_cast<std::size_t>(
           design_.blocks.As<ParallelRcBlocks>("NoncausalFirRcController").h.delay - 1)),
@@ -199,7 +197,7 @@ VariantDescriptor NoncausalFirRcVariant() {
     return std::make_unique<NoncausalFirRcController>(d, p);
   };
   v.schema = {
-      {"K", "L", "Ki", "u_min_v", "u_max_v"},
+      {"L", "Ki", "u_min_v", "u_max_v"},
       {"period_samples", "fir_taps", "cutoff_hz", "window", "kaiser_beta", "rc_gain", "c_ki_per_s"},
       {{"cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignLowPassFir"},
        {"window", 0, kLastWindowIndex, false, false, false, true, "", "DesignNoncausalFirRc",
@@ -227,8 +225,6 @@ VariantDescriptor NoncausalFirRcVariant() {
     const std::string why = "block H has " + std::to_string(taps) + " taps";
     c.Exact("gains", "L", taps, why);
     c.Exact("spec", "fir_taps", taps, why);
-    if (d.gains.find("K") == d.gains.end())
-      c.Fail("gains.K", "is missing (the RC gain K the controller runs, in (0, 2))");
     c.Copy("rc_gain", "K");
     c.PidGains("C", "", "", "Ki", "c_ki_per_s", "", "");
   };

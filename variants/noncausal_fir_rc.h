@@ -34,7 +34,8 @@ struct NoncausalFirRcSpec {
   double u_max_v = std::numeric_limits<double>::infinity();
 };
 
-// Blocks "H" (FIR with delay N-(L-1)/2, unit DC gain), "C"; gains "K", "L", "Ki" (+ limits).
+// ParallelRcBlocks: H (FIR with delay N-(L-1)/2, unit DC gain), C and K; gains "L", "Ki"
+// (+ limits).
 ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& spec);
 
 // Memory x = e + s, s = H x (lags >= 1 only), u = C e + K s. The sum consumes the newest

@@ -10,6 +10,7 @@
 #include "plant/presets.h"
 #include "testing/controller_probe.h"
 #include "variants/presets.h"
+#include "variants/structure.h"
 
 namespace rcbench {
 namespace {
@@ -64,7 +65,7 @@ struct SmallGain {
 };
 SmallGain Evaluate(const ControllerDesign& d, const TransferFunction& g) {
   SmallGain r;
-  const double k = d.gains.at("K");
+  const double k = d.blocks.As<ParallelRcBlocks>("test").k_gain;
   auto consider = [&](double f) {
     const std::complex<double> gf = g.AtHz(f), cf = d.Block("C").AtHz(f), hf = d.Block("H").AtHz(f);
     const std::complex<double> s = 1.0 / (1.0 + gf * cf);

@@ -226,7 +226,7 @@ void EmitParallelRcC(const ControllerDesign& d, CStep& c) {
        << "  e = r - y;\n  fr = " << P << "freeze(e);\n"
        << "  " << P << "win_push(&" << P << "xbuf, fr ? s : e + s);\n"
        << "  return " << P << "emit(" << P << "block_step(&" << P << "C, fr ? " << t.Lit(0.0)
-       << " : e) + " << t.Lit(d.gains.at("K")) << " * s);\n";
+       << " : e) + " << t.Lit(b.k_gain) << " * s);\n";
 }
 
 StructureDescriptor ParallelRc() {
@@ -242,10 +242,7 @@ StructureDescriptor ParallelRc() {
     // Cfb (1 - H) with their shared roots at z = 1 cancelled: finite at DC, where an
     // integrating Cfb meets the memory's DC mode (the small-gain condition below).
     p.cfb_one_minus_h = CancelAtOne(Series(cfb, Difference(One(p.h.sample_period_s), p.h)));
-    const auto it = d.gains.find("K");
-    if (it == d.gains.end())
-      throw std::invalid_argument("parallel-rc design '" + d.variant + "' has no gain 'K'");
-    p.k_gain = it->second;
+    p.k_gain = b.k_gain;
     return p;
   };
   s.law = [](const ParallelRcParts<TransferFunction>& p) {

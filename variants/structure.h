@@ -260,10 +260,13 @@ struct PlugInRcBlocks {
   // I = D N.
   TransferFunction I() const { return n ? Series(d, *n) : d; }
 };
-// parallel-rc: the memory's FIR H (the N-sample delay merged in) and the feedback C.
+// parallel-rc: the memory's FIR H (the N-sample delay merged in), the feedback C and the RC
+// gain K (design.json's gains.K).
 struct ParallelRcBlocks {
   TransferFunction h, c;
+  double k_gain = 0.0;
   static constexpr const char* kKind = "parallel-rc blocks";
+  static constexpr auto Gains() { return std::array{BlockGain("K", &ParallelRcBlocks::k_gain)}; }
   static constexpr auto Fields() {
     return std::array{RequiredBlock("H", &ParallelRcBlocks::h),
                       RequiredBlock("C", &ParallelRcBlocks::c)};
@@ -298,7 +301,7 @@ struct PlugInRcParts {
 };
 
 // parallel-rc: H, Cfb (the C block), Cfb (1 - H) with their
-// shared roots at z = 1 cancelled, and the gain K (the design's gains.K; refused if absent).
+// shared roots at z = 1 cancelled, and the gain K.
 template <class T>
 struct ParallelRcParts {
   T h, cfb, cfb_one_minus_h;
@@ -342,7 +345,9 @@ struct StructureDescriptor {
   // Its block set's fields (design.json's "blocks"), and the reader of their named form
   // (throws std::invalid_argument for an unknown, repeated or missing block).
   std::vector<BlockFieldInfo> block_fields;
-  DesignBlocks (*blocks_from_named)(const std::vector<NamedBlock>& named) = nullptr;
+  std::vector<std::string> block_gains;  // the gains its block set holds (design.json's gains)
+  DesignBlocks (*blocks_from_named)(const std::vector<NamedBlock>& named,
+                                    const BlockGainValues& gains) = nullptr;
   // Throws std::invalid_argument for a design holding another structure's blocks.
   std::function<StructureParts(const ControllerDesign& d)> parts;
   // C(z) from the parts: the same decomposition the conditions and the loop use.
@@ -391,6 +396,7 @@ StructureDescriptor MakeStructure(TypedStructure<P, B> t) {
   s.equation = std::move(t.equation);
   s.part_fields = PartFieldsOf<P>();
   s.block_fields = BlockFieldsOf<B>();
+  s.block_gains = GainNamesOf<B>();
   s.blocks_from_named = &ReadBlocks<B>;
   s.parts = [name = t.name, f = std::move(t.parts)](const ControllerDesign& d) {
     return StructureParts(name, f(d));

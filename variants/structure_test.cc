@@ -108,14 +108,21 @@ TEST_CASE("a structure refuses the parts of another structure, naming both", "[s
   }
 }
 
-TEST_CASE("parallel-rc's parts refuse a design without its gain K", "[structure]") {
+TEST_CASE("parallel-rc's gain K is in its block set: the parts read it, its reader needs it",
+          "[structure]") {
   ControllerDesign d = DesignOf(kParallelRcStructure);
-  REQUIRE(d.gains.count("K") == 1);
-  CHECK_NOTHROW(FindStructure(kParallelRcStructure).parts(d));
-  d.gains.erase("K");
-  CHECK(RefusalOf([&] { FindStructure(kParallelRcStructure).parts(d); }) ==
-        "parallel-rc design '" + d.variant + "' has no gain 'K'");
-  CHECK_THROWS_WITH(ControllerLaw(d), Catch::Contains("has no gain 'K'"));
+  const StructureDescriptor& s = FindStructure(kParallelRcStructure);
+  CHECK(s.block_gains == std::vector<std::string>{"K"});
+  REQUIRE(d.blocks.gains().count("K") == 1);
+  CHECK(d.gains.count("K") == 0);  // one place: the block set
+  const double k = d.blocks.As<ParallelRcBlocks>("test").k_gain;
+  CHECK(s.parts(d).As<ParallelRcParts>(kParallelRcStructure)->k_gain == k);
+  d.blocks = d.blocks.WithGain("K", 2 * k);
+  CHECK(s.parts(d).As<ParallelRcParts>(kParallelRcStructure)->k_gain == 2 * k);
+  CHECK(RefusalOf([&] { s.blocks_from_named(d.blocks.named(), {}); }) ==
+        "gain 'K' is missing (the parallel-rc blocks hold it)");
+  CHECK_THROWS_WITH(d.blocks.WithGain("L", 1.0),
+                    Catch::Contains("gain 'L' is not a gain of the parallel-rc blocks"));
 }
 
 TEST_CASE("MakeStructure refuses repeated part names and side conditions on unknown parts",

@@ -62,8 +62,7 @@ ControllerDesign RandomParallel(std::mt19937_64& rng, int n) {
   named.push_back({"H", TransferFunction::Fir(taps, n - half, kTs)});
   const double ki = 1 + 200 * u(rng);
   named.push_back({"C", {{ki * kTs}, {1.0, -1.0}, 1, kTs}});
-  d.blocks = testing::BlocksOf(d.structure, named);
-  d.gains["K"] = 0.02 + 0.5 * u(rng);
+  d.blocks = testing::BlocksOf(d.structure, named, {{"K", 0.02 + 0.5 * u(rng)}});
   return d;
 }
 

@@ -11,9 +11,11 @@
 
 namespace rcbench::testing {
 
-// The typed block set of `structure` from named blocks (its design.json reader).
-inline DesignBlocks BlocksOf(const std::string& structure, const std::vector<NamedBlock>& named) {
-  return FindStructure(structure).blocks_from_named(named);
+// The typed block set of `structure` from named blocks and its gains (its design.json
+// reader).
+inline DesignBlocks BlocksOf(const std::string& structure, const std::vector<NamedBlock>& named,
+                             const BlockGainValues& gains = {}) {
+  return FindStructure(structure).blocks_from_named(named, gains);
 }
 
 // A feedback design u = C e, C its one block (PID), at C's sample period.

@@ -285,7 +285,7 @@ TEST_CASE("parallel-rc small gain is 1 - (1 - H)(1 + C G) from the law with its 
     const CheckResult dc = ConditionInBand(d, g, "small-gain", 0.0, 1e-9);
     const double ki_ts = d.gains.at("Ki") * d.sample_period_s;
     const double closed_form =
-        std::abs(1.0 - g.AtHz(0.0).real() * (d.gains.at("K") + ki_ts * d.period_samples));
+        std::abs(1.0 - g.AtHz(0.0).real() * (d.blocks.gains().at("K") + ki_ts * d.period_samples));
     CAPTURE(dc.value, closed_form);
     CHECK(dc.value == Approx(closed_form).epsilon(kSameNumberRel));
     // Over 0.1 Hz .. Nyquist on a 25 mHz grid: never above the check's maximum, and close to
