@@ -66,8 +66,8 @@ struct ControllerDesign {
   std::string structure;  // a name of the structure registry (variants/structure.h)
   double sample_period_s = 1e-4;
   int period_samples = 0;  // N; 0 for pid-notch
-  // Scalar gains that restate a block (e.g. {"Ki", 200}, {"m1", 8}) or a memory's weights
-  // (high-order-rc's w1..wm); a gain the structure runs is in its block set (parallel-rc's K).
+  // Scalar gains that restate a block (e.g. {"Ki", 200}, {"m1", 8}); a gain the structure
+  // runs is in its block set (parallel-rc's K, high-order-rc's weights).
   std::map<std::string, double> gains;
   ActuatorLimits limits;  // unlimited by default
   // The specification it was designed from (for reports): its numbers, its window choices

@@ -4,6 +4,7 @@ namespace rcbench {
 namespace blocks_detail {
 
 void Refuse(const std::string& what) { throw std::invalid_argument(what); }
+void Refuse(const std::string& field, const std::string& what) { throw BlockSetError(field, what); }
 
 std::string Names(const std::vector<BlockFieldInfo>& fields) {
   std::string out;

@@ -15,6 +15,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/transfer_function.h"
@@ -78,12 +79,31 @@ constexpr auto GainFieldsOf() {
     return std::array<GainField<B>, 0>{};
 }
 
+// A set whose gains are not one double each (high-order-rc's weights, a named choice written
+// as w1..wm) gives instead GainNames() (every name it may hold), WriteGains(b, out) and
+// ReadGains(b, gains), which throws BlockSetError naming the gain.
 template <class B>
 std::vector<std::string> GainNamesOf() {
-  std::vector<std::string> out;
-  for (const GainField<B>& g : GainFieldsOf<B>()) out.push_back(g.name);
-  return out;
+  if constexpr (requires { B::GainNames(); }) {
+    return B::GainNames();
+  } else {
+    std::vector<std::string> out;
+    for (const GainField<B>& g : GainFieldsOf<B>()) out.push_back(g.name);
+    return out;
+  }
 }
+
+// A block set's refusal of its named form: `field` is the design.json field it names
+// ("blocks.H2", "gains.K").
+class BlockSetError : public std::invalid_argument {
+ public:
+  BlockSetError(std::string field, const std::string& what)
+      : std::invalid_argument(what), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
 
 template <class B>
 std::vector<BlockFieldInfo> BlockFieldsOf() {
@@ -94,6 +114,7 @@ std::vector<BlockFieldInfo> BlockFieldsOf() {
 
 namespace blocks_detail {
 [[noreturn]] void Refuse(const std::string& what);
+[[noreturn]] void Refuse(const std::string& field, const std::string& what);
 std::string Names(const std::vector<BlockFieldInfo>& fields);
 }  // namespace blocks_detail
 
@@ -103,12 +124,17 @@ std::string Names(const std::vector<BlockFieldInfo>& fields);
 template <class B>
 B BlocksFromNamed(const std::vector<NamedBlock>& named, const BlockGainValues& gains = {}) {
   B out{};
-  for (const GainField<B>& g : GainFieldsOf<B>()) {
-    const auto it = gains.find(g.name);
-    if (it == gains.end())
-      blocks_detail::Refuse(std::string("gain '") + g.name + "' is missing (the " + B::kKind +
-                            " hold it)");
-    out.*g.member = it->second;
+  if constexpr (requires { B::ReadGains(out, gains); }) {
+    B::ReadGains(out, gains);
+  } else {
+    for (const GainField<B>& g : GainFieldsOf<B>()) {
+      const auto it = gains.find(g.name);
+      if (it == gains.end())
+        blocks_detail::Refuse(
+            std::string("gains.") + g.name,
+            std::string("gain '") + g.name + "' is missing (the " + B::kKind + " hold it)");
+      out.*g.member = it->second;
+    }
   }
   const auto fields = B::Fields();
   std::array<bool, fields.size()> seen{};
@@ -116,9 +142,11 @@ B BlocksFromNamed(const std::vector<NamedBlock>& named, const BlockGainValues& g
     std::size_t i = 0;
     while (i < fields.size() && nb.name != fields[i].name) ++i;
     if (i == fields.size())
-      blocks_detail::Refuse("block '" + nb.name + "' is not one of the " + B::kKind + " (" +
-                            blocks_detail::Names(BlockFieldsOf<B>()) + ")");
-    if (seen[i]) blocks_detail::Refuse("block '" + nb.name + "' is given twice");
+      blocks_detail::Refuse("blocks." + nb.name,
+                            "block '" + nb.name + "' is not one of the " + B::kKind + " (" +
+                                blocks_detail::Names(BlockFieldsOf<B>()) + ")");
+    if (seen[i])
+      blocks_detail::Refuse("blocks." + nb.name, "block '" + nb.name + "' is given twice");
     seen[i] = true;
     if (fields[i].required)
       out.*fields[i].required = nb.tf;
@@ -127,8 +155,10 @@ B BlocksFromNamed(const std::vector<NamedBlock>& named, const BlockGainValues& g
   }
   for (std::size_t i = 0; i < fields.size(); ++i)
     if (fields[i].required && !seen[i])
-      blocks_detail::Refuse(std::string("block '") + fields[i].name + "' is missing (the " +
-                            B::kKind + " are " + blocks_detail::Names(BlockFieldsOf<B>()) + ")");
+      blocks_detail::Refuse(std::string("blocks.") + fields[i].name,
+                            std::string("block '") + fields[i].name + "' is missing (the " +
+                                B::kKind + " are " + blocks_detail::Names(BlockFieldsOf<B>()) +
+                                ")");
   return out;
 }
 
@@ -150,7 +180,10 @@ class DesignBlocks {
       else if (typed.*f.optional)
         named_.push_back({f.name, *(typed.*f.optional)});
     }
-    for (const GainField<B>& g : GainFieldsOf<B>()) gains_[g.name] = typed.*g.member;
+    if constexpr (requires { B::WriteGains(typed, gains_); })
+      B::WriteGains(typed, gains_);
+    else
+      for (const GainField<B>& g : GainFieldsOf<B>()) gains_[g.name] = typed.*g.member;
     payload_ = std::make_shared<const B>(std::move(typed));
   }
 

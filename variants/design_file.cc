@@ -251,13 +251,14 @@ void CheckAgainstVariant(ControllerDesign& d, const std::vector<NamedBlock>& blo
       Fail(file, "blocks." + b,
            "is missing (a " + d.variant + " design has blocks " + block_list + ")");
   }
-  for (const std::string& g : structure.block_gains)
-    if (!gains.count(g))
-      Fail(file, "gains." + g,
-           "is missing (a " + d.variant + " design's structure " + structure.name + " runs gain " +
-               g + ")");
-  // The names are the structure's, each once (the JSON reader refuses a repeated key).
-  d.blocks = structure.blocks_from_named(blocks, gains);
+  // The names are the structure's, each once (the JSON reader refuses a repeated key); its
+  // reader refuses a gain of the set that is missing or not allowed.
+  try {
+    d.blocks = structure.blocks_from_named(blocks, gains);
+  } catch (const BlockSetError& e) {
+    Fail(file, e.field(),
+         std::string(e.what()) + " (a " + d.variant + " design, structure " + structure.name + ")");
+  }
   std::vector<std::string> allowed_gains_v = schema.gains;
   allowed_gains_v.insert(allowed_gains_v.end(), structure.block_gains.begin(),
                          structure.block_gains.end());

@@ -322,6 +322,14 @@ TEST_CASE("design files: gains, spec and period that disagree with the blocks ar
       {"noncausal-fir-rc", "spec L", "spec.fir_taps",
        [&](Json& j) { add(j["spec"]["fir_taps"], 2); }},
       {"noncausal-fir-rc", "no K", "gains.K", [](Json& j) { j["gains"].erase("K"); }},
+      // high-order-rc: w1..wm are one of the named weight sets.
+      {"high-order-rc", "weights", "gains.w1", [](Json& j) { j["gains"]["w2"] = -0.5; }},
+      {"high-order-rc", "a third weight", "gains.w1", [](Json& j) { j["gains"]["w3"] = 0.0; }},
+      {"high-order-rc", "no weights", "gains.w1",
+       [](Json& j) {
+         j["gains"].erase("w1");
+         j["gains"].erase("w2");
+       }},
       {"noncausal-fir-rc", "spec K", "spec.rc_gain",
        [&](Json& j) { scale(j["spec"]["rc_gain"], 1.1); }},
       {"noncausal-fir-rc", "Ki", "gains.Ki", [&](Json& j) { scale(j["gains"]["Ki"], 3); }},

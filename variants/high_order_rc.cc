@@ -24,8 +24,6 @@ namespace {
 using Complex = std::complex<double>;
 constexpr double kPi = 3.14159265358979323846;
 
-constexpr const char* kWeightGain[] = {"w1", "w2", "w3"};
-
 // Durand-Kerner on a monic polynomial of degree <= 3: stops when no root moves by more
 // than kRootStepRelTol of the roots' Cauchy bound (round-off of a few ulps of it), or after
 // kRootIterations (a triple root converges linearly: 60 steps reach ~1e-6 of the bound,
@@ -33,21 +31,21 @@ constexpr const char* kWeightGain[] = {"w1", "w2", "w3"};
 constexpr double kRootStepRelTol = 1e-14;
 constexpr int kRootIterations = 200;
 
-// The weights written in gains w1..wm of a design: one of the named choices exactly.
+const HighOrderRcBlocks& HighOrderBlocksOf(const ControllerDesign& d, const std::string& who) {
+  return d.blocks.As<HighOrderRcBlocks>(who);
+}
+
+// The plug-in blocks of a high-order design, or of the standard-rc design the search
+// carries to the high-order memory.
+const PlugInRcBlocks& PlugInPartOf(const ControllerDesign& d, const std::string& who) {
+  if (d.blocks.Is<HighOrderRcBlocks>()) return HighOrderBlocksOf(d, who);
+  return PlugInBlocksOf(d, who);
+}
+
+// The memory's weights w_1..w_m of a design.
 std::vector<double> DesignWeights(const ControllerDesign& d) {
-  std::vector<double> w;
-  for (const char* k : kWeightGain) {
-    const auto it = d.gains.find(k);
-    if (it == d.gains.end()) break;
-    w.push_back(it->second);
-  }
-  for (HighOrderWeights c : {HighOrderWeights::kSecondOrder, HighOrderWeights::kThirdOrder})
-    if (w == HighOrderWeightsOf(c)) return w;
-  std::ostringstream os;
-  os << "high-order-rc design '" << d.variant << "': gains w1..w" << w.size() << " = [";
-  for (std::size_t i = 0; i < w.size(); ++i) os << (i ? ", " : "") << w[i];
-  os << "] are not a named weight set (allowed: [2, -1] or [3, -3, 1])";
-  throw std::invalid_argument(os.str());
+  return HighOrderWeightsOf(
+      HighOrderBlocksOf(d, "high-order-rc design '" + d.variant + "'").weights);
 }
 
 // A pure lead z^k (num = den = [c]), as the run-time needs P1 and P2.
@@ -61,7 +59,7 @@ int LeadOf(const TransferFunction& p, const char* name) {
 // N, m1, m2 of a design, checked: m1 + m2 <= N - 1 and m N <= kMaxPeriodSamples.
 void CheckLags(const ControllerDesign& d, int order, int* m1, int* m2) {
   const int n = d.period_samples;
-  const PlugInRcBlocks& b = PlugInBlocksOf(d, "high-order-rc design '" + d.variant + "'");
+  const PlugInRcBlocks& b = PlugInPartOf(d, "high-order-rc design '" + d.variant + "'");
   *m1 = LeadOf(b.p1, "P1");
   *m2 = LeadOf(b.p2, "P2");
   if (n < 2 || static_cast<long long>(*m1) + *m2 > n - 1 ||
@@ -75,7 +73,6 @@ void CheckLags(const ControllerDesign& d, int order, int* m1, int* m2) {
 
 // standard-rc's design carried to the high-order memory: the same blocks, the weights.
 ControllerDesign ToHighOrder(ControllerDesign d, HighOrderWeights weights) {
-  const std::vector<double> w = HighOrderWeightsOf(weights);
   const int order = HighOrderOf(weights);
   if (static_cast<long long>(order) * d.period_samples > kMaxPeriodSamples) {
     std::ostringstream os;
@@ -84,9 +81,12 @@ ControllerDesign ToHighOrder(ControllerDesign d, HighOrderWeights weights) {
        << " holds m N <= " << kMaxPeriodSamples << " samples)";
     throw std::invalid_argument(os.str());
   }
+  HighOrderRcBlocks b;
+  static_cast<PlugInRcBlocks&>(b) = PlugInBlocksOf(d, "DesignHighOrderRc");
+  b.weights = weights;
   d.variant = "high-order-rc";
   d.structure = "high-order-plug-in-rc";
-  for (int i = 0; i < order; ++i) d.gains[kWeightGain[i]] = w[static_cast<std::size_t>(i)];
+  d.blocks = std::move(b);
   d.spec["order"] = order;
   d.notes.push_back("Memory: W = Q P1 sum_i w_i z^(-iN), w = [" +
                     std::string(order == 2 ? "2, -1" : "3, -3, 1") +
@@ -99,7 +99,7 @@ TransferFunction MemoryW(const ControllerDesign& d, const std::vector<double>& w
   const int n = d.period_samples;
   Poly s(static_cast<std::size_t>(n) * (w.size() - 1) + 1, 0.0);
   for (std::size_t i = 0; i < w.size(); ++i) s[i * static_cast<std::size_t>(n)] = w[i];
-  const PlugInRcBlocks& b = PlugInBlocksOf(d, "high-order-rc design '" + d.variant + "'");
+  const PlugInRcBlocks& b = PlugInPartOf(d, "high-order-rc design '" + d.variant + "'");
   return Series(Series(b.q, b.p1), {s, {1.0}, n, d.sample_period_s});
 }
 
@@ -114,7 +114,7 @@ void EmitHighOrderPlugInRcC(const ControllerDesign& d, CStep& c) {
   int m1 = 0, m2 = 0;
   CheckLags(d, static_cast<int>(w.size()), &m1, &m2);
   const int n = d.period_samples;
-  const PlugInRcBlocks& b = PlugInBlocksOf(d, "the C99 export of " + d.variant);
+  const PlugInRcBlocks& b = PlugInPartOf(d, "the C99 export of " + d.variant);
   em.Block(AsCBlock("Q", b.q));
   em.Block(AsCBlock("N", b.n ? *b.n : TransferFunction::Gain(1.0, ts)));
   em.Block(AsCBlock("D", b.d));
@@ -149,6 +149,31 @@ int HighOrderOf(HighOrderWeights w) { return w == HighOrderWeights::kSecondOrder
 std::vector<double> HighOrderWeightsOf(HighOrderWeights w) {
   if (w == HighOrderWeights::kSecondOrder) return {2.0, -1.0};
   return {3.0, -3.0, 1.0};
+}
+
+void HighOrderRcBlocks::WriteGains(const HighOrderRcBlocks& b, BlockGainValues& out) {
+  const std::vector<double> w = HighOrderWeightsOf(b.weights);
+  const std::vector<std::string> names = GainNames();
+  for (std::size_t i = 0; i < w.size(); ++i) out[names[i]] = w[i];
+}
+
+void HighOrderRcBlocks::ReadGains(HighOrderRcBlocks& b, const BlockGainValues& gains) {
+  std::vector<double> w;
+  for (const std::string& k : GainNames()) {
+    const auto it = gains.find(k);
+    if (it == gains.end()) break;
+    w.push_back(it->second);
+  }
+  for (HighOrderWeights c : {HighOrderWeights::kSecondOrder, HighOrderWeights::kThirdOrder})
+    if (w == HighOrderWeightsOf(c)) {
+      b.weights = c;
+      return;
+    }
+  std::ostringstream os;
+  os << "gains w1..w" << w.size() << " = [";
+  for (std::size_t i = 0; i < w.size(); ++i) os << (i ? ", " : "") << w[i];
+  os << "] are not a named weight set (allowed: [2, -1] or [3, -3, 1])";
+  throw BlockSetError("gains.w1", os.str());
 }
 
 HighOrderWeights HighOrderWeightsFromOrder(int order) {
@@ -208,7 +233,7 @@ Complex LoopGainA(Complex g, const HighOrderPlugInRcParts<Complex>& v) {
 }  // namespace
 
 StructureDescriptor HighOrderPlugInRc() {
-  TypedStructure<HighOrderPlugInRcParts, PlugInRcBlocks> s;
+  TypedStructure<HighOrderPlugInRcParts, HighOrderRcBlocks> s;
   s.name = "high-order-plug-in-rc";
   s.equation = "W = Q P1 sum_i w_i z^-iN, C = I (1 - W + P2 W)/(1 - W), I = D N";
   s.parts = [](const ControllerDesign& d) -> HighOrderPlugInRcParts<TransferFunction> {
@@ -216,7 +241,7 @@ StructureDescriptor HighOrderPlugInRc() {
       throw std::invalid_argument("high-order-plug-in-rc design needs period_samples > 0, got " +
                                   std::to_string(d.period_samples));
     const std::vector<double> w = DesignWeights(d);
-    const PlugInRcBlocks& b = PlugInBlocksOf(d, "high-order-plug-in-rc design '" + d.variant + "'");
+    const PlugInRcBlocks& b = PlugInPartOf(d, "high-order-plug-in-rc design '" + d.variant + "'");
     return {MemoryW(d, w), b.p2, b.I(), Series(b.q, b.p1), w};
   };
   // W = wn z^-k / wd, P2 = pn z^-l / pd (k + l >= 0):
@@ -240,7 +265,7 @@ StructureDescriptor HighOrderPlugInRc() {
     constexpr int kG = 0;  // the plant's block
     const int i = wr.Add("I", p.i);
     const int a = wr.Add("P2W", Series(p.p2, p.w));
-    const PlugInRcBlocks& b = PlugInBlocksOf(d, "high-order-plug-in-rc design '" + d.variant + "'");
+    const PlugInRcBlocks& b = PlugInPartOf(d, "high-order-plug-in-rc design '" + d.variant + "'");
     const int x = wr.Add("P2^-1", TransferFunction::Delay(LeadOf(b.p2, "P2"), d.sample_period_s));
     wr.links = {{kG, i, 1.0}, {i, kG, -1.0}, {i, a, 1.0}, {a, kG, -1.0}, {x, a, 1.0}, {a, x, 1.0}};
     wr.ext = {{i, 1.0}, {a, 1.0}};
@@ -275,10 +300,10 @@ HighOrderRcController::HighOrderRcController(ControllerDesign d)
       w_{},
       memory_lag_{},
       lead_lag_{},
-      q_(PlugInBlocksOf(design_, "HighOrderRcController").q),
-      notch_(PlugInBlocksOf(design_, "HighOrderRcController")
+      q_(PlugInPartOf(design_, "HighOrderRcController").q),
+      notch_(PlugInPartOf(design_, "HighOrderRcController")
                  .n.value_or(TransferFunction::Gain(1.0, design_.sample_period_s))),
-      d_(PlugInBlocksOf(design_, "HighOrderRcController").d),
+      d_(PlugInPartOf(design_, "HighOrderRcController").d),
       qbuf_(1),
       guard_(ActuatorLimits::FromDesign(design_)) {
   if (design_.variant != "high-order-rc" || design_.structure != "high-order-plug-in-rc")
@@ -382,7 +407,7 @@ StandardRcSpec SpecOf(const ControllerDesign& d) {
 double WorstRootBound(const ControllerDesign& d, const TransferFunction* g,
                       const std::vector<double>& w,
                       double stop_at = std::numeric_limits<double>::infinity()) {
-  const PlugInRcBlocks& b = PlugInBlocksOf(d, "high-order-rc design '" + d.variant + "'");
+  const PlugInRcBlocks& b = PlugInPartOf(d, "high-order-rc design '" + d.variant + "'");
   const TransferFunction qp1 = Series(b.q, b.p1);
   const TransferFunction i = b.I();
   double worst = 0.0;
@@ -529,18 +554,11 @@ VariantDescriptor HighOrderRcVariant() {
     return std::make_unique<HighOrderRcController>(d);
   };
   v.schema = base.schema;
-  v.schema.gains.insert(v.schema.gains.end(), {"w1", "w2", "w3"});
   v.schema.spec.push_back("order");
   v.schema.ranges.push_back({"order", 2, 3, false, false, false, true, "", "DesignHighOrderRc"});
   v.check_file = [](const DesignFileCheck& c) {
     StandardRcVariant().check_file(c);
-    const ControllerDesign& d = c.design();
-    std::vector<double> w;
-    try {
-      w = DesignWeights(d);
-    } catch (const std::invalid_argument& e) {
-      c.Fail("gains.w1", std::string(e.what()));
-    }
+    const std::vector<double> w = DesignWeights(c.design());  // a named set (ReadGains)
     c.Exact("spec", "order", static_cast<long long>(w.size()),
             "gains w1..w" + std::to_string(w.size()) + " are set");
   };

@@ -27,13 +27,30 @@ std::vector<double> HighOrderWeightsOf(HighOrderWeights w);
 // The named choice of order m (spec "order"); throws std::invalid_argument outside {2, 3}.
 HighOrderWeights HighOrderWeightsFromOrder(int order);
 
+// high-order-plug-in-rc's block set: the plug-in blocks (Q, P1, P2, D, N) and the memory's
+// named weight set, which design.json writes as gains w1..wm.
+struct HighOrderRcBlocks : PlugInRcBlocks {
+  HighOrderWeights weights = kDefaultHighOrderWeights;
+  static constexpr const char* kKind = "high-order plug-in blocks";
+  static constexpr auto Fields() {
+    using B = HighOrderRcBlocks;
+    return std::array{RequiredBlock<B>("Q", &B::q), RequiredBlock<B>("P1", &B::p1),
+                      RequiredBlock<B>("P2", &B::p2), RequiredBlock<B>("D", &B::d),
+                      OptionalBlock<B>("N", &B::n)};
+  }
+  static std::vector<std::string> GainNames() { return {"w1", "w2", "w3"}; }
+  static void WriteGains(const HighOrderRcBlocks& b, BlockGainValues& out);
+  // Throws BlockSetError (field gains.w1) unless w1..wm are one of the named sets exactly.
+  static void ReadGains(HighOrderRcBlocks& b, const BlockGainValues& gains);
+};
+
 struct HighOrderRcSpec {
   StandardRcSpec base;  // Q, P1, P2, D, N and the limits, as standard-rc (m N <= 1e6)
   HighOrderWeights weights = kDefaultHighOrderWeights;
 };
 
-// Blocks "Q", "P1", "P2", "D", "N"; gains "m1", "m2", "Ki", "w1".."wm" (+ limits); spec as
-// standard-rc's plus "order" (m).
+// HighOrderRcBlocks; gains "m1", "m2", "Ki" (+ limits); spec as standard-rc's plus "order"
+// (m).
 ControllerDesign DesignHighOrderRc(const HighOrderRcSpec& spec);
 
 // The variant on a stage: standard-rc's design there (StandardRcPresetSpec) with Q's

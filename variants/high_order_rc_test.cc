@@ -101,9 +101,9 @@ TEST_CASE("high-order-rc designs on every stage from standard-rc's specification
       CHECK(d.Block(b).den == s.Block(b).den);
     }
     CHECK(d.spec.at("q_cutoff_hz") <= s.spec.at("q_cutoff_hz"));
-    CHECK(d.gains.at("w1") == 2.0);
-    CHECK(d.gains.at("w2") == -1.0);
-    CHECK(d.gains.count("w3") == 0);
+    CHECK(d.blocks.As<HighOrderRcBlocks>("test").weights == HighOrderWeights::kSecondOrder);
+    CHECK(d.blocks.gains() == BlockGainValues{{"w1", 2.0}, {"w2", -1.0}});  // design.json's
+    CHECK(d.gains.count("w1") == 0);  // one place: the block set
     CHECK(d.spec.at("order") == 2.0);
     // The structure's sharp condition holds on the stage's model at every grid frequency.
     const StructureDescriptor& st = FindStructure(d.structure);
@@ -259,11 +259,15 @@ TEST_CASE("high-order-rc rejects bad specifications and designs", "[high_order_r
   s.base.m2_samples = 200;
   CHECK_THROWS_WITH(DesignHighOrderRc(s), Catch::Contains("m1_samples + m2_samples = 500"));
   ControllerDesign d = DesignHighOrderRc(PaperSpec(HighOrderWeights::kSecondOrder));
-  d.gains["w2"] = -0.5;  // sum 1.5: no named set
-  CHECK_THROWS_WITH(HighOrderRcController(d),
+  // The weights are a named set by type; design.json's w1..wm are read into one or refused.
+  CHECK_THROWS_WITH(d.blocks.WithGain("w2", -0.5),  // sum 1.5: no named set
                     Catch::Contains("[2, -0.5]") && Catch::Contains("[3, -3, 1]"));
-  CHECK_THROWS_AS(ControllerLaw(d), std::invalid_argument);
-  d = DesignHighOrderRc(PaperSpec(HighOrderWeights::kSecondOrder));
+  const StructureDescriptor& st = FindStructure(d.structure);
+  const DesignBlocks third =
+      st.blocks_from_named(d.blocks.named(), {{"w1", 3.0}, {"w2", -3.0}, {"w3", 1.0}});
+  CHECK(third.As<HighOrderRcBlocks>("test").weights == HighOrderWeights::kThirdOrder);
+  CHECK_THROWS_WITH(st.blocks_from_named(d.blocks.named(), {{"w1", 3.0}, {"w2", -3.0}}),
+                    Catch::Contains("gains w1..w2 = [3, -3] are not a named weight set"));
   d.structure = "plug-in-rc";
   CHECK_THROWS_WITH(HighOrderRcController(d), Catch::Contains("expected high-order-rc"));
 }
