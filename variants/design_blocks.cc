@@ -31,14 +31,6 @@ DesignBlocks DesignBlocks::With(const std::string& name, const TransferFunction&
   return from_named_(named, gains_);
 }
 
-DesignBlocks DesignBlocks::Without(const std::string& name) const {
-  if (!from_named_) return *this;
-  std::vector<NamedBlock> named;
-  for (const NamedBlock& b : named_)
-    if (b.name != name) named.push_back(b);
-  return from_named_(named, gains_);
-}
-
 DesignBlocks DesignBlocks::WithGain(const std::string& name, double value) const {
   if (!gains_.count(name))
     blocks_detail::Refuse(std::string("gain '") + name + "' is not a gain of the " + kind_);

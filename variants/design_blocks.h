@@ -60,8 +60,9 @@ constexpr GainField<B> BlockGain(const char* name, double B::*m) {
 //   struct Fig2RcBlocks {
 //     TransferFunction h1, h2, h3;
 //     static constexpr const char* kKind = "fig2-rc blocks";
-//     static constexpr auto Fields() { return std::array{RequiredBlock("H1", &Fig2RcBlocks::h1),
-//     ...}; }
+//     static constexpr auto Fields() {
+//       return std::array{RequiredBlock("H1", &Fig2RcBlocks::h1), ...};
+//     }
 //   };
 struct BlockFieldInfo {
   std::string name;
@@ -198,7 +199,7 @@ class DesignBlocks {
   const BlockGainValues& gains() const { return gains_; }
   // The block called `name`, or null.
   const TransferFunction* Find(const std::string& name) const;
-  // "plug-in-rc blocks", or "no blocks".
+  // The set's kind ("plug-in blocks"), or "no blocks".
   const char* kind() const { return kind_; }
 
   // The typed set; throws std::invalid_argument naming `who`, this set's kind and B's if
@@ -217,8 +218,6 @@ class DesignBlocks {
   // The same kind of block set with block `name` set to `tf` (added if it is an absent
   // optional block). Throws std::invalid_argument for a name not of this set.
   DesignBlocks With(const std::string& name, const TransferFunction& tf) const;
-  // The same kind of block set without optional block `name`.
-  DesignBlocks Without(const std::string& name) const;
   // The same kind of block set with gain `name` set to `value` (one of its gains).
   DesignBlocks WithGain(const std::string& name, double value) const;
 

@@ -72,7 +72,7 @@ TEST_CASE("a block set's reader refuses unknown, repeated and missing blocks, na
                     Catch::Contains("block 'PID' is missing") && Catch::Contains("N (optional)"));
 }
 
-TEST_CASE("DesignBlocks: As names both kinds, With and Without keep the kind", "[design_blocks]") {
+TEST_CASE("DesignBlocks: As names both kinds, With keeps the kind", "[design_blocks]") {
   const double ts = 1e-4;
   const TransferFunction one = TransferFunction::Gain(1.0, ts);
   const DesignBlocks b = FeedbackBlocks{one, std::nullopt};
@@ -88,9 +88,7 @@ TEST_CASE("DesignBlocks: As names both kinds, With and Without keep the kind", "
   CHECK(notch[1].name == "N");
   CHECK(notch.As<FeedbackBlocks>("test").n->num == Poly{2.0});
   CHECK(b.size() == 1);  // the original is unchanged
-  CHECK(notch.Without("N").size() == 1);
   CHECK_THROWS_WITH(b.With("H1", one), Catch::Contains("block 'H1' is not one of the feedback"));
-  CHECK_THROWS_WITH(b.Without("PID"), Catch::Contains("block 'PID' is missing"));
   CHECK(b.Find("PID") != nullptr);
   CHECK(b.Find("N") == nullptr);
 }

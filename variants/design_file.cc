@@ -232,39 +232,20 @@ void CheckAgainstVariant(ControllerDesign& d, const std::vector<NamedBlock>& blo
          "is '" + d.structure + "', but a " + d.variant + " design has structure '" +
              variant.structure + "'");
   const StructureDescriptor& structure = FindStructure(variant.structure);
-  std::vector<std::string> all_blocks, required, optional;
-  for (const BlockFieldInfo& f : structure.block_fields) {
-    all_blocks.push_back(f.name);
-    (f.optional ? optional : required).push_back(f.name);
-  }
-  const std::string block_list =
-      Join(required) + (optional.empty() ? "" : " and optionally " + Join(optional));
-  for (const NamedBlock& b : blocks)
-    if (!Has(all_blocks, b.name))
-      Fail(file, "blocks." + b.name,
-           "is not a block of a " + d.variant + " design (variant '" + d.variant + "' has blocks " +
-               block_list + ")");
-  for (const std::string& b : required) {
-    bool present = false;
-    for (const NamedBlock& nb : blocks) present = present || nb.name == b;
-    if (!present)
-      Fail(file, "blocks." + b,
-           "is missing (a " + d.variant + " design has blocks " + block_list + ")");
-  }
-  // The names are the structure's, each once (the JSON reader refuses a repeated key); its
-  // reader refuses a gain of the set that is missing or not allowed.
+  // The structure's reader refuses a block that is not its set's, a missing one and a
+  // missing or disallowed gain of the set, naming the field.
   try {
     d.blocks = structure.blocks_from_named(blocks, gains);
   } catch (const BlockSetError& e) {
     Fail(file, e.field(),
          std::string(e.what()) + " (a " + d.variant + " design, structure " + structure.name + ")");
   }
-  std::vector<std::string> allowed_gains_v = schema.gains;
-  allowed_gains_v.insert(allowed_gains_v.end(), structure.block_gains.begin(),
-                         structure.block_gains.end());
-  const std::vector<std::string>& allowed_gains = allowed_gains_v;
+  std::vector<std::string> allowed_gains = schema.gains;
+  allowed_gains.insert(allowed_gains.end(), structure.block_gains.begin(),
+                       structure.block_gains.end());
   for (const auto& [section, map, allowed] :
-       {std::tuple{"gains", &gains, &allowed_gains}, std::tuple{"spec", &spec, &schema.spec}})
+       {std::tuple{"gains", &gains, &std::as_const(allowed_gains)},
+        std::tuple{"spec", &spec, &schema.spec}})
     for (const auto& [k, v] : *map)
       if (!Has(*allowed, k))
         Fail(file, std::string(section) + "." + k,

@@ -35,13 +35,6 @@ const HighOrderRcBlocks& HighOrderBlocksOf(const ControllerDesign& d, const std:
   return d.blocks.As<HighOrderRcBlocks>(who);
 }
 
-// The plug-in blocks of a high-order design, or of the standard-rc design the search
-// carries to the high-order memory.
-const PlugInRcBlocks& PlugInPartOf(const ControllerDesign& d, const std::string& who) {
-  if (d.blocks.Is<HighOrderRcBlocks>()) return HighOrderBlocksOf(d, who);
-  return PlugInBlocksOf(d, who);
-}
-
 // The memory's weights w_1..w_m of a design.
 std::vector<double> DesignWeights(const ControllerDesign& d) {
   return HighOrderWeightsOf(
@@ -59,7 +52,7 @@ int LeadOf(const TransferFunction& p, const char* name) {
 // N, m1, m2 of a design, checked: m1 + m2 <= N - 1 and m N <= kMaxPeriodSamples.
 void CheckLags(const ControllerDesign& d, int order, int* m1, int* m2) {
   const int n = d.period_samples;
-  const PlugInRcBlocks& b = PlugInPartOf(d, "high-order-rc design '" + d.variant + "'");
+  const PlugInRcBlocks& b = HighOrderBlocksOf(d, "high-order-rc design '" + d.variant + "'");
   *m1 = LeadOf(b.p1, "P1");
   *m2 = LeadOf(b.p2, "P2");
   if (n < 2 || static_cast<long long>(*m1) + *m2 > n - 1 ||
@@ -99,7 +92,7 @@ TransferFunction MemoryW(const ControllerDesign& d, const std::vector<double>& w
   const int n = d.period_samples;
   Poly s(static_cast<std::size_t>(n) * (w.size() - 1) + 1, 0.0);
   for (std::size_t i = 0; i < w.size(); ++i) s[i * static_cast<std::size_t>(n)] = w[i];
-  const PlugInRcBlocks& b = PlugInPartOf(d, "high-order-rc design '" + d.variant + "'");
+  const PlugInRcBlocks& b = HighOrderBlocksOf(d, "high-order-rc design '" + d.variant + "'");
   return Series(Series(b.q, b.p1), {s, {1.0}, n, d.sample_period_s});
 }
 
@@ -114,7 +107,7 @@ void EmitHighOrderPlugInRcC(const ControllerDesign& d, CStep& c) {
   int m1 = 0, m2 = 0;
   CheckLags(d, static_cast<int>(w.size()), &m1, &m2);
   const int n = d.period_samples;
-  const PlugInRcBlocks& b = PlugInPartOf(d, "the C99 export of " + d.variant);
+  const PlugInRcBlocks& b = HighOrderBlocksOf(d, "the C99 export of " + d.variant);
   em.Block(AsCBlock("Q", b.q));
   em.Block(AsCBlock("N", b.n ? *b.n : TransferFunction::Gain(1.0, ts)));
   em.Block(AsCBlock("D", b.d));
@@ -241,7 +234,8 @@ StructureDescriptor HighOrderPlugInRc() {
       throw std::invalid_argument("high-order-plug-in-rc design needs period_samples > 0, got " +
                                   std::to_string(d.period_samples));
     const std::vector<double> w = DesignWeights(d);
-    const PlugInRcBlocks& b = PlugInPartOf(d, "high-order-plug-in-rc design '" + d.variant + "'");
+    const PlugInRcBlocks& b =
+        HighOrderBlocksOf(d, "high-order-plug-in-rc design '" + d.variant + "'");
     return {MemoryW(d, w), b.p2, b.I(), Series(b.q, b.p1), w};
   };
   // W = wn z^-k / wd, P2 = pn z^-l / pd (k + l >= 0):
@@ -265,7 +259,8 @@ StructureDescriptor HighOrderPlugInRc() {
     constexpr int kG = 0;  // the plant's block
     const int i = wr.Add("I", p.i);
     const int a = wr.Add("P2W", Series(p.p2, p.w));
-    const PlugInRcBlocks& b = PlugInPartOf(d, "high-order-plug-in-rc design '" + d.variant + "'");
+    const PlugInRcBlocks& b =
+        HighOrderBlocksOf(d, "high-order-plug-in-rc design '" + d.variant + "'");
     const int x = wr.Add("P2^-1", TransferFunction::Delay(LeadOf(b.p2, "P2"), d.sample_period_s));
     wr.links = {{kG, i, 1.0}, {i, kG, -1.0}, {i, a, 1.0}, {a, kG, -1.0}, {x, a, 1.0}, {a, x, 1.0}};
     wr.ext = {{i, 1.0}, {a, 1.0}};
@@ -300,10 +295,10 @@ HighOrderRcController::HighOrderRcController(ControllerDesign d)
       w_{},
       memory_lag_{},
       lead_lag_{},
-      q_(PlugInPartOf(design_, "HighOrderRcController").q),
-      notch_(PlugInPartOf(design_, "HighOrderRcController")
+      q_(HighOrderBlocksOf(design_, "HighOrderRcController").q),
+      notch_(HighOrderBlocksOf(design_, "HighOrderRcController")
                  .n.value_or(TransferFunction::Gain(1.0, design_.sample_period_s))),
-      d_(PlugInPartOf(design_, "HighOrderRcController").d),
+      d_(HighOrderBlocksOf(design_, "HighOrderRcController").d),
       qbuf_(1),
       guard_(ActuatorLimits::FromDesign(design_)) {
   if (design_.variant != "high-order-rc" || design_.structure != "high-order-plug-in-rc")
@@ -404,10 +399,11 @@ StandardRcSpec SpecOf(const ControllerDesign& d) {
 // point whose bound reaches `stop_at` and returns that bound: the callers only compare the
 // result against a threshold (kFitBound, or the best lead so far), and any value at or above
 // it decides that comparison the same way as the exact maximum.
+// `d` is the standard-rc design the search carries to the high-order memory.
 double WorstRootBound(const ControllerDesign& d, const TransferFunction* g,
                       const std::vector<double>& w,
                       double stop_at = std::numeric_limits<double>::infinity()) {
-  const PlugInRcBlocks& b = PlugInPartOf(d, "high-order-rc design '" + d.variant + "'");
+  const PlugInRcBlocks& b = PlugInBlocksOf(d, "the high-order search's standard-rc design");
   const TransferFunction qp1 = Series(b.q, b.p1);
   const TransferFunction i = b.I();
   double worst = 0.0;

@@ -245,8 +245,9 @@ struct FeedbackBlocks {
                       OptionalBlock("N", &FeedbackBlocks::n)};
   }
 };
-// The plug-in structures (plug-in-rc, odd-harmonic-rc, high-order-plug-in-rc): the memory's
-// filter Q, the leads P1 (memory) and P2 (output), the feedback D and the notch N if on.
+// The plug-in structures (plug-in-rc, odd-harmonic-rc; high-order-plug-in-rc adds its
+// weights, HighOrderRcBlocks): the memory's filter Q, the leads P1 (memory) and P2
+// (output), the feedback D and the notch N if on.
 struct PlugInRcBlocks {
   TransferFunction q, p1, p2, d;
   std::optional<TransferFunction> n;
