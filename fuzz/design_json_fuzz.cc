@@ -52,5 +52,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
               e.blocks[i].tf.den == d.blocks[i].tf.den &&
               e.blocks[i].tf.delay == d.blocks[i].tf.delay,
           "round trip is exact");
+  Check(e.spec == d.spec && rcbench::GainEntries(e) == rcbench::GainEntries(d) &&
+            e.limits == d.limits,
+        "round trip keeps the spec record, the gains and the limits");
   return 0;
 }

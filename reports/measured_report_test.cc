@@ -29,8 +29,10 @@
 #include "reports/test_fixture.h"
 #include "testing/eight_mode_data.h"
 #include "variants/design_file.h"
+#include "variants/noncausal_fir_rc.h"
 #include "variants/pid_notch.h"
 #include "variants/registry.h"
+#include "variants/standard_rc.h"
 #include "verify/argument_principle.h"
 #include "verify/floor.h"
 #include "verify/gate.h"
@@ -227,11 +229,14 @@ TEST_CASE("design rules from data: cut-offs from the first resonance, the notch 
                   .dominant_mode_hz = 40190.0,
                   .dominant_mode_zeta = 0.009};
   const ControllerDesign s = FindVariant("standard-rc").design_from_data(m);
-  CHECK(s.spec.at("q_cutoff_hz") == Approx(kDataQCutoffOfFirstMode * 14760.0));
-  CHECK(s.spec.at("notch_freq_hz") == 40190.0);
-  CHECK(FindVariant("pid-notch").design_from_data(m).spec.at("notch_freq_hz") == 40190.0);
-  CHECK(FindVariant("noncausal-fir-rc").design_from_data(m).spec.at("cutoff_hz") ==
-        Approx(kDataHCutoffOfFirstMode * 14760.0));
+  CHECK(s.spec.As<StandardRcSpec>("test").q_cutoff_hz == Approx(kDataQCutoffOfFirstMode * 14760.0));
+  CHECK(s.spec.As<StandardRcSpec>("test").notch_freq_hz == 40190.0);
+  CHECK(FindVariant("pid-notch").design_from_data(m).spec.As<PidNotchSpec>("test").notch_freq_hz ==
+        40190.0);
+  CHECK(FindVariant("noncausal-fir-rc")
+            .design_from_data(m)
+            .spec.As<NoncausalFirRcSpec>("test")
+            .cutoff_hz == Approx(kDataHCutoffOfFirstMode * 14760.0));
   // H1 at 2 f1 = 29.5 kHz is above fs/5 = 20.16 kHz: capped there.
   CHECK(DataCutoffHz(m, kDataH1CutoffOfFirstMode) == Approx(0.2 * 100800.0));
   // The papers' 509 Hz stage at 10 kHz: Q 204 Hz, H 407 Hz, H1 1018 Hz (their 200, 400,
@@ -240,7 +245,10 @@ TEST_CASE("design rules from data: cut-offs from the first resonance, the notch 
                   .period_samples = 250,
                   .first_mode_hz = 509.0,
                   .first_mode_zeta = 0.0045};
-  CHECK(FindVariant("standard-rc").design_from_data(p).spec.at("notch_freq_hz") == 509.0);
+  CHECK(FindVariant("standard-rc")
+            .design_from_data(p)
+            .spec.As<StandardRcSpec>("test")
+            .notch_freq_hz == 509.0);
   CHECK(DataCutoffHz(p, kDataH1CutoffOfFirstMode) == Approx(1018.0));
 }
 

@@ -599,10 +599,8 @@ void MeasuredFindings(ReportContext& ctx, const Pipeline& p) {
       const double e0 = clean ? clean->value : NAN;
       std::string band;
       for (const MeasuredDesign& md : p.designs)
-        if (md.design.variant == v)
-          for (const char* k : {"q_cutoff_hz", "cutoff_hz", "h1_cutoff_hz"})
-            if (md.design.spec.count(k))
-              band = ", learning band " + FormatNumber(md.design.spec.at(k), 4) + " Hz";
+        if (const auto hz = md.design.spec.learning_band_hz(); md.design.variant == v && hz)
+          band = ", learning band " + FormatNumber(*hz, 4) + " Hz";
       why += (i ? "; " : "") + v + ": " +
              (rank[i].first > kNoiseLimitedRatio * e0 ? "the measured noise" : "the controller") +
              " (" + FormatNumber(e0, 3) + " % without noise" + band + ")";

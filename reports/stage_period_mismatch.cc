@@ -49,7 +49,7 @@ void StagePeriodMismatch(ReportContext& ctx) {
   std::vector<std::vector<double>> columns{deltas};
   for (const Controller& c : controllers) {
     t.header.push_back(c.label);
-    t.note += c.label + " " + FormatNumber(c.design.spec.at("q_cutoff_hz"), 4) + " Hz; ";
+    t.note += c.label + " " + FormatNumber(c.design.spec.learning_band_hz().value(), 4) + " Hz; ";
     columns.emplace_back();
     for (const MismatchRow& r : RunPeriodMismatchOf(c.design, stage, reference, deltas, periods))
       columns.back().push_back(r.e_rms_pct);

@@ -75,7 +75,7 @@ TEST_CASE("SetActuatorLimits: validates the raw limits, stores them in the desig
   SetActuatorLimits(d, -inf, 2.0);
   CHECK(d.limits.u_min_v == -inf);
   CHECK(d.limits.u_max_v == 2.0);
-  CHECK(d.gains.empty());
+  CHECK(d.spec.gains().empty());
   CHECK(ActuatorLimits::FromDesign(d).u_max_v == 2.0);
   // Dropping the infinite bound would leave [5, inf): reject the spec itself.
   CHECK_THROWS_WITH(SetActuatorLimits(d, 5.0, -inf), Catch::Contains("need u_min_v < u_max_v"));

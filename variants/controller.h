@@ -28,6 +28,7 @@
 
 #include "core/transfer_function.h"
 #include "variants/design_blocks.h"
+#include "variants/design_spec.h"
 #include "variants/fir_design.h"
 
 namespace rcbench {
@@ -66,17 +67,10 @@ struct ControllerDesign {
   std::string structure;  // a name of the structure registry (variants/structure.h)
   double sample_period_s = 1e-4;
   int period_samples = 0;  // N; 0 for pid-notch
-  // Scalar gains that restate a block (e.g. {"Ki", 200}, {"m1", 8}); a gain the structure
-  // runs is in its block set (parallel-rc's K, high-order-rc's weights).
-  std::map<std::string, double> gains;
-  ActuatorLimits limits;  // unlimited by default
-  // The specification it was designed from (for reports): its numbers, its window choices
-  // (e.g. "window", "h1_window") and its on/off choices ("notch"). design.json writes all
-  // three in one "spec" object of numbers; the variant's schema says which key is which
-  // (variants/design_schema.h).
-  std::map<std::string, double> spec;
-  std::map<std::string, Window> spec_windows;
-  std::map<std::string, bool> spec_switches;
+  ActuatorLimits limits;   // unlimited by default
+  // The variant's typed spec record it was designed from (variants/design_spec.h), with its
+  // named view: design.json's spec object, and the gains that restate a block ("Ki", "m1").
+  DesignSpec spec;
   // The structure's typed block set (variants/structure.h), with its named view.
   DesignBlocks blocks;
   std::vector<std::string> notes;  // interpretations and diagnostics of the design

@@ -122,10 +122,11 @@ void CheckSchemaVersion(const Json& j, const std::string& file) {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void CheckSpecRanges(const ControllerDesign& d, const DesignFileValues& spec,
-                     const DesignSchema& schema, const std::string& file) {
+                     const SpecSchema& schema, const std::string& file) {
   const double nyquist = 0.5 / d.sample_period_s;
   const auto bound = [](double x) { return FormatForMessage(x); };
-  for (const SpecRange& r : schema.ranges) {
+  for (const SpecFieldInfo& f : schema.fields) {
+    const SpecRange& r = f.range;
     const auto it = spec.find(r.key);
     if (it == spec.end()) continue;
     const double v = it->second, hi = r.nyquist ? nyquist : r.hi;
@@ -180,39 +181,13 @@ long FirstNonzero(const Poly& p) {
 constexpr const char* kUMinKey = "u_min_v";
 constexpr const char* kUMaxKey = "u_max_v";
 
-// The kind of spec value `key` is in `schema` (SpecKind::kNumber without a row).
-SpecKind KindOf(const DesignSchema& schema, const std::string& key) {
-  for (const SpecRange& r : schema.ranges)
-    if (r.key == key) return r.kind;
-  return SpecKind::kNumber;
-}
-
-// The file's gains and spec numbers as typed members of `d`: the limits out of gains, the
-// window and on/off choices out of spec (their ranges are checked already).
-void ToTyped(const DesignFileValues& gains, const DesignFileValues& spec,
-             const DesignSchema& schema, const std::vector<std::string>& block_gains,
+// The file's gains and spec numbers as typed members of `d` (their ranges are checked
+// already): the limits out of gains, the spec record from spec and the restating gains.
+void ToTyped(const DesignFileValues& gains, const DesignFileValues& spec, const SpecSchema& schema,
              ControllerDesign& d) {
-  for (const auto& [k, v] : gains) {
-    if (Has(block_gains, k))
-      continue;  // in d.blocks
-    else if (k == kUMinKey)
-      d.limits.u_min_v = v;
-    else if (k == kUMaxKey)
-      d.limits.u_max_v = v;
-    else
-      d.gains[k] = v;
-  }
-  for (const auto& [k, v] : spec) switch (KindOf(schema, k)) {
-      case SpecKind::kNumber:
-        d.spec[k] = v;
-        break;
-      case SpecKind::kWindow:
-        d.spec_windows[k] = static_cast<Window>(static_cast<int>(v));
-        break;
-      case SpecKind::kSwitch:
-        d.spec_switches[k] = v != 0.0;
-        break;
-    }
+  if (const auto it = gains.find(kUMinKey); it != gains.end()) d.limits.u_min_v = it->second;
+  if (const auto it = gains.find(kUMaxKey); it != gains.end()) d.limits.u_max_v = it->second;
+  d.spec = schema.read(spec, gains, {d.sample_period_s, d.limits.u_min_v, d.limits.u_max_v});
 }
 
 // The checks of a design against its variant that need no design computation: the key
@@ -226,7 +201,7 @@ void CheckAgainstVariant(ControllerDesign& d, const std::vector<NamedBlock>& blo
                          const DesignFileValues& gains, const DesignFileValues& spec,
                          const std::string& file) {
   const VariantDescriptor& variant = FindVariant(d.variant);
-  const DesignSchema& schema = variant.schema;
+  const SpecSchema& schema = variant.spec;
   if (d.structure != variant.structure)
     Fail(file, "structure",
          "is '" + d.structure + "', but a " + d.variant + " design has structure '" +
@@ -240,12 +215,15 @@ void CheckAgainstVariant(ControllerDesign& d, const std::vector<NamedBlock>& blo
     Fail(file, e.field(),
          std::string(e.what()) + " (a " + d.variant + " design, structure " + structure.name + ")");
   }
-  std::vector<std::string> allowed_gains = schema.gains;
+  std::vector<std::string> allowed_gains = schema.GainKeys();
+  allowed_gains.push_back(kUMinKey);
+  allowed_gains.push_back(kUMaxKey);
   allowed_gains.insert(allowed_gains.end(), structure.block_gains.begin(),
                        structure.block_gains.end());
+  const std::vector<std::string> allowed_spec = schema.SpecKeys();
   for (const auto& [section, map, allowed] :
        {std::tuple{"gains", &gains, &std::as_const(allowed_gains)},
-        std::tuple{"spec", &spec, &schema.spec}})
+        std::tuple{"spec", &spec, &allowed_spec}})
     for (const auto& [k, v] : *map)
       if (!Has(*allowed, k))
         Fail(file, std::string(section) + "." + k,
@@ -257,7 +235,7 @@ void CheckAgainstVariant(ControllerDesign& d, const std::vector<NamedBlock>& blo
     Fail(file, std::string("gains.") + kUMaxKey,
          "= " + FormatForMessage(hi->second) + ", allowed above gains." + kUMinKey + " = " +
              FormatForMessage(lo->second));
-  ToTyped(gains, spec, schema, structure.block_gains, d);
+  ToTyped(gains, spec, schema, d);
   if (variant.check_file) variant.check_file(DesignFileCheck(d, gains, spec, file));
 }
 
@@ -362,7 +340,7 @@ long DesignFileCheck::Fig2Memory() const {
 }
 
 std::map<std::string, double> GainEntries(const ControllerDesign& d) {
-  std::map<std::string, double> m = d.gains;
+  std::map<std::string, double> m = d.spec.gains();
   for (const auto& [k, v] : d.blocks.gains()) m[k] = v;
   if (std::isfinite(d.limits.u_min_v)) m[kUMinKey] = d.limits.u_min_v;
   if (std::isfinite(d.limits.u_max_v)) m[kUMaxKey] = d.limits.u_max_v;
@@ -370,9 +348,8 @@ std::map<std::string, double> GainEntries(const ControllerDesign& d) {
 }
 
 std::map<std::string, double> SpecEntries(const ControllerDesign& d) {
-  std::map<std::string, double> m = d.spec;
-  for (const auto& [k, w] : d.spec_windows) m[k] = static_cast<double>(static_cast<int>(w));
-  for (const auto& [k, on] : d.spec_switches) m[k] = on ? 1.0 : 0.0;
+  std::map<std::string, double> m;
+  for (const SpecEntry& e : d.spec) m[e.key] = e.value;
   return m;
 }
 

@@ -30,10 +30,11 @@ static_assert(std::size(kDesignSchemaChanges) == kDesignSchemaVersion,
               "one kDesignSchemaChanges line per design.json version");
 
 // A design's "gains" and "spec" objects as design.json writes them (and reports show them):
-// gains with the block set's gains (parallel-rc's K) and the finite actuator limits as
-// "u_min_v" / "u_max_v"; spec with each window
-// choice as its Window index and each on/off choice as 1 or 0. Inside the library they
-// are typed members of ControllerDesign; these maps exist only for files and display.
+// gains with the block set's gains (parallel-rc's K), the spec record's restating gains (Ki,
+// m1, L, ...) and the finite actuator limits as "u_min_v" / "u_max_v"; spec with the
+// record's named view, each window choice as its Window index and each on/off choice as 1
+// or 0. Inside the library they are typed members of ControllerDesign; these maps exist
+// only for files and display. A spec value a file leaves out is not written back.
 std::map<std::string, double> GainEntries(const ControllerDesign& d);
 std::map<std::string, double> SpecEntries(const ControllerDesign& d);
 

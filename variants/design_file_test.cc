@@ -41,11 +41,11 @@ TEST_CASE("design files round-trip to the identical controller", "[design_file]"
   CHECK(e.structure == d.structure);
   CHECK(e.sample_period_s == d.sample_period_s);
   CHECK(e.period_samples == d.period_samples);
-  CHECK(e.gains == d.gains);
+  CHECK(GainEntries(e) == GainEntries(d));
   CHECK(e.limits == d.limits);
   CHECK(e.spec == d.spec);
-  CHECK(e.spec_windows == d.spec_windows);
-  CHECK(e.spec_switches == d.spec_switches);
+  CHECK(e.spec.kind() == std::string(d.spec.kind()));
+  CHECK(e.spec.unstated().empty());
   CHECK(e.notes == d.notes);
   REQUIRE(e.blocks.size() == d.blocks.size());
   for (std::size_t i = 0; i < d.blocks.size(); ++i) {
@@ -181,11 +181,9 @@ TEST_CASE("design files: every design the project writes reads back", "[design_f
   for (const ControllerDesign& d : designs) {
     CAPTURE(d.variant);
     const ControllerDesign e = ParseDesignJson(DesignToJson(d).dump(2), "rt.json");
-    CHECK(e.gains == d.gains);
+    CHECK(GainEntries(e) == GainEntries(d));
     CHECK(e.limits == d.limits);
     CHECK(e.spec == d.spec);
-    CHECK(e.spec_windows == d.spec_windows);
-    CHECK(e.spec_switches == d.spec_switches);
     CHECK(e.period_samples == d.period_samples);
   }
 }
@@ -434,21 +432,23 @@ TEST_CASE("design files: the actuator limits are the design's typed limits, gain
   pid.u_max_v = 3.0;
   const ControllerDesign d = DesignPidNotch(pid);
   CHECK(d.limits.u_max_v == 3.0);
-  CHECK(d.gains.count("u_max_v") == 0);  // a limit is not a gain inside the library
+  CHECK(d.spec.gains().count("u_max_v") == 0);  // a limit is not a gain inside the library
   const Json j = DesignToJson(d);
   CHECK(j["gains"]["u_max_v"] == 3.0);
   CHECK_FALSE(j["gains"].contains("u_min_v"));  // the infinite bound is not written
   const ControllerDesign e = DesignFromJson(j, "d.json");
   CHECK(e.limits.u_min_v == -inf);
   CHECK(e.limits.u_max_v == 3.0);
-  CHECK(e.gains == d.gains);
+  CHECK(e.spec == d.spec);
+  CHECK(e.spec.As<PidNotchSpec>("test").u_max_v == 3.0);  // the record's limits are the design's
   // A limit written into a file reaches the controller: a large error clips at it.
   Json k = j;
   k["gains"]["u_min_v"] = -0.25;
   k["gains"]["u_max_v"] = 0.5;
   const ControllerDesign f = DesignFromJson(k, "d.json");
   CHECK(f.limits == ActuatorLimits{-0.25, 0.5});
-  CHECK(f.gains.count("u_min_v") == 0);
+  CHECK(f.spec.gains().count("u_min_v") == 0);
+  CHECK(f.spec.As<PidNotchSpec>("test").u_min_v == -0.25);
   auto c = MakeController(f);
   double u = 0.0;
   for (int n = 0; n < 5; ++n) u = c->Step(1e6, 0.0);
@@ -462,21 +462,19 @@ TEST_CASE("design files: window and on/off choices are typed inside, numbers in 
   NoncausalFirRcSpec nc = NoncausalFirRcPresetSpec("paper-noncausal-fir");
   nc.window = Window::kHamming;
   const ControllerDesign d = DesignNoncausalFirRc(nc);
-  CHECK(d.spec_windows.at("window") == Window::kHamming);
-  CHECK(d.spec.count("window") == 0);
+  CHECK(d.spec.As<NoncausalFirRcSpec>("test").window == Window::kHamming);
   Json j = DesignToJson(d);
   CHECK(j["spec"]["window"] == static_cast<double>(static_cast<int>(Window::kHamming)));
   j["spec"]["window"] = 4.0;  // kaiser
-  CHECK(DesignFromJson(j, "d.json").spec_windows.at("window") == Window::kKaiser);
+  CHECK(DesignFromJson(j, "d.json").spec.As<NoncausalFirRcSpec>("test").window == Window::kKaiser);
 
   PidNotchSpec pid = PidNotchPresetSpec("paper-noncausal-fir");
   pid.notch = false;
   const ControllerDesign p = DesignPidNotch(pid);
-  CHECK(p.spec_switches.at("notch") == false);
-  CHECK(p.spec.count("notch") == 0);
+  CHECK(p.spec.As<PidNotchSpec>("test").notch == false);
   Json pj = DesignToJson(p);
   CHECK(pj["spec"]["notch"] == 0.0);
-  CHECK_FALSE(DesignFromJson(pj, "d.json").spec_switches.at("notch"));
+  CHECK_FALSE(DesignFromJson(pj, "d.json").spec.As<PidNotchSpec>("test").notch);
   // An on/off choice is 0 or 1: another number is refused at the boundary, naming the field
   // and the range (the schema's row), before any check of the blocks it restates.
   for (double bad : {0.5, 2.0, -1.0}) {
@@ -494,7 +492,8 @@ TEST_CASE("design files: window and on/off choices are typed inside, numbers in 
 
 TEST_CASE("design schemas: every typed spec row has its type's range", "[design_file]") {
   for (const VariantDescriptor& v : Variants())
-    for (const SpecRange& r : v.schema.ranges) {
+    for (const SpecFieldInfo& f : v.spec.fields) {
+      const SpecRange& r = f.range;
       CAPTURE(v.name, r.key);
       if (r.kind == SpecKind::kNumber) continue;
       CHECK(r.whole);
@@ -503,8 +502,46 @@ TEST_CASE("design schemas: every typed spec row has its type's range", "[design_
       CHECK_FALSE(r.hi_open);
       CHECK_FALSE(r.nyquist);
       CHECK(r.hi == (r.kind == SpecKind::kWindow ? kLastWindowIndex : 1.0));
-      CHECK(std::find(v.schema.spec.begin(), v.schema.spec.end(), r.key) != v.schema.spec.end());
     }
+}
+
+TEST_CASE("design schemas: each variant's spec keys are its design's named view", "[design_file]") {
+  // The schema and the design's named spec come from one table: a design function writes
+  // every key the schema allows (snr_db only on an identified stage preset), and a file
+  // that leaves values out reads back as a record that names them and refuses typed use.
+  for (const VariantDescriptor& v : Variants()) {
+    CAPTURE(v.name);
+    const ControllerDesign d = v.design_from_stage(v.own_stage);
+    CHECK(d.spec.kind() == std::string(v.spec.kind));
+    std::vector<std::string> keys;
+    for (const SpecEntry& e : d.spec) keys.push_back(e.key);
+    CHECK(keys == v.spec.SpecKeys());
+    CHECK(d.spec.unstated().empty());
+    // A value no gain restates, left out of the file.
+    std::string left_out;
+    for (const SpecFieldInfo& f : v.spec.fields)
+      if (!f.gain && left_out.empty()) left_out = f.range.key;
+    REQUIRE_FALSE(left_out.empty());
+    Json j = DesignToJson(d);
+    j["spec"].erase(left_out);
+    const ControllerDesign e = DesignFromJson(j, "d.json");
+    CHECK(e.spec.unstated() == std::vector<std::string>{left_out});
+    CHECK(DesignToJson(e)["spec"] == j["spec"]);  // what the file states, and no more
+    CHECK(DesignToJson(e)["gains"] == j["gains"]);
+    CHECK_NOTHROW(MakeController(e));  // the blocks run; the spec only restates them
+  }
+  // A value a gain restates is stated by the gain alone.
+  const ControllerDesign s = DesignFromPreset("standard-rc", "paper-noncausal-fir");
+  Json j = DesignToJson(s);
+  j["spec"].erase("d_ki_per_s");
+  CHECK(DesignFromJson(j, "d.json").spec == s.spec);
+  j["spec"].erase("q_cutoff_hz");
+  const ControllerDesign e = DesignFromJson(j, "d.json");
+  CHECK_THROWS_WITH(e.spec.As<StandardRcSpec>("the search"),
+                    "the search: the design's standard-rc spec does not state spec.q_cutoff_hz "
+                    "(its design.json leaves it out)");
+  CHECK_FALSE(e.spec.learning_band_hz());
+  CHECK(s.spec.learning_band_hz() == s.spec.As<StandardRcSpec>("test").q_cutoff_hz);
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
-// A variant's design.json schema, in one table per variant (its VariantDescriptor): the
-// gains and spec keys its design function writes (its blocks are its structure's block
-// set), the range of each spec value, and the checks of the values that restate a block.
-// variants/design_file.cc applies it.
+// The checks of design.json's values that restate a block, which a variant descriptor runs
+// on a file (its keys and ranges are its spec record's table, variants/design_spec.h; its
+// blocks are its structure's block set). variants/design_file.cc applies them.
 #pragma once
 
 #include <map>
@@ -12,31 +11,8 @@
 
 namespace rcbench {
 
-// The range a design function allows for a spec value (the spec struct's comments): a
-// value outside it is one no design could have written. `nyquist`: the upper end is 1/(2 Ts)
-// of the design's sample_period_s; `whole`: an integer.
-// What a spec value is inside the library: a number (ControllerDesign::spec), a window
-// choice (spec_windows: a whole number in [0, kLastWindowIndex] in design.json) or an
-// on/off choice (spec_switches: 0 or 1). A key without a row is a number.
-enum class SpecKind { kNumber, kWindow, kSwitch };
-
-struct SpecRange {
-  const char* key;
-  double lo, hi;
-  bool lo_open, hi_open, nyquist, whole;
-  const char* unit;
-  const char* by;  // the design function
-  SpecKind kind = SpecKind::kNumber;
-};
-
-// The blocks are the structure's (StructureDescriptor::block_fields).
-struct DesignSchema {
-  std::vector<std::string> gains, spec;
-  std::vector<SpecRange> ranges;
-};
-
 // design.json's "gains" or "spec" object, as read (variants/design_file.cc).
-using DesignFileValues = std::map<std::string, double>;
+using DesignFileValues = SpecValues;
 
 // The checks a variant's schema runs on a design read from `file`: each throws InputError
 // naming the file and field. The gains and spec values are the file's, as numbers.
@@ -48,6 +24,8 @@ class DesignFileCheck {
   const ControllerDesign& design() const { return d_; }
 
   [[noreturn]] void Fail(const std::string& field, const std::string& what) const;
+  // The file's `section`.`key` (gains or spec), or null.
+  const double* Find(const std::string& section, const std::string& key) const;
   // `section`.`key` (gains or spec), if present, equals the integer `expected` exactly;
   // `why` says where the expected value comes from.
   void Exact(const std::string& section, const std::string& key, long long expected,
@@ -67,7 +45,6 @@ class DesignFileCheck {
   long Fig2Memory() const;
 
  private:
-  const double* Find(const std::string& section, const std::string& key) const;
   const ControllerDesign& d_;
   const DesignFileValues& gains_;
   const DesignFileValues& spec_;

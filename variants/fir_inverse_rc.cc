@@ -131,6 +131,35 @@ std::vector<double> FirInverseTaps(const InverseSpectrum& inv, int m, Window w,
   return h;
 }
 
+const std::vector<SpecField<FirInverseRcRecord>>& FirInverseRcRecord::SpecFields() {
+  using S = FirInverseRcRecord;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  static const std::vector<SpecField<S>> fields = [] {
+    std::vector<SpecField<S>> f{
+        SpecValue<S>(&S::period_samples, Unranged("period_samples", "DesignFirInverseRc")),
+        SpecValue<S>(&S::h1_cutoff_hz,
+                     {"h1_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignFirInverseRc"},
+                     nullptr, SpecRole::kLearningBand),
+        SpecValue<S>(&S::h1_window, Unranged("h1_window", "DesignFirInverseRc")),
+        SpecValue<S>(&S::h1_kaiser_beta, {"h1_kaiser_beta", 0, kMaxKaiserBeta, false, false, false,
+                                          false, "", "DesignFirInverseRc"}),
+        SpecValue<S>(&S::inverse_window, Unranged("inverse_window", "DesignFirInverseRc")),
+        SpecValue<S>(&S::inverse_kaiser_beta, {"inverse_kaiser_beta", 0, kMaxKaiserBeta, false,
+                                               false, false, false, "", "DesignFirInverseRc"}),
+        SpecValue<S>(&S::inverse_max_hz, {"inverse_max_hz", 0, kInf, false, true, false, false,
+                                          " Hz", "DesignFirInverseRc"}),
+        SpecValue<S>(&S::inverse_shift_samples,
+                     Unranged("inverse_shift_samples", "DesignFirInverseRc")),
+        SpecValue<S>(&S::h1_taps, Unranged("h1_taps", "DesignFirInverseRc")),
+        SpecValue<S>(&S::filled_bins, Unranged("filled_bins", "InverseOnGrid")),
+        SpecValue<S>(&S::zeroed_bins, Unranged("zeroed_bins", "InverseOnGrid")),
+        SpecValue<S>(&S::snr_db, Unranged("snr_db", "IdentifyStage"))};
+    AddDesignHeldFields(f);
+    return f;
+  }();
+  return fields;
+}
+
 ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
                                     const FrequencyResponseData& etfe) {
   const double ts = etfe.sample_period_s;
@@ -187,16 +216,13 @@ ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,
   d.sample_period_s = ts;
   d.period_samples = n;
   d.limits = {spec.u_min_v, spec.u_max_v};
-  d.spec = {{"period_samples", n},
-            {"h1_cutoff_hz", spec.h1_cutoff_hz},
-            {"h1_kaiser_beta", spec.h1_kaiser_beta},
-            {"inverse_kaiser_beta", spec.inverse_kaiser_beta},
-            {"inverse_max_hz", spec.inverse_max_hz},
-            {"inverse_shift_samples", shift},
-            {"h1_taps", h1_taps},
-            {"filled_bins", inv.filled},
-            {"zeroed_bins", inv.zeroed}};
-  d.spec_windows = {{"h1_window", spec.h1_window}, {"inverse_window", spec.inverse_window}};
+  FirInverseRcRecord record;
+  static_cast<FirInverseRcSpec&>(record) = spec;
+  record.inverse_shift_samples = shift;
+  record.h1_taps = h1_taps;
+  record.filled_bins = inv.filled;
+  record.zeroed_bins = inv.zeroed;
+  d.spec = record;
   std::vector<double> h1 = DesignLowPassFir({.taps = h1_taps,
                                              .cutoff_hz = spec.h1_cutoff_hz,
                                              .sample_period_s = ts,
@@ -266,6 +292,7 @@ ControllerDesign FirInverseRcFromStage(const std::string& stage) {
                                            .u_max_v = actuator.u_max_v},
                                           data.etfe);
   AddIdentificationNotes(stage, id, data, stage == kPaperFirInversionStage, d);
+  StateIdentificationSnr<FirInverseRcRecord>(d, id.snr_db);
   return d;
 }
 
@@ -294,21 +321,7 @@ VariantDescriptor FirInverseRcVariant() {
   v.make = [](const ControllerDesign& d, FirPrecision p) -> std::unique_ptr<Controller> {
     return std::make_unique<FirInverseRc>(d, p);
   };
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  v.schema = {
-      {"u_min_v", "u_max_v"},
-      {"period_samples", "h1_cutoff_hz", "h1_window", "h1_kaiser_beta", "inverse_window",
-       "inverse_kaiser_beta", "inverse_max_hz", "inverse_shift_samples", "h1_taps", "filled_bins",
-       "zeroed_bins", "snr_db"},
-      {{"h1_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignFirInverseRc"},
-       {"h1_window", 0, kLastWindowIndex, false, false, false, true, "", "DesignFirInverseRc",
-        SpecKind::kWindow},
-       {"inverse_window", 0, kLastWindowIndex, false, false, false, true, "", "DesignFirInverseRc",
-        SpecKind::kWindow},
-       {"h1_kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false, "", "DesignFirInverseRc"},
-       {"inverse_kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false, "",
-        "DesignFirInverseRc"},
-       {"inverse_max_hz", 0, kInf, false, true, false, false, " Hz", "DesignFirInverseRc"}}};
+  v.spec = SpecSchemaOf<FirInverseRcRecord>();
   v.check_file = [](const DesignFileCheck& c) {
     const ControllerDesign& d = c.design();
     const int n = d.period_samples;

@@ -58,6 +58,17 @@ std::vector<double> InverseWindow(Window w, int period_samples, double kaiser_be
 std::vector<double> FirInverseTaps(const InverseSpectrum& inv, int period_samples, Window w,
                                    double kaiser_beta = 8.0);
 
+// A fir-inverse-rc design's spec record (variants/design_spec.h): its FirInverseRcSpec and
+// what the design derived from it and the ETFE; design.json's spec object.
+struct FirInverseRcRecord : FirInverseRcSpec {
+  int inverse_shift_samples = 0;  // H2's delay, InverseShift(N)
+  int h1_taps = 0;
+  int filled_bins = 0, zeroed_bins = 0;  // InverseSpectrum's counts
+  std::optional<double> snr_db;          // the identification's SNR (a stage preset's design)
+  static constexpr const char* kKind = "fir-inverse-rc spec";
+  static const std::vector<SpecField<FirInverseRcRecord>>& SpecFields();
+};
+
 // The model-less design: only the ETFE, never a model. Throws std::invalid_argument for
 // bad spec fields or an FRD that is not on the N-bin grid.
 ControllerDesign DesignFirInverseRc(const FirInverseRcSpec& spec,

@@ -123,7 +123,7 @@ TEST_CASE("FIR inverse: unmeasured bins are filled, bins above max are zero", "[
   // Cut above 2 kHz: H3 is zero on the bins above, so |1 - G H3 z^D| = 1 there.
   const ControllerDesign cut = DesignFirInverseRc(
       {.period_samples = n, .inverse_window = Window::kRectangular, .inverse_max_hz = 2000.0}, frd);
-  CHECK(cut.spec.at("zeroed_bins") == 125 - 50);
+  CHECK(cut.spec.As<FirInverseRcRecord>("test").zeroed_bins == 125 - 50);
   CHECK(InverseError(cut, g, 3000.0) == Approx(1.0).margin(kBinTol));
   CHECK(InverseError(cut, g, 1000.0) < kBinTol);
 }
@@ -163,9 +163,9 @@ TEST_CASE("FIR inverse: the Kaiser windows' betas shape H1 and H3, are recorded,
   CHECK(b.Block("H3").num != a.Block("H3").num);
   CHECK(b.Block("H3").num ==
         FirInverseTaps(InverseOnGrid(frd, 250, 0.0), 250, Window::kKaiser, 12.0));
-  CHECK(b.spec.at("h1_kaiser_beta") == 3.0);
-  CHECK(b.spec.at("inverse_kaiser_beta") == 12.0);
-  CHECK(b.spec_windows.at("inverse_window") == Window::kKaiser);
+  CHECK(b.spec.As<FirInverseRcRecord>("test").h1_kaiser_beta == 3.0);
+  CHECK(b.spec.As<FirInverseRcRecord>("test").inverse_kaiser_beta == 12.0);
+  CHECK(b.spec.As<FirInverseRcRecord>("test").inverse_window == Window::kKaiser);
   // Another window ignores its beta, but a beta out of range is refused whatever the window.
   const FirInverseRcSpec hann_b3{.h1_kaiser_beta = 3.0, .inverse_kaiser_beta = 3.0};
   CHECK(DesignFirInverseRc(hann_b3, frd).Block("H3").num ==
@@ -290,7 +290,8 @@ TEST_CASE("paper-fir-inversion preset, fir-inverse-rc: Fig. 8 on the simulated E
   CHECK(vr.loop_inf > 1.0);  // the rectangular inverse violates it near the resonance
   if (const char* dir = std::getenv("RCBENCH_BUILD_DIR"))
     std::ofstream(std::string(dir) + "/variantsB_measurements.txt", std::ios::app)
-        << "fir-inverse-rc paper-fir-inversion (ETFE, " << hann.spec.at("snr_db")
+        << "fir-inverse-rc paper-fir-inversion (ETFE, "
+        << hann.spec.As<FirInverseRcRecord>("test").snr_db.value()
         << " dB): max |1 - G H3 z^125| below 1 kHz rect = " << vr.inverse_error_inf_below_cutoff
         << ", hann = " << vh.inverse_error_inf_below_cutoff << "; hann ||H1|| = " << vh.h1_inf
         << ", (4) all = " << vh.inverse_error_inf << ", (2) = " << vh.loop_inf << " at "

@@ -80,7 +80,7 @@ ControllerDesign ToHighOrder(ControllerDesign d, HighOrderWeights weights) {
   d.variant = "high-order-rc";
   d.structure = "high-order-plug-in-rc";
   d.blocks = std::move(b);
-  d.spec["order"] = order;
+  d.spec = HighOrderRcSpec{d.spec.As<StandardRcSpec>("DesignHighOrderRc"), weights};
   d.notes.push_back("Memory: W = Q P1 sum_i w_i z^(-iN), w = [" +
                     std::string(order == 2 ? "2, -1" : "3, -3, 1") +
                     "] (Steinbuch 2002); Q, P1, P2 and I as standard-rc on this stage.");
@@ -167,6 +167,19 @@ void HighOrderRcBlocks::ReadGains(HighOrderRcBlocks& b, const BlockGainValues& g
   for (std::size_t i = 0; i < w.size(); ++i) os << (i ? ", " : "") << w[i];
   os << "] are not a named weight set (allowed: [2, -1] or [3, -3, 1])";
   throw BlockSetError("gains.w1", os.str());
+}
+
+const std::vector<SpecField<HighOrderRcSpec>>& HighOrderRcSpec::SpecFields() {
+  using S = HighOrderRcSpec;
+  static const std::vector<SpecField<S>> fields = [] {
+    std::vector<SpecField<S>> f = NestedSpecFields(StandardRcSpec::SpecFields(), &S::base);
+    f.push_back(SpecComputed<S>(
+        {"order", 2, 3, false, false, false, true, "", "DesignHighOrderRc"},
+        [](const S& r) { return static_cast<double>(HighOrderOf(r.weights)); },
+        [](S& r, double v) { r.weights = HighOrderWeightsFromOrder(static_cast<int>(v)); }));
+    return f;
+  }();
+  return fields;
 }
 
 HighOrderWeights HighOrderWeightsFromOrder(int order) {
@@ -365,33 +378,9 @@ constexpr double kFitBound = 0.85;
 constexpr double kFitStep = 0.9;
 constexpr int kFitSteps = 60;
 
-double Spec(const ControllerDesign& d, const char* key) {
-  const auto it = d.spec.find(key);
-  if (it == d.spec.end())
-    throw std::invalid_argument(std::string("high-order-rc: standard-rc design has no spec.") +
-                                key);
-  return it->second;
-}
-
 // The StandardRcSpec a standard-rc design was written from (its spec, rate and limits).
-StandardRcSpec SpecOf(const ControllerDesign& d) {
-  StandardRcSpec s;
-  s.period_samples = d.period_samples;
-  s.sample_period_s = d.sample_period_s;
-  s.q_cutoff_hz = Spec(d, "q_cutoff_hz");
-  s.m1_samples = static_cast<int>(Spec(d, "m1_samples"));
-  s.m2_samples = static_cast<int>(Spec(d, "m2_samples"));
-  s.d_ki_per_s = Spec(d, "d_ki_per_s");
-  const auto notch = d.spec_switches.find("notch");
-  if (notch == d.spec_switches.end())
-    throw std::invalid_argument("high-order-rc: standard-rc design has no spec.notch");
-  s.notch = notch->second;
-  s.notch_freq_hz = Spec(d, "notch_freq_hz");
-  s.notch_zeta = Spec(d, "notch_zeta");
-  const ActuatorLimits lim = ActuatorLimits::FromDesign(d);
-  s.u_min_v = lim.u_min_v;
-  s.u_max_v = lim.u_max_v;
-  return s;
+const StandardRcSpec& SpecOf(const ControllerDesign& d) {
+  return d.spec.As<StandardRcSpec>("high-order-rc's standard-rc design");
 }
 
 // The largest root bound over the grid: a = Q P1 (1 - P2 I G S) with the plant g, or the
@@ -549,9 +538,7 @@ VariantDescriptor HighOrderRcVariant() {
   v.make = [](const ControllerDesign& d, FirPrecision) -> std::unique_ptr<Controller> {
     return std::make_unique<HighOrderRcController>(d);
   };
-  v.schema = base.schema;
-  v.schema.spec.push_back("order");
-  v.schema.ranges.push_back({"order", 2, 3, false, false, false, true, "", "DesignHighOrderRc"});
+  v.spec = SpecSchemaOf<HighOrderRcSpec>();
   v.check_file = [](const DesignFileCheck& c) {
     StandardRcVariant().check_file(c);
     const std::vector<double> w = DesignWeights(c.design());  // a named set (ReadGains)

@@ -47,6 +47,9 @@ struct HighOrderRcBlocks : PlugInRcBlocks {
 struct HighOrderRcSpec {
   StandardRcSpec base;  // Q, P1, P2, D, N and the limits, as standard-rc (m N <= 1e6)
   HighOrderWeights weights = kDefaultHighOrderWeights;
+  // The design's spec record (variants/design_spec.h): standard-rc's values and "order".
+  static constexpr const char* kKind = "high-order-rc spec";
+  static const std::vector<SpecField<HighOrderRcSpec>>& SpecFields();
 };
 
 // HighOrderRcBlocks; gains "m1", "m2", "Ki" (+ limits); spec as standard-rc's plus "order"

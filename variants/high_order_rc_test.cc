@@ -9,6 +9,7 @@
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
 #include "testing/controller_probe.h"
+#include "variants/design_file.h"
 #include "variants/presets.h"
 #include "variants/registry.h"
 #include "variants/standard_rc.h"
@@ -100,11 +101,14 @@ TEST_CASE("high-order-rc designs on every stage from standard-rc's specification
       CHECK(d.Block(b).num == s.Block(b).num);
       CHECK(d.Block(b).den == s.Block(b).den);
     }
-    CHECK(d.spec.at("q_cutoff_hz") <= s.spec.at("q_cutoff_hz"));
+    CHECK(d.spec.As<HighOrderRcSpec>("test").base.q_cutoff_hz <=
+          s.spec.As<StandardRcSpec>("test").q_cutoff_hz);
     CHECK(d.blocks.As<HighOrderRcBlocks>("test").weights == HighOrderWeights::kSecondOrder);
     CHECK(d.blocks.gains() == BlockGainValues{{"w1", 2.0}, {"w2", -1.0}});  // design.json's
-    CHECK(d.gains.count("w1") == 0);  // one place: the block set
-    CHECK(d.spec.at("order") == 2.0);
+    CHECK(d.spec.gains().count("w1") == 0);  // one place: the block set
+    CHECK(d.spec.As<HighOrderRcSpec>("test").weights ==
+          HighOrderWeights::kSecondOrder);  // spec.order restates it
+    CHECK(DesignToJson(d)["spec"]["order"] == 2.0);
     // The structure's sharp condition holds on the stage's model at every grid frequency.
     const StructureDescriptor& st = FindStructure(d.structure);
     const StructureParts p = st.parts(d);
@@ -129,8 +133,9 @@ TEST_CASE("high-order-rc designs on every stage from standard-rc's specification
   r.cutoff_hz = 300.0;
   const ControllerDesign d = v.design_from_request(r);
   CHECK(d.period_samples == 400);
-  CHECK(d.spec.at("q_cutoff_hz") <= 300.0);  // the option is the fit's starting cut-off
-  CHECK(d.spec.at("order") == 2.0);
+  CHECK(d.spec.As<HighOrderRcSpec>("test").base.q_cutoff_hz <=
+        300.0);  // the option is the fit's starting cut-off
+  CHECK(d.spec.As<HighOrderRcSpec>("test").weights == HighOrderWeights::kSecondOrder);
 }
 
 TEST_CASE("high-order-rc on hdd-pzt keeps Q above fs/N and learns the fundamental",
@@ -140,7 +145,7 @@ TEST_CASE("high-order-rc on hdd-pzt keeps Q above fs/N and learns the fundamenta
   const ControllerDesign d = DesignFromPreset("high-order-rc", "hdd-pzt");
   const ControllerDesign s = DesignFromPreset("standard-rc", "hdd-pzt");
   const double f0 = 1.0 / (d.period_samples * d.sample_period_s);
-  CHECK(d.spec.at("q_cutoff_hz") >= f0);
+  CHECK(d.spec.As<HighOrderRcSpec>("test").base.q_cutoff_hz >= f0);
   const TransferFunction g = ToTransferFunction(ModalDiscrete(GetPlantPreset("hdd-pzt").spec));
   auto e_over_r = [&](const ControllerDesign& c, double f) {
     return std::abs(1.0 / (1.0 + ControllerLaw(c).AtHz(f) * g.AtHz(f)));
@@ -164,8 +169,8 @@ TEST_CASE("high-order-rc designs from measured data: the fitted model decides Q"
   m.first_mode_zeta = pp.spec.modes[0].zeta;
   const ControllerDesign d = FindVariant("high-order-rc").design_from_data(m);
   CHECK(d.period_samples == pp.period_samples);
-  CHECK(d.spec.at("notch_freq_hz") == m.first_mode_hz);
-  CHECK(d.spec.at("order") == 2.0);
+  CHECK(d.spec.As<HighOrderRcSpec>("test").base.notch_freq_hz == m.first_mode_hz);
+  CHECK(d.spec.As<HighOrderRcSpec>("test").weights == HighOrderWeights::kSecondOrder);
   const StructureDescriptor& st = FindStructure(d.structure);
   const StructureParts p = st.parts(d);
   const PartsFunction sharp = st.conditions[0].bind(p);

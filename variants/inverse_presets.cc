@@ -69,7 +69,6 @@ void AddIdentificationNotes(const std::string& preset, const InversePresetIdenti
     d.notes.push_back("cross-stage preset: paper 000's pipeline on '" + preset +
                       "' at N = " + std::to_string(id.period_samples) +
                       " (docs/variants.md, Cross-stage presets)");
-  d.spec["snr_db"] = id.snr_db;
 }
 
 SmallGainValues Fig2SmallGain(const ControllerDesign& d,

@@ -53,10 +53,17 @@ inline double InverseH1CutoffHz(double sample_period_s) {
   return std::min(kPaper000H1CutoffHz, 0.2 / sample_period_s);
 }
 
-// The notes and spec entries every inverse preset carries: the identification experiment,
-// and on another stage than the variant's own, that it is a cross-stage preset.
+// The notes every inverse preset carries: the identification experiment, and on another
+// stage than the variant's own, that it is a cross-stage preset.
 void AddIdentificationNotes(const std::string& preset, const InversePresetIdentification& id,
                             const InversePresetData& data, bool own_stage, ControllerDesign& d);
+// States the identification's time-domain SNR in the design's spec record R (snr_db).
+template <class R>
+void StateIdentificationSnr(ControllerDesign& d, double snr_db) {
+  R record = d.spec.As<R>("StateIdentificationSnr");
+  record.snr_db = snr_db;
+  d.spec = std::move(record);
+}
 
 // Conditions (2)-(4) of paper 000 on a uniform grid 0..fs/2 (fig2-rc designs only).
 struct SmallGainValues {

@@ -23,6 +23,30 @@ namespace {
 
 }  // namespace
 
+const std::vector<SpecField<NoncausalFirRcSpec>>& NoncausalFirRcSpec::SpecFields() {
+  using S = NoncausalFirRcSpec;
+  static const std::vector<SpecField<S>> fields = [] {
+    std::vector<SpecField<S>> f{
+        SpecValue<S>(&S::period_samples, Unranged("period_samples", "DesignNoncausalFirRc")),
+        SpecValue<S>(&S::fir_taps, Unranged("fir_taps", "DesignNoncausalFirRc"), "L"),
+        SpecValue<S>(&S::cutoff_hz,
+                     {"cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignLowPassFir"},
+                     nullptr, SpecRole::kLearningBand),
+        SpecValue<S>(&S::window, Unranged("window", "DesignNoncausalFirRc")),
+        SpecValue<S>(&S::kaiser_beta, {"kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false,
+                                       "", "DesignNoncausalFirRc"}),
+        SpecValue<S>(&S::rc_gain,
+                     {"rc_gain", 0, 2, true, true, false, false, "", "DesignNoncausalFirRc"}),
+        SpecValue<S>(
+            &S::c_ki_per_s,
+            {"c_ki_per_s", 0, 1e6, false, false, false, false, " V/(um s)", "DesignNoncausalFirRc"},
+            "Ki")};
+    AddDesignHeldFields(f);
+    return f;
+  }();
+  return fields;
+}
+
 ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& s) {
   if (!(s.sample_period_s > 0.0) || !std::isfinite(s.sample_period_s))
     Bad("sample_period_s", s.sample_period_s, "(0, inf) s");
@@ -58,11 +82,10 @@ ControllerDesign DesignNoncausalFirRc(const NoncausalFirRcSpec& s) {
   d.period_samples = n;
   d.blocks = ParallelRcBlocks{TransferFunction::Fir(f, lo_lag, ts),
                               DesignPid(0.0, s.c_ki_per_s, 0.0, ts), s.rc_gain};
-  d.gains = {{"L", taps}, {"Ki", s.c_ki_per_s}};
   SetActuatorLimits(d, s.u_min_v, s.u_max_v);
-  d.spec = {{"period_samples", n},          {"fir_taps", taps},     {"cutoff_hz", s.cutoff_hz},
-            {"kaiser_beta", s.kaiser_beta}, {"rc_gain", s.rc_gain}, {"c_ki_per_s", s.c_ki_per_s}};
-  d.spec_windows = {{"window", s.window}};
+  NoncausalFirRcSpec record = s;
+  record.fir_taps = taps;
+  d.spec = record;
   d.notes.push_back("H = z^-N F(z): F a " + std::to_string(taps) + "-tap zero-phase " +
                     WindowName(s.window) + " windowed sinc, nonzero lags " +
                     std::to_string(lo_lag) + ".." + std::to_string(lo_lag + taps - 1) +
@@ -196,15 +219,7 @@ VariantDescriptor NoncausalFirRcVariant() {
   v.make = [](const ControllerDesign& d, FirPrecision p) -> std::unique_ptr<Controller> {
     return std::make_unique<NoncausalFirRcController>(d, p);
   };
-  v.schema = {
-      {"L", "Ki", "u_min_v", "u_max_v"},
-      {"period_samples", "fir_taps", "cutoff_hz", "window", "kaiser_beta", "rc_gain", "c_ki_per_s"},
-      {{"cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignLowPassFir"},
-       {"window", 0, kLastWindowIndex, false, false, false, true, "", "DesignNoncausalFirRc",
-        SpecKind::kWindow},
-       {"kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false, "", "DesignNoncausalFirRc"},
-       {"rc_gain", 0, 2, true, true, false, false, "", "DesignNoncausalFirRc"},
-       {"c_ki_per_s", 0, 1e6, false, false, false, false, " V/(um s)", "DesignNoncausalFirRc"}}};
+  v.spec = SpecSchemaOf<NoncausalFirRcSpec>();
   v.check_file = [](const DesignFileCheck& c) {
     const ControllerDesign& d = c.design();
     const int n = d.period_samples;

@@ -32,6 +32,10 @@ struct NoncausalFirRcSpec {
   double sample_period_s = 1e-4;     // > 0
   double u_min_v = -std::numeric_limits<double>::infinity();
   double u_max_v = std::numeric_limits<double>::infinity();
+  // The design's spec record (variants/design_spec.h), its fir_taps the L it designed (never
+  // 0): design.json's spec object, with L and Ki among its gains.
+  static constexpr const char* kKind = "noncausal-fir-rc spec";
+  static const std::vector<SpecField<NoncausalFirRcSpec>>& SpecFields();
 };
 
 // ParallelRcBlocks: H (FIR with delay N-(L-1)/2, unit DC gain), C and K; gains "L", "Ki"

@@ -64,7 +64,9 @@ ControllerDesign OnHalfPeriod(int n, F standard_design) {
   d.variant = kVariant;
   d.structure = kStructure;
   d.period_samples = n;
-  d.spec["period_samples"] = n;
+  StandardRcSpec record = d.spec.As<StandardRcSpec>("DesignOddHarmonicRc");
+  record.period_samples = n;
+  d.spec = record;
   d.notes.push_back(
       "odd-harmonic memory W = -Q P1 z^-(N/2): poles at the odd harmonics only; it tracks "
       "half-wave symmetric references (r(t + T/2) = -r(t)) and not their even harmonics.");
@@ -211,7 +213,7 @@ VariantDescriptor OddHarmonicRcVariant() {
   v.make = [](const ControllerDesign& d, FirPrecision) -> std::unique_ptr<Controller> {
     return std::make_unique<OddHarmonicRcController>(d);
   };
-  v.schema = StandardRc().schema;
+  v.spec = StandardRc().spec;
   v.check_file = [](const DesignFileCheck& c) {
     const int n = c.design().period_samples;
     if (n % 2 != 0 || n < kMinPeriodSamples)

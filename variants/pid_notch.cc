@@ -89,6 +89,22 @@ TransferFunction PrintedNotch14(double ts) {
   return {{1.0, -1.915, 0.99}, {1.0, -1.454, 0.5283}, 0, ts};
 }
 
+const std::vector<SpecField<PidNotchSpec>>& PidNotchSpec::SpecFields() {
+  using S = PidNotchSpec;
+  static const std::vector<SpecField<S>> fields = [] {
+    std::vector<SpecField<S>> f{SpecValue<S>(&S::kp, Unranged("kp", "DesignPid"), "Kp"),
+                                SpecValue<S>(&S::ki_per_s,
+                                             {"ki_per_s", 0, kMaxIntegralGainPerS, false, false,
+                                              false, false, " V/(um s)", "DesignPid"},
+                                             "Ki"),
+                                SpecValue<S>(&S::kd_s, Unranged("kd_s", "DesignPid"), "Kd")};
+    for (SpecField<S>& n : NotchSpecFields<S>("DesignPidNotch")) f.push_back(std::move(n));
+    AddDesignHeldFields(f);
+    return f;
+  }();
+  return fields;
+}
+
 ControllerDesign DesignPidNotch(const PidNotchSpec& s) {
   CheckTs("DesignPidNotch", s.sample_period_s);
   ControllerDesign d;
@@ -101,14 +117,8 @@ ControllerDesign DesignPidNotch(const PidNotchSpec& s) {
   const TransferFunction notch =
       DesignInverseNotch(s.notch_freq_hz, s.notch_zeta, s.sample_period_s);
   d.blocks = FeedbackBlocks{std::move(pid), s.notch ? std::optional(notch) : std::nullopt};
-  d.gains = {{"Kp", s.kp}, {"Ki", s.ki_per_s}, {"Kd", s.kd_s}};
   SetActuatorLimits(d, s.u_min_v, s.u_max_v);
-  d.spec = {{"kp", s.kp},
-            {"ki_per_s", s.ki_per_s},
-            {"kd_s", s.kd_s},
-            {"notch_freq_hz", s.notch_freq_hz},
-            {"notch_zeta", s.notch_zeta}};
-  d.spec_switches = {{"notch", s.notch}};
+  d.spec = s;
   d.notes.push_back(
       "PID: forward-Euler integral Ki Ts z^-1/(1-z^-1), backward-difference derivative.");
   if (s.notch)
@@ -284,13 +294,7 @@ VariantDescriptor PidNotchVariant() {
   v.make = [](const ControllerDesign& d, FirPrecision) -> std::unique_ptr<Controller> {
     return std::make_unique<PidNotchController>(d);
   };
-  v.schema = {
-      {"Kp", "Ki", "Kd", "u_min_v", "u_max_v"},
-      {"kp", "ki_per_s", "kd_s", "notch", "notch_freq_hz", "notch_zeta"},
-      {{"ki_per_s", 0, kMaxIntegralGainPerS, false, false, false, false, " V/(um s)", "DesignPid"},
-       {"notch_freq_hz", 0, 0, true, true, true, false, " Hz", "DesignInverseNotch"},
-       {"notch_zeta", 0, 1, false, true, false, false, "", "DesignInverseNotch"},
-       {"notch", 0, 1, false, false, false, true, "", "DesignPidNotch", SpecKind::kSwitch}}};
+  v.spec = SpecSchemaOf<PidNotchSpec>();
   v.check_file = [](const DesignFileCheck& c) {
     const ControllerDesign& d = c.design();
     if (d.period_samples != 0)

@@ -30,6 +30,17 @@ TransferFunction DesignPid(double kp, double ki_per_s, double kd_s, double sampl
 // freq_hz in (0, 1/(2 Ts)), zeta in [0, 1).
 TransferFunction DesignInverseNotch(double freq_hz, double zeta, double sample_period_s);
 
+// The spec rows of a spec struct S with members notch, notch_freq_hz and notch_zeta
+// (pid-notch's and standard-rc's N); `by` is S's design function.
+template <class S>
+std::vector<SpecField<S>> NotchSpecFields(const char* by) {
+  return {SpecValue<S>(&S::notch, Unranged("notch", by)),
+          SpecValue<S>(&S::notch_freq_hz, {"notch_freq_hz", 0, 0, true, true, true, false, " Hz",
+                                           "DesignInverseNotch"}),
+          SpecValue<S>(&S::notch_zeta,
+                       {"notch_zeta", 0, 1, false, true, false, false, "", "DesignInverseNotch"})};
+}
+
 // The paper's printed (13) and (14), as printed (comparison data only; see docs/variants.md).
 TransferFunction PrintedPid13(double sample_period_s);
 TransferFunction PrintedNotch14(double sample_period_s);
@@ -44,6 +55,10 @@ struct PidNotchSpec {
   double sample_period_s = 1e-4;                              // > 0
   double u_min_v = -std::numeric_limits<double>::infinity();  // < u_max_v
   double u_max_v = std::numeric_limits<double>::infinity();
+  // The design's spec record (variants/design_spec.h): design.json's spec object, with Kp,
+  // Ki and Kd among its gains.
+  static constexpr const char* kKind = "pid-notch spec";
+  static const std::vector<SpecField<PidNotchSpec>>& SpecFields();
 };
 
 // Blocks "PID", "N"; gains "Kp", "Ki", "Kd" (+ limits). Throws std::invalid_argument.

@@ -130,9 +130,9 @@ TEST_CASE("presets: a design on a stage takes its actuator range, one from a mod
 TEST_CASE("presets: cross-stage paper-002 designs use N = 250 and the stage's first mode") {
   const ControllerDesign s = DesignFromPreset("standard-rc", "paper-fir-inversion");
   CHECK(s.period_samples == 250);
-  CHECK(s.spec.at("notch_freq_hz") == 509.0);
+  CHECK(s.spec.As<StandardRcSpec>("test").notch_freq_hz == 509.0);
   const ControllerDesign f = DesignFromPreset("noncausal-fir-rc", "paper-fir-inversion");
-  CHECK(f.gains.at("L") == 499.0);  // 2N - 1
+  CHECK(f.spec.gains().at("L") == 499.0);  // 2N - 1
   const ControllerDesign z = DesignFromPreset("zpetc-rc", "paper-noncausal-fir");
   CHECK(z.period_samples == 500);
   const ControllerDesign i = DesignFromPreset("fir-inverse-rc", "paper-noncausal-fir");

@@ -114,9 +114,10 @@ struct VariantDescriptor {
   // null for the other variants.
   ControllerDesign (*design_at_period)(const std::string& stage, int period_samples) = nullptr;
   std::unique_ptr<Controller> (*make)(const ControllerDesign& d, FirPrecision p) = nullptr;
-  // design.json: the keys and ranges its design function writes, and the checks of the
-  // values that restate a block (variants/design_schema.h).
-  DesignSchema schema;
+  // design.json: its spec record's keys, ranges and restating gains (SpecSchemaOf<R>(),
+  // variants/design_spec.h), and the checks of the values that restate a block
+  // (variants/design_schema.h).
+  SpecSchema spec;
   void (*check_file)(const DesignFileCheck& c) = nullptr;
 
   bool Takes(DesignOption o) const { return (options & o) != 0; }

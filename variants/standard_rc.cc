@@ -26,6 +26,27 @@ constexpr double kPi = std::numbers::pi;
 
 }  // namespace
 
+const std::vector<SpecField<StandardRcSpec>>& StandardRcSpec::SpecFields() {
+  using S = StandardRcSpec;
+  static const std::vector<SpecField<S>> fields = [] {
+    std::vector<SpecField<S>> f{
+        SpecValue<S>(&S::period_samples, Unranged("period_samples", "DesignStandardRc")),
+        SpecValue<S>(&S::q_cutoff_hz,
+                     {"q_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignButterworth1"},
+                     nullptr, SpecRole::kLearningBand),
+        SpecValue<S>(&S::m1_samples, Unranged("m1_samples", "DesignStandardRc"), "m1"),
+        SpecValue<S>(&S::m2_samples, Unranged("m2_samples", "DesignStandardRc"), "m2"),
+        SpecValue<S>(
+            &S::d_ki_per_s,
+            {"d_ki_per_s", 0, 1e6, true, false, false, false, " V/(um s)", "DesignStandardRc"},
+            "Ki")};
+    for (SpecField<S>& n : NotchSpecFields<S>("DesignStandardRc")) f.push_back(std::move(n));
+    AddDesignHeldFields(f);
+    return f;
+  }();
+  return fields;
+}
+
 TransferFunction DesignButterworth1(double cutoff_hz, double ts) {
   if (!(ts > 0.0) || !std::isfinite(ts)) Bad("sample_period_s", ts, "(0, inf) s");
   if (!(cutoff_hz > 0.0 && cutoff_hz < 0.5 / ts)) {
@@ -76,13 +97,8 @@ ControllerDesign DesignStandardRc(const StandardRcSpec& s) {
   const TransferFunction notch = DesignInverseNotch(s.notch_freq_hz, s.notch_zeta, ts);
   if (s.notch) b.n = notch;
   d.blocks = std::move(b);
-  d.gains = {{"m1", s.m1_samples}, {"m2", s.m2_samples}, {"Ki", s.d_ki_per_s}};
   SetActuatorLimits(d, s.u_min_v, s.u_max_v);
-  d.spec = {{"period_samples", s.period_samples}, {"q_cutoff_hz", s.q_cutoff_hz},
-            {"m1_samples", s.m1_samples},         {"m2_samples", s.m2_samples},
-            {"d_ki_per_s", s.d_ki_per_s},         {"notch_freq_hz", s.notch_freq_hz},
-            {"notch_zeta", s.notch_zeta}};
-  d.spec_switches = {{"notch", s.notch}};
+  d.spec = s;
   d.notes.push_back(
       "Q: first-order Butterworth, bilinear prewarped at the cut-off, at the "
       "design's own sample rate (the printed (17) is the same design at 5 kHz).");
@@ -212,15 +228,7 @@ VariantDescriptor StandardRcVariant() {
   v.make = [](const ControllerDesign& d, FirPrecision) -> std::unique_ptr<Controller> {
     return std::make_unique<StandardRcController>(d);
   };
-  v.schema = {
-      {"m1", "m2", "Ki", "u_min_v", "u_max_v"},
-      {"period_samples", "q_cutoff_hz", "m1_samples", "m2_samples", "d_ki_per_s", "notch",
-       "notch_freq_hz", "notch_zeta"},
-      {{"q_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignButterworth1"},
-       {"d_ki_per_s", 0, 1e6, true, false, false, false, " V/(um s)", "DesignStandardRc"},
-       {"notch_freq_hz", 0, 0, true, true, true, false, " Hz", "DesignInverseNotch"},
-       {"notch_zeta", 0, 1, false, true, false, false, "", "DesignInverseNotch"},
-       {"notch", 0, 1, false, false, false, true, "", "DesignStandardRc", SpecKind::kSwitch}}};
+  v.spec = SpecSchemaOf<StandardRcSpec>();
   v.check_file = [](const DesignFileCheck& c) {
     const ControllerDesign& d = c.design();
     const int n = d.period_samples;

@@ -38,6 +38,10 @@ struct StandardRcSpec {
   double sample_period_s = 1e-4;  // > 0
   double u_min_v = -std::numeric_limits<double>::infinity();
   double u_max_v = std::numeric_limits<double>::infinity();
+  // The design's spec record (variants/design_spec.h): design.json's spec object, with m1,
+  // m2 and Ki among its gains.
+  static constexpr const char* kKind = "standard-rc spec";
+  static const std::vector<SpecField<StandardRcSpec>>& SpecFields();
 };
 
 // Blocks "Q", "P1", "P2", "D", "N"; gains "m1", "m2", "Ki" (+ limits).

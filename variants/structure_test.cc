@@ -114,7 +114,7 @@ TEST_CASE("parallel-rc's gain K is in its block set: the parts read it, its read
   const StructureDescriptor& s = FindStructure(kParallelRcStructure);
   CHECK(s.block_gains == std::vector<std::string>{"K"});
   REQUIRE(d.blocks.gains().count("K") == 1);
-  CHECK(d.gains.count("K") == 0);  // one place: the block set
+  CHECK(d.spec.gains().count("K") == 0);  // one place: the block set
   const double k = d.blocks.As<ParallelRcBlocks>("test").k_gain;
   CHECK(s.parts(d).As<ParallelRcParts>(kParallelRcStructure)->k_gain == k);
   d.blocks = d.blocks.WithGain("K", 2 * k);

@@ -127,6 +127,32 @@ TransferFunction ZpetcInverse(const ZpetcFactors& f, double ts) {
   return {num, f.b_a, 0, ts};
 }
 
+const std::vector<SpecField<ZpetcRcRecord>>& ZpetcRcRecord::SpecFields() {
+  using S = ZpetcRcRecord;
+  static const std::vector<SpecField<S>> fields = [] {
+    std::vector<SpecField<S>> f{
+        SpecValue<S>(&S::period_samples, Unranged("period_samples", "DesignZpetcRc")),
+        SpecValue<S>(&S::h1_cutoff_hz,
+                     {"h1_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignZpetcRc"},
+                     nullptr, SpecRole::kLearningBand),
+        SpecValue<S>(&S::h1_window, Unranged("h1_window", "DesignZpetcRc")),
+        SpecValue<S>(&S::h1_kaiser_beta, {"h1_kaiser_beta", 0, kMaxKaiserBeta, false, false, false,
+                                          false, "", "DesignZpetcRc"}),
+        SpecValue<S>(&S::unacceptable_radius, {"unacceptable_radius", 0, 1, true, false, false,
+                                               false, "", "FactorForZpetc"}),
+        SpecValue<S>(&S::d, {"d", 0, kMaxPeriodSamples, false, false, false, true, " samples",
+                             "FactorForZpetc"}),
+        SpecValue<S>(&S::s, {"s", 0, static_cast<double>(kMaxSosOrder), false, false, false, true,
+                             " zeros", "FactorForZpetc"}),
+        SpecValue<S>(&S::h1_taps, Unranged("h1_taps", "DesignZpetcRc")),
+        SpecValue<S>(&S::b_u_dc, Unranged("b_u_dc", "FactorForZpetc")),
+        SpecValue<S>(&S::snr_db, Unranged("snr_db", "IdentifyStage"))};
+    AddDesignHeldFields(f);
+    return f;
+  }();
+  return fields;
+}
+
 ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& model) {
   const double ts = model.sample_period_s;
   // First, so that a bad period is not reported as a cutoff outside (0, -5000).
@@ -197,15 +223,13 @@ ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& 
   d.period_samples = n;
   d.limits = {spec.u_min_v, spec.u_max_v};
   const int h1_taps = 2 * (n - lead) + 1;
-  d.spec = {{"period_samples", n},
-            {"h1_cutoff_hz", spec.h1_cutoff_hz},
-            {"h1_kaiser_beta", spec.h1_kaiser_beta},
-            {"unacceptable_radius", spec.unacceptable_radius},
-            {"d", f.d},
-            {"s", f.s},
-            {"h1_taps", h1_taps},
-            {"b_u_dc", f.b_u_dc}};
-  d.spec_windows = {{"h1_window", spec.h1_window}};
+  ZpetcRcRecord record;
+  static_cast<ZpetcRcSpec&>(record) = spec;
+  record.d = f.d;
+  record.s = f.s;
+  record.h1_taps = h1_taps;
+  record.b_u_dc = f.b_u_dc;
+  d.spec = record;
   std::vector<double> h1 = DesignLowPassFir({.taps = h1_taps,
                                              .cutoff_hz = spec.h1_cutoff_hz,
                                              .sample_period_s = ts,
@@ -376,9 +400,11 @@ ControllerDesign ZpetcRcFromStage(const std::string& stage) {
       ") of the ETFE: " + data.fit_message);
   d.notes.push_back((own_stage ? "paper 000 reports d = 0, s = 3 for its model; this fit gives d = "
                                : "this fit gives d = ") +
-                    FormatSignificant(d.spec.at("d"), 4) +
-                    ", s = " + FormatSignificant(d.spec.at("s"), 4) + " (docs/inverse-rc.md)");
+                    std::to_string(d.spec.As<ZpetcRcRecord>("ZpetcRcFromStage").d) +
+                    ", s = " + std::to_string(d.spec.As<ZpetcRcRecord>("ZpetcRcFromStage").s) +
+                    " (docs/inverse-rc.md)");
   AddIdentificationNotes(stage, id, data, own_stage, d);
+  StateIdentificationSnr<ZpetcRcRecord>(d, id.snr_db);
   return d;
 }
 
@@ -407,32 +433,18 @@ VariantDescriptor ZpetcRcVariant() {
   v.make = [](const ControllerDesign& d, FirPrecision p) -> std::unique_ptr<Controller> {
     return std::make_unique<ZpetcRc>(d, p);
   };
-  v.schema = {
-      {"u_min_v", "u_max_v"},
-      {"period_samples", "h1_cutoff_hz", "h1_window", "h1_kaiser_beta", "unacceptable_radius", "d",
-       "s", "h1_taps", "b_u_dc", "snr_db"},
-      {{"h1_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignZpetcRc"},
-       {"h1_window", 0, kLastWindowIndex, false, false, false, true, "", "DesignZpetcRc",
-        SpecKind::kWindow},
-       {"h1_kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false, "", "DesignZpetcRc"},
-       {"unacceptable_radius", 0, 1, true, false, false, false, "", "FactorForZpetc"},
-       {"d", 0, kMaxPeriodSamples, false, false, false, true, " samples", "FactorForZpetc"},
-       {"s", 0, static_cast<double>(kMaxSosOrder), false, false, false, true, " zeros",
-        "FactorForZpetc"}}};
+  v.spec = SpecSchemaOf<ZpetcRcRecord>();
   v.check_file = [](const DesignFileCheck& c) {
-    const ControllerDesign& d = c.design();
     // B_u(1), the DC gain of the unacceptable zeros: FactorForZpetc refuses |B_u(1)| < 1e-9.
-    if (const auto it = d.spec.find("b_u_dc");
-        it != d.spec.end() && !(std::abs(it->second) >= 1e-9))
+    if (const double* b_u_dc = c.Find("spec", "b_u_dc"); b_u_dc && !(std::abs(*b_u_dc) >= 1e-9))
       c.Fail("spec.b_u_dc",
-             "= " + FormatSignificant(it->second, 10) +
+             "= " + FormatSignificant(*b_u_dc, 10) +
                  ", allowed |b_u_dc| >= 1e-09: FactorForZpetc refuses a zero at z = 1");
     const long h2_delay = c.Fig2Memory();
-    const auto dd = d.spec.find("d"), ss = d.spec.find("s");
-    if (h2_delay >= 0 && dd != d.spec.end() && ss != d.spec.end() &&
-        !(dd->second + ss->second == static_cast<double>(h2_delay)))
-      c.Fail("spec.d", "= " + FormatSignificant(dd->second, 10) +
-                           " with spec.s = " + FormatSignificant(ss->second, 10) +
+    const double *dd = c.Find("spec", "d"), *ss = c.Find("spec", "s");
+    if (h2_delay >= 0 && dd && ss && !(*dd + *ss == static_cast<double>(h2_delay)))
+      c.Fail("spec.d", "= " + FormatSignificant(*dd, 10) +
+                           " with spec.s = " + FormatSignificant(*ss, 10) +
                            ", but block H2 = z^-(d + s) has delay " + std::to_string(h2_delay) +
                            ": d + s must be " + std::to_string(h2_delay));
   };

@@ -51,6 +51,17 @@ ZpetcFactors FactorForZpetc(const TransferFunction& model, double unacceptable_r
 // C_ZPETC without its lead: A B̄_u / (B_a B_u(1)^2) (= H3; C_ZPETC = z^{d+s} H3).
 TransferFunction ZpetcInverse(const ZpetcFactors& f, double sample_period_s);
 
+// A zpetc-rc design's spec record (variants/design_spec.h): its ZpetcRcSpec and the
+// model's ZPETC factors it used; design.json's spec object.
+struct ZpetcRcRecord : ZpetcRcSpec {
+  int d = 0, s = 0;  // ZpetcFactors' dead time and unacceptable zeros (H2 = z^-(d+s))
+  int h1_taps = 0;
+  double b_u_dc = 1.0;           // B_u(1)
+  std::optional<double> snr_db;  // the identification's SNR (a stage preset's design)
+  static constexpr const char* kKind = "zpetc-rc spec";
+  static const std::vector<SpecField<ZpetcRcRecord>>& SpecFields();
+};
+
 // Blocks H1 (2(N-d-s)+1 taps, linear phase), H2 = z^-(d+s), H3 = z^-(d+s) C_ZPETC.
 // Throws std::invalid_argument naming N, d and s if N <= d + s, and for bad spec fields.
 ControllerDesign DesignZpetcRc(const ZpetcRcSpec& spec, const TransferFunction& model);

@@ -165,8 +165,8 @@ TEST_CASE("ZPETC: H1's Kaiser beta shapes H1, is recorded, and is checked", "[zp
       DesignZpetcRc({.h1_window = Window::kKaiser, .h1_kaiser_beta = 3.0}, g);
   CHECK(b.Block("H1").num != a.Block("H1").num);
   CHECK(b.Block("H3").num == a.Block("H3").num);
-  CHECK(b.spec.at("h1_kaiser_beta") == 3.0);
-  CHECK(b.spec_windows.at("h1_window") == Window::kKaiser);
+  CHECK(b.spec.As<ZpetcRcRecord>("test").h1_kaiser_beta == 3.0);
+  CHECK(b.spec.As<ZpetcRcRecord>("test").h1_window == Window::kKaiser);
   for (double beta : {-1.0, 101.0, std::numeric_limits<double>::quiet_NaN()}) {
     CAPTURE(beta);
     CHECK_THROWS_WITH(DesignZpetcRc({.h1_kaiser_beta = beta}, g),
@@ -381,7 +381,7 @@ TEST_CASE("paper-fir-inversion preset, zpetc-rc: fitted d and s, small gain",
   const ControllerDesign d = DesignFromPreset("zpetc-rc", "paper-fir-inversion");
   CHECK(d.variant == "zpetc-rc");
   CHECK(d.period_samples == 250);
-  const int d_fit = static_cast<int>(d.spec.at("d")), s_fit = static_cast<int>(d.spec.at("s"));
+  const int d_fit = d.spec.As<ZpetcRcRecord>("test").d, s_fit = d.spec.As<ZpetcRcRecord>("test").s;
   CHECK(d_fit >= 1);  // a sampled plant without feedthrough
   CHECK(d.Block("H2").delay == d_fit + s_fit);
   CHECK(d.Block("H1").num.size() == static_cast<size_t>(2 * (250 - d_fit - s_fit) + 1));

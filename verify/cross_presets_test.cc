@@ -98,7 +98,9 @@ TEST_CASE("fig2-rc presets meet condition (3) by construction, keeping the paper
     const std::size_t taps =
         variant == "fir-inverse-rc"
             ? 251
-            : 2 * (250 - static_cast<std::size_t>(d.spec.at("d") + d.spec.at("s"))) + 1;
+            : 2 * (250 - static_cast<std::size_t>(d.spec.As<ZpetcRcRecord>("test").d +
+                                                  d.spec.As<ZpetcRcRecord>("test").s)) +
+                  1;
     CHECK(d.Block("H1").num.size() == taps);
     const PlantModel pm = PlantModelFromSpec(GetPlantPreset("paper-fir-inversion").spec);
     bool seen = false;

@@ -11,6 +11,7 @@
 #include "plant/modal_plant.h"
 #include "plant/presets.h"
 #include "variants/controller.h"
+#include "variants/noncausal_fir_rc.h"
 #include "variants/presets.h"
 #include "verify/hand_designs_test.h"
 #include "verify/loop.h"
@@ -283,7 +284,7 @@ TEST_CASE("parallel-rc small gain is 1 - (1 - H)(1 + C G) from the law with its 
     CHECK(independent(r.worst_freq_hz) == Approx(r.value).epsilon(kSameNumberRel));
     // At DC (the band's lower end): the closed form, not the 1 of the undeflated function.
     const CheckResult dc = ConditionInBand(d, g, "small-gain", 0.0, 1e-9);
-    const double ki_ts = d.gains.at("Ki") * d.sample_period_s;
+    const double ki_ts = d.spec.As<NoncausalFirRcSpec>("test").c_ki_per_s * d.sample_period_s;
     const double closed_form =
         std::abs(1.0 - g.AtHz(0.0).real() * (d.blocks.gains().at("K") + ki_ts * d.period_samples));
     CAPTURE(dc.value, closed_form);
