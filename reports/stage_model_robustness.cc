@@ -39,7 +39,11 @@ struct Grid {
 
 std::string Range(const std::vector<double>& v) {
   if (v.empty()) return "none";
-  return "x" + FormatNumber(v.front(), 3) + " .. x" + FormatNumber(v.back(), 3);
+  std::string out = "x";
+  out += FormatNumber(v.front(), 3);
+  out += " .. x";
+  out += FormatNumber(v.back(), 3);
+  return out;
 }
 
 }  // namespace
