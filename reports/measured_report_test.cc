@@ -29,6 +29,7 @@
 #include "reports/test_fixture.h"
 #include "testing/eight_mode_data.h"
 #include "variants/design_file.h"
+#include "variants/high_order_rc.h"
 #include "variants/noncausal_fir_rc.h"
 #include "variants/pid_notch.h"
 #include "variants/registry.h"
@@ -241,7 +242,9 @@ TEST_CASE("design rules from data: cut-offs from the first resonance, the notch 
   CHECK(DataCutoffHz(m, kDataH1CutoffOfFirstMode) == Approx(0.2 * 100800.0));
   // The papers' 509 Hz stage at 10 kHz: Q 204 Hz, H 407 Hz, H1 1018 Hz (their 200, 400,
   // 1000 Hz); no dominant mode given: the notch on the first.
-  MeasuredPlant p{.sample_period_s = 1e-4,
+  const TransferFunction g002 = PlantModelFromSpec(GetPlantPreset(kPaperNoncausalFirStage).spec).tf;
+  MeasuredPlant p{.fitted_model = &g002,
+                  .sample_period_s = 1e-4,
                   .period_samples = 250,
                   .first_mode_hz = 509.0,
                   .first_mode_zeta = 0.0045};
@@ -441,6 +444,58 @@ TEST_CASE("pid-notch's data rule: Ki for a crossover at 0.3 f1, lowered until |S
   WARN("8-mode stage, sine:120Hz:1um: e_rms " << e_rule << " % (rule), " << e_paper
                                               << " % (the paper's Ki = 500)");
   CHECK(e_rule < e_paper);
+}
+
+TEST_CASE("standard-rc's data rule: D's loop gain Ki G(1) is paper 002's", "[report][measured]") {
+  // Paper 002's stage (G(1) = 1.9 um/V): the paper's 200 V/(um s).
+  constexpr double kSameGainRel = 1e-9;  // Ki = 200 x 1.9 / G(1): a product and a quotient
+  const TransferFunction g002 = PlantModelFromSpec(GetPlantPreset(kPaperNoncausalFirStage).spec).tf;
+  const double dc002 = g002.AtOmega(0.0).real();
+  const ControllerDesign d002 = FindVariant("standard-rc").design_from_data(DataPlant(g002, 500));
+  CHECK(d002.spec.As<StandardRcSpec>("test").d_ki_per_s ==
+        Approx(200.0 * kPaper002DcGainUmPerV / dc002).epsilon(kSameGainRel));
+  CHECK(d002.spec.As<StandardRcSpec>("test").d_ki_per_s == Approx(200.0).epsilon(0.01));
+  // The same stage in other units (G x 1e-4): the rule's 2e6 is above D's range, capped.
+  TransferFunction g_small = g002;
+  g_small.num = PolyScale(g_small.num, 1e-4);
+  const ControllerDesign d_small =
+      FindVariant("standard-rc").design_from_data(DataPlant(g_small, 500));
+  CHECK(d_small.spec.As<StandardRcSpec>("test").d_ki_per_s == kMaxDKiPerS);
+  CHECK_THAT(d_small.notes.back(), Catch::Contains("above D's range"));
+  // A DC gain that is not positive has no loop-gain rule.
+  TransferFunction g_neg = g002;
+  g_neg.num = PolyScale(g_neg.num, -1.0);
+  CHECK_THROWS_WITH(FindVariant("standard-rc").design_from_data(DataPlant(g_neg, 500)),
+                    Catch::Contains("positive, finite DC gain"));
+
+  // The 8-mode stage (G(1) = 1): Ki 380, as its cross-stage preset; on the true stage the
+  // rule tracks better than the paper's unscaled 200, for standard-rc and for the
+  // high-order memory, whose Q fit then stays above the fundamental fs/N = 120 Hz.
+  const PlantModel hdd = PlantModelFromSpec(GetPlantPreset("hdd-pzt").spec);
+  const MeasuredPlant m8 = DataPlant(hdd.tf, 840);
+  const ControllerDesign s8 = FindVariant("standard-rc").design_from_data(m8);
+  CHECK(s8.spec.As<StandardRcSpec>("test").d_ki_per_s ==
+        Approx(200.0 * kPaper002DcGainUmPerV / hdd.tf.AtOmega(0.0).real()).epsilon(kSameGainRel));
+  StandardRcSpec unscaled = s8.spec.As<StandardRcSpec>("test");
+  unscaled.d_ki_per_s = 200.0;
+  auto e_rms = [&](const ControllerDesign& d) {
+    ModalPlant plant(GetPlantPreset("hdd-pzt").spec);
+    auto ctl = MakeController(d);
+    SimulationOptions so;
+    so.periods = 20;
+    return Simulate(*ctl, plant, ParseReference("sine:120Hz:1um"), so).metrics.e_rms_pct;
+  };
+  const double e_rule = e_rms(s8), e_unscaled = e_rms(DesignStandardRc(unscaled));
+  const ControllerDesign h8 = FindVariant("high-order-rc").design_from_data(m8);
+  const double fundamental_hz = 1.0 / (840 * m8.sample_period_s);
+  const double h8_q_hz = h8.spec.As<HighOrderRcSpec>("test").base.q_cutoff_hz;
+  const double e_high = e_rms(h8);
+  WARN("8-mode stage, sine:120Hz:1um: standard-rc e_rms "
+       << e_rule << " % (rule), " << e_unscaled << " % (Ki = 200); high-order-rc Q " << h8_q_hz
+       << " Hz, e_rms " << e_high << " %");
+  CHECK(e_rule < e_unscaled);
+  CHECK(h8_q_hz > fundamental_hz);
+  CHECK(ArgumentPrincipleTest(BuildLoop(h8, hdd)).stable);
 }
 
 TEST_CASE("MeasuredNoiseStd: the spread of the periods about their mean", "[report][measured]") {

@@ -14,10 +14,6 @@ namespace rcbench {
 
 namespace {
 
-// Paper 002's stage, the one its physical gains were chosen on (model (9): DC 1.902,
-// docs/plant-presets.md): the reference for the loop-gain rule.
-constexpr double kPaper002DcGainUmPerV = 1.9;
-
 // What the paper-002 specs take from a stage: Ts, N, the first mode and the gain scale.
 struct StageFacts {
   double sample_period_s;

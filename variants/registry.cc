@@ -1,6 +1,9 @@
 #include "variants/registry.h"
 
+#include <cmath>
 #include <stdexcept>
+
+#include "core/format.h"
 
 namespace rcbench {
 
@@ -19,6 +22,16 @@ const std::vector<VariantDescriptor>& Variants() {
       FirInverseRcVariant(), OddHarmonicRcVariant(), HighOrderRcVariant(),
   };
   return kVariants;
+}
+
+double DataGainScale(const MeasuredPlant& m, const std::string& who) {
+  if (!m.fitted_model) throw std::invalid_argument(who + "'s data rule needs a fitted model");
+  const double g0 = m.fitted_model->AtOmega(0.0).real();
+  if (!(g0 > 0.0) || !std::isfinite(g0))
+    throw std::invalid_argument(who +
+                                "'s data rule needs a positive, finite DC gain; the model's is " +
+                                FormatForMessage(g0));
+  return kPaper002DcGainUmPerV / g0;
 }
 
 std::string VariantNameList() {

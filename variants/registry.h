@@ -88,6 +88,16 @@ inline constexpr double kDataPidMaxSensitivity = 2.0;
 inline constexpr double kDataPidGainStep = 0.8;
 inline constexpr int kDataPidGridPoints = 1 << 16;
 
+// Paper 002's stage DC gain, on which its physical gains were chosen (model (9): 1.902,
+// docs/plant-presets.md): the reference of the loop-gain rule that the cross-stage presets
+// and the data rules share, paper 002's gains scaled by kPaper002DcGainUmPerV / G(1) so that
+// the loop gains Ki G(1) and K G(1) are paper 002's.
+inline constexpr double kPaper002DcGainUmPerV = 1.9;
+// The data rules' gain scale, kPaper002DcGainUmPerV / G(1) of the fitted model. Throws
+// std::invalid_argument naming `who` without a model or for a DC gain that is not positive
+// and finite.
+double DataGainScale(const MeasuredPlant& m, const std::string& who);
+
 // The notch's resonance: the dominant one, else the first.
 inline double DataNotchHz(const MeasuredPlant& m) {
   return m.dominant_mode_hz > 0 ? m.dominant_mode_hz : m.first_mode_hz;

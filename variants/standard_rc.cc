@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "core/format.h"
 #include "plant/presets.h"
 #include "variants/pid_notch.h"
 #include "variants/presets.h"
@@ -36,10 +37,10 @@ const std::vector<SpecField<StandardRcSpec>>& StandardRcSpec::SpecFields() {
                      nullptr, SpecRole::kLearningBand),
         SpecValue<S>(&S::m1_samples, Unranged("m1_samples", "DesignStandardRc"), "m1"),
         SpecValue<S>(&S::m2_samples, Unranged("m2_samples", "DesignStandardRc"), "m2"),
-        SpecValue<S>(
-            &S::d_ki_per_s,
-            {"d_ki_per_s", 0, 1e6, true, false, false, false, " V/(um s)", "DesignStandardRc"},
-            "Ki")};
+        SpecValue<S>(&S::d_ki_per_s,
+                     {"d_ki_per_s", 0, kMaxDKiPerS, true, false, false, false, " V/(um s)",
+                      "DesignStandardRc"},
+                     "Ki")};
     for (SpecField<S>& n : NotchSpecFields<S>("DesignStandardRc")) f.push_back(std::move(n));
     AddDesignHeldFields(f);
     return f;
@@ -81,7 +82,7 @@ ControllerDesign DesignStandardRc(const StandardRcSpec& s) {
     os << "[0, N-1 = " << s.period_samples - 1 << "] (the memory and the P2 lead must be causal)";
     Bad("m1_samples + m2_samples", static_cast<double>(s.m1_samples) + s.m2_samples, os.str());
   }
-  if (!(s.d_ki_per_s > 0.0 && s.d_ki_per_s <= 1e6))
+  if (!(s.d_ki_per_s > 0.0 && s.d_ki_per_s <= kMaxDKiPerS))
     Bad("d_ki_per_s", s.d_ki_per_s, "(0, 1e6] V/(um s)");
   const double ts = s.sample_period_s;
   ControllerDesign d;
@@ -210,7 +211,17 @@ ControllerDesign StandardRcFromData(const MeasuredPlant& m) {
   s.q_cutoff_hz = DataCutoffHz(m, kDataQCutoffOfFirstMode);
   s.m1_samples = std::min(QLeadSamples(s.q_cutoff_hz, m.sample_period_s), m.period_samples / 4);
   s.m2_samples = s.m1_samples;
-  return DesignStandardRc(s);
+  // D's loop gain Ki G(1) as paper 002's (the cross-stage presets' rule), within D's range.
+  const double ki_rule = s.d_ki_per_s * DataGainScale(m, kStandardRcName);
+  s.d_ki_per_s = std::min(ki_rule, kMaxDKiPerS);
+  ControllerDesign d = DesignStandardRc(s);
+  d.notes.push_back("D: Ki = " + FormatForMessage(StandardRcSpec{}.d_ki_per_s) +
+                    " V/(um s) x 1.9 um/V / G(1) = " + FormatForMessage(ki_rule) +
+                    " V/(um s), the loop gain Ki G(1) of paper 002's stage" +
+                    (ki_rule > kMaxDKiPerS
+                         ? "; above D's range, so " + FormatForMessage(s.d_ki_per_s)
+                         : std::string()));
+  return d;
 }
 
 }  // namespace

@@ -26,6 +26,9 @@ TransferFunction DesignButterworth1(double cutoff_hz, double sample_period_s);
 TransferFunction PrintedD16(double sample_period_s);
 TransferFunction PrintedQ17(double sample_period_s);
 
+// The upper end of D's integral gain (V/(um s)).
+inline constexpr double kMaxDKiPerS = 1e6;
+
 struct StandardRcSpec {
   int period_samples = 500;       // N, [2, kMaxPeriodSamples]
   double q_cutoff_hz = 200.0;     // Q's -3 dB point, (0, 1/(2 Ts))
