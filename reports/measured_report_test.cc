@@ -354,6 +354,15 @@ MeasuredPlant DataPlant(const TransferFunction& g, int period_samples) {
   return m;
 }
 
+// e_rms (%) of design d on the true hdd-pzt stage, sine:120Hz:1um over 20 periods.
+double HddSineErmsPct(const ControllerDesign& d) {
+  ModalPlant plant(GetPlantPreset("hdd-pzt").spec);
+  auto ctl = MakeController(d);
+  SimulationOptions so;
+  so.periods = 20;
+  return Simulate(*ctl, plant, ParseReference("sine:120Hz:1um"), so).metrics.e_rms_pct;
+}
+
 double IntegralGainOf(const ControllerDesign& d) {
   return PidTermsOf(d.Block("PID")).ki_ts / d.sample_period_s;
 }
@@ -433,14 +442,7 @@ TEST_CASE("pid-notch's data rule: Ki for a crossover at 0.3 f1, lowered until |S
   paper.notch_freq_hz = DataNotchHz(m8);
   paper.notch_zeta = DataNotchZeta(m8);
   const ControllerDesign d_paper = DesignPidNotch(paper);
-  auto e_rms = [&](const ControllerDesign& d) {
-    ModalPlant plant(GetPlantPreset("hdd-pzt").spec);
-    auto ctl = MakeController(d);
-    SimulationOptions so;
-    so.periods = 20;
-    return Simulate(*ctl, plant, ParseReference("sine:120Hz:1um"), so).metrics.e_rms_pct;
-  };
-  const double e_rule = e_rms(d8), e_paper = e_rms(d_paper);
+  const double e_rule = HddSineErmsPct(d8), e_paper = HddSineErmsPct(d_paper);
   WARN("8-mode stage, sine:120Hz:1um: e_rms " << e_rule << " % (rule), " << e_paper
                                               << " % (the paper's Ki = 500)");
   CHECK(e_rule < e_paper);
@@ -478,18 +480,11 @@ TEST_CASE("standard-rc's data rule: D's loop gain Ki G(1) is paper 002's", "[rep
         Approx(200.0 * kPaper002DcGainUmPerV / hdd.tf.AtOmega(0.0).real()).epsilon(kSameGainRel));
   StandardRcSpec unscaled = s8.spec.As<StandardRcSpec>("test");
   unscaled.d_ki_per_s = 200.0;
-  auto e_rms = [&](const ControllerDesign& d) {
-    ModalPlant plant(GetPlantPreset("hdd-pzt").spec);
-    auto ctl = MakeController(d);
-    SimulationOptions so;
-    so.periods = 20;
-    return Simulate(*ctl, plant, ParseReference("sine:120Hz:1um"), so).metrics.e_rms_pct;
-  };
-  const double e_rule = e_rms(s8), e_unscaled = e_rms(DesignStandardRc(unscaled));
+  const double e_rule = HddSineErmsPct(s8), e_unscaled = HddSineErmsPct(DesignStandardRc(unscaled));
   const ControllerDesign h8 = FindVariant("high-order-rc").design_from_data(m8);
   const double fundamental_hz = 1.0 / (840 * m8.sample_period_s);
   const double h8_q_hz = h8.spec.As<HighOrderRcSpec>("test").base.q_cutoff_hz;
-  const double e_high = e_rms(h8);
+  const double e_high = HddSineErmsPct(h8);
   WARN("8-mode stage, sine:120Hz:1um: standard-rc e_rms "
        << e_rule << " % (rule), " << e_unscaled << " % (Ki = 200); high-order-rc Q " << h8_q_hz
        << " Hz, e_rms " << e_high << " %");
