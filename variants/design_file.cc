@@ -121,26 +121,34 @@ void CheckSchemaVersion(const Json& j, const std::string& file) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-void CheckSpecRanges(const ControllerDesign& d, const DesignFileValues& spec,
-                     const SpecSchema& schema, const std::string& file) {
+// Each spec value in its record field's range, and so each gain that restates one (the
+// record reads a value from either key).
+void CheckSpecRanges(const ControllerDesign& d, const DesignFileValues& gains,
+                     const DesignFileValues& spec, const SpecSchema& schema,
+                     const std::string& file) {
   const double nyquist = 0.5 / d.sample_period_s;
   const auto bound = [](double x) { return FormatForMessage(x); };
   for (const SpecFieldInfo& f : schema.fields) {
     const SpecRange& r = f.range;
-    const auto it = spec.find(r.key);
-    if (it == spec.end()) continue;
-    const double v = it->second, hi = r.nyquist ? nyquist : r.hi;
-    const bool ok = (r.lo_open ? v > r.lo : v >= r.lo) && (r.hi_open ? v < hi : v <= hi) &&
-                    (!r.whole || v == std::floor(v));
-    if (ok) continue;
-    const std::string range =
-        std::string(r.whole ? "a whole number in " : "") + (r.lo_open ? "(" : "[") + bound(r.lo) +
-        ", " + (hi == kInf ? std::string("inf") : bound(hi)) + (r.hi_open ? ")" : "]") + r.unit;
-    Fail(file, std::string("spec.") + r.key,
-         "= " + bound(v) + ", allowed " + range +
-             (r.nyquist ? " (below Nyquist at sample_period_s = " + bound(d.sample_period_s) + " s)"
-                        : std::string()) +
-             ", the range of " + r.by + ": no design has another value");
+    for (const auto& [section, values, key] :
+         {std::tuple{"spec.", &spec, r.key}, std::tuple{"gains.", &gains, f.gain}}) {
+      if (!key) continue;
+      const auto it = values->find(key);
+      if (it == values->end()) continue;
+      const double v = it->second, hi = r.nyquist ? nyquist : r.hi;
+      const bool ok = (r.lo_open ? v > r.lo : v >= r.lo) && (r.hi_open ? v < hi : v <= hi) &&
+                      (!r.whole || v == std::floor(v));
+      if (ok) continue;
+      const std::string range =
+          std::string(r.whole ? "a whole number in " : "") + (r.lo_open ? "(" : "[") + bound(r.lo) +
+          ", " + (hi == kInf ? std::string("inf") : bound(hi)) + (r.hi_open ? ")" : "]") + r.unit;
+      Fail(file, std::string(section) + key,
+           "= " + bound(v) + ", allowed " + range +
+               (r.nyquist
+                    ? " (below Nyquist at sample_period_s = " + bound(d.sample_period_s) + " s)"
+                    : std::string()) +
+               ", the range of " + r.by + ": no design has another value");
+    }
   }
 }
 
@@ -229,7 +237,7 @@ void CheckAgainstVariant(ControllerDesign& d, const std::vector<NamedBlock>& blo
         Fail(file, std::string(section) + "." + k,
              std::string("unknown key for variant '") + d.variant +
                  "' (allowed: " + Join(*allowed) + ")");
-  CheckSpecRanges(d, spec, schema, file);
+  CheckSpecRanges(d, gains, spec, schema, file);
   const auto lo = gains.find(kUMinKey), hi = gains.find(kUMaxKey);
   if (lo != gains.end() && hi != gains.end() && !(lo->second < hi->second))
     Fail(file, std::string("gains.") + kUMaxKey,

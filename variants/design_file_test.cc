@@ -304,6 +304,12 @@ TEST_CASE("design files: gains, spec and period that disagree with the blocks ar
       {"standard-rc", "m1", "gains.m1", [&](Json& j) { add(j["blocks"]["P1"]["delay"], 1); }},
       {"standard-rc", "spec m2", "spec.m2_samples", [](Json& j) { j["spec"]["m2_samples"] = 3; }},
       {"standard-rc", "Ki", "gains.Ki", [&](Json& j) { scale(j["gains"]["Ki"], 1.25); }},
+      // A gain that restates a spec value is in that value's range (the record reads it).
+      {"standard-rc", "Ki's range", "gains.Ki",
+       [](Json& j) {
+         j["spec"].erase("d_ki_per_s");
+         j["gains"]["Ki"] = -5.0;
+       }},
       {"standard-rc", "spec Ki", "spec.d_ki_per_s",
        [&](Json& j) { scale(j["spec"]["d_ki_per_s"], 0.5); }},
       {"standard-rc", "spec notch", "spec.notch", [](Json& j) { j["blocks"].erase("N"); }},
