@@ -131,9 +131,9 @@ SpecRange Typed(SpecRange r) {
 // The value held by member `m` of R (or of a base of R) under design.json key range.key;
 // `gain`: its name among gains when it restates a block.
 template <class R, class C, class T>
-requires std::is_base_of_v<C, R> SpecField<R> SpecValue(T C::*m, SpecRange range,
-                                                        const char* gain = nullptr,
-                                                        SpecRole role = SpecRole::kNone) {
+SpecField<R> SpecValue(T C::*m, SpecRange range, const char* gain = nullptr,
+                       SpecRole role = SpecRole::kNone) {
+  static_assert(std::is_base_of_v<C, R>, "m is a member of R or of a base of R");
   using V = std::conditional_t<spec_detail::IsOptional<T>::value, double, T>;
   SpecField<R> f;
   f.range = spec_detail::Typed<V>(range);
@@ -165,7 +165,8 @@ SpecField<R> SpecComputed(SpecRange range, double (*get)(const R&), void (*set)(
 // A member the design itself holds (its sample period or a limit): not written in the spec
 // object, taken from the design when one is read.
 template <class R, class C>
-requires std::is_base_of_v<C, R> SpecField<R> SpecFromDesign(double C::*m, SpecSource source) {
+SpecField<R> SpecFromDesign(double C::*m, SpecSource source) {
+  static_assert(std::is_base_of_v<C, R>, "m is a member of R or of a base of R");
   SpecField<R> f = SpecValue<R>(m, Unranged("", ""));
   f.source = source;
   return f;
