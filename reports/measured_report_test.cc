@@ -456,7 +456,8 @@ TEST_CASE("standard-rc's data rule: D's loop gain Ki G(1) is paper 002's", "[rep
   const ControllerDesign d002 = FindVariant("standard-rc").design_from_data(DataPlant(g002, 500));
   CHECK(d002.spec.As<StandardRcSpec>("test").d_ki_per_s ==
         Approx(200.0 * kPaper002DcGainUmPerV / dc002).epsilon(kSameGainRel));
-  CHECK(d002.spec.As<StandardRcSpec>("test").d_ki_per_s == Approx(200.0).epsilon(0.01));
+  // The stage's G(1) is 1.9 um/V (the ZOH keeps the modal DC gain): the paper's 200 itself.
+  CHECK(d002.spec.As<StandardRcSpec>("test").d_ki_per_s == Approx(200.0).epsilon(kSameGainRel));
   // The same stage in other units (G x 1e-4): the rule's 2e6 is above D's range, capped.
   TransferFunction g_small = g002;
   g_small.num = PolyScale(g_small.num, 1e-4);

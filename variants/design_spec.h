@@ -242,7 +242,6 @@ class DesignSpec {
   const std::vector<SpecEntry>& named() const { return named_; }
   auto begin() const { return named_.begin(); }
   auto end() const { return named_.end(); }
-  bool empty() const { return named_.empty(); }
   // The values restating a block, by their gains name (design.json writes them among gains).
   const SpecValues& gains() const { return gains_; }
   // The learning filter's cut-off, when the record has one and states it.
@@ -261,11 +260,6 @@ class DesignSpec {
              " (its design.json leaves it out)");
     return **typed;
   }
-  template <class R>
-  bool Is() const {
-    return std::any_cast<std::shared_ptr<const R>>(&payload_) != nullptr;
-  }
-
   bool operator==(const DesignSpec& o) const {
     return std::string(kind_) == o.kind_ && named_ == o.named_ && unstated_ == o.unstated_;
   }

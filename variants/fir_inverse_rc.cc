@@ -135,25 +135,20 @@ const std::vector<SpecField<FirInverseRcRecord>>& FirInverseRcRecord::SpecFields
   using S = FirInverseRcRecord;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   static const std::vector<SpecField<S>> fields = [] {
-    std::vector<SpecField<S>> f{
-        SpecValue<S>(&S::period_samples, Unranged("period_samples", "DesignFirInverseRc")),
-        SpecValue<S>(&S::h1_cutoff_hz,
-                     {"h1_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignFirInverseRc"},
-                     nullptr, SpecRole::kLearningBand),
-        SpecValue<S>(&S::h1_window, Unranged("h1_window", "DesignFirInverseRc")),
-        SpecValue<S>(&S::h1_kaiser_beta, {"h1_kaiser_beta", 0, kMaxKaiserBeta, false, false, false,
-                                          false, "", "DesignFirInverseRc"}),
-        SpecValue<S>(&S::inverse_window, Unranged("inverse_window", "DesignFirInverseRc")),
-        SpecValue<S>(&S::inverse_kaiser_beta, {"inverse_kaiser_beta", 0, kMaxKaiserBeta, false,
-                                               false, false, false, "", "DesignFirInverseRc"}),
-        SpecValue<S>(&S::inverse_max_hz, {"inverse_max_hz", 0, kInf, false, true, false, false,
-                                          " Hz", "DesignFirInverseRc"}),
-        SpecValue<S>(&S::inverse_shift_samples,
-                     Unranged("inverse_shift_samples", "DesignFirInverseRc")),
-        SpecValue<S>(&S::h1_taps, Unranged("h1_taps", "DesignFirInverseRc")),
-        SpecValue<S>(&S::filled_bins, Unranged("filled_bins", "InverseOnGrid")),
-        SpecValue<S>(&S::zeroed_bins, Unranged("zeroed_bins", "InverseOnGrid")),
-        SpecValue<S>(&S::snr_db, Unranged("snr_db", "IdentifyStage"))};
+    std::vector<SpecField<S>> f = H1SpecFields<S>("DesignFirInverseRc");
+    f.insert(
+        f.end(),
+        {SpecValue<S>(&S::inverse_window, Unranged("inverse_window", "DesignFirInverseRc")),
+         SpecValue<S>(&S::inverse_kaiser_beta, {"inverse_kaiser_beta", 0, kMaxKaiserBeta, false,
+                                                false, false, false, "", "DesignFirInverseRc"}),
+         SpecValue<S>(&S::inverse_max_hz, {"inverse_max_hz", 0, kInf, false, true, false, false,
+                                           " Hz", "DesignFirInverseRc"}),
+         SpecValue<S>(&S::inverse_shift_samples,
+                      Unranged("inverse_shift_samples", "DesignFirInverseRc")),
+         SpecValue<S>(&S::h1_taps, Unranged("h1_taps", "DesignFirInverseRc")),
+         SpecValue<S>(&S::filled_bins, Unranged("filled_bins", "InverseOnGrid")),
+         SpecValue<S>(&S::zeroed_bins, Unranged("zeroed_bins", "InverseOnGrid")),
+         SpecValue<S>(&S::snr_db, Unranged("snr_db", "IdentifyStage"))});
     AddDesignHeldFields(f);
     return f;
   }();

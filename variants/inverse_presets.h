@@ -57,6 +57,19 @@ inline double InverseH1CutoffHz(double sample_period_s) {
 // stage than the variant's own, that it is a cross-stage preset.
 void AddIdentificationNotes(const std::string& preset, const InversePresetIdentification& id,
                             const InversePresetData& data, bool own_stage, ControllerDesign& d);
+// The rows an inverse variant's spec record S starts with: N and H1's cut-off, window and
+// Kaiser beta (members period_samples, h1_cutoff_hz, h1_window, h1_kaiser_beta); `by` is
+// S's design function.
+template <class S>
+std::vector<SpecField<S>> H1SpecFields(const char* by) {
+  return {SpecValue<S>(&S::period_samples, Unranged("period_samples", by)),
+          SpecValue<S>(&S::h1_cutoff_hz, {"h1_cutoff_hz", 0, 0, true, true, true, false, " Hz", by},
+                       nullptr, SpecRole::kLearningBand),
+          SpecValue<S>(&S::h1_window, Unranged("h1_window", by)),
+          SpecValue<S>(&S::h1_kaiser_beta,
+                       {"h1_kaiser_beta", 0, kMaxKaiserBeta, false, false, false, false, "", by})};
+}
+
 // States the identification's time-domain SNR in the design's spec record R (snr_db).
 template <class R>
 void StateIdentificationSnr(ControllerDesign& d, double snr_db) {

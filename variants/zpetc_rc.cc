@@ -130,23 +130,17 @@ TransferFunction ZpetcInverse(const ZpetcFactors& f, double ts) {
 const std::vector<SpecField<ZpetcRcRecord>>& ZpetcRcRecord::SpecFields() {
   using S = ZpetcRcRecord;
   static const std::vector<SpecField<S>> fields = [] {
-    std::vector<SpecField<S>> f{
-        SpecValue<S>(&S::period_samples, Unranged("period_samples", "DesignZpetcRc")),
-        SpecValue<S>(&S::h1_cutoff_hz,
-                     {"h1_cutoff_hz", 0, 0, true, true, true, false, " Hz", "DesignZpetcRc"},
-                     nullptr, SpecRole::kLearningBand),
-        SpecValue<S>(&S::h1_window, Unranged("h1_window", "DesignZpetcRc")),
-        SpecValue<S>(&S::h1_kaiser_beta, {"h1_kaiser_beta", 0, kMaxKaiserBeta, false, false, false,
-                                          false, "", "DesignZpetcRc"}),
-        SpecValue<S>(&S::unacceptable_radius, {"unacceptable_radius", 0, 1, true, false, false,
-                                               false, "", "FactorForZpetc"}),
-        SpecValue<S>(&S::d, {"d", 0, kMaxPeriodSamples, false, false, false, true, " samples",
-                             "FactorForZpetc"}),
-        SpecValue<S>(&S::s, {"s", 0, static_cast<double>(kMaxSosOrder), false, false, false, true,
-                             " zeros", "FactorForZpetc"}),
-        SpecValue<S>(&S::h1_taps, Unranged("h1_taps", "DesignZpetcRc")),
-        SpecValue<S>(&S::b_u_dc, Unranged("b_u_dc", "FactorForZpetc")),
-        SpecValue<S>(&S::snr_db, Unranged("snr_db", "IdentifyStage"))};
+    std::vector<SpecField<S>> f = H1SpecFields<S>("DesignZpetcRc");
+    f.insert(f.end(),
+             {SpecValue<S>(&S::unacceptable_radius, {"unacceptable_radius", 0, 1, true, false,
+                                                     false, false, "", "FactorForZpetc"}),
+              SpecValue<S>(&S::d, {"d", 0, kMaxPeriodSamples, false, false, false, true, " samples",
+                                   "FactorForZpetc"}),
+              SpecValue<S>(&S::s, {"s", 0, static_cast<double>(kMaxSosOrder), false, false, false,
+                                   true, " zeros", "FactorForZpetc"}),
+              SpecValue<S>(&S::h1_taps, Unranged("h1_taps", "DesignZpetcRc")),
+              SpecValue<S>(&S::b_u_dc, Unranged("b_u_dc", "FactorForZpetc")),
+              SpecValue<S>(&S::snr_db, Unranged("snr_db", "IdentifyStage"))});
     AddDesignHeldFields(f);
     return f;
   }();
